@@ -1,0 +1,376 @@
+//! The data every part of exsets shares: one example, and an ordered sequence of them.
+
+use glam::DVec2;
+use image::RgbaImage;
+use serde::{Deserialize, Serialize};
+
+/// Errors in caller-supplied examples.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DataError {
+    /// The sequence holds no example.
+    #[error("an example sequence needs at least one example, got none")]
+    Empty,
+    /// A parameter vector has no component.
+    #[error("example {index}: the parameter vector is empty (dimension must be at least 1)")]
+    EmptyParam {
+        /// Index of the example at fault.
+        index: usize,
+    },
+    /// A shape has no point.
+    #[error("example {index}: the shape has no point")]
+    EmptyShape {
+        /// Index of the example at fault.
+        index: usize,
+    },
+    /// A parameter vector's length differs from the first example's.
+    #[error("example {index}: parameter has dimension {found}, expected {expected} (as example 0)")]
+    ParamDimension {
+        /// Index of the example at fault.
+        index: usize,
+        /// Dimension of example 0.
+        expected: usize,
+        /// Dimension found.
+        found: usize,
+    },
+    /// A shape's point count differs from the first example's.
+    #[error("example {index}: shape has {found} points, expected {expected} (as example 0)")]
+    ShapeLength {
+        /// Index of the example at fault.
+        index: usize,
+        /// Point count of example 0.
+        expected: usize,
+        /// Point count found.
+        found: usize,
+    },
+    /// A value is NaN or infinite.
+    #[error("example {index}: {field}[{component}] is not finite ({value})")]
+    NonFinite {
+        /// Index of the example at fault.
+        index: usize,
+        /// `"param"` or `"shape"`.
+        field: &'static str,
+        /// Component index inside the field (for shapes, `2 * point + axis`).
+        component: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// Some examples carry an image and others do not.
+    #[error("example {index}: has {} image but example 0 {}", if *.has_image { "an" } else { "no" }, if *.has_image { "has none" } else { "has one" })]
+    ImagePresence {
+        /// Index of the example at fault.
+        index: usize,
+        /// Whether example `index` has an image.
+        has_image: bool,
+    },
+    /// An image's size differs from the first example's.
+    #[error("example {index}: image is {found:?} pixels, expected {expected:?} (as example 0)")]
+    ImageSize {
+        /// Index of the example at fault.
+        index: usize,
+        /// `(width, height)` of example 0's image.
+        expected: (u32, u32),
+        /// `(width, height)` found.
+        found: (u32, u32),
+    },
+    /// An image has zero width or height.
+    #[error("example {index}: image has zero size {found:?}")]
+    EmptyImage {
+        /// Index of the example at fault.
+        index: usize,
+        /// `(width, height)` found.
+        found: (u32, u32),
+    },
+}
+
+/// One example: where it is in parameter space, what it looks like.
+///
+/// * `param` — the example's parameter `x` (for the arm: the hand position), any dimension ≥ 1.
+/// * `shape` — its contour as ordered 2-D points in image pixels. Point `k` of every example
+///   is the same physical point, which gives the dense correspondence between examples.
+/// * `image` — optionally, its picture (straight-alpha RGBA).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Example {
+    /// Parameter vector `x`.
+    pub param: Vec<f64>,
+    /// Ordered contour points, in pixels.
+    pub shape: Vec<DVec2>,
+    /// The example's image, if any. Not serialized: file formats store images beside the data.
+    #[serde(skip)]
+    pub image: Option<RgbaImage>,
+}
+
+impl Example {
+    /// An example without an image.
+    #[must_use]
+    pub fn new(param: Vec<f64>, shape: Vec<DVec2>) -> Self {
+        Self {
+            param,
+            shape,
+            image: None,
+        }
+    }
+
+    /// Attaches an image.
+    #[must_use]
+    pub fn with_image(mut self, image: RgbaImage) -> Self {
+        self.image = Some(image);
+        self
+    }
+
+    /// The shape as a flat vector `[x0, y0, x1, y1, …]`: the appearance vector that
+    /// RBF networks interpolate.
+    #[must_use]
+    pub fn shape_flat(&self) -> Vec<f64> {
+        self.shape.iter().flat_map(|p| [p.x, p.y]).collect()
+    }
+}
+
+/// An ordered, validated sequence of examples (a trajectory when the order is the order of
+/// observation).
+///
+/// Every example has the same parameter dimension, the same number of shape points, finite
+/// values, and either all or none carry images of one size. Duplicate parameters are allowed
+/// here (real recordings have them); algorithms that cannot use them say so.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExampleSeq {
+    examples: Vec<Example>,
+}
+
+impl ExampleSeq {
+    /// Validates and wraps `examples`.
+    ///
+    /// # Errors
+    /// A [`DataError`] naming the first example and field at fault.
+    pub fn new(examples: Vec<Example>) -> Result<Self, DataError> {
+        let first = examples.first().ok_or(DataError::Empty)?;
+        let dim = first.param.len();
+        let points = first.shape.len();
+        let image_size = first.image.as_ref().map(RgbaImage::dimensions);
+        for (index, ex) in examples.iter().enumerate() {
+            if ex.param.is_empty() {
+                return Err(DataError::EmptyParam { index });
+            }
+            if ex.shape.is_empty() {
+                return Err(DataError::EmptyShape { index });
+            }
+            if ex.param.len() != dim {
+                return Err(DataError::ParamDimension {
+                    index,
+                    expected: dim,
+                    found: ex.param.len(),
+                });
+            }
+            if ex.shape.len() != points {
+                return Err(DataError::ShapeLength {
+                    index,
+                    expected: points,
+                    found: ex.shape.len(),
+                });
+            }
+            if let Some((component, &value)) =
+                ex.param.iter().enumerate().find(|(_, v)| !v.is_finite())
+            {
+                return Err(DataError::NonFinite {
+                    index,
+                    field: "param",
+                    component,
+                    value,
+                });
+            }
+            let shape_values = ex.shape.iter().flat_map(|p| [p.x, p.y]);
+            if let Some((component, value)) = shape_values.enumerate().find(|(_, v)| !v.is_finite())
+            {
+                return Err(DataError::NonFinite {
+                    index,
+                    field: "shape",
+                    component,
+                    value,
+                });
+            }
+            match (image_size, ex.image.as_ref().map(RgbaImage::dimensions)) {
+                (None, None) => {}
+                (Some(expected), Some(found)) => {
+                    if found.0 == 0 || found.1 == 0 {
+                        return Err(DataError::EmptyImage { index, found });
+                    }
+                    if found != expected {
+                        return Err(DataError::ImageSize {
+                            index,
+                            expected,
+                            found,
+                        });
+                    }
+                }
+                (_, found) => {
+                    return Err(DataError::ImagePresence {
+                        index,
+                        has_image: found.is_some(),
+                    });
+                }
+            }
+        }
+        Ok(Self { examples })
+    }
+
+    /// The examples, in order.
+    #[must_use]
+    pub fn examples(&self) -> &[Example] {
+        &self.examples
+    }
+
+    /// Number of examples (at least 1).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.examples.len()
+    }
+
+    /// Always `false`: a sequence holds at least one example.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.examples.is_empty()
+    }
+
+    /// Dimension `d` of every parameter vector.
+    #[must_use]
+    pub fn param_dim(&self) -> usize {
+        self.examples[0].param.len()
+    }
+
+    /// Number of points of every shape.
+    #[must_use]
+    pub fn shape_len(&self) -> usize {
+        self.examples[0].shape.len()
+    }
+
+    /// Size `(width, height)` of every image, or `None` when the examples carry none.
+    #[must_use]
+    pub fn image_size(&self) -> Option<(u32, u32)> {
+        self.examples[0].image.as_ref().map(RgbaImage::dimensions)
+    }
+
+    /// Gives the examples back.
+    #[must_use]
+    pub fn into_examples(self) -> Vec<Example> {
+        self.examples
+    }
+}
+
+impl<'de> Deserialize<'de> for ExampleSeq {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        struct Raw {
+            examples: Vec<Example>,
+        }
+        let raw = Raw::deserialize(deserializer)?;
+        Self::new(raw.examples).map_err(serde::de::Error::custom)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ex(param: &[f64], n: usize) -> Example {
+        Example::new(param.to_vec(), vec![DVec2::new(1.0, 2.0); n])
+    }
+
+    #[test]
+    fn accepts_consistent_examples() {
+        let seq = ExampleSeq::new(vec![ex(&[0.0, 1.0], 3), ex(&[1.0, 1.0], 3)]).unwrap();
+        assert_eq!(seq.len(), 2);
+        assert_eq!(seq.param_dim(), 2);
+        assert_eq!(seq.shape_len(), 3);
+        assert_eq!(seq.image_size(), None);
+        assert_eq!(
+            seq.examples()[0].shape_flat(),
+            vec![1.0, 2.0, 1.0, 2.0, 1.0, 2.0]
+        );
+    }
+
+    #[test]
+    fn rejects_bad_examples_naming_the_field() {
+        assert_eq!(ExampleSeq::new(vec![]), Err(DataError::Empty));
+        assert_eq!(
+            ExampleSeq::new(vec![ex(&[0.0, 1.0], 3), ex(&[1.0], 3)]),
+            Err(DataError::ParamDimension {
+                index: 1,
+                expected: 2,
+                found: 1
+            })
+        );
+        assert_eq!(
+            ExampleSeq::new(vec![ex(&[0.0], 3), ex(&[1.0], 4)]),
+            Err(DataError::ShapeLength {
+                index: 1,
+                expected: 3,
+                found: 4
+            })
+        );
+        assert_eq!(
+            ExampleSeq::new(vec![ex(&[], 3)]),
+            Err(DataError::EmptyParam { index: 0 })
+        );
+        assert_eq!(
+            ExampleSeq::new(vec![ex(&[0.0], 0)]),
+            Err(DataError::EmptyShape { index: 0 })
+        );
+        let err = ExampleSeq::new(vec![ex(&[0.0], 2), ex(&[f64::NAN], 2)]).unwrap_err();
+        assert!(matches!(
+            err,
+            DataError::NonFinite {
+                index: 1,
+                field: "param",
+                component: 0,
+                ..
+            }
+        ));
+        let mut bad = ex(&[0.0], 2);
+        bad.shape[1].y = f64::INFINITY;
+        let err = ExampleSeq::new(vec![bad]).unwrap_err();
+        assert!(matches!(
+            err,
+            DataError::NonFinite {
+                index: 0,
+                field: "shape",
+                component: 3,
+                ..
+            }
+        ));
+        assert!(err.to_string().contains("shape[3]"), "{err}");
+    }
+
+    #[test]
+    fn images_must_agree() {
+        let a = ex(&[0.0], 2).with_image(RgbaImage::new(4, 3));
+        let b = ex(&[1.0], 2).with_image(RgbaImage::new(4, 4));
+        assert_eq!(
+            ExampleSeq::new(vec![a.clone(), b]),
+            Err(DataError::ImageSize {
+                index: 1,
+                expected: (4, 3),
+                found: (4, 4)
+            })
+        );
+        assert_eq!(
+            ExampleSeq::new(vec![a.clone(), ex(&[1.0], 2)]),
+            Err(DataError::ImagePresence {
+                index: 1,
+                has_image: false
+            })
+        );
+        let seq = ExampleSeq::new(vec![a.clone(), a]).unwrap();
+        assert_eq!(seq.image_size(), Some((4, 3)));
+    }
+
+    #[test]
+    fn deserializing_validates() {
+        let ok: ExampleSeq =
+            serde_json::from_str(r#"{"examples":[{"param":[1.0],"shape":[[0.0,1.0]]}]}"#).unwrap();
+        assert_eq!(ok.examples()[0].shape[0], DVec2::new(0.0, 1.0));
+        let bad = serde_json::from_str::<ExampleSeq>(
+            r#"{"examples":[{"param":[1.0],"shape":[[0.0,1.0]]},{"param":[1.0,2.0],"shape":[[0.0,1.0]]}]}"#,
+        );
+        assert!(bad.unwrap_err().to_string().contains("example 1"));
+    }
+}
