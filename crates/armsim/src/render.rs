@@ -203,7 +203,7 @@ impl Scene {
 
     /// An explanatory figure: the canvas tinted by the configuration at each hand position
     /// (blue elbow-up, orange elbow-down, untinted unreachable), the obstacles, the hand path
-    /// `path` as a polyline, and the arms `poses` (the last opaque, the others translucent).
+    /// `path` as a polyline, and the arms `poses` in order, slightly translucent.
     #[must_use]
     pub fn render_figure(&self, poses: &[ArmPose], path: &[DVec2]) -> RgbaImage {
         let mut pixmap = self.canvas();
@@ -244,9 +244,8 @@ impl Scene {
                 None,
             );
         }
-        for (i, pose) in poses.iter().enumerate() {
-            let opacity = if i + 1 == poses.len() { 1.0 } else { 0.6 };
-            self.draw_arm(&mut pixmap, pose, opacity);
+        for pose in poses {
+            self.draw_arm(&mut pixmap, pose, 0.8);
         }
         to_image(pixmap)
     }
