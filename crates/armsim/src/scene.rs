@@ -235,8 +235,8 @@ impl Scene {
         self.layout.contour(&self.arm, pose)
     }
 
-    /// The ground truth at `hand`: configuration, pose and contour (render the image with
-    /// [`Scene::render`]).
+    /// The ground truth at `hand`: configuration, pose and contour (the image is
+    /// [`Scene::true_image`]).
     ///
     /// # Errors
     /// As [`Scene::configure`].
@@ -248,6 +248,14 @@ impl Scene {
             pose,
             contour: self.contour(&pose),
         })
+    }
+
+    /// The true image at `hand`: [`Scene::render`] of the pose the rule picks.
+    ///
+    /// # Errors
+    /// As [`Scene::configure`].
+    pub fn true_image(&self, hand: DVec2) -> Result<image::RgbaImage, ArmError> {
+        Ok(self.render(&self.configure(hand)?.pose))
     }
 
     /// The configuration at every pixel centre of the canvas, row-major (`None` where unreachable).

@@ -420,11 +420,16 @@ mod tests {
         assert_eq!(a, b);
         let c = scene.random_walk(&WalkSpec { seed: 2, ..spec }).unwrap();
         assert_ne!(params(&a), params(&c));
-        // Pinned against platform drift: the first hand position of seed 1.
         let first = params(&a)[0];
         assert_eq!(a.visited, spec.samples);
         assert_eq!(a.seq.len() + a.blocked + a.out_of_reach, a.visited);
-        assert!(first.x.is_finite());
+        // Hand positions use only basic arithmetic and square roots, so they are pinned exactly.
+        assert_eq!(first, DVec2::new(143.9747780413474, 186.98762174304827));
+        assert_eq!(
+            params(&a)[1000],
+            DVec2::new(84.0016587997256, 47.30868599157335)
+        );
+        assert_eq!(a.seq.len(), 1916);
     }
 
     #[test]

@@ -44,6 +44,12 @@ pub struct Validity {
 /// Levenberg–Marquardt iterations per start.
 const MAX_ITERATIONS: usize = 40;
 
+/// An RMS error below this (pixels) is an exact fit: no further start is tried.
+const EXACT_FIT_PX: f64 = 1e-9;
+
+/// Angle steps below this (radians) end a start's refinement.
+const STEP_TOLERANCE_RAD: f64 = 1e-10;
+
 impl Scene {
     /// The validity of `contour`: fits the two joint angles of the scene's arm (base and link
     /// sizes fixed) to the contour by Levenberg–Marquardt from several starts — the link
@@ -115,10 +121,24 @@ impl Scene {
             });
         }
         let mut best = (ArmPose::default(), f64::INFINITY);
+        let mut tried: Vec<ArmPose> = Vec::new();
         for start in self.starts(contour) {
+            // Starts that coincide with one already refined would converge to the same fit.
+            let seen = tried.iter().any(|t| {
+                (wrap_angle(t.shoulder_rad - start.shoulder_rad)).abs() < 1e-3
+                    && (wrap_angle(t.elbow_rad - start.elbow_rad)).abs() < 1e-3
+            });
+            if seen {
+                continue;
+            }
+            tried.push(start);
             let (pose, cost) = self.refine(contour, start);
             if cost < best.1 {
                 best = (pose, cost);
+            }
+            // An exact fit cannot be improved on.
+            if best.1 <= EXACT_FIT_PX * EXACT_FIT_PX * expected as f64 {
+                break;
             }
         }
         let (pose, cost) = best;
@@ -167,65 +187,85 @@ impl Scene {
         starts
     }
 
-    /// Sum of squared point distances, and the Gauss–Newton normal equations when asked.
-    fn residuals(&self, contour: &[DVec2], pose: &ArmPose, normal: bool) -> (f64, [f64; 5]) {
+    /// Sum of squared point distances and, when asked, the gradient and Hessian of half of it:
+    /// `[H11, H12, H22, g1, g2]`. The Hessian is the exact one (Gauss–Newton term plus the
+    /// residual-weighted second derivatives, which for rotations are `-(p - pivot)`), so the
+    /// refinement converges quadratically even where the residual is large.
+    fn residuals(&self, contour: &[DVec2], pose: &ArmPose, derivatives: bool) -> (f64, [f64; 5]) {
         let arm = self.arm();
         let base = arm.base();
         let upper = DVec2::from_angle(pose.shoulder_rad);
         let fore = DVec2::from_angle(pose.forearm_rad());
         let elbow = base + arm.upper_len() * upper;
         let mut cost = 0.0;
-        // [J1·J1, J1·J2, J2·J2, J1·r, J2·r]
         let mut sums = [0.0; 5];
         for (lp, target) in self.layout().link_points().iter().zip(contour) {
-            let (p, d2) = match lp.link {
-                Link::Upper => (base + upper.rotate(lp.local), DVec2::ZERO),
+            let (p, from_elbow) = match lp.link {
+                Link::Upper => (base + upper.rotate(lp.local), None),
                 Link::Fore => {
-                    let arm_local = fore.rotate(lp.local);
-                    (elbow + arm_local, arm_local.perp())
+                    let from_elbow = fore.rotate(lp.local);
+                    (elbow + from_elbow, Some(from_elbow))
                 }
             };
             let r = p - *target;
             cost += r.length_squared();
-            if normal {
+            if derivatives {
                 // The whole chain turns about the shoulder with the shoulder angle.
-                let d1 = (p - base).perp();
-                sums[0] += d1.length_squared();
-                sums[1] += d1.dot(d2);
-                sums[2] += d2.length_squared();
+                let from_base = p - base;
+                let d1 = from_base.perp();
+                sums[0] += d1.length_squared() - r.dot(from_base);
                 sums[3] += d1.dot(r);
-                sums[4] += d2.dot(r);
+                if let Some(e) = from_elbow {
+                    let d2 = e.perp();
+                    let second = r.dot(e);
+                    sums[1] += d1.dot(d2) - second;
+                    sums[2] += d2.length_squared() - second;
+                    sums[4] += d2.dot(r);
+                }
             }
         }
         (cost, sums)
     }
 
-    /// Levenberg–Marquardt from `start`.
+    /// Damped Newton (Levenberg–Marquardt on the exact Hessian) from `start`.
     fn refine(&self, contour: &[DVec2], start: ArmPose) -> (ArmPose, f64) {
         let mut pose = start;
         let (mut cost, mut sums) = self.residuals(contour, &pose, true);
         let mut lambda = 1e-3;
         for _ in 0..MAX_ITERATIONS {
-            let [a, b, d, g1, g2] = sums;
-            let (a, d) = (a * (1.0 + lambda), d * (1.0 + lambda));
-            let det = a * d - b * b;
-            if det.abs() < 1e-300 || !det.is_finite() {
+            let [h11, h12, h22, g1, g2] = sums;
+            // Damping with the diagonal's magnitude keeps the step a descent direction; an
+            // indefinite Hessian needs more of it.
+            let scale = h11.abs().max(h22.abs()).max(1e-300);
+            let (a, d) = (h11 + lambda * scale, h22 + lambda * scale);
+            let det = a * d - h12 * h12;
+            if !(det > 0.0 && a > 0.0) || !det.is_finite() {
+                lambda *= 8.0;
+                if lambda > 1e12 {
+                    break;
+                }
+                continue;
+            }
+            let step1 = -(d * g1 - h12 * g2) / det;
+            let step2 = -(a * g2 - h12 * g1) / det;
+            if step1.abs().max(step2.abs()) < STEP_TOLERANCE_RAD {
                 break;
             }
-            let step1 = -(d * g1 - b * g2) / det;
-            let step2 = -(a * g2 - b * g1) / det;
             let trial = ArmPose::new(pose.shoulder_rad + step1, pose.elbow_rad + step2);
             let (trial_cost, _) = self.residuals(contour, &trial, false);
             if trial_cost < cost {
                 pose = trial;
-                let converged = (cost - trial_cost) <= 1e-14 * cost.max(1e-300)
-                    || step1.abs().max(step2.abs()) < 1e-12;
+                let converged = (cost - trial_cost) <= 1e-12 * cost;
                 (cost, sums) = self.residuals(contour, &pose, true);
-                lambda = (lambda / 4.0).max(1e-12);
+                lambda = (lambda / 8.0).max(1e-9);
                 if converged {
                     break;
                 }
             } else {
+                // A rejected step this small is rounding noise at the minimum.
+                if step1.abs().max(step2.abs()) < 1e-8 {
+                    break;
+                }
                 lambda *= 8.0;
                 if lambda > 1e12 {
                     break;
@@ -315,6 +355,50 @@ mod tests {
         let v = scene.validity(&up).unwrap();
         assert!(v.rms_upper_arm < 1e-6, "{v:?}");
         assert!(v.fitted_collides && v.penetrates && !v.is_valid, "{v:?}");
+    }
+
+    #[test]
+    fn fit_finds_the_global_minimum_of_a_brute_force_search() {
+        // On contours that are no arm (averages of up and down, and a scrambled blend), the
+        // fit is at least as good as the best pose on a 2-degree grid.
+        let scene = Preset::Paper.scene();
+        let arm = scene.arm();
+        let mut contours = Vec::new();
+        for hand in [DVec2::new(150.0, 150.0), DVec2::new(100.0, 100.0)] {
+            let up = scene.contour(&arm.inverse(hand, Elbow::Up).unwrap());
+            let down = scene.contour(&arm.inverse(hand, Elbow::Down).unwrap());
+            contours.push(
+                up.iter()
+                    .zip(&down)
+                    .map(|(a, b)| (*a + *b) / 2.0)
+                    .collect::<Vec<_>>(),
+            );
+            contours.push(
+                up.iter()
+                    .zip(down.iter().rev())
+                    .map(|(a, b)| 0.7 * *a + 0.3 * *b)
+                    .collect(),
+            );
+        }
+        for (i, c) in contours.iter().enumerate() {
+            let (_, rms) = scene.fit_pose(c).unwrap();
+            let mut grid_best = f64::INFINITY;
+            for s in 0..180 {
+                for e in 0..180 {
+                    let pose = ArmPose::new(
+                        (f64::from(s) * 2.0 - 180.0).to_radians(),
+                        (f64::from(e) * 2.0 - 180.0).to_radians(),
+                    );
+                    let (cost, _) = scene.residuals(c, &pose, false);
+                    grid_best = grid_best.min(cost);
+                }
+            }
+            let grid_rms = (grid_best / 64.0).sqrt();
+            assert!(
+                rms <= grid_rms + 1e-9,
+                "contour {i}: fit {rms} > grid {grid_rms}"
+            );
+        }
     }
 
     #[test]
