@@ -239,7 +239,7 @@ impl Scene {
             let scale = h11.abs().max(h22.abs()).max(1e-300);
             let (a, d) = (h11 + lambda * scale, h22 + lambda * scale);
             let det = a * d - h12 * h12;
-            if !(det > 0.0 && a > 0.0) || !det.is_finite() {
+            if !(det > 0.0 && a > 0.0 && det.is_finite()) {
                 lambda *= 8.0;
                 if lambda > 1e12 {
                     break;
