@@ -514,6 +514,12 @@ mod tests {
         assert_eq!(l.visited, 1000);
         let close = (ps[0] - ps[ps.len() - 1]).length();
         assert!(close < 3.0, "{close}");
+        // The default curve crosses the paper preset's switch boundary.
+        let paper = Preset::Paper
+            .scene()
+            .lissajous(&LissajousSpec::default())
+            .unwrap();
+        assert!(paper.elbows.contains(&Elbow::Up) && paper.elbows.contains(&Elbow::Down));
         let g = scene
             .grid(&GridSpec {
                 columns: 3,
