@@ -1,0 +1,63 @@
+//! Errors of query-time synthesis.
+
+use crate::rbf::RbfError;
+
+/// What can go wrong when building a model or answering a query.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SelectError {
+    /// The learned sets are empty: there is nothing to answer queries with.
+    #[error("the model has no example set; learn with a larger epsilon or more examples")]
+    NoSets,
+    /// The learned sets refer to a different number of examples than given.
+    #[error("the sets were learned from {expected} examples, but {found} were given")]
+    ExampleCount {
+        /// Examples the sets were learned from.
+        expected: usize,
+        /// Examples given.
+        found: usize,
+    },
+    /// A query of the wrong dimension.
+    #[error("query has dimension {found}, the model's parameters have {expected}")]
+    QueryDimension {
+        /// The model's parameter dimension.
+        expected: usize,
+        /// The query's.
+        found: usize,
+    },
+    /// A NaN or infinite query component.
+    #[error("query[{component}] is not finite ({value})")]
+    QueryNonFinite {
+        /// Index of the component.
+        component: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The local baseline's neighbour count is too small or too large.
+    #[error("neighbours: k must be in {min}..={max}, got {found}")]
+    Neighbours {
+        /// Smallest k the network's tail needs.
+        min: usize,
+        /// Number of examples.
+        max: usize,
+        /// k given.
+        found: usize,
+    },
+    /// A network could not be fitted.
+    #[error("rbf: {0}")]
+    Rbf(#[from] RbfError),
+}
+
+/// Checks a query's dimension and finiteness.
+pub(crate) fn check_query(x: &[f64], dim: usize) -> Result<(), SelectError> {
+    if x.len() != dim {
+        return Err(SelectError::QueryDimension {
+            expected: dim,
+            found: x.len(),
+        });
+    }
+    match x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((component, &value)) => Err(SelectError::QueryNonFinite { component, value }),
+        None => Ok(()),
+    }
+}

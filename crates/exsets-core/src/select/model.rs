@@ -1,0 +1,320 @@
+//! [`SetModel`]: learned example sets ready to answer queries (paper §4).
+
+use rayon::prelude::*;
+
+use super::error::{SelectError, check_query};
+use super::synthesis::{Synthesis, Synthesizer};
+use crate::example::ExampleSeq;
+use crate::hull::Region;
+use crate::rbf::Rbf;
+use crate::sets::{Centres, LearnedSets};
+
+/// One set at query time: its region, median parameter and shape network.
+#[derive(Debug, Clone)]
+struct Entry {
+    region: Region,
+    median: Vec<f64>,
+    net: Rbf,
+    centres: Vec<usize>,
+}
+
+/// Learned example sets that answer queries: each query is answered by one set only.
+///
+/// Selection (paper §4): among the sets whose valid region contains the query, the one whose
+/// median parameter ([`crate::ExampleSet::median_param`]) is closest to it (the lower index
+/// on a tie); if no region contains it, the query is *clamped* to the nearest point of any
+/// set's region and that set answers — never extrapolation. The set interpolates from its
+/// hull members or from all its members, as [`crate::LearnParams::centres`] says.
+#[derive(Debug, Clone)]
+pub struct SetModel {
+    dim: usize,
+    points: usize,
+    entries: Vec<Entry>,
+    adjacency: Vec<Vec<usize>>,
+}
+
+impl SetModel {
+    /// Fits the shape network of every set in `learned` on `examples` (the sequence the sets
+    /// were learned from).
+    ///
+    /// # Errors
+    /// [`SelectError::NoSets`] when `learned` has no set; [`SelectError::ExampleCount`] when
+    /// `examples` is not the sequence the sets were learned from; [`SelectError::Rbf`] when a
+    /// set's network cannot be fitted.
+    pub fn new(examples: &ExampleSeq, learned: &LearnedSets) -> Result<Self, SelectError> {
+        if learned.sets().is_empty() {
+            return Err(SelectError::NoSets);
+        }
+        if learned.example_count() != examples.len() {
+            return Err(SelectError::ExampleCount {
+                expected: learned.example_count(),
+                found: examples.len(),
+            });
+        }
+        let rbf = &learned.params().rbf;
+        let entries = learned
+            .sets()
+            .par_iter()
+            .map(|set| {
+                let centres = match learned.params().centres {
+                    Centres::AllMembers => set.members().to_vec(),
+                    _ => set.hull_members().to_vec(),
+                };
+                let ex = examples.examples();
+                let params: Vec<&[f64]> = centres.iter().map(|&i| ex[i].param.as_slice()).collect();
+                let values: Vec<Vec<f64>> = centres.iter().map(|&i| ex[i].shape_flat()).collect();
+                Ok(Entry {
+                    region: set.region().clone(),
+                    median: set.median_param().to_vec(),
+                    net: Rbf::fit(rbf, &params, &values)?,
+                    centres,
+                })
+            })
+            .collect::<Result<Vec<_>, SelectError>>()?;
+        Ok(Self {
+            dim: examples.param_dim(),
+            points: examples.shape_len(),
+            entries,
+            adjacency: (0..learned.sets().len())
+                .map(|i| learned.adjacent(i).to_vec())
+                .collect(),
+        })
+    }
+
+    /// Number of sets.
+    #[must_use]
+    pub fn set_count(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// The valid region of set `i`.
+    ///
+    /// # Panics
+    /// If `i` is not a set index.
+    #[must_use]
+    pub fn region(&self, i: usize) -> &Region {
+        &self.entries[i].region
+    }
+
+    /// The examples set `i` interpolates from (indices into the learned sequence).
+    ///
+    /// # Panics
+    /// If `i` is not a set index.
+    #[must_use]
+    pub fn centres(&self, i: usize) -> &[usize] {
+        &self.entries[i].centres
+    }
+
+    /// The sets adjacent to set `i` (empty for an index out of range).
+    #[must_use]
+    pub fn adjacent(&self, i: usize) -> &[usize] {
+        self.adjacency.get(i).map_or(&[], Vec::as_slice)
+    }
+
+    /// Picks the set for `x` among `candidates` by the paper's rule and writes the parameter
+    /// to use into `param_used`. Returns the set and the clamping distance (0 when a region
+    /// contains `x`). `candidates` must not be empty.
+    pub(crate) fn choose(
+        &self,
+        x: &[f64],
+        candidates: impl Iterator<Item = usize> + Clone,
+        param_used: &mut [f64],
+    ) -> (usize, f64) {
+        let mut best: Option<(usize, f64)> = None;
+        for i in candidates.clone() {
+            let e = &self.entries[i];
+            if e.region.contains(x) {
+                let d = squared_distance(&e.median, x);
+                if best.is_none_or(|(_, bd)| d < bd) {
+                    best = Some((i, d));
+                }
+            }
+        }
+        if let Some((i, _)) = best {
+            param_used.copy_from_slice(x);
+            return (i, 0.0);
+        }
+        let mut best = (usize::MAX, f64::INFINITY);
+        for i in candidates {
+            // The scratch is the output itself: only the winner's point is kept.
+            let d = self.entries[i].region.nearest_point_into(x, param_used);
+            if d < best.1 {
+                best = (i, d);
+            }
+        }
+        let (set, distance) = best;
+        self.entries[set].region.nearest_point_into(x, param_used);
+        (set, distance)
+    }
+
+    /// Evaluates set `set`'s network at `out.param_used` into `out.shape`.
+    pub(crate) fn eval_set(&self, set: usize, out: &mut Synthesis) -> Result<(), SelectError> {
+        let entry = &self.entries[set];
+        let param = std::mem::take(&mut out.param_used);
+        let result = entry.net.eval_into(&param, out.shape_flat_mut());
+        out.param_used = param;
+        result.map_err(SelectError::from)
+    }
+
+    /// Synthesizes a batch of queries in parallel (results in query order, identical to
+    /// one-by-one calls).
+    ///
+    /// # Errors
+    /// The first query (in order) that is of the wrong dimension or not finite.
+    pub fn synthesize_batch<P: AsRef<[f64]> + Sync>(
+        &self,
+        queries: &[P],
+    ) -> Result<Vec<Synthesis>, SelectError> {
+        queries
+            .par_iter()
+            .map(|q| self.synthesize(q.as_ref()))
+            .collect()
+    }
+}
+
+impl Synthesizer for SetModel {
+    fn name(&self) -> String {
+        "example sets".to_owned()
+    }
+
+    fn param_dim(&self) -> usize {
+        self.dim
+    }
+
+    fn shape_len(&self) -> usize {
+        self.points
+    }
+
+    fn synthesize_into(&self, x: &[f64], out: &mut Synthesis) -> Result<(), SelectError> {
+        check_query(x, self.dim)?;
+        out.prepare(self.points, self.dim);
+        let (set, distance) = self.choose(x, 0..self.entries.len(), &mut out.param_used);
+        out.set = Some(set);
+        out.clamped = distance > 0.0;
+        out.clamp_distance = distance;
+        self.eval_set(set, out)
+    }
+}
+
+pub(crate) fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::sets::{LearnParams, Seeds, learn_trajectory};
+    use crate::testutil::two_blocks;
+
+    pub(crate) fn block_model() -> (ExampleSeq, SetModel) {
+        let examples = two_blocks();
+        let learned = learn_trajectory(
+            &examples,
+            LearnParams::new(0.5).with_seeds(Seeds::Count(2)),
+        )
+        .unwrap();
+        let model = SetModel::new(&examples, &learned).unwrap();
+        (examples, model)
+    }
+
+    fn block_of(examples: &ExampleSeq, model: &SetModel, set: usize) -> usize {
+        usize::from(model.centres(set)[0] >= examples.len() / 2)
+    }
+
+    #[test]
+    fn two_blocks_learn_two_sets() {
+        let (examples, model) = block_model();
+        assert_eq!(model.set_count(), 2);
+        assert_eq!(block_of(&examples, &model, 0), 0);
+        assert_eq!(block_of(&examples, &model, 1), 1);
+        assert!(model.adjacent(0).is_empty());
+    }
+
+    #[test]
+    fn inside_one_region_that_set_answers() {
+        let (examples, model) = block_model();
+        let s = model.synthesize(&[2.0, 5.0]).unwrap();
+        assert_eq!(s.set.map(|s| block_of(&examples, &model, s)), Some(0));
+        assert!(!s.clamped);
+        assert_eq!(s.param_used, vec![2.0, 5.0]);
+        // The answer is block A's figure, not a blend with the mirrored one.
+        let truth = crate::testutil::toy_shape([2.0, 5.0], 100.0);
+        for (a, b) in s.shape.iter().zip(&truth) {
+            assert!(a.distance(*b) < 0.3, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn in_the_overlap_the_closest_median_wins() {
+        let (examples, model) = block_model();
+        let left = model.synthesize(&[4.6, 5.0]).unwrap();
+        let right = model.synthesize(&[5.7, 5.0]).unwrap();
+        assert_eq!(left.set.map(|s| block_of(&examples, &model, s)), Some(0));
+        assert_eq!(right.set.map(|s| block_of(&examples, &model, s)), Some(1));
+        assert!(!left.clamped && !right.clamped);
+    }
+
+    #[test]
+    fn outside_every_region_the_query_is_clamped() {
+        let (examples, model) = block_model();
+        let s = model.synthesize(&[12.0, 5.0]).unwrap();
+        assert_eq!(s.set.map(|s| block_of(&examples, &model, s)), Some(1));
+        assert!(s.clamped);
+        assert!((s.param_used[0] - 9.25).abs() < 1e-9 && (s.param_used[1] - 5.0).abs() < 1e-9);
+        assert!((s.clamp_distance - 2.75).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bad_queries_are_errors() {
+        let (_, model) = block_model();
+        assert_eq!(
+            model.synthesize(&[1.0]).unwrap_err(),
+            SelectError::QueryDimension { expected: 2, found: 1 }
+        );
+        assert_eq!(
+            model.synthesize(&[1.0, f64::NAN]).unwrap_err().to_string(),
+            "query[1] is not finite (NaN)"
+        );
+    }
+
+    #[test]
+    fn a_model_needs_sets_and_its_own_examples() {
+        let examples = two_blocks();
+        let learned = learn_trajectory(&examples, LearnParams::new(1e-9)).unwrap();
+        assert!(learned.sets().is_empty());
+        assert_eq!(SetModel::new(&examples, &learned).unwrap_err(), SelectError::NoSets);
+        let learned = learn_trajectory(&examples, LearnParams::new(0.5)).unwrap();
+        let fewer = ExampleSeq::new(examples.examples()[..10].to_vec()).unwrap();
+        assert!(matches!(SetModel::new(&fewer, &learned), Err(SelectError::ExampleCount { .. })));
+    }
+
+    #[test]
+    fn batches_match_single_queries() {
+        let (_, model) = block_model();
+        let queries: Vec<[f64; 2]> = (0..50).map(|i| [f64::from(i) * 0.3 - 1.0, 5.0]).collect();
+        let batch = model.synthesize_batch(&queries).unwrap();
+        for (q, b) in queries.iter().zip(&batch) {
+            assert_eq!(&model.synthesize(q).unwrap(), b);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn param_used_lies_in_the_chosen_region_and_clamping_is_idempotent(
+            x in -5.0..15.0f64, y in -5.0..15.0f64,
+        ) {
+            let (_, model) = block_model();
+            let s = model.synthesize(&[x, y]).unwrap();
+            let set = s.set.unwrap();
+            prop_assert!(model.region(set).contains(&s.param_used));
+            let again = model.synthesize(&s.param_used).unwrap();
+            prop_assert!(!again.clamped || again.clamp_distance < 1e-9);
+            for (a, b) in again.param_used.iter().zip(&s.param_used) {
+                prop_assert!((a - b).abs() < 1e-9);
+            }
+        }
+    }
+}

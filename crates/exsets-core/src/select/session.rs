@@ -1,0 +1,254 @@
+//! [`Session`]: temporally consistent answers to a sequence of queries (paper §4).
+
+use serde::{Deserialize, Serialize};
+
+use super::error::{SelectError, check_query};
+use super::model::SetModel;
+use super::synthesis::{Synthesis, Synthesizer};
+
+/// Why the active set changed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum Reason {
+    /// The first query (or the first after [`Session::reset`]): chosen by the model's global
+    /// rule among all sets.
+    Initial,
+    /// The query left the active set's region and an adjacent set's region contains it.
+    LeftRegion,
+    /// The query left the active set's region, no adjacent region contains it, and the
+    /// adjacent set whose region is nearest takes over with the query clamped into it. Over
+    /// the following frames the session keeps walking the adjacency graph this way.
+    Clamped,
+    /// The query stayed clamped for [`Session::patience`] consecutive frames while a set that
+    /// is not adjacent contains it: the adjacency graph offers no way there, so the session
+    /// re-chooses among all sets (beyond the paper, which would stay clamped for ever).
+    Jump,
+}
+
+/// A change of active set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Transition {
+    /// Index of the query (frame) at which it happened, counted from the session's start.
+    pub frame: u64,
+    /// The set active before (`None` at the start or after a reset).
+    pub from: Option<usize>,
+    /// The set active now.
+    pub to: usize,
+    /// Why.
+    pub reason: Reason,
+}
+
+/// Answers a sequence of queries with temporal consistency.
+///
+/// The active set is kept while the query stays in its valid region. When the query leaves
+/// it, only the active set and the sets adjacent to it may take over: those whose regions
+/// contain the query compete by the median rule; if none does, the query is clamped into the
+/// nearest of their regions (staying put when the active set's own region is nearest) — so a
+/// query that jumps far walks the adjacency graph one set per frame instead of teleporting.
+/// If the query stays clamped for [`Session::patience`] consecutive frames although some
+/// other set's region contains it, the session re-chooses among all sets ([`Reason::Jump`]).
+/// [`Session::reset`] forgets the active set; the next query is chosen among all sets.
+/// Every change of set is recorded as a [`Transition`].
+#[derive(Debug, Clone)]
+pub struct Session<'m> {
+    model: &'m SetModel,
+    active: Option<usize>,
+    frame: u64,
+    clamped_frames: u32,
+    patience: u32,
+    events: Vec<Transition>,
+}
+
+/// Default [`Session::patience`]: half a second at 60 frames per second.
+pub const DEFAULT_PATIENCE: u32 = 30;
+
+impl<'m> Session<'m> {
+    /// A session with no active set.
+    #[must_use]
+    pub fn new(model: &'m SetModel) -> Self {
+        Self {
+            model,
+            active: None,
+            frame: 0,
+            clamped_frames: 0,
+            patience: DEFAULT_PATIENCE,
+            events: Vec::new(),
+        }
+    }
+
+    /// Sets how many consecutive clamped frames the session waits before leaving the
+    /// adjacency graph for a set that contains the query (0 jumps at once).
+    #[must_use]
+    pub fn with_patience(mut self, frames: u32) -> Self {
+        self.patience = frames;
+        self
+    }
+
+    /// Consecutive clamped frames tolerated before a [`Reason::Jump`].
+    #[must_use]
+    pub fn patience(&self) -> u32 {
+        self.patience
+    }
+
+    /// The active set, if a query was answered since the start or the last reset.
+    #[must_use]
+    pub fn active(&self) -> Option<usize> {
+        self.active
+    }
+
+    /// Every change of set so far, oldest first.
+    #[must_use]
+    pub fn events(&self) -> &[Transition] {
+        &self.events
+    }
+
+    /// Takes the recorded changes, leaving the log empty.
+    pub fn take_events(&mut self) -> Vec<Transition> {
+        std::mem::take(&mut self.events)
+    }
+
+    /// Forgets the active set (the log is kept); the next query starts afresh.
+    pub fn reset(&mut self) {
+        self.active = None;
+        self.clamped_frames = 0;
+    }
+
+    /// Answers the next query of the sequence.
+    ///
+    /// # Errors
+    /// A query of the wrong dimension or with non-finite values; the session is unchanged.
+    pub fn synthesize_into(&mut self, x: &[f64], out: &mut Synthesis) -> Result<(), SelectError> {
+        let model = self.model;
+        check_query(x, model.param_dim())?;
+        out.prepare(model.shape_len(), model.param_dim());
+        let (set, distance, reason) = match self.active {
+            None => {
+                let (s, d) = model.choose(x, 0..model.set_count(), &mut out.param_used);
+                (s, d, Reason::Initial)
+            }
+            Some(a) if model.region(a).contains(x) => {
+                out.param_used.copy_from_slice(x);
+                (a, 0.0, Reason::LeftRegion)
+            }
+            Some(a) => {
+                let neighbours = std::iter::once(a).chain(model.adjacent(a).iter().copied());
+                let (s, d) = model.choose(x, neighbours, &mut out.param_used);
+                if d > 0.0 && self.clamped_frames >= self.patience {
+                    let (g, gd) = model.choose(x, 0..model.set_count(), &mut out.param_used);
+                    if gd == 0.0 {
+                        (g, gd, Reason::Jump)
+                    } else {
+                        model.choose(x, std::iter::once(s), &mut out.param_used);
+                        (s, d, Reason::Clamped)
+                    }
+                } else {
+                    (s, d, if d > 0.0 { Reason::Clamped } else { Reason::LeftRegion })
+                }
+            }
+        };
+        self.clamped_frames = if distance > 0.0 {
+            self.clamped_frames.saturating_add(1)
+        } else {
+            0
+        };
+        if self.active != Some(set) {
+            self.events.push(Transition {
+                frame: self.frame,
+                from: self.active,
+                to: set,
+                reason,
+            });
+            self.active = Some(set);
+        }
+        self.frame += 1;
+        out.set = Some(set);
+        out.clamped = distance > 0.0;
+        out.clamp_distance = distance;
+        model.eval_set(set, out)
+    }
+
+    /// Allocating convenience for [`Session::synthesize_into`].
+    ///
+    /// # Errors
+    /// As [`Session::synthesize_into`].
+    pub fn synthesize(&mut self, x: &[f64]) -> Result<Synthesis, SelectError> {
+        let mut out = Synthesis::default();
+        self.synthesize_into(x, &mut out)?;
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sets::{LearnParams, Seeds, learn_trajectory};
+    use crate::testutil::two_blocks;
+
+    fn model() -> SetModel {
+        let examples = two_blocks();
+        let learned =
+            learn_trajectory(&examples, LearnParams::new(0.5).with_seeds(Seeds::Count(2))).unwrap();
+        SetModel::new(&examples, &learned).unwrap()
+    }
+
+    #[test]
+    fn the_active_set_is_kept_while_the_query_stays_in_its_region() {
+        let model = model();
+        let mut session = Session::new(&model);
+        let first = session.synthesize(&[2.0, 5.0]).unwrap().set.unwrap();
+        // B's median is closer here, but A still contains the query: A stays.
+        let s = session.synthesize(&[5.9, 5.0]).unwrap();
+        assert_eq!(s.set, Some(first));
+        assert!(!s.clamped);
+        assert_eq!(
+            session.events(),
+            &[Transition { frame: 0, from: None, to: first, reason: Reason::Initial }]
+        );
+        // A fresh, stateless answer would pick the other set.
+        assert_ne!(model.synthesize(&[5.9, 5.0]).unwrap().set, Some(first));
+    }
+
+    #[test]
+    fn leaving_the_region_without_adjacent_sets_clamps_then_jumps() {
+        let model = model();
+        let mut session = Session::new(&model).with_patience(3);
+        let a = session.synthesize(&[2.0, 5.0]).unwrap().set.unwrap();
+        // Only B contains x₀ = 8, but B is not adjacent to A: clamp into A.
+        for frame in 0..3 {
+            let s = session.synthesize(&[8.0, 5.0]).unwrap();
+            assert_eq!(s.set, Some(a), "frame {frame}");
+            assert!(s.clamped);
+            assert!((s.param_used[0] - 6.0).abs() < 1e-9);
+        }
+        let s = session.synthesize(&[8.0, 5.0]).unwrap();
+        assert_ne!(s.set, Some(a));
+        assert!(!s.clamped);
+        let last = session.events().last().copied().unwrap();
+        assert_eq!(last.reason, Reason::Jump);
+        assert_eq!((last.from, last.frame), (Some(a), 4));
+    }
+
+    #[test]
+    fn reset_starts_afresh() {
+        let model = model();
+        let mut session = Session::new(&model);
+        let a = session.synthesize(&[2.0, 5.0]).unwrap().set.unwrap();
+        session.reset();
+        let b = session.synthesize(&[8.0, 5.0]).unwrap().set.unwrap();
+        assert_ne!(a, b);
+        let events = session.take_events();
+        assert_eq!(events.len(), 2);
+        assert_eq!(events[1], Transition { frame: 1, from: None, to: b, reason: Reason::Initial });
+        assert!(session.events().is_empty());
+    }
+
+    #[test]
+    fn a_bad_query_leaves_the_session_unchanged() {
+        let model = model();
+        let mut session = Session::new(&model);
+        session.synthesize(&[2.0, 5.0]).unwrap();
+        assert!(session.synthesize(&[f64::INFINITY, 5.0]).is_err());
+        assert_eq!(session.events().len(), 1);
+        assert!(session.synthesize(&[2.0, 5.0]).is_ok());
+    }
+}

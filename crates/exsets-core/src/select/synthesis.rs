@@ -1,0 +1,72 @@
+//! The answer to one query, and the interface every synthesizer shares.
+
+use glam::DVec2;
+
+use super::error::SelectError;
+
+/// The answer to one query, written into caller-owned buffers so steady-state queries do not
+/// allocate.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Synthesis {
+    /// The synthesized contour.
+    pub shape: Vec<DVec2>,
+    /// The parameter actually used: the query, or its clamped version.
+    pub param_used: Vec<f64>,
+    /// The set that answered (`None` for the baselines, which have no sets).
+    pub set: Option<usize>,
+    /// Whether the query lay outside every valid region and was clamped.
+    pub clamped: bool,
+    /// Distance from the query to [`Synthesis::param_used`] (0 when not clamped).
+    pub clamp_distance: f64,
+}
+
+impl Synthesis {
+    /// A buffer for `points` contour points and `dim`-dimensional parameters.
+    #[must_use]
+    pub fn with_sizes(points: usize, dim: usize) -> Self {
+        Self {
+            shape: vec![DVec2::ZERO; points],
+            param_used: vec![0.0; dim],
+            ..Self::default()
+        }
+    }
+
+    /// Resizes the buffers (no allocation when they already fit).
+    pub(crate) fn prepare(&mut self, points: usize, dim: usize) {
+        self.shape.resize(points, DVec2::ZERO);
+        self.param_used.resize(dim, 0.0);
+    }
+
+    /// The contour as a flat `[x0, y0, x1, y1, …]` slice.
+    pub(crate) fn shape_flat_mut(&mut self) -> &mut [f64] {
+        bytemuck::cast_slice_mut(self.shape.as_mut_slice())
+    }
+}
+
+/// Anything that synthesizes a contour at a parameter: example sets and the baselines.
+pub trait Synthesizer {
+    /// A short name for reports ("example sets", "global RBF", …).
+    fn name(&self) -> String;
+
+    /// Parameter dimension.
+    fn param_dim(&self) -> usize;
+
+    /// Points per contour.
+    fn shape_len(&self) -> usize;
+
+    /// Synthesizes at `x` into `out`.
+    ///
+    /// # Errors
+    /// A query of the wrong dimension or with non-finite values.
+    fn synthesize_into(&self, x: &[f64], out: &mut Synthesis) -> Result<(), SelectError>;
+
+    /// Allocating convenience for [`Synthesizer::synthesize_into`].
+    ///
+    /// # Errors
+    /// As [`Synthesizer::synthesize_into`].
+    fn synthesize(&self, x: &[f64]) -> Result<Synthesis, SelectError> {
+        let mut out = Synthesis::with_sizes(self.shape_len(), self.param_dim());
+        self.synthesize_into(x, &mut out)?;
+        Ok(out)
+    }
+}

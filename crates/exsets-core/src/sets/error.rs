@@ -1,0 +1,64 @@
+//! Errors of example-set learning.
+
+use crate::example::DataError;
+use crate::hull::HullError;
+use crate::rbf::RbfError;
+
+/// What can go wrong when learning example sets.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SetError {
+    /// `epsilon` is not a finite positive number.
+    #[error("epsilon must be finite and > 0, got {0}")]
+    Epsilon(f64),
+    /// The seed count or spacing is zero.
+    #[error("seeds: {what} must be at least 1, got 0")]
+    Seeds {
+        /// Which seed setting.
+        what: &'static str,
+    },
+    /// The support region's edge bound is not a finite positive number.
+    #[error("validity mode: max_edge must be finite and > 0, got {0}")]
+    MaxEdge(f64),
+    /// The largest interval tried for a seed is too small to have an interior.
+    #[error("max_seed_len must be at least {min} (parameter dimension + 2), got {found}")]
+    MaxSeedLen {
+        /// Smallest useful value.
+        min: usize,
+        /// Value given.
+        found: usize,
+    },
+    /// Fewer examples than the smallest set with an interior needs.
+    #[error("too few examples: a set with an interior needs at least {needed}, got {found}")]
+    TooFewExamples {
+        /// Examples needed (parameter dimension + 2).
+        needed: usize,
+        /// Examples given.
+        found: usize,
+    },
+    /// Two examples share a parameter vector.
+    #[error("examples {first} and {second} have the same parameter; drop or perturb one")]
+    DuplicateParam {
+        /// Lower index.
+        first: usize,
+        /// Higher index.
+        second: usize,
+    },
+    /// The examples themselves are invalid.
+    #[error(transparent)]
+    Data(#[from] DataError),
+    /// An RBF network could not be fitted (the parameters given are invalid for it).
+    #[error("rbf: {0}")]
+    Rbf(#[from] RbfError),
+    /// A hull could not be built.
+    #[error("hull: {0}")]
+    Hull(#[from] HullError),
+    /// A new example does not match the learned examples.
+    #[error("new example: parameter dimension {found}, expected {expected}")]
+    NewExampleDimension {
+        /// Dimension of the learned examples.
+        expected: usize,
+        /// Dimension given.
+        found: usize,
+    },
+}

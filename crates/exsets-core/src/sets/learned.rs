@@ -1,0 +1,506 @@
+//! Learning entry points and the learned sets with their adjacency graph and report.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::error::SetError;
+use super::example_set::ExampleSet;
+use super::params::{LearnParams, ValidLearnParams};
+use super::problem::{Candidate, Problem};
+use super::{trajectory, unordered};
+use crate::example::ExampleSeq;
+use crate::hull::Hull;
+
+/// Example sets learned from one example sequence, with their adjacency graph.
+///
+/// Set indices are positions in [`LearnedSets::sets`]; member indices are positions in the
+/// example sequence the sets were learned from.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct LearnedSets {
+    params: LearnParams,
+    examples: usize,
+    sets: Vec<ExampleSet>,
+    adjacency: Vec<Vec<usize>>,
+    diagnostics: LearnDiagnostics,
+}
+
+/// What happened during learning, for callers who get fewer sets than they hoped.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct LearnDiagnostics {
+    /// Seeds tried.
+    pub seeds: usize,
+    /// Seeds around which no interval with a non-empty interior had `E_I < ε`.
+    pub seeds_without_set: usize,
+    /// Sets removed because they were a subset of (or equal to) another.
+    pub subsets_removed: usize,
+}
+
+/// Learns example sets by growing them along the trajectory (paper §3).
+///
+/// `examples` must be in observation order. A trajectory on which no set can be formed gives
+/// an empty result whose [`LearnedSets::diagnostics`] say why, not an error.
+///
+/// # Errors
+/// Invalid parameters, fewer than `d + 2` examples, duplicate parameters.
+pub fn learn_trajectory(
+    examples: &ExampleSeq,
+    params: LearnParams,
+) -> Result<LearnedSets, SetError> {
+    let params = params.check()?;
+    let problem = prepare(examples, &params)?;
+    let seeds = params.seed_indices(problem.len());
+    let grown: Vec<Option<Candidate>> = seeds
+        .par_iter()
+        .map(|&seed| trajectory::grow_seed(&problem, &params, seed, problem.len()))
+        .collect::<Result<_, _>>()?;
+    LearnedSets::from_candidates(&problem, &params, seeds.len(), grown)
+}
+
+/// Learns example sets from examples in no particular order: each seed grows by the nearest
+/// neighbours in appearance space (paper §3).
+///
+/// # Errors
+/// As [`learn_trajectory`].
+pub fn learn_unordered(
+    examples: &ExampleSeq,
+    params: LearnParams,
+) -> Result<LearnedSets, SetError> {
+    let params = params.check()?;
+    let problem = prepare(examples, &params)?;
+    let seeds = params.seed_indices(problem.len());
+    let grown: Vec<Option<Candidate>> = seeds
+        .par_iter()
+        .map(|&seed| unordered::grow_seed(&problem, &params, seed))
+        .collect::<Result<_, _>>()?;
+    LearnedSets::from_candidates(&problem, &params, seeds.len(), grown)
+}
+
+pub(crate) fn prepare(examples: &ExampleSeq, params: &ValidLearnParams) -> Result<Problem, SetError> {
+    let problem = Problem::new(examples);
+    let needed = problem.dim() + 2;
+    if problem.len() < needed {
+        return Err(SetError::TooFewExamples {
+            needed,
+            found: problem.len(),
+        });
+    }
+    if params.params().max_seed_len < needed {
+        return Err(SetError::MaxSeedLen {
+            min: needed,
+            found: params.params().max_seed_len,
+        });
+    }
+    if let Some((first, second)) = problem.duplicate_param() {
+        return Err(SetError::DuplicateParam { first, second });
+    }
+    Ok(problem)
+}
+
+impl LearnedSets {
+    pub(crate) fn from_candidates(
+        problem: &Problem,
+        params: &ValidLearnParams,
+        seeds: usize,
+        grown: Vec<Option<Candidate>>,
+    ) -> Result<Self, SetError> {
+        let seeds_without_set = grown.iter().filter(|c| c.is_none()).count();
+        let all: Vec<ExampleSet> = grown
+            .into_iter()
+            .flatten()
+            .map(|c| ExampleSet::from_candidate(problem, c, params.params().validity))
+            .collect::<Result<_, _>>()?;
+        let before = all.len();
+        let sets = remove_subsets(all);
+        let adjacency = adjacency(problem, &sets, params.params().epsilon);
+        Ok(Self {
+            params: params.params().clone(),
+            examples: problem.len(),
+            diagnostics: LearnDiagnostics {
+                seeds,
+                seeds_without_set,
+                subsets_removed: before - sets.len(),
+            },
+            sets,
+            adjacency,
+        })
+    }
+
+    /// The sets.
+    #[must_use]
+    pub fn sets(&self) -> &[ExampleSet] {
+        &self.sets
+    }
+
+    /// The settings the sets were learned with.
+    #[must_use]
+    pub fn params(&self) -> &LearnParams {
+        &self.params
+    }
+
+    /// Number of examples the sets were learned from.
+    #[must_use]
+    pub fn example_count(&self) -> usize {
+        self.examples
+    }
+
+    /// The sets adjacent to set `i`, ascending: two sets are adjacent when at least one hull
+    /// member of each are closer than `ε` in appearance (paper §4), or — beyond the paper —
+    /// when they share a member: both sets reproduce a shared example within `ε` at its
+    /// parameter, so a transition there is seamless, and sets grown along one trajectory
+    /// overlap far more often than their hull members happen to be `ε`-close. Empty for an
+    /// index out of range.
+    #[must_use]
+    pub fn adjacent(&self, i: usize) -> &[usize] {
+        self.adjacency.get(i).map_or(&[], Vec::as_slice)
+    }
+
+    /// What happened during learning.
+    #[must_use]
+    pub fn diagnostics(&self) -> &LearnDiagnostics {
+        &self.diagnostics
+    }
+
+    /// A summary of the learned model.
+    ///
+    /// `area_samples` is the side of the grid over the examples' bounding box on which the
+    /// covered area is estimated (2-D parameters only; 0 skips it).
+    #[must_use]
+    pub fn report(&self, examples: &ExampleSeq, area_samples: usize) -> LearnReport {
+        let n = examples.len();
+        let mut covered = vec![false; n];
+        let mut used = vec![false; n];
+        for set in &self.sets {
+            for &m in set.members() {
+                if let Some(c) = covered.get_mut(m) {
+                    *c = true;
+                }
+            }
+            let centres = match self.params.centres {
+                super::Centres::AllMembers => set.members(),
+                _ => set.hull_members(),
+            };
+            for &m in centres {
+                if let Some(u) = used.get_mut(m) {
+                    *u = true;
+                }
+            }
+        }
+        let used_examples = used.iter().filter(|&&u| u).count();
+        LearnReport {
+            sets: self
+                .sets
+                .iter()
+                .map(|s| SetSummary {
+                    members: s.members().len(),
+                    hull_members: s.hull_members().len(),
+                    interior_error: s.interior_error(),
+                })
+                .collect(),
+            examples: n,
+            covered_examples: covered.iter().filter(|&&c| c).count(),
+            used_examples,
+            compression: used_examples as f64 / n as f64,
+            area_fraction: self.area_fraction(examples, area_samples),
+        }
+    }
+
+    /// Fraction of the examples' convex hull covered by the union of the sets' regions,
+    /// estimated on a `samples × samples` grid over the examples' bounding box.
+    fn area_fraction(&self, examples: &ExampleSeq, samples: usize) -> Option<f64> {
+        if examples.param_dim() != 2 || samples == 0 {
+            return None;
+        }
+        let points: Vec<&[f64]> = examples.examples().iter().map(|e| e.param.as_slice()).collect();
+        let hull = Hull::try_new(&points).ok()?;
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in &points {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let (mut inside, mut covered) = (0_usize, 0_usize);
+        for i in 0..samples {
+            for j in 0..samples {
+                let q = [
+                    lo[0] + (hi[0] - lo[0]) * (i as f64 + 0.5) / samples as f64,
+                    lo[1] + (hi[1] - lo[1]) * (j as f64 + 0.5) / samples as f64,
+                ];
+                if hull.contains(&q) {
+                    inside += 1;
+                    if self.sets.iter().any(|s| s.region().contains(&q)) {
+                        covered += 1;
+                    }
+                }
+            }
+        }
+        (inside > 0).then(|| covered as f64 / inside as f64)
+    }
+}
+
+/// Summary of one set in a [`LearnReport`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SetSummary {
+    /// Number of members.
+    pub members: usize,
+    /// Number of hull members, `|H_x(s)|`.
+    pub hull_members: usize,
+    /// `E_I(s)`, appearance units.
+    pub interior_error: f64,
+}
+
+/// A learned model at a glance: its sets, coverage and compression.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LearnReport {
+    /// One summary per set.
+    pub sets: Vec<SetSummary>,
+    /// Examples given.
+    pub examples: usize,
+    /// Examples that belong to at least one set.
+    pub covered_examples: usize,
+    /// Examples synthesis needs: the union of the sets' interpolation centres.
+    pub used_examples: usize,
+    /// `used_examples / examples`: the paper's compression claim.
+    pub compression: f64,
+    /// Fraction of the examples' convex hull covered by the union of valid regions (2-D only).
+    pub area_fraction: Option<f64>,
+}
+
+/// Deletes every set that is a proper subset of another, and every repeat of an equal set
+/// (the first is kept). Order is preserved.
+fn remove_subsets(sets: Vec<ExampleSet>) -> Vec<ExampleSet> {
+    let keep: Vec<bool> = (0..sets.len())
+        .map(|i| {
+            !sets.iter().enumerate().any(|(j, other)| {
+                j != i
+                    && sets[i].is_subset_of(other)
+                    && (other.members().len() > sets[i].members().len() || j < i)
+            })
+        })
+        .collect();
+    sets.into_iter()
+        .zip(keep)
+        .filter_map(|(s, k)| k.then_some(s))
+        .collect()
+}
+
+/// Whether two sets have a member in common (member lists are sorted).
+fn shares_member(a: &ExampleSet, b: &ExampleSet) -> bool {
+    let (mut x, mut y) = (a.members().iter().peekable(), b.members().iter().peekable());
+    while let (Some(&&p), Some(&&q)) = (x.peek(), y.peek()) {
+        match p.cmp(&q) {
+            std::cmp::Ordering::Less => {
+                x.next();
+            }
+            std::cmp::Ordering::Greater => {
+                y.next();
+            }
+            std::cmp::Ordering::Equal => return true,
+        }
+    }
+    false
+}
+
+fn adjacency(problem: &Problem, sets: &[ExampleSet], epsilon: f64) -> Vec<Vec<usize>> {
+    let mut adjacent = vec![Vec::new(); sets.len()];
+    for i in 0..sets.len() {
+        for j in i + 1..sets.len() {
+            let close = shares_member(&sets[i], &sets[j])
+                || sets[i].hull_members().iter().any(|&a| {
+                sets[j].hull_members().iter().any(|&b| {
+                    problem.distance(problem.appearance(a), problem.appearance(b)) < epsilon
+                })
+            });
+            if close {
+                adjacent[i].push(j);
+                adjacent[j].push(i);
+            }
+        }
+    }
+    adjacent
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rbf::Rbf;
+    use crate::sets::{Seeds, ValidityMode};
+    use crate::testutil::{toy_examples, walk};
+
+    fn params(epsilon: f64) -> LearnParams {
+        LearnParams::new(epsilon).with_seeds(Seeds::Every(10))
+    }
+
+    #[test]
+    fn a_smooth_region_forms_one_set() {
+        let examples = toy_examples(&walk(200, 0.4, 1), 100.0);
+        let learned = learn_trajectory(&examples, params(0.5)).unwrap();
+        assert_eq!(learned.sets().len(), 1, "{:?}", learned.diagnostics());
+        assert_eq!(learned.sets()[0].members().len(), 200);
+        assert!(learned.sets()[0].interior_error() < 0.5);
+        let report = learned.report(&examples, 64);
+        assert_eq!(report.covered_examples, 200);
+        assert!(report.used_examples < 40, "{report:?}");
+        assert!(report.area_fraction.unwrap() > 0.99);
+    }
+
+    fn straddles(examples: &ExampleSeq, set: &ExampleSet) -> bool {
+        let side = |i: usize| examples.examples()[i].param[0] >= 5.0;
+        set.members().iter().any(|&i| side(i) != side(set.members()[0]))
+    }
+
+    #[test]
+    fn no_set_with_a_real_interior_straddles_a_discontinuity() {
+        let examples = toy_examples(&walk(400, 0.4, 2), 5.0);
+        let learned = learn_trajectory(&examples, params(0.05)).unwrap();
+        assert!(learned.sets().len() >= 2);
+        // A thin sliver of a few nearly collinear examples can pass the paper's criterion
+        // across the jump (its one interior member sits between two hull members of its own
+        // side); anything with a real interior cannot.
+        for set in learned.sets().iter().filter(|s| s.members().len() > 8) {
+            assert!(!straddles(&examples, set), "set {:?} straddles", set.members());
+        }
+        let big = learned.sets().iter().filter(|s| s.members().len() > 8).count();
+        assert!(big >= 2, "{big} sets with more than 8 members");
+    }
+
+    #[test]
+    fn every_interior_member_is_within_epsilon() {
+        let examples = toy_examples(&walk(300, 0.5, 3), 5.0);
+        let epsilon = 0.05;
+        let learned = learn_trajectory(&examples, params(epsilon)).unwrap();
+        let ex = examples.examples();
+        for set in learned.sets() {
+            let centres: Vec<&[f64]> =
+                set.hull_members().iter().map(|&i| ex[i].param.as_slice()).collect();
+            let values: Vec<Vec<f64>> = set.hull_members().iter().map(|&i| ex[i].shape_flat()).collect();
+            let net = Rbf::fit(&learned.params().rbf, &centres, &values).unwrap();
+            for &m in set.members() {
+                let y = net.eval(&ex[m].param).unwrap();
+                let err = (y.iter().zip(ex[m].shape_flat()).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / 8.0).sqrt();
+                assert!(err < epsilon, "member {m}: {err}");
+            }
+        }
+    }
+
+    #[test]
+    fn learning_is_deterministic_whatever_the_thread_count() {
+        let examples = toy_examples(&walk(300, 0.5, 4), 5.0);
+        let run = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| learn_trajectory(&examples, params(0.05)).unwrap())
+        };
+        let members = |l: &LearnedSets| -> Vec<Vec<usize>> {
+            l.sets().iter().map(|s| s.members().to_vec()).collect()
+        };
+        let (a, b) = (run(1), run(2));
+        assert_eq!(members(&a), members(&b));
+        assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+    }
+
+    #[test]
+    fn subsets_and_repeats_are_removed() {
+        let examples = toy_examples(&walk(200, 0.4, 1), 100.0);
+        // Many seeds grow to the same set: only one copy survives.
+        let learned = learn_trajectory(&examples, params(0.5)).unwrap();
+        assert_eq!(learned.diagnostics().seeds, 20);
+        assert_eq!(learned.diagnostics().subsets_removed, 19);
+    }
+
+    #[test]
+    fn sets_across_a_boundary_are_not_adjacent_but_neighbours_on_one_side_are() {
+        let examples = toy_examples(&walk(400, 0.4, 2), 5.0);
+        let learned = learn_trajectory(&examples, params(0.3)).unwrap();
+        let side = |s: &ExampleSet| examples.examples()[s.members()[0]].param[0] >= 5.0;
+        let mut same_side_edges = 0;
+        for (i, a) in learned.sets().iter().enumerate() {
+            for &j in learned.adjacent(i) {
+                let b = &learned.sets()[j];
+                if !straddles(&examples, a) && !straddles(&examples, b) {
+                    assert_eq!(side(a), side(b), "sets {i} and {j}");
+                    same_side_edges += 1;
+                }
+                assert!(learned.adjacent(j).contains(&i));
+            }
+        }
+        assert!(same_side_edges > 0);
+    }
+
+    #[test]
+    fn support_regions_follow_the_examples() {
+        let examples = toy_examples(&walk(200, 0.4, 1), 100.0);
+        let hull = learn_trajectory(&examples, params(0.5)).unwrap();
+        let support = learn_trajectory(
+            &examples,
+            params(0.5).with_validity(ValidityMode::Support { max_edge: 1.5 }),
+        )
+        .unwrap();
+        let area = |l: &LearnedSets| l.report(&examples, 64).area_fraction.unwrap();
+        assert!(area(&support) < area(&hull));
+        for (i, set) in support.sets().iter().enumerate() {
+            for &m in set.members() {
+                assert!(set.region().contains(&examples.examples()[m].param), "set {i} member {m}");
+            }
+        }
+    }
+
+    #[test]
+    fn unordered_growing_separates_the_two_sides() {
+        let mut params_list = walk(300, 0.5, 5);
+        // Shuffle deterministically: the order carries no information.
+        let mut rng = crate::testutil::SplitMix(9);
+        for i in (1..params_list.len()).rev() {
+            let j = (rng.next_f64() * (i + 1) as f64) as usize;
+            params_list.swap(i, j.min(i));
+        }
+        let examples = toy_examples(&params_list, 5.0);
+        let learned = learn_unordered(&examples, params(0.05)).unwrap();
+        assert!(!learned.sets().is_empty());
+        for set in learned.sets() {
+            let sides: Vec<bool> =
+                set.members().iter().map(|&i| examples.examples()[i].param[0] >= 5.0).collect();
+            assert!(sides.iter().all(|&s| s == sides[0]));
+        }
+        let biggest = learned.sets().iter().map(|s| s.members().len()).max().unwrap();
+        assert!(biggest > 50, "biggest set {biggest}");
+    }
+
+    #[test]
+    fn bad_input_is_reported() {
+        let examples = toy_examples(&walk(3, 0.5, 1), 5.0);
+        assert_eq!(
+            learn_trajectory(&examples, params(0.05)).unwrap_err(),
+            SetError::TooFewExamples { needed: 4, found: 3 }
+        );
+        let mut pts = walk(20, 0.5, 1);
+        pts[7] = pts[3];
+        let examples = toy_examples(&pts, 5.0);
+        assert_eq!(
+            learn_trajectory(&examples, params(0.05)).unwrap_err(),
+            SetError::DuplicateParam { first: 3, second: 7 }
+        );
+        let examples = toy_examples(&walk(20, 0.5, 1), 5.0);
+        assert_eq!(learn_trajectory(&examples, params(-1.0)).unwrap_err(), SetError::Epsilon(-1.0));
+    }
+
+    #[test]
+    fn an_impossible_trajectory_gives_an_empty_result_with_a_diagnostic() {
+        // Every other example is mirrored: nothing interpolates within a tiny epsilon.
+        let pts = walk(60, 0.5, 6);
+        let examples = ExampleSeq::new(
+            pts.iter()
+                .enumerate()
+                .map(|(i, &x)| {
+                    crate::Example::new(x.to_vec(), crate::testutil::toy_shape(x, if i % 2 == 0 { 100.0 } else { -100.0 }))
+                })
+                .collect(),
+        )
+        .unwrap();
+        let learned = learn_trajectory(&examples, params(1e-3)).unwrap();
+        assert!(learned.sets().is_empty());
+        assert_eq!(learned.diagnostics().seeds_without_set, learned.diagnostics().seeds);
+    }
+}

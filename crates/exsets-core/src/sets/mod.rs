@@ -1,0 +1,28 @@
+//! Example-set learning (paper §3): sets of examples that are well interpolated from the
+//! examples on their convex hull in parameter space.
+//!
+//! # The criterion
+//! For a set `s` and a candidate `p`, `E(s, p) = max(E_I(s ∪ {p}), E_E(s, p))`, where
+//! `E_I(s)` is the largest error of an interior member (`s − H_x(s)`) predicted by the network
+//! fitted on the hull members `H_x(s)` only, and `E_E(s, p)` the error of that network at `p`.
+//! `p` joins when `E < ε`.
+//!
+//! # The appearance norm
+//! Errors are RMS distances between corresponding contour points, `‖y − ŷ‖₂ / √P` for `P`
+//! points: `ε` is in the shape's units (pixels for image contours). Textures are not part of
+//! the criterion (the paper learns on contours).
+
+mod error;
+mod example_set;
+mod incremental;
+mod learned;
+mod params;
+mod problem;
+mod trajectory;
+mod unordered;
+
+pub use error::SetError;
+pub use example_set::ExampleSet;
+pub use incremental::{Learner, Pushed};
+pub use learned::{LearnDiagnostics, LearnReport, LearnedSets, SetSummary, learn_trajectory, learn_unordered};
+pub use params::{Centres, LearnParams, Seeds, ValidLearnParams, ValidityMode};

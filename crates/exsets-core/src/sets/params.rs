@@ -1,0 +1,189 @@
+//! Parameters of example-set learning, checked once.
+
+use serde::{Deserialize, Serialize};
+
+use super::error::SetError;
+use crate::rbf::{Kernel, RbfParams, Tail};
+
+/// Where a learned set may answer queries.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum ValidityMode {
+    /// The paper's rule: the convex hull of the members' parameters.
+    ConvexHull,
+    /// The part of the hull the members support: the union of the members' Delaunay
+    /// triangles whose edges are all at most `max_edge` long (parameter units), plus short
+    /// edges and the members themselves. Follows a trajectory that bends around empty space
+    /// instead of spanning it. In dimensions other than 2 see [`crate::SupportRegion`].
+    Support {
+        /// Longest Delaunay edge kept, in parameter units.
+        max_edge: f64,
+    },
+}
+
+/// Which members of a set its network interpolates from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum Centres {
+    /// The members on the convex hull in parameter space, `H_x(s)` (the paper's choice, and
+    /// the centres the learning criterion itself uses).
+    HullMembers,
+    /// Every member of the set.
+    AllMembers,
+}
+
+/// Where the growing starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum Seeds {
+    /// `K` seeds spread evenly along the examples (the paper's `K`).
+    Count(usize),
+    /// A seed every `n` examples, starting at `n / 2`.
+    Every(usize),
+}
+
+/// Settings of example-set learning. Build one, adjust it, then [`LearnParams::check`] it.
+///
+/// Defaults: `epsilon` must be chosen by the caller (it is in appearance units: the RMS
+/// distance between corresponding contour points, in pixels); a seed every 8 examples; a linear
+/// kernel `f(r) = r` with an affine tail (the tail is what lets sets grow beyond a handful of
+/// members); the paper's convex-hull validity; interpolation from hull members; seed intervals of
+/// at most 64 examples.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LearnParams {
+    /// Largest accepted error, in appearance units (RMS contour-point distance, pixels).
+    pub epsilon: f64,
+    /// Seeds of the growing.
+    pub seeds: Seeds,
+    /// The RBF network of every set.
+    pub rbf: RbfParams,
+    /// Where each set is valid.
+    pub validity: ValidityMode,
+    /// Which members a set interpolates from at query time.
+    pub centres: Centres,
+    /// Longest trajectory interval tried when looking for a seed's first set.
+    pub max_seed_len: usize,
+}
+
+impl LearnParams {
+    /// The defaults with the given `epsilon`.
+    #[must_use]
+    pub fn new(epsilon: f64) -> Self {
+        Self {
+            epsilon,
+            seeds: Seeds::Every(8),
+            rbf: RbfParams::new(Kernel::Linear).with_tail(Tail::Affine),
+            validity: ValidityMode::ConvexHull,
+            centres: Centres::HullMembers,
+            max_seed_len: 64,
+        }
+    }
+
+    /// Sets the seeds.
+    #[must_use]
+    pub fn with_seeds(mut self, seeds: Seeds) -> Self {
+        self.seeds = seeds;
+        self
+    }
+
+    /// Sets the RBF network.
+    #[must_use]
+    pub fn with_rbf(mut self, rbf: RbfParams) -> Self {
+        self.rbf = rbf;
+        self
+    }
+
+    /// Sets the validity mode.
+    #[must_use]
+    pub fn with_validity(mut self, validity: ValidityMode) -> Self {
+        self.validity = validity;
+        self
+    }
+
+    /// Sets the interpolation centres.
+    #[must_use]
+    pub fn with_centres(mut self, centres: Centres) -> Self {
+        self.centres = centres;
+        self
+    }
+
+    /// Checks every setting.
+    ///
+    /// # Errors
+    /// A [`SetError`] naming the setting at fault.
+    pub fn check(self) -> Result<ValidLearnParams, SetError> {
+        if !(self.epsilon.is_finite() && self.epsilon > 0.0) {
+            return Err(SetError::Epsilon(self.epsilon));
+        }
+        match self.seeds {
+            Seeds::Count(0) => return Err(SetError::Seeds { what: "count" }),
+            Seeds::Every(0) => return Err(SetError::Seeds { what: "spacing" }),
+            _ => {}
+        }
+        if let ValidityMode::Support { max_edge } = self.validity
+            && !(max_edge.is_finite() && max_edge > 0.0)
+        {
+            return Err(SetError::MaxEdge(max_edge));
+        }
+        self.rbf.check()?;
+        Ok(ValidLearnParams { params: self })
+    }
+}
+
+/// [`LearnParams`] that passed [`LearnParams::check`].
+#[derive(Debug, Clone)]
+pub struct ValidLearnParams {
+    params: LearnParams,
+}
+
+impl ValidLearnParams {
+    /// The settings.
+    #[must_use]
+    pub fn params(&self) -> &LearnParams {
+        &self.params
+    }
+
+    /// Seed indices for `n` examples, ascending and distinct.
+    pub(crate) fn seed_indices(&self, n: usize) -> Vec<usize> {
+        let mut seeds: Vec<usize> = match self.params.seeds {
+            Seeds::Count(k) => {
+                let k = k.min(n);
+                (0..k).map(|i| ((2 * i + 1) * n) / (2 * k)).collect()
+            }
+            Seeds::Every(step) => (step / 2..n).step_by(step).collect(),
+        };
+        seeds.dedup();
+        seeds
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rejects_bad_settings() {
+        assert_eq!(LearnParams::new(0.0).check().unwrap_err(), SetError::Epsilon(0.0));
+        assert!(matches!(LearnParams::new(f64::NAN).check(), Err(SetError::Epsilon(_))));
+        assert_eq!(
+            LearnParams::new(1.0).with_seeds(Seeds::Count(0)).check().unwrap_err(),
+            SetError::Seeds { what: "count" }
+        );
+        assert_eq!(
+            LearnParams::new(1.0)
+                .with_validity(ValidityMode::Support { max_edge: -1.0 })
+                .check()
+                .unwrap_err(),
+            SetError::MaxEdge(-1.0)
+        );
+    }
+
+    #[test]
+    fn seeds_are_spread() {
+        let p = LearnParams::new(1.0).with_seeds(Seeds::Count(4)).check().unwrap();
+        assert_eq!(p.seed_indices(100), vec![12, 37, 62, 87]);
+        assert_eq!(p.seed_indices(2), vec![0, 1]);
+        let p = LearnParams::new(1.0).with_seeds(Seeds::Every(10)).check().unwrap();
+        assert_eq!(p.seed_indices(35), vec![5, 15, 25]);
+    }
+}

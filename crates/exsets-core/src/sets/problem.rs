@@ -1,0 +1,294 @@
+//! The learning problem: parameters and appearance vectors of the examples, and the
+//! paper's criterion `E(s, p) = max(E_I(s ∪ {p}), E_E(s, p))` over them.
+
+use super::error::SetError;
+use crate::example::ExampleSeq;
+use crate::hull::{Hull, HullError};
+use crate::rbf::{Rbf, RbfError, RbfParams};
+
+/// Examples flattened for learning: row-major parameters (`n × d`) and appearances (`n × m`).
+///
+/// The appearance of an example is its contour `[x0, y0, x1, y1, …]`; the appearance norm is
+/// the RMS distance between corresponding points, `‖Δy‖₂ / √P` for `P` points, so `ε` is in
+/// the shape's units (pixels).
+#[derive(Debug, Clone)]
+pub(crate) struct Problem {
+    dim: usize,
+    width: usize,
+    params: Vec<f64>,
+    appearance: Vec<f64>,
+    norm_scale: f64,
+}
+
+impl Problem {
+    pub(crate) fn new(examples: &ExampleSeq) -> Self {
+        let dim = examples.param_dim();
+        let points = examples.shape_len();
+        let mut params = Vec::with_capacity(examples.len() * dim);
+        let mut appearance = Vec::with_capacity(examples.len() * 2 * points);
+        for ex in examples.examples() {
+            params.extend_from_slice(&ex.param);
+            appearance.extend(ex.shape.iter().flat_map(|p| [p.x, p.y]));
+        }
+        Self {
+            dim,
+            width: 2 * points,
+            params,
+            appearance,
+            norm_scale: 1.0 / (points as f64).sqrt(),
+        }
+    }
+
+    /// A problem with no example (what an empty incremental learner holds).
+    pub(crate) fn empty() -> Self {
+        Self {
+            dim: 1,
+            width: 0,
+            params: Vec::new(),
+            appearance: Vec::new(),
+            norm_scale: 1.0,
+        }
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.params.len() / self.dim
+    }
+
+    pub(crate) fn dim(&self) -> usize {
+        self.dim
+    }
+
+    pub(crate) fn width(&self) -> usize {
+        self.width
+    }
+
+    pub(crate) fn param(&self, i: usize) -> &[f64] {
+        &self.params[i * self.dim..(i + 1) * self.dim]
+    }
+
+    pub(crate) fn appearance(&self, i: usize) -> &[f64] {
+        &self.appearance[i * self.width..(i + 1) * self.width]
+    }
+
+    /// The appearance norm of `a − b`.
+    pub(crate) fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        let sq: f64 = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum();
+        sq.sqrt() * self.norm_scale
+    }
+
+    /// Appends `param`/`shape_flat` as a new example.
+    pub(crate) fn push(&mut self, param: &[f64], appearance: &[f64]) {
+        self.params.extend_from_slice(param);
+        self.appearance.extend_from_slice(appearance);
+    }
+
+    /// First pair of examples with identical parameters, if any.
+    pub(crate) fn duplicate_param(&self) -> Option<(usize, usize)> {
+        let mut order: Vec<usize> = (0..self.len()).collect();
+        order.sort_by(|&a, &b| {
+            self.param(a)
+                .iter()
+                .zip(self.param(b))
+                .map(|(x, y)| x.total_cmp(y))
+                .find(|o| o.is_ne())
+                .unwrap_or(std::cmp::Ordering::Equal)
+                .then(a.cmp(&b))
+        });
+        order
+            .windows(2)
+            .filter(|w| self.param(w[0]) == self.param(w[1]))
+            .map(|w| (w[0].min(w[1]), w[0].max(w[1])))
+            .min()
+    }
+
+    /// Fits the network of `centres` (global indices).
+    fn fit(&self, rbf: &RbfParams, centres: &[usize]) -> Result<Rbf, RbfError> {
+        let params: Vec<&[f64]> = centres.iter().map(|&i| self.param(i)).collect();
+        let values: Vec<&[f64]> = centres.iter().map(|&i| self.appearance(i)).collect();
+        Rbf::fit(rbf, &params, &values)
+    }
+
+    /// Error of `net`'s prediction at example `i`, using `scratch` as the output buffer.
+    fn error_at(&self, net: &Rbf, i: usize, scratch: &mut [f64]) -> Result<f64, SetError> {
+        net.eval_into(self.param(i), scratch)?;
+        Ok(self.distance(scratch, self.appearance(i)))
+    }
+
+    /// Evaluates the set `members` (global indices): its hull, the network on the hull
+    /// members, and `E_I`. Returns `None` when the set cannot be used: empty interior, or hull
+    /// members that do not determine the network (too few, or affinely dependent for the tail).
+    /// Stops early, returning `None`, as soon as an interior error reaches `epsilon`.
+    pub(crate) fn evaluate(
+        &self,
+        rbf: &RbfParams,
+        members: Vec<usize>,
+        epsilon: f64,
+    ) -> Result<Option<Candidate>, SetError> {
+        let points: Vec<&[f64]> = members.iter().map(|&i| self.param(i)).collect();
+        let hull = match Hull::try_new(&points) {
+            Ok(h) => h,
+            Err(e) => return Err(hull_error(e)),
+        };
+        if hull.interior().is_empty() {
+            return Ok(None);
+        }
+        let hull_members: Vec<usize> = hull.vertices().iter().map(|&v| members[v]).collect();
+        let net = match self.fit(rbf, &hull_members) {
+            Ok(n) => n,
+            Err(RbfError::TooFewCentres { .. } | RbfError::TailRankDeficient { .. }) => {
+                return Ok(None);
+            }
+            Err(e) => return Err(e.into()),
+        };
+        let mut scratch = vec![0.0; self.width];
+        let mut interior_error = 0.0_f64;
+        for &local in hull.interior() {
+            let e = self.error_at(&net, members[local], &mut scratch)?;
+            if e >= epsilon {
+                return Ok(None);
+            }
+            interior_error = interior_error.max(e);
+        }
+        Ok(Some(Candidate {
+            members,
+            hull,
+            hull_members,
+            net,
+            interior_error,
+        }))
+    }
+
+    /// Tries to add example `p` to `set`: accepted when
+    /// `E(s, p) = max(E_I(s ∪ {p}), E_E(s, p)) < epsilon`.
+    pub(crate) fn propose(
+        &self,
+        rbf: &RbfParams,
+        set: &Candidate,
+        p: usize,
+        epsilon: f64,
+    ) -> Result<Option<Proposal>, SetError> {
+        let mut scratch = vec![0.0; self.width];
+        let extrapolation = self.error_at(&set.net, p, &mut scratch)?;
+        if extrapolation >= epsilon {
+            return Ok(None);
+        }
+        if set.hull.contains(self.param(p)) {
+            // `p` lies in the hull of `s`, so it is not extreme in `s ∪ {p}`: the hull, its
+            // network and the other interior errors are unchanged.
+            return Ok(Some(Proposal::Inside {
+                p,
+                error: set.interior_error.max(extrapolation),
+            }));
+        }
+        let mut members = set.members.clone();
+        members.push(p);
+        Ok(self.evaluate(rbf, members, epsilon)?.map(|c| {
+            let error = c.interior_error.max(extrapolation);
+            Proposal::NewHull(Box::new(c), error)
+        }))
+    }
+}
+
+/// A candidate that passed the criterion, and how it changes the set.
+#[derive(Debug)]
+pub(crate) enum Proposal {
+    /// The candidate falls inside the current hull.
+    Inside {
+        /// The candidate.
+        p: usize,
+        /// `E(s, p)`.
+        error: f64,
+    },
+    /// The candidate extends the hull: the whole set was re-evaluated.
+    NewHull(Box<Candidate>, f64),
+}
+
+impl Proposal {
+    /// `E(s, p)`.
+    pub(crate) fn error(&self) -> f64 {
+        match self {
+            Self::Inside { error, .. } | Self::NewHull(_, error) => *error,
+        }
+    }
+
+    /// Applies the proposal to `set`.
+    pub(crate) fn apply(self, set: &mut Candidate) {
+        match self {
+            Self::Inside { p, error } => {
+                // Local hull indices refer to the first members, which appending keeps.
+                set.members.push(p);
+                set.interior_error = error;
+            }
+            // `p` is extreme in `s ∪ {p}`, so `E_I` is the re-evaluated set's own.
+            Self::NewHull(c, _) => *set = *c,
+        }
+    }
+}
+
+fn hull_error(e: HullError) -> SetError {
+    SetError::Hull(e)
+}
+
+/// A set under construction.
+#[derive(Debug, Clone)]
+pub(crate) struct Candidate {
+    /// Global indices, in the order they were added.
+    pub(crate) members: Vec<usize>,
+    /// The hull of the members' parameters (local indices into `members`).
+    pub(crate) hull: Hull,
+    /// Global indices of the hull members, `H_x(s)`.
+    pub(crate) hull_members: Vec<usize>,
+    /// The network fitted on the hull members.
+    pub(crate) net: Rbf,
+    /// `E_I(s)`.
+    pub(crate) interior_error: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::toy_examples;
+
+    fn grid(x0: f64, x1: f64) -> Vec<[f64; 2]> {
+        let mut pts = Vec::new();
+        for i in 0..5 {
+            for j in 0..5 {
+                pts.push([x0 + (x1 - x0) * f64::from(i) / 4.0, 3.0 + 0.5 * f64::from(j)]);
+            }
+        }
+        pts
+    }
+
+    #[test]
+    fn a_set_straddling_the_discontinuity_is_rejected() {
+        let rbf = crate::sets::LearnParams::new(1.0).rbf;
+        let across = Problem::new(&toy_examples(&grid(4.0, 6.0), 5.0));
+        assert!(across.evaluate(&rbf, (0..25).collect(), 0.5).unwrap().is_none());
+        let one_side = Problem::new(&toy_examples(&grid(1.0, 3.0), 5.0));
+        let c = one_side.evaluate(&rbf, (0..25).collect(), 0.5).unwrap().unwrap();
+        assert_eq!(c.hull_members, vec![0, 4, 20, 24]);
+        assert!(c.interior_error < 0.05, "{}", c.interior_error);
+    }
+
+    #[test]
+    fn extending_inside_the_hull_keeps_the_network() {
+        let rbf = crate::sets::LearnParams::new(1.0).rbf;
+        let p = Problem::new(&toy_examples(&grid(1.0, 3.0), 5.0));
+        let mut c = p.evaluate(&rbf, vec![0, 4, 20, 24, 6], 0.5).unwrap().unwrap();
+        let proposal = p.propose(&rbf, &c, 12, 0.5).unwrap().unwrap();
+        assert!(matches!(proposal, Proposal::Inside { p: 12, .. }));
+        proposal.apply(&mut c);
+        assert_eq!(c.members, vec![0, 4, 20, 24, 6, 12]);
+        assert_eq!(c.hull_members, vec![0, 4, 20, 24]);
+    }
+
+    #[test]
+    fn appearance_distance_is_rms_over_points() {
+        let p = Problem::new(&toy_examples(&grid(1.0, 3.0), 5.0));
+        let a = vec![0.0; 16];
+        let mut b = vec![0.0; 16];
+        b[0] = 3.0;
+        b[1] = 4.0; // one of 8 points moved by 5
+        assert!((p.distance(&a, &b) - 5.0 / 8f64.sqrt()).abs() < 1e-12);
+    }
+}

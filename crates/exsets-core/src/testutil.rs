@@ -1,0 +1,80 @@
+//! Synthetic worlds for unit tests: a smooth one and one with an appearance discontinuity.
+
+use glam::DVec2;
+
+use crate::example::{Example, ExampleSeq};
+
+/// SplitMix64: a tiny deterministic generator for test data.
+pub(crate) struct SplitMix(pub(crate) u64);
+
+impl SplitMix {
+    pub(crate) fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A smooth random walk with momentum inside `[0, 10]²`, steps of about `step`.
+pub(crate) fn walk(n: usize, step: f64, seed: u64) -> Vec<[f64; 2]> {
+    let mut rng = SplitMix(seed);
+    let mut p = [5.0, 5.0];
+    let mut heading = rng.next_f64() * std::f64::consts::TAU;
+    (0..n)
+        .map(|_| {
+            heading += (rng.next_f64() - 0.5) * 0.8;
+            let mut next = [p[0] + step * heading.cos(), p[1] + step * heading.sin()];
+            if !(0.5..9.5).contains(&next[0]) || !(0.5..9.5).contains(&next[1]) {
+                heading += std::f64::consts::PI * (0.5 + 0.5 * rng.next_f64());
+                next = [
+                    (p[0] + step * heading.cos()).clamp(0.5, 9.5),
+                    (p[1] + step * heading.sin()).clamp(0.5, 9.5),
+                ];
+            }
+            p = next;
+            p
+        })
+        .collect()
+}
+
+/// The toy figure: 8 points around `x`, mirrored when `x₀ ≥ split` (a jump of several units
+/// across the line `x₀ = split`), with a gentle nonlinear bend.
+pub(crate) fn toy_shape(x: [f64; 2], split: f64) -> Vec<DVec2> {
+    let flip = if x[0] >= split { -1.0 } else { 1.0 };
+    (0..8)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 8.0;
+            let bend = 0.2 * (0.3 * x[1]).sin();
+            DVec2::new(x[0] + flip * 3.0 * a.cos() + bend, x[1] + 3.0 * a.sin())
+        })
+        .collect()
+}
+
+/// Examples along `params` of the toy figure.
+pub(crate) fn toy_examples(params: &[[f64; 2]], split: f64) -> ExampleSeq {
+    let examples = params
+        .iter()
+        .map(|&x| Example::new(x.to_vec(), toy_shape(x, split)))
+        .collect();
+    ExampleSeq::new(examples).expect("toy examples are valid")
+}
+
+/// Two overlapping blocks of grid examples, visited one after the other: block A over
+/// `x₀ ∈ [1, 6]` with the figure one way, block B over `x₀ ∈ [4.25, 9.25]` mirrored — the same
+/// parameter, two appearances, as elbow up and elbow down.
+pub(crate) fn two_blocks() -> ExampleSeq {
+    let mut examples = Vec::new();
+    for (offset, split) in [(0.0, 100.0), (3.25, -100.0)] {
+        for i in 0..6 {
+            for j in 0..9 {
+                let j = if i % 2 == 0 { j } else { 8 - j };
+                let x = [1.0 + offset + f64::from(i), 1.0 + f64::from(j)];
+                examples.push(Example::new(x.to_vec(), toy_shape(x, split)));
+            }
+        }
+    }
+    ExampleSeq::new(examples).expect("valid")
+}
