@@ -7,9 +7,32 @@
 //! the examples into *example sets* that are each well interpolated from the examples on their
 //! convex hull, and answers every query from one set only.
 //!
+//! The interpolation at the heart of it is an RBF network; here one with the paper's linear
+//! kernel and an affine tail, fitted to four 2-D parameters with 2-D appearances:
+//!
+//! ```
+//! use exsets_core::{Kernel, Rbf, RbfParams, Tail};
+//!
+//! let params = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
+//! let appearance = [[0.0, 1.0], [2.0, 1.0], [0.0, 3.0], [2.5, 3.5]];
+//! let rbf = Rbf::fit(&RbfParams::new(Kernel::Linear).with_tail(Tail::Affine), &params, &appearance)?;
+//!
+//! // It reproduces the examples…
+//! let y = rbf.eval(&[1.0, 0.0])?;
+//! assert!((y[0] - 2.0).abs() < 1e-12 && (y[1] - 1.0).abs() < 1e-12);
+//! // …and blends them in between.
+//! let mid = rbf.eval(&[0.5, 0.5])?;
+//! assert!(mid[0] > 0.0 && mid[0] < 2.5);
+//! # Ok::<(), exsets_core::RbfError>(())
+//! ```
+//!
 //! Dependencies point one way: this crate knows nothing of the arm simulator, the viewer or files
 //! on disk beyond its own model format.
 
 mod example;
+mod rbf;
 
 pub use example::{DataError, Example, ExampleSeq};
+pub use rbf::{
+    CardinalRbf, Kernel, Rbf, RbfError, RbfParams, SolveMethod, Solver, Tail, ValidRbfParams,
+};

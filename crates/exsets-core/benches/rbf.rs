@@ -1,0 +1,85 @@
+//! RBF fit and evaluation speed. Compare with `python3 scripts/bench_scipy_rbf.py`, which times
+//! scipy's `RBFInterpolator` on bit-identical problems (same splitmix64 data).
+//!
+//! Run: `cargo bench -p exsets-core --bench rbf`.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use exsets_core::{CardinalRbf, Kernel, Rbf, RbfParams, Tail};
+
+/// splitmix64, mirrored in the Python script so both sides see the same numbers.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn matrix(&mut self, rows: usize, cols: usize) -> Vec<Vec<f64>> {
+        (0..rows)
+            .map(|_| (0..cols).map(|_| self.next_f64()).collect())
+            .collect()
+    }
+}
+
+/// Centres, values and queries of one problem (seeded by its size).
+fn problem(n: usize, m: usize, queries: usize) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let mut rng = SplitMix(n as u64 * 1_000_003 + m as u64);
+    let centres = rng.matrix(n, 2);
+    let values = rng.matrix(n, m);
+    let qs = rng.matrix(queries, 2);
+    (centres, values, qs)
+}
+
+fn params() -> RbfParams {
+    // scipy's default degree for the linear kernel is 0: a constant tail.
+    RbfParams::new(Kernel::Linear).with_tail(Tail::Constant)
+}
+
+fn benches(c: &mut Criterion) {
+    let p = params();
+
+    let (centres, values, _) = problem(1000, 128, 0);
+    c.bench_function("a_fit_n1000_m128", |b| {
+        b.iter(|| Rbf::fit(&p, black_box(&centres), black_box(&values)).unwrap());
+    });
+
+    let (centres, values, queries) = problem(1000, 128, 1000);
+    let rbf = Rbf::fit(&p, &centres, &values).unwrap();
+    eprintln!(
+        "n=1000: solver {:?}, condition estimate {:.3e}",
+        rbf.solver(),
+        rbf.condition_estimate()
+    );
+    c.bench_function("b_eval_batch_1000q_n1000_m128", |b| {
+        b.iter(|| rbf.eval_batch(black_box(&queries)).unwrap());
+    });
+
+    let (centres, values, queries) = problem(33, 128, 1);
+    let rbf = Rbf::fit(&p, &centres, &values).unwrap();
+    let mut out = vec![0.0; 128];
+    c.bench_function("c_eval_one_n33_m128", |b| {
+        b.iter(|| rbf.eval_into(black_box(&queries[0]), &mut out).unwrap());
+    });
+    let card = CardinalRbf::fit(&p, &centres).unwrap();
+    let mut w = vec![0.0; 33];
+    c.bench_function("c2_cardinal_weights_n33", |b| {
+        b.iter(|| card.weights_into(black_box(&queries[0]), &mut w).unwrap());
+    });
+
+    for n in [4, 20, 60] {
+        let (centres, values, _) = problem(n, 128, 0);
+        c.bench_function(&format!("d_fit_small_n{n}_m128"), |b| {
+            b.iter(|| Rbf::fit(&p, black_box(&centres), black_box(&values)).unwrap());
+        });
+    }
+}
+
+criterion_group!(rbf, benches);
+criterion_main!(rbf);

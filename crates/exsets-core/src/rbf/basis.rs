@@ -1,0 +1,285 @@
+//! Checked centres and the feature vector `v(x) = [φ(|x − x_i|)…, p(x)…]` of a query.
+
+use super::error::RbfError;
+use super::kernel::{Kernel, Tail};
+use pulp::{Arch, Simd, WithSimd};
+
+use super::simd::combine_rows_with;
+
+/// Centres processed per stack-buffered chunk during evaluation.
+const CHUNK: usize = 64;
+
+/// The radial and polynomial basis of a network: centres (row-major `n × d`), kernel, tail and
+/// the tail's coordinate normalisation `(x − shift) / scale` (scipy's, from the bounding box).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Basis {
+    kernel: Kernel,
+    tail: Tail,
+    dim: usize,
+    centres: Vec<f64>,
+    shift: Vec<f64>,
+    scale: Vec<f64>,
+}
+
+/// Checks that every vector in `rows` has the same length as row 0 and finite entries; returns
+/// that length. `field` names them in errors.
+pub(crate) fn check_rows<V: AsRef<[f64]>>(
+    rows: &[V],
+    field: &'static str,
+) -> Result<usize, RbfError> {
+    let Some(first) = rows.first() else {
+        return Err(RbfError::NoCentres);
+    };
+    let width = first.as_ref().len();
+    for (index, row) in rows.iter().enumerate() {
+        let row = row.as_ref();
+        if row.is_empty() {
+            return Err(if field == "centres" {
+                RbfError::ZeroDimension { index }
+            } else {
+                RbfError::ZeroWidth { index }
+            });
+        }
+        if row.len() != width {
+            return Err(if field == "centres" {
+                RbfError::CentreDimension {
+                    index,
+                    expected: width,
+                    found: row.len(),
+                }
+            } else {
+                RbfError::ValueWidth {
+                    index,
+                    expected: width,
+                    found: row.len(),
+                }
+            });
+        }
+        check_finite(row, field, index)?;
+    }
+    Ok(width)
+}
+
+/// Errors on the first non-finite entry of `row`.
+pub(crate) fn check_finite(row: &[f64], field: &'static str, index: usize) -> Result<(), RbfError> {
+    match row.iter().position(|v| !v.is_finite()) {
+        Some(component) => Err(RbfError::NonFinite {
+            field,
+            index,
+            component,
+            value: row[component],
+        }),
+        None => Ok(()),
+    }
+}
+
+impl Basis {
+    /// Checks and copies the centres.
+    pub(crate) fn new<P: AsRef<[f64]>>(
+        kernel: Kernel,
+        tail: Tail,
+        centres: &[P],
+    ) -> Result<Self, RbfError> {
+        let dim = check_rows(centres, "centres")?;
+        let n = centres.len();
+        let needed = tail.terms(dim);
+        if n < needed {
+            return Err(RbfError::TooFewCentres {
+                tail,
+                dim,
+                needed,
+                found: n,
+            });
+        }
+        let mut flat = Vec::with_capacity(n * dim);
+        for c in centres {
+            flat.extend_from_slice(c.as_ref());
+        }
+        let mut lo = flat[..dim].to_vec();
+        let mut hi = lo.clone();
+        for c in flat.chunks_exact(dim) {
+            for k in 0..dim {
+                lo[k] = lo[k].min(c[k]);
+                hi[k] = hi[k].max(c[k]);
+            }
+        }
+        let shift = lo.iter().zip(&hi).map(|(a, b)| (a + b) / 2.0).collect();
+        let scale = lo
+            .iter()
+            .zip(&hi)
+            .map(|(a, b)| if b > a { (b - a) / 2.0 } else { 1.0 })
+            .collect();
+        Ok(Self {
+            kernel,
+            tail,
+            dim,
+            centres: flat,
+            shift,
+            scale,
+        })
+    }
+
+    pub(crate) fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    pub(crate) fn tail(&self) -> Tail {
+        self.tail
+    }
+
+    pub(crate) fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Number of centres `n`.
+    pub(crate) fn n(&self) -> usize {
+        self.centres.len() / self.dim
+    }
+
+    /// Number of tail terms `q`.
+    pub(crate) fn q(&self) -> usize {
+        self.tail.terms(self.dim)
+    }
+
+    /// System size `n + q`.
+    pub(crate) fn size(&self) -> usize {
+        self.n() + self.q()
+    }
+
+    /// Centre `i`.
+    pub(crate) fn centre(&self, i: usize) -> &[f64] {
+        &self.centres[i * self.dim..(i + 1) * self.dim]
+    }
+
+    /// Row-major centres.
+    pub(crate) fn centres(&self) -> &[f64] {
+        &self.centres
+    }
+
+    /// Checks a query's dimension and finiteness.
+    pub(crate) fn check_query(&self, x: &[f64], index: usize) -> Result<(), RbfError> {
+        if x.len() != self.dim {
+            return Err(RbfError::QueryDimension {
+                index,
+                expected: self.dim,
+                found: x.len(),
+            });
+        }
+        check_finite(x, "query", index)
+    }
+
+    /// Squared distance between `x` and centre slice `c`.
+    #[inline(always)]
+    fn dist_sq(x: &[f64], c: &[f64]) -> f64 {
+        match (x, c) {
+            ([x0, x1], [c0, c1]) => {
+                let (a, b) = (x0 - c0, x1 - c1);
+                a * a + b * b
+            }
+            _ => x.iter().zip(c).map(|(a, b)| (a - b) * (a - b)).sum(),
+        }
+    }
+
+    /// `φ(|x − x_i|)` for the centres in `centres` (a row-major block) into `out`.
+    #[inline(always)]
+    fn radial_into(&self, x: &[f64], centres: &[f64], out: &mut [f64]) {
+        let kernel = self.kernel;
+        for (o, c) in out.iter_mut().zip(centres.chunks_exact(self.dim)) {
+            *o = kernel.phi_sq(Self::dist_sq(x, c));
+        }
+    }
+
+    /// The tail's monomials at `x` (`q` entries: 1, then the normalised coordinates).
+    #[inline(always)]
+    pub(crate) fn poly_into(&self, x: &[f64], out: &mut [f64]) {
+        if let Some((one, rest)) = out.split_first_mut() {
+            *one = 1.0;
+            for (o, ((xk, s), sc)) in rest
+                .iter_mut()
+                .zip(x.iter().zip(&self.shift).zip(&self.scale))
+            {
+                *o = (xk - s) / sc;
+            }
+        }
+    }
+
+    /// The full feature vector `v(x)` (`n + q` entries) into `out`.
+    pub(crate) fn features_into(&self, x: &[f64], out: &mut [f64]) {
+        let n = self.n();
+        let (radial, poly) = out.split_at_mut(n);
+        self.radial_into(x, &self.centres, radial);
+        self.poly_into(x, poly);
+    }
+
+    /// `out = Σ_k v_k(x) · coeffs[k]`, `coeffs` row-major `(n + q) × out.len()`. No allocation:
+    /// features are produced in stack chunks of [`CHUNK`] centres. One SIMD dispatch per query.
+    pub(crate) fn combine(&self, x: &[f64], coeffs: &[f64], out: &mut [f64]) {
+        Arch::new().dispatch(CombineQuery {
+            basis: self,
+            x,
+            coeffs,
+            out,
+        });
+    }
+
+    /// The `n × q` polynomial matrix's numerical rank (numpy's `matrix_rank` tolerance).
+    pub(crate) fn tail_rank(&self) -> Result<usize, RbfError> {
+        let (n, q) = (self.n(), self.q());
+        if q == 0 {
+            return Ok(0);
+        }
+        let mut row = vec![0.0; q];
+        let mut p = faer::Mat::<f64>::zeros(n, q);
+        for i in 0..n {
+            self.poly_into(self.centre(i), &mut row);
+            for (k, &v) in row.iter().enumerate() {
+                p[(i, k)] = v;
+            }
+        }
+        let sv = p.singular_values().map_err(|_| RbfError::SolveFailed {
+            reason: "SVD of the polynomial matrix did not converge",
+        })?;
+        let max = sv.iter().copied().fold(0.0_f64, f64::max);
+        let tol = max * n.max(q) as f64 * f64::EPSILON;
+        Ok(sv.iter().filter(|&&s| s > tol).count())
+    }
+}
+
+/// One query's evaluation as a SIMD-dispatched operation (so the distance and kernel loops are
+/// compiled for the detected CPU too).
+struct CombineQuery<'a> {
+    basis: &'a Basis,
+    x: &'a [f64],
+    coeffs: &'a [f64],
+    out: &'a mut [f64],
+}
+
+impl WithSimd for CombineQuery<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+        let Self {
+            basis,
+            x,
+            coeffs,
+            out,
+        } = self;
+        let m = out.len();
+        let n = basis.n();
+        let mut buf = [0.0_f64; CHUNK];
+        for (block, centres) in basis.centres.chunks(CHUNK * basis.dim).enumerate() {
+            let len = centres.len() / basis.dim;
+            let w = &mut buf[..len];
+            basis.radial_into(x, centres, w);
+            let start = block * CHUNK * m;
+            combine_rows_with(simd, w, &coeffs[start..start + len * m], out, block > 0);
+        }
+        let q = basis.q();
+        if q > 0 {
+            let w = &mut buf[..q];
+            basis.poly_into(x, w);
+            combine_rows_with(simd, w, &coeffs[n * m..(n + q) * m], out, true);
+        }
+    }
+}

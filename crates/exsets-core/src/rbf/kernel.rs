@@ -1,0 +1,200 @@
+//! Radial kernels and polynomial tails.
+
+use super::error::RbfError;
+
+/// The radial basis function `f(r)` of an RBF network, `r = |x − x_i|`.
+///
+/// Kernels with a shape parameter scale the distance first, exactly as
+/// `scipy.interpolate.RBFInterpolator` does with its `epsilon`: the kernel is evaluated at `ε·r`.
+/// Linear, thin-plate and cubic kernels are scale invariant and have none (scipy's ε = 1).
+///
+/// # Sign convention
+///
+/// Inside the linear system each kernel enters with scipy's sign: `φ = −r` for
+/// [`Kernel::Linear`] and `φ = −sqrt(1 + (εr)²)` for [`Kernel::Multiquadric`], the others as
+/// written. Without smoothing the sign does not change the interpolant at all (the coefficients
+/// flip with it); with smoothing λ > 0 it is the sign for which `Φ + λI` is a penalty on the
+/// coefficients, so λ means exactly what scipy's `smoothing` means.
+///
+/// # Conditional positive definiteness
+///
+/// Linear and multiquadric kernels are conditionally positive definite of order 1: the system
+/// is guaranteed solvable with at least a [`Tail::Constant`]. Thin-plate and cubic kernels
+/// are of order 2 and need [`Tail::Affine`]. Gaussian and inverse multiquadric kernels are
+/// positive definite and need no tail. These are scipy's minimum degrees. Other combinations
+/// (such as the paper's linear kernel with no tail) usually work, and when the system is
+/// singular the pseudo-inverse still returns the minimum-norm answer.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
+pub enum Kernel {
+    /// `f(r) = r`, the paper's choice (Darrell 1998, after Beymer & Poggio) and the default.
+    #[default]
+    Linear,
+    /// `f(r) = r² ln r` (0 at r = 0).
+    ThinPlate,
+    /// `f(r) = r³`.
+    Cubic,
+    /// `f(r) = exp(−(εr)²)`.
+    Gaussian {
+        /// Shape parameter ε > 0.
+        epsilon: f64,
+    },
+    /// `f(r) = sqrt(1 + (εr)²)` (enters the system as its negative, see above).
+    Multiquadric {
+        /// Shape parameter ε > 0.
+        epsilon: f64,
+    },
+    /// `f(r) = 1 / sqrt(1 + (εr)²)`.
+    InverseMultiquadric {
+        /// Shape parameter ε > 0.
+        epsilon: f64,
+    },
+}
+
+impl Kernel {
+    /// The kernel's name, as scipy spells it.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Linear => "linear",
+            Self::ThinPlate => "thin_plate_spline",
+            Self::Cubic => "cubic",
+            Self::Gaussian { .. } => "gaussian",
+            Self::Multiquadric { .. } => "multiquadric",
+            Self::InverseMultiquadric { .. } => "inverse_multiquadric",
+        }
+    }
+
+    /// The shape parameter ε, if the kernel has one.
+    #[must_use]
+    pub fn epsilon(self) -> Option<f64> {
+        match self {
+            Self::Linear | Self::ThinPlate | Self::Cubic => None,
+            Self::Gaussian { epsilon }
+            | Self::Multiquadric { epsilon }
+            | Self::InverseMultiquadric { epsilon } => Some(epsilon),
+        }
+    }
+
+    /// The smallest tail for which scipy considers this kernel well posed (see the type docs).
+    #[must_use]
+    pub fn minimum_tail(self) -> Tail {
+        match self {
+            Self::Gaussian { .. } | Self::InverseMultiquadric { .. } => Tail::None,
+            Self::Linear | Self::Multiquadric { .. } => Tail::Constant,
+            Self::ThinPlate | Self::Cubic => Tail::Affine,
+        }
+    }
+
+    /// Checks the shape parameter.
+    pub(crate) fn check(self) -> Result<(), RbfError> {
+        match self.epsilon() {
+            Some(e) if !(e.is_finite() && e > 0.0) => Err(RbfError::InvalidShape {
+                kernel: self.name(),
+                value: e,
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    /// The signed kernel `φ` (see the sign convention) as a function of the squared distance.
+    #[inline(always)]
+    pub(crate) fn phi_sq(self, r2: f64) -> f64 {
+        match self {
+            Self::Linear => -r2.sqrt(),
+            Self::ThinPlate => {
+                if r2 > 0.0 {
+                    0.5 * r2 * r2.ln()
+                } else {
+                    0.0
+                }
+            }
+            Self::Cubic => r2 * r2.sqrt(),
+            Self::Gaussian { epsilon } => (-(epsilon * epsilon) * r2).exp(),
+            Self::Multiquadric { epsilon } => -(1.0 + epsilon * epsilon * r2).sqrt(),
+            Self::InverseMultiquadric { epsilon } => 1.0 / (1.0 + epsilon * epsilon * r2).sqrt(),
+        }
+    }
+}
+
+/// The polynomial tail added to the radial part: `ŷ(x) = Σ c_i f(|x − x_i|) + p(x)`, with the
+/// side conditions `Σ c_i q(x_i) = 0` for every polynomial `q` of the tail's degree.
+///
+/// A tail makes the interpolant reproduce polynomials of its degree exactly, and makes the
+/// cardinal weights sum to 1 (constant) or reproduce affine functions (affine).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum Tail {
+    /// No polynomial (the paper's plain `C = D R⁺`; scipy's `degree = -1`).
+    #[default]
+    None,
+    /// A constant (scipy's `degree = 0`).
+    Constant,
+    /// A constant and a linear term per parameter dimension (scipy's `degree = 1`). Needs at
+    /// least `d + 1` centres that are not all in one hyperplane.
+    Affine,
+}
+
+impl Tail {
+    /// Number of polynomial terms in dimension `dim`.
+    #[must_use]
+    pub fn terms(self, dim: usize) -> usize {
+        match self {
+            Self::None => 0,
+            Self::Constant => 1,
+            Self::Affine => 1 + dim,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phi_matches_scipy_definitions() {
+        let r: f64 = 0.7;
+        let e = 1.3;
+        let close = |a: f64, b: f64| assert!((a - b).abs() <= 1e-15 * b.abs().max(1.0), "{a} {b}");
+        close(Kernel::Linear.phi_sq(r * r), -r);
+        close(Kernel::ThinPlate.phi_sq(r * r), r * r * r.ln());
+        close(Kernel::Cubic.phi_sq(r * r), r * r * r);
+        close(
+            Kernel::Gaussian { epsilon: e }.phi_sq(r * r),
+            (-(e * r).powi(2)).exp(),
+        );
+        close(
+            Kernel::Multiquadric { epsilon: e }.phi_sq(r * r),
+            -(1.0 + (e * r).powi(2)).sqrt(),
+        );
+        close(
+            Kernel::InverseMultiquadric { epsilon: e }.phi_sq(r * r),
+            1.0 / (1.0 + (e * r).powi(2)).sqrt(),
+        );
+        assert_eq!(Kernel::ThinPlate.phi_sq(0.0), 0.0);
+    }
+
+    #[test]
+    fn shape_parameter_is_checked() {
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let err = Kernel::Gaussian { epsilon: bad }.check().unwrap_err();
+            assert!(matches!(
+                err,
+                RbfError::InvalidShape {
+                    kernel: "gaussian",
+                    ..
+                }
+            ));
+        }
+        assert!(Kernel::Multiquadric { epsilon: 2.0 }.check().is_ok());
+        assert!(Kernel::Linear.check().is_ok());
+    }
+
+    #[test]
+    fn tail_terms() {
+        assert_eq!(Tail::None.terms(3), 0);
+        assert_eq!(Tail::Constant.terms(3), 1);
+        assert_eq!(Tail::Affine.terms(3), 4);
+        assert_eq!(Kernel::ThinPlate.minimum_tail(), Tail::Affine);
+    }
+}

@@ -1,0 +1,203 @@
+//! Fitting parameters: unchecked builder and its validated form.
+
+use super::error::RbfError;
+use super::kernel::{Kernel, Tail};
+
+/// How the linear system is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum SolveMethod {
+    /// LU with partial pivoting when the system is well conditioned (condition estimate below
+    /// `0.1 / tolerance`, where the pseudo-inverse would discard nothing), the pseudo-inverse
+    /// otherwise. The default.
+    #[default]
+    Auto,
+    /// Always the pseudo-inverse (symmetric eigendecomposition), the paper's `C = D R⁺`.
+    PseudoInverse,
+}
+
+/// The solver a fit actually used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Solver {
+    /// LU with partial pivoting (the fast path).
+    Lu,
+    /// Pseudo-inverse: eigenvalues below `tolerance · max |λ|` in magnitude are discarded.
+    PseudoInverse,
+}
+
+/// Unchecked RBF parameters; [`RbfParams::check`] turns them into [`ValidRbfParams`].
+///
+/// The default is the paper's network: [`Kernel::Linear`], no tail, no smoothing.
+///
+/// ```
+/// use exsets_core::{Kernel, RbfParams, Tail};
+/// let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+/// assert!(params.check().is_ok());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RbfParams {
+    kernel: Kernel,
+    tail: Tail,
+    smoothing: f64,
+    tolerance: f64,
+    method: SolveMethod,
+}
+
+/// Default relative tolerance of the pseudo-inverse.
+const DEFAULT_TOLERANCE: f64 = 1e-12;
+
+impl Default for RbfParams {
+    fn default() -> Self {
+        Self::new(Kernel::Linear)
+    }
+}
+
+impl RbfParams {
+    /// Parameters for `kernel`, with no tail, no smoothing and the default solver.
+    #[must_use]
+    pub fn new(kernel: Kernel) -> Self {
+        Self {
+            kernel,
+            tail: Tail::None,
+            smoothing: 0.0,
+            tolerance: DEFAULT_TOLERANCE,
+            method: SolveMethod::Auto,
+        }
+    }
+
+    /// Sets the polynomial tail.
+    #[must_use]
+    pub fn with_tail(mut self, tail: Tail) -> Self {
+        self.tail = tail;
+        self
+    }
+
+    /// Sets the smoothing λ ≥ 0 added to the kernel matrix's diagonal (scipy's `smoothing`);
+    /// 0 interpolates exactly.
+    #[must_use]
+    pub fn with_smoothing(mut self, smoothing: f64) -> Self {
+        self.smoothing = smoothing;
+        self
+    }
+
+    /// Sets the pseudo-inverse's relative tolerance in (0, 1) (default `1e-12`).
+    #[must_use]
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// Sets the solve method.
+    #[must_use]
+    pub fn with_method(mut self, method: SolveMethod) -> Self {
+        self.method = method;
+        self
+    }
+
+    /// Checks the parameters.
+    ///
+    /// # Errors
+    ///
+    /// [`RbfError::InvalidShape`] for a shape parameter that is not positive and finite,
+    /// [`RbfError::InvalidSmoothing`] for a negative or non-finite smoothing,
+    /// [`RbfError::InvalidTolerance`] for a tolerance outside (0, 1).
+    pub fn check(&self) -> Result<ValidRbfParams, RbfError> {
+        self.kernel.check()?;
+        if !(self.smoothing.is_finite() && self.smoothing >= 0.0) {
+            return Err(RbfError::InvalidSmoothing {
+                value: self.smoothing,
+            });
+        }
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(RbfError::InvalidTolerance {
+                value: self.tolerance,
+            });
+        }
+        Ok(ValidRbfParams(*self))
+    }
+}
+
+/// Checked RBF parameters; made by [`RbfParams::check`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValidRbfParams(RbfParams);
+
+impl ValidRbfParams {
+    /// The kernel.
+    #[must_use]
+    pub fn kernel(&self) -> Kernel {
+        self.0.kernel
+    }
+
+    /// The polynomial tail.
+    #[must_use]
+    pub fn tail(&self) -> Tail {
+        self.0.tail
+    }
+
+    /// The smoothing λ.
+    #[must_use]
+    pub fn smoothing(&self) -> f64 {
+        self.0.smoothing
+    }
+
+    /// The pseudo-inverse's relative tolerance.
+    #[must_use]
+    pub fn tolerance(&self) -> f64 {
+        self.0.tolerance
+    }
+
+    /// The solve method.
+    #[must_use]
+    pub fn method(&self) -> SolveMethod {
+        self.0.method
+    }
+}
+
+impl From<ValidRbfParams> for RbfParams {
+    fn from(valid: ValidRbfParams) -> Self {
+        valid.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_the_papers_network() {
+        let p = RbfParams::default().check().unwrap();
+        assert_eq!(p.kernel(), Kernel::Linear);
+        assert_eq!(p.tail(), Tail::None);
+        assert_eq!(p.smoothing(), 0.0);
+        assert_eq!(p.method(), SolveMethod::Auto);
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        let p = RbfParams::default().with_smoothing(-1.0);
+        assert_eq!(p.check(), Err(RbfError::InvalidSmoothing { value: -1.0 }));
+        let p = RbfParams::default().with_tolerance(0.0);
+        assert_eq!(p.check(), Err(RbfError::InvalidTolerance { value: 0.0 }));
+        let p = RbfParams::default().with_tolerance(f64::NAN);
+        assert!(matches!(p.check(), Err(RbfError::InvalidTolerance { .. })));
+        let p = RbfParams::new(Kernel::InverseMultiquadric { epsilon: -2.0 });
+        assert!(matches!(p.check(), Err(RbfError::InvalidShape { value, .. }) if value == -2.0));
+    }
+
+    #[test]
+    fn builder_sets_fields() {
+        let p = RbfParams::new(Kernel::Cubic)
+            .with_tail(Tail::Affine)
+            .with_smoothing(0.5)
+            .with_tolerance(1e-9)
+            .with_method(SolveMethod::PseudoInverse)
+            .check()
+            .unwrap();
+        assert_eq!(p.tail(), Tail::Affine);
+        assert_eq!(p.smoothing(), 0.5);
+        assert_eq!(p.tolerance(), 1e-9);
+        assert_eq!(p.method(), SolveMethod::PseudoInverse);
+        assert_eq!(RbfParams::from(p).check(), Ok(p));
+    }
+}

@@ -1,0 +1,447 @@
+//! The augmented system `[[Φ + λI, P], [Pᵀ, 0]] [C; A] = [D; 0]`: LU fast path with a condition
+//! estimate, pseudo-inverse fallback.
+
+use faer::linalg::solvers::Solve;
+use faer::{Mat, MatMut, MatRef, Par, Side};
+
+use super::basis::Basis;
+use super::error::RbfError;
+use super::params::{SolveMethod, Solver, ValidRbfParams};
+use super::simd::combine_rows;
+
+/// Systems up to this size use the allocation-light, single-threaded LU below; larger ones
+/// faer's blocked, parallel LU.
+const SMALL: usize = 160;
+
+/// A factorisation of the system matrix, kept for solves against new right-hand sides.
+#[derive(Debug, Clone)]
+pub(crate) enum Factor {
+    /// Packed row-major LU (unit-lower L below the diagonal, U on and above) with row order
+    /// `perm` (row `i` of `LU` is row `perm[i]` of the matrix).
+    SmallLu { lu: Vec<f64>, perm: Vec<usize> },
+    /// faer's LU with partial pivoting.
+    Lu(faer::linalg::solvers::PartialPivLu<f64>),
+    /// Row-major symmetric pseudo-inverse.
+    Pinv { inv: Vec<f64> },
+}
+
+/// A solved system.
+#[derive(Debug, Clone)]
+pub(crate) struct Solution {
+    /// Row-major `(n + q) × m` coefficients.
+    pub(crate) coeffs: Vec<f64>,
+    pub(crate) factor: Factor,
+    pub(crate) solver: Solver,
+    pub(crate) condition: f64,
+}
+
+/// The row-major system matrix.
+fn system_matrix(basis: &Basis, smoothing: f64) -> Vec<f64> {
+    let (n, q, size) = (basis.n(), basis.q(), basis.size());
+    let kernel = basis.kernel();
+    let mut a = vec![0.0; size * size];
+    let mut poly = vec![0.0; q];
+    for i in 0..n {
+        let xi = basis.centre(i);
+        for j in 0..i {
+            let xj = basis.centre(j);
+            let r2: f64 = xi.iter().zip(xj).map(|(a, b)| (a - b) * (a - b)).sum();
+            let v = kernel.phi_sq(r2);
+            a[i * size + j] = v;
+            a[j * size + i] = v;
+        }
+        a[i * size + i] = kernel.phi_sq(0.0) + smoothing;
+        basis.poly_into(xi, &mut poly);
+        for (k, &p) in poly.iter().enumerate() {
+            a[i * size + n + k] = p;
+            a[(n + k) * size + i] = p;
+        }
+    }
+    a
+}
+
+/// Largest absolute row sum (= column sum: the matrix is symmetric).
+fn norm1(a: &[f64], size: usize) -> f64 {
+    a.chunks_exact(size)
+        .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// Solves the system for right-hand side `rhs` (row-major `(n + q) × m`, tail rows zero).
+pub(crate) fn solve(
+    basis: &Basis,
+    params: &ValidRbfParams,
+    rhs: Vec<f64>,
+    m: usize,
+) -> Result<Solution, RbfError> {
+    let size = basis.size();
+    let a = system_matrix(basis, params.smoothing());
+    if params.method() == SolveMethod::Auto {
+        let max_condition = 0.1 / params.tolerance();
+        let norm = norm1(&a, size);
+        let lu = if size <= SMALL {
+            small_lu(a.clone(), size)
+        } else {
+            faer_lu(&a, size)
+        };
+        if let Some(factor) = lu {
+            let condition = norm * inverse_norm1_estimate(&factor, size);
+            if condition.is_finite() && condition <= max_condition {
+                let mut coeffs = rhs.clone();
+                factor.solve_rows(&mut coeffs, size, m);
+                if coeffs.iter().all(|v| v.is_finite()) {
+                    return Ok(Solution {
+                        coeffs,
+                        factor,
+                        solver: Solver::Lu,
+                        condition,
+                    });
+                }
+            }
+        }
+    }
+    pseudo_inverse(&a, size, params.tolerance(), &rhs, m)
+}
+
+/// In-place LU with partial pivoting; `None` on a zero or non-finite pivot.
+fn small_lu(mut a: Vec<f64>, size: usize) -> Option<Factor> {
+    let mut perm: Vec<usize> = (0..size).collect();
+    for k in 0..size {
+        let mut p = k;
+        let mut best = a[k * size + k].abs();
+        for i in k + 1..size {
+            let v = a[i * size + k].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if !(best > 0.0 && best.is_finite()) {
+            return None;
+        }
+        if p != k {
+            for j in 0..size {
+                a.swap(k * size + j, p * size + j);
+            }
+            perm.swap(k, p);
+        }
+        let (top, bottom) = a.split_at_mut((k + 1) * size);
+        let row_k = &top[k * size..];
+        let pivot = row_k[k];
+        for row in bottom.chunks_exact_mut(size) {
+            let l = row[k] / pivot;
+            row[k] = l;
+            if l != 0.0 {
+                for (x, &u) in row[k + 1..].iter_mut().zip(&row_k[k + 1..]) {
+                    *x -= l * u;
+                }
+            }
+        }
+    }
+    Some(Factor::SmallLu { lu: a, perm })
+}
+
+/// faer's LU; `None` when U has a zero or non-finite diagonal entry.
+fn faer_lu(a: &[f64], size: usize) -> Option<Factor> {
+    let mat = MatRef::from_row_major_slice(a, size, size);
+    let lu = mat.partial_piv_lu();
+    let u = lu.U();
+    if (0..size).any(|i| {
+        let d = u[(i, i)];
+        !(d != 0.0 && d.is_finite())
+    }) {
+        return None;
+    }
+    Some(Factor::Lu(lu))
+}
+
+impl Factor {
+    /// Solves `A X = B` in place, `B` row-major `size × m`.
+    pub(crate) fn solve_rows(&self, b: &mut [f64], size: usize, m: usize) {
+        match self {
+            Self::SmallLu { lu, perm } => {
+                let mut x = vec![0.0; size * m];
+                for (row, &p) in x.chunks_exact_mut(m).zip(perm) {
+                    row.copy_from_slice(&b[p * m..(p + 1) * m]);
+                }
+                let mut w = Vec::with_capacity(size);
+                for i in 1..size {
+                    w.clear();
+                    w.extend(lu[i * size..i * size + i].iter().map(|v| -v));
+                    let (done, rest) = x.split_at_mut(i * m);
+                    combine_rows(&w, done, &mut rest[..m], true);
+                }
+                for i in (0..size).rev() {
+                    w.clear();
+                    w.extend(lu[i * size + i + 1..(i + 1) * size].iter().map(|v| -v));
+                    let (head, tail) = x.split_at_mut((i + 1) * m);
+                    let row = &mut head[i * m..];
+                    combine_rows(&w, tail, row, true);
+                    let d = lu[i * size + i];
+                    for v in row.iter_mut() {
+                        *v /= d;
+                    }
+                }
+                b.copy_from_slice(&x);
+            }
+            Self::Lu(lu) => {
+                let mut x = Mat::from_fn(size, m, |i, j| b[i * m + j]);
+                lu.solve_in_place(x.as_mut());
+                for i in 0..size {
+                    for j in 0..m {
+                        b[i * m + j] = x[(i, j)];
+                    }
+                }
+            }
+            Self::Pinv { inv } => {
+                let x = b.to_vec();
+                matmul_rows(inv, &x, b, size, size, m);
+            }
+        }
+    }
+
+    /// Solves `A x = b` for one vector in place.
+    pub(crate) fn solve_vec(&self, b: &mut [f64]) {
+        let size = b.len();
+        match self {
+            Self::SmallLu { lu, perm } => {
+                let mut x: Vec<f64> = perm.iter().map(|&p| b[p]).collect();
+                for i in 0..size {
+                    let s: f64 = lu[i * size..i * size + i]
+                        .iter()
+                        .zip(&x[..i])
+                        .map(|(l, v)| l * v)
+                        .sum();
+                    x[i] -= s;
+                }
+                for i in (0..size).rev() {
+                    let s: f64 = lu[i * size + i + 1..(i + 1) * size]
+                        .iter()
+                        .zip(&x[i + 1..])
+                        .map(|(u, v)| u * v)
+                        .sum();
+                    x[i] = (x[i] - s) / lu[i * size + i];
+                }
+                b.copy_from_slice(&x);
+            }
+            Self::Lu(_) | Self::Pinv { .. } => self.solve_rows(b, size, 1),
+        }
+    }
+}
+
+/// `out = a · b`, all row-major: `a` is `r × k`, `b` is `k × c`.
+fn matmul_rows(a: &[f64], b: &[f64], out: &mut [f64], r: usize, k: usize, c: usize) {
+    let par = if r * k * c > 1 << 22 {
+        Par::rayon(0)
+    } else {
+        Par::Seq
+    };
+    faer::linalg::matmul::matmul(
+        MatMut::from_row_major_slice_mut(out, r, c),
+        faer::Accum::Replace,
+        MatRef::from_row_major_slice(a, r, k),
+        MatRef::from_row_major_slice(b, k, c),
+        1.0,
+        par,
+    );
+}
+
+/// Hager–Higham estimate of `‖A⁻¹‖₁` (LAPACK's `dlacon`, using `A = Aᵀ`); infinite when a
+/// solve produces non-finite numbers.
+fn inverse_norm1_estimate(factor: &Factor, size: usize) -> f64 {
+    let norm = |v: &[f64]| v.iter().map(|x| x.abs()).sum::<f64>();
+    let mut x = vec![1.0 / size as f64; size];
+    factor.solve_vec(&mut x);
+    let mut est = norm(&x);
+    if size == 1 || !est.is_finite() {
+        return if est.is_finite() { est } else { f64::INFINITY };
+    }
+    let mut sign: Vec<f64> = x
+        .iter()
+        .map(|v| if *v >= 0.0 { 1.0 } else { -1.0 })
+        .collect();
+    let mut z = sign.clone();
+    factor.solve_vec(&mut z);
+    let mut j = argmax_abs(&z);
+    for _ in 0..4 {
+        let mut e = vec![0.0; size];
+        e[j] = 1.0;
+        factor.solve_vec(&mut e);
+        let new = norm(&e);
+        if !new.is_finite() {
+            return f64::INFINITY;
+        }
+        if new <= est {
+            break;
+        }
+        est = new;
+        let new_sign: Vec<f64> = e
+            .iter()
+            .map(|v| if *v >= 0.0 { 1.0 } else { -1.0 })
+            .collect();
+        if new_sign == sign {
+            break;
+        }
+        sign = new_sign;
+        z.copy_from_slice(&sign);
+        factor.solve_vec(&mut z);
+        let jn = argmax_abs(&z);
+        if z[jn].abs() <= z[j].abs() || jn == j {
+            break;
+        }
+        j = jn;
+    }
+    // Higham's alternating test vector guards against the rare underestimate.
+    let mut alt: Vec<f64> = (0..size)
+        .map(|i| {
+            let s = if i % 2 == 0 { 1.0 } else { -1.0 };
+            s * (1.0 + i as f64 / (size - 1) as f64)
+        })
+        .collect();
+    factor.solve_vec(&mut alt);
+    let alt = 2.0 * norm(&alt) / (3.0 * size as f64);
+    if alt.is_finite() {
+        est.max(alt)
+    } else {
+        f64::INFINITY
+    }
+}
+
+fn argmax_abs(v: &[f64]) -> usize {
+    let mut best = 0;
+    for (i, x) in v.iter().enumerate() {
+        if x.abs() > v[best].abs() {
+            best = i;
+        }
+    }
+    best
+}
+
+/// The pseudo-inverse path: eigendecomposition of the symmetric system, eigenvalues below
+/// `tolerance · max |λ|` discarded.
+fn pseudo_inverse(
+    a: &[f64],
+    size: usize,
+    tolerance: f64,
+    rhs: &[f64],
+    m: usize,
+) -> Result<Solution, RbfError> {
+    let mat = MatRef::from_row_major_slice(a, size, size);
+    let evd = mat
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|_| RbfError::SolveFailed {
+            reason: "the symmetric eigendecomposition did not converge",
+        })?;
+    let u = evd.U();
+    let s = evd.S().column_vector();
+    let lmax = (0..size).map(|i| s[i].abs()).fold(0.0, f64::max);
+    let lmin = (0..size).map(|i| s[i].abs()).fold(f64::INFINITY, f64::min);
+    if !lmax.is_finite() {
+        return Err(RbfError::SolveFailed {
+            reason: "the system matrix is not finite",
+        });
+    }
+    let cut = tolerance * lmax;
+    // inv = (U · diag(1/λ)) · Uᵀ over the kept eigenvalues.
+    let scaled = Mat::from_fn(size, size, |i, k| {
+        let l = s[k];
+        if l.abs() > cut { u[(i, k)] / l } else { 0.0 }
+    });
+    let mut inv = vec![0.0; size * size];
+    let par = if size > SMALL {
+        Par::rayon(0)
+    } else {
+        Par::Seq
+    };
+    faer::linalg::matmul::matmul(
+        MatMut::from_row_major_slice_mut(&mut inv, size, size),
+        faer::Accum::Replace,
+        scaled.as_ref(),
+        u.transpose(),
+        1.0,
+        par,
+    );
+    let mut coeffs = vec![0.0; size * m];
+    matmul_rows(&inv, rhs, &mut coeffs, size, size, m);
+    let condition = if lmin > 0.0 {
+        lmax / lmin
+    } else {
+        f64::INFINITY
+    };
+    Ok(Solution {
+        coeffs,
+        factor: Factor::Pinv { inv },
+        solver: Solver::PseudoInverse,
+        condition,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A well-conditioned symmetric test matrix.
+    fn matrix(size: usize) -> Vec<f64> {
+        let mut a = vec![0.0; size * size];
+        for i in 0..size {
+            for j in 0..size {
+                a[i * size + j] =
+                    1.0 / (1.0 + (i as f64 - j as f64).abs()) + if i == j { 2.0 } else { 0.0 };
+            }
+        }
+        a
+    }
+
+    #[test]
+    fn small_and_faer_lu_solve_alike() {
+        let size = 12;
+        let a = matrix(size);
+        let b: Vec<f64> = (0..size * 3).map(|i| (i as f64).sin()).collect();
+        let small = small_lu(a.clone(), size).unwrap();
+        let big = faer_lu(&a, size).unwrap();
+        let (mut x1, mut x2) = (b.clone(), b.clone());
+        small.solve_rows(&mut x1, size, 3);
+        big.solve_rows(&mut x2, size, 3);
+        for (p, q) in x1.iter().zip(&x2) {
+            assert!((p - q).abs() < 1e-12);
+        }
+        // A x = b.
+        for i in 0..size {
+            for j in 0..3 {
+                let ax: f64 = (0..size).map(|k| a[i * size + k] * x1[k * 3 + j]).sum();
+                assert!((ax - b[i * 3 + j]).abs() < 1e-12);
+            }
+        }
+        let mut v: Vec<f64> = (0..size).map(|i| i as f64).collect();
+        let mut w = v.clone();
+        small.solve_vec(&mut v);
+        big.solve_vec(&mut w);
+        assert!(v.iter().zip(&w).all(|(p, q)| (p - q).abs() < 1e-12));
+    }
+
+    #[test]
+    fn condition_estimate_brackets_the_true_one_norm_condition() {
+        let size = 10;
+        let a = matrix(size);
+        let factor = small_lu(a.clone(), size).unwrap();
+        // Exact ‖A⁻¹‖₁ from the explicit inverse.
+        let mut inv = vec![0.0; size * size];
+        for i in 0..size {
+            inv[i * size + i] = 1.0;
+        }
+        factor.solve_rows(&mut inv, size, size);
+        let exact = norm1(&inv, size);
+        let est = inverse_norm1_estimate(&factor, size);
+        assert!(
+            est <= exact * (1.0 + 1e-12) && est >= exact / 3.0,
+            "{est} vs {exact}"
+        );
+    }
+
+    #[test]
+    fn singular_matrix_has_no_lu() {
+        let a = vec![1.0, 2.0, 2.0, 4.0];
+        assert!(small_lu(a.clone(), 2).is_none());
+        assert!(faer_lu(&a, 2).is_none());
+    }
+}
