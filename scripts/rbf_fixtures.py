@@ -23,10 +23,25 @@ KERNELS = [
     ("linear", None, [-1, 0, 1]),
     ("thin_plate_spline", None, [1]),
     ("cubic", None, [1]),
-    ("multiquadric", 1.7, [0, 1]),
-    ("gaussian", 2.5, [-1, 0, 1]),
-    ("inverse_multiquadric", 1.3, [-1, 0, 1]),
+    ("multiquadric", 3.0, [0, 1]),
+    ("gaussian", 3.0, [-1, 0, 1]),
+    ("inverse_multiquadric", 3.0, [-1, 0, 1]),
 ]
+
+# Data are redrawn until the system's 1-norm condition is below this, so that two different
+# backward-stable solvers (scipy's LAPACK LU, ours) must agree to far better than 1e-9.
+MAX_CONDITION = 1e6
+
+
+def condition(centres, kernel, epsilon, degree, smoothing):
+    from scipy.interpolate._rbfinterp_np import _build_system, _monomial_powers
+
+    n, dim = centres.shape
+    powers = _monomial_powers(dim, degree, np)
+    lhs, _, _, _ = _build_system(
+        centres, np.zeros((n, 1)), np.full(n, smoothing), kernel, float(epsilon), powers, np
+    )
+    return float(np.linalg.cond(lhs, 1))
 
 
 def main() -> None:
@@ -40,7 +55,12 @@ def main() -> None:
                         continue
                     n = int(rng.integers(8, 14))
                     width = int(rng.integers(1, 4))
-                    centres = rng.uniform(-1.0, 1.0, size=(n, dim))
+                    eps = 1.0 if epsilon is None else epsilon
+                    while True:
+                        centres = rng.uniform(-1.0, 1.0, size=(n, dim))
+                        cond = condition(centres, kernel, eps, degree, smoothing)
+                        if cond < MAX_CONDITION:
+                            break
                     values = rng.normal(size=(n, width))
                     queries = rng.uniform(-1.2, 1.2, size=(5, dim))
                     with warnings.catch_warnings():
@@ -49,7 +69,7 @@ def main() -> None:
                             centres,
                             values,
                             kernel=kernel,
-                            epsilon=1.0 if epsilon is None else epsilon,
+                            epsilon=eps,
                             degree=degree,
                             smoothing=smoothing,
                         )
@@ -60,6 +80,7 @@ def main() -> None:
                             "epsilon": epsilon,
                             "degree": degree,
                             "smoothing": smoothing,
+                            "condition_1norm": cond,
                             "centres": centres.tolist(),
                             "values": values.tolist(),
                             "queries": queries.tolist(),

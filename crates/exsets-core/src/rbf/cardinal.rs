@@ -127,13 +127,19 @@ mod tests {
             .map(|c| vec![c[0].sin(), c[1] * c[0], 3.0])
             .collect();
         let params =
-            RbfParams::new(Kernel::Multiquadric { epsilon: 1.5 }).with_tail(Tail::Constant);
+            RbfParams::new(Kernel::Multiquadric { epsilon: 6.0 }).with_tail(Tail::Constant);
         let card = CardinalRbf::fit(&params, &centres).unwrap();
         let rbf = Rbf::fit(&params, &centres, &values).unwrap();
         let x = [0.52, 0.13];
         let mut b = vec![0.0; 30];
         card.weights_into(&x, &mut b).unwrap();
-        assert!((b.iter().sum::<f64>() - 1.0).abs() < 1e-10);
+        let sum: f64 = b.iter().sum();
+        assert!(
+            (sum - 1.0).abs() < 1e-10,
+            "sum {sum}, solver {:?} cond {:e}",
+            card.solver(),
+            card.condition_estimate()
+        );
         let y = rbf.eval(&x).unwrap();
         for j in 0..3 {
             let blended: f64 = b.iter().zip(&values).map(|(w, v)| w * v[j]).sum();
