@@ -28,8 +28,11 @@ impl SplitMix {
     }
 }
 
-/// Centres, values and queries of one problem (seeded by its size).
-fn problem(n: usize, m: usize, queries: usize) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+/// Centres, values and queries of one problem.
+type Problem = (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>);
+
+/// One problem, seeded by its size.
+fn problem(n: usize, m: usize, queries: usize) -> Problem {
     let mut rng = SplitMix(n as u64 * 1_000_003 + m as u64);
     let centres = rng.matrix(n, 2);
     let values = rng.matrix(n, m);
@@ -47,36 +50,51 @@ fn benches(c: &mut Criterion) {
 
     let (centres, values, _) = problem(1000, 128, 0);
     c.bench_function("a_fit_n1000_m128", |b| {
-        b.iter(|| Rbf::fit(&p, black_box(&centres), black_box(&values)).unwrap());
+        b.iter(|| {
+            Rbf::fit(&p, black_box(&centres), black_box(&values))
+                .expect("benchmark problem is well posed")
+        });
     });
 
     let (centres, values, queries) = problem(1000, 128, 1000);
-    let rbf = Rbf::fit(&p, &centres, &values).unwrap();
+    let rbf = Rbf::fit(&p, &centres, &values).expect("benchmark problem is well posed");
     eprintln!(
         "n=1000: solver {:?}, condition estimate {:.3e}",
         rbf.solver(),
         rbf.condition_estimate()
     );
     c.bench_function("b_eval_batch_1000q_n1000_m128", |b| {
-        b.iter(|| rbf.eval_batch(black_box(&queries)).unwrap());
+        b.iter(|| {
+            rbf.eval_batch(black_box(&queries))
+                .expect("benchmark problem is well posed")
+        });
     });
 
     let (centres, values, queries) = problem(33, 128, 1);
-    let rbf = Rbf::fit(&p, &centres, &values).unwrap();
+    let rbf = Rbf::fit(&p, &centres, &values).expect("benchmark problem is well posed");
     let mut out = vec![0.0; 128];
     c.bench_function("c_eval_one_n33_m128", |b| {
-        b.iter(|| rbf.eval_into(black_box(&queries[0]), &mut out).unwrap());
+        b.iter(|| {
+            rbf.eval_into(black_box(&queries[0]), &mut out)
+                .expect("benchmark problem is well posed")
+        });
     });
-    let card = CardinalRbf::fit(&p, &centres).unwrap();
+    let card = CardinalRbf::fit(&p, &centres).expect("benchmark problem is well posed");
     let mut w = vec![0.0; 33];
     c.bench_function("c2_cardinal_weights_n33", |b| {
-        b.iter(|| card.weights_into(black_box(&queries[0]), &mut w).unwrap());
+        b.iter(|| {
+            card.weights_into(black_box(&queries[0]), &mut w)
+                .expect("benchmark problem is well posed")
+        });
     });
 
     for n in [4, 20, 60] {
         let (centres, values, _) = problem(n, 128, 0);
         c.bench_function(&format!("d_fit_small_n{n}_m128"), |b| {
-            b.iter(|| Rbf::fit(&p, black_box(&centres), black_box(&values)).unwrap());
+            b.iter(|| {
+                Rbf::fit(&p, black_box(&centres), black_box(&values))
+                    .expect("benchmark problem is well posed")
+            });
         });
     }
 }
