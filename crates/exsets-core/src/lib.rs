@@ -11,5 +11,7 @@
 //! on disk beyond its own model format.
 
 mod example;
+mod hull;
 
 pub use example::{DataError, Example, ExampleSeq};
+pub use hull::{Hull, HullError, Region, SupportRegion, Tolerance};

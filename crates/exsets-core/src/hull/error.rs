@@ -1,0 +1,103 @@
+//! Errors of the hull and region constructors and of their checked queries.
+
+/// Errors in caller-supplied points, tolerances or queries of [`Hull`](super::Hull),
+/// [`SupportRegion`](super::SupportRegion) and [`Region`](super::Region).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum HullError {
+    /// The point set holds no point.
+    #[error("a hull needs at least one point, got none")]
+    Empty,
+    /// The first point has no component (the dimension must be at least 1).
+    #[error("point 0 is empty: the dimension must be at least 1")]
+    ZeroDimension,
+    /// A point's length differs from the first point's.
+    #[error("point {index}: has dimension {found}, expected {expected} (as point 0)")]
+    DimensionMismatch {
+        /// Index of the point at fault.
+        index: usize,
+        /// Dimension of point 0.
+        expected: usize,
+        /// Dimension found.
+        found: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    #[error("point {index}: component {component} is not finite ({value})")]
+    NonFinite {
+        /// Index of the point at fault.
+        index: usize,
+        /// Component index inside the point.
+        component: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A coordinate is too large in magnitude for the Delaunay triangulation
+    /// (above `spade::MAX_ALLOWED_VALUE`, about 3.2e60).
+    #[error("point {index}: component {component} is out of the triangulation's range ({value})")]
+    CoordinateOutOfRange {
+        /// Index of the point at fault.
+        index: usize,
+        /// Component index inside the point.
+        component: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// The tolerance is not a positive finite number.
+    #[error("tolerance must be positive and finite, got {value}")]
+    InvalidTolerance {
+        /// The offending value.
+        value: f64,
+    },
+    /// The support region's `max_edge` is not a positive finite number.
+    #[error("max_edge must be positive and finite, got {value}")]
+    InvalidMaxEdge {
+        /// The offending value.
+        value: f64,
+    },
+    /// A query's length differs from the region's dimension.
+    #[error("query has dimension {found}, expected {expected}")]
+    QueryDimension {
+        /// The region's dimension.
+        expected: usize,
+        /// The query's length.
+        found: usize,
+    },
+    /// A query component is NaN or infinite.
+    #[error("query component {component} is not finite ({value})")]
+    QueryNonFinite {
+        /// Component index inside the query.
+        component: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// An output buffer's length differs from the region's dimension.
+    #[error("output buffer has length {found}, expected {expected}")]
+    OutputDimension {
+        /// The region's dimension.
+        expected: usize,
+        /// The buffer's length.
+        found: usize,
+    },
+}
+
+/// Checks a query (and optionally an output buffer) against a region of dimension `dim`.
+pub(crate) fn check_query(dim: usize, q: &[f64], out: Option<&[f64]>) -> Result<(), HullError> {
+    if q.len() != dim {
+        return Err(HullError::QueryDimension {
+            expected: dim,
+            found: q.len(),
+        });
+    }
+    if let Some((component, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(HullError::QueryNonFinite { component, value });
+    }
+    if let Some(out) = out
+        && out.len() != dim
+    {
+        return Err(HullError::OutputDimension {
+            expected: dim,
+            found: out.len(),
+        });
+    }
+    Ok(())
+}

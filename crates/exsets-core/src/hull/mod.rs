@@ -1,0 +1,33 @@
+//! Parameter-space hulls and valid regions.
+//!
+//! Example sets are judged by the examples on their convex hull in parameter space (the
+//! paper's `H_x(s)`), and at query time a set is chosen when its *valid region* contains the
+//! query, else the query is clamped to the nearest point of a valid region (§3–§4).
+//!
+//! * [`Hull`] — the convex hull of a point set in any dimension: vertices / interior members,
+//!   containment, nearest point; exact and allocation-free in 2-D.
+//! * [`SupportRegion`] — a valid region that follows the examples: in 2-D, the union of the
+//!   members' short Delaunay triangles, short edges and the members themselves.
+//! * [`Region`] — either of the two behind one API, so set learning and selection treat both
+//!   alike.
+//!
+//! Tolerances are absolute lengths resolved from a [`Tolerance`] (default `1e-9 ×` the
+//! bounding-box diagonal); errors are [`HullError`].
+
+mod convex;
+mod error;
+mod intervals;
+mod planar;
+mod points;
+mod polygon;
+mod region;
+mod span;
+mod support;
+mod tolerance;
+mod wolfe;
+
+pub use convex::Hull;
+pub use error::HullError;
+pub use region::Region;
+pub use support::SupportRegion;
+pub use tolerance::Tolerance;

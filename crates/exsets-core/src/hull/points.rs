@@ -1,0 +1,139 @@
+//! A validated, flattened point set (crate-private).
+
+use super::HullError;
+
+/// `n` points of dimension `dim ≥ 1`, all finite, stored row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PointSet {
+    dim: usize,
+    coords: Vec<f64>,
+}
+
+impl PointSet {
+    /// Validates and copies caller points.
+    ///
+    /// # Errors
+    /// [`HullError::Empty`], [`HullError::ZeroDimension`], [`HullError::DimensionMismatch`] or
+    /// [`HullError::NonFinite`], naming the first point at fault.
+    pub(crate) fn try_from_points<P: AsRef<[f64]>>(points: &[P]) -> Result<Self, HullError> {
+        let first = points.first().ok_or(HullError::Empty)?.as_ref();
+        let dim = first.len();
+        if dim == 0 {
+            return Err(HullError::ZeroDimension);
+        }
+        let mut coords = Vec::with_capacity(dim * points.len());
+        for (index, p) in points.iter().enumerate() {
+            let p = p.as_ref();
+            if p.len() != dim {
+                return Err(HullError::DimensionMismatch {
+                    index,
+                    expected: dim,
+                    found: p.len(),
+                });
+            }
+            if let Some((component, &value)) = p.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(HullError::NonFinite {
+                    index,
+                    component,
+                    value,
+                });
+            }
+            coords.extend_from_slice(p);
+        }
+        Ok(Self { dim, coords })
+    }
+
+    pub(crate) fn dim(&self) -> usize {
+        self.dim
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.coords.len() / self.dim
+    }
+
+    pub(crate) fn point(&self, i: usize) -> &[f64] {
+        &self.coords[i * self.dim..(i + 1) * self.dim]
+    }
+
+    pub(crate) fn to_vecs(&self) -> Vec<Vec<f64>> {
+        self.coords
+            .chunks_exact(self.dim)
+            .map(<[f64]>::to_vec)
+            .collect()
+    }
+
+    /// Per-axis minimum and maximum.
+    pub(crate) fn bbox(&self) -> (Vec<f64>, Vec<f64>) {
+        let mut lo = self.point(0).to_vec();
+        let mut hi = lo.clone();
+        for p in self.coords.chunks_exact(self.dim) {
+            for ((l, h), &v) in lo.iter_mut().zip(hi.iter_mut()).zip(p) {
+                *l = l.min(v);
+                *h = h.max(v);
+            }
+        }
+        (lo, hi)
+    }
+
+    /// Diagonal of the bounding box and the largest absolute coordinate.
+    pub(crate) fn scale(&self) -> (f64, f64) {
+        let (lo, hi) = self.bbox();
+        let diag = lo
+            .iter()
+            .zip(&hi)
+            .map(|(l, h)| (h - l) * (h - l))
+            .sum::<f64>()
+            .sqrt();
+        let max_abs = self.coords.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        (diag, max_abs)
+    }
+}
+
+/// Squared Euclidean distance.
+pub(crate) fn dist2(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_name_the_point() {
+        let empty: [[f64; 2]; 0] = [];
+        assert_eq!(PointSet::try_from_points(&empty), Err(HullError::Empty));
+        let zero: [Vec<f64>; 1] = [vec![]];
+        assert_eq!(
+            PointSet::try_from_points(&zero),
+            Err(HullError::ZeroDimension)
+        );
+        let mixed = [vec![0.0, 1.0], vec![1.0, 2.0], vec![3.0]];
+        assert_eq!(
+            PointSet::try_from_points(&mixed),
+            Err(HullError::DimensionMismatch {
+                index: 2,
+                expected: 2,
+                found: 1
+            })
+        );
+        let nan = [[0.0, 1.0], [1.0, f64::INFINITY]];
+        assert!(matches!(
+            PointSet::try_from_points(&nan),
+            Err(HullError::NonFinite {
+                index: 1,
+                component: 1,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn scale_and_access() {
+        let s = PointSet::try_from_points(&[[0.0, 0.0], [3.0, 4.0]]).unwrap();
+        assert_eq!(s.len(), 2);
+        assert_eq!(s.point(1), &[3.0, 4.0]);
+        let (diag, max_abs) = s.scale();
+        assert!((diag - 5.0).abs() < 1e-12);
+        assert!((max_abs - 4.0).abs() < 1e-12);
+    }
+}

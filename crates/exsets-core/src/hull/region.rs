@@ -1,0 +1,150 @@
+//! [`Region`]: a set's valid region, convex hull or support region, behind one API.
+
+use serde::{Deserialize, Serialize};
+
+use super::{Hull, HullError, SupportRegion};
+
+/// The valid region of an example set: its convex hull (the paper's choice) or its
+/// [`SupportRegion`]. Set learning and query-time selection use only this API, so they treat
+/// both alike.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum Region {
+    /// The convex hull of the set's parameters.
+    ConvexHull(Hull),
+    /// The region that follows the set's parameters.
+    Support(SupportRegion),
+}
+
+impl From<Hull> for Region {
+    fn from(h: Hull) -> Self {
+        Self::ConvexHull(h)
+    }
+}
+
+impl From<SupportRegion> for Region {
+    fn from(s: SupportRegion) -> Self {
+        Self::Support(s)
+    }
+}
+
+impl Region {
+    /// Dimension of the parameter space.
+    #[must_use]
+    pub fn dim(&self) -> usize {
+        match self {
+            Self::ConvexHull(h) => h.dim(),
+            Self::Support(s) => s.dim(),
+        }
+    }
+
+    /// The absolute tolerance, in parameter units.
+    #[must_use]
+    pub fn tolerance(&self) -> f64 {
+        match self {
+            Self::ConvexHull(h) => h.tolerance(),
+            Self::Support(s) => s.tolerance(),
+        }
+    }
+
+    /// The region's 2-D measure when `d = 2` (0 for a segment or point); `None` for `d ≠ 2`.
+    #[must_use]
+    pub fn area(&self) -> Option<f64> {
+        match self {
+            Self::ConvexHull(h) => h.area(),
+            Self::Support(s) => s.area(),
+        }
+    }
+
+    /// Whether `q` lies within the region's tolerance; the unchecked fast path of
+    /// [`Hull::contains`] / [`SupportRegion::contains`].
+    #[must_use]
+    #[inline]
+    pub fn contains(&self, q: &[f64]) -> bool {
+        match self {
+            Self::ConvexHull(h) => h.contains(q),
+            Self::Support(s) => s.contains(q),
+        }
+    }
+
+    /// Checked [`contains`](Self::contains).
+    ///
+    /// # Errors
+    /// [`HullError::QueryDimension`] or [`HullError::QueryNonFinite`].
+    pub fn try_contains(&self, q: &[f64]) -> Result<bool, HullError> {
+        match self {
+            Self::ConvexHull(h) => h.try_contains(q),
+            Self::Support(s) => s.try_contains(q),
+        }
+    }
+
+    /// Nearest point of the region into `out`, returning its distance (0 and `q` itself when
+    /// contained; NaN on wrong lengths or a non-finite query).
+    #[inline]
+    pub fn nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> f64 {
+        match self {
+            Self::ConvexHull(h) => h.nearest_point_into(q, out),
+            Self::Support(s) => s.nearest_point_into(q, out),
+        }
+    }
+
+    /// Checked [`nearest_point_into`](Self::nearest_point_into).
+    ///
+    /// # Errors
+    /// [`HullError::QueryDimension`], [`HullError::QueryNonFinite`] or
+    /// [`HullError::OutputDimension`].
+    pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, HullError> {
+        match self {
+            Self::ConvexHull(h) => h.try_nearest_point_into(q, out),
+            Self::Support(s) => s.try_nearest_point_into(q, out),
+        }
+    }
+
+    /// The nearest point of the region to `q` and its distance.
+    ///
+    /// # Errors
+    /// [`HullError::QueryDimension`] or [`HullError::QueryNonFinite`].
+    pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), HullError> {
+        match self {
+            Self::ConvexHull(h) => h.try_nearest_point(q),
+            Self::Support(s) => s.try_nearest_point(q),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_variants_answer_alike_on_a_convex_set() {
+        let pts = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let regions = [
+            Region::from(Hull::try_new(&pts).unwrap()),
+            Region::from(SupportRegion::try_new(&pts, 2.0).unwrap()),
+        ];
+        for r in &regions {
+            assert_eq!(r.dim(), 2);
+            assert!((r.area().unwrap() - 1.0).abs() < 1e-12);
+            assert!(r.contains(&[0.5, 0.5]) && !r.contains(&[1.5, 0.5]));
+            assert_eq!(r.try_contains(&[0.5, 0.5]), Ok(true));
+            let mut out = [0.0; 2];
+            let d = r.nearest_point_into(&[1.5, 0.5], &mut out);
+            assert!((d - 0.5).abs() < 1e-12 && (out[0] - 1.0).abs() < 1e-12);
+            let (p, d) = r.try_nearest_point(&[0.5, 0.5]).unwrap();
+            assert_eq!((p, d), (vec![0.5, 0.5], 0.0));
+            assert!(r.tolerance() > 0.0 && r.tolerance() < 1e-8);
+            assert!(r.try_nearest_point_into(&[0.0], &mut out).is_err());
+        }
+    }
+
+    #[test]
+    fn serde_round_trip_keeps_the_variant() {
+        let r = Region::Support(SupportRegion::try_new(&[[0.0], [1.0], [3.0]], 1.0).unwrap());
+        let json = serde_json::to_string(&r).unwrap();
+        let back: Region = serde_json::from_str(&json).unwrap();
+        assert!(matches!(back, Region::Support(_)));
+        assert!(back.contains(&[0.5]) && !back.contains(&[2.0]));
+        assert_eq!(back.area(), None);
+    }
+}
