@@ -82,7 +82,7 @@ fn queries(c: &mut Criterion) {
 /// The query-time pattern: 30 small sets (12 points each, spread over the plane), test every
 /// set, clamp to the nearest when none contains the query.
 fn select_30(c: &mut Criterion) {
-    let sets: Vec<Hull> = (0..30)
+    let sets: Vec<Hull> = (0..30_u32)
         .map(|k| {
             let centre = [f64::from(k % 6) - 2.5, f64::from(k / 6) - 2.0];
             let pts: Vec<[f64; 2]> = points(100 + u64::from(k), 12)

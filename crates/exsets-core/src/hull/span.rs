@@ -90,8 +90,8 @@ impl AffineSpan {
                 .sum();
         }
         let mut off2 = 0.0;
-        for i in 0..self.dim {
-            let mut v = q[i] - self.origin[i];
+        for (i, (qi, oi)) in q.iter().zip(&self.origin).enumerate() {
+            let mut v = qi - oi;
             for (j, tj) in t.iter().enumerate() {
                 v -= tj * self.basis[j * self.dim + i];
             }
