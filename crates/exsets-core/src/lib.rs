@@ -30,9 +30,23 @@
 //! on disk beyond its own model format.
 
 mod example;
+mod hull;
 mod rbf;
+mod select;
+mod sets;
+#[cfg(test)]
+mod testutil;
 
 pub use example::{DataError, Example, ExampleSeq};
+pub use hull::{Hull, HullError, Region, SupportRegion, Tolerance};
 pub use rbf::{
     CardinalRbf, Kernel, Rbf, RbfError, RbfParams, SolveMethod, Solver, Tail, ValidRbfParams,
+};
+pub use select::{
+    DEFAULT_PATIENCE, GlobalRbf, LocalRbf, Reason, SelectError, Session, SetModel, Synthesis,
+    Synthesizer, Transition,
+};
+pub use sets::{
+    Centres, ExampleSet, LearnDiagnostics, LearnParams, LearnReport, LearnedSets, Learner, Pushed,
+    Seeds, SetError, SetSummary, ValidLearnParams, ValidityMode, learn_trajectory, learn_unordered,
 };

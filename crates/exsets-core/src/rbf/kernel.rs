@@ -24,7 +24,7 @@ use super::error::RbfError;
 /// positive definite and need no tail. These are scipy's minimum degrees. Other combinations
 /// (such as the paper's linear kernel with no tail) usually work, and when the system is
 /// singular the pseudo-inverse still returns the minimum-norm answer.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub enum Kernel {
     /// `f(r) = r`, the paper's choice (Darrell 1998, after Beymer & Poggio) and the default.
@@ -122,7 +122,7 @@ impl Kernel {
 ///
 /// A tail makes the interpolant reproduce polynomials of its degree exactly, and makes the
 /// cardinal weights sum to 1 (constant) or reproduce affine functions (affine).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub enum Tail {
     /// No polynomial (the paper's plain `C = D R⁺`; scipy's `degree = -1`).

@@ -4,7 +4,7 @@ use super::error::RbfError;
 use super::kernel::{Kernel, Tail};
 
 /// How the linear system is solved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub enum SolveMethod {
     /// LU with partial pivoting when the system is well conditioned (condition estimate below
@@ -35,7 +35,7 @@ pub enum Solver {
 /// let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
 /// assert!(params.check().is_ok());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RbfParams {
     kernel: Kernel,
     tail: Tail,

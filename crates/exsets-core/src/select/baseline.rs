@@ -21,7 +21,11 @@ impl GlobalRbf {
     /// # Errors
     /// [`SelectError::Rbf`] when the network cannot be fitted.
     pub fn new(examples: &ExampleSeq, rbf: &RbfParams) -> Result<Self, SelectError> {
-        let params: Vec<&[f64]> = examples.examples().iter().map(|e| e.param.as_slice()).collect();
+        let params: Vec<&[f64]> = examples
+            .examples()
+            .iter()
+            .map(|e| e.param.as_slice())
+            .collect();
         let values: Vec<Vec<f64>> = examples.examples().iter().map(|e| e.shape_flat()).collect();
         Ok(Self {
             net: Rbf::fit(rbf, &params, &values)?,
@@ -84,7 +88,11 @@ impl LocalRbf {
             });
         }
         Ok(Self {
-            params: examples.examples().iter().map(|e| e.param.clone()).collect(),
+            params: examples
+                .examples()
+                .iter()
+                .map(|e| e.param.clone())
+                .collect(),
             shapes: examples.examples().iter().map(|e| e.shape_flat()).collect(),
             rbf: *rbf,
             k,
@@ -144,7 +152,13 @@ mod tests {
         let s = global.synthesize(&[5.1, 5.5]).unwrap();
         let a = toy_shape([5.1, 5.5], 100.0);
         let b = toy_shape([5.1, 5.5], -100.0);
-        let err = |t: &[glam::DVec2]| s.shape.iter().zip(t).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
+        let err = |t: &[glam::DVec2]| {
+            s.shape
+                .iter()
+                .zip(t)
+                .map(|(p, q)| p.distance(*q))
+                .fold(0.0, f64::max)
+        };
         assert!(err(&a) > 1.0 && err(&b) > 1.0, "{} {}", err(&a), err(&b));
     }
 
@@ -157,7 +171,10 @@ mod tests {
         for (p, q) in s.shape.iter().zip(toy_shape([5.0, 5.0], 100.0)) {
             assert!(p.distance(q) < 0.05);
         }
-        assert!(matches!(LocalRbf::new(&examples, &rbf, 2), Err(SelectError::Neighbours { min: 3, .. })));
+        assert!(matches!(
+            LocalRbf::new(&examples, &rbf, 2),
+            Err(SelectError::Neighbours { min: 3, .. })
+        ));
         assert!(local.synthesize(&[1.0]).is_err());
     }
 }

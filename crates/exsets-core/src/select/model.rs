@@ -210,11 +210,8 @@ mod tests {
 
     pub(crate) fn block_model() -> (ExampleSeq, SetModel) {
         let examples = two_blocks();
-        let learned = learn_trajectory(
-            &examples,
-            LearnParams::new(0.5).with_seeds(Seeds::Count(2)),
-        )
-        .unwrap();
+        let learned =
+            learn_trajectory(&examples, LearnParams::new(0.5).with_seeds(Seeds::Count(2))).unwrap();
         let model = SetModel::new(&examples, &learned).unwrap();
         (examples, model)
     }
@@ -271,7 +268,10 @@ mod tests {
         let (_, model) = block_model();
         assert_eq!(
             model.synthesize(&[1.0]).unwrap_err(),
-            SelectError::QueryDimension { expected: 2, found: 1 }
+            SelectError::QueryDimension {
+                expected: 2,
+                found: 1
+            }
         );
         assert_eq!(
             model.synthesize(&[1.0, f64::NAN]).unwrap_err().to_string(),
@@ -284,10 +284,16 @@ mod tests {
         let examples = two_blocks();
         let learned = learn_trajectory(&examples, LearnParams::new(1e-9)).unwrap();
         assert!(learned.sets().is_empty());
-        assert_eq!(SetModel::new(&examples, &learned).unwrap_err(), SelectError::NoSets);
+        assert_eq!(
+            SetModel::new(&examples, &learned).unwrap_err(),
+            SelectError::NoSets
+        );
         let learned = learn_trajectory(&examples, LearnParams::new(0.5)).unwrap();
         let fewer = ExampleSeq::new(examples.examples()[..10].to_vec()).unwrap();
-        assert!(matches!(SetModel::new(&fewer, &learned), Err(SelectError::ExampleCount { .. })));
+        assert!(matches!(
+            SetModel::new(&fewer, &learned),
+            Err(SelectError::ExampleCount { .. })
+        ));
     }
 
     #[test]

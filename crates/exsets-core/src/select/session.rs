@@ -142,7 +142,15 @@ impl<'m> Session<'m> {
                         (s, d, Reason::Clamped)
                     }
                 } else {
-                    (s, d, if d > 0.0 { Reason::Clamped } else { Reason::LeftRegion })
+                    (
+                        s,
+                        d,
+                        if d > 0.0 {
+                            Reason::Clamped
+                        } else {
+                            Reason::LeftRegion
+                        },
+                    )
                 }
             }
         };
@@ -202,7 +210,12 @@ mod tests {
         assert!(!s.clamped);
         assert_eq!(
             session.events(),
-            &[Transition { frame: 0, from: None, to: first, reason: Reason::Initial }]
+            &[Transition {
+                frame: 0,
+                from: None,
+                to: first,
+                reason: Reason::Initial
+            }]
         );
         // A fresh, stateless answer would pick the other set.
         assert_ne!(model.synthesize(&[5.9, 5.0]).unwrap().set, Some(first));
@@ -238,7 +251,15 @@ mod tests {
         assert_ne!(a, b);
         let events = session.take_events();
         assert_eq!(events.len(), 2);
-        assert_eq!(events[1], Transition { frame: 1, from: None, to: b, reason: Reason::Initial });
+        assert_eq!(
+            events[1],
+            Transition {
+                frame: 1,
+                from: None,
+                to: b,
+                reason: Reason::Initial
+            }
+        );
         assert!(session.events().is_empty());
     }
 

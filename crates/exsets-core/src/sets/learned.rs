@@ -75,7 +75,10 @@ pub fn learn_unordered(
     LearnedSets::from_candidates(&problem, &params, seeds.len(), grown)
 }
 
-pub(crate) fn prepare(examples: &ExampleSeq, params: &ValidLearnParams) -> Result<Problem, SetError> {
+pub(crate) fn prepare(
+    examples: &ExampleSeq,
+    params: &ValidLearnParams,
+) -> Result<Problem, SetError> {
     let problem = Problem::new(examples);
     let needed = problem.dim() + 2;
     if problem.len() < needed {
@@ -210,7 +213,11 @@ impl LearnedSets {
         if examples.param_dim() != 2 || samples == 0 {
             return None;
         }
-        let points: Vec<&[f64]> = examples.examples().iter().map(|e| e.param.as_slice()).collect();
+        let points: Vec<&[f64]> = examples
+            .examples()
+            .iter()
+            .map(|e| e.param.as_slice())
+            .collect();
         let hull = Hull::try_new(&points).ok()?;
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         for p in &points {
@@ -307,10 +314,10 @@ fn adjacency(problem: &Problem, sets: &[ExampleSet], epsilon: f64) -> Vec<Vec<us
         for j in i + 1..sets.len() {
             let close = shares_member(&sets[i], &sets[j])
                 || sets[i].hull_members().iter().any(|&a| {
-                sets[j].hull_members().iter().any(|&b| {
-                    problem.distance(problem.appearance(a), problem.appearance(b)) < epsilon
-                })
-            });
+                    sets[j].hull_members().iter().any(|&b| {
+                        problem.distance(problem.appearance(a), problem.appearance(b)) < epsilon
+                    })
+                });
             if close {
                 adjacent[i].push(j);
                 adjacent[j].push(i);
@@ -346,7 +353,9 @@ mod tests {
 
     fn straddles(examples: &ExampleSeq, set: &ExampleSet) -> bool {
         let side = |i: usize| examples.examples()[i].param[0] >= 5.0;
-        set.members().iter().any(|&i| side(i) != side(set.members()[0]))
+        set.members()
+            .iter()
+            .any(|&i| side(i) != side(set.members()[0]))
     }
 
     #[test]
@@ -358,9 +367,17 @@ mod tests {
         // across the jump (its one interior member sits between two hull members of its own
         // side); anything with a real interior cannot.
         for set in learned.sets().iter().filter(|s| s.members().len() > 8) {
-            assert!(!straddles(&examples, set), "set {:?} straddles", set.members());
+            assert!(
+                !straddles(&examples, set),
+                "set {:?} straddles",
+                set.members()
+            );
         }
-        let big = learned.sets().iter().filter(|s| s.members().len() > 8).count();
+        let big = learned
+            .sets()
+            .iter()
+            .filter(|s| s.members().len() > 8)
+            .count();
         assert!(big >= 2, "{big} sets with more than 8 members");
     }
 
@@ -371,13 +388,26 @@ mod tests {
         let learned = learn_trajectory(&examples, params(epsilon)).unwrap();
         let ex = examples.examples();
         for set in learned.sets() {
-            let centres: Vec<&[f64]> =
-                set.hull_members().iter().map(|&i| ex[i].param.as_slice()).collect();
-            let values: Vec<Vec<f64>> = set.hull_members().iter().map(|&i| ex[i].shape_flat()).collect();
+            let centres: Vec<&[f64]> = set
+                .hull_members()
+                .iter()
+                .map(|&i| ex[i].param.as_slice())
+                .collect();
+            let values: Vec<Vec<f64>> = set
+                .hull_members()
+                .iter()
+                .map(|&i| ex[i].shape_flat())
+                .collect();
             let net = Rbf::fit(&learned.params().rbf, &centres, &values).unwrap();
             for &m in set.members() {
                 let y = net.eval(&ex[m].param).unwrap();
-                let err = (y.iter().zip(ex[m].shape_flat()).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / 8.0).sqrt();
+                let err = (y
+                    .iter()
+                    .zip(ex[m].shape_flat())
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    / 8.0)
+                    .sqrt();
                 assert!(err < epsilon, "member {m}: {err}");
             }
         }
@@ -398,7 +428,10 @@ mod tests {
         };
         let (a, b) = (run(1), run(2));
         assert_eq!(members(&a), members(&b));
-        assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&b).unwrap());
+        assert_eq!(
+            serde_json::to_string(&a).unwrap(),
+            serde_json::to_string(&b).unwrap()
+        );
     }
 
     #[test]
@@ -442,7 +475,10 @@ mod tests {
         assert!(area(&support) < area(&hull));
         for (i, set) in support.sets().iter().enumerate() {
             for &m in set.members() {
-                assert!(set.region().contains(&examples.examples()[m].param), "set {i} member {m}");
+                assert!(
+                    set.region().contains(&examples.examples()[m].param),
+                    "set {i} member {m}"
+                );
             }
         }
     }
@@ -460,11 +496,19 @@ mod tests {
         let learned = learn_unordered(&examples, params(0.05)).unwrap();
         assert!(!learned.sets().is_empty());
         for set in learned.sets() {
-            let sides: Vec<bool> =
-                set.members().iter().map(|&i| examples.examples()[i].param[0] >= 5.0).collect();
+            let sides: Vec<bool> = set
+                .members()
+                .iter()
+                .map(|&i| examples.examples()[i].param[0] >= 5.0)
+                .collect();
             assert!(sides.iter().all(|&s| s == sides[0]));
         }
-        let biggest = learned.sets().iter().map(|s| s.members().len()).max().unwrap();
+        let biggest = learned
+            .sets()
+            .iter()
+            .map(|s| s.members().len())
+            .max()
+            .unwrap();
         assert!(biggest > 50, "biggest set {biggest}");
     }
 
@@ -473,17 +517,26 @@ mod tests {
         let examples = toy_examples(&walk(3, 0.5, 1), 5.0);
         assert_eq!(
             learn_trajectory(&examples, params(0.05)).unwrap_err(),
-            SetError::TooFewExamples { needed: 4, found: 3 }
+            SetError::TooFewExamples {
+                needed: 4,
+                found: 3
+            }
         );
         let mut pts = walk(20, 0.5, 1);
         pts[7] = pts[3];
         let examples = toy_examples(&pts, 5.0);
         assert_eq!(
             learn_trajectory(&examples, params(0.05)).unwrap_err(),
-            SetError::DuplicateParam { first: 3, second: 7 }
+            SetError::DuplicateParam {
+                first: 3,
+                second: 7
+            }
         );
         let examples = toy_examples(&walk(20, 0.5, 1), 5.0);
-        assert_eq!(learn_trajectory(&examples, params(-1.0)).unwrap_err(), SetError::Epsilon(-1.0));
+        assert_eq!(
+            learn_trajectory(&examples, params(-1.0)).unwrap_err(),
+            SetError::Epsilon(-1.0)
+        );
     }
 
     #[test]
@@ -494,13 +547,19 @@ mod tests {
             pts.iter()
                 .enumerate()
                 .map(|(i, &x)| {
-                    crate::Example::new(x.to_vec(), crate::testutil::toy_shape(x, if i % 2 == 0 { 100.0 } else { -100.0 }))
+                    crate::Example::new(
+                        x.to_vec(),
+                        crate::testutil::toy_shape(x, if i % 2 == 0 { 100.0 } else { -100.0 }),
+                    )
                 })
                 .collect(),
         )
         .unwrap();
         let learned = learn_trajectory(&examples, params(1e-3)).unwrap();
         assert!(learned.sets().is_empty());
-        assert_eq!(learned.diagnostics().seeds_without_set, learned.diagnostics().seeds);
+        assert_eq!(
+            learned.diagnostics().seeds_without_set,
+            learned.diagnostics().seeds
+        );
     }
 }

@@ -24,5 +24,7 @@ mod unordered;
 pub use error::SetError;
 pub use example_set::ExampleSet;
 pub use incremental::{Learner, Pushed};
-pub use learned::{LearnDiagnostics, LearnReport, LearnedSets, SetSummary, learn_trajectory, learn_unordered};
+pub use learned::{
+    LearnDiagnostics, LearnReport, LearnedSets, SetSummary, learn_trajectory, learn_unordered,
+};
 pub use params::{Centres, LearnParams, Seeds, ValidLearnParams, ValidityMode};

@@ -163,10 +163,19 @@ mod tests {
 
     #[test]
     fn rejects_bad_settings() {
-        assert_eq!(LearnParams::new(0.0).check().unwrap_err(), SetError::Epsilon(0.0));
-        assert!(matches!(LearnParams::new(f64::NAN).check(), Err(SetError::Epsilon(_))));
         assert_eq!(
-            LearnParams::new(1.0).with_seeds(Seeds::Count(0)).check().unwrap_err(),
+            LearnParams::new(0.0).check().unwrap_err(),
+            SetError::Epsilon(0.0)
+        );
+        assert!(matches!(
+            LearnParams::new(f64::NAN).check(),
+            Err(SetError::Epsilon(_))
+        ));
+        assert_eq!(
+            LearnParams::new(1.0)
+                .with_seeds(Seeds::Count(0))
+                .check()
+                .unwrap_err(),
             SetError::Seeds { what: "count" }
         );
         assert_eq!(
@@ -180,10 +189,16 @@ mod tests {
 
     #[test]
     fn seeds_are_spread() {
-        let p = LearnParams::new(1.0).with_seeds(Seeds::Count(4)).check().unwrap();
+        let p = LearnParams::new(1.0)
+            .with_seeds(Seeds::Count(4))
+            .check()
+            .unwrap();
         assert_eq!(p.seed_indices(100), vec![12, 37, 62, 87]);
         assert_eq!(p.seed_indices(2), vec![0, 1]);
-        let p = LearnParams::new(1.0).with_seeds(Seeds::Every(10)).check().unwrap();
+        let p = LearnParams::new(1.0)
+            .with_seeds(Seeds::Every(10))
+            .check()
+            .unwrap();
         assert_eq!(p.seed_indices(35), vec![5, 15, 25]);
     }
 }

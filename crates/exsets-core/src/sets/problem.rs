@@ -253,7 +253,10 @@ mod tests {
         let mut pts = Vec::new();
         for i in 0..5 {
             for j in 0..5 {
-                pts.push([x0 + (x1 - x0) * f64::from(i) / 4.0, 3.0 + 0.5 * f64::from(j)]);
+                pts.push([
+                    x0 + (x1 - x0) * f64::from(i) / 4.0,
+                    3.0 + 0.5 * f64::from(j),
+                ]);
             }
         }
         pts
@@ -263,9 +266,17 @@ mod tests {
     fn a_set_straddling_the_discontinuity_is_rejected() {
         let rbf = crate::sets::LearnParams::new(1.0).rbf;
         let across = Problem::new(&toy_examples(&grid(4.0, 6.0), 5.0));
-        assert!(across.evaluate(&rbf, (0..25).collect(), 0.5).unwrap().is_none());
+        assert!(
+            across
+                .evaluate(&rbf, (0..25).collect(), 0.5)
+                .unwrap()
+                .is_none()
+        );
         let one_side = Problem::new(&toy_examples(&grid(1.0, 3.0), 5.0));
-        let c = one_side.evaluate(&rbf, (0..25).collect(), 0.5).unwrap().unwrap();
+        let c = one_side
+            .evaluate(&rbf, (0..25).collect(), 0.5)
+            .unwrap()
+            .unwrap();
         assert_eq!(c.hull_members, vec![0, 4, 20, 24]);
         assert!(c.interior_error < 0.05, "{}", c.interior_error);
     }
@@ -274,7 +285,10 @@ mod tests {
     fn extending_inside_the_hull_keeps_the_network() {
         let rbf = crate::sets::LearnParams::new(1.0).rbf;
         let p = Problem::new(&toy_examples(&grid(1.0, 3.0), 5.0));
-        let mut c = p.evaluate(&rbf, vec![0, 4, 20, 24, 6], 0.5).unwrap().unwrap();
+        let mut c = p
+            .evaluate(&rbf, vec![0, 4, 20, 24, 6], 0.5)
+            .unwrap()
+            .unwrap();
         let proposal = p.propose(&rbf, &c, 12, 0.5).unwrap().unwrap();
         assert!(matches!(proposal, Proposal::Inside { p: 12, .. }));
         proposal.apply(&mut c);
