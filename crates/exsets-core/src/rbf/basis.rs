@@ -225,8 +225,10 @@ impl Basis {
     /// The `n × q` polynomial matrix's numerical rank (numpy's `matrix_rank` tolerance).
     pub(crate) fn tail_rank(&self) -> Result<usize, RbfError> {
         let (n, q) = (self.n(), self.q());
-        if q == 0 {
-            return Ok(0);
+        match self.tail {
+            // A column of ones always has rank 1.
+            Tail::None | Tail::Constant => return Ok(q),
+            Tail::Affine => {}
         }
         let mut row = vec![0.0; q];
         let mut p = faer::Mat::<f64>::zeros(n, q);
