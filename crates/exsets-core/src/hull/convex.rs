@@ -46,6 +46,24 @@ use super::{HullError, Tolerance};
 /// # Serialization
 /// Serialized as its input points and [`Tolerance`]; deserializing rebuilds (and so validates)
 /// the hull.
+///
+/// # Example
+/// ```
+/// use exsets_core::Hull;
+///
+/// // A unit square, the midpoint of its bottom edge, its centre and a copy of a corner.
+/// let params = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 0.0], [0.5, 0.5], [1.0, 1.0]];
+/// let hull = Hull::try_new(&params)?;
+/// assert_eq!(hull.vertices(), &[0, 1, 2, 3]);
+/// assert_eq!(hull.interior(), &[4, 5, 6]);
+/// assert!(hull.contains(&[0.25, 0.75]));
+///
+/// // Clamp an outside query to the nearest point of the hull.
+/// let mut clamped = [0.0; 2];
+/// let dist = hull.nearest_point_into(&[2.0, 0.5], &mut clamped);
+/// assert_eq!((clamped, dist), ([1.0, 0.5], 1.0));
+/// # Ok::<(), exsets_core::HullError>(())
+/// ```
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "HullData", into = "HullData")]
 pub struct Hull {

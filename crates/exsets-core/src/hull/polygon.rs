@@ -24,6 +24,16 @@ pub(crate) struct Polygon {
     area: f64,
 }
 
+impl Edge {
+    /// Closest point of the edge to `q`.
+    #[inline]
+    fn closest(&self, q: [f64; 2]) -> [f64; 2] {
+        let t = (((q[0] - self.a[0]) * self.d[0] + (q[1] - self.a[1]) * self.d[1]) * self.inv_len2)
+            .clamp(0.0, 1.0);
+        [self.a[0] + t * self.d[0], self.a[1] + t * self.d[1]]
+    }
+}
+
 fn coord(p: [f64; 2]) -> Coord<f64> {
     Coord { x: p[0], y: p[1] }
 }
@@ -185,26 +195,34 @@ impl Polygon {
     }
 
     /// Nearest point of the polygon to `q`, and its distance; `q` itself with 0 when inside.
+    ///
+    /// One pass: only edges that face `q` (positive signed distance) can hold the nearest
+    /// point of a convex polygon, whether it lies inside the edge or at one of its ends.
     #[inline]
     pub(crate) fn nearest(&self, q: [f64; 2]) -> ([f64; 2], f64) {
-        let inside = self
-            .edges
-            .iter()
-            .all(|e| e.n[0] * q[0] + e.n[1] * q[1] - e.c <= 0.0);
-        if inside {
-            return (q, 0.0);
+        let mut best = (f64::INFINITY, q);
+        for e in &self.edges {
+            if e.n[0] * q[0] + e.n[1] * q[1] - e.c > 0.0 {
+                let p = e.closest(q);
+                let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                let d2 = dx * dx + dy * dy;
+                if d2 < best.0 {
+                    best = (d2, p);
+                }
+            }
         }
-        let (d2, p) = self.boundary_dist2(q);
-        (p, d2.sqrt())
+        if best.0.is_finite() {
+            (best.1, best.0.sqrt())
+        } else {
+            (q, 0.0)
+        }
     }
 
     /// Squared distance to the boundary, and the nearest boundary point.
     fn boundary_dist2(&self, q: [f64; 2]) -> (f64, [f64; 2]) {
         let mut best = (f64::INFINITY, q);
         for e in &self.edges {
-            let t = (((q[0] - e.a[0]) * e.d[0] + (q[1] - e.a[1]) * e.d[1]) * e.inv_len2)
-                .clamp(0.0, 1.0);
-            let p = [e.a[0] + t * e.d[0], e.a[1] + t * e.d[1]];
+            let p = e.closest(q);
             let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
             let d2 = dx * dx + dy * dy;
             if d2 < best.0 {

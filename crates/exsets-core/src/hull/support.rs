@@ -26,6 +26,27 @@ use super::{Hull, HullError, Tolerance};
 ///
 /// Serialized as its input points, `max_edge` and [`Tolerance`]; deserializing rebuilds (and so
 /// validates) the region.
+///
+/// # Example
+/// ```
+/// use exsets_core::{Hull, SupportRegion};
+///
+/// // Examples along an L: the bottom row, then up the right-hand side.
+/// let mut params = Vec::new();
+/// for i in 0..=4 {
+///     params.push([f64::from(i), 0.0]);
+/// }
+/// for j in 1..=4 {
+///     params.push([4.0, f64::from(j)]);
+/// }
+/// let support = SupportRegion::try_new(&params, 1.5)?;
+/// let hull = Hull::try_new(&params)?;
+/// // The hull covers the empty inside of the bend; the support region does not.
+/// assert!(hull.contains(&[3.0, 1.0]));
+/// assert!(!support.contains(&[3.0, 1.0]));
+/// assert!(support.contains(&[4.0, 2.5]));
+/// # Ok::<(), exsets_core::HullError>(())
+/// ```
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "SupportData", into = "SupportData")]
 pub struct SupportRegion {
