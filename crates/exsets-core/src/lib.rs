@@ -11,5 +11,10 @@
 //! on disk beyond its own model format.
 
 mod example;
+mod warp;
 
 pub use example::{DataError, Example, ExampleSeq};
+pub use warp::{
+    CanonicalFrame, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, Synthesizer,
+    WarpError, WarpStats, Warper, synthesize, warp,
+};

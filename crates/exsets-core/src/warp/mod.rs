@@ -1,0 +1,33 @@
+//! Dense correspondence and image warping (paper §2, Fig. 3).
+//!
+//! Texture lives in shape-normalised (canonical) coordinates; shape is the displacement from a
+//! canonical example; an image is a blended texture warped by an interpolated shape.
+//!
+//! * [`CanonicalMesh`] triangulates the canonical example's contour once. Every example's mesh
+//!   vertices are its contour points plus fixed linear combinations of them, so the same
+//!   triangle list gives the dense correspondence between all examples.
+//! * [`Warper`] / [`warp`] draw a piecewise-affine warp of a [`PremulImage`] (premultiplied
+//!   RGBA8) with exact shared edges, bilinear sampling, pixel centres at `(x + 0.5, y + 0.5)`
+//!   and a 4 × 4 supersampled silhouette.
+//! * [`CanonicalTexture`] is an example image warped back to the canonical frame.
+//! * [`Synthesizer`] / [`synthesize`] blend textures with given weights and warp the blend to
+//!   a new shape — the per-frame fast path.
+
+mod error;
+mod frame;
+mod mesh;
+mod polygon;
+mod premul;
+mod raster;
+mod stats;
+mod synth;
+mod texture;
+
+pub use error::WarpError;
+pub use frame::CanonicalFrame;
+pub use mesh::{CanonicalMesh, MeshOptions};
+pub use premul::PremulImage;
+pub use raster::{Warper, warp};
+pub use stats::WarpStats;
+pub use synth::{Synthesizer, synthesize};
+pub use texture::CanonicalTexture;

@@ -1,0 +1,202 @@
+//! [`PremulImage`]: the premultiplied-alpha RGBA8 image every warp reads and writes.
+
+use image::RgbaImage;
+
+use super::WarpError;
+
+/// An RGBA image with 8 bits per channel and **premultiplied** alpha, stored row-major with
+/// interleaved channels (`[r, g, b, a]` per pixel, `0 ≤ r, g, b ≤ a`).
+///
+/// Premultiplied alpha makes bilinear sampling and weighted blending plain linear operations;
+/// 8-bit channels keep 16 textures of a few hundred pixels square inside the last-level cache,
+/// which the synthesis fast path depends on.
+///
+/// Pixel `(x, y)` covers the square `[x, x + 1) × [y, y + 1)`; its centre is `(x + 0.5, y + 0.5)`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PremulImage {
+    width: u32,
+    height: u32,
+    pixels: Vec<[u8; 4]>,
+}
+
+impl PremulImage {
+    /// A fully transparent image.
+    ///
+    /// # Errors
+    /// [`WarpError::EmptyImage`] when `width` or `height` is zero.
+    pub fn new(width: u32, height: u32) -> Result<Self, WarpError> {
+        check_size("image", width, height)?;
+        Ok(Self {
+            width,
+            height,
+            pixels: vec![[0; 4]; width as usize * height as usize],
+        })
+    }
+
+    /// Wraps premultiplied pixels, row-major.
+    ///
+    /// Values with a colour channel above alpha are accepted as they are (they are not valid
+    /// premultiplied colours, but sampling stays well defined).
+    ///
+    /// # Errors
+    /// [`WarpError::EmptyImage`] for a zero size, [`WarpError::BufferLength`] when
+    /// `pixels.len() != width * height`.
+    pub fn from_pixels(width: u32, height: u32, pixels: Vec<[u8; 4]>) -> Result<Self, WarpError> {
+        check_size("image", width, height)?;
+        let expected = width as usize * height as usize;
+        if pixels.len() != expected {
+            return Err(WarpError::BufferLength {
+                expected,
+                found: pixels.len(),
+            });
+        }
+        Ok(Self {
+            width,
+            height,
+            pixels,
+        })
+    }
+
+    /// Converts a straight-alpha image (as [`image`] stores it), rounding to nearest.
+    ///
+    /// # Errors
+    /// [`WarpError::EmptyImage`] for a zero-size image.
+    pub fn from_rgba(straight: &RgbaImage) -> Result<Self, WarpError> {
+        let (width, height) = straight.dimensions();
+        check_size("image", width, height)?;
+        let pixels = straight
+            .pixels()
+            .map(|p| {
+                let [r, g, b, a] = p.0;
+                [premul(r, a), premul(g, a), premul(b, a), a]
+            })
+            .collect();
+        Ok(Self {
+            width,
+            height,
+            pixels,
+        })
+    }
+
+    /// Converts back to straight alpha, rounding to nearest; fully transparent pixels become
+    /// `[0, 0, 0, 0]`.
+    #[must_use]
+    pub fn to_rgba(&self) -> RgbaImage {
+        let mut out = RgbaImage::new(self.width, self.height);
+        for (dst, &[r, g, b, a]) in out.pixels_mut().zip(&self.pixels) {
+            dst.0 = [unpremul(r, a), unpremul(g, a), unpremul(b, a), a];
+        }
+        out
+    }
+
+    /// Width in pixels.
+    #[must_use]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    #[must_use]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// `(width, height)`.
+    #[must_use]
+    pub fn dimensions(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// The pixels, row-major.
+    #[must_use]
+    pub fn pixels(&self) -> &[[u8; 4]] {
+        &self.pixels
+    }
+
+    /// The pixels, row-major, mutable.
+    #[must_use]
+    pub fn pixels_mut(&mut self) -> &mut [[u8; 4]] {
+        &mut self.pixels
+    }
+
+    /// Pixel `(x, y)`, or `None` outside the image.
+    #[must_use]
+    pub fn get(&self, x: u32, y: u32) -> Option<[u8; 4]> {
+        (x < self.width && y < self.height)
+            .then(|| self.pixels[y as usize * self.width as usize + x as usize])
+    }
+
+    /// Sets every pixel to transparent black.
+    pub fn clear(&mut self) {
+        self.pixels.fill([0; 4]);
+    }
+}
+
+/// Rejects a zero-size image.
+pub(crate) fn check_size(field: &'static str, width: u32, height: u32) -> Result<(), WarpError> {
+    if width == 0 || height == 0 {
+        return Err(WarpError::EmptyImage {
+            field,
+            found: (width, height),
+        });
+    }
+    Ok(())
+}
+
+fn premul(c: u8, a: u8) -> u8 {
+    // (c * a + 127) / 255, exact rounding of c * a / 255.
+    ((u32::from(c) * u32::from(a) + 127) / 255) as u8
+}
+
+fn unpremul(c: u8, a: u8) -> u8 {
+    if a == 0 {
+        return 0;
+    }
+    let v = (u32::from(c) * 255 + u32::from(a) / 2) / u32::from(a);
+    v.min(255) as u8
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::Rgba;
+
+    #[test]
+    fn round_trips_opaque_and_zeroes_transparent() {
+        let mut img = RgbaImage::new(3, 1);
+        img.put_pixel(0, 0, Rgba([10, 200, 255, 255]));
+        img.put_pixel(1, 0, Rgba([10, 200, 255, 0]));
+        img.put_pixel(2, 0, Rgba([200, 100, 50, 128]));
+        let p = PremulImage::from_rgba(&img).unwrap();
+        assert_eq!(p.get(0, 0), Some([10, 200, 255, 255]));
+        assert_eq!(p.get(1, 0), Some([0, 0, 0, 0]));
+        assert_eq!(p.get(2, 0), Some([100, 50, 25, 128]));
+        assert_eq!(p.get(3, 0), None);
+        let back = p.to_rgba();
+        assert_eq!(back.get_pixel(0, 0).0, [10, 200, 255, 255]);
+        assert_eq!(back.get_pixel(1, 0).0, [0, 0, 0, 0]);
+        let [r, g, b, a] = back.get_pixel(2, 0).0;
+        assert_eq!(a, 128);
+        for (got, want) in [(r, 200), (g, 100), (b, 50)] {
+            assert!(got.abs_diff(want) <= 1, "{got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn rejects_bad_sizes() {
+        assert_eq!(
+            PremulImage::new(0, 3),
+            Err(WarpError::EmptyImage {
+                field: "image",
+                found: (0, 3)
+            })
+        );
+        assert_eq!(
+            PremulImage::from_pixels(2, 2, vec![[0; 4]; 3]),
+            Err(WarpError::BufferLength {
+                expected: 4,
+                found: 3
+            })
+        );
+    }
+}

@@ -1,0 +1,756 @@
+//! [`Warper`]: the piecewise-affine triangle rasteriser behind every warp.
+//!
+//! See [`Warper`] for the conventions.
+
+use glam::{DVec2, Vec4};
+
+use super::{PremulImage, WarpError, WarpStats};
+
+/// Fixed-point subpixel resolution: coordinates are multiples of 1/256 px.
+const SUB: i64 = 256;
+/// Largest accepted coordinate magnitude in pixels; keeps all edge functions inside `i64`.
+pub(crate) const COORD_LIMIT_PX: f64 = 1.0e6;
+/// Subsample offsets inside a pixel, in 1/256 px (a 4 × 4 grid at (k + 0.5) / 4).
+const SUB_OFFSETS: [i64; 4] = [32, 96, 160, 224];
+
+/// A source of premultiplied colour in 0–255 units, sampled at continuous pixel coordinates.
+pub(crate) trait Sampler {
+    /// The bilinear sample at `(u, v)` (pixel centres at half-integers).
+    fn sample(&self, u: f32, v: f32) -> Vec4;
+}
+
+/// Bilinear interpolation over a row-major grid, transparent outside.
+#[inline(always)]
+pub(crate) fn bilinear<F: Fn(usize) -> Vec4>(
+    width: usize,
+    height: usize,
+    u: f32,
+    v: f32,
+    texel: F,
+) -> Vec4 {
+    let fx = u - 0.5;
+    let fy = v - 0.5;
+    let x0 = fx.floor();
+    let y0 = fy.floor();
+    let tx = fx - x0;
+    let ty = fy - y0;
+    let (xi, yi) = (x0 as i64, y0 as i64);
+    let (w, h) = (width as i64, height as i64);
+    if xi >= 0 && yi >= 0 && xi + 1 < w && yi + 1 < h {
+        let i = yi as usize * width + xi as usize;
+        let top = texel(i).lerp(texel(i + 1), tx);
+        let bottom = texel(i + width).lerp(texel(i + width + 1), tx);
+        return top.lerp(bottom, ty);
+    }
+    let at = |x: i64, y: i64| {
+        if x >= 0 && y >= 0 && x < w && y < h {
+            texel(y as usize * width + x as usize)
+        } else {
+            Vec4::ZERO
+        }
+    };
+    let top = at(xi, yi).lerp(at(xi + 1, yi), tx);
+    let bottom = at(xi, yi + 1).lerp(at(xi + 1, yi + 1), tx);
+    top.lerp(bottom, ty)
+}
+
+#[inline(always)]
+pub(crate) fn texel_u8(p: [u8; 4]) -> Vec4 {
+    Vec4::new(
+        f32::from(p[0]),
+        f32::from(p[1]),
+        f32::from(p[2]),
+        f32::from(p[3]),
+    )
+}
+
+impl Sampler for PremulImage {
+    #[inline(always)]
+    fn sample(&self, u: f32, v: f32) -> Vec4 {
+        let px = self.pixels();
+        bilinear(self.width() as usize, self.height() as usize, u, v, |i| {
+            texel_u8(px[i])
+        })
+    }
+}
+
+/// Clamps to the valid premultiplied range (`0 ≤ a ≤ 255`, `0 ≤ c ≤ a`) and rounds.
+#[inline(always)]
+pub(crate) fn store(v: Vec4) -> [u8; 4] {
+    let a = v.w.clamp(0.0, 255.0);
+    let c = v.clamp(Vec4::ZERO, Vec4::splat(a));
+    [
+        (c.x + 0.5) as u8,
+        (c.y + 0.5) as u8,
+        (c.z + 0.5) as u8,
+        (a + 0.5) as u8,
+    ]
+}
+
+/// What to do with the silhouette coverage of boundary pixels.
+pub(crate) enum Edges<'a> {
+    /// Multiply colour by coverage (antialiased output).
+    Antialias,
+    /// Write colour unattenuated and the coverage (0–255) into the given per-pixel buffer.
+    Separate(&'a mut [u8]),
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    pixel: usize,
+    sum: Vec4,
+    count: u32,
+    centre: Option<Vec4>,
+}
+
+/// A piecewise-affine triangle warp, with reusable scratch: after the first call at a given
+/// output size, warping allocates nothing.
+///
+/// Conventions:
+/// * Pixel `(x, y)` covers `[x, x + 1) × [y, y + 1)`; its centre is `(x + 0.5, y + 0.5)`.
+///   Source and destination vertices are in the same pixel units.
+/// * Destination vertices are snapped to 1/256 px and every inside test is exact integer
+///   arithmetic, with a tie-breaking rule equivalent to the usual top-left rule (a point on an
+///   edge belongs to the triangle that contains it after an infinitesimal shift by
+///   `(ε, ε²)`). Triangles that share an edge therefore partition the plane exactly: no pixel
+///   centre along a shared edge is drawn twice and none is missed.
+/// * A pixel whose centre is inside a triangle takes the bilinear source sample at the point the
+///   triangle's affine map sends its centre to. Source texels outside the source image read as
+///   transparent.
+/// * Pixels crossed by a *boundary* edge (an edge used by exactly one triangle: the silhouette)
+///   are supersampled on a regular 4 × 4 grid: their colour is the centre sample (or, when the
+///   centre is outside the mesh, the mean of the covered subsamples) times the covered fraction.
+#[derive(Debug, Clone, Default)]
+pub struct Warper {
+    /// Per output pixel: 0, or 1 + the index of its boundary slot. All zero between calls.
+    mask: Vec<u32>,
+    slots: Vec<Slot>,
+    /// Per output row: the x range holding boundary pixels (`min > max` when none).
+    row_bounds: Vec<(i64, i64)>,
+    edges: Vec<(u32, u32)>,
+    boundary: Vec<[u32; 2]>,
+    #[cfg(test)]
+    pub(crate) hits: Vec<u16>,
+}
+
+/// One destination triangle, set up for rasterisation.
+struct Setup {
+    /// Snapped destination vertices (1/256 px), counter-clockwise in the y-down frame's math sense
+    /// such that inside points have all three edge functions positive.
+    p: [(i64, i64); 3],
+    /// Per edge `(dx, dy, tie)`.
+    e: [(i64, i64, i64); 3],
+    /// dst → src affine map: `u = m[0] x + m[1] y + m[2]`, `v = m[3] x + m[4] y + m[5]`.
+    m: [f64; 6],
+}
+
+impl Setup {
+    #[inline(always)]
+    fn inside(&self, x: i64, y: i64) -> bool {
+        self.e
+            .iter()
+            .zip(&self.p)
+            .all(|(&(dx, dy, tie), &(ax, ay))| dx * (y - ay) - dy * (x - ax) + tie > 0)
+    }
+
+    /// The inclusive range of pixel columns whose centre at fixed-point row `yc` is inside.
+    fn centre_span(&self, yc: i64) -> (i64, i64) {
+        let (mut lo, mut hi) = (i64::MIN, i64::MAX);
+        for (&(dx, dy, tie), &(ax, ay)) in self.e.iter().zip(&self.p) {
+            // E(X) = -dy * X + (dx * (yc - ay) + dy * ax) + tie > 0 with X = SUB * x + SUB / 2.
+            let k = -dy * SUB;
+            let m = -dy * (SUB / 2) + dx * (yc - ay) + dy * ax + tie;
+            match k.cmp(&0) {
+                std::cmp::Ordering::Greater => lo = lo.max((-m).div_euclid(k) + 1),
+                std::cmp::Ordering::Less => {
+                    let kk = -k;
+                    // x < m / kk  ⇔  x ≤ ceil(m / kk) - 1
+                    hi = hi.min(-((-m).div_euclid(kk)) - 1);
+                }
+                std::cmp::Ordering::Equal => {
+                    if m <= 0 {
+                        return (1, 0);
+                    }
+                }
+            }
+        }
+        (lo, hi)
+    }
+
+    /// The inclusive range of pixel columns whose square meets the triangle in the pixel row
+    /// band `[y0, y0 + SUB]` (fixed point). Conservative by construction of the float clipping.
+    fn band_span(&self, y0: i64) -> (i64, i64) {
+        let (yb0, yb1) = (y0 as f64, (y0 + SUB) as f64);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..3 {
+            let (ax, ay) = self.p[k];
+            let (bx, by) = self.p[(k + 1) % 3];
+            let (ax, ay, bx, by) = (ax as f64, ay as f64, bx as f64, by as f64);
+            let (ylo, yhi) = (ay.min(by), ay.max(by));
+            if yhi < yb0 || ylo > yb1 {
+                continue;
+            }
+            if ay == by {
+                lo = lo.min(ax.min(bx));
+                hi = hi.max(ax.max(bx));
+                continue;
+            }
+            for yc in [ylo.max(yb0), yhi.min(yb1)] {
+                let x = ax + (yc - ay) * (bx - ax) / (by - ay);
+                lo = lo.min(x);
+                hi = hi.max(x);
+            }
+        }
+        if lo > hi {
+            return (1, 0);
+        }
+        (
+            (lo / SUB as f64).floor() as i64,
+            (hi / SUB as f64).floor() as i64,
+        )
+    }
+}
+
+fn snap(p: DVec2) -> (i64, i64) {
+    (
+        (p.x * SUB as f64).round() as i64,
+        (p.y * SUB as f64).round() as i64,
+    )
+}
+
+/// Checks a vertex list: length, finiteness and range.
+///
+/// # Errors
+/// [`WarpError::PointCount`], [`WarpError::NonFinite`], [`WarpError::OutOfRange`].
+pub(crate) fn check_points(
+    field: &'static str,
+    points: &[DVec2],
+    expected: usize,
+) -> Result<(), WarpError> {
+    if points.len() != expected {
+        return Err(WarpError::PointCount {
+            field,
+            expected,
+            found: points.len(),
+        });
+    }
+    for (index, p) in points.iter().enumerate() {
+        if !p.is_finite() {
+            return Err(WarpError::NonFinite {
+                field,
+                index,
+                x: p.x,
+                y: p.y,
+            });
+        }
+        if p.x.abs() > COORD_LIMIT_PX || p.y.abs() > COORD_LIMIT_PX {
+            return Err(WarpError::OutOfRange {
+                field,
+                index,
+                x: p.x,
+                y: p.y,
+                limit: COORD_LIMIT_PX,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks that every triangle names an existing vertex.
+///
+/// # Errors
+/// [`WarpError::BadTriangle`].
+pub(crate) fn check_triangles(
+    triangles: &[[u32; 3]],
+    vertex_count: usize,
+) -> Result<(), WarpError> {
+    for (triangle, t) in triangles.iter().enumerate() {
+        if let Some(&vertex) = t.iter().find(|&&v| v as usize >= vertex_count) {
+            return Err(WarpError::BadTriangle {
+                triangle,
+                vertex,
+                vertex_count,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Edges used by exactly one triangle, appended to `out` (cleared first); `scratch` is reused.
+pub(crate) fn boundary_edges(
+    triangles: &[[u32; 3]],
+    scratch: &mut Vec<(u32, u32)>,
+    out: &mut Vec<[u32; 2]>,
+) {
+    scratch.clear();
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            scratch.push((a.min(b), a.max(b)));
+        }
+    }
+    scratch.sort_unstable();
+    out.clear();
+    let mut i = 0;
+    while i < scratch.len() {
+        let mut j = i + 1;
+        while j < scratch.len() && scratch[j] == scratch[i] {
+            j += 1;
+        }
+        if j - i == 1 {
+            out.push([scratch[i].0, scratch[i].1]);
+        }
+        i = j;
+    }
+}
+
+impl Warper {
+    /// Empty scratch; buffers grow on first use.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Warps `src` piecewise-affinely into `out`: each triangle of `triangles` maps from its
+    /// corners in `src_vertices` (pixels of `src`) to its corners in `dst_vertices` (pixels of
+    /// `out`). `out` is cleared to transparent first. Conventions are in the [`Warper`] docs
+    /// (pixel centres at `(x + 0.5, y + 0.5)`, exact shared edges, 4 × 4 supersampled
+    /// silhouette); folded and degenerate triangles are counted in the returned [`WarpStats`].
+    ///
+    /// Allocation-free once the scratch has grown to `out`'s size and the triangle count.
+    ///
+    /// # Errors
+    /// [`WarpError::PointCount`] when the vertex lists differ in length,
+    /// [`WarpError::NonFinite`] / [`WarpError::OutOfRange`] for a bad vertex,
+    /// [`WarpError::BadTriangle`] for an index past the vertex lists.
+    pub fn warp_into(
+        &mut self,
+        src: &PremulImage,
+        src_vertices: &[DVec2],
+        dst_vertices: &[DVec2],
+        triangles: &[[u32; 3]],
+        out: &mut PremulImage,
+    ) -> Result<WarpStats, WarpError> {
+        check_points("src_vertices", src_vertices, src_vertices.len())?;
+        check_points("dst_vertices", dst_vertices, src_vertices.len())?;
+        check_triangles(triangles, src_vertices.len())?;
+        let mut boundary = std::mem::take(&mut self.boundary);
+        boundary_edges(triangles, &mut self.edges, &mut boundary);
+        out.clear();
+        let (w, h) = out.dimensions();
+        let stats = self.rasterize(
+            src,
+            src_vertices,
+            dst_vertices,
+            triangles,
+            &boundary,
+            out.pixels_mut(),
+            (w as usize, h as usize),
+            Edges::Antialias,
+        );
+        self.boundary = boundary;
+        Ok(stats)
+    }
+
+    /// The rasteriser. Inputs are validated by the caller; `out` must already hold the
+    /// background (pixels outside the mesh are not touched).
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "internal entry point shared by three callers"
+    )]
+    pub(crate) fn rasterize<S: Sampler>(
+        &mut self,
+        sampler: &S,
+        src: &[DVec2],
+        dst: &[DVec2],
+        triangles: &[[u32; 3]],
+        boundary: &[[u32; 2]],
+        out: &mut [[u8; 4]],
+        (width, height): (usize, usize),
+        mut edges: Edges<'_>,
+    ) -> WarpStats {
+        debug_assert_eq!(out.len(), width * height);
+        let mut stats = WarpStats::default();
+        if self.mask.len() != width * height {
+            self.mask.clear();
+            self.mask.resize(width * height, 0);
+        }
+        #[cfg(test)]
+        {
+            self.hits.clear();
+            self.hits.resize(width * height, 0);
+        }
+        self.row_bounds.clear();
+        self.row_bounds.resize(height, (i64::MAX, i64::MIN));
+        self.slots.clear();
+        self.mark_boundary(dst, boundary, width, height);
+        stats.boundary_pixels = self.slots.len();
+
+        for t in triangles {
+            let idx = [t[0] as usize, t[1] as usize, t[2] as usize];
+            let mut p = idx.map(|i| snap(dst[i]));
+            let mut q = idx.map(|i| src[i]);
+            let area =
+                (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
+            if area == 0 {
+                stats.degenerate += 1;
+                continue;
+            }
+            let src_area = (q[1] - q[0]).perp_dot(q[2] - q[0]);
+            if src_area * area as f64 <= 0.0 {
+                stats.folded += 1;
+            }
+            if area < 0 {
+                p.swap(1, 2);
+                q.swap(1, 2);
+            }
+            let Some(setup) = setup(p, q) else {
+                stats.degenerate += 1;
+                continue;
+            };
+            stats.triangles_drawn += 1;
+            let cov = match &mut edges {
+                Edges::Antialias => None,
+                Edges::Separate(cov) => Some(&mut **cov),
+            };
+            self.draw(&setup, sampler, out, cov, (width, height), &mut stats);
+        }
+
+        // Shade the boundary pixels and restore the all-zero mask.
+        for slot in &self.slots {
+            let count = slot.count.min(16);
+            let coverage = count as f32 / 16.0;
+            let colour = match slot.centre {
+                Some(c) => c,
+                None if slot.count > 0 => slot.sum / slot.count as f32,
+                None => Vec4::ZERO,
+            };
+            match &mut edges {
+                Edges::Antialias => out[slot.pixel] = store(colour * coverage),
+                Edges::Separate(cov) => {
+                    out[slot.pixel] = if count > 0 { store(colour) } else { [0; 4] };
+                    cov[slot.pixel] = (coverage * 255.0 + 0.5) as u8;
+                }
+            }
+            self.mask[slot.pixel] = 0;
+        }
+        stats
+    }
+
+    fn mark_boundary(&mut self, dst: &[DVec2], boundary: &[[u32; 2]], width: usize, height: usize) {
+        let (w, h) = (width as i64, height as i64);
+        for e in boundary {
+            let (ax, ay) = snap(dst[e[0] as usize]);
+            let (bx, by) = snap(dst[e[1] as usize]);
+            let row0 = (ay.min(by).div_euclid(SUB)).max(0);
+            let row1 = (ay.max(by).div_euclid(SUB)).min(h - 1);
+            for row in row0..=row1 {
+                let (yb0, yb1) = ((row * SUB) as f64, ((row + 1) * SUB) as f64);
+                let (fax, fay, fbx, fby) = (ax as f64, ay as f64, bx as f64, by as f64);
+                let (lo, hi) = if ay == by {
+                    (fax.min(fbx), fax.max(fbx))
+                } else {
+                    let ya = fay.min(fby).max(yb0);
+                    let yb = fay.max(fby).min(yb1);
+                    let xa = fax + (ya - fay) * (fbx - fax) / (fby - fay);
+                    let xb = fax + (yb - fay) * (fbx - fax) / (fby - fay);
+                    (xa.min(xb), xa.max(xb))
+                };
+                let x0 = ((lo / SUB as f64).floor() as i64).max(0);
+                let x1 = ((hi / SUB as f64).floor() as i64).min(w - 1);
+                if x0 > x1 {
+                    continue;
+                }
+                let bounds = &mut self.row_bounds[row as usize];
+                bounds.0 = bounds.0.min(x0);
+                bounds.1 = bounds.1.max(x1);
+                for x in x0..=x1 {
+                    let pixel = row as usize * width + x as usize;
+                    if self.mask[pixel] == 0 {
+                        self.slots.push(Slot {
+                            pixel,
+                            sum: Vec4::ZERO,
+                            count: 0,
+                            centre: None,
+                        });
+                        self.mask[pixel] = self.slots.len() as u32;
+                    }
+                }
+            }
+        }
+    }
+
+    fn draw<S: Sampler>(
+        &mut self,
+        s: &Setup,
+        sampler: &S,
+        out: &mut [[u8; 4]],
+        mut cov: Option<&mut [u8]>,
+        (width, height): (usize, usize),
+        stats: &mut WarpStats,
+    ) {
+        let ys = [s.p[0].1, s.p[1].1, s.p[2].1];
+        let ymin = ys.iter().copied().min().unwrap_or(0);
+        let ymax = ys.iter().copied().max().unwrap_or(0);
+        let row0 = ymin.div_euclid(SUB).max(0);
+        let row1 = ymax.div_euclid(SUB).min(height as i64 - 1);
+        let m = &s.m;
+        let (du, dv) = (m[0] as f32, m[3] as f32);
+        for row in row0..=row1 {
+            let yc = row * SUB + SUB / 2;
+            let (c0, c1) = s.centre_span(yc);
+            let (c0, c1) = (c0.max(0), c1.min(width as i64 - 1));
+            let bounds = self.row_bounds[row as usize];
+            let yf = row as f64 + 0.5;
+            let line = row as usize * width;
+            let (b0, b1) = if bounds.0 <= bounds.1 {
+                let (b0, b1) = s.band_span(row * SUB);
+                (b0.max(bounds.0), b1.min(bounds.1))
+            } else {
+                (1, 0)
+            };
+            if b0 > b1 {
+                // Fast path: no boundary pixel in reach on this row.
+                if c0 > c1 {
+                    continue;
+                }
+                let xf = c0 as f64 + 0.5;
+                let u0 = m[0] * xf + m[1] * yf + m[2];
+                let v0 = m[3] * xf + m[4] * yf + m[5];
+                let (u0, v0) = (u0 as f32, v0 as f32);
+                let span = &mut out[line + c0 as usize..=line + c1 as usize];
+                for (i, px) in span.iter_mut().enumerate() {
+                    let fi = i as f32;
+                    *px = store(sampler.sample(u0 + du * fi, v0 + dv * fi));
+                }
+                if let Some(cov) = cov.as_deref_mut() {
+                    cov[line + c0 as usize..=line + c1 as usize].fill(255);
+                }
+                #[cfg(test)]
+                for x in c0..=c1 {
+                    self.hits[line + x as usize] += 1;
+                }
+                stats.interior_pixels += (c1 - c0 + 1) as usize;
+                continue;
+            }
+            let (x0, x1) = (c0.min(b0), c1.max(b1));
+            for x in x0..=x1 {
+                let pixel = line + x as usize;
+                let centre_in = x >= c0 && x <= c1;
+                let at = |xf: f64, yf: f64| {
+                    sampler.sample(
+                        (m[0] * xf + m[1] * yf + m[2]) as f32,
+                        (m[3] * xf + m[4] * yf + m[5]) as f32,
+                    )
+                };
+                let centre = centre_in.then(|| at(x as f64 + 0.5, yf));
+                if let Some(c) = centre {
+                    out[pixel] = store(c);
+                    if let Some(cov) = cov.as_deref_mut() {
+                        cov[pixel] = 255;
+                    }
+                    stats.interior_pixels += 1;
+                    #[cfg(test)]
+                    {
+                        self.hits[pixel] += 1;
+                    }
+                }
+                let slot = self.mask[pixel];
+                if slot == 0 || x < b0 || x > b1 {
+                    continue;
+                }
+                let slot = &mut self.slots[slot as usize - 1];
+                if centre.is_some() {
+                    slot.centre = centre;
+                }
+                for &oy in &SUB_OFFSETS {
+                    let sy = row * SUB + oy;
+                    for &ox in &SUB_OFFSETS {
+                        let sx = x * SUB + ox;
+                        if s.inside(sx, sy) {
+                            slot.sum += at(sx as f64 / SUB as f64, sy as f64 / SUB as f64);
+                            slot.count += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Builds the edge functions and the dst → src affine map of a positively oriented triangle.
+fn setup(p: [(i64, i64); 3], q: [DVec2; 3]) -> Option<Setup> {
+    let e = [0, 1, 2].map(|k| {
+        let (ax, ay) = p[k];
+        let (bx, by) = p[(k + 1) % 3];
+        let (dx, dy) = (bx - ax, by - ay);
+        let tie = i64::from(dy < 0 || (dy == 0 && dx > 0));
+        (dx, dy, tie)
+    });
+    let f = |v: (i64, i64)| DVec2::new(v.0 as f64 / SUB as f64, v.1 as f64 / SUB as f64);
+    let (p0, p1, p2) = (f(p[0]), f(p[1]), f(p[2]));
+    let (d1, d2) = (p1 - p0, p2 - p0);
+    let det = d1.perp_dot(d2);
+    if det == 0.0 {
+        return None;
+    }
+    let (s1, s2) = (q[1] - q[0], q[2] - q[0]);
+    // [s1 s2] · inverse([d1 d2]); inverse([a b; c d]) = [d -b; -c a] / det, columns d1, d2.
+    let inv = [d2.y / det, -d2.x / det, -d1.y / det, d1.x / det];
+    let a = s1.x * inv[0] + s2.x * inv[2];
+    let b = s1.x * inv[1] + s2.x * inv[3];
+    let c = s1.y * inv[0] + s2.y * inv[2];
+    let d = s1.y * inv[1] + s2.y * inv[3];
+    let m = [
+        a,
+        b,
+        q[0].x - a * p0.x - b * p0.y,
+        c,
+        d,
+        q[0].y - c * p0.x - d * p0.y,
+    ];
+    Some(Setup { p, e, m })
+}
+
+/// Allocating convenience for [`Warper::warp_into`]: warps `src` into a new transparent image
+/// of `size = (width, height)`.
+///
+/// # Errors
+/// As [`Warper::warp_into`], plus [`WarpError::EmptyImage`] for a zero `size`.
+pub fn warp(
+    src: &PremulImage,
+    src_vertices: &[DVec2],
+    dst_vertices: &[DVec2],
+    triangles: &[[u32; 3]],
+    size: (u32, u32),
+) -> Result<(PremulImage, WarpStats), WarpError> {
+    let mut out = PremulImage::new(size.0, size.1)?;
+    let stats = Warper::new().warp_into(src, src_vertices, dst_vertices, triangles, &mut out)?;
+    Ok((out, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A `n × n` quad grid over `[x0, x1] × [y0, y1]` with interior vertices jittered by a fixed
+    /// LCG, split into triangles along alternating diagonals.
+    fn jittered_grid(n: usize, x0: f64, y0: f64, x1: f64, y1: f64) -> (Vec<DVec2>, Vec<[u32; 3]>) {
+        let mut seed = 0x2545_f491_u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let (sx, sy) = ((x1 - x0) / n as f64, (y1 - y0) / n as f64);
+        let mut v = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                let mut p = DVec2::new(x0 + i as f64 * sx, y0 + j as f64 * sy);
+                if i > 0 && i < n && j > 0 && j < n {
+                    p += DVec2::new(rnd() * 0.6 * sx, rnd() * 0.6 * sy);
+                }
+                v.push(p);
+            }
+        }
+        let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+        let mut t = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+                if (i + j) % 2 == 0 {
+                    t.push([a, b, c]);
+                    t.push([a, c, d]);
+                } else {
+                    t.push([a, b, d]);
+                    t.push([b, c, d]);
+                }
+            }
+        }
+        (v, t)
+    }
+
+    #[test]
+    fn shared_edges_cover_every_centre_exactly_once() {
+        let (v, t) = jittered_grid(12, 3.3, 2.7, 57.9, 61.2);
+        let src = PremulImage::from_pixels(64, 64, vec![[10, 20, 30, 255]; 64 * 64]).unwrap();
+        let mut out = PremulImage::new(64, 64).unwrap();
+        let mut warper = Warper::new();
+        // Identity, then a shear: both must tile exactly.
+        let sheared: Vec<DVec2> = v
+            .iter()
+            .map(|p| DVec2::new(p.x * 0.7 + p.y * 0.2, p.y * 0.9))
+            .collect();
+        for dst in [&v, &sheared] {
+            let stats = warper.warp_into(&src, &v, dst, &t, &mut out).unwrap();
+            assert_eq!(stats.folded, 0);
+            assert!(
+                warper.hits.iter().all(|&h| h <= 1),
+                "a pixel was drawn twice"
+            );
+            let drawn = warper.hits.iter().filter(|&&h| h == 1).count();
+            assert_eq!(drawn, stats.interior_pixels);
+            // Every centre strictly inside the outer boundary is drawn.
+            let outer = [dst[0], dst[12], dst[12 * 13 + 12], dst[12 * 13]];
+            for y in 0..64 {
+                for x in 0..64 {
+                    let c = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+                    let dist = (0..4)
+                        .map(|k| {
+                            let e = outer[(k + 1) % 4] - outer[k];
+                            e.perp_dot(c - outer[k]) / e.length()
+                        })
+                        .fold(f64::INFINITY, f64::min);
+                    if dist > 1e-6 {
+                        assert_eq!(warper.hits[y * 64 + x], 1, "centre ({x}, {y}) missed");
+                    }
+                    if dist > 0.75 {
+                        // The pixel square is inside: no antialiasing, full colour.
+                        assert_eq!(out.get(x as u32, y as u32), Some([10, 20, 30, 255]));
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn centres_on_shared_vertices_and_edges_are_drawn_once() {
+        // A fan of 8 triangles around a vertex exactly on a pixel centre, with edges through
+        // pixel centres along both axes and diagonals.
+        let c = DVec2::new(8.5, 8.5);
+        let ring: Vec<DVec2> = (0..8)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::FRAC_PI_4;
+                c + DVec2::new(a.cos(), a.sin()) * 6.0 * if k % 2 == 0 { 1.0 } else { 2f64.sqrt() }
+            })
+            .collect();
+        let mut v = vec![c];
+        v.extend(&ring);
+        let t: Vec<[u32; 3]> = (0..8).map(|k| [0, 1 + k, 1 + (k + 1) % 8]).collect();
+        let src = PremulImage::from_pixels(18, 18, vec![[255; 4]; 18 * 18]).unwrap();
+        let mut out = PremulImage::new(18, 18).unwrap();
+        let mut warper = Warper::new();
+        warper.warp_into(&src, &v, &v, &t, &mut out).unwrap();
+        assert!(warper.hits.iter().all(|&h| h <= 1));
+        assert_eq!(warper.hits[8 * 18 + 8], 1);
+        for k in 1..6 {
+            assert_eq!(warper.hits[8 * 18 + 8 + k], 1);
+            assert_eq!(warper.hits[(8 + k) * 18 + 8 + k], 1);
+        }
+    }
+
+    #[test]
+    fn boundary_edges_are_the_unshared_ones() {
+        let t = [[0, 1, 2], [0, 2, 3]];
+        let (mut scratch, mut out) = (Vec::new(), Vec::new());
+        boundary_edges(&t, &mut scratch, &mut out);
+        assert_eq!(out, vec![[0, 1], [0, 3], [1, 2], [2, 3]]);
+    }
+
+    #[test]
+    fn store_clamps_to_premultiplied_range() {
+        assert_eq!(store(Vec4::new(300.0, -5.0, 100.0, 90.0)), [90, 0, 90, 90]);
+        assert_eq!(store(Vec4::new(10.0, 10.0, 10.0, 400.0)), [10, 10, 10, 255]);
+    }
+}

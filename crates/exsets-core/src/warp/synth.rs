@@ -1,0 +1,161 @@
+//! [`Synthesizer`]: blend canonical textures and warp them to a new shape in one call.
+
+use glam::{DVec2, Vec4};
+
+use super::raster::{Edges, Sampler, bilinear, check_points};
+use super::{CanonicalMesh, CanonicalTexture, PremulImage, WarpError, WarpStats, Warper};
+
+/// The blended texture, premultiplied, in 0–255 units, unclamped.
+struct BlendView<'a> {
+    data: &'a [f32],
+    width: usize,
+    height: usize,
+}
+
+impl Sampler for BlendView<'_> {
+    #[inline(always)]
+    fn sample(&self, u: f32, v: f32) -> Vec4 {
+        let d = self.data;
+        bilinear(self.width, self.height, u, v, |i| {
+            Vec4::new(d[4 * i], d[4 * i + 1], d[4 * i + 2], d[4 * i + 3])
+        })
+    }
+}
+
+/// Reusable state for synthesis: the blend buffer and the warp scratch. After the first call
+/// for a given mesh and output size, [`Self::synthesize_into`] allocates nothing.
+///
+/// Synthesis renders `[Σ_i b_i t_i] ∘ s` (paper §2): the textures `t_i`, blended with weights
+/// `b_i`, warped by the shape `s` given as destination mesh vertices. Bilinear sampling is
+/// linear, so blending the textures on the canonical frame first and then warping once gives
+/// the same image as sampling every texture at every output pixel and blending the samples,
+/// with k + 1 instead of 4k texel reads per pixel: the blend is a streaming pass over the
+/// silhouette's texels (vectorised), the warp a single bilinear lookup per output pixel. The
+/// result is clamped to the valid premultiplied range after sampling.
+#[derive(Debug, Clone, Default)]
+pub struct Synthesizer {
+    blend: Vec<f32>,
+    /// Id of the mesh whose spans the blend buffer is zero outside of.
+    mesh_id: u64,
+    warper: Warper,
+}
+
+impl Synthesizer {
+    /// Empty state; buffers grow on first use.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Blends `textures` with `weights` (any real weights; cardinal RBF weights summing to 1,
+    /// possibly slightly negative, are the intended use) and warps the blend from the
+    /// canonical frame to `dst_vertices` (the mesh's vertices for the synthesised shape, in
+    /// `out`'s pixels). `out` is cleared to transparent first; the silhouette is antialiased
+    /// as by [`Warper::warp_into`].
+    ///
+    /// Textures are taken to be built on `mesh` ([`CanonicalTexture::new`]); texels a texture
+    /// holds outside the mesh's silhouette (plus bleed) are ignored.
+    ///
+    /// # Errors
+    /// [`WarpError::NoTextures`], [`WarpError::WeightCount`], [`WarpError::NonFiniteWeight`],
+    /// [`WarpError::ForeignTexture`] for a texture of another frame size or vertex count,
+    /// [`WarpError::PointCount`] / [`WarpError::NonFinite`] / [`WarpError::OutOfRange`] for bad
+    /// destination vertices.
+    pub fn synthesize_into(
+        &mut self,
+        mesh: &CanonicalMesh,
+        textures: &[&CanonicalTexture],
+        weights: &[f64],
+        dst_vertices: &[DVec2],
+        out: &mut PremulImage,
+    ) -> Result<WarpStats, WarpError> {
+        if textures.is_empty() {
+            return Err(WarpError::NoTextures);
+        }
+        if weights.len() != textures.len() {
+            return Err(WarpError::WeightCount {
+                textures: textures.len(),
+                weights: weights.len(),
+            });
+        }
+        if let Some((index, &value)) = weights.iter().enumerate().find(|(_, w)| !w.is_finite()) {
+            return Err(WarpError::NonFiniteWeight { index, value });
+        }
+        let frame = mesh.frame();
+        for (index, t) in textures.iter().enumerate() {
+            if t.dimensions() != frame.dimensions() || t.vertex_count() != mesh.vertex_count() {
+                return Err(WarpError::ForeignTexture { index });
+            }
+        }
+        check_points("dst_vertices", dst_vertices, mesh.vertex_count())?;
+
+        let (w, h) = (frame.width() as usize, frame.height() as usize);
+        if self.blend.len() != 4 * w * h || self.mesh_id != mesh.id() {
+            self.blend.clear();
+            self.blend.resize(4 * w * h, 0.0);
+            self.mesh_id = mesh.id();
+        }
+        self.blend_spans(mesh, textures, weights, w);
+
+        out.clear();
+        let (ow, oh) = out.dimensions();
+        let view = BlendView {
+            data: &self.blend,
+            width: w,
+            height: h,
+        };
+        Ok(self.warper.rasterize(
+            &view,
+            mesh.frame_vertices(),
+            dst_vertices,
+            mesh.triangles(),
+            mesh.boundary_edges(),
+            out.pixels_mut(),
+            (ow as usize, oh as usize),
+            Edges::Antialias,
+        ))
+    }
+
+    /// `blend = Σ_k weights[k] · textures[k]` over the mesh's texture spans.
+    fn blend_spans(
+        &mut self,
+        mesh: &CanonicalMesh,
+        textures: &[&CanonicalTexture],
+        weights: &[f64],
+        w: usize,
+    ) {
+        for (row, &(x0, x1)) in mesh.spans().iter().enumerate() {
+            let (a, b) = (4 * (row * w + x0 as usize), 4 * (row * w + x1 as usize));
+            let acc = &mut self.blend[a..b];
+            acc.fill(0.0);
+            for (t, &wt) in textures.iter().zip(weights) {
+                if wt == 0.0 {
+                    continue;
+                }
+                let wt = wt as f32;
+                let src = &t.image().pixels().as_flattened()[a..b];
+                for (acc, &s) in acc.iter_mut().zip(src) {
+                    *acc += wt * f32::from(s);
+                }
+            }
+        }
+    }
+}
+
+/// Allocating convenience for [`Synthesizer::synthesize_into`] into a new image of
+/// `size = (width, height)`.
+///
+/// # Errors
+/// As [`Synthesizer::synthesize_into`], and [`WarpError::EmptyImage`] for a zero `size`.
+pub fn synthesize(
+    mesh: &CanonicalMesh,
+    textures: &[&CanonicalTexture],
+    weights: &[f64],
+    dst_vertices: &[DVec2],
+    size: (u32, u32),
+) -> Result<(PremulImage, WarpStats), WarpError> {
+    let mut out = PremulImage::new(size.0, size.1)?;
+    let stats =
+        Synthesizer::new().synthesize_into(mesh, textures, weights, dst_vertices, &mut out)?;
+    Ok((out, stats))
+}
