@@ -125,8 +125,14 @@ pub struct Warper {
     /// Per output pixel: 0, or 1 + the index of its boundary slot. All zero between calls.
     mask: Vec<u32>,
     slots: Vec<Slot>,
-    /// Per output row: the x range holding boundary pixels (`min > max` when none).
-    row_bounds: Vec<(i64, i64)>,
+    /// Runs of consecutive boundary pixels `(x0, x1)` inclusive, sorted by row then x.
+    runs: Vec<(i64, i64)>,
+    /// Per output row `r`, its runs are `runs[row_runs[r]..row_runs[r + 1]]`.
+    row_runs: Vec<u32>,
+    /// Scratch for sorting boundary pixel indices.
+    sorted: Vec<usize>,
+    /// Scratch: the row of each run.
+    edges_scratch_rows: Vec<i64>,
     edges: Vec<(u32, u32)>,
     boundary: Vec<[u32; 2]>,
     #[cfg(test)]
@@ -380,10 +386,9 @@ impl Warper {
             self.hits.clear();
             self.hits.resize(width * height, 0);
         }
-        self.row_bounds.clear();
-        self.row_bounds.resize(height, (i64::MAX, i64::MIN));
         self.slots.clear();
         self.mark_boundary(dst, boundary, width, height);
+        self.build_runs(width, height);
         stats.boundary_pixels = self.slots.len();
 
         for t in triangles {
@@ -461,9 +466,6 @@ impl Warper {
                 if x0 > x1 {
                     continue;
                 }
-                let bounds = &mut self.row_bounds[row as usize];
-                bounds.0 = bounds.0.min(x0);
-                bounds.1 = bounds.1.max(x1);
                 for x in x0..=x1 {
                     let pixel = row as usize * width + x as usize;
                     if self.mask[pixel] == 0 {
@@ -478,6 +480,37 @@ impl Warper {
                 }
             }
         }
+    }
+
+    /// Groups the boundary pixels into per-row runs.
+    fn build_runs(&mut self, width: usize, height: usize) {
+        self.sorted.clear();
+        self.sorted.extend(self.slots.iter().map(|s| s.pixel));
+        self.sorted.sort_unstable();
+        self.runs.clear();
+        self.row_runs.clear();
+        self.row_runs.resize(height + 1, 0);
+        let mut row_of_run = Vec::new();
+        std::mem::swap(&mut row_of_run, &mut self.edges_scratch_rows);
+        row_of_run.clear();
+        for &p in &self.sorted {
+            let (row, x) = ((p / width) as i64, (p % width) as i64);
+            match (self.runs.last_mut(), row_of_run.last()) {
+                (Some(run), Some(&r)) if r == row && run.1 + 1 == x => run.1 = x,
+                _ => {
+                    self.runs.push((x, x));
+                    row_of_run.push(row);
+                }
+            }
+        }
+        // Counting sort of run starts per row (runs are already in row order).
+        for &r in &row_of_run {
+            self.row_runs[r as usize + 1] += 1;
+        }
+        for r in 0..height {
+            self.row_runs[r + 1] += self.row_runs[r];
+        }
+        self.edges_scratch_rows = row_of_run;
     }
 
     fn draw<S: Sampler>(
@@ -500,24 +533,12 @@ impl Warper {
             let yc = row * SUB + SUB / 2;
             let (c0, c1) = s.centre_span(yc);
             let (c0, c1) = (c0.max(0), c1.min(width as i64 - 1));
-            let bounds = self.row_bounds[row as usize];
             let yf = row as f64 + 0.5;
             let line = row as usize * width;
-            let (b0, b1) = if bounds.0 <= bounds.1 {
-                let (b0, b1) = s.band_span(row * SUB);
-                (b0.max(bounds.0), b1.min(bounds.1))
-            } else {
-                (1, 0)
-            };
-            if b0 > b1 {
-                // Fast path: no boundary pixel in reach on this row.
-                if c0 > c1 {
-                    continue;
-                }
+            if c0 <= c1 {
                 let xf = c0 as f64 + 0.5;
-                let u0 = m[0] * xf + m[1] * yf + m[2];
-                let v0 = m[3] * xf + m[4] * yf + m[5];
-                let (u0, v0) = (u0 as f32, v0 as f32);
+                let u0 = (m[0] * xf + m[1] * yf + m[2]) as f32;
+                let v0 = (m[3] * xf + m[4] * yf + m[5]) as f32;
                 let span = &mut out[line + c0 as usize..=line + c1 as usize];
                 for (i, px) in span.iter_mut().enumerate() {
                     let fi = i as f32;
@@ -531,45 +552,37 @@ impl Warper {
                     self.hits[line + x as usize] += 1;
                 }
                 stats.interior_pixels += (c1 - c0 + 1) as usize;
+            }
+            let runs =
+                self.row_runs[row as usize] as usize..self.row_runs[row as usize + 1] as usize;
+            if runs.is_empty() {
                 continue;
             }
-            let (x0, x1) = (c0.min(b0), c1.max(b1));
-            for x in x0..=x1 {
-                let pixel = line + x as usize;
-                let centre_in = x >= c0 && x <= c1;
-                let at = |xf: f64, yf: f64| {
-                    sampler.sample(
-                        (m[0] * xf + m[1] * yf + m[2]) as f32,
-                        (m[3] * xf + m[4] * yf + m[5]) as f32,
-                    )
-                };
-                let centre = centre_in.then(|| at(x as f64 + 0.5, yf));
-                if let Some(c) = centre {
-                    out[pixel] = store(c);
-                    if let Some(cov) = cov.as_deref_mut() {
-                        cov[pixel] = 255;
+            let (b0, b1) = s.band_span(row * SUB);
+            if b0 > b1 {
+                continue;
+            }
+            let at = |xf: f64, yf: f64| {
+                sampler.sample(
+                    (m[0] * xf + m[1] * yf + m[2]) as f32,
+                    (m[3] * xf + m[4] * yf + m[5]) as f32,
+                )
+            };
+            for &(r0, r1) in &self.runs[runs] {
+                for x in r0.max(b0)..=r1.min(b1) {
+                    let pixel = line + x as usize;
+                    let slot = &mut self.slots[self.mask[pixel] as usize - 1];
+                    if x >= c0 && x <= c1 {
+                        slot.centre = Some(at(x as f64 + 0.5, yf));
                     }
-                    stats.interior_pixels += 1;
-                    #[cfg(test)]
-                    {
-                        self.hits[pixel] += 1;
-                    }
-                }
-                let slot = self.mask[pixel];
-                if slot == 0 || x < b0 || x > b1 {
-                    continue;
-                }
-                let slot = &mut self.slots[slot as usize - 1];
-                if centre.is_some() {
-                    slot.centre = centre;
-                }
-                for &oy in &SUB_OFFSETS {
-                    let sy = row * SUB + oy;
-                    for &ox in &SUB_OFFSETS {
-                        let sx = x * SUB + ox;
-                        if s.inside(sx, sy) {
-                            slot.sum += at(sx as f64 / SUB as f64, sy as f64 / SUB as f64);
-                            slot.count += 1;
+                    for &oy in &SUB_OFFSETS {
+                        let sy = row * SUB + oy;
+                        for &ox in &SUB_OFFSETS {
+                            let sx = x * SUB + ox;
+                            if s.inside(sx, sy) {
+                                slot.sum += at(sx as f64 / SUB as f64, sy as f64 / SUB as f64);
+                                slot.count += 1;
+                            }
                         }
                     }
                 }
