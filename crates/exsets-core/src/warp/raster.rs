@@ -30,11 +30,13 @@ pub(crate) fn bilinear<F: Fn(usize) -> Vec4>(
 ) -> Vec4 {
     let fx = u - 0.5;
     let fy = v - 0.5;
-    let x0 = fx.floor();
-    let y0 = fy.floor();
-    let tx = fx - x0;
-    let ty = fy - y0;
-    let (xi, yi) = (x0 as i64, y0 as i64);
+    // floor without a libm call (no SSE4.1 rounding at the x86-64 baseline); `as` saturates,
+    // and coordinates beyond ±2^31 are out of every image anyway.
+    let (xt, yt) = (fx as i32, fy as i32);
+    let xi = i64::from(xt - i32::from(fx < xt as f32));
+    let yi = i64::from(yt - i32::from(fy < yt as f32));
+    let tx = fx - xi as f32;
+    let ty = fy - yi as f32;
     let (w, h) = (width as i64, height as i64);
     if xi >= 0 && yi >= 0 && xi + 1 < w && yi + 1 < h {
         let i = yi as usize * width + xi as usize;
@@ -210,9 +212,12 @@ impl Setup {
         if lo > hi {
             return (1, 0);
         }
+        // Conservative floor of lo / SUB: the truncated value, minus one (one extra column is
+        // harmless, the subsample tests are exact); hi's column likewise plus one.
+        let (lo, hi) = (lo as i64, hi as i64);
         (
-            (lo / SUB as f64).floor() as i64,
-            (hi / SUB as f64).floor() as i64,
+            lo.div_euclid(SUB) - i64::from(lo % SUB == 0),
+            hi.div_euclid(SUB),
         )
     }
 }

@@ -2,12 +2,12 @@
 
 use glam::{DVec2, Vec4};
 
-use super::raster::{Edges, Sampler, bilinear, check_points};
+use super::raster::{Edges, Sampler, bilinear, check_points, texel_u8};
 use super::{CanonicalMesh, CanonicalTexture, PremulImage, WarpError, WarpStats, Warper};
 
 /// The blended texture, premultiplied, in 0–255 units, unclamped.
 struct BlendView<'a> {
-    data: &'a [f32],
+    data: &'a [Vec4],
     width: usize,
     height: usize,
 }
@@ -16,9 +16,7 @@ impl Sampler for BlendView<'_> {
     #[inline(always)]
     fn sample(&self, u: f32, v: f32) -> Vec4 {
         let d = self.data;
-        bilinear(self.width, self.height, u, v, |i| {
-            Vec4::new(d[4 * i], d[4 * i + 1], d[4 * i + 2], d[4 * i + 3])
-        })
+        bilinear(self.width, self.height, u, v, |i| d[i])
     }
 }
 
@@ -34,7 +32,7 @@ impl Sampler for BlendView<'_> {
 /// result is clamped to the valid premultiplied range after sampling.
 #[derive(Debug, Clone, Default)]
 pub struct Synthesizer {
-    blend: Vec<f32>,
+    blend: Vec<Vec4>,
     /// Id of the mesh whose spans the blend buffer is zero outside of.
     mesh_id: u64,
     warper: Warper,
@@ -90,9 +88,9 @@ impl Synthesizer {
         check_points("dst_vertices", dst_vertices, mesh.vertex_count())?;
 
         let (w, h) = (frame.width() as usize, frame.height() as usize);
-        if self.blend.len() != 4 * w * h || self.mesh_id != mesh.id() {
+        if self.blend.len() != w * h || self.mesh_id != mesh.id() {
             self.blend.clear();
-            self.blend.resize(4 * w * h, 0.0);
+            self.blend.resize(w * h, Vec4::ZERO);
             self.mesh_id = mesh.id();
         }
         self.blend_spans(mesh, textures, weights, w);
@@ -125,17 +123,16 @@ impl Synthesizer {
         w: usize,
     ) {
         for (row, &(x0, x1)) in mesh.spans().iter().enumerate() {
-            let (a, b) = (4 * (row * w + x0 as usize), 4 * (row * w + x1 as usize));
+            let (a, b) = (row * w + x0 as usize, row * w + x1 as usize);
             let acc = &mut self.blend[a..b];
-            acc.fill(0.0);
+            acc.fill(Vec4::ZERO);
             for (t, &wt) in textures.iter().zip(weights) {
                 if wt == 0.0 {
                     continue;
                 }
                 let wt = wt as f32;
-                let src = &t.image().pixels().as_flattened()[a..b];
-                for (acc, &s) in acc.iter_mut().zip(src) {
-                    *acc += wt * f32::from(s);
+                for (acc, &p) in acc.iter_mut().zip(&t.image().pixels()[a..b]) {
+                    *acc += texel_u8(p) * wt;
                 }
             }
         }
