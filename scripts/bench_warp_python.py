@@ -78,9 +78,12 @@ def opencv_frame(image, src, dst, tris, shape):
 
 
 def skimage_frame(image, src, dst, shape):
-    tform = PiecewiseAffineTransform()
     # Maps output (destination) coordinates to input (source) coordinates: the inverse map.
-    tform.estimate(dst, src)
+    if hasattr(PiecewiseAffineTransform, "from_estimate"):  # scikit-image >= 0.26
+        tform = PiecewiseAffineTransform.from_estimate(dst, src)
+    else:
+        tform = PiecewiseAffineTransform()
+        tform.estimate(dst, src)
     return warp(image, tform, output_shape=shape, order=1, mode="constant", cval=0.0,
                 preserve_range=True)
 

@@ -30,6 +30,35 @@ impl Sampler for BlendView<'_> {
 /// with k + 1 instead of 4k texel reads per pixel: the blend is a streaming pass over the
 /// silhouette's texels (vectorised), the warp a single bilinear lookup per output pixel. The
 /// result is clamped to the valid premultiplied range after sampling.
+///
+/// ```
+/// use exsets_core::{CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, Synthesizer};
+/// use glam::DVec2;
+///
+/// // Two examples of a square: the canonical one, and one moved right by 10 px.
+/// let square = |dx: f64| {
+///     [(10.0, 10.0), (30.0, 10.0), (30.0, 30.0), (10.0, 30.0)]
+///         .map(|(x, y)| DVec2::new(x + dx, y))
+///         .to_vec()
+/// };
+/// let mesh = CanonicalMesh::new(&square(0.0), MeshOptions::default().with_interior_spacing_px(5.0))?;
+/// let red = PremulImage::from_pixels(64, 40, vec![[255, 0, 0, 255]; 64 * 40])?;
+/// let blue = PremulImage::from_pixels(64, 40, vec![[0, 0, 255, 255]; 64 * 40])?;
+/// let mut v = Vec::new();
+/// mesh.vertices_for(&square(0.0), &mut v)?;
+/// let t0 = CanonicalTexture::new(&mesh, &red, &v)?;
+/// mesh.vertices_for(&square(10.0), &mut v)?;
+/// let t1 = CanonicalTexture::new(&mesh, &blue, &v)?;
+///
+/// // Halfway: shape and texture both interpolated.
+/// mesh.vertices_for(&square(5.0), &mut v)?;
+/// let mut out = PremulImage::new(64, 40)?;
+/// let stats = Synthesizer::new().synthesize_into(&mesh, &[&t0, &t1], &[0.5, 0.5], &v, &mut out)?;
+/// assert_eq!(stats.folded, 0);
+/// assert_eq!(out.get(20, 20), Some([128, 0, 128, 255]));
+/// assert_eq!(out.get(12, 20), Some([0, 0, 0, 0])); // left of the moved square
+/// # Ok::<(), exsets_core::WarpError>(())
+/// ```
 #[derive(Debug, Clone, Default)]
 pub struct Synthesizer {
     blend: Vec<Vec4>,
