@@ -36,6 +36,7 @@ mod select;
 mod sets;
 #[cfg(test)]
 mod testutil;
+mod warp;
 
 pub use example::{DataError, Example, ExampleSeq};
 pub use hull::{Hull, HullError, Region, SupportRegion, Tolerance};
@@ -49,4 +50,8 @@ pub use select::{
 pub use sets::{
     Centres, ExampleSet, LearnDiagnostics, LearnParams, LearnReport, LearnedSets, Learner, Pushed,
     Seeds, SetError, SetSummary, ValidLearnParams, ValidityMode, learn_trajectory, learn_unordered,
+};
+pub use warp::{
+    BlendWarper, CanonicalFrame, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage,
+    WarpError, WarpStats, Warper, blend_warp, warp,
 };

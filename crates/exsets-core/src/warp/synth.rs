@@ -1,0 +1,187 @@
+//! [`BlendWarper`]: blend canonical textures and warp them to a new shape in one call.
+
+use glam::{DVec2, Vec4};
+
+use super::raster::{Edges, Sampler, bilinear, check_points, texel_u8};
+use super::{CanonicalMesh, CanonicalTexture, PremulImage, WarpError, WarpStats, Warper};
+
+/// The blended texture, premultiplied, in 0–255 units, unclamped.
+struct BlendView<'a> {
+    data: &'a [Vec4],
+    width: usize,
+    height: usize,
+}
+
+impl Sampler for BlendView<'_> {
+    #[inline(always)]
+    fn sample(&self, u: f32, v: f32) -> Vec4 {
+        let d = self.data;
+        bilinear(self.width, self.height, u, v, |i| d[i])
+    }
+}
+
+/// Reusable state for synthesis: the blend buffer and the warp scratch. After the first call
+/// for a given mesh and output size, [`Self::synthesize_into`] allocates nothing.
+///
+/// Synthesis renders `[Σ_i b_i t_i] ∘ s` (paper §2): the textures `t_i`, blended with weights
+/// `b_i`, warped by the shape `s` given as destination mesh vertices. Bilinear sampling is
+/// linear, so blending the textures on the canonical frame first and then warping once gives
+/// the same image as sampling every texture at every output pixel and blending the samples,
+/// with k + 1 instead of 4k texel reads per pixel: the blend is a streaming pass over the
+/// silhouette's texels (vectorised), the warp a single bilinear lookup per output pixel. The
+/// result is clamped to the valid premultiplied range after sampling.
+///
+/// ```
+/// use exsets_core::{CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, BlendWarper};
+/// use glam::DVec2;
+///
+/// // Two examples of a square: the canonical one, and one moved right by 10 px.
+/// let square = |dx: f64| {
+///     [(10.0, 10.0), (30.0, 10.0), (30.0, 30.0), (10.0, 30.0)]
+///         .map(|(x, y)| DVec2::new(x + dx, y))
+///         .to_vec()
+/// };
+/// let mesh = CanonicalMesh::new(&square(0.0), MeshOptions::default().with_interior_spacing_px(5.0))?;
+/// let red = PremulImage::from_pixels(64, 40, vec![[255, 0, 0, 255]; 64 * 40])?;
+/// let blue = PremulImage::from_pixels(64, 40, vec![[0, 0, 255, 255]; 64 * 40])?;
+/// let mut v = Vec::new();
+/// mesh.vertices_for(&square(0.0), &mut v)?;
+/// let t0 = CanonicalTexture::new(&mesh, &red, &v)?;
+/// mesh.vertices_for(&square(10.0), &mut v)?;
+/// let t1 = CanonicalTexture::new(&mesh, &blue, &v)?;
+///
+/// // Halfway: shape and texture both interpolated.
+/// mesh.vertices_for(&square(5.0), &mut v)?;
+/// let mut out = PremulImage::new(64, 40)?;
+/// let stats = BlendWarper::new().synthesize_into(&mesh, &[&t0, &t1], &[0.5, 0.5], &v, &mut out)?;
+/// assert_eq!(stats.folded, 0);
+/// assert_eq!(out.get(20, 20), Some([128, 0, 128, 255]));
+/// assert_eq!(out.get(12, 20), Some([0, 0, 0, 0])); // left of the moved square
+/// # Ok::<(), exsets_core::WarpError>(())
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct BlendWarper {
+    blend: Vec<Vec4>,
+    /// Id of the mesh whose spans the blend buffer is zero outside of.
+    mesh_id: u64,
+    warper: Warper,
+}
+
+impl BlendWarper {
+    /// Empty state; buffers grow on first use.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Blends `textures` with `weights` (any real weights; cardinal RBF weights summing to 1,
+    /// possibly slightly negative, are the intended use) and warps the blend from the
+    /// canonical frame to `dst_vertices` (the mesh's vertices for the synthesised shape, in
+    /// `out`'s pixels). `out` is cleared to transparent first; the silhouette is antialiased
+    /// as by [`Warper::warp_into`].
+    ///
+    /// Textures are taken to be built on `mesh` ([`CanonicalTexture::new`]); texels a texture
+    /// holds outside the mesh's silhouette (plus bleed) are ignored.
+    ///
+    /// # Errors
+    /// [`WarpError::NoTextures`], [`WarpError::WeightCount`], [`WarpError::NonFiniteWeight`],
+    /// [`WarpError::ForeignTexture`] for a texture of another frame size or vertex count,
+    /// [`WarpError::PointCount`] / [`WarpError::NonFinite`] / [`WarpError::OutOfRange`] for bad
+    /// destination vertices.
+    pub fn synthesize_into(
+        &mut self,
+        mesh: &CanonicalMesh,
+        textures: &[&CanonicalTexture],
+        weights: &[f64],
+        dst_vertices: &[DVec2],
+        out: &mut PremulImage,
+    ) -> Result<WarpStats, WarpError> {
+        if textures.is_empty() {
+            return Err(WarpError::NoTextures);
+        }
+        if weights.len() != textures.len() {
+            return Err(WarpError::WeightCount {
+                textures: textures.len(),
+                weights: weights.len(),
+            });
+        }
+        if let Some((index, &value)) = weights.iter().enumerate().find(|(_, w)| !w.is_finite()) {
+            return Err(WarpError::NonFiniteWeight { index, value });
+        }
+        let frame = mesh.frame();
+        for (index, t) in textures.iter().enumerate() {
+            if t.dimensions() != frame.dimensions() || t.vertex_count() != mesh.vertex_count() {
+                return Err(WarpError::ForeignTexture { index });
+            }
+        }
+        check_points("dst_vertices", dst_vertices, mesh.vertex_count())?;
+
+        let (w, h) = (frame.width() as usize, frame.height() as usize);
+        if self.blend.len() != w * h || self.mesh_id != mesh.id() {
+            self.blend.clear();
+            self.blend.resize(w * h, Vec4::ZERO);
+            self.mesh_id = mesh.id();
+        }
+        self.blend_spans(mesh, textures, weights, w);
+
+        out.clear();
+        let (ow, oh) = out.dimensions();
+        let view = BlendView {
+            data: &self.blend,
+            width: w,
+            height: h,
+        };
+        Ok(self.warper.rasterize(
+            &view,
+            mesh.frame_vertices(),
+            dst_vertices,
+            mesh.triangles(),
+            mesh.boundary_edges(),
+            out.pixels_mut(),
+            (ow as usize, oh as usize),
+            Edges::Antialias,
+        ))
+    }
+
+    /// `blend = Σ_k weights[k] · textures[k]` over the mesh's texture spans.
+    fn blend_spans(
+        &mut self,
+        mesh: &CanonicalMesh,
+        textures: &[&CanonicalTexture],
+        weights: &[f64],
+        w: usize,
+    ) {
+        for (row, &(x0, x1)) in mesh.spans().iter().enumerate() {
+            let (a, b) = (row * w + x0 as usize, row * w + x1 as usize);
+            let acc = &mut self.blend[a..b];
+            acc.fill(Vec4::ZERO);
+            for (t, &wt) in textures.iter().zip(weights) {
+                if wt == 0.0 {
+                    continue;
+                }
+                let wt = wt as f32;
+                for (acc, &p) in acc.iter_mut().zip(&t.image().pixels()[a..b]) {
+                    *acc += texel_u8(p) * wt;
+                }
+            }
+        }
+    }
+}
+
+/// Allocating convenience for [`BlendWarper::synthesize_into`] into a new image of
+/// `size = (width, height)`.
+///
+/// # Errors
+/// As [`BlendWarper::synthesize_into`], and [`WarpError::EmptyImage`] for a zero `size`.
+pub fn blend_warp(
+    mesh: &CanonicalMesh,
+    textures: &[&CanonicalTexture],
+    weights: &[f64],
+    dst_vertices: &[DVec2],
+    size: (u32, u32),
+) -> Result<(PremulImage, WarpStats), WarpError> {
+    let mut out = PremulImage::new(size.0, size.1)?;
+    let stats =
+        BlendWarper::new().synthesize_into(mesh, textures, weights, dst_vertices, &mut out)?;
+    Ok((out, stats))
+}
