@@ -11,7 +11,7 @@ mod warp_support;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use exsets_core::{CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, BlendWarper};
+use exsets_core::{BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage};
 use glam::DVec2;
 use warp_support::{arm_contour, pattern, render};
 

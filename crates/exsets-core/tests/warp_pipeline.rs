@@ -5,8 +5,8 @@
 mod warp_support;
 
 use exsets_core::{
-    CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, BlendWarper, WarpError, Warper,
-    synthesize, warp,
+    BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, WarpError, Warper,
+    blend_warp, warp,
 };
 use glam::DVec2;
 use warp_support::{SIDE, arm_contour, boundary_distance, checker, inside, pattern, render};

@@ -1,0 +1,107 @@
+//! End to end on the arm world: example sets learned on a realistic trajectory synthesize
+//! physically valid arms where one global network does not.
+
+use armsim::{GridSpec, Preset, Scene, WalkSpec};
+use exsets_core::{
+    GlobalRbf, Kernel, LearnParams, RbfParams, Reason, Session, SetModel, Synthesizer, Tail,
+    ValidityMode, learn_trajectory,
+};
+
+fn walk(scene: &Scene, samples: usize) -> exsets_core::ExampleSeq {
+    scene
+        .random_walk(&WalkSpec {
+            samples,
+            ..WalkSpec::default()
+        })
+        .expect("walk")
+        .seq
+}
+
+fn grid(scene: &Scene) -> Vec<Vec<f64>> {
+    let grid = scene
+        .grid(&GridSpec {
+            columns: 30,
+            rows: 30,
+            ..GridSpec::default()
+        })
+        .expect("grid");
+    grid.seq
+        .examples()
+        .iter()
+        .map(|e| e.param.clone())
+        .collect()
+}
+
+fn invalid_fraction(scene: &Scene, s: &dyn Synthesizer, queries: &[Vec<f64>]) -> f64 {
+    let invalid = queries
+        .iter()
+        .filter(|q| {
+            let out = s.synthesize(q).expect("query");
+            !scene.validity(&out.shape).expect("validity").is_valid
+        })
+        .count();
+    invalid as f64 / queries.len() as f64
+}
+
+#[test]
+fn support_following_sets_beat_the_global_network_on_the_paper_scene() {
+    let scene = Preset::Paper.scene();
+    let examples = walk(&scene, 2000);
+    let queries = grid(&scene);
+    let params = LearnParams::new(1.0).with_validity(ValidityMode::Support { max_edge: 12.0 });
+    let learned = learn_trajectory(&examples, params).expect("learn");
+    assert!(learned.sets().len() > 10, "{} sets", learned.sets().len());
+    let model = SetModel::new(&examples, &learned).expect("model");
+    let global = GlobalRbf::new(
+        &examples,
+        &RbfParams::new(Kernel::Linear).with_tail(Tail::Affine),
+    )
+    .expect("global");
+    let sets = invalid_fraction(&scene, &model, &queries);
+    let single = invalid_fraction(&scene, &global, &queries);
+    assert!(single > 0.08, "global network invalid fraction {single}");
+    assert!(sets < 0.25 * single, "sets {sets} vs global {single}");
+}
+
+#[test]
+fn the_paper_criterion_keeps_every_learned_example_within_epsilon() {
+    let scene = Preset::Paper.scene();
+    let examples = walk(&scene, 600);
+    let epsilon = 1.0;
+    let learned = learn_trajectory(&examples, LearnParams::new(epsilon)).expect("learn");
+    assert!(!learned.sets().is_empty());
+    for set in learned.sets() {
+        assert!(set.interior_error() < epsilon);
+        assert!(set.hull_members().len() < set.members().len());
+    }
+    let report = learned.report(&examples, 0);
+    assert!(report.compression < 1.0);
+    assert!(report.covered_examples > examples.len() / 2, "{report:?}");
+}
+
+#[test]
+fn dragging_across_the_elbow_boundary_logs_transitions_between_adjacent_sets() {
+    let scene = Preset::Paper.scene();
+    let examples = walk(&scene, 2000);
+    let params = LearnParams::new(1.0).with_validity(ValidityMode::Support { max_edge: 12.0 });
+    let learned = learn_trajectory(&examples, params).expect("learn");
+    let model = SetModel::new(&examples, &learned).expect("model");
+    let mut session = Session::new(&model).with_patience(u32::MAX);
+    // Replay the trajectory itself as the drag path: every query lies in some set's region.
+    for ex in examples.examples().iter().take(800) {
+        let out = session.synthesize(&ex.param).expect("query");
+        let set = out.set.expect("a set answers");
+        assert!(model.region(set).contains(&out.param_used));
+    }
+    let events = session.events();
+    assert!(events.len() > 3, "{} transitions", events.len());
+    assert_eq!(events[0].reason, Reason::Initial);
+    for t in &events[1..] {
+        let from = t.from.expect("after the first, every change has an origin");
+        assert!(
+            model.adjacent(from).contains(&t.to),
+            "{t:?} is not between adjacent sets"
+        );
+        assert_ne!(t.reason, Reason::Jump);
+    }
+}
