@@ -7,23 +7,46 @@
 //! the examples into *example sets* that are each well interpolated from the examples on their
 //! convex hull, and answers every query from one set only.
 //!
-//! The interpolation at the heart of it is an RBF network; here one with the paper's linear
-//! kernel and an affine tail, fitted to four 2-D parameters with 2-D appearances:
+//! Learn example sets from a trajectory, then answer queries from one set at a time:
 //!
 //! ```
-//! use exsets_core::{Kernel, Rbf, RbfParams, Tail};
+//! use exsets_core::{Example, ExampleSeq, LearnParams, SetModel, Synthesizer, learn_trajectory};
+//! use glam::DVec2;
 //!
-//! let params = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
-//! let appearance = [[0.0, 1.0], [2.0, 1.0], [0.0, 3.0], [2.5, 3.5]];
-//! let rbf = Rbf::fit(&RbfParams::new(Kernel::Linear).with_tail(Tail::Affine), &params, &appearance)?;
+//! // A figure of 4 contour points whose appearance jumps (it mirrors) across x₀ = 5, sampled
+//! // along a serpentine trajectory over [0, 10] × [0, 4].
+//! let figure = |x: f64, y: f64| -> Vec<DVec2> {
+//!     let flip = if x < 5.0 { 1.0 } else { -1.0 };
+//!     (0..4)
+//!         .map(|k| {
+//!             let a = f64::from(k) * std::f64::consts::FRAC_PI_2;
+//!             DVec2::new(x + flip * 2.0 * a.cos(), y + 2.0 * a.sin())
+//!         })
+//!         .collect()
+//! };
+//! let mut examples = Vec::new();
+//! for i in 0..=20 {
+//!     for j in 0..=8 {
+//!         let j = if i % 2 == 0 { j } else { 8 - j };
+//!         let (x, y) = (0.5 * f64::from(i) + 0.01, 0.5 * f64::from(j));
+//!         examples.push(Example::new(vec![x, y], figure(x, y)));
+//!     }
+//! }
+//! let examples = ExampleSeq::new(examples)?;
 //!
-//! // It reproduces the examples…
-//! let y = rbf.eval(&[1.0, 0.0])?;
-//! assert!((y[0] - 2.0).abs() < 1e-12 && (y[1] - 1.0).abs() < 1e-12);
-//! // …and blends them in between.
-//! let mid = rbf.eval(&[0.5, 0.5])?;
-//! assert!(mid[0] > 0.0 && mid[0] < 2.5);
-//! # Ok::<(), exsets_core::RbfError>(())
+//! // ε is in contour units: the RMS distance between corresponding points.
+//! let learned = learn_trajectory(&examples, LearnParams::new(0.1))?;
+//! assert!(learned.sets().len() >= 2);
+//! let model = SetModel::new(&examples, &learned)?;
+//!
+//! // Inside a set: its own figure, never a blend of the two sides.
+//! let out = model.synthesize(&[2.3, 1.7])?;
+//! assert!(!out.clamped);
+//! assert!(out.shape.iter().zip(figure(2.3, 1.7)).all(|(p, q)| p.distance(q) < 1e-6));
+//! // Outside every set: clamped to the nearest valid parameter, never extrapolated.
+//! let out = model.synthesize(&[2.0, 9.0])?;
+//! assert!(out.clamped && (out.param_used[1] - 4.0).abs() < 1e-9);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
 //! Dependencies point one way: this crate knows nothing of the arm simulator, the viewer or files

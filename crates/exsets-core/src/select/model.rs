@@ -13,9 +13,26 @@ use crate::sets::{Centres, LearnedSets};
 #[derive(Debug, Clone)]
 struct Entry {
     region: Region,
+    /// Bounding box of the members' parameters, `[lo, hi]` per dimension: the region lies
+    /// inside it, so it rejects queries and bounds clamping distances cheaply.
+    bbox: Vec<[f64; 2]>,
     median: Vec<f64>,
     net: Rbf,
     centres: Vec<usize>,
+}
+
+impl Entry {
+    /// Squared distance from `x` to the bounding box (0 inside).
+    fn bbox_distance_sq(&self, x: &[f64]) -> f64 {
+        self.bbox
+            .iter()
+            .zip(x)
+            .map(|(&[lo, hi], &v)| {
+                let d = (lo - v).max(v - hi).max(0.0);
+                d * d
+            })
+            .sum()
+    }
 }
 
 /// Learned example sets that answer queries: each query is answered by one set only.
@@ -63,8 +80,19 @@ impl SetModel {
                 let ex = examples.examples();
                 let params: Vec<&[f64]> = centres.iter().map(|&i| ex[i].param.as_slice()).collect();
                 let values: Vec<Vec<f64>> = centres.iter().map(|&i| ex[i].shape_flat()).collect();
+                let mut bbox = vec![[f64::INFINITY, f64::NEG_INFINITY]; examples.param_dim()];
+                for &m in set.members() {
+                    for (b, &v) in bbox.iter_mut().zip(&ex[m].param) {
+                        *b = [b[0].min(v), b[1].max(v)];
+                    }
+                }
+                let tol = set.region().tolerance();
+                for b in &mut bbox {
+                    *b = [b[0] - tol, b[1] + tol];
+                }
                 Ok(Entry {
                     region: set.region().clone(),
+                    bbox,
                     median: set.median_param().to_vec(),
                     net: Rbf::fit(rbf, &params, &values)?,
                     centres,
@@ -123,7 +151,7 @@ impl SetModel {
         let mut best: Option<(usize, f64)> = None;
         for i in candidates.clone() {
             let e = &self.entries[i];
-            if e.region.contains(x) {
+            if e.bbox_distance_sq(x) == 0.0 && e.region.contains(x) {
                 let d = squared_distance(&e.median, x);
                 if best.is_none_or(|(_, bd)| d < bd) {
                     best = Some((i, d));
@@ -134,11 +162,29 @@ impl SetModel {
             param_used.copy_from_slice(x);
             return (i, 0.0);
         }
-        let mut best = (usize::MAX, f64::INFINITY);
+        // Clamp: the nearest region. Bounding boxes give lower bounds; the candidate with the
+        // nearest box goes first so that most others are pruned without a region query.
+        let Some(first) = candidates.clone().min_by(|&a, &b| {
+            let (da, db) = (
+                self.entries[a].bbox_distance_sq(x),
+                self.entries[b].bbox_distance_sq(x),
+            );
+            da.total_cmp(&db).then(a.cmp(&b))
+        }) else {
+            return (usize::MAX, f64::INFINITY);
+        };
+        // The scratch is the output itself: only the winner's point is kept.
+        let mut best = (
+            first,
+            self.entries[first].region.nearest_point_into(x, param_used),
+        );
         for i in candidates {
-            // The scratch is the output itself: only the winner's point is kept.
-            let d = self.entries[i].region.nearest_point_into(x, param_used);
-            if d < best.1 {
+            let e = &self.entries[i];
+            if i == first || e.bbox_distance_sq(x) >= best.1 * best.1 {
+                continue;
+            }
+            let d = e.region.nearest_point_into(x, param_used);
+            if d < best.1 || (d == best.1 && i < best.0) {
                 best = (i, d);
             }
         }

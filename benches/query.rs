@@ -1,0 +1,79 @@
+//! Query-time speed on a paper-scale arm model: one query (selection + shape network), a
+//! session step, and a parallel batch.
+//!
+//! `cargo bench -p exsets-e2e --bench query`
+
+use std::hint::black_box;
+
+use armsim::{GridSpec, Preset, WalkSpec};
+use criterion::{Criterion, criterion_group, criterion_main};
+use exsets_core::{
+    LearnParams, Seeds, Session, SetModel, Synthesis, Synthesizer, ValidityMode, learn_trajectory,
+};
+
+fn query(c: &mut Criterion) {
+    let scene = Preset::Paper.scene();
+    let examples = scene
+        .random_walk(&WalkSpec {
+            samples: 400,
+            ..WalkSpec::default()
+        })
+        .expect("walk")
+        .seq;
+    let params = LearnParams::new(2.0)
+        .with_seeds(Seeds::Every(8))
+        .with_validity(ValidityMode::Support { max_edge: 12.0 });
+    let learned = learn_trajectory(&examples, params).expect("learn");
+    let model = SetModel::new(&examples, &learned).expect("model");
+    eprintln!(
+        "model: {} examples, {} sets, {} contour points",
+        examples.len(),
+        model.set_count(),
+        model.shape_len()
+    );
+    let queries: Vec<Vec<f64>> = scene
+        .grid(&GridSpec {
+            columns: 32,
+            rows: 32,
+            ..GridSpec::default()
+        })
+        .expect("grid")
+        .seq
+        .examples()
+        .iter()
+        .map(|e| e.param.clone())
+        .collect();
+    let mut out = Synthesis::with_sizes(model.shape_len(), 2);
+    let mut group = c.benchmark_group("query");
+    let mut i = 0;
+    group.bench_function("set model, one query", |b| {
+        b.iter(|| {
+            i = (i + 1) % queries.len();
+            model
+                .synthesize_into(black_box(&queries[i]), &mut out)
+                .expect("query");
+        });
+    });
+    let path: Vec<&[f64]> = examples
+        .examples()
+        .iter()
+        .map(|e| e.param.as_slice())
+        .collect();
+    let mut session = Session::new(&model);
+    let mut j = 0;
+    group.bench_function("session, one step along the trajectory", |b| {
+        b.iter(|| {
+            j = (j + 1) % path.len();
+            session
+                .synthesize_into(black_box(path[j]), &mut out)
+                .expect("query");
+        });
+    });
+    group.bench_function("set model, 1024-query batch (rayon)", |b| {
+        b.iter(|| model.synthesize_batch(black_box(&queries)).expect("batch"));
+    });
+    group.finish();
+}
+
+criterion_group!(benches, query);
+criterion_main!(benches);
