@@ -151,3 +151,84 @@ impl Learner {
         LearnedSets::from_candidates(problem, &self.params, self.sets.len(), grown)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::{toy_examples, walk};
+
+    #[test]
+    fn revisited_examples_are_redundant_and_sets_stay_within_epsilon() {
+        // A walk that goes back and forth over one smooth region: once sets cover it, later
+        // examples inside them are explained and ignored.
+        let mut pts = walk(150, 0.4, 11);
+        let back: Vec<[f64; 2]> = pts
+            .iter()
+            .rev()
+            .map(|p| [p[0] + 0.013, p[1] - 0.007])
+            .collect();
+        pts.extend(back);
+        let examples = toy_examples(&pts, 100.0);
+        let mut learner = Learner::new(LearnParams::new(0.5)).unwrap();
+        let mut outcomes = Vec::new();
+        for ex in examples.examples() {
+            outcomes.push(learner.push(ex).unwrap());
+        }
+        let redundant = outcomes
+            .iter()
+            .filter(|o| matches!(o, Pushed::Redundant { .. }))
+            .count();
+        assert_eq!(redundant, learner.redundant().len());
+        assert!(
+            redundant > 100,
+            "{redundant} of {} redundant",
+            outcomes.len()
+        );
+        assert!(outcomes.iter().any(|o| matches!(o, Pushed::Seeded)));
+        let learned = learner.finish().unwrap();
+        assert_eq!(learned.example_count(), examples.len());
+        assert!(!learned.sets().is_empty());
+        for set in learned.sets() {
+            assert!(set.interior_error() < 0.5);
+            for &r in learner.redundant() {
+                assert!(
+                    set.members().binary_search(&r).is_err(),
+                    "redundant {r} joined a set"
+                );
+            }
+        }
+        let report = learned.report(&examples, 0);
+        assert!(report.compression < 0.2, "{report:?}");
+    }
+
+    #[test]
+    fn mismatched_examples_are_rejected() {
+        let examples = toy_examples(&walk(5, 0.4, 1), 100.0);
+        let mut learner = Learner::new(LearnParams::new(0.5)).unwrap();
+        learner.push(&examples.examples()[0]).unwrap();
+        let mut wrong = examples.examples()[1].clone();
+        wrong.param.push(1.0);
+        assert_eq!(
+            learner.push(&wrong).unwrap_err(),
+            SetError::NewExampleDimension {
+                expected: 2,
+                found: 3
+            }
+        );
+        let mut short = examples.examples()[1].clone();
+        short.shape.pop();
+        assert!(matches!(
+            learner.push(&short),
+            Err(SetError::Data(DataError::ShapeLength { .. }))
+        ));
+        assert!(Learner::new(LearnParams::new(0.0)).is_err());
+        assert!(
+            Learner::new(LearnParams::new(1.0))
+                .unwrap()
+                .finish()
+                .unwrap()
+                .sets()
+                .is_empty()
+        );
+    }
+}

@@ -1,0 +1,36 @@
+//! Set learning speed on realistic arm trajectories (run with `RAYON_NUM_THREADS=1` for the
+//! one-core figure): `cargo bench -p exsets-e2e --bench learn`
+
+use std::hint::black_box;
+
+use armsim::{Preset, WalkSpec};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use exsets_core::{LearnParams, ValidityMode, learn_trajectory};
+
+fn learn(c: &mut Criterion) {
+    let scene = Preset::Paper.scene();
+    let mut group = c.benchmark_group("learn_trajectory");
+    group.sample_size(10);
+    for samples in [500, 2000, 8000] {
+        let examples = scene
+            .random_walk(&WalkSpec {
+                samples,
+                ..WalkSpec::default()
+            })
+            .expect("walk")
+            .seq;
+        for (name, validity) in [
+            ("convex hull", ValidityMode::ConvexHull),
+            ("support", ValidityMode::Support { max_edge: 12.0 }),
+        ] {
+            let params = LearnParams::new(1.0).with_validity(validity);
+            group.bench_with_input(BenchmarkId::new(name, samples), &examples, |b, ex| {
+                b.iter(|| learn_trajectory(black_box(ex), params.clone()).expect("learn"));
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, learn);
+criterion_main!(benches);
