@@ -48,8 +48,8 @@ fn support_following_sets_beat_the_global_network_on_the_paper_scene() {
     let scene = Preset::Paper.scene();
     let examples = walk(&scene, 2000);
     let queries = grid(&scene);
-    let params = LearnParams::new(1.0).with_validity(ValidityMode::Support { max_edge: 12.0 });
-    let learned = learn_trajectory(&examples, params).expect("learn");
+    // The defaults: support-following regions, linear kernel with an affine tail.
+    let learned = learn_trajectory(&examples, LearnParams::new(1.0)).expect("learn");
     assert!(learned.sets().len() > 10, "{} sets", learned.sets().len());
     let model = SetModel::new(&examples, &learned).expect("model");
     let global = GlobalRbf::new(
@@ -68,7 +68,8 @@ fn the_paper_criterion_keeps_every_learned_example_within_epsilon() {
     let scene = Preset::Paper.scene();
     let examples = walk(&scene, 600);
     let epsilon = 1.0;
-    let learned = learn_trajectory(&examples, LearnParams::new(epsilon)).expect("learn");
+    let params = LearnParams::new(epsilon).with_validity(ValidityMode::ConvexHull);
+    let learned = learn_trajectory(&examples, params).expect("learn");
     assert!(!learned.sets().is_empty());
     for set in learned.sets() {
         assert!(set.interior_error() < epsilon);

@@ -17,8 +17,8 @@ pub enum SetError {
         /// Which seed setting.
         what: &'static str,
     },
-    /// The support region's edge bound is not a finite positive number.
-    #[error("validity mode: max_edge must be finite and > 0, got {0}")]
+    /// The support region's edge bound (or step multiple) is not a finite positive number.
+    #[error("validity mode: max_edge / step_multiple must be finite and > 0, got {0}")]
     MaxEdge(f64),
     /// The largest interval tried for a seed is too small to have an interior.
     #[error("max_seed_len must be at least {min} (parameter dimension + 2), got {found}")]

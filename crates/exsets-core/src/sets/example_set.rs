@@ -23,6 +23,7 @@ impl ExampleSet {
         problem: &Problem,
         candidate: Candidate,
         validity: ValidityMode,
+        median_step: f64,
     ) -> Result<Self, SetError> {
         let mut members = candidate.members;
         members.sort_unstable();
@@ -36,6 +37,10 @@ impl ExampleSet {
                 Region::ConvexHull(crate::hull::Hull::try_new(&hull_points)?)
             }
             ValidityMode::Support { max_edge } => {
+                Region::Support(SupportRegion::try_new(&points, max_edge)?)
+            }
+            ValidityMode::SupportRelative { step_multiple } => {
+                let max_edge = step_multiple * median_step;
                 Region::Support(SupportRegion::try_new(&points, max_edge)?)
             }
         };

@@ -107,10 +107,11 @@ impl LearnedSets {
         grown: Vec<Option<Candidate>>,
     ) -> Result<Self, SetError> {
         let seeds_without_set = grown.iter().filter(|c| c.is_none()).count();
+        let median_step = problem.median_step();
         let all: Vec<ExampleSet> = grown
             .into_iter()
             .flatten()
-            .map(|c| ExampleSet::from_candidate(problem, c, params.params().validity))
+            .map(|c| ExampleSet::from_candidate(problem, c, params.params().validity, median_step))
             .collect::<Result<_, _>>()?;
         let before = all.len();
         let sets = remove_subsets(all);
@@ -334,8 +335,11 @@ mod tests {
     use crate::sets::{Seeds, ValidityMode};
     use crate::testutil::{toy_examples, walk};
 
+    /// The paper-faithful settings.
     fn params(epsilon: f64) -> LearnParams {
-        LearnParams::new(epsilon).with_seeds(Seeds::Every(10))
+        LearnParams::new(epsilon)
+            .with_seeds(Seeds::Every(10))
+            .with_validity(ValidityMode::ConvexHull)
     }
 
     #[test]
@@ -473,6 +477,15 @@ mod tests {
         .unwrap();
         let area = |l: &LearnedSets| l.report(&examples, 64).area_fraction.unwrap();
         assert!(area(&support) < area(&hull));
+        let relative = learn_trajectory(
+            &examples,
+            params(0.5).with_validity(ValidityMode::SupportRelative {
+                step_multiple: 3.75,
+            }),
+        )
+        .unwrap();
+        // The walk's steps are 0.4 long: 3.75 steps is the same 1.5 bound.
+        assert_eq!(area(&relative), area(&support));
         for (i, set) in support.sets().iter().enumerate() {
             for &m in set.members() {
                 assert!(

@@ -19,6 +19,18 @@ pub enum ValidityMode {
         /// Longest Delaunay edge kept, in parameter units.
         max_edge: f64,
     },
+    /// [`ValidityMode::Support`] with `max_edge` set from the examples: `step_multiple` times
+    /// the median distance between consecutive examples of the sequence. The default, with
+    /// `step_multiple = 4`.
+    SupportRelative {
+        /// Multiple of the median trajectory step.
+        step_multiple: f64,
+    },
+}
+
+impl ValidityMode {
+    /// The default: support regions with edges up to 4 median trajectory steps.
+    pub const DEFAULT: Self = Self::SupportRelative { step_multiple: 4.0 };
 }
 
 /// Which members of a set its network interpolates from.
@@ -47,8 +59,11 @@ pub enum Seeds {
 /// Defaults: `epsilon` must be chosen by the caller (it is in appearance units: the RMS
 /// distance between corresponding contour points, in pixels); a seed every 8 examples; a linear
 /// kernel `f(r) = r` with an affine tail (the tail is what lets sets grow beyond a handful of
-/// members); the paper's convex-hull validity; interpolation from hull members; seed intervals of
-/// at most 64 examples.
+/// members); support-following validity regions ([`ValidityMode::DEFAULT`]: on the arm
+/// benchmark they cut invalid syntheses by an order of magnitude against the paper's convex
+/// hulls, which span space the trajectory never visited — `ValidityMode::ConvexHull` is the
+/// paper-faithful reference); interpolation from hull members; seed intervals of at most 64
+/// examples.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LearnParams {
     /// Largest accepted error, in appearance units (RMS contour-point distance, pixels).
@@ -73,7 +88,7 @@ impl LearnParams {
             epsilon,
             seeds: Seeds::Every(8),
             rbf: RbfParams::new(Kernel::Linear).with_tail(Tail::Affine),
-            validity: ValidityMode::ConvexHull,
+            validity: ValidityMode::DEFAULT,
             centres: Centres::HullMembers,
             max_seed_len: 64,
         }
@@ -120,10 +135,14 @@ impl LearnParams {
             Seeds::Every(0) => return Err(SetError::Seeds { what: "spacing" }),
             _ => {}
         }
-        if let ValidityMode::Support { max_edge } = self.validity
-            && !(max_edge.is_finite() && max_edge > 0.0)
-        {
-            return Err(SetError::MaxEdge(max_edge));
+        match self.validity {
+            ValidityMode::Support { max_edge: v }
+            | ValidityMode::SupportRelative { step_multiple: v }
+                if !(v.is_finite() && v > 0.0) =>
+            {
+                return Err(SetError::MaxEdge(v));
+            }
+            _ => {}
         }
         self.rbf.check()?;
         Ok(ValidLearnParams { params: self })
