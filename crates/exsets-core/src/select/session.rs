@@ -1,5 +1,7 @@
 //! [`Session`]: temporally consistent answers to a sequence of queries (paper §4).
 
+use std::borrow::Borrow;
+
 use serde::{Deserialize, Serialize};
 
 use super::error::{SelectError, check_query};
@@ -49,9 +51,12 @@ pub struct Transition {
 /// other set's region contains it, the session re-chooses among all sets ([`Reason::Jump`]).
 /// [`Session::reset`] forgets the active set; the next query is chosen among all sets.
 /// Every change of set is recorded as a [`Transition`].
+///
+/// `M` is how the session holds its model: `&SetModel` (`Session::new(&model)`) or an owning
+/// handle such as `Arc<SetModel>` for a session that lives beside its model.
 #[derive(Debug, Clone)]
-pub struct Session<'m> {
-    model: &'m SetModel,
+pub struct Session<M> {
+    model: M,
     active: Option<usize>,
     frame: u64,
     clamped_frames: u32,
@@ -62,10 +67,10 @@ pub struct Session<'m> {
 /// Default [`Session::patience`]: half a second at 60 frames per second.
 pub const DEFAULT_PATIENCE: u32 = 30;
 
-impl<'m> Session<'m> {
+impl<M: Borrow<SetModel>> Session<M> {
     /// A session with no active set.
     #[must_use]
-    pub fn new(model: &'m SetModel) -> Self {
+    pub fn new(model: M) -> Self {
         Self {
             model,
             active: None,
@@ -88,6 +93,12 @@ impl<'m> Session<'m> {
     #[must_use]
     pub fn patience(&self) -> u32 {
         self.patience
+    }
+
+    /// The model the session answers from.
+    #[must_use]
+    pub fn model(&self) -> &SetModel {
+        self.model.borrow()
     }
 
     /// The active set, if a query was answered since the start or the last reset.
@@ -118,7 +129,7 @@ impl<'m> Session<'m> {
     /// # Errors
     /// A query of the wrong dimension or with non-finite values; the session is unchanged.
     pub fn synthesize_into(&mut self, x: &[f64], out: &mut Synthesis) -> Result<(), SelectError> {
-        let model = self.model;
+        let model: &SetModel = self.model.borrow();
         check_query(x, model.param_dim())?;
         out.prepare(model.shape_len(), model.param_dim());
         let (set, distance, reason) = match self.active {
