@@ -46,14 +46,9 @@ pub fn learn_trajectory(
     examples: &ExampleSeq,
     params: LearnParams,
 ) -> Result<LearnedSets, SetError> {
-    let params = params.check()?;
-    let problem = prepare(examples, &params)?;
-    let seeds = params.seed_indices(problem.len());
-    let grown: Vec<Option<Candidate>> = seeds
-        .par_iter()
-        .map(|&seed| trajectory::grow_seed(&problem, &params, seed, problem.len()))
-        .collect::<Result<_, _>>()?;
-    LearnedSets::from_candidates(&problem, &params, seeds.len(), grown)
+    learn_with(examples, params, |problem, params, seed| {
+        trajectory::grow_seed(problem, params, seed, problem.len())
+    })
 }
 
 /// Learns example sets from examples in no particular order: each seed grows by the nearest
@@ -65,12 +60,22 @@ pub fn learn_unordered(
     examples: &ExampleSeq,
     params: LearnParams,
 ) -> Result<LearnedSets, SetError> {
+    learn_with(examples, params, unordered::grow_seed)
+}
+
+/// Checks, grows every seed in parallel with `grow` (results in seed order, so identical
+/// whatever the thread count) and assembles the sets.
+fn learn_with(
+    examples: &ExampleSeq,
+    params: LearnParams,
+    grow: impl Fn(&Problem, &ValidLearnParams, usize) -> Result<Option<Candidate>, SetError> + Sync,
+) -> Result<LearnedSets, SetError> {
     let params = params.check()?;
     let problem = prepare(examples, &params)?;
     let seeds = params.seed_indices(problem.len());
     let grown: Vec<Option<Candidate>> = seeds
         .par_iter()
-        .map(|&seed| unordered::grow_seed(&problem, &params, seed))
+        .map(|&seed| grow(&problem, &params, seed))
         .collect::<Result<_, _>>()?;
     LearnedSets::from_candidates(&problem, &params, seeds.len(), grown)
 }
