@@ -173,11 +173,17 @@ impl SetModel {
         }) else {
             return (usize::MAX, f64::INFINITY);
         };
-        // The scratch is the output itself: only the winner's point is kept.
+        // The output is the scratch; the winner's point is kept aside (up to 8 dimensions,
+        // else recomputed) so the winner never costs a second region query.
+        let dim = x.len();
+        let mut kept = [0.0; 8];
         let mut best = (
             first,
             self.entries[first].region.nearest_point_into(x, param_used),
         );
+        if dim <= kept.len() {
+            kept[..dim].copy_from_slice(param_used);
+        }
         for i in candidates {
             let e = &self.entries[i];
             if i == first || e.bbox_distance_sq(x) >= best.1 * best.1 {
@@ -186,10 +192,17 @@ impl SetModel {
             let d = e.region.nearest_point_into(x, param_used);
             if d < best.1 || (d == best.1 && i < best.0) {
                 best = (i, d);
+                if dim <= kept.len() {
+                    kept[..dim].copy_from_slice(param_used);
+                }
             }
         }
         let (set, distance) = best;
-        self.entries[set].region.nearest_point_into(x, param_used);
+        if dim <= kept.len() {
+            param_used.copy_from_slice(&kept[..dim]);
+        } else {
+            self.entries[set].region.nearest_point_into(x, param_used);
+        }
         (set, distance)
     }
 
