@@ -1,0 +1,413 @@
+//! The `gen`, `fit`, `synth` and `inspect` subcommands.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use armsim::{GridSpec, ImageMode, LissajousSpec, Scene, Trajectory, WalkSpec};
+use exsets_core::{
+    Centres, ExampleSeq, Kernel, LearnParams, LearnedSets, RbfParams, Seeds, SetModel, Synthesis,
+    Synthesizer, Tail, ValidityMode, learn_trajectory, learn_unordered,
+};
+use glam::DVec2;
+use serde::Serialize;
+
+use crate::format;
+use crate::{
+    CentresArg, FitArgs, GenArgs, InspectArgs, KernelArg, OrderArg, SynthArgs, TailArg,
+    TrajectoryKind, ValidityArg, draw,
+};
+
+/// The trajectory `kind` of `samples` points through `scene`.
+///
+/// # Errors
+/// Invalid sizes (armsim's checks).
+pub(crate) fn trajectory(
+    scene: &Scene,
+    kind: TrajectoryKind,
+    samples: usize,
+    seed: u64,
+    images: ImageMode,
+) -> Result<Trajectory> {
+    let t = match kind {
+        TrajectoryKind::Walk => scene.random_walk(&WalkSpec {
+            samples,
+            seed,
+            images,
+            ..WalkSpec::default()
+        })?,
+        TrajectoryKind::Lissajous => scene.lissajous(&LissajousSpec {
+            samples,
+            images,
+            ..LissajousSpec::default()
+        })?,
+        TrajectoryKind::Grid => {
+            let side = (samples as f64).sqrt().ceil().max(1.0) as usize;
+            scene.grid(&GridSpec {
+                columns: side,
+                rows: side,
+                images,
+                ..GridSpec::default()
+            })?
+        }
+    };
+    Ok(t)
+}
+
+/// `exsets gen`.
+///
+/// # Errors
+/// Bad sizes, an unwritable output.
+pub(crate) fn gen_examples(a: &GenArgs) -> Result<()> {
+    if a.samples == 0 || a.samples > format::MAX_EXAMPLES {
+        bail!("--samples must be in 1..={}", format::MAX_EXAMPLES);
+    }
+    let scene = a.preset.preset().scene();
+    let mode = if a.images {
+        ImageMode::Render
+    } else {
+        ImageMode::None
+    };
+    let t = trajectory(&scene, a.trajectory, a.samples, a.seed, mode)?;
+    let paths = if a.images {
+        Some(write_images(&a.out, &t.seq)?)
+    } else {
+        None
+    };
+    let records = format::records_of(&t.seq, paths.as_deref());
+    format::save_examples(&a.out, &records)?;
+    eprintln!(
+        "wrote {} examples to {} ({} visited, {} out of reach, {} blocked)",
+        t.seq.len(),
+        a.out.display(),
+        t.visited,
+        t.out_of_reach,
+        t.blocked
+    );
+    Ok(())
+}
+
+/// Writes each example's image as `<stem>_images/NNNNNN.png` next to `out`; the paths relative
+/// to `out`'s directory.
+fn write_images(out: &Path, seq: &ExampleSeq) -> Result<Vec<String>> {
+    let stem = out.file_stem().map_or_else(
+        || "examples".to_owned(),
+        |s| s.to_string_lossy().into_owned(),
+    );
+    let dir_name = format!("{stem}_images");
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let dir = parent.join(&dir_name);
+    std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let bar = indicatif::ProgressBar::new(seq.len() as u64);
+    let mut paths = Vec::with_capacity(seq.len());
+    for (i, ex) in seq.examples().iter().enumerate() {
+        let Some(image) = &ex.image else {
+            bail!("example {i} has no rendered image");
+        };
+        let name = format!("{i:06}.png");
+        format::save_png(&dir.join(&name), image)?;
+        paths.push(format!("{dir_name}/{name}"));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Ok(paths)
+}
+
+/// The median distance between consecutive examples' parameters.
+#[must_use]
+pub(crate) fn median_step(seq: &ExampleSeq) -> f64 {
+    let ex = seq.examples();
+    let mut steps: Vec<f64> = ex
+        .windows(2)
+        .map(|w| {
+            w[0].param
+                .iter()
+                .zip(&w[1].param)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect();
+    steps.sort_by(f64::total_cmp);
+    steps.get(steps.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// Learning parameters from `fit`'s flags.
+///
+/// # Errors
+/// A non-positive ε or seed spacing, a non-positive max edge.
+pub(crate) fn learn_params(a: &FitArgs, seq: &ExampleSeq) -> Result<LearnParams> {
+    if !(a.epsilon.is_finite() && a.epsilon > 0.0) {
+        bail!("--epsilon must be a positive number, got {}", a.epsilon);
+    }
+    let seeds = match a.seeds {
+        Some(0) => bail!("--seeds must be at least 1"),
+        Some(k) => Seeds::Count(k),
+        None if a.seed_every == 0 => bail!("--seed-every must be at least 1"),
+        None => Seeds::Every(a.seed_every),
+    };
+    let kernel = match a.kernel {
+        KernelArg::Linear => Kernel::Linear,
+        KernelArg::ThinPlate => Kernel::ThinPlate,
+        KernelArg::Cubic => Kernel::Cubic,
+    };
+    let tail = match a.tail {
+        TailArg::None => Tail::None,
+        TailArg::Constant => Tail::Constant,
+        TailArg::Affine => Tail::Affine,
+    };
+    let validity = match a.validity {
+        ValidityArg::ConvexHull => ValidityMode::ConvexHull,
+        ValidityArg::Support => {
+            let max_edge = a.max_edge.unwrap_or_else(|| 4.0 * median_step(seq));
+            if !(max_edge.is_finite() && max_edge > 0.0) {
+                bail!("--max-edge must be a positive number, got {max_edge}");
+            }
+            ValidityMode::Support { max_edge }
+        }
+    };
+    let centres = match a.centres {
+        CentresArg::Hull => Centres::HullMembers,
+        CentresArg::All => Centres::AllMembers,
+    };
+    Ok(LearnParams::new(a.epsilon)
+        .with_seeds(seeds)
+        .with_rbf(RbfParams::new(kernel).with_tail(tail))
+        .with_validity(validity)
+        .with_centres(centres))
+}
+
+/// `exsets fit`.
+///
+/// # Errors
+/// A bad examples file, bad parameters, learning that finds no set, an unwritable output.
+pub(crate) fn fit(a: &FitArgs) -> Result<()> {
+    let file = format::load_examples(&a.examples)?;
+    let params = learn_params(a, &file.seq)?;
+    let spinner = indicatif::ProgressBar::new_spinner().with_message("learning example sets");
+    spinner.enable_steady_tick(std::time::Duration::from_millis(120));
+    let started = std::time::Instant::now();
+    let learned = match a.order {
+        OrderArg::Trajectory => learn_trajectory(&file.seq, params),
+        OrderArg::Unordered => learn_unordered(&file.seq, params),
+    }
+    .with_context(|| format!("{}: learning failed", a.examples.display()))?;
+    spinner.finish_and_clear();
+    if learned.sets().is_empty() {
+        let d = learned.diagnostics();
+        bail!(
+            "{}: no example set could be formed ({} seeds, {} without a set); try a larger --epsilon",
+            a.examples.display(),
+            d.seeds,
+            d.seeds_without_set
+        );
+    }
+    // Check the model can be built before saving it.
+    SetModel::new(&file.seq, &learned).context("building the set model")?;
+    format::save_model(&a.out, &file.records, &learned)?;
+    eprintln!(
+        "learned {} sets from {} examples in {:.2} s; wrote {}",
+        learned.sets().len(),
+        file.seq.len(),
+        started.elapsed().as_secs_f64(),
+        a.out.display()
+    );
+    Ok(())
+}
+
+/// One answered query in `synth`'s output.
+#[derive(Debug, Serialize)]
+struct SynthRecord {
+    query: Vec<f64>,
+    shape: Vec<[f64; 2]>,
+    set: Option<usize>,
+    param_used: Vec<f64>,
+    clamped: bool,
+    clamp_distance: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct SynthOut<'a> {
+    format: &'a str,
+    version: u64,
+    results: Vec<SynthRecord>,
+}
+
+/// Parses `--at` values.
+fn parse_at(values: &[String], dim: usize) -> Result<Vec<Vec<f64>>> {
+    let mut out = Vec::with_capacity(values.len());
+    for (i, v) in values.iter().enumerate() {
+        let q: Vec<f64> = v
+            .split(',')
+            .map(|f| f.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .with_context(|| format!("--at {v:?} (query {i}): not comma-separated numbers"))?;
+        format::check_query(Path::new("--at"), &format!("query {i}"), &q, dim)?;
+        out.push(q);
+    }
+    Ok(out)
+}
+
+/// The bounding box of every example contour, with a margin.
+fn shape_bounds(seq: &ExampleSeq) -> (DVec2, DVec2) {
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for p in seq.examples().iter().flat_map(|e| &e.shape) {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    (lo - 8.0, hi + 8.0)
+}
+
+/// `exsets synth`.
+///
+/// # Errors
+/// A bad model or query, an unwritable output.
+pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
+    let model = format::load_model(&a.model)?;
+    let dim = model.seq.param_dim();
+    let mut queries = parse_at(&a.at, dim)?;
+    if let Some(path) = &a.queries {
+        let is_csv = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+        queries.extend(if is_csv {
+            format::load_queries_csv(path, dim)?
+        } else {
+            format::load_queries_json(path, dim)?
+        });
+    }
+    if queries.is_empty() {
+        bail!("no query: give --at X,Y or --queries FILE");
+    }
+    let mut out = Synthesis::with_sizes(model.model.shape_len(), dim);
+    let mut results = Vec::with_capacity(queries.len());
+    for (i, q) in queries.iter().enumerate() {
+        model
+            .model
+            .synthesize_into(q, &mut out)
+            .with_context(|| format!("query {i}"))?;
+        results.push(SynthRecord {
+            query: q.clone(),
+            shape: out.shape.iter().map(|p| [p.x, p.y]).collect(),
+            set: out.set,
+            param_used: out.param_used.clone(),
+            clamped: out.clamped,
+            clamp_distance: out.clamp_distance,
+        });
+    }
+    if let Some(dir) = &a.png {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create", dir.display()))?;
+        let (lo, hi) = shape_bounds(&model.seq);
+        let size = (hi - lo).ceil().clamp(DVec2::ONE, DVec2::splat(4096.0));
+        for (i, r) in results.iter().enumerate() {
+            let mut pix = draw::canvas(size.x as u32, size.y as u32)?;
+            let shape: Vec<DVec2> = r.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
+            draw::contour(&mut pix, &shape, -lo, draw::theme::CONTOUR_FILL);
+            let q = DVec2::new(r.query[0], r.query.get(1).copied().unwrap_or(0.0)) - lo;
+            draw::dot(&mut pix, q, 2.5, draw::theme::QUERY);
+            format::save_png(
+                &dir.join(format!("query_{i:04}.png")),
+                &draw::to_image(&pix),
+            )?;
+        }
+    }
+    let doc = SynthOut {
+        format: "exsets-synthesis",
+        version: format::VERSION,
+        results,
+    };
+    match &a.out {
+        Some(path) => format::save_value(path, &doc)?,
+        None => {
+            let mut stdout = std::io::stdout().lock();
+            serde_json::to_writer_pretty(&mut stdout, &doc)?;
+            writeln!(stdout)?;
+        }
+    }
+    Ok(())
+}
+
+/// Mean and largest adjacency degree.
+#[must_use]
+pub(crate) fn adjacency_degree(learned: &LearnedSets) -> (f64, usize) {
+    let n = learned.sets().len().max(1);
+    let degrees: Vec<usize> = (0..learned.sets().len())
+        .map(|i| learned.adjacent(i).len())
+        .collect();
+    let mean = degrees.iter().sum::<usize>() as f64 / n as f64;
+    (mean, degrees.iter().copied().max().unwrap_or(0))
+}
+
+#[derive(Debug, Serialize)]
+struct InspectOut {
+    report: exsets_core::LearnReport,
+    params: LearnParams,
+    adjacency_mean_degree: f64,
+    adjacency_max_degree: usize,
+}
+
+/// `exsets inspect`.
+///
+/// # Errors
+/// A bad model file.
+pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
+    let model = format::load_model(&a.model)?;
+    let report = model.learned.report(&model.seq, a.area_samples);
+    let (mean_deg, max_deg) = adjacency_degree(&model.learned);
+    let mut stdout = std::io::stdout().lock();
+    if a.json {
+        let doc = InspectOut {
+            report,
+            params: model.learned.params().clone(),
+            adjacency_mean_degree: mean_deg,
+            adjacency_max_degree: max_deg,
+        };
+        serde_json::to_writer_pretty(&mut stdout, &doc)?;
+        writeln!(stdout)?;
+        return Ok(());
+    }
+    let p = model.learned.params();
+    writeln!(stdout, "model: {}", a.model.display())?;
+    writeln!(
+        stdout,
+        "params: epsilon {}, seeds {:?}, kernel {}, tail {:?}, validity {:?}, centres {:?}",
+        p.epsilon,
+        p.seeds,
+        p.rbf.check().map_or("?", |r| r.kernel().name()),
+        p.rbf.check().map(|r| r.tail()).ok(),
+        p.validity,
+        p.centres
+    )?;
+    writeln!(stdout, "sets: {}", report.sets.len())?;
+    writeln!(
+        stdout,
+        "examples: {} (covered {}, used {}), compression {:.3}",
+        report.examples, report.covered_examples, report.used_examples, report.compression
+    )?;
+    match report.area_fraction {
+        Some(f) => writeln!(stdout, "area fraction of the examples' hull: {f:.3}")?,
+        None => writeln!(stdout, "area fraction: not computed")?,
+    }
+    writeln!(
+        stdout,
+        "adjacency degree: mean {mean_deg:.2}, max {max_deg}"
+    )?;
+    writeln!(
+        stdout,
+        "{:>5} {:>8} {:>6} {:>10}",
+        "set", "members", "hull", "E_I (px)"
+    )?;
+    for (i, s) in report.sets.iter().enumerate() {
+        writeln!(
+            stdout,
+            "{i:>5} {:>8} {:>6} {:>10.4}",
+            s.members, s.hull_members, s.interior_error
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,641 @@
+//! The versioned JSON file formats (examples, model, queries) and their checked loading and
+//! atomic saving. The formats are described in the crate README.
+
+use std::io::{BufWriter, Write};
+use std::path::{Component, Path, PathBuf};
+
+use anyhow::{Context, Result, anyhow, bail};
+use exsets_core::{Example, ExampleSeq, LearnedSets, SetModel};
+use glam::DVec2;
+use image::RgbaImage;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+/// `format` of an examples file.
+pub(crate) const EXAMPLES_FORMAT: &str = "exsets-examples";
+/// `format` of a model file.
+pub(crate) const MODEL_FORMAT: &str = "exsets-model";
+/// `format` of a queries file.
+pub(crate) const QUERIES_FORMAT: &str = "exsets-queries";
+/// The one version of every format so far.
+pub(crate) const VERSION: u64 = 1;
+
+/// Files larger than this are refused before reading (1 GiB).
+pub(crate) const MAX_FILE_BYTES: u64 = 1 << 30;
+/// At most this many examples (or queries) in one file.
+pub(crate) const MAX_EXAMPLES: usize = 1_000_000;
+/// At most this many parameter components.
+pub(crate) const MAX_PARAM_DIM: usize = 1_024;
+/// At most this many contour points per shape.
+pub(crate) const MAX_SHAPE_POINTS: usize = 100_000;
+/// Images larger than this on a side are refused before decoding.
+pub(crate) const MAX_IMAGE_SIDE: u32 = 16_384;
+
+/// One example as stored: parameter, contour and maybe an image path relative to the file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ExampleRecord {
+    /// The parameter vector.
+    pub(crate) param: Vec<f64>,
+    /// The contour, `[x, y]` points.
+    pub(crate) shape: Vec<[f64; 2]>,
+    /// Image path relative to the file's directory.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) image: Option<String>,
+}
+
+#[derive(Serialize)]
+struct ExamplesFileOut<'a> {
+    format: &'a str,
+    version: u64,
+    examples: &'a [ExampleRecord],
+}
+
+#[derive(Serialize)]
+struct ModelFileOut<'a> {
+    format: &'a str,
+    version: u64,
+    examples: &'a [ExampleRecord],
+    learned: &'a LearnedSets,
+}
+
+#[derive(Serialize)]
+struct QueriesFileOut<'a> {
+    format: &'a str,
+    version: u64,
+    queries: &'a [Vec<f64>],
+}
+
+/// A loaded examples file.
+#[derive(Debug, Clone)]
+pub(crate) struct ExamplesFile {
+    /// The records as stored (image paths kept for re-saving in a model file).
+    pub(crate) records: Vec<ExampleRecord>,
+    /// The validated examples, images decoded.
+    pub(crate) seq: ExampleSeq,
+}
+
+/// A loaded model file: its examples, the learned sets, and the query-time model.
+pub(crate) struct ModelFile {
+    /// The validated examples.
+    pub(crate) seq: ExampleSeq,
+    /// The learned sets.
+    pub(crate) learned: LearnedSets,
+    /// The query-time model rebuilt from them.
+    pub(crate) model: SetModel,
+}
+
+/// Records for `seq`, images referenced by `image_paths` (one per example) when given.
+pub(crate) fn records_of(seq: &ExampleSeq, image_paths: Option<&[String]>) -> Vec<ExampleRecord> {
+    seq.examples()
+        .iter()
+        .enumerate()
+        .map(|(i, ex)| ExampleRecord {
+            param: ex.param.clone(),
+            shape: ex.shape.iter().map(|p| [p.x, p.y]).collect(),
+            image: image_paths.and_then(|p| p.get(i).cloned()),
+        })
+        .collect()
+}
+
+/// Reads `path` as JSON after checking its size, naming the file in every error.
+fn read_json(path: &Path) -> Result<Value> {
+    let meta =
+        std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
+    if meta.len() > MAX_FILE_BYTES {
+        bail!(
+            "{}: file is {} bytes, more than the limit of {MAX_FILE_BYTES}",
+            path.display(),
+            meta.len()
+        );
+    }
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{}: not valid JSON", path.display()))
+}
+
+/// Checks `format` and `version` of a parsed file.
+fn check_header(path: &Path, value: &Value, format: &str) -> Result<()> {
+    let obj = value
+        .as_object()
+        .ok_or_else(|| anyhow!("{}: top level must be a JSON object", path.display()))?;
+    match obj.get("format").and_then(Value::as_str) {
+        Some(f) if f == format => {}
+        Some(f) => bail!(
+            "{}: field `format` is {f:?}, expected {format:?}",
+            path.display()
+        ),
+        None => bail!("{}: field `format` missing or not a string", path.display()),
+    }
+    match obj.get("version").and_then(Value::as_u64) {
+        Some(VERSION) => Ok(()),
+        Some(v) => bail!(
+            "{}: field `version` is {v}, this program reads version {VERSION}",
+            path.display()
+        ),
+        None => bail!(
+            "{}: field `version` missing or not a non-negative integer",
+            path.display()
+        ),
+    }
+}
+
+/// The array under `field`, checked against [`MAX_EXAMPLES`].
+fn array_field<'a>(path: &Path, value: &'a Value, field: &str) -> Result<&'a Vec<Value>> {
+    let arr = value.get(field).and_then(Value::as_array).ok_or_else(|| {
+        anyhow!(
+            "{}: field `{field}` missing or not an array",
+            path.display()
+        )
+    })?;
+    if arr.is_empty() {
+        bail!("{}: field `{field}` is empty", path.display());
+    }
+    if arr.len() > MAX_EXAMPLES {
+        bail!(
+            "{}: field `{field}` has {} entries, more than the limit of {MAX_EXAMPLES}",
+            path.display(),
+            arr.len()
+        );
+    }
+    Ok(arr)
+}
+
+/// Checks that a finite vector has the sizes we accept.
+fn check_values(path: &Path, at: &str, values: &[f64]) -> Result<()> {
+    if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        bail!("{}: {at}[{i}] is not finite ({v})", path.display());
+    }
+    Ok(())
+}
+
+/// Parses and checks the example records of `value` (sizes, finiteness, equal dimensions).
+fn parse_records(path: &Path, value: &Value) -> Result<Vec<ExampleRecord>> {
+    let arr = array_field(path, value, "examples")?;
+    let mut records = Vec::with_capacity(arr.len());
+    for (i, v) in arr.iter().enumerate() {
+        let rec: ExampleRecord = serde_json::from_value(v.clone())
+            .with_context(|| format!("{}: examples[{i}]", path.display()))?;
+        if rec.param.is_empty() || rec.param.len() > MAX_PARAM_DIM {
+            bail!(
+                "{}: examples[{i}].param has {} components, expected 1..={MAX_PARAM_DIM}",
+                path.display(),
+                rec.param.len()
+            );
+        }
+        if rec.shape.is_empty() || rec.shape.len() > MAX_SHAPE_POINTS {
+            bail!(
+                "{}: examples[{i}].shape has {} points, expected 1..={MAX_SHAPE_POINTS}",
+                path.display(),
+                rec.shape.len()
+            );
+        }
+        check_values(path, &format!("examples[{i}].param"), &rec.param)?;
+        let flat: Vec<f64> = rec.shape.iter().flatten().copied().collect();
+        check_values(path, &format!("examples[{i}].shape (flattened)"), &flat)?;
+        if let Some(first) = records.first() {
+            let first: &ExampleRecord = first;
+            if rec.param.len() != first.param.len() {
+                bail!(
+                    "{}: examples[{i}].param has dimension {}, examples[0] has {}",
+                    path.display(),
+                    rec.param.len(),
+                    first.param.len()
+                );
+            }
+            if rec.shape.len() != first.shape.len() {
+                bail!(
+                    "{}: examples[{i}].shape has {} points, examples[0] has {}",
+                    path.display(),
+                    rec.shape.len(),
+                    first.shape.len()
+                );
+            }
+            if rec.image.is_some() != first.image.is_some() {
+                bail!(
+                    "{}: examples[{i}].image: either every example names an image or none does",
+                    path.display()
+                );
+            }
+        }
+        records.push(rec);
+    }
+    Ok(records)
+}
+
+/// Resolves an image path of a record relative to the file's directory.
+fn image_path(path: &Path, index: usize, rel: &str) -> Result<PathBuf> {
+    let p = Path::new(rel);
+    if p.is_absolute() || p.components().any(|c| matches!(c, Component::Prefix(_))) {
+        bail!(
+            "{}: examples[{index}].image {rel:?} must be a path relative to the file",
+            path.display()
+        );
+    }
+    let dir = path.parent().unwrap_or_else(|| Path::new("."));
+    Ok(dir.join(p))
+}
+
+/// Loads one image, checking its declared size before decoding.
+fn load_image(path: &Path, index: usize, rel: &str) -> Result<RgbaImage> {
+    let full = image_path(path, index, rel)?;
+    let ctx = || {
+        format!(
+            "{}: examples[{index}].image {}",
+            path.display(),
+            full.display()
+        )
+    };
+    let reader = image::ImageReader::open(&full)
+        .with_context(ctx)?
+        .with_guessed_format()
+        .with_context(ctx)?;
+    let (w, h) = reader.into_dimensions().with_context(ctx)?;
+    if w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE {
+        bail!(
+            "{}: image is {w}×{h}, sides are limited to {MAX_IMAGE_SIDE}",
+            ctx()
+        );
+    }
+    Ok(image::open(&full).with_context(ctx)?.to_rgba8())
+}
+
+/// Builds the validated sequence from records, loading images.
+fn to_seq(path: &Path, records: &[ExampleRecord]) -> Result<ExampleSeq> {
+    let mut examples = Vec::with_capacity(records.len());
+    for (i, rec) in records.iter().enumerate() {
+        let shape = rec.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
+        let mut ex = Example::new(rec.param.clone(), shape);
+        if let Some(rel) = &rec.image {
+            ex = ex.with_image(load_image(path, i, rel)?);
+        }
+        examples.push(ex);
+    }
+    ExampleSeq::new(examples).with_context(|| format!("{}: examples", path.display()))
+}
+
+/// Loads and validates an examples file.
+///
+/// # Errors
+/// Unreadable or oversized file, invalid JSON, wrong `format`/`version`, a bad example (the
+/// message names its index and field), a missing or undecodable image.
+pub(crate) fn load_examples(path: &Path) -> Result<ExamplesFile> {
+    let value = read_json(path)?;
+    check_header(path, &value, EXAMPLES_FORMAT)?;
+    let records = parse_records(path, &value)?;
+    let seq = to_seq(path, &records)?;
+    Ok(ExamplesFile { records, seq })
+}
+
+/// Checks that `learned` refers only to examples and sets that exist.
+fn check_learned(path: &Path, learned: &LearnedSets, seq: &ExampleSeq) -> Result<()> {
+    let n = seq.len();
+    if learned.example_count() != n {
+        bail!(
+            "{}: learned sets were learned from {} examples, the file has {n}",
+            path.display(),
+            learned.example_count()
+        );
+    }
+    if learned.sets().is_empty() {
+        bail!("{}: learned.sets is empty", path.display());
+    }
+    learned
+        .params()
+        .clone()
+        .check()
+        .with_context(|| format!("{}: learned.params", path.display()))?;
+    let sets = learned.sets().len();
+    for (s, set) in learned.sets().iter().enumerate() {
+        for (field, ids) in [
+            ("members", set.members()),
+            ("hull_members", set.hull_members()),
+        ] {
+            if ids.is_empty() {
+                bail!("{}: learned.sets[{s}].{field} is empty", path.display());
+            }
+            if let Some((k, &m)) = ids.iter().enumerate().find(|(_, m)| **m >= n) {
+                bail!(
+                    "{}: learned.sets[{s}].{field}[{k}] = {m} is not an example index (< {n})",
+                    path.display()
+                );
+            }
+        }
+        if set.region().dim() != seq.param_dim() || set.median_param().len() != seq.param_dim() {
+            bail!(
+                "{}: learned.sets[{s}] has dimension {}, the examples have {}",
+                path.display(),
+                set.region().dim(),
+                seq.param_dim()
+            );
+        }
+        check_values(
+            path,
+            &format!("learned.sets[{s}].median_param"),
+            set.median_param(),
+        )?;
+        if !set.interior_error().is_finite() {
+            bail!(
+                "{}: learned.sets[{s}].interior_error is not finite",
+                path.display()
+            );
+        }
+        if let Some(&a) = learned.adjacent(s).iter().find(|&&a| a >= sets) {
+            bail!(
+                "{}: learned.adjacency[{s}] names set {a}, there are {sets}",
+                path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Loads and validates a model file and rebuilds the query-time model.
+///
+/// # Errors
+/// As [`load_examples`], plus a `learned` value that does not parse or does not match the
+/// examples, or a set network that cannot be fitted.
+pub(crate) fn load_model(path: &Path) -> Result<ModelFile> {
+    let value = read_json(path)?;
+    check_header(path, &value, MODEL_FORMAT)?;
+    let records = parse_records(path, &value)?;
+    let learned_value = value
+        .get("learned")
+        .ok_or_else(|| anyhow!("{}: field `learned` missing", path.display()))?;
+    let learned: LearnedSets = serde_json::from_value(learned_value.clone())
+        .with_context(|| format!("{}: field `learned`", path.display()))?;
+    let seq = to_seq(path, &records)?;
+    check_learned(path, &learned, &seq)?;
+    let model = SetModel::new(&seq, &learned)
+        .with_context(|| format!("{}: rebuilding the set model", path.display()))?;
+    Ok(ModelFile {
+        seq,
+        learned,
+        model,
+    })
+}
+
+/// Loads a queries file: `{"format": "exsets-queries", "version": 1, "queries": [[..], ..]}`,
+/// each query of dimension `dim`.
+///
+/// # Errors
+/// As [`load_examples`]; a query of another dimension or with a non-finite value.
+pub(crate) fn load_queries_json(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>> {
+    let value = read_json(path)?;
+    check_header(path, &value, QUERIES_FORMAT)?;
+    let arr = array_field(path, &value, "queries")?;
+    let mut out = Vec::with_capacity(arr.len());
+    for (i, v) in arr.iter().enumerate() {
+        let q: Vec<f64> = serde_json::from_value(v.clone())
+            .with_context(|| format!("{}: queries[{i}]", path.display()))?;
+        check_query(path, &format!("queries[{i}]"), &q, dim)?;
+        out.push(q);
+    }
+    Ok(out)
+}
+
+/// Loads queries from CSV: one query per line, comma-separated numbers; an optional first line
+/// that is not numeric is a header; blank lines are skipped.
+///
+/// # Errors
+/// Unreadable or oversized file, a field that is not a number, a wrong dimension.
+pub(crate) fn load_queries_csv(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>> {
+    let meta =
+        std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
+    if meta.len() > MAX_FILE_BYTES {
+        bail!(
+            "{}: file larger than {MAX_FILE_BYTES} bytes",
+            path.display()
+        );
+    }
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    let mut out = Vec::new();
+    for (line_no, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() {
+            continue;
+        }
+        let parsed: Result<Vec<f64>, _> =
+            line.split(',').map(|f| f.trim().parse::<f64>()).collect();
+        match parsed {
+            Ok(q) => {
+                check_query(path, &format!("line {}", line_no + 1), &q, dim)?;
+                out.push(q);
+            }
+            Err(_) if line_no == 0 => {}
+            Err(e) => bail!("{}: line {}: {e}", path.display(), line_no + 1),
+        }
+        if out.len() > MAX_EXAMPLES {
+            bail!("{}: more than {MAX_EXAMPLES} queries", path.display());
+        }
+    }
+    if out.is_empty() {
+        bail!("{}: no query", path.display());
+    }
+    Ok(out)
+}
+
+/// Checks one query's dimension and values.
+pub(crate) fn check_query(path: &Path, at: &str, q: &[f64], dim: usize) -> Result<()> {
+    if q.len() != dim {
+        bail!(
+            "{}: {at} has dimension {}, the model's parameters have {dim}",
+            path.display(),
+            q.len()
+        );
+    }
+    check_values(path, at, q)
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed and
+/// synced, then renamed over `path`. On error nothing is left at `path` (nor the temporary).
+///
+/// # Errors
+/// Any I/O failure, naming `path`.
+pub(crate) fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> Result<()>,
+) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let ctx = || format!("{}: cannot write", path.display());
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".exsets-").suffix(".tmp");
+    // Ordinary permissions for an output file (tempfile's default is owner-only).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        builder.permissions(std::fs::Permissions::from_mode(0o644));
+    }
+    let tmp = builder.tempfile_in(dir).with_context(ctx)?;
+    {
+        let mut w = BufWriter::new(tmp.as_file());
+        write(&mut w).with_context(ctx)?;
+        w.flush().with_context(ctx)?;
+    }
+    tmp.as_file().sync_all().with_context(ctx)?;
+    tmp.persist(path).map_err(|e| e.error).with_context(ctx)?;
+    Ok(())
+}
+
+/// Saves `value` as pretty JSON, atomically.
+fn save_json<T: Serialize>(path: &Path, value: &T) -> Result<()> {
+    write_atomic(path, |w| {
+        serde_json::to_writer(&mut *w, value)?;
+        w.write_all(b"\n")?;
+        Ok(())
+    })
+}
+
+/// Saves an examples file.
+///
+/// # Errors
+/// As [`write_atomic`].
+pub(crate) fn save_examples(path: &Path, records: &[ExampleRecord]) -> Result<()> {
+    save_json(
+        path,
+        &ExamplesFileOut {
+            format: EXAMPLES_FORMAT,
+            version: VERSION,
+            examples: records,
+        },
+    )
+}
+
+/// Saves a model file.
+///
+/// # Errors
+/// As [`write_atomic`].
+pub(crate) fn save_model(
+    path: &Path,
+    records: &[ExampleRecord],
+    learned: &LearnedSets,
+) -> Result<()> {
+    save_json(
+        path,
+        &ModelFileOut {
+            format: MODEL_FORMAT,
+            version: VERSION,
+            examples: records,
+            learned,
+        },
+    )
+}
+
+/// Saves a queries file.
+///
+/// # Errors
+/// As [`write_atomic`].
+pub(crate) fn save_queries(path: &Path, queries: &[Vec<f64>]) -> Result<()> {
+    save_json(
+        path,
+        &QueriesFileOut {
+            format: QUERIES_FORMAT,
+            version: VERSION,
+            queries,
+        },
+    )
+}
+
+/// Saves any serializable value as JSON, atomically.
+///
+/// # Errors
+/// As [`write_atomic`].
+pub(crate) fn save_value<T: Serialize>(path: &Path, value: &T) -> Result<()> {
+    save_json(path, value)
+}
+
+/// Saves a PNG atomically.
+///
+/// # Errors
+/// As [`write_atomic`], or an encoding failure.
+pub(crate) fn save_png(path: &Path, image: &RgbaImage) -> Result<()> {
+    write_atomic(path, |w| {
+        let mut buf = std::io::Cursor::new(Vec::new());
+        image.write_to(&mut buf, image::ImageFormat::Png)?;
+        w.write_all(buf.get_ref())?;
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    const GOOD: &str = r#"{"format":"exsets-examples","version":1,"examples":[
+        {"param":[0,0],"shape":[[0,0],[1,1]]},{"param":[1,0],"shape":[[1,0],[2,1]]}]}"#;
+
+    #[test]
+    fn a_good_file_loads_and_round_trips() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = write(dir.path(), "a.json", GOOD);
+        let f = load_examples(&p).unwrap();
+        assert_eq!(f.seq.len(), 2);
+        let q = dir.path().join("b.json");
+        save_examples(&q, &f.records).unwrap();
+        let g = load_examples(&q).unwrap();
+        assert_eq!(g.records, f.records);
+    }
+
+    #[test]
+    fn errors_name_the_field_and_index() {
+        let dir = tempfile::tempdir().unwrap();
+        let cases = [
+            (GOOD.replace("\"version\":1", "\"version\":2"), "version"),
+            (GOOD.replace("exsets-examples", "exsets-model"), "format"),
+            // serde_json refuses an overflowing number itself, with line and column.
+            (
+                GOOD.replace("[1,0],\"shape\"", "[1e999,0],\"shape\""),
+                "number out of range at line 2",
+            ),
+            (
+                GOOD.replace("[1,0],\"shape\"", "[1,0,3],\"shape\""),
+                "examples[1].param",
+            ),
+            (
+                GOOD.replace("[[1,0],[2,1]]", "[[1,0]]"),
+                "examples[1].shape",
+            ),
+            (GOOD[..40].to_owned(), "not valid JSON"),
+        ];
+        for (text, needle) in cases {
+            let p = write(dir.path(), "bad.json", &text);
+            let msg = format!("{:#}", load_examples(&p).unwrap_err());
+            assert!(msg.contains(needle), "{needle:?} not in {msg:?}");
+            assert!(msg.contains("bad.json"), "{msg}");
+        }
+    }
+
+    #[test]
+    fn a_failed_write_leaves_no_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.json");
+        let r = write_atomic(&p, |w| {
+            w.write_all(b"partial")?;
+            bail!("boom")
+        });
+        assert!(r.is_err());
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn csv_queries_accept_a_header_and_check_dimensions() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = write(dir.path(), "q.csv", "x,y\n1,2\n\n3,4\n");
+        assert_eq!(
+            load_queries_csv(&p, 2).unwrap(),
+            vec![vec![1.0, 2.0], vec![3.0, 4.0]]
+        );
+        let msg = format!("{:#}", load_queries_csv(&p, 3).unwrap_err());
+        assert!(msg.contains("line 2"), "{msg}");
+    }
+}

@@ -1,0 +1,224 @@
+//! `exsets`: generate arm examples, fit example sets, synthesize, inspect and benchmark.
+//!
+//! This binary sits on top of `exsets-core` and `armsim`; neither knows about it. File formats
+//! are described in the crate README.
+
+mod bench;
+mod commands;
+mod draw;
+mod format;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Example-based synthesis of articulated figures (Darrell 1998) on the command line.
+#[derive(Debug, Parser)]
+#[command(name = "exsets", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Generate an examples file from an armsim scene.
+    Gen(GenArgs),
+    /// Learn example sets from an examples file and save a model file.
+    Fit(FitArgs),
+    /// Synthesize contours from a model at query parameters.
+    Synth(SynthArgs),
+    /// Print a model's learning report (sets, hull sizes, E_I, coverage, compression).
+    Inspect(InspectArgs),
+    /// Run the benchmark: methods × scenes, scaling, figures.
+    Bench(bench::BenchArgs),
+}
+
+/// Trajectory kinds of `gen`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum TrajectoryKind {
+    /// A smooth random walk with momentum.
+    Walk,
+    /// A 3:2 Lissajous curve.
+    Lissajous,
+    /// A serpentine grid over the canvas.
+    Grid,
+}
+
+/// Scene presets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum PresetArg {
+    /// The paper's Fig. 1 scene.
+    Paper,
+    /// Three obstacles.
+    Cluttered,
+    /// No obstacle.
+    Free,
+}
+
+impl PresetArg {
+    pub(crate) fn preset(self) -> armsim::Preset {
+        match self {
+            Self::Paper => armsim::Preset::Paper,
+            Self::Cluttered => armsim::Preset::Cluttered,
+            Self::Free => armsim::Preset::Free,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct GenArgs {
+    /// Scene preset.
+    #[arg(long, value_enum, default_value = "paper")]
+    pub(crate) preset: PresetArg,
+    /// Trajectory kind.
+    #[arg(long, value_enum, default_value = "walk")]
+    pub(crate) trajectory: TrajectoryKind,
+    /// Samples (for `grid`, the grid is ⌈√samples⌉ on a side; unreachable points are skipped).
+    #[arg(long, default_value_t = 2000)]
+    pub(crate) samples: usize,
+    /// RNG seed (walk only).
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Also render each example's image, written as PNGs in `<out stem>_images/`.
+    #[arg(long)]
+    pub(crate) images: bool,
+    /// The examples file to write.
+    #[arg(long, short)]
+    pub(crate) out: PathBuf,
+}
+
+/// Validity modes of `fit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum ValidityArg {
+    /// The paper's convex hull of the members.
+    ConvexHull,
+    /// The members' supported Delaunay triangles (needs `--max-edge`).
+    Support,
+}
+
+/// Kernels of `fit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum KernelArg {
+    /// `f(r) = r`, the paper's.
+    Linear,
+    /// `r² log r`.
+    ThinPlate,
+    /// `r³`.
+    Cubic,
+}
+
+/// Tails of `fit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum TailArg {
+    /// No polynomial tail.
+    None,
+    /// A constant.
+    Constant,
+    /// An affine function.
+    Affine,
+}
+
+/// Centre choices of `fit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum CentresArg {
+    /// Hull members (the paper's).
+    Hull,
+    /// All members.
+    All,
+}
+
+/// Growth orders of `fit`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum OrderArg {
+    /// Examples are a trajectory in observation order.
+    Trajectory,
+    /// Examples are in no particular order.
+    Unordered,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct FitArgs {
+    /// The examples file.
+    pub(crate) examples: PathBuf,
+    /// The model file to write.
+    #[arg(long, short)]
+    pub(crate) out: PathBuf,
+    /// Largest accepted interpolation error ε (RMS contour-point distance, pixels).
+    #[arg(long, default_value_t = 1.0)]
+    pub(crate) epsilon: f64,
+    /// A seed every N examples.
+    #[arg(long, default_value_t = 8, conflicts_with = "seeds")]
+    pub(crate) seed_every: usize,
+    /// Exactly K seeds spread along the examples (instead of `--seed-every`).
+    #[arg(long)]
+    pub(crate) seeds: Option<usize>,
+    /// RBF kernel.
+    #[arg(long, value_enum, default_value = "linear")]
+    pub(crate) kernel: KernelArg,
+    /// RBF polynomial tail.
+    #[arg(long, value_enum, default_value = "affine")]
+    pub(crate) tail: TailArg,
+    /// Where a set is valid.
+    #[arg(long, value_enum, default_value = "convex-hull")]
+    pub(crate) validity: ValidityArg,
+    /// Longest Delaunay edge of a support region, parameter units (support mode; default 4 ×
+    /// the median step between consecutive examples).
+    #[arg(long)]
+    pub(crate) max_edge: Option<f64>,
+    /// Which members a set interpolates from.
+    #[arg(long, value_enum, default_value = "hull")]
+    pub(crate) centres: CentresArg,
+    /// How sets grow.
+    #[arg(long, value_enum, default_value = "trajectory")]
+    pub(crate) order: OrderArg,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct SynthArgs {
+    /// The model file.
+    pub(crate) model: PathBuf,
+    /// A query parameter, comma-separated (repeatable).
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
+    pub(crate) at: Vec<String>,
+    /// A queries file: `.csv` (one query per line) or JSON (`exsets-queries`).
+    #[arg(long)]
+    pub(crate) queries: Option<PathBuf>,
+    /// Where to write the results JSON (default: standard output).
+    #[arg(long, short)]
+    pub(crate) out: Option<PathBuf>,
+    /// Also draw each synthesized contour as `DIR/query_NNNN.png`.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) png: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct InspectArgs {
+    /// The model file.
+    pub(crate) model: PathBuf,
+    /// Print the report as JSON instead of a table.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Samples per side for the area fraction (0 skips it).
+    #[arg(long, default_value_t = 200)]
+    pub(crate) area_samples: usize,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Gen(a) => commands::gen_examples(&a),
+        Command::Fit(a) => commands::fit(&a),
+        Command::Synth(a) => commands::synth(&a),
+        Command::Inspect(a) => commands::inspect(&a),
+        Command::Bench(a) => bench::run(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,286 @@
+//! End to end through the built `exsets` binary: gen → fit → synth → inspect, bad inputs, and
+//! the quick benchmark.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn exsets(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_exsets"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run exsets")
+}
+
+fn ok(args: &[&str], dir: &Path) -> Output {
+    let out = exsets(args, dir);
+    assert!(
+        out.status.success(),
+        "exsets {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Runs a command that must fail, returns its stderr.
+fn fails(args: &[&str], dir: &Path) -> String {
+    let out = exsets(args, dir);
+    assert!(!out.status.success(), "exsets {args:?} succeeded");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn read_json(p: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(p).expect("read")).expect("json")
+}
+
+/// A small examples file and its fitted model in a fresh directory.
+fn fitted() -> (tempfile::TempDir, PathBuf, PathBuf) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    ok(
+        &[
+            "gen",
+            "--preset",
+            "paper",
+            "--samples",
+            "300",
+            "--out",
+            "ex.json",
+        ],
+        d,
+    );
+    ok(
+        &["fit", "ex.json", "--out", "model.json", "--epsilon", "1"],
+        d,
+    );
+    let (ex, model) = (d.join("ex.json"), d.join("model.json"));
+    (dir, ex, model)
+}
+
+#[test]
+fn gen_fit_synth_inspect_round_trip() {
+    let (dir, ex, model) = fitted();
+    let d = dir.path();
+    let examples = read_json(&ex);
+    assert_eq!(examples["format"], "exsets-examples");
+    assert_eq!(examples["version"], 1);
+    let n = examples["examples"].as_array().expect("array").len();
+    assert!(n > 250 && n <= 300, "{n} examples");
+    let m = read_json(&model);
+    assert_eq!(m["format"], "exsets-model");
+    assert_eq!(m["examples"].as_array().expect("array").len(), n);
+
+    // A query on the trajectory is answered without clamping and close to the truth.
+    let first = &examples["examples"][10];
+    let (x, y) = (
+        first["param"][0].as_f64().expect("x"),
+        first["param"][1].as_f64().expect("y"),
+    );
+    let at = format!("{x},{y}");
+    std::fs::write(d.join("q.csv"), "x,y\n200,40\n").expect("write csv");
+    ok(
+        &[
+            "synth",
+            "model.json",
+            "--at",
+            &at,
+            "--queries",
+            "q.csv",
+            "--out",
+            "out.json",
+            "--png",
+            "png",
+        ],
+        d,
+    );
+    let out = read_json(&d.join("out.json"));
+    let results = out["results"].as_array().expect("results");
+    assert_eq!(results.len(), 2);
+    let r0 = &results[0];
+    assert_eq!(r0["shape"].as_array().expect("shape").len(), 64);
+    assert_eq!(r0["clamped"], false);
+    assert!(r0["set"].is_u64());
+    let shape0 = &first["shape"];
+    let rms = (0..64)
+        .map(|k| {
+            let dx = r0["shape"][k][0].as_f64().expect("x") - shape0[k][0].as_f64().expect("x");
+            let dy = r0["shape"][k][1].as_f64().expect("y") - shape0[k][1].as_f64().expect("y");
+            dx * dx + dy * dy
+        })
+        .sum::<f64>()
+        .sqrt()
+        / 8.0;
+    assert!(rms < 1.0, "rms {rms} px at a training example");
+    // (200, 40) is far off the walk: clamped, with its distance reported.
+    assert_eq!(results[1]["clamped"], true);
+    assert!(results[1]["clamp_distance"].as_f64().expect("distance") > 0.0);
+    assert!(d.join("png/query_0000.png").is_file() && d.join("png/query_0001.png").is_file());
+
+    let text = ok(&["inspect", "model.json"], d);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("sets:") && text.contains("compression"),
+        "{text}"
+    );
+    let json = ok(
+        &["inspect", "model.json", "--json", "--area-samples", "50"],
+        d,
+    );
+    let report: Value = serde_json::from_slice(&json.stdout).expect("json");
+    assert_eq!(report["report"]["examples"].as_u64(), Some(n as u64));
+    assert!(
+        report["report"]["compression"]
+            .as_f64()
+            .expect("compression")
+            < 1.0
+    );
+    assert_eq!(
+        report["report"]["sets"].as_array().expect("sets").len(),
+        m["learned"]["sets"].as_array().expect("sets").len()
+    );
+}
+
+#[test]
+fn gen_with_images_writes_pngs_the_fit_loads() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    ok(
+        &["gen", "--samples", "20", "--images", "--out", "img.json"],
+        d,
+    );
+    let ex = read_json(&d.join("img.json"));
+    let rel = ex["examples"][0]["image"].as_str().expect("image path");
+    assert!(d.join(rel).is_file(), "{rel}");
+    // Missing image: a clear error naming the example, and no model written.
+    std::fs::remove_file(d.join(rel)).expect("rm");
+    let err = fails(&["fit", "img.json", "--out", "m.json"], d);
+    assert!(
+        err.contains("examples[0].image") && err.contains("img.json"),
+        "{err}"
+    );
+    assert!(!d.join("m.json").exists());
+}
+
+#[test]
+fn support_mode_fits_with_the_default_max_edge() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    ok(&["gen", "--samples", "300", "--out", "ex.json"], d);
+    ok(
+        &["fit", "ex.json", "--out", "m.json", "--validity", "support"],
+        d,
+    );
+    let m = read_json(&d.join("m.json"));
+    let edge = m["learned"]["params"]["validity"]["Support"]["max_edge"]
+        .as_f64()
+        .expect("max edge");
+    assert!(edge > 4.0 && edge < 40.0, "{edge}");
+}
+
+#[test]
+fn bad_inputs_fail_clearly_and_write_nothing() {
+    let (dir, ex, _) = fitted();
+    let d = dir.path();
+    let text = std::fs::read_to_string(&ex).expect("read");
+    let cases = [
+        (
+            "truncated.json",
+            text[..text.len() / 2].to_owned(),
+            "not valid JSON",
+        ),
+        (
+            "version.json",
+            text.replacen("\"version\":1", "\"version\":7", 1),
+            "version",
+        ),
+        (
+            "inf.json",
+            text.replacen("\"param\":[", "\"param\":[1e999,", 1),
+            "number out of range",
+        ),
+    ];
+    for (name, body, needle) in cases {
+        std::fs::write(d.join(name), body).expect("write");
+        let err = fails(&["fit", name, "--out", "never.json"], d);
+        assert!(err.contains(needle) && err.contains(name), "{name}: {err}");
+        assert!(!d.join("never.json").exists(), "{name} left an output");
+    }
+    // A query of the wrong dimension, from --at and from a file.
+    let err = fails(
+        &[
+            "synth",
+            "model.json",
+            "--at",
+            "1,2,3",
+            "--out",
+            "never.json",
+        ],
+        d,
+    );
+    assert!(err.contains("dimension 3"), "{err}");
+    std::fs::write(d.join("q.csv"), "1,2\n3\n").expect("write");
+    let err = fails(
+        &[
+            "synth",
+            "model.json",
+            "--queries",
+            "q.csv",
+            "--out",
+            "never.json",
+        ],
+        d,
+    );
+    assert!(
+        err.contains("line 2") && err.contains("dimension 1"),
+        "{err}"
+    );
+    assert!(!d.join("never.json").exists());
+    // A model file whose sets name examples it does not have.
+    let model = std::fs::read_to_string(d.join("model.json")).expect("read");
+    let v: Value = serde_json::from_str(&model).expect("json");
+    let mut cut = v.clone();
+    cut["examples"].as_array_mut().expect("array").truncate(50);
+    std::fs::write(d.join("cut.json"), cut.to_string()).expect("write");
+    let err = fails(&["synth", "cut.json", "--at", "150,150"], d);
+    assert!(
+        err.contains("cut.json") && err.contains("examples"),
+        "{err}"
+    );
+    // An examples file given where a model is expected.
+    let err = fails(&["inspect", "ex.json"], d);
+    assert!(err.contains("format"), "{err}");
+}
+
+#[test]
+fn quick_bench_writes_every_output() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    ok(&["bench", "--quick", "--out", "b"], d);
+    for f in [
+        "report.md",
+        "report.json",
+        "examples.json",
+        "queries.json",
+        "fig1_paper_walk.png",
+        "validity_paper_walk.png",
+        "fig1_cluttered_walk.png",
+        "validity_paper_lissajous.png",
+    ] {
+        assert!(d.join("b").join(f).is_file(), "{f} missing");
+    }
+    let report = read_json(&d.join("b/report.json"));
+    let scenes = report["scenes"].as_array().expect("scenes");
+    assert_eq!(scenes.len(), 3);
+    let methods = scenes[0]["methods"].as_array().expect("methods");
+    assert_eq!(methods.len(), 4);
+    let invalid = |i: usize| methods[i]["invalid_fraction"].as_f64().expect("fraction");
+    // The support-following sets are more often valid than the global network.
+    assert!(invalid(3) < invalid(0), "{methods:?}");
+    let md = std::fs::read_to_string(d.join("b/report.md")).expect("md");
+    assert!(
+        md.contains("| global RBF |") && md.contains("Scaling"),
+        "{md}"
+    );
+}
