@@ -107,6 +107,19 @@ struct ExternalMethod {
     fit_time_s: Option<f64>,
 }
 
+/// The first scene and its queries, kept for scoring external contours.
+type Export = (Scene, Vec<Vec<f64>>);
+
+/// One method of a case: name, synthesizer, fit time (s), set count, and the set model for
+/// drawing regions.
+type Method<'a> = (
+    &'a str,
+    &'a dyn Synthesizer,
+    f64,
+    Option<usize>,
+    Option<&'a SetModel>,
+);
+
 struct Case {
     name: &'static str,
     preset: Preset,
@@ -352,7 +365,7 @@ fn run_case(
     out_dir: &Path,
     first: bool,
     bar: &indicatif::ProgressBar,
-) -> Result<(SceneReport, Option<(Scene, Vec<Vec<f64>>)>)> {
+) -> Result<(SceneReport, Option<Export>)> {
     let scene = case.preset.scene();
     let t = trajectory(&scene, case.kind, case.samples, 1, ImageMode::None)?;
     let seq = t.seq;
@@ -371,13 +384,7 @@ fn run_case(
         &seq,
         LearnParams::new(1.0).with_validity(ValidityMode::Support { max_edge }),
     )?;
-    let methods: [(
-        &str,
-        &dyn Synthesizer,
-        f64,
-        Option<usize>,
-        Option<&SetModel>,
-    ); 4] = [
+    let methods: [Method<'_>; 4] = [
         ("global RBF", &global, global_fit, None, None),
         ("local RBF (k = 12)", &local, local_fit, None, None),
         (
