@@ -616,6 +616,22 @@ mod tests {
     }
 
     #[test]
+    fn an_oversized_file_is_refused_before_reading() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("huge.json");
+        // Sparse: no disk is used.
+        std::fs::File::create(&p)
+            .unwrap()
+            .set_len(MAX_FILE_BYTES + 1)
+            .unwrap();
+        let msg = format!("{:#}", load_examples(&p).unwrap_err());
+        assert!(
+            msg.contains("more than the limit") && msg.contains("huge.json"),
+            "{msg}"
+        );
+    }
+
+    #[test]
     fn a_failed_write_leaves_no_file() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("out.json");
