@@ -754,6 +754,29 @@ mod tests {
     }
 
     #[test]
+    fn external_contours_are_scored_and_checked_against_the_queries() {
+        let scene = Preset::Paper.scene();
+        let truth = scene.truth(DVec2::new(170.0, 120.0)).unwrap();
+        let shape: Vec<[f64; 2]> = truth.contour.iter().map(|p| [p.x, p.y]).collect();
+        let queries = vec![vec![170.0, 120.0]];
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("ext.json");
+        let doc = serde_json::json!({"format": "exsets-external", "version": 1,
+            "methods": [{"name": "truth", "shapes": [shape]}]});
+        std::fs::write(&p, doc.to_string()).unwrap();
+        let scores = score_external(&p, &scene, &queries).unwrap();
+        assert_eq!(scores.len(), 1);
+        assert!(scores[0].invalid_fraction.abs() < 1e-12);
+        assert!(scores[0].endpoint_error_mean_px < 1e-6);
+        let two = vec![queries[0].clone(), queries[0].clone()];
+        let msg = format!("{:#}", score_external(&p, &scene, &two).unwrap_err());
+        assert!(
+            msg.contains("methods[0] has 1 shapes, there are 2 queries"),
+            "{msg}"
+        );
+    }
+
+    #[test]
     fn boundary_queries_lie_near_a_switch() {
         let scene = Preset::Paper.scene();
         let q = query_grid(&scene, 20).unwrap();
