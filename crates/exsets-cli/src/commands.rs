@@ -375,11 +375,13 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
     writeln!(stdout, "model: {}", a.model.display())?;
     writeln!(
         stdout,
-        "params: epsilon {}, seeds {:?}, kernel {}, tail {:?}, validity {:?}, centres {:?}",
+        "params: epsilon {}, seeds {:?}, kernel {}, tail {}, validity {:?}, centres {:?}",
         p.epsilon,
         p.seeds,
         p.rbf.check().map_or("?", |r| r.kernel().name()),
-        p.rbf.check().map(|r| r.tail()).ok(),
+        p.rbf
+            .check()
+            .map_or_else(|_| "?".to_owned(), |r| format!("{:?}", r.tail())),
         p.validity,
         p.centres
     )?;

@@ -161,7 +161,7 @@ fn array_field<'a>(path: &Path, value: &'a Value, field: &str) -> Result<&'a Vec
     Ok(arr)
 }
 
-/// Checks that a finite vector has the sizes we accept.
+/// Checks that every value is finite, naming the first that is not.
 fn check_values(path: &Path, at: &str, values: &[f64]) -> Result<()> {
     if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         bail!("{}: {at}[{i}] is not finite ({v})", path.display());
