@@ -160,8 +160,9 @@ pub(crate) struct FitArgs {
     /// RBF polynomial tail.
     #[arg(long, value_enum, default_value = "affine")]
     pub(crate) tail: TailArg,
-    /// Where a set is valid.
-    #[arg(long, value_enum, default_value = "convex-hull")]
+    /// Where a set is valid (the library's default: support regions; `convex-hull` is the
+    /// paper's rule).
+    #[arg(long, value_enum, default_value = "support")]
     pub(crate) validity: ValidityArg,
     /// Longest Delaunay edge of a support region, parameter units (support mode; default 4 ×
     /// the median step between consecutive examples).

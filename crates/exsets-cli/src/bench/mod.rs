@@ -381,7 +381,10 @@ fn run_case(
     let t0 = Instant::now();
     let local = LocalRbf::new(&seq, &rbf(), 12)?;
     let local_fit = t0.elapsed().as_secs_f64();
-    let (paper, paper_fit, paper_sets) = fit_sets(&seq, LearnParams::new(1.0))?;
+    let (paper, paper_fit, paper_sets) = fit_sets(
+        &seq,
+        LearnParams::new(1.0).with_validity(ValidityMode::ConvexHull),
+    )?;
     let (support, support_fit, support_sets) = fit_sets(
         &seq,
         LearnParams::new(1.0).with_validity(ValidityMode::Support { max_edge }),
@@ -490,7 +493,10 @@ fn scaling(quick: bool, bar: &indicatif::ProgressBar) -> Result<Vec<ScalingRow>>
         bar.set_message(format!("scaling: {n} examples"));
         let seq = trajectory(&scene, TrajectoryKind::Walk, n, 1, ImageMode::None)?.seq;
         let t = Instant::now();
-        let learned = learn_trajectory(&seq, LearnParams::new(1.0))?;
+        let learned = learn_trajectory(
+            &seq,
+            LearnParams::new(1.0).with_validity(ValidityMode::ConvexHull),
+        )?;
         rows.push(ScalingRow {
             examples: seq.len(),
             learn_time_s: t.elapsed().as_secs_f64(),
