@@ -34,6 +34,7 @@ mod hull;
 mod rbf;
 mod select;
 mod sets;
+mod synth;
 #[cfg(test)]
 mod testutil;
 mod warp;
@@ -51,6 +52,7 @@ pub use sets::{
     Centres, ExampleSet, LearnDiagnostics, LearnParams, LearnReport, LearnedSets, Learner, Pushed,
     Seeds, SetError, SetSummary, ValidLearnParams, ValidityMode, learn_trajectory, learn_unordered,
 };
+pub use synth::{GlobalImageRbf, ImageModel, ImageOptions, ImageSynthesis, SynthError};
 pub use warp::{
     BlendWarper, CanonicalFrame, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage,
     WarpError, WarpStats, Warper, blend_warp, warp,

@@ -1,0 +1,138 @@
+//! [`GlobalImageRbf`]: the single-network image baseline.
+
+use super::canonical::{canonical_mesh, textures};
+use super::model::check_param;
+use super::{ImageOptions, ImageSynthesis, SynthError};
+use crate::example::ExampleSeq;
+use crate::rbf::{CardinalRbf, RbfParams};
+use crate::select::{GlobalRbf, Synthesizer};
+use crate::warp::{CanonicalMesh, CanonicalTexture};
+
+/// The paper's "full network" for images: shape from one [`GlobalRbf`] over every example,
+/// texture from the cardinal weights of one network over every example. It blends elbow-up
+/// with elbow-down examples, so near a configuration switch its image is a physically
+/// impossible arm — the point of comparison for [`crate::ImageModel`].
+///
+/// Every example gets a canonical texture (n textures of the canonical frame's size), and a
+/// query blends all of them: with the linear kernel the cardinal weights have global support,
+/// so the blend costs n texture passes per frame — tens of milliseconds for hundreds of
+/// examples, against a set's ≤ 16. [`ImageOptions::with_weight_threshold`] drops weights with
+/// `|b_i|` at or below the threshold and renormalises the rest to sum 1, which speeds the
+/// blend up at the price of an approximation (exact again at threshold 0).
+#[derive(Debug, Clone)]
+pub struct GlobalImageRbf {
+    shape: GlobalRbf,
+    card: CardinalRbf,
+    canonical: usize,
+    mesh: CanonicalMesh,
+    textures: Vec<CanonicalTexture>,
+    threshold: f64,
+    size: (u32, u32),
+}
+
+impl GlobalImageRbf {
+    /// Fits both networks on every example with `rbf` and builds every canonical texture.
+    ///
+    /// # Errors
+    /// [`SynthError::BadOption`]; [`SynthError::NoImages`]; [`SynthError::DegenerateCanonical`];
+    /// [`SynthError::Texture`]; [`SynthError::Select`] / [`SynthError::Rbf`] when a network
+    /// cannot be fitted.
+    pub fn new(
+        examples: &ExampleSeq,
+        rbf: &RbfParams,
+        options: ImageOptions,
+    ) -> Result<Self, SynthError> {
+        options.check()?;
+        let Some(size) = examples.image_size() else {
+            return Err(SynthError::NoImages);
+        };
+        let shape = GlobalRbf::new(examples, rbf)?;
+        let params: Vec<&[f64]> = examples
+            .examples()
+            .iter()
+            .map(|e| e.param.as_slice())
+            .collect();
+        let card = CardinalRbf::fit(rbf, &params)?;
+        let (canonical, mesh) = canonical_mesh(examples, &options)?;
+        let all: Vec<usize> = (0..examples.len()).collect();
+        let textures = textures(&mesh, examples, &all)?;
+        Ok(Self {
+            shape,
+            card,
+            canonical,
+            mesh,
+            textures,
+            threshold: options.weight_threshold(),
+            size,
+        })
+    }
+
+    /// Synthesizes the image at `x` (no sets, no clamping: the network extrapolates).
+    ///
+    /// # Errors
+    /// [`SynthError::Select`] for a bad query; [`SynthError::Warp`] when the synthesized
+    /// shape cannot be rasterised.
+    pub fn synthesize_into(&self, x: &[f64], out: &mut ImageSynthesis) -> Result<(), SynthError> {
+        check_param(x, self.shape.param_dim())?;
+        self.shape.synthesize_into(x, &mut out.shape)?;
+        out.vertices
+            .resize(self.mesh.vertex_count(), glam::DVec2::ZERO);
+        self.mesh
+            .vertices_for_into(&out.shape.shape, &mut out.vertices)?;
+        // All weights first (in `weights`), then keep the large ones in place.
+        out.weights.resize(self.textures.len(), 0.0);
+        self.card.weights_into(x, &mut out.weights)?;
+        out.chosen.clear();
+        let mut kept = 0;
+        let mut sum = 0.0;
+        for i in 0..out.weights.len() {
+            let w = out.weights[i];
+            if w.abs() > self.threshold {
+                out.weights[kept] = w;
+                out.chosen.push(i);
+                sum += w;
+                kept += 1;
+            }
+        }
+        out.weights.truncate(kept);
+        if self.threshold > 0.0 && kept > 0 && sum.abs() > f64::EPSILON {
+            out.weights.iter_mut().for_each(|w| *w /= sum);
+        }
+        out.render(&self.mesh, &self.textures, self.size)?;
+        Ok(())
+    }
+
+    /// Allocating convenience for [`Self::synthesize_into`].
+    ///
+    /// # Errors
+    /// As [`Self::synthesize_into`].
+    pub fn synthesize(&self, x: &[f64]) -> Result<ImageSynthesis, SynthError> {
+        let mut out = ImageSynthesis::new();
+        self.synthesize_into(x, &mut out)?;
+        Ok(out)
+    }
+
+    /// Index of the canonical example (chosen as for [`crate::ImageModel`]).
+    #[must_use]
+    pub fn canonical_example(&self) -> usize {
+        self.canonical
+    }
+
+    /// The canonical mesh.
+    #[must_use]
+    pub fn mesh(&self) -> &CanonicalMesh {
+        &self.mesh
+    }
+
+    /// Number of canonical textures (one per example).
+    #[must_use]
+    pub fn texture_count(&self) -> usize {
+        self.textures.len()
+    }
+
+    /// Size `(width, height)` of the synthesized images.
+    #[must_use]
+    pub fn image_size(&self) -> (u32, u32) {
+        self.size
+    }
+}

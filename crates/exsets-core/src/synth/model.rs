@@ -1,0 +1,279 @@
+//! [`ImageModel`]: example sets that synthesize images, shape and texture coupled.
+
+use rayon::prelude::*;
+
+use super::canonical::{canonical_mesh, textures};
+use super::{ImageOptions, ImageSynthesis, SynthError};
+use crate::example::ExampleSeq;
+use crate::rbf::CardinalRbf;
+use crate::select::{SelectError, Session, SetModel, Synthesizer};
+use crate::sets::LearnedSets;
+use crate::warp::{CanonicalMesh, CanonicalTexture};
+
+/// Example sets that answer a query with an image (paper §2 and §4, Fig. 3).
+///
+/// The set that answers `x` is the [`SetModel`]'s choice (with its clamping). Its shape
+/// network gives the contour at the parameter used, the canonical mesh turns it into mesh
+/// vertices, and the set's [`CardinalRbf`] — fitted on the set's centres with the same
+/// [`crate::RbfParams`] as its shape network, so shape and texture are interpolated by the
+/// same network — weighs the centres' canonical textures. The blend is warped once to the
+/// synthesized vertices.
+///
+/// Only the examples some set interpolates from ([`SetModel::centres`]) get a canonical
+/// texture: the paper's compression — the other examples' images are never stored.
+/// The canonical example is the one whose contour is closest to the mean contour (see
+/// [`ImageOptions`] for the mesh's interior spacing).
+#[derive(Debug, Clone)]
+pub struct ImageModel {
+    sets: SetModel,
+    canonical: usize,
+    mesh: CanonicalMesh,
+    /// Example index of each texture, ascending.
+    textured: Vec<usize>,
+    textures: Vec<CanonicalTexture>,
+    /// Per set: its cardinal network and, per centre, the texture index.
+    nets: Vec<(CardinalRbf, Vec<usize>)>,
+    size: (u32, u32),
+}
+
+impl ImageModel {
+    /// Fits the sets' shape networks ([`SetModel::new`]) and builds the image model on them.
+    ///
+    /// # Errors
+    /// As [`SetModel::new`] (wrapped in [`SynthError::Select`]) and [`Self::from_set_model`].
+    pub fn new(
+        examples: &ExampleSeq,
+        learned: &LearnedSets,
+        options: ImageOptions,
+    ) -> Result<Self, SynthError> {
+        if learned.sets().is_empty() {
+            return Err(SynthError::NoSets);
+        }
+        if examples.image_size().is_none() {
+            return Err(SynthError::NoImages);
+        }
+        Self::from_set_model(SetModel::new(examples, learned)?, examples, learned, options)
+    }
+
+    /// Builds the image model on an existing set model, which must have been built from
+    /// `examples` and `learned`.
+    ///
+    /// # Errors
+    /// [`SynthError::BadOption`]; [`SynthError::NoSets`]; [`SynthError::ExampleCount`] /
+    /// [`SynthError::SetCount`] when the pieces do not belong together;
+    /// [`SynthError::NoImages`] when the examples carry none;
+    /// [`SynthError::DegenerateCanonical`] when no contour can be meshed;
+    /// [`SynthError::Texture`] when an example's image cannot be warped;
+    /// [`SynthError::Rbf`] when a set's cardinal network cannot be fitted.
+    pub fn from_set_model(
+        sets: SetModel,
+        examples: &ExampleSeq,
+        learned: &LearnedSets,
+        options: ImageOptions,
+    ) -> Result<Self, SynthError> {
+        options.check()?;
+        if learned.sets().is_empty() || sets.set_count() == 0 {
+            return Err(SynthError::NoSets);
+        }
+        if learned.example_count() != examples.len() {
+            return Err(SynthError::ExampleCount {
+                expected: learned.example_count(),
+                found: examples.len(),
+            });
+        }
+        if sets.set_count() != learned.sets().len() {
+            return Err(SynthError::SetCount {
+                model: sets.set_count(),
+                learned: learned.sets().len(),
+            });
+        }
+        if sets.shape_len() != examples.shape_len() || sets.param_dim() != examples.param_dim() {
+            return Err(SynthError::ExampleCount {
+                expected: learned.example_count(),
+                found: examples.len(),
+            });
+        }
+        let Some(size) = examples.image_size() else {
+            return Err(SynthError::NoImages);
+        };
+        let (canonical, mesh) = canonical_mesh(examples, &options)?;
+
+        let mut textured: Vec<usize> = (0..sets.set_count())
+            .flat_map(|s| sets.centres(s).iter().copied())
+            .collect();
+        textured.sort_unstable();
+        textured.dedup();
+        if let Some(&bad) = textured.iter().find(|&&i| i >= examples.len()) {
+            return Err(SynthError::ExampleCount {
+                expected: bad + 1,
+                found: examples.len(),
+            });
+        }
+        let textures = textures(&mesh, examples, &textured)?;
+
+        let rbf = learned.params().rbf;
+        let ex = examples.examples();
+        let nets = (0..sets.set_count())
+            .into_par_iter()
+            .map(|s| {
+                let centres = sets.centres(s);
+                let params: Vec<&[f64]> = centres.iter().map(|&i| ex[i].param.as_slice()).collect();
+                let card = CardinalRbf::fit(&rbf, &params)?;
+                let slots = centres
+                    .iter()
+                    .map(|i| textured.binary_search(i).unwrap_or_default())
+                    .collect();
+                Ok((card, slots))
+            })
+            .collect::<Result<Vec<_>, SynthError>>()?;
+        Ok(Self {
+            sets,
+            canonical,
+            mesh,
+            textured,
+            textures,
+            nets,
+            size,
+        })
+    }
+
+    /// Synthesizes the image at `x`: the [`SetModel`]'s set and clamping, that set's shape and
+    /// texture blend at the parameter used.
+    ///
+    /// # Errors
+    /// [`SynthError::Select`] for a bad query; [`SynthError::Warp`] when the synthesized
+    /// shape cannot be rasterised (coordinates beyond the rasteriser's range).
+    pub fn synthesize_into(&self, x: &[f64], out: &mut ImageSynthesis) -> Result<(), SynthError> {
+        self.sets.synthesize_into(x, &mut out.shape)?;
+        self.render(out)
+    }
+
+    /// Allocating convenience for [`Self::synthesize_into`].
+    ///
+    /// # Errors
+    /// As [`Self::synthesize_into`].
+    pub fn synthesize(&self, x: &[f64]) -> Result<ImageSynthesis, SynthError> {
+        let mut out = ImageSynthesis::new();
+        self.synthesize_into(x, &mut out)?;
+        Ok(out)
+    }
+
+    /// Synthesizes from set `set` at `param` as given (no selection, no clamping): what the
+    /// viewer draws for a set some other logic chose. `out.synthesis().clamped` is false.
+    ///
+    /// # Errors
+    /// [`SynthError::SetIndex`] for a set that does not exist, [`SynthError::Select`] for a
+    /// parameter of the wrong dimension or not finite, and as [`Self::synthesize_into`].
+    pub fn synthesize_with_set_into(
+        &self,
+        set: usize,
+        param: &[f64],
+        out: &mut ImageSynthesis,
+    ) -> Result<(), SynthError> {
+        self.check_set(set)?;
+        check_param(param, self.sets.param_dim())?;
+        let s = &mut out.shape;
+        s.prepare(self.sets.shape_len(), self.sets.param_dim());
+        s.param_used.copy_from_slice(param);
+        s.set = Some(set);
+        s.clamped = false;
+        s.clamp_distance = 0.0;
+        self.sets.eval_set(set, s)?;
+        self.render(out)
+    }
+
+    /// Answers the next query of a [`Session`] (temporal consistency, adjacency) and renders
+    /// the set it chose. The session must run on [`Self::set_model`].
+    ///
+    /// # Errors
+    /// As [`Session::synthesize_into`] and [`Self::synthesize_into`];
+    /// [`SynthError::SetIndex`] when the session belongs to another model with more sets.
+    pub fn synthesize_session_into(
+        &self,
+        session: &mut Session<'_>,
+        x: &[f64],
+        out: &mut ImageSynthesis,
+    ) -> Result<(), SynthError> {
+        session.synthesize_into(x, &mut out.shape)?;
+        self.render(out)
+    }
+
+    fn check_set(&self, set: usize) -> Result<(), SynthError> {
+        if set < self.nets.len() {
+            Ok(())
+        } else {
+            Err(SynthError::SetIndex {
+                set,
+                count: self.nets.len(),
+            })
+        }
+    }
+
+    /// Texture weights of `out`'s set at its parameter used, then the blend and warp.
+    fn render(&self, out: &mut ImageSynthesis) -> Result<(), SynthError> {
+        let set = out.shape.set.unwrap_or(usize::MAX);
+        self.check_set(set)?;
+        let (card, slots) = &self.nets[set];
+        out.vertices
+            .resize(self.mesh.vertex_count(), glam::DVec2::ZERO);
+        self.mesh
+            .vertices_for_into(&out.shape.shape, &mut out.vertices)?;
+        out.weights.resize(slots.len(), 0.0);
+        card.weights_into(&out.shape.param_used, &mut out.weights)?;
+        out.chosen.clear();
+        out.chosen.extend_from_slice(slots);
+        out.render(&self.mesh, &self.textures, self.size)?;
+        Ok(())
+    }
+
+    /// The set model that selects sets and shapes.
+    #[must_use]
+    pub fn set_model(&self) -> &SetModel {
+        &self.sets
+    }
+
+    /// Index of the canonical example.
+    #[must_use]
+    pub fn canonical_example(&self) -> usize {
+        self.canonical
+    }
+
+    /// The canonical mesh.
+    #[must_use]
+    pub fn mesh(&self) -> &CanonicalMesh {
+        &self.mesh
+    }
+
+    /// The examples that have a canonical texture (those some set interpolates from),
+    /// ascending.
+    #[must_use]
+    pub fn textured_examples(&self) -> &[usize] {
+        &self.textured
+    }
+
+    /// The canonical textures, one per [`Self::textured_examples`] entry.
+    #[must_use]
+    pub fn textures(&self) -> &[CanonicalTexture] {
+        &self.textures
+    }
+
+    /// Size `(width, height)` of the synthesized images (the examples' image size).
+    #[must_use]
+    pub fn image_size(&self) -> (u32, u32) {
+        self.size
+    }
+}
+
+/// Checks a parameter's dimension and finiteness, as the set model checks queries.
+pub(crate) fn check_param(x: &[f64], dim: usize) -> Result<(), SelectError> {
+    if x.len() != dim {
+        return Err(SelectError::QueryDimension {
+            expected: dim,
+            found: x.len(),
+        });
+    }
+    match x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((component, &value)) => Err(SelectError::QueryNonFinite { component, value }),
+        None => Ok(()),
+    }
+}
