@@ -136,3 +136,68 @@ impl GlobalImageRbf {
         self.size
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rbf::{Kernel, Tail};
+    use crate::select::SelectError;
+    use crate::synth::fixture::{examples, interior_error};
+
+    fn rbf() -> RbfParams {
+        RbfParams::new(Kernel::Linear).with_tail(Tail::Affine)
+    }
+
+    #[test]
+    fn on_a_smooth_figure_the_baseline_is_right_too() {
+        let ex = examples(120, true);
+        let global = GlobalImageRbf::new(&ex, &rbf(), ImageOptions::new()).unwrap();
+        assert_eq!(global.texture_count(), ex.len());
+        let p = [5.5, 4.5];
+        let out = global.synthesize(&p).unwrap();
+        assert_eq!(
+            out.weights().len(),
+            ex.len(),
+            "threshold 0 keeps every weight"
+        );
+        let sum: f64 = out.weights().iter().sum();
+        assert!((sum - 1.0).abs() < 1e-9);
+        let (worst, count) = interior_error(p, out.image().unwrap());
+        assert!(count > 200 && worst <= 6, "worst {worst} over {count}");
+    }
+
+    #[test]
+    fn pruned_weights_are_renormalised() {
+        let ex = examples(120, true);
+        let opts = ImageOptions::new().with_weight_threshold(1e-2);
+        let global = GlobalImageRbf::new(&ex, &rbf(), opts).unwrap();
+        let out = global.synthesize(&[5.5, 4.5]).unwrap();
+        assert!(out.weights().len() < ex.len());
+        assert_eq!(out.weights().len(), out.texture_indices().len());
+        assert!(out.weights().iter().all(|w| w.abs() > 0.0));
+        let sum: f64 = out.weights().iter().sum();
+        assert!((sum - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bad_input_is_a_typed_error() {
+        let bare = examples(50, false);
+        assert_eq!(
+            GlobalImageRbf::new(&bare, &rbf(), ImageOptions::new()).unwrap_err(),
+            SynthError::NoImages
+        );
+        let ex = examples(50, true);
+        assert!(matches!(
+            GlobalImageRbf::new(&ex, &rbf(), ImageOptions::new().with_weight_threshold(1.0)),
+            Err(SynthError::BadOption {
+                field: "weight_threshold",
+                ..
+            })
+        ));
+        let global = GlobalImageRbf::new(&ex, &rbf(), ImageOptions::new()).unwrap();
+        assert!(matches!(
+            global.synthesize(&[0.0, 0.0, 0.0]),
+            Err(SynthError::Select(SelectError::QueryDimension { .. }))
+        ));
+    }
+}

@@ -15,6 +15,8 @@
 mod baseline;
 mod canonical;
 mod error;
+#[cfg(test)]
+mod fixture;
 mod model;
 mod options;
 mod output;

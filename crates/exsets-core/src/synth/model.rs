@@ -52,7 +52,12 @@ impl ImageModel {
         if examples.image_size().is_none() {
             return Err(SynthError::NoImages);
         }
-        Self::from_set_model(SetModel::new(examples, learned)?, examples, learned, options)
+        Self::from_set_model(
+            SetModel::new(examples, learned)?,
+            examples,
+            learned,
+            options,
+        )
     }
 
     /// Builds the image model on an existing set model, which must have been built from
@@ -275,5 +280,175 @@ pub(crate) fn check_param(x: &[f64], dim: usize) -> Result<(), SelectError> {
     match x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         Some((component, &value)) => Err(SelectError::QueryNonFinite { component, value }),
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sets::{LearnParams, learn_trajectory};
+    use crate::synth::fixture::{SIZE, examples, interior_error, learned};
+
+    fn model() -> (ExampleSeq, ImageModel) {
+        let ex = examples(200, true);
+        let sets = learned(&ex);
+        let model = ImageModel::new(&ex, &sets, ImageOptions::new()).unwrap();
+        (ex, model)
+    }
+
+    #[test]
+    fn held_out_queries_reproduce_the_figure() {
+        let (_, model) = model();
+        let mut out = ImageSynthesis::new();
+        for p in [[3.3, 4.1], [6.2, 5.5], [5.0, 5.0]] {
+            model.synthesize_into(&p, &mut out).unwrap();
+            assert!(!out.synthesis().clamped, "{p:?} should lie in a region");
+            let img = out.image().unwrap();
+            assert_eq!(img.dimensions(), SIZE);
+            let (worst, count) = interior_error(p, img);
+            assert!(count > 200, "{count} interior pixels");
+            // Bilinear resampling twice (to the canonical frame and back) of a ramp of
+            // ≤ 7 levels per pixel: a few levels at most.
+            assert!(worst <= 6, "{p:?}: worst channel error {worst}");
+            let sum: f64 = out.weights().iter().sum();
+            assert!((sum - 1.0).abs() < 1e-9, "weights sum to {sum}");
+            assert_eq!(out.stats().folded, 0);
+        }
+    }
+
+    #[test]
+    fn an_examples_own_parameter_reproduces_its_image() {
+        let (ex, model) = model();
+        let mut out = ImageSynthesis::new();
+        let i = model.textured_examples()[0];
+        let p = [ex.examples()[i].param[0], ex.examples()[i].param[1]];
+        model.synthesize_into(&p, &mut out).unwrap();
+        let (worst, _) = interior_error(p, out.image().unwrap());
+        assert!(worst <= 6, "worst channel error {worst}");
+    }
+
+    #[test]
+    fn only_the_centres_are_textured() {
+        let (ex, model) = model();
+        let sets = model.set_model();
+        let mut centres: Vec<usize> = (0..sets.set_count())
+            .flat_map(|s| sets.centres(s).to_vec())
+            .collect();
+        centres.sort_unstable();
+        centres.dedup();
+        assert_eq!(model.textured_examples(), centres.as_slice());
+        assert_eq!(model.textures().len(), centres.len());
+        assert!(
+            centres.len() < ex.len() / 2,
+            "{} of {}",
+            centres.len(),
+            ex.len()
+        );
+        assert!(model.canonical_example() < ex.len());
+    }
+
+    #[test]
+    fn a_given_set_and_a_session_render_what_selection_renders() {
+        let (_, model) = model();
+        let p = [4.0, 6.0];
+        let by_model = model.synthesize(&p).unwrap();
+        let set = by_model.synthesis().set.unwrap();
+        let mut by_set = ImageSynthesis::new();
+        model
+            .synthesize_with_set_into(set, &p, &mut by_set)
+            .unwrap();
+        assert_eq!(by_set.image(), by_model.image());
+        let mut session = Session::new(model.set_model());
+        let mut by_session = ImageSynthesis::new();
+        model
+            .synthesize_session_into(&mut session, &p, &mut by_session)
+            .unwrap();
+        assert_eq!(by_session.synthesis().set, Some(set));
+        assert_eq!(by_session.image(), by_model.image());
+    }
+
+    #[test]
+    fn clamped_queries_render_at_the_clamped_parameter() {
+        let (_, model) = model();
+        let out = model.synthesize(&[40.0, 5.0]).unwrap();
+        assert!(out.synthesis().clamped);
+        let mut direct = ImageSynthesis::new();
+        let s = out.synthesis();
+        model
+            .synthesize_with_set_into(s.set.unwrap(), &s.param_used, &mut direct)
+            .unwrap();
+        assert_eq!(direct.image(), out.image());
+    }
+
+    #[test]
+    fn repeated_queries_reuse_the_buffers() {
+        let (_, model) = model();
+        let mut out = ImageSynthesis::new();
+        model.synthesize_into(&[3.0, 3.0], &mut out).unwrap();
+        let image_ptr = out.image().unwrap().pixels().as_ptr();
+        let weights_cap = out.weights.capacity();
+        let vertices_ptr = out.vertices.as_ptr();
+        model.synthesize_into(&[6.0, 6.0], &mut out).unwrap();
+        assert_eq!(out.image().unwrap().pixels().as_ptr(), image_ptr);
+        assert_eq!(out.vertices.as_ptr(), vertices_ptr);
+        assert!(out.weights.capacity() == weights_cap || out.weights.len() > weights_cap);
+    }
+
+    #[test]
+    fn bad_input_is_a_typed_error() {
+        let bare = examples(200, false);
+        let sets = learned(&bare);
+        assert_eq!(
+            ImageModel::new(&bare, &sets, ImageOptions::new()).unwrap_err(),
+            SynthError::NoImages
+        );
+        let (ex, model) = model();
+        assert!(matches!(
+            model.synthesize(&[1.0]),
+            Err(SynthError::Select(SelectError::QueryDimension {
+                expected: 2,
+                found: 1
+            }))
+        ));
+        assert!(matches!(
+            model.synthesize(&[1.0, f64::INFINITY]),
+            Err(SynthError::Select(SelectError::QueryNonFinite {
+                component: 1,
+                ..
+            }))
+        ));
+        let count = model.set_model().set_count();
+        assert_eq!(
+            model
+                .synthesize_with_set_into(count, &[1.0, 1.0], &mut ImageSynthesis::new())
+                .unwrap_err(),
+            SynthError::SetIndex { set: count, count }
+        );
+        let fewer = ExampleSeq::new(ex.examples()[..50].to_vec()).unwrap();
+        let sets = learned(&ex);
+        assert!(matches!(
+            ImageModel::from_set_model(
+                model.set_model().clone(),
+                &fewer,
+                &sets,
+                ImageOptions::new()
+            ),
+            Err(SynthError::ExampleCount { .. })
+        ));
+        assert!(matches!(
+            ImageModel::new(
+                &ex,
+                &sets,
+                ImageOptions::new().with_interior_spacing_px(-1.0)
+            ),
+            Err(SynthError::BadOption { .. })
+        ));
+        let none = learn_trajectory(&ex, LearnParams::new(1e-12)).unwrap();
+        if none.sets().is_empty() {
+            assert_eq!(
+                ImageModel::new(&ex, &none, ImageOptions::new()).unwrap_err(),
+                SynthError::NoSets
+            );
+        }
     }
 }

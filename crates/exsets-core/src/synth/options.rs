@@ -97,12 +97,23 @@ mod tests {
     fn bad_options_are_errors() {
         assert!(matches!(
             ImageOptions::new().with_interior_spacing_px(0.0).check(),
-            Err(SynthError::BadOption { field: "interior_spacing_px", .. })
+            Err(SynthError::BadOption {
+                field: "interior_spacing_px",
+                ..
+            })
         ));
         assert!(matches!(
             ImageOptions::new().with_weight_threshold(f64::NAN).check(),
-            Err(SynthError::BadOption { field: "weight_threshold", .. })
+            Err(SynthError::BadOption {
+                field: "weight_threshold",
+                ..
+            })
         ));
-        assert!(ImageOptions::new().with_weight_threshold(1e-3).check().is_ok());
+        assert!(
+            ImageOptions::new()
+                .with_weight_threshold(1e-3)
+                .check()
+                .is_ok()
+        );
     }
 }

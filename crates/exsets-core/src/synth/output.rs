@@ -80,9 +80,9 @@ impl ImageSynthesis {
         };
         let mut refs = recycle(std::mem::take(&mut self.refs));
         refs.extend(self.chosen.iter().map(|&i| &textures[i]));
-        let result =
-            self.warper
-                .synthesize_into(mesh, &refs, &self.weights, &self.vertices, image);
+        let result = self
+            .warper
+            .synthesize_into(mesh, &refs, &self.weights, &self.vertices, image);
         self.refs = recycle(refs);
         self.stats = result?;
         Ok(())
