@@ -7,15 +7,13 @@ use super::{ImageOptions, SynthError};
 use crate::example::ExampleSeq;
 use crate::warp::{CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, Warper};
 
-/// How many examples (closest to the mean contour first) are tried as the canonical one.
-const CANONICAL_TRIES: usize = 16;
-
 /// The canonical example and its mesh.
 ///
 /// The canonical example is the one whose contour is closest (sum of squared point distances)
 /// to the mean contour of all examples, the lower index on a tie: a "typical" pose, so every
 /// other example's mesh is as little distorted as the data allow. If its contour cannot be
-/// meshed (degenerate or not simple), the next closest is tried, up to 16 examples.
+/// meshed (degenerate or not simple — an arm contour whose inner elbow side folds over
+/// itself, say), the next closest is tried, and so on through every example.
 pub(crate) fn canonical_mesh(
     examples: &ExampleSeq,
     options: &ImageOptions,
@@ -45,7 +43,7 @@ pub(crate) fn canonical_mesh(
         .collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut first_error = None;
-    for &(_, index) in order.iter().take(CANONICAL_TRIES) {
+    for &(_, index) in &order {
         let contour = &ex[index].shape;
         let spacing = options.spacing_for(area(contour));
         match CanonicalMesh::new(

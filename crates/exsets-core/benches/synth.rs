@@ -1,0 +1,91 @@
+//! Image synthesis speed: one frame from an `ImageModel` (set selection, shape network,
+//! cardinal weights, texture blend, warp) at 256 × 256 (armsim's canvas) and at 512 × 512
+//! (the same world scaled ×2), answered by a set with at most 16 centres.
+//!
+//! The world is the warp fixtures' bent two-link strip with armsim's proportions (upper link
+//! 70 px, forearm 58 px, 14 px wide at 256 × 256), posed along a serpentine walk over its two
+//! joint angles and painted with a smooth pattern; core's benches cannot use armsim itself
+//! (armsim depends on core). Run with `cargo bench -p exsets-core --bench synth`.
+
+#[path = "../tests/warp_support/mod.rs"]
+mod warp_support;
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use exsets_core::{
+    Example, ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnParams, learn_trajectory,
+};
+use glam::DVec2;
+use warp_support::{arm_contour, pattern, render};
+
+const MAX_CENTRES: usize = 16;
+
+fn contour(scale: f64, a1: f64, bend: f64) -> Vec<DVec2> {
+    arm_contour(
+        DVec2::new(64.0, 150.0) * scale,
+        70.0 * scale,
+        58.0 * scale,
+        a1,
+        bend,
+        14.0 * scale,
+    )
+}
+
+/// The model and a query answered by a set with at most [`MAX_CENTRES`] centres.
+fn fixture(scale: f64) -> (ImageModel, Vec<f64>, usize) {
+    let side = (256.0 * scale) as u32;
+    let (cols, rows) = (12, 10);
+    let mut examples = Vec::new();
+    for r in 0..rows {
+        for k in 0..cols {
+            let c = if r % 2 == 0 { k } else { cols - 1 - k };
+            let a1 = -0.9 + 0.8 * f64::from(c) / f64::from(cols - 1);
+            let bend = 0.2 + 1.2 * f64::from(r) / f64::from(rows - 1);
+            let shape = contour(scale, a1, bend);
+            let image = render(&shape, (side, side), |p| pattern(p / scale, 11.0));
+            examples.push(Example::new(vec![a1, bend], shape).with_image(image));
+        }
+    }
+    let seq = ExampleSeq::new(examples).expect("valid examples");
+    let learned = learn_trajectory(&seq, LearnParams::new(0.5 * scale)).expect("learnable");
+    let model = ImageModel::new(&seq, &learned, ImageOptions::new()).expect("image model");
+    let sets = model.set_model();
+    let best = (0..sets.set_count())
+        .filter(|&s| sets.centres(s).len() <= MAX_CENTRES)
+        .max_by_key(|&s| sets.centres(s).len())
+        .or_else(|| (0..sets.set_count()).min_by_key(|&s| sets.centres(s).len()))
+        .expect("at least one set");
+    let query = learned.sets()[best].median_param().to_vec();
+    (model, query, best)
+}
+
+fn bench(c: &mut Criterion) {
+    for (scale, name) in [(1.0, "image_frame_256"), (2.0, "image_frame_512")] {
+        let (model, query, set) = fixture(scale);
+        let mut out = ImageSynthesis::new();
+        model
+            .synthesize_into(&query, &mut out)
+            .expect("valid query");
+        eprintln!(
+            "{name}: {} sets, {} of 120 examples textured, query at set {set}'s median answered by set {:?} with {} centres, mesh {} vertices / {} triangles, canonical frame {:?}",
+            model.set_model().set_count(),
+            model.textured_examples().len(),
+            out.synthesis().set,
+            out.weights().len(),
+            model.mesh().vertex_count(),
+            model.mesh().triangles().len(),
+            model.mesh().frame().dimensions(),
+        );
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                model
+                    .synthesize_into(black_box(&query), &mut out)
+                    .expect("valid query");
+            });
+        });
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
