@@ -129,7 +129,7 @@ fn set_images_match_the_true_render_inside_set_regions() {
         if out.synthesis().clamped {
             continue;
         }
-        values.push(truth_psnr(&world, &out, hand(&ex.param)));
+        values.push(truth_psnr(world, &out, hand(&ex.param)));
     }
     assert!(
         values.len() >= 10,
@@ -199,11 +199,11 @@ fn near_the_elbow_boundary_sets_beat_the_global_network() {
             .model
             .synthesize_into(&[q.x, q.y], &mut out)
             .expect("query");
-        sets.push(truth_psnr(&world, &out, *q));
+        sets.push(truth_psnr(world, &out, *q));
         global
             .synthesize_into(&[q.x, q.y], &mut out)
             .expect("query");
-        single.push(truth_psnr(&world, &out, *q));
+        single.push(truth_psnr(world, &out, *q));
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     eprintln!(
