@@ -121,7 +121,7 @@ fn set_images_match_the_true_render_inside_set_regions() {
     let held_out = walk(&world.scene, 400, 2, ImageMode::None);
     let mut out = ImageSynthesis::new();
     let mut values = Vec::new();
-    for ex in held_out.seq.examples().iter().step_by(4) {
+    for ex in held_out.seq.examples() {
         world
             .model
             .synthesize_into(&ex.param, &mut out)

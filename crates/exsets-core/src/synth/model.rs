@@ -193,9 +193,9 @@ impl ImageModel {
     /// # Errors
     /// As [`Session::synthesize_into`] and [`Self::synthesize_into`];
     /// [`SynthError::SetIndex`] when the session belongs to another model with more sets.
-    pub fn synthesize_session_into(
+    pub fn synthesize_session_into<M: std::borrow::Borrow<SetModel>>(
         &self,
-        session: &mut Session<'_>,
+        session: &mut Session<M>,
         x: &[f64],
         out: &mut ImageSynthesis,
     ) -> Result<(), SynthError> {
