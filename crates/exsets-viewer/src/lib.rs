@@ -17,8 +17,17 @@
 //! # Ok::<(), exsets_viewer::ViewerError>(())
 //! ```
 //!
-//! Depends on `exsets-core` and `armsim`; nothing depends on it.
+//! [`ViewerApp`] is the window (eframe on wgpu): the arm view — obstacles, examples, the
+//! sets' valid regions, the synthesized arm filled, the true arm and the single global RBF
+//! network outlined — and a side panel with the active set, the clamping, the validity
+//! errors and the transition log. The `exsets-viewer` binary opens it on the paper preset.
+//!
+//! Depends on `exsets-core`, `armsim`, `egui` and `eframe`; nothing depends on it.
 
+mod app;
+mod fill;
 mod state;
+mod theme;
 
+pub use app::{LOG_SHOWN, ViewOptions, ViewerApp};
 pub use state::{Frame, LOG_CAPACITY, ViewerError, ViewerState};

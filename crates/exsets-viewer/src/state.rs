@@ -164,7 +164,7 @@ impl ViewerState {
     }
 
     /// The set transitions so far, oldest first (at most [`LOG_CAPACITY`]).
-    pub fn transitions(&self) -> impl ExactSizeIterator<Item = &Transition> {
+    pub fn transitions(&self) -> impl ExactSizeIterator<Item = &Transition> + DoubleEndedIterator {
         self.log.iter()
     }
 
