@@ -250,8 +250,10 @@ fn region_ui(
         Region::Support(s) => {
             let pt = |i: usize| s.point(i).and_then(|p| map.param(p));
             if s.triangles().is_empty() {
-                let pts: Vec<Pos2> = (0..s.len()).filter_map(pt).collect();
-                painter.add(Shape::line(pts, Stroke::new(theme::OUTLINE_WIDTH, fill)));
+                // A region of segments or points (no kept triangle): its members as dots.
+                for p in (0..s.len()).filter_map(pt) {
+                    painter.circle_filled(p, theme::DEGENERATE_RADIUS, fill);
+                }
             }
             for t in s.triangles() {
                 if let [Some(a), Some(b), Some(c)] = t.map(pt) {
@@ -267,8 +269,9 @@ fn region_ui(
                     painter.add(Shape::convex_polygon(pts, fill, stroke));
                 }
                 None => {
-                    let pts: Vec<Pos2> = hull.vertices().iter().filter_map(pt).collect();
-                    painter.add(Shape::line(pts, Stroke::new(theme::OUTLINE_WIDTH, fill)));
+                    for p in hull.vertices().iter().filter_map(pt) {
+                        painter.circle_filled(p, theme::DEGENERATE_RADIUS, fill);
+                    }
                 }
             }
         }

@@ -35,3 +35,5 @@ pub(crate) const INVALID_TEXT: Color32 = Color32::from_rgb(255, 110, 110);
 pub(crate) const OUTLINE_WIDTH: f32 = 1.5;
 /// Example dot radius, points.
 pub(crate) const EXAMPLE_RADIUS: f32 = 1.2;
+/// Dot radius for a region without area (segments or points), points.
+pub(crate) const DEGENERATE_RADIUS: f32 = 2.0;
