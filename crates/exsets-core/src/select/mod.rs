@@ -9,6 +9,7 @@ mod synthesis;
 
 pub use baseline::{GlobalRbf, LocalRbf};
 pub use error::SelectError;
+pub(crate) use error::check_query;
 pub use model::SetModel;
 pub use session::{DEFAULT_PATIENCE, Reason, Session, Transition};
 pub use synthesis::{Synthesis, Synthesizer};

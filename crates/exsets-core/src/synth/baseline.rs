@@ -1,10 +1,10 @@
 //! [`GlobalImageRbf`]: the single-network image baseline.
 
 use super::canonical::{canonical_mesh, textures};
-use super::model::check_param;
 use super::{ImageOptions, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::{CardinalRbf, RbfParams};
+use crate::select::check_query;
 use crate::select::{GlobalRbf, Synthesizer};
 use crate::warp::{CanonicalMesh, CanonicalTexture};
 
@@ -73,7 +73,7 @@ impl GlobalImageRbf {
     /// [`SynthError::Select`] for a bad query; [`SynthError::Warp`] when the synthesized
     /// shape cannot be rasterised.
     pub fn synthesize_into(&self, x: &[f64], out: &mut ImageSynthesis) -> Result<(), SynthError> {
-        check_param(x, self.shape.param_dim())?;
+        check_query(x, self.shape.param_dim())?;
         self.shape.synthesize_into(x, &mut out.shape)?;
         out.vertices
             .resize(self.mesh.vertex_count(), glam::DVec2::ZERO);

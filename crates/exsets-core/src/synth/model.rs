@@ -6,7 +6,7 @@ use super::canonical::{canonical_mesh, textures};
 use super::{ImageOptions, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::CardinalRbf;
-use crate::select::{SelectError, Session, SetModel, Synthesizer};
+use crate::select::{Session, SetModel, Synthesizer, check_query};
 use crate::sets::LearnedSets;
 use crate::warp::{CanonicalMesh, CanonicalTexture};
 
@@ -176,7 +176,7 @@ impl ImageModel {
         out: &mut ImageSynthesis,
     ) -> Result<(), SynthError> {
         self.check_set(set)?;
-        check_param(param, self.sets.param_dim())?;
+        check_query(param, self.sets.param_dim())?;
         let s = &mut out.shape;
         s.prepare(self.sets.shape_len(), self.sets.param_dim());
         s.param_used.copy_from_slice(param);
@@ -269,23 +269,10 @@ impl ImageModel {
     }
 }
 
-/// Checks a parameter's dimension and finiteness, as the set model checks queries.
-pub(crate) fn check_param(x: &[f64], dim: usize) -> Result<(), SelectError> {
-    if x.len() != dim {
-        return Err(SelectError::QueryDimension {
-            expected: dim,
-            found: x.len(),
-        });
-    }
-    match x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        Some((component, &value)) => Err(SelectError::QueryNonFinite { component, value }),
-        None => Ok(()),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::select::SelectError;
     use crate::sets::{LearnParams, learn_trajectory};
     use crate::synth::fixture::{SIZE, examples, interior_error, learned};
 
