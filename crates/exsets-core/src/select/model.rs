@@ -7,7 +7,7 @@ use super::synthesis::{Synthesis, Synthesizer};
 use crate::example::ExampleSeq;
 use crate::hull::Region;
 use crate::rbf::Rbf;
-use crate::sets::{Centres, LearnedSets};
+use crate::sets::LearnedSets;
 
 /// One set at query time: its region, median parameter and shape network.
 #[derive(Debug, Clone)]
@@ -73,10 +73,7 @@ impl SetModel {
             .sets()
             .par_iter()
             .map(|set| {
-                let centres = match learned.params().centres {
-                    Centres::AllMembers => set.members().to_vec(),
-                    _ => set.hull_members().to_vec(),
-                };
+                let centres = set.centres(learned.params().centres).to_vec();
                 let ex = examples.examples();
                 let params: Vec<&[f64]> = centres.iter().map(|&i| ex[i].param.as_slice()).collect();
                 let values: Vec<Vec<f64>> = centres.iter().map(|&i| ex[i].shape_flat()).collect();

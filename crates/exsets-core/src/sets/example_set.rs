@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::SetError;
-use super::params::ValidityMode;
+use super::params::{Centres, ValidityMode};
 use super::problem::{Candidate, Problem};
 use crate::hull::{Region, SupportRegion};
 
@@ -63,6 +63,15 @@ impl ExampleSet {
     #[must_use]
     pub fn hull_members(&self) -> &[usize] {
         &self.hull_members
+    }
+
+    /// The members the set interpolates from under `centres`.
+    #[must_use]
+    pub fn centres(&self, centres: Centres) -> &[usize] {
+        match centres {
+            Centres::AllMembers => &self.members,
+            Centres::HullMembers => &self.hull_members,
+        }
     }
 
     /// `E_I(s)`: the largest error of an interior member interpolated from the hull members,

@@ -184,11 +184,7 @@ impl LearnedSets {
                     *c = true;
                 }
             }
-            let centres = match self.params.centres {
-                super::Centres::AllMembers => set.members(),
-                _ => set.hull_members(),
-            };
-            for &m in centres {
+            for &m in set.centres(self.params.centres) {
                 if let Some(u) = used.get_mut(m) {
                     *u = true;
                 }
