@@ -267,6 +267,32 @@ impl ImageModel {
     pub fn image_size(&self) -> (u32, u32) {
         self.size
     }
+
+    /// The texture blend of set `set` at `param`, without rendering: `textures` receives the
+    /// indices into [`Self::textures`] of the set's centres and `weights` their cardinal
+    /// weights, as [`Self::synthesize_with_set_into`] would blend them. For callers that warp
+    /// on their own (the viewer draws the blend as a textured mesh on the GPU); together with
+    /// [`CanonicalMesh::vertices_for_into`] of the set's contour it is everything a render needs.
+    ///
+    /// # Errors
+    /// [`SynthError::SetIndex`] for a set that does not exist, [`SynthError::Select`] for a
+    /// parameter of the wrong dimension or not finite.
+    pub fn texture_weights_into(
+        &self,
+        set: usize,
+        param: &[f64],
+        textures: &mut Vec<usize>,
+        weights: &mut Vec<f64>,
+    ) -> Result<(), SynthError> {
+        self.check_set(set)?;
+        check_query(param, self.sets.param_dim())?;
+        let (card, slots) = &self.nets[set];
+        weights.resize(slots.len(), 0.0);
+        card.weights_into(param, weights)?;
+        textures.clear();
+        textures.extend_from_slice(slots);
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -352,6 +378,30 @@ mod tests {
             .unwrap();
         assert_eq!(by_session.synthesis().set, Some(set));
         assert_eq!(by_session.image(), by_model.image());
+    }
+
+    #[test]
+    fn texture_weights_are_the_ones_a_render_blends() {
+        let (_, model) = model();
+        let out = model.synthesize(&[4.0, 6.0]).unwrap();
+        let s = out.synthesis();
+        let (mut textures, mut weights) = (vec![7], Vec::new());
+        model
+            .texture_weights_into(s.set.unwrap(), &s.param_used, &mut textures, &mut weights)
+            .unwrap();
+        assert_eq!(textures, out.texture_indices());
+        assert_eq!(weights, out.weights());
+        let count = model.set_model().set_count();
+        assert_eq!(
+            model
+                .texture_weights_into(count, &[1.0, 1.0], &mut textures, &mut weights)
+                .unwrap_err(),
+            SynthError::SetIndex { set: count, count }
+        );
+        assert!(matches!(
+            model.texture_weights_into(0, &[f64::NAN, 1.0], &mut textures, &mut weights),
+            Err(SynthError::Select(SelectError::QueryNonFinite { .. }))
+        ));
     }
 
     #[test]
