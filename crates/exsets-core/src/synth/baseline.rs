@@ -1,6 +1,6 @@
 //! [`GlobalImageRbf`]: the single-network image baseline.
 
-use super::canonical::{canonical_mesh, textures};
+use super::canonical::{canonical_mesh, example_image, textures};
 use super::{ImageOptions, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::{CardinalRbf, RbfParams};
@@ -55,7 +55,7 @@ impl GlobalImageRbf {
         let card = CardinalRbf::fit(rbf, &params)?;
         let (canonical, mesh) = canonical_mesh(examples, &options)?;
         let all: Vec<usize> = (0..examples.len()).collect();
-        let textures = textures(&mesh, examples, &all)?;
+        let (textures, _) = textures(&mesh, examples, &all, |i| example_image(examples, i))?;
         Ok(Self {
             shape,
             card,

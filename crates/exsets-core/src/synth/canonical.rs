@@ -62,32 +62,62 @@ pub(crate) fn canonical_mesh(
     }
 }
 
-/// Canonical textures of the examples `indices`, in that order (built in parallel).
-pub(crate) fn textures(
+/// Canonical textures of the examples `indices`, in that order (built in parallel), from
+/// the images `image_of(index)` gives, which must all be of one size (returned).
+/// [`example_image`] reads them from the examples.
+pub(crate) fn textures<F>(
     mesh: &CanonicalMesh,
     examples: &ExampleSeq,
     indices: &[usize],
-) -> Result<Vec<CanonicalTexture>, SynthError> {
-    if examples.image_size().is_none() {
-        return Err(SynthError::NoImages);
-    }
+    image_of: F,
+) -> Result<(Vec<CanonicalTexture>, (u32, u32)), SynthError>
+where
+    F: Fn(usize) -> Result<PremulImage, SynthError> + Sync,
+{
     let ex = examples.examples();
-    indices
+    let textures: Vec<(CanonicalTexture, (u32, u32))> = indices
         .par_iter()
         .map_init(
             || (Warper::new(), Vec::new()),
             |(warper, vertices), &index| {
                 let wrap = |source| SynthError::Texture { index, source };
-                let Some(image) = ex[index].image.as_ref() else {
-                    return Err(SynthError::NoImages);
-                };
-                let premul = PremulImage::from_rgba(image).map_err(wrap)?;
+                let premul: PremulImage = image_of(index)?;
                 mesh.vertices_for(&ex[index].shape, vertices)
                     .map_err(wrap)?;
-                CanonicalTexture::new_with(warper, mesh, &premul, vertices).map_err(wrap)
+                let texture =
+                    CanonicalTexture::new_with(warper, mesh, &premul, vertices).map_err(wrap)?;
+                Ok::<_, SynthError>((texture, premul.dimensions()))
             },
         )
-        .collect()
+        .collect::<Result<_, _>>()?;
+    let Some(&(_, size)) = textures.first() else {
+        return Err(SynthError::NoSets);
+    };
+    if let Some((k, &(_, found))) = textures
+        .iter()
+        .enumerate()
+        .find(|(_, (_, found))| *found != size)
+    {
+        return Err(SynthError::ImageSize {
+            index: indices[k],
+            expected: size,
+            found,
+        });
+    }
+    Ok((textures.into_iter().map(|(t, _)| t).collect(), size))
+}
+
+/// Example `index`'s own image, premultiplied.
+pub(crate) fn example_image(
+    examples: &ExampleSeq,
+    index: usize,
+) -> Result<PremulImage, SynthError> {
+    let image = examples
+        .examples()
+        .get(index)
+        .and_then(|e| e.image.as_ref())
+        .ok_or(SynthError::NoImages)?;
+    PremulImage::from_rgba(image).map_err(|source| SynthError::Texture { index, source })
 }
 
 /// Absolute area of a polygon, px².

@@ -13,6 +13,19 @@ pub enum SynthError {
     /// rejects them ([`crate::DataError::ImageSize`]).
     #[error("the examples carry no images; image synthesis needs one image per example")]
     NoImages,
+    /// An image given by the caller for a textured example differs in size from the first
+    /// one ([`crate::ImageModel::from_set_model_with_images`]).
+    #[error(
+        "example {index}: image is {found:?} pixels, expected {expected:?} (as the first textured example)"
+    )]
+    ImageSize {
+        /// The example.
+        index: usize,
+        /// `(width, height)` of the first textured example's image.
+        expected: (u32, u32),
+        /// `(width, height)` found.
+        found: (u32, u32),
+    },
     /// The model has no example set.
     #[error("the model has no example set; learn with a larger epsilon or more examples")]
     NoSets,

@@ -2,13 +2,13 @@
 
 use rayon::prelude::*;
 
-use super::canonical::{canonical_mesh, textures};
+use super::canonical::{canonical_mesh, example_image, textures};
 use super::{ImageOptions, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::CardinalRbf;
 use crate::select::{Session, SetModel, Synthesizer, check_query};
 use crate::sets::LearnedSets;
-use crate::warp::{CanonicalMesh, CanonicalTexture};
+use crate::warp::{CanonicalMesh, CanonicalTexture, PremulImage};
 
 /// Example sets that answer a query with an image (paper §2 and §4, Fig. 3).
 ///
@@ -76,6 +76,49 @@ impl ImageModel {
         learned: &LearnedSets,
         options: ImageOptions,
     ) -> Result<Self, SynthError> {
+        if examples.image_size().is_none() {
+            return Err(SynthError::NoImages);
+        }
+        Self::build(sets, examples, learned, options, |i| {
+            example_image(examples, i)
+        })
+    }
+
+    /// Like [`Self::from_set_model`] for examples that carry no images: `image_of(i)` gives
+    /// example `i`'s image, and is asked only for the examples that get a texture (the
+    /// centres of some set, [`Self::textured_examples`]) — usually a small fraction, so a
+    /// caller that renders or loads images on demand never holds the others. It is called
+    /// from several threads at once.
+    ///
+    /// # Errors
+    /// As [`Self::from_set_model`]; an error `image_of` returns (use [`SynthError::NoImages`]
+    /// for a missing one); [`SynthError::ImageSize`] when its images differ in size.
+    pub fn from_set_model_with_images<F>(
+        sets: SetModel,
+        examples: &ExampleSeq,
+        learned: &LearnedSets,
+        options: ImageOptions,
+        image_of: F,
+    ) -> Result<Self, SynthError>
+    where
+        F: Fn(usize) -> Result<image::RgbaImage, SynthError> + Sync,
+    {
+        Self::build(sets, examples, learned, options, |index| {
+            PremulImage::from_rgba(&image_of(index)?)
+                .map_err(|source| SynthError::Texture { index, source })
+        })
+    }
+
+    fn build<F>(
+        sets: SetModel,
+        examples: &ExampleSeq,
+        learned: &LearnedSets,
+        options: ImageOptions,
+        image_of: F,
+    ) -> Result<Self, SynthError>
+    where
+        F: Fn(usize) -> Result<PremulImage, SynthError> + Sync,
+    {
         options.check()?;
         if learned.sets().is_empty() || sets.set_count() == 0 {
             return Err(SynthError::NoSets);
@@ -98,9 +141,6 @@ impl ImageModel {
                 found: examples.len(),
             });
         }
-        let Some(size) = examples.image_size() else {
-            return Err(SynthError::NoImages);
-        };
         let (canonical, mesh) = canonical_mesh(examples, &options)?;
 
         let mut textured: Vec<usize> = (0..sets.set_count())
@@ -114,7 +154,7 @@ impl ImageModel {
                 found: examples.len(),
             });
         }
-        let textures = textures(&mesh, examples, &textured)?;
+        let (textures, size) = textures(&mesh, examples, &textured, image_of)?;
 
         let rbf = learned.params().rbf;
         let ex = examples.examples();
@@ -378,6 +418,72 @@ mod tests {
             .unwrap();
         assert_eq!(by_session.synthesis().set, Some(set));
         assert_eq!(by_session.image(), by_model.image());
+    }
+
+    #[test]
+    fn images_given_on_demand_make_the_same_model() {
+        let (ex, model) = model();
+        let bare = ExampleSeq::new(
+            ex.examples()
+                .iter()
+                .map(|e| crate::Example::new(e.param.clone(), e.shape.clone()))
+                .collect(),
+        )
+        .unwrap();
+        let sets = learned(&ex);
+        let asked = std::sync::Mutex::new(Vec::new());
+        let on_demand = ImageModel::from_set_model_with_images(
+            SetModel::new(&bare, &sets).unwrap(),
+            &bare,
+            &sets,
+            ImageOptions::new(),
+            |i| {
+                asked.lock().unwrap().push(i);
+                ex.examples()[i].image.clone().ok_or(SynthError::NoImages)
+            },
+        )
+        .unwrap();
+        let mut asked = asked.into_inner().unwrap();
+        asked.sort_unstable();
+        assert_eq!(
+            asked,
+            model.textured_examples(),
+            "only the centres are asked for"
+        );
+        for p in [[3.3, 4.1], [6.2, 5.5]] {
+            assert_eq!(
+                on_demand.synthesize(&p).unwrap().image(),
+                model.synthesize(&p).unwrap().image()
+            );
+        }
+        let first = model.textured_examples()[0];
+        let odd = ImageModel::from_set_model_with_images(
+            SetModel::new(&bare, &sets).unwrap(),
+            &bare,
+            &sets,
+            ImageOptions::new(),
+            |i| {
+                let (w, h) = if i == first {
+                    (SIZE.0 + 1, SIZE.1)
+                } else {
+                    SIZE
+                };
+                Ok(image::RgbaImage::new(w, h))
+            },
+        );
+        assert!(
+            matches!(odd, Err(SynthError::ImageSize { .. })),
+            "{:?}",
+            odd.map(|_| ())
+        );
+        let missing = ImageModel::from_set_model_with_images(
+            SetModel::new(&bare, &sets).unwrap(),
+            &bare,
+            &sets,
+            ImageOptions::new(),
+            |_| Err(SynthError::NoImages),
+        );
+        assert_eq!(missing.unwrap_err(), SynthError::NoImages);
     }
 
     #[test]
