@@ -1,15 +1,21 @@
-//! [`ViewerApp`]: the window. State is plain data ([`ViewerState`], [`ViewOptions`]); drawing
-//! is the `*_ui` functions below, colours are in `theme`.
+//! [`ViewerApp`]: the window. State is plain data ([`ViewerState`], [`ViewOptions`],
+//! [`Playback`], the draft [`LearnConfig`]); drawing is the `*_ui` functions below and in
+//! `panel`, colours are in `theme`.
 
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use armsim::Obstacle;
 use egui::{Color32, Key, Pos2, Sense, Shape, Stroke, Vec2};
-use exsets_core::{Reason, Region};
+use exsets_core::Region;
 use glam::DVec2;
 
+use crate::config::LearnConfig;
 use crate::fill::triangulate;
-use crate::state::ViewerState;
+use crate::job::{LearnJob, Source};
+use crate::panel::side_panel_ui;
+use crate::playback::Playback;
+use crate::state::{ViewerError, ViewerState};
 use crate::theme;
 
 /// Transitions listed in the side panel, newest first.
@@ -18,6 +24,9 @@ pub const LOG_SHOWN: usize = 20;
 /// What the arm view draws besides the sets' arm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ViewOptions {
+    /// Draw the sets' arm textured (the blended example images warped on the GPU) when the
+    /// model has images; otherwise filled flat.
+    pub show_texture: bool,
     /// Outline the single global RBF network's arm.
     pub show_global: bool,
     /// Outline the true arm at the dragged hand position.
@@ -31,6 +40,7 @@ pub struct ViewOptions {
 impl Default for ViewOptions {
     fn default() -> Self {
         Self {
+            show_texture: true,
             show_global: true,
             show_truth: true,
             show_adjacency: false,
@@ -39,61 +49,130 @@ impl Default for ViewOptions {
     }
 }
 
-/// The viewer window: the state, the view options, the last error and the frame timing.
-#[derive(Debug)]
+/// The viewer window: the state (once learned), a learning job, the panel's draft settings,
+/// playback, the last error and the frame timing.
 pub struct ViewerApp {
-    /// What is shown.
-    pub state: ViewerState,
+    /// What is shown; `None` until the first model is learned.
+    pub state: Option<ViewerState>,
+    /// The learning job running in the background, if any. While it runs the current state
+    /// stays interactive; when it finishes its state replaces the current one.
+    pub job: Option<LearnJob>,
+    /// What the next "learn" uses (edited in the side panel).
+    pub draft: LearnConfig,
     /// How it is shown.
     pub options: ViewOptions,
-    /// The last error from the state (shown in the side panel until the next good update).
+    /// Playing a hand path.
+    pub playback: Playback,
+    /// Where "export PNG" writes (edited in the side panel).
+    pub export_path: String,
+    /// The last error (shown in the side panel until the next good update).
     pub last_error: Option<String>,
+    /// The last success message (an export, a finished learning job).
+    pub last_status: Option<String>,
     /// CPU time of the last UI pass (state update and drawing).
     pub last_ui_time: Duration,
-    /// Log each pass's UI time to stderr (`EXSETS_VIEWER_TIMING=1` in the binary).
+    /// Log each pass's UI time to stderr (`--timing` in the binary).
     pub log_timing: bool,
+    /// Show the last pass's UI time in the side panel (off for reproducible snapshots).
+    pub show_ui_time: bool,
+    /// A job to start on the first pass (it needs the context to wake the window).
+    pending: Option<Source>,
+    texture: Option<(egui::TextureHandle, u64)>,
 }
 
 impl ViewerApp {
-    /// A window over `state` with the default options.
+    /// A window over a learned `state`, with the default options.
     #[must_use]
     pub fn new(state: ViewerState) -> Self {
+        let mut app = Self::empty(state.config().clone());
+        app.state = Some(state);
+        app
+    }
+
+    /// A window that starts by learning from `source` in the background (a progress line
+    /// shows meanwhile).
+    #[must_use]
+    pub fn learning(source: Source) -> Self {
+        let Source::Builtin(config) = &source;
+        let mut app = Self::empty(config.clone());
+        app.pending = Some(source);
+        app
+    }
+
+    fn empty(draft: LearnConfig) -> Self {
         Self {
-            state,
+            state: None,
+            job: None,
+            draft,
             options: ViewOptions::default(),
+            playback: Playback::default(),
+            export_path: "exsets-frame.png".to_owned(),
             last_error: None,
+            last_status: None,
             last_ui_time: Duration::ZERO,
             log_timing: false,
+            show_ui_time: true,
+            pending: None,
+            texture: None,
         }
     }
 
-    /// One UI pass: the side panel, the arm view and the keyboard.
+    /// Starts learning from `source` in the background; a job already running is cancelled.
+    pub fn start_learning(&mut self, ctx: &egui::Context, source: Source) {
+        let ctx = ctx.clone();
+        self.job = Some(LearnJob::spawn(source, move || ctx.request_repaint()));
+    }
+
+    /// Learns the panel's draft settings in the background.
+    pub fn learn_draft(&mut self, ctx: &egui::Context) {
+        self.start_learning(ctx, Source::Builtin(self.draft.clone()));
+    }
+
+    /// Writes the current frame as PNG to [`Self::export_path`].
+    pub fn export(&mut self) {
+        let path = PathBuf::from(self.export_path.trim());
+        let result = match &self.state {
+            Some(state) => state.export_png(&path),
+            None => Err(ViewerError::NoFrame),
+        };
+        match result {
+            Ok(()) => {
+                self.last_error = None;
+                self.last_status = Some(format!("exported {}", path.display()));
+            }
+            Err(e) => self.last_error = Some(e.to_string()),
+        }
+    }
+
+    /// One UI pass: a finished job, the side panel, the arm view, playback and the keyboard.
     pub fn show(&mut self, ui: &mut egui::Ui) {
         let start = Instant::now();
-        let mut request = None;
+        let ctx = ui.ctx().clone();
+        if let Some(source) = self.pending.take() {
+            self.start_learning(&ctx, source);
+        }
+        self.finish_job();
         egui::Panel::right("exsets_side_panel")
             .resizable(false)
-            .exact_size(300.0)
+            .exact_size(310.0)
             .show(ui, |ui| {
-                side_panel_ui(ui, self);
+                egui::ScrollArea::vertical().show(ui, |ui| side_panel_ui(ui, self));
             });
-        egui::CentralPanel::default().show(ui, |ui| {
-            request = arm_view_ui(ui, &self.state, self.options);
-        });
-        // A held button that did not move asks for nothing (no busy repaint while holding).
-        let request = request.filter(|&h| self.state.frame().map(|f| f.hand) != Some(h));
-        let nudge = keyboard_nudge(ui);
-        let moved = request.is_some() || nudge != DVec2::ZERO;
-        let result = match request {
-            Some(hand) => Some(self.state.drag_to(hand)),
-            None => (nudge != DVec2::ZERO).then(|| self.state.nudge(nudge)),
+        let mut request = None;
+        let texture = if self.options.show_texture {
+            self.upload_texture(&ctx)
+        } else {
+            None
         };
-        if let Some(r) = result {
-            self.last_error = r.err().map(|e| e.to_string());
-        }
-        if moved {
-            // This pass drew the previous frame; draw the new one at once.
-            ui.ctx().request_repaint();
+        egui::CentralPanel::default().show(ui, |ui| match &self.state {
+            Some(state) => request = arm_view_ui(ui, state, self.options, texture),
+            None => learning_placeholder_ui(ui, self.job.as_ref()),
+        });
+        let moved = self.update_state(ui, request);
+        if moved || self.job.is_some() || self.playback.playing {
+            // This pass drew the previous frame; draw the new one at once (and keep the
+            // progress line or the playback moving).
+            ctx.request_repaint();
         }
         self.last_ui_time = start.elapsed();
         if self.log_timing {
@@ -103,6 +182,110 @@ impl ViewerApp {
                 if moved { " (moved)" } else { "" }
             );
         }
+    }
+
+    /// Takes a finished job's state (or error).
+    fn finish_job(&mut self) {
+        let Some(result) = self.job.as_mut().and_then(LearnJob::poll) else {
+            return;
+        };
+        let elapsed = self.job.take().map(|j| j.elapsed()).unwrap_or_default();
+        match result {
+            Ok(mut state) => {
+                // Keep the hand where it was, answered by the new model; the first model
+                // starts at its first example.
+                let hand = self.state.as_ref().and_then(|s| s.frame()).map(|f| f.hand);
+                let hand = hand.or_else(|| {
+                    let p = &state.examples().examples().first()?.param;
+                    Some(DVec2::new(*p.first()?, *p.get(1)?))
+                });
+                if let Some(hand) = hand {
+                    self.last_error = state.drag_to(hand).err().map(|e| e.to_string());
+                }
+                self.last_status = Some(format!(
+                    "learned {} sets from {} examples in {:.2} s",
+                    state.learned().sets().len(),
+                    state.examples().len(),
+                    elapsed.as_secs_f64()
+                ));
+                self.playback.forget_path();
+                self.texture = None;
+                self.state = Some(state);
+            }
+            Err(e) => self.last_error = Some(e.to_string()),
+        }
+    }
+
+    /// Applies this pass's input (a drag, the arrow keys, playback) to the state; whether the
+    /// hand moved.
+    fn update_state(&mut self, ui: &egui::Ui, request: Option<DVec2>) -> bool {
+        let Some(state) = self.state.as_mut() else {
+            return false;
+        };
+        // A held button that did not move asks for nothing (no busy repaint while holding).
+        let request = request.filter(|&h| state.frame().map(|f| f.hand) != Some(h));
+        let nudge = keyboard_nudge(ui);
+        if request.is_some() || nudge != DVec2::ZERO {
+            // The user takes the hand.
+            self.playback.playing = false;
+        }
+        let played = if self.playback.playing {
+            self.playback.advance(state)
+        } else {
+            None
+        };
+        let result = match (request, played) {
+            (Some(hand), _) | (None, Some(hand)) => Some(state.drag_to(hand)),
+            (None, None) => (nudge != DVec2::ZERO).then(|| state.nudge(nudge)),
+        };
+        let moved = result.is_some();
+        if let Some(r) = result {
+            self.last_error = r.err().map(|e| e.to_string());
+        }
+        moved
+    }
+
+    /// Uploads the current frame's blended texture (once per frame); the texture to draw.
+    fn upload_texture(&mut self, ctx: &egui::Context) -> Option<egui::TextureId> {
+        let state = self.state.as_ref()?;
+        let frame = state.frame()?;
+        let texture = frame.texture.as_ref()?;
+        let (w, h) = state.images()?.mesh().frame().dimensions();
+        if let Some((handle, serial)) = &self.texture
+            && *serial == frame.serial
+        {
+            return Some(handle.id());
+        }
+        let image = egui::ColorImage::from_rgba_premultiplied(
+            [w as usize, h as usize],
+            texture.pixels.as_flattened(),
+        );
+        let options = egui::TextureOptions::LINEAR;
+        match &mut self.texture {
+            Some((handle, serial)) => {
+                handle.set(image, options);
+                *serial = frame.serial;
+            }
+            None => {
+                let handle = ctx.load_texture("exsets-arm-texture", image, options);
+                self.texture = Some((handle, frame.serial));
+            }
+        }
+        self.texture.as_ref().map(|(h, _)| h.id())
+    }
+}
+
+impl std::fmt::Debug for ViewerApp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ViewerApp")
+            .field("state", &self.state)
+            .field("job", &self.job)
+            .field("draft", &self.draft)
+            .field("options", &self.options)
+            .field("playback", &self.playback)
+            .field("last_error", &self.last_error)
+            .field("last_ui_time", &self.last_ui_time)
+            .finish_non_exhaustive()
     }
 }
 
@@ -135,6 +318,27 @@ fn keyboard_nudge(ui: &egui::Ui) -> DVec2 {
     })
 }
 
+/// The central panel before the first model exists.
+fn learning_placeholder_ui(ui: &mut egui::Ui, job: Option<&LearnJob>) {
+    ui.centered_and_justified(|ui| match job {
+        Some(job) => {
+            ui.vertical_centered(|ui| {
+                ui.add_space(ui.available_height() / 2.0 - 40.0);
+                ui.spinner();
+                ui.label(format!(
+                    "{} ({:.1} s)",
+                    job.stage().describe(),
+                    job.elapsed().as_secs_f64()
+                ));
+                ui.add(egui::ProgressBar::new(job.stage().fraction()).desired_width(240.0));
+            });
+        }
+        None => {
+            ui.label("no model: choose settings in the side panel and press \"learn\"");
+        }
+    });
+}
+
 /// Maps scene pixels to a square canvas and back.
 #[derive(Debug, Clone, Copy)]
 struct Mapping {
@@ -162,10 +366,17 @@ impl Mapping {
 
 /// The arm view: a square canvas showing the scene; returns the hand position requested by
 /// the primary button held on it (scene pixels).
-fn arm_view_ui(ui: &mut egui::Ui, state: &ViewerState, options: ViewOptions) -> Option<DVec2> {
+fn arm_view_ui(
+    ui: &mut egui::Ui,
+    state: &ViewerState,
+    options: ViewOptions,
+    texture: Option<egui::TextureId>,
+) -> Option<DVec2> {
     let (w, h) = state.scene().size();
     let side = ui.available_size().min_elem().max(64.0);
     let (response, painter) = ui.allocate_painter(Vec2::splat(side), Sense::click_and_drag());
+    // Arms reach past the scene's border; keep them on the canvas.
+    let painter = painter.with_clip_rect(response.rect);
     let response = response.on_hover_text("drag the hand");
     response.widget_info(|| {
         egui::WidgetInfo::labeled(egui::Role::Canvas, true, "arm view: drag the hand")
@@ -181,7 +392,7 @@ fn arm_view_ui(ui: &mut egui::Ui, state: &ViewerState, options: ViewOptions) -> 
     if options.show_adjacency {
         adjacency_ui(&painter, state, map);
     }
-    arms_ui(&painter, state, options, map);
+    arms_ui(&painter, state, options, texture, map);
     let held = response.is_pointer_button_down_on() || response.clicked();
     held.then(|| response.interact_pointer_pos())
         .flatten()
@@ -255,9 +466,33 @@ fn region_ui(
                     painter.circle_filled(p, theme::DEGENERATE_RADIUS, fill);
                 }
             }
+            // One mesh for the fill (no seams, no per-triangle feathering), the outline drawn
+            // on its boundary edges only.
+            let mut mesh = egui::Mesh::default();
+            for i in 0..s.len() {
+                mesh.colored_vertex(pt(i).unwrap_or(Pos2::ZERO), fill);
+            }
             for t in s.triangles() {
-                if let [Some(a), Some(b), Some(c)] = t.map(pt) {
-                    painter.add(Shape::convex_polygon(vec![a, b, c], fill, stroke));
+                // Region members are far fewer than u32::MAX.
+                mesh.add_triangle(t[0] as u32, t[1] as u32, t[2] as u32);
+            }
+            painter.add(Shape::mesh(mesh));
+            // Short edges in no kept triangle are part of the region too.
+            let lone = if stroke == Stroke::NONE {
+                Stroke::new(theme::DEGENERATE_RADIUS, fill)
+            } else {
+                stroke
+            };
+            for [a, b] in s.edges() {
+                if let (Some(a), Some(b)) = (pt(*a), pt(*b)) {
+                    painter.line_segment([a, b], lone);
+                }
+            }
+            if stroke != Stroke::NONE {
+                for [a, b] in s.boundary_edges() {
+                    if let (Some(a), Some(b)) = (pt(*a), pt(*b)) {
+                        painter.line_segment([a, b], stroke);
+                    }
                 }
             }
         }
@@ -306,13 +541,49 @@ fn adjacency_ui(painter: &egui::Painter, state: &ViewerState, map: Mapping) {
     }
 }
 
-fn arms_ui(painter: &egui::Painter, state: &ViewerState, options: ViewOptions, map: Mapping) {
+/// The sets' arm as a textured mesh: the canonical mesh's triangles with the synthesized
+/// vertex positions and the canonical positions as texture coordinates, so the GPU does the
+/// piecewise-affine warp of the blended texture.
+fn textured_arm_mesh(
+    state: &ViewerState,
+    texture: egui::TextureId,
+    map: Mapping,
+) -> Option<egui::Mesh> {
+    let frame = state.frame()?;
+    let arm = frame.texture.as_ref()?;
+    let mesh = state.images()?.mesh();
+    let (w, h) = mesh.frame().dimensions();
+    let size = DVec2::new(f64::from(w), f64::from(h));
+    let mut out = egui::Mesh::with_texture(texture);
+    for (&p, &uv) in arm.vertices.iter().zip(mesh.frame_vertices()) {
+        let uv = uv / size;
+        out.vertices.push(egui::epaint::Vertex {
+            pos: map.to_screen(p),
+            uv: Pos2::new(uv.x as f32, uv.y as f32),
+            color: Color32::WHITE,
+        });
+    }
+    for t in mesh.triangles() {
+        out.add_triangle(t[0], t[1], t[2]);
+    }
+    Some(out)
+}
+
+fn arms_ui(
+    painter: &egui::Painter,
+    state: &ViewerState,
+    options: ViewOptions,
+    texture: Option<egui::TextureId>,
+    map: Mapping,
+) {
     let Some(frame) = state.frame() else {
         return;
     };
     let screen = |c: &[DVec2]| c.iter().map(|&p| map.to_screen(p)).collect::<Vec<_>>();
     let shape = &frame.synthesis.shape;
-    if let Some(tris) = triangulate(shape) {
+    if let Some(mesh) = texture.and_then(|t| textured_arm_mesh(state, t, map)) {
+        painter.add(Shape::mesh(mesh));
+    } else if let Some(tris) = triangulate(shape) {
         let mut mesh = egui::Mesh::default();
         for &p in shape {
             mesh.colored_vertex(map.to_screen(p), theme::SYNTH_FILL);
@@ -349,95 +620,4 @@ fn arms_ui(painter: &egui::Painter, state: &ViewerState, options: ViewOptions, m
         painter.line_segment([hand, used], Stroke::new(1.0, theme::CLAMPED));
         painter.circle_filled(used, 3.0, theme::CLAMPED);
     }
-}
-
-fn reason_name(r: Reason) -> &'static str {
-    match r {
-        Reason::Initial => "initial",
-        Reason::LeftRegion => "left region",
-        Reason::Clamped => "clamped",
-        Reason::Jump => "jump",
-        _ => "other",
-    }
-}
-
-fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
-    ui.heading("exsets viewer");
-    ui.label(format!(
-        "{} examples, {} sets",
-        app.state.examples().len(),
-        app.state.learned().sets().len()
-    ));
-    ui.separator();
-    ui.checkbox(&mut app.options.show_global, "show global RBF");
-    ui.checkbox(&mut app.options.show_truth, "show true arm");
-    ui.checkbox(&mut app.options.show_adjacency, "show adjacency");
-    ui.checkbox(&mut app.options.show_regions, "show all regions");
-    if ui.button("reset session").clicked() {
-        app.state.reset_session();
-    }
-    ui.separator();
-    frame_info_ui(ui, &app.state);
-    if let Some(e) = &app.last_error {
-        ui.colored_label(theme::INVALID_TEXT, e.as_str());
-    }
-    ui.label(format!(
-        "ui time: {:.2} ms",
-        app.last_ui_time.as_secs_f64() * 1e3
-    ));
-    ui.separator();
-    transition_log_ui(ui, &app.state);
-}
-
-fn frame_info_ui(ui: &mut egui::Ui, state: &ViewerState) {
-    let Some(f) = state.frame() else {
-        ui.label("drag the hand on the canvas (or use the arrow keys)");
-        return;
-    };
-    ui.label(format!("hand: ({:.1}, {:.1}) px", f.hand.x, f.hand.y));
-    ui.label(match f.synthesis.set {
-        Some(s) => format!("set: {s}"),
-        None => "set: none".to_owned(),
-    });
-    ui.label(if f.synthesis.clamped {
-        format!("clamped by {:.2} px", f.synthesis.clamp_distance)
-    } else {
-        "not clamped".to_owned()
-    });
-    let err = |valid: bool| {
-        if valid {
-            Color32::GRAY
-        } else {
-            theme::INVALID_TEXT
-        }
-    };
-    ui.colored_label(
-        err(f.valid),
-        format!("sets' arm error: {:.4} upper-arm", f.validity_error),
-    );
-    ui.colored_label(
-        err(f.global_validity_error <= f.validity_error.max(0.02)),
-        format!("global RBF error: {:.4} upper-arm", f.global_validity_error),
-    );
-    if f.truth.is_none() {
-        ui.label("hand out of reach: no true arm");
-    }
-}
-
-fn transition_log_ui(ui: &mut egui::Ui, state: &ViewerState) {
-    ui.label(format!(
-        "transitions ({} logged)",
-        state.transitions().len()
-    ));
-    egui::ScrollArea::vertical().show(ui, |ui| {
-        for t in state.transitions().rev().take(LOG_SHOWN) {
-            let from = t.from.map_or_else(|| "—".to_owned(), |f| f.to_string());
-            ui.monospace(format!(
-                "{:>6}  {from:>3} → {:<3} {}",
-                t.frame,
-                t.to,
-                reason_name(t.reason)
-            ));
-        }
-    });
 }

@@ -1,8 +1,8 @@
 //! The exsets viewer's state, as plain data: the arm scene, the learned model, the session
 //! that answers the dragged hand frame after frame, the baseline and the ground truth at the
-//! same query, and the log of set transitions. The window (egui/eframe on wgpu) draws this
-//! state and feeds it pointer and keyboard input; everything it shows is computed here, so it
-//! is tested without a window.
+//! same query, the textured arm, and the log of set transitions. The window (egui/eframe on
+//! wgpu) draws this state and feeds it pointer and keyboard input; everything it shows is
+//! computed here, so it is tested without a window.
 //!
 //! ```
 //! use armsim::Preset;
@@ -17,17 +17,29 @@
 //! # Ok::<(), exsets_viewer::ViewerError>(())
 //! ```
 //!
-//! [`ViewerApp`] is the window (eframe on wgpu): the arm view — obstacles, examples, the
-//! sets' valid regions, the synthesized arm filled, the true arm and the single global RBF
-//! network outlined — and a side panel with the active set, the clamping, the validity
-//! errors and the transition log. The `exsets-viewer` binary opens it on the paper preset.
+//! * [`ViewerState`] — scene, examples, model, session, global network, image model, frame,
+//!   transition log; PNG export of the synthesized frame.
+//! * [`LearnConfig`] and [`LearnJob`] — what a model is learned from, and learning it on a
+//!   background thread with its [`Stage`] readable from the UI thread.
+//! * [`Playback`] — the hand moved along a [`PathKind`] path, a few points per frame.
+//! * [`ViewerApp`] — the window (eframe on wgpu): the arm view (obstacles, examples, the sets'
+//!   valid regions, the synthesized arm as a textured mesh warped on the GPU, the true arm and
+//!   the single global RBF network outlined) and a side panel (learning settings, view
+//!   toggles, playback, export, readouts, transition log). The `exsets-viewer` binary opens it.
 //!
 //! Depends on `exsets-core`, `armsim`, `egui` and `eframe`; nothing depends on it.
 
 mod app;
+mod config;
 mod fill;
+mod job;
+mod panel;
+mod playback;
 mod state;
 mod theme;
 
 pub use app::{LOG_SHOWN, ViewOptions, ViewerApp};
-pub use state::{Frame, LOG_CAPACITY, ViewerError, ViewerState};
+pub use config::LearnConfig;
+pub use job::{LearnJob, Progress, Source, Stage};
+pub use playback::{PathKind, Playback};
+pub use state::{Frame, FrameTexture, LOG_CAPACITY, ViewerError, ViewerState};

@@ -1,52 +1,67 @@
-//! `exsets-viewer`: learns the paper preset's example sets and opens the viewer window.
+//! `exsets-viewer`: opens the viewer window and learns the chosen built-in scene's example
+//! sets in the background (the paper's Fig. 1 scene by default).
 //!
-//! Environment: `EXSETS_VIEWER_SAMPLES` (walk length, default 1500), `EXSETS_VIEWER_TIMING=1`
-//! (log each UI pass's CPU time to stderr).
+//! Environment: `EXSETS_VIEWER_SAMPLES` (walk length, as `--samples`),
+//! `EXSETS_VIEWER_TIMING=1` (as `--timing`).
 
 use std::process::ExitCode;
-use std::time::Instant;
 
 use armsim::Preset;
-use exsets_core::LearnParams;
-use exsets_viewer::{ViewerApp, ViewerState};
+use clap::Parser;
+use exsets_viewer::{LearnConfig, PathKind, Source, ViewerApp};
 
-/// Walk length learned at start-up.
-const DEFAULT_SAMPLES: usize = 1500;
-/// The learning threshold ε, pixels.
-const EPSILON: f64 = 1.0;
-/// The walk's seed.
-const SEED: u64 = 1;
+/// Drag the arm's hand and watch which example set answers and how the sets hand over.
+#[derive(Debug, Parser)]
+#[command(version, about)]
+struct Args {
+    /// The built-in scene: paper, cluttered or free.
+    #[arg(long, default_value = "paper", value_parser = parse_preset)]
+    preset: Preset,
+    /// Length of the example walk.
+    #[arg(long, env = "EXSETS_VIEWER_SAMPLES", default_value_t = 1500)]
+    samples: usize,
+    /// The walk's seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// The learning threshold ε, pixels.
+    #[arg(long, default_value_t = 1.0)]
+    epsilon: f64,
+    /// Learn without images (no textured arm, no PNG export; faster start).
+    #[arg(long)]
+    no_images: bool,
+    /// Play the held-out walk as soon as the model is learned.
+    #[arg(long)]
+    play: bool,
+    /// Log each UI pass's CPU time to stderr.
+    #[arg(long)]
+    timing: bool,
+}
+
+fn parse_preset(name: &str) -> Result<Preset, String> {
+    Preset::from_name(name).map_err(|e| e.to_string())
+}
 
 fn main() -> ExitCode {
-    let samples = match std::env::var("EXSETS_VIEWER_SAMPLES") {
-        Ok(s) => match s.parse::<usize>() {
-            Ok(n) => n,
-            Err(e) => {
-                eprintln!("exsets-viewer: EXSETS_VIEWER_SAMPLES={s:?}: {e}");
-                return ExitCode::FAILURE;
-            }
-        },
-        Err(_) => DEFAULT_SAMPLES,
+    let args = Args::parse();
+    let mut config = LearnConfig {
+        preset: args.preset,
+        samples: args.samples,
+        seed: args.seed,
+        images: !args.no_images,
+        ..LearnConfig::default()
     };
-    let start = Instant::now();
-    let state = match ViewerState::learn(Preset::Paper, LearnParams::new(EPSILON), samples, SEED) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("exsets-viewer: {e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    eprintln!(
-        "exsets-viewer: learned {} sets from {samples} examples in {:.2} s",
-        state.learned().sets().len(),
-        start.elapsed().as_secs_f64()
-    );
-    let mut app = ViewerApp::new(state);
-    app.log_timing = std::env::var_os("EXSETS_VIEWER_TIMING").is_some_and(|v| v == "1");
+    config.params.epsilon = args.epsilon;
+    let mut app = ViewerApp::learning(Source::Builtin(config));
+    app.log_timing =
+        args.timing || std::env::var_os("EXSETS_VIEWER_TIMING").is_some_and(|v| v == "1");
+    if args.play {
+        app.playback.kind = PathKind::HeldOut;
+        app.playback.playing = true;
+    }
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("exsets viewer")
-            .with_inner_size([1100.0, 780.0]),
+            .with_inner_size([1120.0, 800.0]),
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };

@@ -1,14 +1,21 @@
 //! [`ViewerState`]: what the viewer shows, computed from the dragged hand position.
 
 use std::collections::VecDeque;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use armsim::{ArmError, Preset, Scene, WalkSpec};
 use exsets_core::{
-    ExampleSeq, GlobalRbf, LearnParams, LearnedSets, SelectError, Session, SetError, SetModel,
-    Synthesis, Synthesizer, Transition, learn_trajectory,
+    CanonicalTexture, ExampleSeq, GlobalRbf, ImageModel, ImageOptions, ImageSynthesis, LearnParams,
+    LearnedSets, SelectError, Session, SetError, SetModel, SynthError, Synthesis, Synthesizer,
+    Transition, learn_trajectory,
 };
 use glam::DVec2;
+use image::RgbaImage;
+
+use crate::config::LearnConfig;
+use crate::job::{Progress, Stage};
 
 /// Transitions kept in the viewer's log (older ones are dropped).
 pub const LOG_CAPACITY: usize = 256;
@@ -26,6 +33,9 @@ pub enum ViewerError {
     /// The model could not be built or queried.
     #[error("model: {0}")]
     Select(#[from] SelectError),
+    /// The image model could not be built or rendered.
+    #[error("images: {0}")]
+    Images(#[from] SynthError),
     /// A hand position that is not finite.
     #[error("hand position ({x}, {y}) is not finite")]
     NonFiniteHand {
@@ -34,11 +44,43 @@ pub enum ViewerError {
         /// y, pixels.
         y: f64,
     },
+    /// PNG export needs the image model, which this state was learned without.
+    #[error("no images: learn with images on to export the synthesized frame")]
+    NoImages,
+    /// PNG export before any frame was shown.
+    #[error("nothing to export yet: drag the hand first")]
+    NoFrame,
+    /// Writing a file failed; nothing was written at `path`.
+    #[error("{}: {reason}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        reason: String,
+    },
+    /// A learning job was cancelled (a newer one replaced it).
+    #[error("learning was cancelled")]
+    Cancelled,
+    /// A learning job's thread ended without an answer (it panicked).
+    #[error("the learning thread failed")]
+    JobFailed,
+}
+
+/// The textured arm of one frame: the sets' texture blend and where the mesh lands.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FrameTexture {
+    /// The blend of the set's canonical textures, premultiplied RGBA, row-major over the
+    /// canonical frame ([`ImageModel::mesh`]'s `frame()`).
+    pub pixels: Vec<[u8; 4]>,
+    /// The canonical mesh's vertices for the sets' contour, scene pixels.
+    pub vertices: Vec<DVec2>,
 }
 
 /// Everything shown for one query.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
+    /// Counts the frames of this state, from 1: a new value means new content.
+    pub serial: u64,
     /// The dragged hand position, pixels.
     pub hand: DVec2,
     /// The example sets' answer (set, parameter used, clamping, contour).
@@ -53,23 +95,45 @@ pub struct Frame {
     pub global_validity_error: f64,
     /// The true arm's contour, when the hand position is reachable.
     pub truth: Option<Vec<DVec2>>,
+    /// The textured arm, when the model has images.
+    pub texture: Option<FrameTexture>,
+}
+
+/// The image side of a model: the image model and the scene without the arm (the backdrop
+/// of exported frames).
+#[derive(Debug)]
+struct Images {
+    model: ImageModel,
+    background: RgbaImage,
+}
+
+/// Scratch of the texture blend, kept across frames.
+#[derive(Debug, Default)]
+struct BlendScratch {
+    textures: Vec<usize>,
+    weights: Vec<f64>,
+    sum: Vec<[f32; 4]>,
 }
 
 /// The viewer's state: scene, examples, model, session, baseline, current frame and log.
 #[derive(Debug)]
 pub struct ViewerState {
+    config: LearnConfig,
     scene: Scene,
     examples: ExampleSeq,
     learned: LearnedSets,
     session: Session<Arc<SetModel>>,
     global: GlobalRbf,
+    images: Option<Images>,
     frame: Option<Frame>,
+    serial: u64,
     log: VecDeque<Transition>,
+    scratch: BlendScratch,
 }
 
 impl ViewerState {
     /// Learns a model on a `samples`-long realistic walk of `preset` (seeded), with the
-    /// single global network beside it for comparison.
+    /// single global network beside it for comparison, without images.
     ///
     /// # Errors
     /// Invalid parameters, or a walk on which no set forms.
@@ -79,25 +143,70 @@ impl ViewerState {
         samples: usize,
         seed: u64,
     ) -> Result<Self, ViewerError> {
-        let scene = preset.scene();
-        let examples = scene
-            .random_walk(&WalkSpec {
-                samples,
-                seed,
-                ..WalkSpec::default()
-            })?
-            .seq;
-        let global = GlobalRbf::new(&examples, &params.rbf)?;
-        let learned = learn_trajectory(&examples, params)?;
-        let model = Arc::new(SetModel::new(&examples, &learned)?);
+        let config = LearnConfig {
+            preset,
+            samples,
+            seed,
+            params,
+            images: false,
+        };
+        Self::build(&config, &Progress::default())
+    }
+
+    /// Learns what `config` says, reporting each stage to `progress` (and stopping with
+    /// [`ViewerError::Cancelled`] when it is cancelled). With images, only the examples some
+    /// set interpolates from are rendered.
+    ///
+    /// # Errors
+    /// Invalid parameters, a walk on which no set forms, or an image model that cannot be
+    /// built.
+    pub fn build(config: &LearnConfig, progress: &Progress) -> Result<Self, ViewerError> {
+        progress.enter(Stage::Examples)?;
+        let scene = config.preset.scene();
+        let walk = scene.random_walk(&WalkSpec {
+            samples: config.samples,
+            seed: config.seed,
+            ..WalkSpec::default()
+        })?;
+        progress.enter(Stage::Sets)?;
+        let learned = learn_trajectory(&walk.seq, config.params.clone())?;
+        progress.enter(Stage::Networks)?;
+        let global = GlobalRbf::new(&walk.seq, &config.params.rbf)?;
+        let model = SetModel::new(&walk.seq, &learned)?;
+        let images = if config.images {
+            progress.enter(Stage::Textures)?;
+            let poses = &walk.poses;
+            let model = ImageModel::from_set_model_with_images(
+                model.clone(),
+                &walk.seq,
+                &learned,
+                ImageOptions::new(),
+                |i| {
+                    poses
+                        .get(i)
+                        .map(|pose| scene.render(pose))
+                        .ok_or(SynthError::NoImages)
+                },
+            )?;
+            Some(Images {
+                model,
+                background: scene.render_poses(&[], 1.0),
+            })
+        } else {
+            None
+        };
         Ok(Self {
+            config: config.clone(),
             scene,
-            examples,
+            examples: walk.seq,
             learned,
-            session: Session::new(model),
+            session: Session::new(Arc::new(model)),
             global,
+            images,
             frame: None,
+            serial: 0,
             log: VecDeque::with_capacity(LOG_CAPACITY),
+            scratch: BlendScratch::default(),
         })
     }
 
@@ -112,7 +221,11 @@ impl ViewerState {
                 y: hand.y,
             });
         }
-        let mut synthesis = self.frame.take().map(|f| f.synthesis).unwrap_or_default();
+        let (mut synthesis, mut texture) = self
+            .frame
+            .take()
+            .map(|f| (f.synthesis, f.texture))
+            .unwrap_or_default();
         let q = [hand.x, hand.y];
         self.session.synthesize_into(&q, &mut synthesis)?;
         for t in self.session.take_events() {
@@ -121,10 +234,20 @@ impl ViewerState {
             }
             self.log.push_back(t);
         }
+        let texture = match &self.images {
+            Some(images) => {
+                let mut t = texture.take().unwrap_or_default();
+                textured_arm(images, &synthesis, &mut self.scratch, &mut t)?;
+                Some(t)
+            }
+            None => None,
+        };
         let validity = self.scene.validity(&synthesis.shape)?;
         let global = self.global.synthesize(&q)?;
         let global_validity = self.scene.validity(&global.shape)?;
+        self.serial += 1;
         self.frame = Some(Frame {
+            serial: self.serial,
             hand,
             validity_error: validity.rms_upper_arm,
             valid: validity.is_valid,
@@ -132,6 +255,7 @@ impl ViewerState {
             global_shape: global.shape,
             global_validity_error: global_validity.rms_upper_arm,
             truth: self.scene.truth(hand).ok().map(|t| t.contour),
+            texture,
         });
         Ok(())
     }
@@ -192,11 +316,151 @@ impl ViewerState {
         &self.learned
     }
 
+    /// What the model was learned from.
+    #[must_use]
+    pub fn config(&self) -> &LearnConfig {
+        &self.config
+    }
+
+    /// The image model, when learned with images.
+    #[must_use]
+    pub fn images(&self) -> Option<&ImageModel> {
+        self.images.as_ref().map(|i| &i.model)
+    }
+
+    /// Writes the current frame's synthesized image, over the scene without the arm, to
+    /// `path` as PNG. The file appears complete or not at all: the image goes to a temporary
+    /// file beside it, which then replaces `path`.
+    ///
+    /// # Errors
+    /// [`ViewerError::NoImages`], [`ViewerError::NoFrame`], [`ViewerError::Images`] when the
+    /// frame cannot be rendered, [`ViewerError::Write`] when the file cannot be written.
+    pub fn export_png(&self, path: &Path) -> Result<(), ViewerError> {
+        let images = self.images.as_ref().ok_or(ViewerError::NoImages)?;
+        let frame = self.frame.as_ref().ok_or(ViewerError::NoFrame)?;
+        let set = frame.synthesis.set.ok_or(ViewerError::NoFrame)?;
+        let mut out = ImageSynthesis::new();
+        images
+            .model
+            .synthesize_with_set_into(set, &frame.synthesis.param_used, &mut out)?;
+        let mut picture = images.background.clone();
+        if let Some(arm) = out.image() {
+            over(&mut picture, arm.pixels());
+        }
+        write_png_atomically(path, &picture)
+    }
+
     /// The model answering queries.
     #[must_use]
     pub fn model(&self) -> &SetModel {
         self.session.model()
     }
+}
+
+/// The sets' textured arm for `synthesis`: blend weights of its set at the parameter used,
+/// the blend over the canonical frame, and the mesh vertices of its contour.
+fn textured_arm(
+    images: &Images,
+    synthesis: &Synthesis,
+    scratch: &mut BlendScratch,
+    out: &mut FrameTexture,
+) -> Result<(), ViewerError> {
+    let model = &images.model;
+    let set = synthesis.set.ok_or(ViewerError::NoFrame)?;
+    model.texture_weights_into(
+        set,
+        &synthesis.param_used,
+        &mut scratch.textures,
+        &mut scratch.weights,
+    )?;
+    let mesh = model.mesh();
+    out.vertices.resize(mesh.vertex_count(), DVec2::ZERO);
+    mesh.vertices_for_into(&synthesis.shape, &mut out.vertices)
+        .map_err(SynthError::from)?;
+    blend(
+        model.textures(),
+        &scratch.textures,
+        &scratch.weights,
+        &mut scratch.sum,
+        &mut out.pixels,
+    );
+    Ok(())
+}
+
+/// `Σ weights[k] · textures[indices[k]]` per texel, clamped to valid premultiplied RGBA (the
+/// weights are cardinal RBF weights: they sum to 1 but may be negative).
+fn blend(
+    textures: &[CanonicalTexture],
+    indices: &[usize],
+    weights: &[f64],
+    sum: &mut Vec<[f32; 4]>,
+    out: &mut Vec<[u8; 4]>,
+) {
+    let len = textures.first().map_or(0, |t| t.image().pixels().len());
+    sum.clear();
+    sum.resize(len, [0.0; 4]);
+    for (&i, &w) in indices.iter().zip(weights) {
+        let Some(t) = textures.get(i) else { continue };
+        let w = w as f32;
+        for (s, p) in sum.iter_mut().zip(t.image().pixels()) {
+            for (a, &c) in s.iter_mut().zip(p) {
+                *a += w * f32::from(c);
+            }
+        }
+    }
+    out.clear();
+    out.extend(sum.iter().map(|s| {
+        let a = s[3].clamp(0.0, 255.0);
+        let c = |v: f32| v.clamp(0.0, a).round() as u8;
+        [c(s[0]), c(s[1]), c(s[2]), a.round() as u8]
+    }));
+}
+
+/// Composites premultiplied `arm` over the straight-alpha `picture` of the same size.
+fn over(picture: &mut RgbaImage, arm: &[[u8; 4]]) {
+    for (dst, src) in picture.pixels_mut().zip(arm) {
+        let inv = 255 - u32::from(src[3]);
+        let da = u32::from(dst[3]);
+        let out_a = u32::from(src[3]) + da * inv / 255;
+        // Premultiply the straight destination, composite, and divide back out.
+        let mix = |s: u8, d: u8| {
+            let v = u32::from(s) + u32::from(d) * da / 255 * inv / 255;
+            (v * 255).checked_div(out_a).map_or(0, |c| c.min(255) as u8)
+        };
+        *dst = image::Rgba([
+            mix(src[0], dst[0]),
+            mix(src[1], dst[1]),
+            mix(src[2], dst[2]),
+            out_a.min(255) as u8,
+        ]);
+    }
+}
+
+/// Writes `picture` as PNG to a temporary file beside `path`, then renames it over `path`.
+fn write_png_atomically(path: &Path, picture: &RgbaImage) -> Result<(), ViewerError> {
+    let fail = |reason: String| ViewerError::Write {
+        path: path.to_owned(),
+        reason,
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".exsets-export-")
+        .suffix(".png.tmp")
+        .tempfile_in(dir)
+        .map_err(|e| fail(format!("cannot create a file in {}: {e}", dir.display())))?;
+    {
+        let mut w = BufWriter::new(tmp.as_file_mut());
+        picture
+            .write_to(&mut w, image::ImageFormat::Png)
+            .map_err(|e| fail(e.to_string()))?;
+        w.flush().map_err(|e| fail(e.to_string()))?;
+    }
+    tmp.as_file().sync_all().map_err(|e| fail(e.to_string()))?;
+    tmp.persist(path).map_err(|e| fail(e.error.to_string()))?;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -266,6 +530,46 @@ mod tests {
         assert_eq!(v.frame().unwrap().hand, DVec2::new(249.0, 10.0));
         v.reset_session();
         assert_eq!(v.active_set(), None);
+    }
+
+    #[test]
+    fn compositing_keeps_the_backdrop_where_the_arm_is_transparent() {
+        let mut picture = RgbaImage::from_pixel(3, 1, image::Rgba([10, 20, 30, 255]));
+        over(
+            &mut picture,
+            &[[200, 100, 0, 255], [0, 0, 0, 0], [100, 50, 0, 128]],
+        );
+        assert_eq!(picture.get_pixel(0, 0).0, [200, 100, 0, 255]);
+        assert_eq!(picture.get_pixel(1, 0).0, [10, 20, 30, 255]);
+        // Half-covered: the premultiplied arm plus half the backdrop (integer rounding down).
+        assert_eq!(picture.get_pixel(2, 0).0, [104, 59, 14, 255]);
+    }
+
+    #[test]
+    fn textured_frames_blend_the_sets_textures() {
+        let config = LearnConfig {
+            samples: 400,
+            ..LearnConfig::default()
+        };
+        let mut v = ViewerState::build(&config, &Progress::default()).unwrap();
+        let ex = &v.examples().examples()[50].param;
+        v.drag_to(DVec2::new(ex[0], ex[1])).unwrap();
+        let f = v.frame().unwrap();
+        let t = f.texture.as_ref().unwrap();
+        let images = v.images().unwrap();
+        // Every texel is valid premultiplied RGBA, and the arm is there.
+        assert!(t.pixels.iter().all(|p| p[..3].iter().all(|&c| c <= p[3])));
+        assert!(t.pixels.iter().filter(|p| p[3] == 255).count() > 500);
+        // The mesh lands on the synthesized contour.
+        let contour = images.mesh().contour_len();
+        assert_eq!(&t.vertices[..contour], f.synthesis.shape.as_slice());
+        // A single texture at weight 1 is that texture; weights are clamped into range.
+        let tex = images.textures();
+        let (mut sum, mut out) = (Vec::new(), Vec::new());
+        blend(tex, &[0], &[1.0], &mut sum, &mut out);
+        assert_eq!(out, tex[0].image().pixels());
+        blend(tex, &[0, 1], &[-3.0, 4.0], &mut sum, &mut out);
+        assert!(out.iter().all(|p| p[..3].iter().all(|&c| c <= p[3])));
     }
 
     #[test]

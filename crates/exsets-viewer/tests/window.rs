@@ -1,43 +1,71 @@
 //! The window driven headless through egui_kittest (no GPU): pointer drags on the canvas,
-//! arrow keys, the side panel's controls, and the accessibility check (every widget labelled).
+//! arrow keys, the side panel's controls (learning in the background, playback, export), and
+//! the accessibility check (every widget labelled).
+
+use std::time::Duration;
 
 use armsim::Preset;
 use egui::{Key, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use exsets_core::{LearnParams, Reason};
-use exsets_viewer::{ViewerApp, ViewerState};
+use exsets_viewer::{LearnConfig, PathKind, Source, ViewerApp, ViewerState};
 use glam::DVec2;
 
 const CANVAS: &str = "arm view: drag the hand";
 
+fn harness_for(app: ViewerApp) -> Harness<'static, ViewerApp> {
+    Harness::builder()
+        .with_size([1000.0, 760.0])
+        .build_ui_state(|ui, app: &mut ViewerApp| app.show(ui), app)
+}
+
 fn harness() -> Harness<'static, ViewerApp> {
     let state = ViewerState::learn(Preset::Paper, LearnParams::new(1.0), 600, 1).expect("learn");
-    let mut h = Harness::builder()
-        .with_size([1000.0, 700.0])
-        .build_ui_state(
-            |ui, app: &mut ViewerApp| app.show(ui),
-            ViewerApp::new(state),
-        );
+    let mut h = harness_for(ViewerApp::new(state));
     h.run();
     h
+}
+
+fn viewer<'a>(h: &'a Harness<'_, ViewerApp>) -> &'a ViewerState {
+    h.state().state.as_ref().expect("a learned state")
+}
+
+/// Steps the window until its learning job is done (a guard against a hung job, not a
+/// timing check: learning takes well under a second here).
+fn until_learned(h: &mut Harness<'_, ViewerApp>) {
+    for _ in 0..2000 {
+        h.step();
+        if h.state().job.is_none() && h.state().state.is_some() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    panic!("learning did not finish: {:?}", h.state().last_error);
 }
 
 /// Scene pixels → screen points on the harness's canvas.
 fn to_screen(h: &Harness<'_, ViewerApp>, p: DVec2) -> Pos2 {
     let rect = h.get_by_label(CANVAS).rect();
-    let (w, _) = h.state().state.scene().size();
+    let (w, _) = viewer(h).scene().size();
     let s = rect.width() / w as f32;
     rect.min + egui::vec2(p.x as f32, p.y as f32) * s
+}
+
+fn click_canvas(h: &mut Harness<'_, ViewerApp>, p: DVec2) {
+    let p = to_screen(h, p);
+    h.hover_at(p);
+    h.drag_at(p);
+    h.step();
+    h.drop_at(p);
+    h.run();
 }
 
 #[test]
 fn dragging_across_the_canvas_hands_over_between_sets() {
     let mut h = harness();
-    assert!(h.state().state.frame().is_none());
-    let path: Vec<DVec2> = h
-        .state()
-        .state
+    assert!(viewer(&h).frame().is_none());
+    let path: Vec<DVec2> = viewer(&h)
         .examples()
         .examples()
         .iter()
@@ -48,45 +76,39 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
     h.hover_at(screen[0]);
     h.drag_at(screen[0]);
     h.step();
-    let first = h.state().state.active_set();
+    let first = viewer(&h).active_set();
     assert!(first.is_some(), "the press alone answers the hand");
     let mut seen = std::collections::BTreeSet::new();
     for &p in &screen[1..] {
         h.hover_at(p);
         h.step();
-        seen.extend(h.state().state.active_set());
+        seen.extend(viewer(&h).active_set());
     }
     let last = *screen.last().unwrap();
     h.drop_at(last);
     h.run();
-    let app = h.state();
-    let f = app.state.frame().unwrap();
+    let f = viewer(&h).frame().unwrap();
     // One screen point is 256 / canvas-width scene pixels; the press is quantised to f32.
     let end = *path.last().unwrap();
     assert!((f.hand - end).length() < 1e-3, "{:?} vs {end:?}", f.hand);
     assert!(seen.len() > 1, "the drag visited sets {seen:?}");
-    let log: Vec<_> = app.state.transitions().collect();
+    let log: Vec<_> = viewer(&h).transitions().collect();
     assert!(log.len() >= 2, "{log:?}");
     assert_eq!(log[0].reason, Reason::Initial);
-    assert!(app.last_error.is_none());
+    assert!(h.state().last_error.is_none());
 }
 
 #[test]
 fn arrow_keys_nudge_the_hand_by_one_pixel() {
     let mut h = harness();
-    let p = to_screen(&h, DVec2::new(150.0, 120.0));
-    h.hover_at(p);
-    h.drag_at(p);
-    h.step();
-    h.drop_at(p);
-    h.run();
-    let start = h.state().state.frame().unwrap().hand;
+    click_canvas(&mut h, DVec2::new(150.0, 120.0));
+    let start = viewer(&h).frame().unwrap().hand;
     h.key_press(Key::ArrowRight);
     h.run();
     h.key_press(Key::ArrowDown);
     h.key_press(Key::ArrowDown);
     h.run();
-    let hand = h.state().state.frame().unwrap().hand;
+    let hand = viewer(&h).frame().unwrap().hand;
     assert!(
         (hand - (start + DVec2::new(1.0, 2.0))).length() < 1e-9,
         "{hand:?} from {start:?}"
@@ -96,13 +118,8 @@ fn arrow_keys_nudge_the_hand_by_one_pixel() {
 #[test]
 fn a_far_drag_is_clamped_and_the_panel_controls_work() {
     let mut h = harness();
-    let p = to_screen(&h, DVec2::new(250.0, 10.0));
-    h.hover_at(p);
-    h.drag_at(p);
-    h.step();
-    h.drop_at(p);
-    h.run();
-    let f = h.state().state.frame().unwrap();
+    click_canvas(&mut h, DVec2::new(250.0, 10.0));
+    let f = viewer(&h).frame().unwrap();
     assert!(f.synthesis.clamped && f.synthesis.clamp_distance > 0.0);
     assert!(h.query_by_label_contains("clamped by").is_some());
 
@@ -114,8 +131,121 @@ fn a_far_drag_is_clamped_and_the_panel_controls_work() {
     h.run();
     assert!(!h.state().options.show_global);
 
-    assert!(h.state().state.active_set().is_some());
+    assert!(viewer(&h).active_set().is_some());
     h.get_by_label("reset session").click();
     h.run();
-    assert_eq!(h.state().state.active_set(), None);
+    assert_eq!(viewer(&h).active_set(), None);
+}
+
+#[test]
+fn the_window_learns_in_the_background_then_relearns_from_the_panel() {
+    let config = LearnConfig {
+        samples: 400,
+        ..LearnConfig::default()
+    };
+    let mut h = harness_for(ViewerApp::learning(Source::Builtin(config)));
+    h.step();
+    assert!(h.state().job.is_some(), "learning starts on the first pass");
+    until_learned(&mut h);
+    let first = viewer(&h);
+    // The walk skips hand positions the arm cannot reach.
+    assert_eq!(first.config().samples, 400);
+    assert!((300..=400).contains(&first.examples().len()));
+    let sets = first.learned().sets().len();
+    // The first model starts with the hand on its first example, textured.
+    let frame = first.frame().expect("a first frame");
+    let texture = frame.texture.as_ref().expect("a textured arm");
+    let mesh = first.images().expect("images").mesh();
+    assert_eq!(texture.vertices.len(), mesh.vertex_count());
+    let (w, hgt) = mesh.frame().dimensions();
+    assert_eq!(texture.pixels.len(), (w * hgt) as usize);
+    assert!(texture.pixels.iter().any(|p| p[3] == 255), "an opaque arm");
+    let hand = frame.hand;
+
+    // A larger ε from the panel's draft: fewer, larger sets, the hand kept where it was.
+    h.state_mut().draft.params.epsilon = 4.0;
+    h.state_mut().draft.images = false;
+    h.get_by_label("learn").click();
+    h.step();
+    assert!(h.state().job.is_some());
+    until_learned(&mut h);
+    let second = viewer(&h);
+    assert_eq!(second.config().params.epsilon, 4.0);
+    assert!(second.images().is_none());
+    assert!(second.learned().sets().len() < sets);
+    assert_eq!(second.frame().unwrap().hand, hand);
+    assert!(
+        h.state()
+            .last_status
+            .as_deref()
+            .is_some_and(|s| s.starts_with("learned")),
+        "{:?}",
+        h.state().last_status
+    );
+}
+
+#[test]
+fn playback_moves_the_hand_until_the_user_takes_it() {
+    let mut h = harness();
+    h.state_mut().playback.kind = PathKind::Training;
+    h.get_by_label("play").click();
+    for _ in 0..30 {
+        h.step();
+    }
+    assert!(h.state().playback.playing);
+    let ex = viewer(&h).examples().examples();
+    let hand = viewer(&h).frame().unwrap().hand;
+    let on_path = ex
+        .iter()
+        .any(|e| (DVec2::new(e.param[0], e.param[1]) - hand).length() < 1e-12);
+    assert!(on_path, "the hand {hand:?} follows the training trajectory");
+    assert!(h.state().playback.position > 20);
+    // Taking the hand stops playback.
+    click_canvas(&mut h, DVec2::new(150.0, 120.0));
+    assert!(!h.state().playback.playing);
+    let hand = viewer(&h).frame().unwrap().hand;
+    assert!((hand - DVec2::new(150.0, 120.0)).length() < 1e-3);
+}
+
+#[test]
+fn export_writes_a_png_or_says_why_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = LearnConfig {
+        samples: 400,
+        ..LearnConfig::default()
+    };
+    let state = ViewerState::build(&config, &exsets_viewer::Progress::default()).unwrap();
+    let mut h = harness_for(ViewerApp::new(state));
+    h.run();
+    // Nothing to export before the first frame.
+    h.state_mut().export();
+    assert!(
+        h.state()
+            .last_error
+            .as_deref()
+            .unwrap()
+            .contains("drag the hand")
+    );
+
+    click_canvas(&mut h, DVec2::new(150.0, 120.0));
+    let good = dir.path().join("frame.png");
+    h.state_mut().export_path = good.display().to_string();
+    h.get_by_label("export").click();
+    h.run();
+    h.get_by_label("export PNG").click();
+    h.run();
+    assert_eq!(h.state().last_error, None);
+    let png = image::open(&good).unwrap().to_rgba8();
+    assert_eq!(png.dimensions(), viewer(&h).scene().size());
+
+    let bad = dir.path().join("no such dir").join("frame.png");
+    h.state_mut().export_path = bad.display().to_string();
+    h.get_by_label("export PNG").click();
+    h.run();
+    let err = h.state().last_error.clone().unwrap();
+    assert!(err.contains("no such dir"), "{err}");
+    assert!(!bad.exists());
+    // Nothing but the good export was left in the directory (no temporary files).
+    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert_eq!(names.len(), 1, "{names:?}");
 }

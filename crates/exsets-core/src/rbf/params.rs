@@ -66,6 +66,31 @@ impl RbfParams {
         }
     }
 
+    /// Sets the kernel, keeping the other settings.
+    #[must_use]
+    pub fn with_kernel(mut self, kernel: Kernel) -> Self {
+        self.kernel = kernel;
+        self
+    }
+
+    /// The kernel (as set; [`Self::check`] validates it).
+    #[must_use]
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// The polynomial tail.
+    #[must_use]
+    pub fn tail(&self) -> Tail {
+        self.tail
+    }
+
+    /// The smoothing λ (as set).
+    #[must_use]
+    pub fn smoothing(&self) -> f64 {
+        self.smoothing
+    }
+
     /// Sets the polynomial tail.
     #[must_use]
     pub fn with_tail(mut self, tail: Tail) -> Self {

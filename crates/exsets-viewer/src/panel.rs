@@ -1,0 +1,282 @@
+//! The side panel: learning settings, view toggles, playback, export, the frame's readout and
+//! the transition log.
+
+use armsim::Preset;
+use exsets_core::{Reason, Seeds, Tail};
+
+use crate::app::{LOG_SHOWN, ViewerApp};
+use crate::config::{
+    KernelChoice, ValidityChoice, kernel_shape, seed_spacing, tail_name, validity_value,
+};
+use crate::playback::PathKind;
+use crate::state::ViewerState;
+use crate::theme;
+
+/// Walk lengths the panel offers.
+const SAMPLES: std::ops::RangeInclusive<usize> = 100..=20_000;
+
+pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
+    ui.heading("exsets viewer");
+    match &app.state {
+        Some(s) => ui.label(format!(
+            "{}: {} examples, {} sets{}",
+            s.config().preset.name(),
+            s.examples().len(),
+            s.learned().sets().len(),
+            if s.images().is_some() { ", images" } else { "" }
+        )),
+        None => ui.label("no model yet"),
+    };
+    egui::CollapsingHeader::new("learning")
+        .default_open(true)
+        .show(ui, |ui| learning_ui(ui, app));
+    egui::CollapsingHeader::new("view")
+        .default_open(true)
+        .show(ui, |ui| {
+            ui.checkbox(&mut app.options.show_texture, "textured arm");
+            ui.checkbox(&mut app.options.show_global, "show global RBF");
+            ui.checkbox(&mut app.options.show_truth, "show true arm");
+            ui.checkbox(&mut app.options.show_adjacency, "show adjacency");
+            ui.checkbox(&mut app.options.show_regions, "show all regions");
+            if ui.button("reset session").clicked()
+                && let Some(s) = app.state.as_mut()
+            {
+                s.reset_session();
+            }
+        });
+    egui::CollapsingHeader::new("playback")
+        .default_open(true)
+        .show(ui, |ui| playback_ui(ui, app));
+    egui::CollapsingHeader::new("export")
+        .default_open(false)
+        .show(ui, |ui| {
+            ui.horizontal(|ui| {
+                let label = ui.label("PNG file");
+                ui.text_edit_singleline(&mut app.export_path)
+                    .labelled_by(label.id);
+            });
+            if ui.button("export PNG").clicked() {
+                app.export();
+            }
+        });
+    ui.separator();
+    if let Some(e) = &app.last_error {
+        ui.colored_label(theme::INVALID_TEXT, e.as_str());
+    }
+    if let Some(s) = &app.last_status {
+        ui.label(s.as_str());
+    }
+    if let Some(state) = &app.state {
+        frame_info_ui(ui, state);
+    }
+    if app.show_ui_time {
+        ui.label(format!(
+            "ui time: {:.2} ms",
+            app.last_ui_time.as_secs_f64() * 1e3
+        ));
+    }
+    ui.separator();
+    if let Some(state) = &app.state {
+        transition_log_ui(ui, state);
+    }
+}
+
+fn learning_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
+    let d = &mut app.draft;
+    egui::ComboBox::from_label("scene")
+        .selected_text(d.preset.name())
+        .show_ui(ui, |ui| {
+            for p in [Preset::Paper, Preset::Cluttered, Preset::Free] {
+                ui.selectable_value(&mut d.preset, p, p.name());
+            }
+        });
+    ui.add(
+        egui::Slider::new(&mut d.samples, SAMPLES)
+            .text("examples")
+            .logarithmic(true),
+    );
+    ui.horizontal(|ui| {
+        let label = ui.label("walk seed");
+        ui.add(egui::DragValue::new(&mut d.seed))
+            .labelled_by(label.id);
+    });
+    ui.add(
+        egui::Slider::new(&mut d.params.epsilon, 0.1..=10.0)
+            .text("ε (px)")
+            .logarithmic(true),
+    );
+    let mut every = seed_spacing(d.params.seeds, d.samples);
+    if ui
+        .add(egui::Slider::new(&mut every, 1..=64).text("seed every"))
+        .changed()
+    {
+        d.params.seeds = Seeds::Every(every);
+    }
+    let kernel = d.params.rbf.kernel();
+    let mut choice = KernelChoice::of(kernel);
+    egui::ComboBox::from_label("kernel")
+        .selected_text(choice.name())
+        .show_ui(ui, |ui| {
+            for c in KernelChoice::ALL {
+                ui.selectable_value(&mut choice, c, c.name());
+            }
+        });
+    let mut shape = kernel_shape(kernel).unwrap_or(0.05);
+    if choice.has_shape() {
+        ui.add(
+            egui::Slider::new(&mut shape, 0.001..=1.0)
+                .text("kernel shape")
+                .logarithmic(true),
+        );
+    }
+    let new_kernel = choice.kernel(shape);
+    if new_kernel != kernel {
+        d.params.rbf = d.params.rbf.with_kernel(new_kernel);
+    }
+    let mut tail = d.params.rbf.tail();
+    egui::ComboBox::from_label("tail")
+        .selected_text(tail_name(tail))
+        .show_ui(ui, |ui| {
+            for t in [Tail::None, Tail::Constant, Tail::Affine] {
+                ui.selectable_value(&mut tail, t, tail_name(t));
+            }
+        });
+    if tail != d.params.rbf.tail() {
+        d.params.rbf = d.params.rbf.with_tail(tail);
+    }
+    let mut validity = ValidityChoice::of(d.params.validity);
+    let was = validity;
+    egui::ComboBox::from_label("validity")
+        .selected_text(validity.name())
+        .show_ui(ui, |ui| {
+            for v in ValidityChoice::ALL {
+                ui.selectable_value(&mut validity, v, v.name());
+            }
+        });
+    let mut value = validity_value(d.params.validity).unwrap_or(4.0);
+    if validity != was {
+        value = if validity == ValidityChoice::Support {
+            12.0
+        } else {
+            4.0
+        };
+    }
+    match validity {
+        ValidityChoice::Support => {
+            ui.add(egui::Slider::new(&mut value, 1.0..=100.0).text("max edge (px)"));
+        }
+        ValidityChoice::SupportRelative => {
+            ui.add(egui::Slider::new(&mut value, 1.0..=32.0).text("max edge (steps)"));
+        }
+        ValidityChoice::ConvexHull => {}
+    }
+    d.params.validity = validity.mode(value);
+    ui.checkbox(&mut d.images, "images (textured arm, export)");
+    ui.horizontal(|ui| {
+        let ctx = ui.ctx().clone();
+        if ui.button("learn").clicked() {
+            app.learn_draft(&ctx);
+        }
+        if app.job.is_some() && ui.button("cancel").clicked() {
+            app.job = None;
+        }
+    });
+    if let Some(job) = &app.job {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label(format!(
+                "{} ({:.1} s)",
+                job.stage().describe(),
+                job.elapsed().as_secs_f64()
+            ));
+        });
+        ui.add(egui::ProgressBar::new(job.stage().fraction()));
+    }
+}
+
+fn playback_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
+    let p = &mut app.playback;
+    egui::ComboBox::from_label("path")
+        .selected_text(p.kind.name())
+        .show_ui(ui, |ui| {
+            for k in PathKind::ALL {
+                ui.selectable_value(&mut p.kind, k, k.name());
+            }
+        });
+    let mut speed = p.speed.max(1);
+    ui.add(egui::Slider::new(&mut speed, 1..=20).text("points per frame"));
+    p.speed = speed;
+    ui.horizontal(|ui| {
+        let label = if p.playing { "pause" } else { "play" };
+        if ui.button(label).clicked() {
+            p.playing = !p.playing;
+        }
+        if ui.button("rewind").clicked() {
+            p.position = 0;
+        }
+        if !p.is_empty() {
+            ui.label(format!("{} / {}", p.position, p.len()));
+        }
+    });
+}
+
+fn frame_info_ui(ui: &mut egui::Ui, state: &ViewerState) {
+    let Some(f) = state.frame() else {
+        ui.label("drag the hand on the canvas (or use the arrow keys)");
+        return;
+    };
+    ui.label(format!("hand: ({:.1}, {:.1}) px", f.hand.x, f.hand.y));
+    ui.label(match f.synthesis.set {
+        Some(s) => format!("set: {s}"),
+        None => "set: none".to_owned(),
+    });
+    ui.label(if f.synthesis.clamped {
+        format!("clamped by {:.2} px", f.synthesis.clamp_distance)
+    } else {
+        "not clamped".to_owned()
+    });
+    let err = |valid: bool| {
+        if valid {
+            egui::Color32::GRAY
+        } else {
+            theme::INVALID_TEXT
+        }
+    };
+    ui.colored_label(
+        err(f.valid),
+        format!("sets' arm error: {:.4} upper-arm", f.validity_error),
+    );
+    ui.colored_label(
+        err(f.global_validity_error <= f.validity_error.max(0.02)),
+        format!("global RBF error: {:.4} upper-arm", f.global_validity_error),
+    );
+    if f.truth.is_none() {
+        ui.label("hand out of reach: no true arm");
+    }
+}
+
+fn reason_name(r: Reason) -> &'static str {
+    match r {
+        Reason::Initial => "initial",
+        Reason::LeftRegion => "left region",
+        Reason::Clamped => "clamped",
+        Reason::Jump => "jump",
+        _ => "other",
+    }
+}
+
+fn transition_log_ui(ui: &mut egui::Ui, state: &ViewerState) {
+    ui.label(format!(
+        "transitions ({} logged)",
+        state.transitions().len()
+    ));
+    for t in state.transitions().rev().take(LOG_SHOWN) {
+        let from = t.from.map_or_else(|| "—".to_owned(), |f| f.to_string());
+        ui.monospace(format!(
+            "{:>6}  {from:>3} → {:<3} {}",
+            t.frame,
+            t.to,
+            reason_name(t.reason)
+        ));
+    }
+}
