@@ -208,6 +208,11 @@ impl ViewerApp {
                     state.examples().len(),
                     elapsed.as_secs_f64()
                 ));
+                if self.log_timing {
+                    if let Some(status) = &self.last_status {
+                        eprintln!("exsets-viewer: {status}");
+                    }
+                }
                 self.playback.forget_path();
                 self.texture = None;
                 self.state = Some(state);

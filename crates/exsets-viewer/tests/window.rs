@@ -8,7 +8,7 @@ use armsim::Preset;
 use egui::{Key, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use exsets_core::{LearnParams, Reason};
+use exsets_core::{DEFAULT_PATIENCE, LearnParams, Reason};
 use exsets_viewer::{LearnConfig, PathKind, Source, ViewerApp, ViewerState};
 use glam::DVec2;
 
@@ -79,10 +79,65 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
     let first = viewer(&h).active_set();
     assert!(first.is_some(), "the press alone answers the hand");
     let mut seen = std::collections::BTreeSet::new();
-    for &p in &screen[1..] {
+    // Per step: the true arm at the hand, the frame's set, validity and clamping, and the
+    // last logged transition.
+    let mut steps = Vec::new();
+    for (&p, &hand) in screen[1..].iter().zip(&path[1..]) {
         h.hover_at(p);
         h.step();
-        seen.extend(viewer(&h).active_set());
+        let v = viewer(&h);
+        seen.extend(v.active_set());
+        let truth = v.scene().truth(hand).expect("examples are reachable");
+        let f = v.frame().expect("a frame");
+        let last = v.transitions().last().copied();
+        steps.push((truth, f.synthesis.set, f.valid, f.synthesis.clamped, last));
+    }
+    // Where the obstacle flips the arm between elbow-up and elbow-down its appearance jumps
+    // (near full reach the two poses meet and the switch is smooth). No set spans the jump and
+    // sets on its two sides are not adjacent (paper §4: adjacency needs close appearance), so
+    // the session keeps its set, clamped — a valid arm, never a blend of the two — until a
+    // logged transition hands over: to an adjacent set, or a jump once the patience ran out.
+    let rms = |a: &[DVec2], b: &[DVec2]| {
+        (a.iter()
+            .zip(b)
+            .map(|(p, q)| p.distance_squared(*q))
+            .sum::<f64>()
+            / a.len() as f64)
+            .sqrt()
+    };
+    let jumps: Vec<usize> = (1..steps.len())
+        .filter(|&i| {
+            let (a, b) = (&steps[i - 1].0, &steps[i].0);
+            a.elbow != b.elbow && rms(&a.contour, &b.contour) > 10.0
+        })
+        .collect();
+    assert!(!jumps.is_empty(), "the path crosses the elbow boundary");
+    // Jumps too close to the path's end may still be waiting for the handover.
+    let patience = DEFAULT_PATIENCE as usize;
+    let settled = steps.len().saturating_sub(patience + 2);
+    for &i in jumps.iter().filter(|&&i| i < settled) {
+        let before = steps[i - 1].1.expect("a set");
+        let handover = (i..steps.len())
+            .find(|&k| steps[k].1 != Some(before))
+            .filter(|&k| k <= i + patience + 1)
+            .unwrap_or_else(|| {
+                panic!("step {i}: set {before} did not hand over within the patience")
+            });
+        for k in i..handover {
+            assert!(steps[k].2, "step {k}: an invalid arm after the jump");
+            assert!(
+                steps[k].3,
+                "step {k}: set {before} answers beyond its region unclamped"
+            );
+        }
+        let t = steps[handover].4.expect("a logged transition");
+        assert_eq!((t.from, Some(t.to)), (Some(before), steps[handover].1));
+        if t.reason != Reason::Jump {
+            assert!(
+                viewer(&h).model().adjacent(before).contains(&t.to),
+                "step {handover}: {t:?} to a set not adjacent to {before}"
+            );
+        }
     }
     let last = *screen.last().unwrap();
     h.drop_at(last);
