@@ -1,5 +1,10 @@
 //! The versioned JSON file formats (examples, model, queries) and their checked loading and
 //! atomic saving. The formats are described in the crate README.
+//!
+//! Every `load_*` function reads a file and hands its text to the matching `*_from_str`
+//! function, which does all the checking; the path given to those only names the file in
+//! messages and anchors relative image paths. The `*_to_vec` functions give the exact bytes
+//! the `save_*` functions write.
 
 use std::io::{BufWriter, Write};
 use std::path::{Component, Path, PathBuf};
@@ -12,36 +17,36 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 /// `format` of an examples file.
-pub(crate) const EXAMPLES_FORMAT: &str = "exsets-examples";
+pub const EXAMPLES_FORMAT: &str = "exsets-examples";
 /// `format` of a model file.
-pub(crate) const MODEL_FORMAT: &str = "exsets-model";
+pub const MODEL_FORMAT: &str = "exsets-model";
 /// `format` of a queries file.
-pub(crate) const QUERIES_FORMAT: &str = "exsets-queries";
+pub const QUERIES_FORMAT: &str = "exsets-queries";
 /// The one version of every format so far.
-pub(crate) const VERSION: u64 = 1;
+pub const VERSION: u64 = 1;
 
 /// Files larger than this are refused before reading (1 GiB).
-pub(crate) const MAX_FILE_BYTES: u64 = 1 << 30;
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
 /// At most this many examples (or queries) in one file.
-pub(crate) const MAX_EXAMPLES: usize = 1_000_000;
+pub const MAX_EXAMPLES: usize = 1_000_000;
 /// At most this many parameter components.
-pub(crate) const MAX_PARAM_DIM: usize = 1_024;
+pub const MAX_PARAM_DIM: usize = 1_024;
 /// At most this many contour points per shape.
-pub(crate) const MAX_SHAPE_POINTS: usize = 100_000;
+pub const MAX_SHAPE_POINTS: usize = 100_000;
 /// Images larger than this on a side are refused before decoding.
-pub(crate) const MAX_IMAGE_SIDE: u32 = 16_384;
+pub const MAX_IMAGE_SIDE: u32 = 16_384;
 
 /// One example as stored: parameter, contour and maybe an image path relative to the file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(crate) struct ExampleRecord {
+pub struct ExampleRecord {
     /// The parameter vector.
-    pub(crate) param: Vec<f64>,
+    pub param: Vec<f64>,
     /// The contour, `[x, y]` points.
-    pub(crate) shape: Vec<[f64; 2]>,
+    pub shape: Vec<[f64; 2]>,
     /// Image path relative to the file's directory.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub(crate) image: Option<String>,
+    pub image: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -68,25 +73,25 @@ struct QueriesFileOut<'a> {
 
 /// A loaded examples file.
 #[derive(Debug, Clone)]
-pub(crate) struct ExamplesFile {
+pub struct ExamplesFile {
     /// The records as stored (image paths kept for re-saving in a model file).
-    pub(crate) records: Vec<ExampleRecord>,
+    pub records: Vec<ExampleRecord>,
     /// The validated examples, images decoded.
-    pub(crate) seq: ExampleSeq,
+    pub seq: ExampleSeq,
 }
 
 /// A loaded model file: its examples, the learned sets, and the query-time model.
-pub(crate) struct ModelFile {
+pub struct ModelFile {
     /// The validated examples.
-    pub(crate) seq: ExampleSeq,
+    pub seq: ExampleSeq,
     /// The learned sets.
-    pub(crate) learned: LearnedSets,
+    pub learned: LearnedSets,
     /// The query-time model rebuilt from them.
-    pub(crate) model: SetModel,
+    pub model: SetModel,
 }
 
 /// Records for `seq`, images referenced by `image_paths` (one per example) when given.
-pub(crate) fn records_of(seq: &ExampleSeq, image_paths: Option<&[String]>) -> Vec<ExampleRecord> {
+pub fn records_of(seq: &ExampleSeq, image_paths: Option<&[String]>) -> Vec<ExampleRecord> {
     seq.examples()
         .iter()
         .enumerate()
@@ -98,8 +103,8 @@ pub(crate) fn records_of(seq: &ExampleSeq, image_paths: Option<&[String]>) -> Ve
         .collect()
 }
 
-/// Reads `path` as JSON after checking its size, naming the file in every error.
-fn read_json(path: &Path) -> Result<Value> {
+/// Reads `path` as text after checking its size, naming the file in every error.
+fn read_text(path: &Path) -> Result<String> {
     let meta =
         std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
     if meta.len() > MAX_FILE_BYTES {
@@ -109,9 +114,12 @@ fn read_json(path: &Path) -> Result<Value> {
             meta.len()
         );
     }
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read", path.display()))?;
-    serde_json::from_str(&text).with_context(|| format!("{}: not valid JSON", path.display()))
+    std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))
+}
+
+/// Parses `text` (the content of `path`) as JSON, naming the file in the error.
+fn parse_json(path: &Path, text: &str) -> Result<Value> {
+    serde_json::from_str(text).with_context(|| format!("{}: not valid JSON", path.display()))
 }
 
 /// Checks `format` and `version` of a parsed file.
@@ -279,8 +287,17 @@ fn to_seq(path: &Path, records: &[ExampleRecord]) -> Result<ExampleSeq> {
 /// # Errors
 /// Unreadable or oversized file, invalid JSON, wrong `format`/`version`, a bad example (the
 /// message names its index and field), a missing or undecodable image.
-pub(crate) fn load_examples(path: &Path) -> Result<ExamplesFile> {
-    let value = read_json(path)?;
+pub fn load_examples(path: &Path) -> Result<ExamplesFile> {
+    examples_from_str(path, &read_text(path)?)
+}
+
+/// Parses and validates the text of an examples file; `path` names it in messages and is
+/// where image paths are resolved from.
+///
+/// # Errors
+/// As [`load_examples`], less the reading.
+pub fn examples_from_str(path: &Path, text: &str) -> Result<ExamplesFile> {
+    let value = parse_json(path, text)?;
     check_header(path, &value, EXAMPLES_FORMAT)?;
     let records = parse_records(path, &value)?;
     let seq = to_seq(path, &records)?;
@@ -355,8 +372,17 @@ fn check_learned(path: &Path, learned: &LearnedSets, seq: &ExampleSeq) -> Result
 /// # Errors
 /// As [`load_examples`], plus a `learned` value that does not parse or does not match the
 /// examples, or a set network that cannot be fitted.
-pub(crate) fn load_model(path: &Path) -> Result<ModelFile> {
-    let value = read_json(path)?;
+pub fn load_model(path: &Path) -> Result<ModelFile> {
+    model_from_str(path, &read_text(path)?)
+}
+
+/// Parses and validates the text of a model file and rebuilds the query-time model; `path`
+/// as for [`examples_from_str`].
+///
+/// # Errors
+/// As [`load_model`], less the reading.
+pub fn model_from_str(path: &Path, text: &str) -> Result<ModelFile> {
+    let value = parse_json(path, text)?;
     check_header(path, &value, MODEL_FORMAT)?;
     let records = parse_records(path, &value)?;
     let learned_value = value
@@ -380,8 +406,16 @@ pub(crate) fn load_model(path: &Path) -> Result<ModelFile> {
 ///
 /// # Errors
 /// As [`load_examples`]; a query of another dimension or with a non-finite value.
-pub(crate) fn load_queries_json(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>> {
-    let value = read_json(path)?;
+pub fn load_queries_json(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>> {
+    queries_from_json_str(path, &read_text(path)?, dim)
+}
+
+/// Parses and checks the text of a JSON queries file; `path` names it in messages.
+///
+/// # Errors
+/// As [`load_queries_json`], less the reading.
+pub fn queries_from_json_str(path: &Path, text: &str, dim: usize) -> Result<Vec<Vec<f64>>> {
+    let value = parse_json(path, text)?;
     check_header(path, &value, QUERIES_FORMAT)?;
     let arr = array_field(path, &value, "queries")?;
     let mut out = Vec::with_capacity(arr.len());
@@ -399,17 +433,15 @@ pub(crate) fn load_queries_json(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>
 ///
 /// # Errors
 /// Unreadable or oversized file, a field that is not a number, a wrong dimension.
-pub(crate) fn load_queries_csv(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>> {
-    let meta =
-        std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
-    if meta.len() > MAX_FILE_BYTES {
-        bail!(
-            "{}: file larger than {MAX_FILE_BYTES} bytes",
-            path.display()
-        );
-    }
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read", path.display()))?;
+pub fn load_queries_csv(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>> {
+    queries_from_csv_str(path, &read_text(path)?, dim)
+}
+
+/// Parses and checks the text of a CSV queries file; `path` names it in messages.
+///
+/// # Errors
+/// As [`load_queries_csv`], less the reading.
+pub fn queries_from_csv_str(path: &Path, text: &str, dim: usize) -> Result<Vec<Vec<f64>>> {
     let mut out = Vec::new();
     for (line_no, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -437,7 +469,7 @@ pub(crate) fn load_queries_csv(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>>
 }
 
 /// Checks one query's dimension and values.
-pub(crate) fn check_query(path: &Path, at: &str, q: &[f64], dim: usize) -> Result<()> {
+pub fn check_query(path: &Path, at: &str, q: &[f64], dim: usize) -> Result<()> {
     if q.len() != dim {
         bail!(
             "{}: {at} has dimension {}, the model's parameters have {dim}",
@@ -453,10 +485,7 @@ pub(crate) fn check_query(path: &Path, at: &str, q: &[f64], dim: usize) -> Resul
 ///
 /// # Errors
 /// Any I/O failure, naming `path`.
-pub(crate) fn write_atomic(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> Result<()>,
-) -> Result<()> {
+pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -481,12 +510,41 @@ pub(crate) fn write_atomic(
     Ok(())
 }
 
-/// Saves `value` as pretty JSON, atomically.
+/// `value` as the bytes of a file: compact JSON and a newline.
+fn json_to_vec<T: Serialize>(value: &T) -> Result<Vec<u8>> {
+    let mut bytes = serde_json::to_vec(value)?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+/// Saves `value` as JSON, atomically.
 fn save_json<T: Serialize>(path: &Path, value: &T) -> Result<()> {
-    write_atomic(path, |w| {
-        serde_json::to_writer(&mut *w, value)?;
-        w.write_all(b"\n")?;
-        Ok(())
+    let bytes = json_to_vec(value)?;
+    write_atomic(path, |w| Ok(w.write_all(&bytes)?))
+}
+
+/// The bytes [`save_examples`] writes.
+///
+/// # Errors
+/// A value JSON cannot represent (none is expected).
+pub fn examples_to_vec(records: &[ExampleRecord]) -> Result<Vec<u8>> {
+    json_to_vec(&ExamplesFileOut {
+        format: EXAMPLES_FORMAT,
+        version: VERSION,
+        examples: records,
+    })
+}
+
+/// The bytes [`save_model`] writes.
+///
+/// # Errors
+/// A value JSON cannot represent (none is expected).
+pub fn model_to_vec(records: &[ExampleRecord], learned: &LearnedSets) -> Result<Vec<u8>> {
+    json_to_vec(&ModelFileOut {
+        format: MODEL_FORMAT,
+        version: VERSION,
+        examples: records,
+        learned,
     })
 }
 
@@ -494,42 +552,25 @@ fn save_json<T: Serialize>(path: &Path, value: &T) -> Result<()> {
 ///
 /// # Errors
 /// As [`write_atomic`].
-pub(crate) fn save_examples(path: &Path, records: &[ExampleRecord]) -> Result<()> {
-    save_json(
-        path,
-        &ExamplesFileOut {
-            format: EXAMPLES_FORMAT,
-            version: VERSION,
-            examples: records,
-        },
-    )
+pub fn save_examples(path: &Path, records: &[ExampleRecord]) -> Result<()> {
+    let bytes = examples_to_vec(records)?;
+    write_atomic(path, |w| Ok(w.write_all(&bytes)?))
 }
 
 /// Saves a model file.
 ///
 /// # Errors
 /// As [`write_atomic`].
-pub(crate) fn save_model(
-    path: &Path,
-    records: &[ExampleRecord],
-    learned: &LearnedSets,
-) -> Result<()> {
-    save_json(
-        path,
-        &ModelFileOut {
-            format: MODEL_FORMAT,
-            version: VERSION,
-            examples: records,
-            learned,
-        },
-    )
+pub fn save_model(path: &Path, records: &[ExampleRecord], learned: &LearnedSets) -> Result<()> {
+    let bytes = model_to_vec(records, learned)?;
+    write_atomic(path, |w| Ok(w.write_all(&bytes)?))
 }
 
 /// Saves a queries file.
 ///
 /// # Errors
 /// As [`write_atomic`].
-pub(crate) fn save_queries(path: &Path, queries: &[Vec<f64>]) -> Result<()> {
+pub fn save_queries(path: &Path, queries: &[Vec<f64>]) -> Result<()> {
     save_json(
         path,
         &QueriesFileOut {
@@ -544,7 +585,7 @@ pub(crate) fn save_queries(path: &Path, queries: &[Vec<f64>]) -> Result<()> {
 ///
 /// # Errors
 /// As [`write_atomic`].
-pub(crate) fn save_value<T: Serialize>(path: &Path, value: &T) -> Result<()> {
+pub fn save_value<T: Serialize>(path: &Path, value: &T) -> Result<()> {
     save_json(path, value)
 }
 
@@ -552,7 +593,7 @@ pub(crate) fn save_value<T: Serialize>(path: &Path, value: &T) -> Result<()> {
 ///
 /// # Errors
 /// As [`write_atomic`], or an encoding failure.
-pub(crate) fn save_png(path: &Path, image: &RgbaImage) -> Result<()> {
+pub fn save_png(path: &Path, image: &RgbaImage) -> Result<()> {
     write_atomic(path, |w| {
         let mut buf = std::io::Cursor::new(Vec::new());
         image.write_to(&mut buf, image::ImageFormat::Png)?;

@@ -6,7 +6,8 @@
 mod bench;
 mod commands;
 mod draw;
-mod format;
+
+use exsets_cli::format;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
