@@ -17,6 +17,36 @@ pub enum SelectError {
         /// Examples given.
         found: usize,
     },
+    /// A set names an example (a member or hull member) that the sequence does not have.
+    #[error("set {set} names example {index}, but only {examples} examples were given")]
+    MemberIndex {
+        /// Index of the set at fault.
+        set: usize,
+        /// The example index it names.
+        index: usize,
+        /// Examples given.
+        examples: usize,
+    },
+    /// A set's region or median parameter has another dimension than the examples.
+    #[error("set {set} has dimension {found}, the examples' parameters have {expected}")]
+    SetDimension {
+        /// Index of the set at fault.
+        set: usize,
+        /// The examples' parameter dimension.
+        expected: usize,
+        /// The set's region or median dimension.
+        found: usize,
+    },
+    /// The adjacency graph names a set that does not exist.
+    #[error("set {set} is adjacent to set {adjacent}, but there are {sets} sets")]
+    AdjacentIndex {
+        /// Index of the set whose adjacency list is at fault.
+        set: usize,
+        /// The set index it names.
+        adjacent: usize,
+        /// Number of sets.
+        sets: usize,
+    },
     /// A query of the wrong dimension.
     #[error("query has dimension {found}, the model's parameters have {expected}")]
     QueryDimension {

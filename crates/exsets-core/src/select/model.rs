@@ -56,8 +56,10 @@ impl SetModel {
     ///
     /// # Errors
     /// [`SelectError::NoSets`] when `learned` has no set; [`SelectError::ExampleCount`] when
-    /// `examples` is not the sequence the sets were learned from; [`SelectError::Rbf`] when a
-    /// set's network cannot be fitted.
+    /// `examples` is not the sequence the sets were learned from; [`SelectError::MemberIndex`],
+    /// [`SelectError::SetDimension`] or [`SelectError::AdjacentIndex`] for sets that do not fit
+    /// the examples or each other (deserialized sets are not checked against examples
+    /// before); [`SelectError::Rbf`] when a set's network cannot be fitted.
     pub fn new(examples: &ExampleSeq, learned: &LearnedSets) -> Result<Self, SelectError> {
         if learned.sets().is_empty() {
             return Err(SelectError::NoSets);
@@ -68,6 +70,7 @@ impl SetModel {
                 found: examples.len(),
             });
         }
+        check_sets(examples, learned)?;
         let rbf = &learned.params().rbf;
         let entries = learned
             .sets()
@@ -228,6 +231,44 @@ impl SetModel {
     }
 }
 
+/// Checks that every set of `learned` names only examples of `examples`, has their dimension,
+/// and is adjacent only to sets that exist.
+fn check_sets(examples: &ExampleSeq, learned: &LearnedSets) -> Result<(), SelectError> {
+    let (n, dim, sets) = (examples.len(), examples.param_dim(), learned.sets().len());
+    for (s, set) in learned.sets().iter().enumerate() {
+        if let Some(&index) = set
+            .members()
+            .iter()
+            .chain(set.hull_members())
+            .find(|&&m| m >= n)
+        {
+            return Err(SelectError::MemberIndex {
+                set: s,
+                index,
+                examples: n,
+            });
+        }
+        if let Some(found) = [set.region().dim(), set.median_param().len()]
+            .into_iter()
+            .find(|&d| d != dim)
+        {
+            return Err(SelectError::SetDimension {
+                set: s,
+                expected: dim,
+                found,
+            });
+        }
+        if let Some(&adjacent) = learned.adjacent(s).iter().find(|&&a| a >= sets) {
+            return Err(SelectError::AdjacentIndex {
+                set: s,
+                adjacent,
+                sets,
+            });
+        }
+    }
+    Ok(())
+}
+
 impl Synthesizer for SetModel {
     fn name(&self) -> String {
         "example sets".to_owned()
@@ -350,6 +391,61 @@ mod tests {
             SetModel::new(&fewer, &learned),
             Err(SelectError::ExampleCount { .. })
         ));
+    }
+
+    /// Regression (fuzz target `model_file`, `fuzz/regressions/model_file/`): deserialized sets
+    /// naming examples, sets or dimensions that do not exist made `SetModel::new` index out of
+    /// bounds (and a session over such a model, later).
+    #[test]
+    fn deserialized_sets_that_do_not_fit_the_examples_are_errors() {
+        let (examples, model) = block_model();
+        assert_eq!(model.set_count(), 2);
+        let learned =
+            learn_trajectory(&examples, LearnParams::new(0.5).with_seeds(Seeds::Count(2))).unwrap();
+        let edited = |edit: &dyn Fn(&mut serde_json::Value)| {
+            let mut v = serde_json::to_value(&learned).unwrap();
+            edit(&mut v);
+            let bad: LearnedSets = serde_json::from_value(v).unwrap();
+            SetModel::new(&examples, &bad).unwrap_err()
+        };
+        let n = examples.len();
+        assert_eq!(
+            edited(&|v| v["sets"][1]["hull_members"][0] = n.into()),
+            SelectError::MemberIndex {
+                set: 1,
+                index: n,
+                examples: n
+            }
+        );
+        assert_eq!(
+            edited(&|v| v["sets"][0]["members"][2] = (n + 7).into()),
+            SelectError::MemberIndex {
+                set: 0,
+                index: n + 7,
+                examples: n
+            }
+        );
+        assert_eq!(
+            edited(&|v| v["adjacency"][1] = serde_json::json!([0, 2])),
+            SelectError::AdjacentIndex {
+                set: 1,
+                adjacent: 2,
+                sets: 2
+            }
+        );
+        let err = edited(&|v| v["sets"][0]["median_param"] = serde_json::json!([1.0]));
+        assert_eq!(
+            err,
+            SelectError::SetDimension {
+                set: 0,
+                expected: 2,
+                found: 1
+            }
+        );
+        assert_eq!(
+            err.to_string(),
+            "set 0 has dimension 1, the examples' parameters have 2"
+        );
     }
 
     #[test]
