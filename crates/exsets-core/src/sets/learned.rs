@@ -237,7 +237,13 @@ impl LearnedSets {
                 ];
                 if hull.contains(&q) {
                     inside += 1;
-                    if self.sets.iter().any(|s| s.region().contains(&q)) {
+                    // A region of another dimension (possible in deserialized sets) covers
+                    // nothing; `contains` would assert on it in debug builds.
+                    if self
+                        .sets
+                        .iter()
+                        .any(|s| s.region().dim() == 2 && s.region().contains(&q))
+                    {
                         covered += 1;
                     }
                 }
