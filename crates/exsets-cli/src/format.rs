@@ -627,6 +627,23 @@ mod tests {
         assert_eq!(g.records, f.records);
     }
 
+    /// Regression (fuzz target `examples_file`): serde_json's default float parser read this
+    /// value one ulp off, so a saved file did not load back to the values saved.
+    #[test]
+    fn numbers_load_back_exactly() {
+        let v = -2.380_607_778_672_297_4e-258;
+        let records = vec![ExampleRecord {
+            param: vec![v, 1.0],
+            shape: vec![[v, 0.1]],
+            image: None,
+        }];
+        let bytes = examples_to_vec(&records).unwrap();
+        let text = std::str::from_utf8(&bytes).unwrap();
+        let f = examples_from_str(Path::new("a.json"), text).unwrap();
+        assert_eq!(f.records[0].param[0].to_bits(), v.to_bits());
+        assert_eq!(examples_to_vec(&f.records).unwrap(), bytes);
+    }
+
     #[test]
     fn errors_name_the_field_and_index() {
         let dir = tempfile::tempdir().unwrap();
