@@ -1,0 +1,96 @@
+//! Convex hulls and support regions on arbitrary points and queries.
+
+use arbitrary::{Result, Unstructured};
+use exsets_core::{Hull, Region, SupportRegion, Tolerance};
+
+use super::input::{number, points};
+
+/// Largest coordinate for which clamping is required to be idempotent here: beyond it the
+/// tolerance (relative to the bounding box) is below the spacing of `f64`s near the points.
+const MODERATE: f64 = 1e6;
+
+/// Checks one region against one query: the checked calls fail exactly on bad queries, the
+/// fast calls agree with them, and — with the default tolerance, which is far above rounding
+/// error (a caller's `Tolerance::Absolute(1e-300)` is not) — clamping a clamped point changes
+/// nothing.
+fn check(
+    region: &Region,
+    q: &[f64],
+    default_tolerance: bool,
+    u: &mut Unstructured<'_>,
+) -> Result<()> {
+    let dim = region.dim();
+    let well_formed = q.len() == dim && q.iter().all(|v| v.is_finite());
+    let inside = region.try_contains(q);
+    assert_eq!(
+        inside.is_ok(),
+        well_formed,
+        "try_contains({q:?}): {inside:?}"
+    );
+    let near = region.try_nearest_point(q);
+    assert_eq!(
+        near.is_ok(),
+        well_formed,
+        "try_nearest_point({q:?}): {near:?}"
+    );
+    let mut wrong = vec![0.0; dim + 1];
+    assert!(region.try_nearest_point_into(q, &mut wrong).is_err());
+    let (Ok(inside), Ok((p, d))) = (inside, near) else {
+        return Ok(());
+    };
+    assert_eq!(region.contains(q), inside);
+    assert!(d >= 0.0, "distance {d} from {q:?}");
+    if inside {
+        assert!(
+            d == 0.0 && p == q,
+            "{q:?} is inside but clamps to {p:?} at {d}"
+        );
+    }
+    let moderate = q.iter().chain(&p).all(|v| v.abs() <= MODERATE);
+    if default_tolerance && moderate && u.ratio(1, 2)? {
+        let (p2, d2) = match region.try_nearest_point(&p) {
+            Ok(r) => r,
+            Err(e) => panic!("the clamped point {p:?} of {q:?} is refused: {e}"),
+        };
+        assert!(
+            d2 == 0.0 && p2 == p,
+            "clamping is not idempotent: {q:?} → {p:?} → {p2:?} (distance {d2}, tolerance {})",
+            region.tolerance()
+        );
+    }
+    Ok(())
+}
+
+/// [`super::Target::Hull`].
+pub(crate) fn hull(u: &mut Unstructured<'_>) -> Result<()> {
+    let n = u.int_in_range(0..=16)?;
+    let dim = *u.choose(&[0, 1, 2, 2, 2, 3, 4])?;
+    let pts = points(u, n, dim, number)?;
+    let tolerance = match u.int_in_range(0u8..=7)? {
+        0 => Tolerance::Relative(number(u)?),
+        1 => Tolerance::Absolute(number(u)?),
+        _ => Tolerance::default(),
+    };
+    let max_edge = if u.ratio(1, 4)? {
+        number(u)?
+    } else {
+        f64::from(u.int_in_range(1u8..=8)?)
+    };
+    let mut regions = Vec::new();
+    if let Ok(h) = Hull::try_with_tolerance(&pts, tolerance) {
+        regions.push(Region::from(h));
+    }
+    if let Ok(s) = SupportRegion::try_with_tolerance(&pts, max_edge, tolerance) {
+        regions.push(Region::from(s));
+    }
+    let count = u.int_in_range(0..=4)?;
+    let mut queries = points(u, count, dim, number)?;
+    queries.extend(pts.iter().take(2).cloned());
+    for region in &regions {
+        let _ = region.area();
+        for q in &queries {
+            check(region, q, tolerance == Tolerance::default(), u)?;
+        }
+    }
+    Ok(())
+}

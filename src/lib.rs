@@ -1,0 +1,20 @@
+//! Support for the end-to-end tests of exsets: the bodies of the fuzz targets.
+//!
+//! Each [`Target`] turns arbitrary bytes into calls on the library or on the command line's
+//! file formats and checks that nothing panics and that the invariants hold. The instrumented
+//! fuzzers under `fuzz/` (cargo-fuzz, see `scripts/fuzz.sh`) call [`Target::run`], and so does
+//! the ordinary, uninstrumented test `tests/fuzz_replay.rs`, which replays the committed
+//! regression inputs under `fuzz/regressions/` and a few thousand generated inputs.
+//!
+//! ```
+//! use exsets_e2e::Target;
+//! for target in Target::ALL {
+//!     // Any input is fine; here an empty one and a few arbitrary bytes.
+//!     target.run(&[]);
+//!     target.run(b"\x01\x02\x03 arbitrary bytes");
+//! }
+//! ```
+
+mod fuzz;
+
+pub use fuzz::Target;

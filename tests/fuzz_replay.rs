@@ -1,0 +1,123 @@
+//! The fuzz targets without instrumentation: every committed input under `fuzz/regressions/`
+//! (seeds and the inputs of crashes that were fixed), then generated inputs, through the same
+//! [`Target::run`] the fuzzers call. `scripts/fuzz.sh` does the long, instrumented runs.
+//!
+//! `EXSETS_FUZZ_CASES` sets the number of generated inputs per target (default 2,000; CI's
+//! fuzz step asks for more). Inputs come from a fixed seed, so every run replays the same ones.
+
+use std::path::{Path, PathBuf};
+
+use exsets_e2e::Target;
+
+/// The committed inputs of `target`.
+fn regressions(target: Target) -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/regressions")
+        .join(target.name());
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map(|d| d.map(|e| e.expect("dir entry").path()).collect())
+        .unwrap_or_default();
+    files.sort();
+    files
+}
+
+/// Replays the committed input `name` of `target`.
+fn replay(target: Target, name: &str) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/regressions")
+        .join(target.name())
+        .join(name);
+    let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    target.run(&data);
+}
+
+/// splitmix64: a fixed stream of pseudo-random bytes.
+struct Bytes(u64);
+
+impl Bytes {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    fn fill(&mut self, len: usize) -> Vec<u8> {
+        (0..len).map(|_| self.next() as u8).collect()
+    }
+}
+
+fn cases() -> usize {
+    std::env::var("EXSETS_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(2_000)
+}
+
+#[test]
+fn every_target_has_committed_inputs() {
+    for target in Target::ALL {
+        assert!(
+            !regressions(target).is_empty(),
+            "fuzz/regressions/{} is empty",
+            target.name()
+        );
+        assert_eq!(Target::from_name(target.name()), Some(target));
+    }
+}
+
+#[test]
+fn committed_inputs_replay() {
+    for target in Target::ALL {
+        for file in regressions(target) {
+            let data = std::fs::read(&file).expect("read");
+            eprintln!("{}", file.display());
+            target.run(&data);
+        }
+    }
+}
+
+#[test]
+fn generated_inputs_replay() {
+    let n = cases();
+    for (k, target) in Target::ALL.into_iter().enumerate() {
+        let mut rng = Bytes(0x5eed_0000 + k as u64);
+        for _ in 0..n {
+            let len = (rng.next() % 384) as usize;
+            let data = rng.fill(len);
+            target.run(&data);
+        }
+    }
+}
+
+// Crashes the fuzzers found, each replayed by name (the input files hold the exact bytes).
+
+/// `exsets_cli::format`: serde_json's default float parser read `-2.3806077786722974e-258` one
+/// ulp off, so save → load → save changed the file. Fixed by serde_json's `float_roundtrip`.
+#[test]
+fn examples_file_float_parse_off_by_one_ulp() {
+    replay(Target::ExamplesFile, "float-parse-off-by-one-ulp");
+}
+
+/// `SetModel::new` indexed the examples with a deserialized hull member out of range (a
+/// panic); it now returns `SelectError::MemberIndex`.
+#[test]
+fn model_file_set_hull_member_out_of_range() {
+    replay(Target::ModelFile, "set-hull-member-out-of-range");
+}
+
+/// The target's own expectation was wrong: centre 0 may have another dimension than the one
+/// generated, and a network's queries are checked against `Rbf::dim`.
+#[test]
+fn rbf_first_centre_of_another_dimension() {
+    replay(Target::Rbf, "first-centre-of-another-dimension");
+}
+
+/// The target's own expectation was wrong: with a caller's tolerance below rounding error
+/// (`Tolerance::Absolute(1e-300)`), clamping twice may move by an ulp; idempotence is checked
+/// with the default tolerance only.
+#[test]
+fn hull_tiny_tolerance_clamp_drift() {
+    replay(Target::Hull, "tiny-tolerance-clamp-drift");
+}
