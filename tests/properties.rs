@@ -1,0 +1,172 @@
+//! Property tests across the crates: the parameter a query uses lies in the chosen set's
+//! region and clamping it again changes nothing, on models learned from random arm walks;
+//! learning is deterministic; examples and model files round-trip byte-identically through the
+//! command line's format code.
+//!
+//! The single-crate invariants live beside their code: RBF centre reproduction, cardinal
+//! weights summing to 1 and affine reproduction in `crates/exsets-core/tests/rbf_properties.rs`;
+//! hull and support-region clamping in `hull/convex.rs` and `hull/support.rs`; selection on
+//! a fixed model in `select/model.rs`.
+
+use std::path::Path;
+
+use armsim::{Preset, WalkSpec};
+use exsets_cli::format;
+use exsets_core::{
+    Centres, ExampleSeq, LearnParams, LearnedSets, Session, SetModel, Synthesizer, ValidityMode,
+    learn_trajectory, learn_unordered,
+};
+use proptest::prelude::*;
+
+/// A random walk of `samples` hand positions through the paper's scene.
+fn walk(seed: u64, samples: usize) -> ExampleSeq {
+    Preset::Paper
+        .scene()
+        .random_walk(&WalkSpec {
+            samples,
+            seed,
+            ..WalkSpec::default()
+        })
+        .expect("walk")
+        .seq
+}
+
+fn validity(support: bool) -> ValidityMode {
+    if support {
+        ValidityMode::DEFAULT
+    } else {
+        ValidityMode::ConvexHull
+    }
+}
+
+fn learn(seq: &ExampleSeq, support: bool) -> LearnedSets {
+    let params = LearnParams::new(1.0).with_validity(validity(support));
+    learn_trajectory(seq, params).expect("learn")
+}
+
+/// The bytes the command line saves for `seq` and `learned`.
+fn model_bytes(seq: &ExampleSeq, learned: &LearnedSets) -> Vec<u8> {
+    format::model_to_vec(&format::records_of(seq, None), learned).expect("serialize")
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    #[test]
+    fn the_parameter_used_lies_in_the_chosen_region_and_clamping_is_idempotent(
+        seed in 0u64..10_000,
+        support in any::<bool>(),
+        queries in prop::collection::vec((-40.0..300.0_f64, -40.0..300.0_f64), 1..24),
+    ) {
+        let seq = walk(seed, 250);
+        let learned = learn(&seq, support);
+        prop_assume!(!learned.sets().is_empty());
+        let model = SetModel::new(&seq, &learned).expect("model");
+        let mut session = Session::new(&model);
+        for (x, y) in queries {
+            let q = [x, y];
+            for out in [model.synthesize(&q).expect("query"), session.synthesize(&q).expect("query")] {
+                let set = out.set.expect("a set answers");
+                prop_assert!(
+                    model.region(set).contains(&out.param_used),
+                    "{q:?} → {:?} is outside set {set}'s region", out.param_used
+                );
+                prop_assert_eq!(out.clamped, out.clamp_distance > 0.0);
+                if !out.clamped {
+                    prop_assert_eq!(&out.param_used[..], &q[..]);
+                }
+                // Clamping the clamped parameter again: nothing moves.
+                let again = model.synthesize(&out.param_used).expect("query");
+                prop_assert!(!again.clamped, "{:?} clamped again to {:?}", out.param_used, again.param_used);
+                prop_assert_eq!(&again.param_used, &out.param_used);
+            }
+        }
+    }
+
+    #[test]
+    fn learning_is_deterministic(
+        seed in 0u64..10_000,
+        support in any::<bool>(),
+        unordered in any::<bool>(),
+        all_members in any::<bool>(),
+    ) {
+        let seq = walk(seed, 160);
+        let centres = if all_members { Centres::AllMembers } else { Centres::HullMembers };
+        let params = LearnParams::new(1.0).with_validity(validity(support)).with_centres(centres);
+        let run = || if unordered {
+            learn_unordered(&seq, params.clone())
+        } else {
+            learn_trajectory(&seq, params.clone())
+        }.expect("learn");
+        let (a, b) = (run(), run());
+        prop_assert_eq!(a.sets().len(), b.sets().len());
+        for (s, t) in a.sets().iter().zip(b.sets()) {
+            prop_assert_eq!(s.members(), t.members());
+            prop_assert_eq!(s.hull_members(), t.hull_members());
+            prop_assert_eq!(s.interior_error().to_bits(), t.interior_error().to_bits());
+        }
+        prop_assert_eq!(a.diagnostics(), b.diagnostics());
+        prop_assert!(model_bytes(&seq, &a) == model_bytes(&seq, &b), "serialized models differ");
+    }
+
+    #[test]
+    fn model_files_round_trip_byte_identically(seed in 0u64..10_000, support in any::<bool>()) {
+        let seq = walk(seed, 200);
+        let learned = learn(&seq, support);
+        prop_assume!(!learned.sets().is_empty());
+        let saved = model_bytes(&seq, &learned);
+        let text = String::from_utf8(saved.clone()).expect("utf-8");
+        let loaded = format::model_from_str(Path::new("model.json"), &text).expect("load");
+        let again = format::model_to_vec(&format::records_of(&loaded.seq, None), &loaded.learned)
+            .expect("serialize");
+        prop_assert!(saved == again, "save → load → save changed the model file");
+    }
+}
+
+/// Any finite `f64`, edge cases included (signed zeros, subnormals, extremes).
+fn any_finite() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        prop::num::f64::NORMAL | prop::num::f64::SUBNORMAL | prop::num::f64::ZERO,
+        Just(-0.0),
+        Just(f64::MAX),
+        Just(f64::MIN_POSITIVE),
+        -1e3..1e3_f64,
+    ]
+}
+
+/// Example records: 1–8 examples of one parameter dimension (1–4) and point count (1–6).
+fn records() -> impl Strategy<Value = Vec<format::ExampleRecord>> {
+    (1usize..=4, 1usize..=6, 1usize..=8).prop_flat_map(|(dim, points, n)| {
+        prop::collection::vec(
+            (
+                prop::collection::vec(any_finite(), dim),
+                prop::collection::vec([any_finite(), any_finite()], points),
+            )
+                .prop_map(|(param, shape)| format::ExampleRecord {
+                    param,
+                    shape,
+                    image: None,
+                }),
+            n,
+        )
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn examples_files_round_trip_byte_identically(records in records()) {
+        let path = Path::new("examples.json");
+        let saved = format::examples_to_vec(&records).expect("serialize");
+        let loaded = format::examples_from_str(path, std::str::from_utf8(&saved).expect("utf-8"))
+            .expect("load");
+        // Exactly the values written, signed zeros included.
+        for (a, b) in loaded.records.iter().zip(&records) {
+            prop_assert!(a.param.iter().zip(&b.param).all(|(x, y)| x.to_bits() == y.to_bits()));
+            prop_assert!(a.shape.iter().flatten().zip(b.shape.iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits()));
+        }
+        let again = format::examples_to_vec(&loaded.records).expect("serialize");
+        prop_assert!(saved == again, "save → load → save changed the examples file");
+    }
+}
