@@ -65,6 +65,9 @@ pub struct ViewerApp {
     pub playback: Playback,
     /// Where "export PNG" writes (edited in the side panel).
     pub export_path: String,
+    /// The examples or model file "open" reads (edited in the side panel; a file dropped on
+    /// the window is opened at once).
+    pub open_path: String,
     /// The last error (shown in the side panel until the next good update).
     pub last_error: Option<String>,
     /// The last success message (an export, a finished learning job).
@@ -93,8 +96,7 @@ impl ViewerApp {
     /// shows meanwhile).
     #[must_use]
     pub fn learning(source: Source) -> Self {
-        let Source::Builtin(config) = &source;
-        let mut app = Self::empty(config.clone());
+        let mut app = Self::empty(source.config().clone());
         app.pending = Some(source);
         app
     }
@@ -107,6 +109,7 @@ impl ViewerApp {
             options: ViewOptions::default(),
             playback: Playback::default(),
             export_path: "exsets-frame.png".to_owned(),
+            open_path: String::new(),
             last_error: None,
             last_status: None,
             last_ui_time: Duration::ZERO,
@@ -126,6 +129,13 @@ impl ViewerApp {
     /// Learns the panel's draft settings in the background.
     pub fn learn_draft(&mut self, ctx: &egui::Context) {
         self.start_learning(ctx, Source::Builtin(self.draft.clone()));
+    }
+
+    /// Opens [`Self::open_path`] (an examples or model file) in the background, over the
+    /// draft's scene and with its learning parameters.
+    pub fn open_file(&mut self, ctx: &egui::Context) {
+        let path = PathBuf::from(self.open_path.trim());
+        self.start_learning(ctx, Source::File(path, self.draft.clone()));
     }
 
     /// Writes the current frame as PNG to [`Self::export_path`].
@@ -152,6 +162,11 @@ impl ViewerApp {
             self.start_learning(&ctx, source);
         }
         self.finish_job();
+        let dropped = ctx.input(|i| i.raw.dropped_files.first().map(|f| f.path().to_path_buf()));
+        if let Some(path) = dropped {
+            self.open_path = path.display().to_string();
+            self.open_file(&ctx);
+        }
         egui::Panel::right("exsets_side_panel")
             .resizable(false)
             .exact_size(310.0)
@@ -208,10 +223,10 @@ impl ViewerApp {
                     state.examples().len(),
                     elapsed.as_secs_f64()
                 ));
-                if self.log_timing {
-                    if let Some(status) = &self.last_status {
-                        eprintln!("exsets-viewer: {status}");
-                    }
+                if self.log_timing
+                    && let Some(status) = &self.last_status
+                {
+                    eprintln!("exsets-viewer: {status}");
                 }
                 self.playback.forget_path();
                 self.texture = None;

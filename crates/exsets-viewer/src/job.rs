@@ -1,5 +1,6 @@
 //! [`LearnJob`]: learning a [`ViewerState`] on a background thread, with its progress.
 
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
@@ -102,6 +103,19 @@ impl Progress {
 pub enum Source {
     /// A built-in scene, walked and learned.
     Builtin(LearnConfig),
+    /// An examples file (learned with the configuration's parameters) or a model file, over
+    /// the configuration's scene ([`ViewerState::open`]).
+    File(PathBuf, LearnConfig),
+}
+
+impl Source {
+    /// The configuration (for a file: its scene and parameters).
+    #[must_use]
+    pub fn config(&self) -> &LearnConfig {
+        match self {
+            Self::Builtin(c) | Self::File(_, c) => c,
+        }
+    }
 }
 
 /// A [`ViewerState`] being learned on its own thread. Dropping the job cancels it.
@@ -125,6 +139,7 @@ impl LearnJob {
         std::thread::spawn(move || {
             let state = match &job_source {
                 Source::Builtin(config) => ViewerState::build(config, &job_progress),
+                Source::File(path, config) => ViewerState::open(path, config, &job_progress),
             };
             job_progress.set(Stage::Done);
             // The receiver is gone when the job was dropped: nobody wants the state.

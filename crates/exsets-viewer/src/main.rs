@@ -29,6 +29,10 @@ struct Args {
     /// Learn without images (no textured arm, no PNG export; faster start).
     #[arg(long)]
     no_images: bool,
+    /// Open this examples or model file (`exsets gen` / `exsets fit`) instead of walking the
+    /// scene; the preset gives the obstacles and the ground truth.
+    #[arg(long, value_name = "FILE")]
+    open: Option<std::path::PathBuf>,
     /// Play the held-out walk as soon as the model is learned.
     #[arg(long)]
     play: bool,
@@ -51,7 +55,11 @@ fn main() -> ExitCode {
         ..LearnConfig::default()
     };
     config.params.epsilon = args.epsilon;
-    let mut app = ViewerApp::learning(Source::Builtin(config));
+    let source = match args.open {
+        Some(path) => Source::File(path, config),
+        None => Source::Builtin(config),
+    };
+    let mut app = ViewerApp::learning(source);
     app.log_timing =
         args.timing || std::env::var_os("EXSETS_VIEWER_TIMING").is_some_and(|v| v == "1");
     if args.play {

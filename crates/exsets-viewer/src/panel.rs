@@ -47,6 +47,20 @@ pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
     egui::CollapsingHeader::new("playback")
         .default_open(true)
         .show(ui, |ui| playback_ui(ui, app));
+    egui::CollapsingHeader::new("files")
+        .default_open(false)
+        .show(ui, |ui| {
+            ui.horizontal(|ui| {
+                let label = ui.label("examples or model");
+                ui.text_edit_singleline(&mut app.open_path)
+                    .labelled_by(label.id);
+            });
+            let ctx = ui.ctx().clone();
+            if ui.button("open file").clicked() {
+                app.open_file(&ctx);
+            }
+            ui.label("(or drop a file on the window; the scene and parameters above apply)");
+        });
     egui::CollapsingHeader::new("export")
         .default_open(false)
         .show(ui, |ui| {

@@ -5,7 +5,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use armsim::{ArmError, Preset, Scene, WalkSpec};
+use armsim::{ArmError, ArmPose, Preset, Scene, WalkSpec};
 use exsets_core::{
     CanonicalTexture, ExampleSeq, GlobalRbf, ImageModel, ImageOptions, ImageSynthesis, LearnParams,
     LearnedSets, SelectError, Session, SetError, SetModel, SynthError, Synthesis, Synthesizer,
@@ -58,6 +58,14 @@ pub enum ViewerError {
         /// What went wrong.
         reason: String,
     },
+    /// A file could not be opened as examples or a model; nothing changed.
+    #[error("{}: {reason}", path.display())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A learning job was cancelled (a newer one replaced it).
     #[error("learning was cancelled")]
     Cancelled,
@@ -105,6 +113,32 @@ pub struct Frame {
 struct Images {
     model: ImageModel,
     background: RgbaImage,
+}
+
+/// Where the examples' pictures come from.
+enum Pictures<'a> {
+    /// No image model.
+    None,
+    /// Rendered from the examples' poses, on demand (the centres only).
+    Render(&'a [ArmPose]),
+    /// The examples' own images (from a file).
+    Examples,
+}
+
+/// The `format` field of a JSON file, read without keeping the rest.
+fn file_format(path: &Path) -> Result<String, ViewerError> {
+    #[derive(serde::Deserialize)]
+    struct Header {
+        format: String,
+    }
+    let fail = |reason: String| ViewerError::File {
+        path: path.to_owned(),
+        reason,
+    };
+    let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
+    let header: Header = serde_json::from_reader(std::io::BufReader::new(file))
+        .map_err(|e| fail(format!("not an exsets file: {e}")))?;
+    Ok(header.format)
 }
 
 /// Scratch of the texture blend, kept across frames.
@@ -168,37 +202,145 @@ impl ViewerState {
             seed: config.seed,
             ..WalkSpec::default()
         })?;
-        progress.enter(Stage::Sets)?;
-        let learned = learn_trajectory(&walk.seq, config.params.clone())?;
-        progress.enter(Stage::Networks)?;
-        let global = GlobalRbf::new(&walk.seq, &config.params.rbf)?;
-        let model = SetModel::new(&walk.seq, &learned)?;
         let images = if config.images {
-            progress.enter(Stage::Textures)?;
-            let poses = &walk.poses;
-            let model = ImageModel::from_set_model_with_images(
-                model.clone(),
-                &walk.seq,
-                &learned,
-                ImageOptions::new(),
-                |i| {
-                    poses
-                        .get(i)
-                        .map(|pose| scene.render(pose))
-                        .ok_or(SynthError::NoImages)
-                },
-            )?;
-            Some(Images {
-                model,
-                background: scene.render_poses(&[], 1.0),
-            })
+            Pictures::Render(&walk.poses)
         } else {
-            None
+            Pictures::None
         };
+        Self::assemble(config, scene, walk.seq, None, images, progress)
+    }
+
+    /// Opens an examples file (learned with `config`'s parameters) or a model file (its sets
+    /// as saved), in the command line's formats (`exsets gen` / `exsets fit`), over
+    /// `config`'s scene. The file's images, if any, make the textured arm when
+    /// `config.images` is on.
+    ///
+    /// # Errors
+    /// [`ViewerError::File`] for a file that cannot be read or is not a valid examples or
+    /// model file (the message names the field at fault), or whose parameters are not 2-D
+    /// hand positions; then as [`Self::build`].
+    pub fn open(
+        path: &Path,
+        config: &LearnConfig,
+        progress: &Progress,
+    ) -> Result<Self, ViewerError> {
+        progress.enter(Stage::Examples)?;
+        // The loaders' messages start with the path, sometimes twice; it is said once here.
+        let file_error = |e: anyhow::Error| {
+            let full = format!("{e:#}");
+            let prefix = format!("{}: ", path.display());
+            let mut reason = full.as_str();
+            while let Some(rest) = reason.strip_prefix(&prefix) {
+                reason = rest;
+            }
+            ViewerError::File {
+                path: path.to_owned(),
+                reason: reason.to_owned(),
+            }
+        };
+        let (seq, learned) = match file_format(path)?.as_str() {
+            exsets_cli::format::MODEL_FORMAT => {
+                let file = exsets_cli::format::load_model(path).map_err(file_error)?;
+                (file.seq, Some(file.learned))
+            }
+            exsets_cli::format::EXAMPLES_FORMAT => {
+                let file = exsets_cli::format::load_examples(path).map_err(file_error)?;
+                (file.seq, None)
+            }
+            other => {
+                return Err(ViewerError::File {
+                    path: path.to_owned(),
+                    reason: format!(
+                        "field `format` is {other:?}; the viewer opens {:?} and {:?} files",
+                        exsets_cli::format::EXAMPLES_FORMAT,
+                        exsets_cli::format::MODEL_FORMAT
+                    ),
+                });
+            }
+        };
+        if seq.param_dim() != 2 {
+            return Err(ViewerError::File {
+                path: path.to_owned(),
+                reason: format!(
+                    "parameters are {}-dimensional; the viewer shows 2-D hand positions",
+                    seq.param_dim()
+                ),
+            });
+        }
+        let scene = config.preset.scene().with_contour_points(seq.shape_len())?;
+        let images = if config.images && seq.image_size().is_some() {
+            Pictures::Examples
+        } else {
+            Pictures::None
+        };
+        let mut config = config.clone();
+        config.samples = seq.len();
+        if let Some(l) = &learned {
+            config.params = l.params().clone();
+        }
+        Self::assemble(&config, scene, seq, learned, images, progress)
+    }
+
+    /// The model over `examples`: `learned` as given or learned now, the networks, and the
+    /// image model from `pictures`.
+    fn assemble(
+        config: &LearnConfig,
+        scene: Scene,
+        examples: ExampleSeq,
+        learned: Option<LearnedSets>,
+        pictures: Pictures<'_>,
+        progress: &Progress,
+    ) -> Result<Self, ViewerError> {
+        progress.enter(Stage::Sets)?;
+        let learned = match learned {
+            Some(l) => l,
+            None => learn_trajectory(&examples, config.params.clone())?,
+        };
+        progress.enter(Stage::Networks)?;
+        let global = GlobalRbf::new(&examples, &learned.params().rbf)?;
+        let model = SetModel::new(&examples, &learned)?;
+        let image_model = match pictures {
+            Pictures::None => None,
+            Pictures::Render(poses) => {
+                progress.enter(Stage::Textures)?;
+                Some(ImageModel::from_set_model_with_images(
+                    model.clone(),
+                    &examples,
+                    &learned,
+                    ImageOptions::new(),
+                    |i| {
+                        poses
+                            .get(i)
+                            .map(|pose| scene.render(pose))
+                            .ok_or(SynthError::NoImages)
+                    },
+                )?)
+            }
+            Pictures::Examples => {
+                progress.enter(Stage::Textures)?;
+                Some(ImageModel::from_set_model(
+                    model.clone(),
+                    &examples,
+                    &learned,
+                    ImageOptions::new(),
+                )?)
+            }
+        };
+        let images = image_model.map(|model| {
+            let background = scene.render_poses(&[], 1.0);
+            // Images of another size than the scene get a blank backdrop of their size.
+            let background = if background.dimensions() == model.image_size() {
+                background
+            } else {
+                let (w, h) = model.image_size();
+                RgbaImage::from_pixel(w, h, image::Rgba([255, 255, 255, 255]))
+            };
+            Images { model, background }
+        });
         Ok(Self {
             config: config.clone(),
             scene,
-            examples: walk.seq,
+            examples,
             learned,
             session: Session::new(Arc::new(model)),
             global,
@@ -570,6 +712,83 @@ mod tests {
         assert_eq!(out, tex[0].image().pixels());
         blend(tex, &[0, 1], &[-3.0, 4.0], &mut sum, &mut out);
         assert!(out.iter().all(|p| p[..3].iter().all(|&c| c <= p[3])));
+    }
+
+    #[test]
+    fn examples_and_model_files_open_and_bad_files_say_why() {
+        let dir = tempfile::tempdir().unwrap();
+        let config = LearnConfig {
+            samples: 400,
+            images: false,
+            ..LearnConfig::default()
+        };
+        let built = ViewerState::build(&config, &Progress::default()).unwrap();
+        let records = exsets_cli::format::records_of(built.examples(), None);
+        let examples = dir.path().join("ex.json");
+        exsets_cli::format::save_examples(&examples, &records).unwrap();
+        let model = dir.path().join("model.json");
+        exsets_cli::format::save_model(&model, &records, built.learned()).unwrap();
+
+        // An examples file learned with the same parameters is the built model again.
+        let from_examples = ViewerState::open(&examples, &config, &Progress::default()).unwrap();
+        let members = |v: &ViewerState| -> Vec<Vec<usize>> {
+            v.learned()
+                .sets()
+                .iter()
+                .map(|s| s.members().to_vec())
+                .collect()
+        };
+        assert_eq!(members(&from_examples), members(&built));
+        // A model file keeps its sets, whatever the panel's ε says.
+        let mut other = config.clone();
+        other.params.epsilon = 5.0;
+        let mut from_model = ViewerState::open(&model, &other, &Progress::default()).unwrap();
+        assert_eq!(members(&from_model), members(&built));
+        assert_eq!(from_model.config().params.epsilon, config.params.epsilon);
+        from_model.drag_to(DVec2::new(150.0, 150.0)).unwrap();
+
+        let write = |name: &str, text: &str| {
+            let p = dir.path().join(name);
+            std::fs::write(&p, text).unwrap();
+            p
+        };
+        let cases = [
+            (dir.path().join("missing.json"), "cannot open"),
+            (write("garbage.json", "{not json"), "not an exsets file"),
+            (
+                write(
+                    "queries.json",
+                    r#"{"format": "exsets-queries", "version": 1}"#,
+                ),
+                "the viewer opens",
+            ),
+            (
+                write(
+                    "three.json",
+                    r#"{"format": "exsets-examples", "version": 1, "examples": [
+                        {"param": [0, 0, 0], "shape": [[0, 0], [1, 0], [1, 1]]},
+                        {"param": [1, 0, 0], "shape": [[0, 0], [2, 0], [1, 1]]}]}"#,
+                ),
+                "3-dimensional",
+            ),
+            (
+                write(
+                    "nan.json",
+                    r#"{"format": "exsets-examples", "version": 1, "examples": [
+                        {"param": [0, "x"], "shape": [[0, 0], [1, 0], [1, 1]]}]}"#,
+                ),
+                "examples[0]",
+            ),
+        ];
+        for (path, expected) in cases {
+            let err = ViewerState::open(&path, &config, &Progress::default()).unwrap_err();
+            assert!(matches!(err, ViewerError::File { .. }), "{path:?}: {err:?}");
+            let msg = err.to_string();
+            assert!(msg.contains(expected), "{path:?}: {msg}");
+            let name = path.display().to_string();
+            assert!(msg.starts_with(&name), "{msg}");
+            assert_eq!(msg.matches(&name).count(), 1, "the path said once: {msg}");
+        }
     }
 
     #[test]

@@ -44,6 +44,18 @@ fn until_learned(h: &mut Harness<'_, ViewerApp>) {
     panic!("learning did not finish: {:?}", h.state().last_error);
 }
 
+/// Steps the window until its job is done, successfully or not (a hang guard as above).
+fn until_done(h: &mut Harness<'_, ViewerApp>) {
+    for _ in 0..2000 {
+        h.step();
+        if h.state().job.is_none() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    panic!("the job did not finish");
+}
+
 /// Scene pixels → screen points on the harness's canvas.
 fn to_screen(h: &Harness<'_, ViewerApp>, p: DVec2) -> Pos2 {
     let rect = h.get_by_label(CANVAS).rect();
@@ -303,4 +315,38 @@ fn export_writes_a_png_or_says_why_not() {
     // Nothing but the good export was left in the directory (no temporary files).
     let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
     assert_eq!(names.len(), 1, "{names:?}");
+}
+
+#[test]
+fn opening_files_from_the_panel_shows_errors_and_keeps_the_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut h = harness();
+    let sets = viewer(&h).learned().sets().len();
+    let records = exsets_cli::format::records_of(viewer(&h).examples(), None);
+    let model = dir.path().join("model.json");
+    exsets_cli::format::save_model(&model, &records, viewer(&h).learned()).unwrap();
+    let broken = dir.path().join("broken.json");
+    std::fs::write(
+        &broken,
+        "{\"format\": \"exsets-model\", \"version\": 1, \"exam",
+    )
+    .unwrap();
+
+    h.get_by_label("files").click();
+    h.run();
+    h.state_mut().open_path = broken.display().to_string();
+    h.get_by_label("open file").click();
+    h.step();
+    until_done(&mut h);
+    let err = h.state().last_error.clone().expect("an error");
+    assert!(err.contains("broken.json"), "{err}");
+    assert_eq!(viewer(&h).learned().sets().len(), sets, "the model is kept");
+
+    h.state_mut().open_path = model.display().to_string();
+    h.get_by_label("open file").click();
+    h.step();
+    until_done(&mut h);
+    assert_eq!(h.state().last_error, None);
+    assert_eq!(viewer(&h).learned().sets().len(), sets);
+    assert!(h.query_by_label_contains("learned").is_some());
 }
