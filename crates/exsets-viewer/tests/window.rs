@@ -135,10 +135,10 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
             .unwrap_or_else(|| {
                 panic!("step {i}: set {before} did not hand over within the patience")
             });
-        for k in i..handover {
-            assert!(steps[k].2, "step {k}: an invalid arm after the jump");
+        for (k, step) in steps.iter().enumerate().take(handover).skip(i) {
+            assert!(step.2, "step {k}: an invalid arm after the jump");
             assert!(
-                steps[k].3,
+                step.3,
                 "step {k}: set {before} answers beyond its region unclamped"
             );
         }
