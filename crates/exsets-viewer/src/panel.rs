@@ -12,8 +12,10 @@ use crate::playback::PathKind;
 use crate::state::ViewerState;
 use crate::theme;
 
-/// Walk lengths the panel offers.
-const SAMPLES: std::ops::RangeInclusive<usize> = 100..=20_000;
+/// Walk lengths the panel offers. The single global network beside the sets solves a dense
+/// system over every example (5,000 examples: a 200 MB matrix, seconds to factor), which
+/// bounds the range; `--samples` on the command line goes beyond at the user's risk.
+const SAMPLES: std::ops::RangeInclusive<usize> = 100..=5_000;
 
 pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
     ui.heading("exsets viewer");
