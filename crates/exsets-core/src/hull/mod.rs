@@ -16,6 +16,7 @@
 
 mod convex;
 mod error;
+mod grid;
 mod intervals;
 mod planar;
 mod points;

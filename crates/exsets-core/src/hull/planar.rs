@@ -4,11 +4,17 @@
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 use super::HullError;
+use super::grid::{Buckets, Grid};
 use super::points::PointSet;
-use super::polygon::segment_dist2;
 
 /// The union of the members' Delaunay triangles whose three edges are all `≤ max_edge`, the
 /// Delaunay edges `≤ max_edge` in no kept triangle, and the members in neither.
+///
+/// Queries go through a [`Grid`] over the bounding box: containment tests only the triangles
+/// bucketed in the query's cell, and the nearest point searches the boundary primitives
+/// (boundary edges, lone edges, lone points, in that order) cell ring by cell ring. Answers are
+/// those of a linear scan over everything: among primitives at the same distance, the first
+/// in that order wins.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Planar {
     pts: Vec<[f64; 2]>,
@@ -24,6 +30,53 @@ pub(crate) struct Planar {
     lone_points: Vec<usize>,
     bbox: [f64; 4],
     area: f64,
+    /// Boxed: as large as the rest, and only queries look at it.
+    index: Box<Index>,
+}
+
+/// What queries use, built from the rest: the grid, its buckets and the primitives' geometry.
+#[derive(Debug, Clone, PartialEq)]
+struct Index {
+    grid: Grid,
+    /// Kept triangles per cell.
+    tri_cells: Buckets,
+    /// Primitives per cell: `0..boundary.len()` boundary edges, then lone edges, then lone
+    /// points.
+    prim_cells: Buckets,
+    /// Each primitive as a segment, ready for [`Segment::dist2`] (a point has `d = 0`).
+    segments: Vec<Segment>,
+}
+
+/// A segment `a + t·d`, `t ∈ [0, 1]`, with `len2 = |d|²` computed once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Segment {
+    a: [f64; 2],
+    d: [f64; 2],
+    len2: f64,
+}
+
+impl Segment {
+    fn new(a: [f64; 2], b: [f64; 2]) -> Self {
+        let d = [b[0] - a[0], b[1] - a[1]];
+        Self {
+            a,
+            d,
+            len2: d[0] * d[0] + d[1] * d[1],
+        }
+    }
+
+    /// Squared distance to `q`: the same arithmetic as `polygon::segment_dist2`, and for a point
+    /// (`d = 0`) exactly `(q − a)²`.
+    fn dist2(&self, q: [f64; 2]) -> f64 {
+        let (a, d) = (self.a, self.d);
+        let t = if self.len2 > 0.0 {
+            (((q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1]) / self.len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let (dx, dy) = (q[0] - a[0] - t * d[0], q[1] - a[1] - t * d[1]);
+        dx * dx + dy * dy
+    }
 }
 
 fn bbox_of(ps: &[[f64; 2]]) -> [f64; 4] {
@@ -152,6 +205,22 @@ impl Planar {
         let bbox = bbox_of(&pts);
         let mut lone_points = lone_points;
         lone_points.sort_unstable();
+        let prims = boundary.len() + lone_edges.len() + lone_points.len();
+        let grid = Grid::new(bbox, triangles.len().max(prims));
+        let tri_cells = grid.buckets(tri_bbox.iter().copied());
+        let prim_cells = grid.buckets(
+            boundary
+                .iter()
+                .chain(&lone_edges)
+                .map(|e| bbox_of(&[pts[e[0]], pts[e[1]]]))
+                .chain(lone_points.iter().map(|&i| bbox_of(&[pts[i]]))),
+        );
+        let segments = boundary
+            .iter()
+            .chain(&lone_edges)
+            .map(|e| Segment::new(pts[e[0]], pts[e[1]]))
+            .chain(lone_points.iter().map(|&i| Segment::new(pts[i], pts[i])))
+            .collect();
         Ok(Self {
             pts,
             triangles,
@@ -161,6 +230,12 @@ impl Planar {
             lone_points,
             bbox,
             area,
+            index: Box::new(Index {
+                grid,
+                tri_cells,
+                prim_cells,
+                segments,
+            }),
         })
     }
 
@@ -184,40 +259,64 @@ impl Planar {
         self.area
     }
 
-    /// Whether `q` is inside a kept triangle (no tolerance).
-    fn in_triangle(&self, q: [f64; 2]) -> bool {
-        self.triangles.iter().zip(&self.tri_bbox).any(|(t, b)| {
-            q[0] >= b[0] && q[0] <= b[2] && q[1] >= b[1] && q[1] <= b[3] && {
-                let (a, bb, c) = (self.pts[t[0]], self.pts[t[1]], self.pts[t[2]]);
-                cross(a, bb, q) >= 0.0 && cross(bb, c, q) >= 0.0 && cross(c, a, q) >= 0.0
-            }
-        })
+    /// Whether kept triangle `t` contains `q` (no tolerance).
+    fn triangle_contains(&self, t: usize, q: [f64; 2]) -> bool {
+        let (tri, b) = (&self.triangles[t], &self.tri_bbox[t]);
+        q[0] >= b[0] && q[0] <= b[2] && q[1] >= b[1] && q[1] <= b[3] && {
+            let (a, bb, c) = (self.pts[tri[0]], self.pts[tri[1]], self.pts[tri[2]]);
+            cross(a, bb, q) >= 0.0 && cross(bb, c, q) >= 0.0 && cross(c, a, q) >= 0.0
+        }
     }
 
-    /// Squared distance to the nearest edge or lone point, the point, with an early exit once
-    /// a distance `≤ stop2` is found.
-    fn primitive_dist2(&self, q: [f64; 2], stop2: f64) -> (f64, [f64; 2]) {
-        let mut best = (f64::INFINITY, q);
-        for e in self.boundary.iter().chain(&self.lone_edges) {
-            let (a, b) = (self.pts[e[0]], self.pts[e[1]]);
-            let d2 = segment_dist2(q, a, b);
-            if d2 < best.0 {
-                best = (d2, nearest_on_segment(q, a, b));
-                if d2 <= stop2 {
-                    return best;
+    /// Whether `q` is inside a kept triangle (no tolerance): only the triangles of its cell
+    /// can contain it.
+    fn in_triangle(&self, q: [f64; 2]) -> bool {
+        self.index
+            .tri_cells
+            .get(self.index.grid.cell_of(q))
+            .iter()
+            .any(|&t| self.triangle_contains(t, q))
+    }
+
+    /// The point of primitive `k` nearest to `q`.
+    fn prim_nearest(&self, k: usize, q: [f64; 2]) -> [f64; 2] {
+        let edges = self.boundary.len() + self.lone_edges.len();
+        if k < edges {
+            let e = self.edge(k);
+            nearest_on_segment(q, self.pts[e[0]], self.pts[e[1]])
+        } else {
+            self.pts[self.lone_points[k - edges]]
+        }
+    }
+
+    /// Edge `k` of the boundary edges followed by the lone edges.
+    fn edge(&self, k: usize) -> [usize; 2] {
+        match self.boundary.get(k) {
+            Some(&e) => e,
+            None => self.lone_edges[k - self.boundary.len()],
+        }
+    }
+
+    /// The nearest primitive to `q` among those within squared distance `limit2` (ties: the
+    /// lowest index) and its squared distance, or `None` when none is within `limit2`. With
+    /// `first`, returns the first primitive found within `limit2` instead.
+    fn nearest_prim(&self, q: [f64; 2], limit2: f64, first: bool) -> Option<(usize, f64)> {
+        let mut best: Option<(usize, f64)> = None;
+        let ix = &*self.index;
+        ix.grid.search(q, &ix.prim_cells, limit2, |k| {
+            let d2 = ix.segments[k].dist2(q);
+            let better = match best {
+                None => d2 <= limit2,
+                Some((bk, bd2)) => d2 < bd2 || (d2 == bd2 && k < bk),
+            };
+            if better {
+                best = Some((k, d2));
+                if first {
+                    return None;
                 }
             }
-        }
-        for &i in &self.lone_points {
-            let p = self.pts[i];
-            let d2 = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
-            if d2 < best.0 {
-                best = (d2, p);
-                if d2 <= stop2 {
-                    return best;
-                }
-            }
-        }
+            Some(best.map_or(limit2, |(_, d2)| d2))
+        });
         best
     }
 
@@ -227,16 +326,20 @@ impl Planar {
         if !(q[0] >= b[0] - tol && q[0] <= b[2] + tol && q[1] >= b[1] - tol && q[1] <= b[3] + tol) {
             return false;
         }
-        self.in_triangle(q) || self.primitive_dist2(q, tol * tol).0 <= tol * tol
+        self.in_triangle(q) || self.nearest_prim(q, tol * tol, true).is_some()
     }
 
-    /// Nearest point of the region and its distance; `q` itself with 0 when inside.
-    pub(crate) fn nearest(&self, q: [f64; 2]) -> ([f64; 2], f64) {
+    /// Nearest point of the region to `q` and its distance (`q` itself with 0 inside) when
+    /// that distance is at most `limit`; `None`, found sooner, when it is farther.
+    pub(crate) fn nearest_within(&self, q: [f64; 2], limit: f64) -> Option<([f64; 2], f64)> {
         if self.in_triangle(q) {
-            return (q, 0.0);
+            return Some((q, 0.0));
         }
-        let (d2, p) = self.primitive_dist2(q, 0.0);
-        (p, d2.sqrt())
+        // `sqrt(d2) ≤ limit` for every `d2 ≤ limit2`, with room for rounding.
+        let limit2 = limit * limit * (1.0 + 1e-12);
+        let (k, d2) = self.nearest_prim(q, limit2, false)?;
+        let d = d2.sqrt();
+        (d <= limit).then(|| (self.prim_nearest(k, q), d))
     }
 }
 
@@ -249,4 +352,197 @@ fn nearest_on_segment(q: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
         0.0
     };
     [a[0] + t * d[0], a[1] + t * d[1]]
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::super::grid::CELLS_PER_ITEM;
+    use super::super::polygon::segment_dist2;
+    use super::*;
+
+    fn build(pts: &[[f64; 2]], max_edge: f64) -> Planar {
+        Planar::build(&PointSet::try_from_points(pts).unwrap(), max_edge).unwrap()
+    }
+
+    /// The linear scans the grid replaced: every kept triangle.
+    fn scan_in_triangle(p: &Planar, q: [f64; 2]) -> bool {
+        (0..p.triangles.len()).any(|t| p.triangle_contains(t, q))
+    }
+
+    /// The linear scan over every primitive, in order, the first of equals winning, with an
+    /// early exit once a distance `≤ stop2` is found.
+    fn scan_primitives(p: &Planar, q: [f64; 2], stop2: f64) -> (f64, [f64; 2]) {
+        let mut best = (f64::INFINITY, q);
+        for e in p.boundary.iter().chain(&p.lone_edges) {
+            let (a, b) = (p.pts[e[0]], p.pts[e[1]]);
+            let d2 = segment_dist2(q, a, b);
+            if d2 < best.0 {
+                best = (d2, nearest_on_segment(q, a, b));
+                if d2 <= stop2 {
+                    return best;
+                }
+            }
+        }
+        for &i in &p.lone_points {
+            let c = p.pts[i];
+            let d2 = (q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2);
+            if d2 < best.0 {
+                best = (d2, c);
+                if d2 <= stop2 {
+                    return best;
+                }
+            }
+        }
+        best
+    }
+
+    fn scan_contains(p: &Planar, q: [f64; 2], tol: f64) -> bool {
+        let b = &p.bbox;
+        (q[0] >= b[0] - tol && q[0] <= b[2] + tol && q[1] >= b[1] - tol && q[1] <= b[3] + tol)
+            && (scan_in_triangle(p, q) || scan_primitives(p, q, tol * tol).0 <= tol * tol)
+    }
+
+    fn scan_nearest(p: &Planar, q: [f64; 2]) -> ([f64; 2], f64) {
+        if scan_in_triangle(p, q) {
+            return (q, 0.0);
+        }
+        let (d2, c) = scan_primitives(p, q, 0.0);
+        (c, d2.sqrt())
+    }
+
+    /// The grid's answers are the scans' answers, bit for bit, within and beyond `limit`.
+    fn check_against_scan(p: &Planar, q: [f64; 2], tol: f64, limit: f64) {
+        assert_eq!(
+            p.contains(q, tol),
+            scan_contains(p, q, tol),
+            "contains {q:?}"
+        );
+        let (c, d) = scan_nearest(p, q);
+        assert_eq!(
+            p.nearest_within(q, f64::INFINITY),
+            Some((c, d)),
+            "nearest {q:?}"
+        );
+        let within = p.nearest_within(q, limit);
+        if d <= limit {
+            assert_eq!(within, Some((c, d)), "within {limit}: {q:?}");
+        } else {
+            assert_eq!(within, None, "beyond {limit}: {q:?}");
+        }
+        // The limit at the exact distance still finds it (ties are kept).
+        assert_eq!(p.nearest_within(q, d), Some((c, d)), "at {d}: {q:?}");
+    }
+
+    /// Queries around the region: on a lattice through the points (exact ties between
+    /// primitives), at the points, and far outside.
+    fn probe(p: &Planar, tol: f64, limit: f64) {
+        let b = p.bbox;
+        let (w, h) = (b[2] - b[0], b[3] - b[1]);
+        let s = w.max(h).max(1.0);
+        for i in -4..=24 {
+            for j in -4..=24 {
+                let q = [
+                    b[0] + w * f64::from(i) / 20.0,
+                    b[1] + h * f64::from(j) / 20.0,
+                ];
+                check_against_scan(p, q, tol, limit);
+            }
+        }
+        for &c in &p.pts {
+            check_against_scan(p, c, tol, limit);
+        }
+        for q in [[-1e3 * s, 0.0], [1e3 * s, 1e3 * s], [b[0], 50.0 * s]] {
+            check_against_scan(p, q, tol, limit);
+        }
+    }
+
+    #[test]
+    fn degenerate_regions_match_the_scan() {
+        // Collinear points (lone edges and a lone point), horizontal and vertical.
+        let line = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [10.0, 0.0]];
+        probe(&build(&line, 1.5), 1e-9, 0.5);
+        let column = [[3.0, 0.0], [3.0, 1.0], [3.0, 2.5], [3.0, 9.0]];
+        probe(&build(&column, 1.5), 1e-9, 0.5);
+        // A single point, and duplicates of it.
+        probe(&build(&[[3.0, 4.0]], 1.0), 1e-9, 2.0);
+        probe(&build(&[[3.0, 4.0], [3.0, 4.0]], 1.0), 1e-9, 2.0);
+        // A single triangle.
+        let tri = build(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], 2.0);
+        assert_eq!(tri.triangles.len(), 1);
+        probe(&tri, 1e-9, 0.3);
+        // A ring of triangles around a hole, and a square lattice (many exact ties).
+        let mut ring = Vec::new();
+        for k in 0..24 {
+            let a = std::f64::consts::TAU * f64::from(k) / 24.0;
+            ring.push([4.0 * a.cos(), 4.0 * a.sin()]);
+            ring.push([5.0 * a.cos(), 5.0 * a.sin()]);
+        }
+        let ring = build(&ring, 1.6);
+        assert!(ring.area() > 0.0 && !ring.in_triangle([0.0, 0.0]));
+        probe(&ring, 1e-9, 1.0);
+        let lattice: Vec<[f64; 2]> = (0..36)
+            .map(|k| [f64::from(k % 6), f64::from(k / 6)])
+            .collect();
+        probe(&build(&lattice, 1.0), 1e-9, 0.25);
+    }
+
+    #[test]
+    fn the_grid_size_follows_the_item_count() {
+        let pts: Vec<[f64; 2]> = (0..400)
+            .map(|k| [f64::from(k % 20), f64::from(k / 20)])
+            .collect();
+        let p = build(&pts, 1.5);
+        let items = p.triangles.len();
+        #[expect(clippy::cast_precision_loss, reason = "small counts")]
+        let (cells, wanted) = (p.index.grid.len() as f64, CELLS_PER_ITEM * items as f64);
+        assert!(
+            cells >= 0.5 * wanted && cells <= 2.0 * wanted,
+            "{cells} cells"
+        );
+        // A query's cell holds a handful of triangles, not all of them.
+        let here = p
+            .index
+            .tri_cells
+            .get(p.index.grid.cell_of([9.5, 9.5]))
+            .len();
+        assert!(here <= 24 && here * 20 < items, "{here} of {items}");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        #[test]
+        fn grid_answers_equal_the_linear_scan(
+            pts in prop::collection::vec(prop::array::uniform2(-5.0..5.0f64), 1..60),
+            max_edge in 0.3..6.0f64,
+            tol in prop::sample::select(vec![1e-9, 1e-3, 0.2]),
+            limit in 0.0..4.0f64,
+            qs in prop::collection::vec(prop::array::uniform2(-12.0..12.0f64), 32),
+        ) {
+            let p = build(&pts, max_edge);
+            for q in qs {
+                check_against_scan(&p, q, tol, limit);
+            }
+            for c in &p.pts {
+                check_against_scan(&p, *c, tol, limit);
+            }
+        }
+
+        #[test]
+        fn grid_answers_equal_the_scan_on_snapped_points(
+            cells in prop::collection::vec((0..8i32, 0..8i32), 1..40),
+            max_edge in 0.9..3.0f64,
+            qs in prop::collection::vec((-8..24i32, -8..24i32), 32),
+        ) {
+            // Points and queries on lattices: collinear runs, duplicates and exact ties.
+            let pts: Vec<[f64; 2]> =
+                cells.iter().map(|&(i, j)| [f64::from(i), f64::from(j)]).collect();
+            let p = build(&pts, max_edge);
+            for (i, j) in qs {
+                check_against_scan(&p, [f64::from(i) * 0.5, f64::from(j) * 0.5], 1e-9, 1.0);
+            }
+        }
+    }
 }

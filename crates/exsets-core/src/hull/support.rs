@@ -276,6 +276,14 @@ impl SupportRegion {
     /// When `q` or `out` has the wrong length, `out` is left alone and NaN is returned; a
     /// non-finite query gives NaN. Allocation-free for `d ≤ 2`.
     pub fn nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> f64 {
+        self.nearest_point_within(q, out, f64::INFINITY)
+    }
+
+    /// [`nearest_point_into`](Self::nearest_point_into) when the region lies within `limit`
+    /// of `q` (same point, same distance); when it lies farther, may give up early and return
+    /// +∞ with `out` unspecified. Clamping among several regions passes the best distance so
+    /// far.
+    pub(crate) fn nearest_point_within(&self, q: &[f64], out: &mut [f64], limit: f64) -> f64 {
         debug_assert_eq!(q.len(), self.dim(), "query dimension");
         debug_assert_eq!(out.len(), self.dim(), "output dimension");
         if q.len() != self.dim() || out.len() != self.dim() || !q.iter().all(|v| v.is_finite()) {
@@ -283,7 +291,9 @@ impl SupportRegion {
         }
         let d = match &self.kind {
             Kind::Planar(p) => {
-                let (n, d) = p.nearest([q[0], q[1]]);
+                let Some((n, d)) = p.nearest_within([q[0], q[1]], limit.max(self.tol)) else {
+                    return f64::INFINITY;
+                };
                 out.copy_from_slice(&n);
                 d
             }
