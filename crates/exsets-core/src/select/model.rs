@@ -13,26 +13,9 @@ use crate::sets::LearnedSets;
 #[derive(Debug, Clone)]
 struct Entry {
     region: Region,
-    /// Bounding box of the members' parameters, `[lo, hi]` per dimension: the region lies
-    /// inside it, so it rejects queries and bounds clamping distances cheaply.
-    bbox: Vec<[f64; 2]>,
     median: Vec<f64>,
     net: Rbf,
     centres: Vec<usize>,
-}
-
-impl Entry {
-    /// Squared distance from `x` to the bounding box (0 inside).
-    fn bbox_distance_sq(&self, x: &[f64]) -> f64 {
-        self.bbox
-            .iter()
-            .zip(x)
-            .map(|(&[lo, hi], &v)| {
-                let d = (lo - v).max(v - hi).max(0.0);
-                d * d
-            })
-            .sum()
-    }
 }
 
 /// Learned example sets that answer queries: each query is answered by one set only.
@@ -47,6 +30,10 @@ pub struct SetModel {
     dim: usize,
     points: usize,
     entries: Vec<Entry>,
+    /// Per set, the bounding box of its members' parameters grown by the region's tolerance,
+    /// `[lo, hi]` per dimension, all sets in one array: the region lies inside it, so it
+    /// rejects queries and bounds clamping distances without touching the region.
+    bboxes: Vec<[f64; 2]>,
     adjacency: Vec<Vec<usize>>,
 }
 
@@ -87,19 +74,21 @@ impl SetModel {
                 for b in &mut bbox {
                     *b = [b[0] - tol, b[1] + tol];
                 }
-                Ok(Entry {
+                let entry = Entry {
                     region: set.region().clone(),
-                    bbox,
                     median: set.median_param().to_vec(),
                     net: Rbf::fit(rbf, &params, &values)?,
                     centres,
-                })
+                };
+                Ok((entry, bbox))
             })
             .collect::<Result<Vec<_>, SelectError>>()?;
+        let (entries, bboxes): (Vec<Entry>, Vec<Vec<[f64; 2]>>) = entries.into_iter().unzip();
         Ok(Self {
             dim: examples.param_dim(),
             points: examples.shape_len(),
             entries,
+            bboxes: bboxes.concat(),
             adjacency: (0..learned.sets().len())
                 .map(|i| learned.adjacent(i).to_vec())
                 .collect(),
@@ -136,6 +125,20 @@ impl SetModel {
         self.adjacency.get(i).map_or(&[], Vec::as_slice)
     }
 
+    /// Squared distance from `x` to set `i`'s bounding box (0 inside).
+    fn bbox_distance_sq(&self, i: usize, x: &[f64]) -> f64 {
+        let gap2 = |[lo, hi]: [f64; 2], v: f64| {
+            let d = (lo - v).max(v - hi).max(0.0);
+            d * d
+        };
+        let bbox = &self.bboxes[i * self.dim..(i + 1) * self.dim];
+        if let (&[bx, by], &[x0, x1]) = (bbox, x) {
+            // The common 2-D case, unrolled.
+            return gap2(bx, x0) + gap2(by, x1);
+        }
+        bbox.iter().zip(x).map(|(&b, &v)| gap2(b, v)).sum()
+    }
+
     /// Picks the set for `x` among `candidates` by the paper's rule and writes the parameter
     /// to use into `param_used`. Returns the set and the clamping distance (0 when a region
     /// contains `x`). `candidates` must not be empty.
@@ -145,11 +148,18 @@ impl SetModel {
         candidates: impl Iterator<Item = usize> + Clone,
         param_used: &mut [f64],
     ) -> (usize, f64) {
+        // One pass: the containing regions (only where the box contains `x`) compete by
+        // median; meanwhile the candidate with the nearest box (lowest index on a tie) is
+        // noted to start the clamping search.
         let mut best: Option<(usize, f64)> = None;
+        let mut nearest_box: Option<(usize, f64)> = None;
         for i in candidates.clone() {
-            let e = &self.entries[i];
-            if e.bbox_distance_sq(x) == 0.0 && e.region.contains(x) {
-                let d = squared_distance(&e.median, x);
+            let b = self.bbox_distance_sq(i, x);
+            if nearest_box.is_none_or(|(n, nb)| b < nb || (b == nb && i < n)) {
+                nearest_box = Some((i, b));
+            }
+            if b == 0.0 && self.entries[i].region.contains(x) {
+                let d = squared_distance(&self.entries[i].median, x);
                 if best.is_none_or(|(_, bd)| d < bd) {
                     best = Some((i, d));
                 }
@@ -160,14 +170,9 @@ impl SetModel {
             return (i, 0.0);
         }
         // Clamp: the nearest region. Bounding boxes give lower bounds; the candidate with the
-        // nearest box goes first so that most others are pruned without a region query.
-        let Some(first) = candidates.clone().min_by(|&a, &b| {
-            let (da, db) = (
-                self.entries[a].bbox_distance_sq(x),
-                self.entries[b].bbox_distance_sq(x),
-            );
-            da.total_cmp(&db).then(a.cmp(&b))
-        }) else {
+        // nearest box goes first so that most others are pruned without a region query, and
+        // the regions queried after it give up once they are provably farther than the best.
+        let Some((first, _)) = nearest_box else {
             return (usize::MAX, f64::INFINITY);
         };
         // The output is the scratch; the winner's point is kept aside (up to 8 dimensions,
@@ -182,11 +187,12 @@ impl SetModel {
             kept[..dim].copy_from_slice(param_used);
         }
         for i in candidates {
-            let e = &self.entries[i];
-            if i == first || e.bbox_distance_sq(x) >= best.1 * best.1 {
+            if i == first || self.bbox_distance_sq(i, x) >= best.1 * best.1 {
                 continue;
             }
-            let d = e.region.nearest_point_into(x, param_used);
+            let d = self.entries[i]
+                .region
+                .nearest_point_within(x, param_used, best.1);
             if d < best.1 || (d == best.1 && i < best.0) {
                 best = (i, d);
                 if dim <= kept.len() {
