@@ -1,0 +1,180 @@
+//! Query-time selection on a paper-scale arm model (the query benchmark's): the indexed
+//! regions and the pruned search across sets give the answers of a brute-force search over
+//! every set, and a query allocates nothing once its output buffers fit.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use armsim::{GridSpec, Preset, Scene, WalkSpec};
+use exsets_core::{
+    ExampleSeq, LearnParams, LearnedSets, Seeds, SetModel, Synthesis, Synthesizer, ValidityMode,
+    learn_trajectory,
+};
+
+thread_local! {
+    /// Allocations made by this thread (tests run on several threads at once).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// The system allocator, counting each thread's allocations.
+struct Counting;
+
+#[expect(
+    unsafe_code,
+    reason = "counting allocations needs a GlobalAlloc, an unsafe trait; it only forwards"
+)]
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        // SAFETY: forwarded unchanged; the caller upholds `alloc`'s contract.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System` through this allocator, with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        // SAFETY: as `dealloc`, and the caller upholds `realloc`'s contract.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+/// The query benchmark's model: a 400-sample walk of the paper scene, about 27 sets.
+fn model(scene: &Scene, validity: ValidityMode) -> (ExampleSeq, LearnedSets, SetModel) {
+    let examples = scene
+        .random_walk(&WalkSpec {
+            samples: 400,
+            ..WalkSpec::default()
+        })
+        .expect("walk")
+        .seq;
+    let params = LearnParams::new(2.0)
+        .with_seeds(Seeds::Every(8))
+        .with_validity(validity);
+    let learned = learn_trajectory(&examples, params).expect("learn");
+    let model = SetModel::new(&examples, &learned).expect("model");
+    (examples, learned, model)
+}
+
+/// The benchmark's 32 × 32 grid of valid parameters, plus a deterministic scatter over a
+/// box twice the grid's size (far outside every region).
+fn queries(scene: &Scene) -> Vec<Vec<f64>> {
+    let mut qs: Vec<Vec<f64>> = scene
+        .grid(&GridSpec {
+            columns: 32,
+            rows: 32,
+            ..GridSpec::default()
+        })
+        .expect("grid")
+        .seq
+        .examples()
+        .iter()
+        .map(|e| e.param.clone())
+        .collect();
+    let (lo, hi) = qs.iter().fold(
+        ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+        |(lo, hi), q| {
+            (
+                [lo[0].min(q[0]), lo[1].min(q[1])],
+                [hi[0].max(q[0]), hi[1].max(q[1])],
+            )
+        },
+    );
+    let mut s = 7u64;
+    let mut unit = move || {
+        s = s
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 0.5
+    };
+    for _ in 0..400 {
+        qs.push(vec![
+            lo[0] + unit() * (hi[0] - lo[0]),
+            lo[1] + unit() * (hi[1] - lo[1]),
+        ]);
+    }
+    qs
+}
+
+/// The paper's rule by brute force: among the regions that contain `q`, the closest median
+/// (lowest index on a tie); else the nearest point of any region (lowest index on a tie).
+fn brute_force(learned: &LearnedSets, model: &SetModel, q: &[f64]) -> (usize, Vec<f64>, f64) {
+    let median_d2 = |i: usize| -> f64 {
+        let m = learned.sets()[i].median_param();
+        m.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum()
+    };
+    let mut inside: Option<(usize, f64)> = None;
+    for i in 0..model.set_count() {
+        if model.region(i).contains(q) && inside.is_none_or(|(_, d)| median_d2(i) < d) {
+            inside = Some((i, median_d2(i)));
+        }
+    }
+    if let Some((i, _)) = inside {
+        return (i, q.to_vec(), 0.0);
+    }
+    let mut best: Option<(usize, Vec<f64>, f64)> = None;
+    for i in 0..model.set_count() {
+        let (p, d) = model.region(i).try_nearest_point(q).expect("query");
+        if best.as_ref().is_none_or(|b| d < b.2) {
+            best = Some((i, p, d));
+        }
+    }
+    best.expect("a model has sets")
+}
+
+#[test]
+fn selection_equals_the_brute_force_search_over_every_set() {
+    let scene = Preset::Paper.scene();
+    let qs = queries(&scene);
+    for validity in [
+        ValidityMode::Support { max_edge: 12.0 },
+        ValidityMode::ConvexHull,
+    ] {
+        let (_, learned, model) = model(&scene, validity);
+        assert!(model.set_count() > 10, "{} sets", model.set_count());
+        let mut clamped = 0;
+        for q in &qs {
+            let s = model.synthesize(q).expect("query");
+            let (set, param, distance) = brute_force(&learned, &model, q);
+            assert_eq!(s.set, Some(set), "{validity:?} {q:?}");
+            assert_eq!(s.param_used, param, "{validity:?} {q:?}");
+            assert_eq!(s.clamp_distance, distance, "{validity:?} {q:?}");
+            clamped += usize::from(s.clamped);
+        }
+        // Most queries lie outside every region: the clamping search is what is tested.
+        assert!(clamped * 2 > qs.len(), "{clamped} of {} clamped", qs.len());
+    }
+}
+
+#[test]
+fn a_steady_state_query_allocates_nothing() {
+    let scene = Preset::Paper.scene();
+    let qs = queries(&scene);
+    for validity in [
+        ValidityMode::Support { max_edge: 12.0 },
+        ValidityMode::ConvexHull,
+    ] {
+        let (_, _, model) = model(&scene, validity);
+        // The counter counts: the allocating convenience call allocates its output.
+        let before = allocations();
+        let _ = model.synthesize(&qs[0]).expect("query");
+        assert!(allocations() > before);
+        let mut out = Synthesis::with_sizes(model.shape_len(), model.param_dim());
+        model.synthesize_into(&qs[0], &mut out).expect("query");
+        let before = allocations();
+        for q in &qs {
+            model.synthesize_into(q, &mut out).expect("query");
+        }
+        assert_eq!(allocations() - before, 0, "{validity:?}");
+    }
+}
