@@ -15,6 +15,9 @@
 /// search walks and the items it measures few.
 pub(crate) const CELLS_PER_ITEM: f64 = 0.25;
 
+/// Up to this many items, one cell: a scan of so few beats walking cells.
+pub(crate) const SINGLE_CELL_ITEMS: usize = 16;
+
 /// Relative safety margin on distance lower bounds (rounding error is ~1e-16).
 const MARGIN_REL: f64 = 1e-9;
 
@@ -57,7 +60,11 @@ impl Grid {
             clippy::cast_precision_loss,
             reason = "a cell count; precision is irrelevant"
         )]
-        let target = (CELLS_PER_ITEM * items as f64).max(1.0);
+        let target = if items <= SINGLE_CELL_ITEMS {
+            1.0
+        } else {
+            CELLS_PER_ITEM * items as f64
+        };
         let (cols, rows) = if w > 0.0 && h > 0.0 {
             let s = (w * h / target).sqrt();
             (cells_along(w / s, target), cells_along(h / s, target))

@@ -298,26 +298,23 @@ impl Planar {
     }
 
     /// The nearest primitive to `q` among those within squared distance `limit2` (ties: the
-    /// lowest index) and its squared distance, or `None` when none is within `limit2`. With
-    /// `first`, returns the first primitive found within `limit2` instead.
+    /// lowest index) and its squared distance, or `None` when none is within `limit2` at a
+    /// finite distance. With `first`, returns the first primitive found within `limit2`.
     fn nearest_prim(&self, q: [f64; 2], limit2: f64, first: bool) -> Option<(usize, f64)> {
-        let mut best: Option<(usize, f64)> = None;
+        // Starting from (0, +∞), only a finite distance is ever taken, as in a linear scan.
+        let (mut best_k, mut best_d2) = (0, f64::INFINITY);
         let ix = &*self.index;
         ix.grid.search(q, &ix.prim_cells, limit2, |k| {
             let d2 = ix.segments[k].dist2(q);
-            let better = match best {
-                None => d2 <= limit2,
-                Some((bk, bd2)) => d2 < bd2 || (d2 == bd2 && k < bk),
-            };
-            if better {
-                best = Some((k, d2));
+            if d2 <= limit2 && (d2 < best_d2 || (d2 == best_d2 && k < best_k)) {
+                (best_k, best_d2) = (k, d2);
                 if first {
                     return None;
                 }
             }
-            Some(best.map_or(limit2, |(_, d2)| d2))
+            Some(best_d2.min(limit2))
         });
-        best
+        (best_d2 < f64::INFINITY).then_some((best_k, best_d2))
     }
 
     /// Whether `q` is within `tol` of the region. A NaN query is not contained.
@@ -337,9 +334,15 @@ impl Planar {
         }
         // `sqrt(d2) ≤ limit` for every `d2 ≤ limit2`, with room for rounding.
         let limit2 = limit * limit * (1.0 + 1e-12);
-        let (k, d2) = self.nearest_prim(q, limit2, false)?;
-        let d = d2.sqrt();
-        (d <= limit).then(|| (self.prim_nearest(k, q), d))
+        match self.nearest_prim(q, limit2, false) {
+            Some((k, d2)) => {
+                let d = d2.sqrt();
+                (d <= limit).then(|| (self.prim_nearest(k, q), d))
+            }
+            // Every distance overflowed (an absurdly far query): `q` itself at +∞, as the scan.
+            None if limit == f64::INFINITY => Some((q, f64::INFINITY)),
+            None => None,
+        }
     }
 }
 
@@ -453,7 +456,13 @@ mod tests {
         for &c in &p.pts {
             check_against_scan(p, c, tol, limit);
         }
-        for q in [[-1e3 * s, 0.0], [1e3 * s, 1e3 * s], [b[0], 50.0 * s]] {
+        for q in [
+            [-1e3 * s, 0.0],
+            [1e3 * s, 1e3 * s],
+            [b[0], 50.0 * s],
+            [1e300, 1e300],
+            [-1e300, b[1]],
+        ] {
             check_against_scan(p, q, tol, limit);
         }
     }
