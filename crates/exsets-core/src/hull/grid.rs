@@ -16,7 +16,7 @@
 pub(crate) const CELLS_PER_ITEM: f64 = 0.25;
 
 /// Up to this many items, one cell: a scan of so few beats walking cells.
-pub(crate) const SINGLE_CELL_ITEMS: usize = 16;
+const SINGLE_CELL_ITEMS: usize = 16;
 
 /// Relative safety margin on distance lower bounds (rounding error is ~1e-16).
 const MARGIN_REL: f64 = 1e-9;
@@ -56,10 +56,6 @@ impl Grid {
     pub(crate) fn new(bbox: [f64; 4], items: usize) -> Self {
         let lo = [bbox[0], bbox[1]];
         let (w, h) = ((bbox[2] - bbox[0]).max(0.0), (bbox[3] - bbox[1]).max(0.0));
-        #[expect(
-            clippy::cast_precision_loss,
-            reason = "a cell count; precision is irrelevant"
-        )]
         let target = if items <= SINGLE_CELL_ITEMS {
             1.0
         } else {
@@ -75,10 +71,6 @@ impl Grid {
         } else {
             (1, 1)
         };
-        #[expect(
-            clippy::cast_precision_loss,
-            reason = "cell counts are small (bounded by the item count)"
-        )]
         let axis = |lo: f64, extent: f64, n: usize| {
             let side = extent / n as f64;
             let bounds = (0..=n).map(|i| lo + i as f64 * side).collect::<Vec<_>>();
@@ -98,6 +90,11 @@ impl Grid {
         }
     }
 
+    /// Whether the grid is one cell (few items): a search would only add overhead to a scan.
+    pub(crate) fn is_single_cell(&self) -> bool {
+        self.cols * self.rows == 1
+    }
+
     /// Number of cells.
     #[cfg(test)]
     pub(crate) fn len(&self) -> usize {
@@ -108,11 +105,7 @@ impl Grid {
     #[inline]
     fn coord(&self, axis: usize, v: f64) -> usize {
         let n = if axis == 0 { self.cols } else { self.rows };
-        #[expect(
-            clippy::cast_possible_truncation,
-            clippy::cast_sign_loss,
-            reason = "saturating float-to-int cast: negative and NaN give 0, then clamped"
-        )]
+        // The cast saturates: below the grid and NaN give 0, beyond it usize::MAX.
         let i = ((v - self.lo[axis]) * self.scale[axis]) as usize;
         i.min(n - 1)
     }
@@ -247,11 +240,5 @@ impl Grid {
 
 /// Cells along one axis for a wished-for count `want`: at least 1, at most `cap`.
 fn cells_along(want: f64, cap: f64) -> usize {
-    #[expect(
-        clippy::cast_possible_truncation,
-        clippy::cast_sign_loss,
-        reason = "clamped to [1, cap] first; cap is a small cell count"
-    )]
-    let n = want.ceil().clamp(1.0, cap.max(1.0)) as usize;
-    n
+    want.ceil().clamp(1.0, cap.max(1.0)) as usize
 }

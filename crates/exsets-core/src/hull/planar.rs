@@ -304,16 +304,29 @@ impl Planar {
         // Starting from (0, +∞), only a finite distance is ever taken, as in a linear scan.
         let (mut best_k, mut best_d2) = (0, f64::INFINITY);
         let ix = &*self.index;
-        ix.grid.search(q, &ix.prim_cells, limit2, |k| {
-            let d2 = ix.segments[k].dist2(q);
-            if d2 <= limit2 && (d2 < best_d2 || (d2 == best_d2 && k < best_k)) {
-                (best_k, best_d2) = (k, d2);
-                if first {
-                    return None;
+        if ix.grid.is_single_cell() {
+            // Nothing to prune: a plain scan, in index order.
+            for (k, segment) in ix.segments.iter().enumerate() {
+                let d2 = segment.dist2(q);
+                if d2 <= limit2 && d2 < best_d2 {
+                    (best_k, best_d2) = (k, d2);
+                    if first {
+                        break;
+                    }
                 }
             }
-            Some(best_d2.min(limit2))
-        });
+        } else {
+            ix.grid.search(q, &ix.prim_cells, limit2, |k| {
+                let d2 = ix.segments[k].dist2(q);
+                if d2 <= limit2 && (d2 < best_d2 || (d2 == best_d2 && k < best_k)) {
+                    (best_k, best_d2) = (k, d2);
+                    if first {
+                        return None;
+                    }
+                }
+                Some(best_d2.min(limit2))
+            });
+        }
         (best_d2 < f64::INFINITY).then_some((best_k, best_d2))
     }
 
@@ -332,7 +345,7 @@ impl Planar {
         if self.in_triangle(q) {
             return Some((q, 0.0));
         }
-        // `sqrt(d2) ≤ limit` for every `d2 ≤ limit2`, with room for rounding.
+        // Every `d2` with `sqrt(d2) ≤ limit` is `≤ limit2` (room for rounding).
         let limit2 = limit * limit * (1.0 + 1e-12);
         match self.nearest_prim(q, limit2, false) {
             Some((k, d2)) => {
@@ -504,7 +517,6 @@ mod tests {
             .collect();
         let p = build(&pts, 1.5);
         let items = p.triangles.len();
-        #[expect(clippy::cast_precision_loss, reason = "small counts")]
         let (cells, wanted) = (p.index.grid.len() as f64, CELLS_PER_ITEM * items as f64);
         assert!(
             cells >= 0.5 * wanted && cells <= 2.0 * wanted,

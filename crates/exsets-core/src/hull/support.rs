@@ -463,6 +463,13 @@ mod tests {
         let back: SupportRegion = serde_json::from_str(&json).unwrap();
         assert_eq!(back.triangles(), s.triangles());
         assert_eq!(back.max_edge(), 0.75);
+        // The query index is not serialized: the file is the same, and the rebuilt index
+        // gives the same answers.
+        assert_eq!(serde_json::to_string(&back).unwrap(), json);
+        for q in [[2.5, 2.0], [1.2, 0.25], [-3.0, 7.0], [3.75, 3.1]] {
+            assert_eq!(back.contains(&q), s.contains(&q));
+            assert_eq!(back.try_nearest_point(&q), s.try_nearest_point(&q));
+        }
         let bad = r#"{"points":[[0.0,1.0]],"max_edge":-1.0,"tolerance":{"Relative":1e-9}}"#;
         assert!(serde_json::from_str::<SupportRegion>(bad).is_err());
     }
