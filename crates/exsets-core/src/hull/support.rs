@@ -24,8 +24,12 @@ use super::{Hull, HullError, Tolerance};
 /// [`tolerance`](Self::tolerance) is contained, and [`nearest_point_into`](Self::nearest_point_into)
 /// returns it itself with distance 0.
 ///
+/// In 2-D, containment and nearest point go through a uniform grid built with the region, so a
+/// query looks at a few nearby triangles and edges, not all of them; the answers are those of
+/// a scan over all of them.
+///
 /// Serialized as its input points, `max_edge` and [`Tolerance`]; deserializing rebuilds (and so
-/// validates) the region.
+/// validates) the region and its grid.
 ///
 /// # Example
 /// ```
