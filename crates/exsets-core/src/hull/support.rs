@@ -24,8 +24,12 @@ use super::{Hull, HullError, Tolerance};
 /// [`tolerance`](Self::tolerance) is contained, and [`nearest_point_into`](Self::nearest_point_into)
 /// returns it itself with distance 0.
 ///
+/// In 2-D, containment and nearest point go through a uniform grid built with the region, so a
+/// query looks at a few nearby triangles and edges, not all of them; the answers are those of
+/// a scan over all of them.
+///
 /// Serialized as its input points, `max_edge` and [`Tolerance`]; deserializing rebuilds (and so
-/// validates) the region.
+/// validates) the region and its grid.
 ///
 /// # Example
 /// ```
@@ -276,6 +280,14 @@ impl SupportRegion {
     /// When `q` or `out` has the wrong length, `out` is left alone and NaN is returned; a
     /// non-finite query gives NaN. Allocation-free for `d ≤ 2`.
     pub fn nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> f64 {
+        self.nearest_point_within(q, out, f64::INFINITY)
+    }
+
+    /// [`nearest_point_into`](Self::nearest_point_into) when the region lies within `limit`
+    /// of `q` (same point, same distance); when it lies farther, may give up early and return
+    /// +∞ with `out` unspecified. Clamping among several regions passes the best distance so
+    /// far.
+    pub(crate) fn nearest_point_within(&self, q: &[f64], out: &mut [f64], limit: f64) -> f64 {
         debug_assert_eq!(q.len(), self.dim(), "query dimension");
         debug_assert_eq!(out.len(), self.dim(), "output dimension");
         if q.len() != self.dim() || out.len() != self.dim() || !q.iter().all(|v| v.is_finite()) {
@@ -283,7 +295,9 @@ impl SupportRegion {
         }
         let d = match &self.kind {
             Kind::Planar(p) => {
-                let (n, d) = p.nearest([q[0], q[1]]);
+                let Some((n, d)) = p.nearest_within([q[0], q[1]], limit.max(self.tol)) else {
+                    return f64::INFINITY;
+                };
                 out.copy_from_slice(&n);
                 d
             }
@@ -453,6 +467,13 @@ mod tests {
         let back: SupportRegion = serde_json::from_str(&json).unwrap();
         assert_eq!(back.triangles(), s.triangles());
         assert_eq!(back.max_edge(), 0.75);
+        // The query index is not serialized: the file is the same, and the rebuilt index
+        // gives the same answers.
+        assert_eq!(serde_json::to_string(&back).unwrap(), json);
+        for q in [[2.5, 2.0], [1.2, 0.25], [-3.0, 7.0], [3.75, 3.1]] {
+            assert_eq!(back.contains(&q), s.contains(&q));
+            assert_eq!(back.try_nearest_point(&q), s.try_nearest_point(&q));
+        }
         let bad = r#"{"points":[[0.0,1.0]],"max_edge":-1.0,"tolerance":{"Relative":1e-9}}"#;
         assert!(serde_json::from_str::<SupportRegion>(bad).is_err());
     }
