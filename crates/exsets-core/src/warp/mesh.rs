@@ -10,7 +10,9 @@ use super::frame::CanonicalFrame;
 use super::polygon::{
     check_simple, contains, distance_to_boundary, mean_value_coordinates, signed_area2,
 };
-use super::raster::check_points;
+use super::raster::{Edges, Warper, check_points};
+use super::sample::Sampler;
+use super::texture::BLEED_PX;
 
 /// Most interior vertices a mesh may have; a finer spacing is rejected.
 const MAX_INTERIOR: usize = 200_000;
@@ -64,8 +66,9 @@ pub struct CanonicalMesh {
     triangles: Vec<[u32; 3]>,
     boundary: Vec<[u32; 2]>,
     frame: CanonicalFrame,
-    /// Per frame row, the texel range `[x0, x1)` a texture of this mesh can make non-zero.
-    spans: Vec<(u32, u32)>,
+    /// The texels a texture of this mesh can make non-zero, as row-major index ranges
+    /// `[start, end)` in increasing order.
+    texel_runs: Vec<(usize, usize)>,
     id: u64,
 }
 
@@ -206,14 +209,14 @@ impl CanonicalMesh {
             triangles,
             boundary,
             frame,
-            spans: Vec::new(),
+            texel_runs: Vec::new(),
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
         };
         let mut vertices = Vec::new();
         mesh.vertices_for(canonical_contour, &mut vertices)?;
         mesh.frame_vertices = vertices.iter().map(|&v| v - frame.origin_px).collect();
         mesh.canonical_vertices = vertices;
-        mesh.spans = texture_spans(&mesh.frame_vertices[..n], frame);
+        mesh.texel_runs = texel_runs(&mesh);
         Ok(mesh)
     }
 
@@ -304,8 +307,8 @@ impl CanonicalMesh {
         self.frame
     }
 
-    pub(crate) fn spans(&self) -> &[(u32, u32)] {
-        &self.spans
+    pub(crate) fn texel_runs(&self) -> &[(usize, usize)] {
+        &self.texel_runs
     }
 
     pub(crate) fn id(&self) -> u64 {
@@ -359,50 +362,74 @@ fn interior_points(
     Ok(out)
 }
 
-/// Per frame row, a texel range that holds every texel a texture built on this contour can
-/// make non-zero: texels whose square meets the polygon, dilated by 3 px (2 px of bleed plus
-/// slack).
-fn texture_spans(contour_frame: &[DVec2], frame: CanonicalFrame) -> Vec<(u32, u32)> {
-    let (w, h) = (frame.width as i64, frame.height as i64);
-    let mut rows = vec![(i64::MAX, i64::MIN); h as usize];
-    let n = contour_frame.len();
-    for i in 0..n {
-        let (a, b) = (contour_frame[i], contour_frame[(i + 1) % n]);
-        let r0 = a.y.min(b.y).floor() as i64;
-        let r1 = a.y.max(b.y).floor() as i64;
-        for r in r0.max(0)..=r1.min(h - 1) {
-            let (y0, y1) = (r as f64, r as f64 + 1.0);
-            let (lo, hi) = if a.y == b.y {
-                (a.x.min(b.x), a.x.max(b.x))
-            } else {
-                let ya = a.y.min(b.y).max(y0);
-                let yb = a.y.max(b.y).min(y1);
-                let xa = a.x + (ya - a.y) * (b.x - a.x) / (b.y - a.y);
-                let xb = a.x + (yb - a.y) * (b.x - a.x) / (b.y - a.y);
-                (xa.min(xb), xa.max(xb))
-            };
-            let row = &mut rows[r as usize];
-            row.0 = row.0.min(lo.floor() as i64);
-            row.1 = row.1.max(hi.floor() as i64);
+/// Reads as transparent everywhere: for rasterising coverage alone.
+struct Transparent {
+    size: (usize, usize),
+}
+
+impl Sampler for Transparent {
+    fn size(&self) -> (usize, usize) {
+        self.size
+    }
+
+    fn texel(&self, _: usize) -> glam::Vec4 {
+        glam::Vec4::ZERO
+    }
+
+    fn quad(&self, _: usize) -> [glam::Vec4; 4] {
+        [glam::Vec4::ZERO; 4]
+    }
+}
+
+/// The texels a texture built on `mesh` can make non-zero: those within [`BLEED_PX`]
+/// (Chebyshev distance, as the bleed spreads over 8-neighbours) of a texel the canonical
+/// silhouette covers, with coverage computed by the same rasteriser as the textures'.
+fn texel_runs(mesh: &CanonicalMesh) -> Vec<(usize, usize)> {
+    let (w, h) = (mesh.frame.width as usize, mesh.frame.height as usize);
+    let mut coverage = vec![0u8; w * h];
+    let mut colour = vec![[0u8; 4]; w * h];
+    Warper::new().rasterize(
+        &Transparent { size: (w, h) },
+        &mesh.frame_vertices,
+        &mesh.frame_vertices,
+        &mesh.triangles,
+        &mesh.boundary,
+        &mut colour,
+        (w, h),
+        Edges::Separate(&mut coverage),
+    );
+    let mut runs = Vec::new();
+    let mut near = vec![false; w];
+    for r in 0..h {
+        // Columns with a covered texel within BLEED_PX rows.
+        near.fill(false);
+        for rr in r.saturating_sub(BLEED_PX)..(r + BLEED_PX + 1).min(h) {
+            for (n, &c) in near.iter_mut().zip(&coverage[rr * w..(rr + 1) * w]) {
+                *n |= c > 0;
+            }
+        }
+        // Runs of those, widened by BLEED_PX columns and merged.
+        let mut x = 0;
+        while x < w {
+            if !near[x] {
+                x += 1;
+                continue;
+            }
+            let start = x;
+            while x < w && near[x] {
+                x += 1;
+            }
+            let (a, b) = (
+                r * w + start.saturating_sub(BLEED_PX),
+                r * w + (x + BLEED_PX).min(w),
+            );
+            match runs.last_mut() {
+                Some((_, end)) if *end >= a => *end = b,
+                _ => runs.push((a, b)),
+            }
         }
     }
-    const DILATE: i64 = 3;
-    (0..h)
-        .map(|r| {
-            let (mut lo, mut hi) = (i64::MAX, i64::MIN);
-            for rr in (r - DILATE).max(0)..=(r + DILATE).min(h - 1) {
-                lo = lo.min(rows[rr as usize].0);
-                hi = hi.max(rows[rr as usize].1);
-            }
-            if lo > hi {
-                (0, 0)
-            } else {
-                let x0 = (lo - DILATE).max(0);
-                let x1 = (hi + DILATE + 1).min(w);
-                (x0 as u32, x1 as u32)
-            }
-        })
-        .collect()
+    runs
 }
 
 #[cfg(test)]
@@ -496,6 +523,32 @@ mod tests {
             }
             assert!((total_area(&mesh) - 97.0 * 0.9 * 30.0).abs() < 1e-6);
         }
+    }
+
+    /// The blend covers exactly the texels a texture can make non-zero: for an opaque image
+    /// (whose covered and bled texels are all non-zero) the non-zero texels are the runs.
+    #[test]
+    fn texel_runs_are_the_nonzero_texels_of_a_texture() {
+        let mut contour = l_shape();
+        contour.iter_mut().for_each(|p| *p += DVec2::new(0.3, 0.55));
+        let mesh = CanonicalMesh::new(
+            &contour,
+            MeshOptions::default().with_interior_spacing_px(7.0),
+        )
+        .unwrap();
+        let white = crate::PremulImage::from_pixels(90, 90, vec![[255; 4]; 90 * 90]).unwrap();
+        let texture =
+            crate::CanonicalTexture::new(&mesh, &white, mesh.canonical_vertices()).unwrap();
+        let mut in_runs = vec![false; texture.image().pixels().len()];
+        for &(a, b) in mesh.texel_runs() {
+            assert!(a < b);
+            in_runs[a..b].fill(true);
+        }
+        for (i, (p, &inside)) in texture.image().pixels().iter().zip(&in_runs).enumerate() {
+            assert_eq!(p[3] > 0, inside, "texel {i}: {p:?}");
+        }
+        // Sorted and disjoint.
+        assert!(mesh.texel_runs().windows(2).all(|w| w[0].1 < w[1].0));
     }
 
     #[test]

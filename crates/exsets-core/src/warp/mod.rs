@@ -19,9 +19,11 @@ mod mesh;
 mod polygon;
 mod premul;
 mod raster;
+mod sample;
 mod stats;
 mod synth;
 mod texture;
+mod triangle;
 
 pub use error::WarpError;
 pub use frame::CanonicalFrame;

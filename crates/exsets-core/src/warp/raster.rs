@@ -3,91 +3,14 @@
 //! See [`Warper`] for the conventions.
 
 use glam::{DVec2, Vec4};
+use pulp::{Arch, Simd, WithSimd};
 
+use super::sample::{Sampler, sample_span, store, to_fixed};
+use super::triangle::{EdgeWalk, SUB, SUB_OFFSETS, Setup, setup, snap};
 use super::{PremulImage, WarpError, WarpStats};
 
-/// Fixed-point subpixel resolution: coordinates are multiples of 1/256 px.
-const SUB: i64 = 256;
 /// Largest accepted coordinate magnitude in pixels; keeps all edge functions inside `i64`.
 pub(crate) const COORD_LIMIT_PX: f64 = 1.0e6;
-/// Subsample offsets inside a pixel, in 1/256 px (a 4 × 4 grid at (k + 0.5) / 4).
-const SUB_OFFSETS: [i64; 4] = [32, 96, 160, 224];
-
-/// A source of premultiplied colour in 0–255 units, sampled at continuous pixel coordinates.
-pub(crate) trait Sampler {
-    /// The bilinear sample at `(u, v)` (pixel centres at half-integers).
-    fn sample(&self, u: f32, v: f32) -> Vec4;
-}
-
-/// Bilinear interpolation over a row-major grid, transparent outside.
-#[inline(always)]
-pub(crate) fn bilinear<F: Fn(usize) -> Vec4>(
-    width: usize,
-    height: usize,
-    u: f32,
-    v: f32,
-    texel: F,
-) -> Vec4 {
-    let fx = u - 0.5;
-    let fy = v - 0.5;
-    // floor without a libm call (no SSE4.1 rounding at the x86-64 baseline); `as` saturates,
-    // and coordinates beyond ±2^31 are out of every image anyway.
-    let (xt, yt) = (fx as i32, fy as i32);
-    let xi = i64::from(xt - i32::from(fx < xt as f32));
-    let yi = i64::from(yt - i32::from(fy < yt as f32));
-    let tx = fx - xi as f32;
-    let ty = fy - yi as f32;
-    let (w, h) = (width as i64, height as i64);
-    if xi >= 0 && yi >= 0 && xi + 1 < w && yi + 1 < h {
-        let i = yi as usize * width + xi as usize;
-        let top = texel(i).lerp(texel(i + 1), tx);
-        let bottom = texel(i + width).lerp(texel(i + width + 1), tx);
-        return top.lerp(bottom, ty);
-    }
-    let at = |x: i64, y: i64| {
-        if x >= 0 && y >= 0 && x < w && y < h {
-            texel(y as usize * width + x as usize)
-        } else {
-            Vec4::ZERO
-        }
-    };
-    let top = at(xi, yi).lerp(at(xi + 1, yi), tx);
-    let bottom = at(xi, yi + 1).lerp(at(xi + 1, yi + 1), tx);
-    top.lerp(bottom, ty)
-}
-
-#[inline(always)]
-pub(crate) fn texel_u8(p: [u8; 4]) -> Vec4 {
-    Vec4::new(
-        f32::from(p[0]),
-        f32::from(p[1]),
-        f32::from(p[2]),
-        f32::from(p[3]),
-    )
-}
-
-impl Sampler for PremulImage {
-    #[inline(always)]
-    fn sample(&self, u: f32, v: f32) -> Vec4 {
-        let px = self.pixels();
-        bilinear(self.width() as usize, self.height() as usize, u, v, |i| {
-            texel_u8(px[i])
-        })
-    }
-}
-
-/// Clamps to the valid premultiplied range (`0 ≤ a ≤ 255`, `0 ≤ c ≤ a`) and rounds.
-#[inline(always)]
-pub(crate) fn store(v: Vec4) -> [u8; 4] {
-    let a = v.w.clamp(0.0, 255.0);
-    let c = v.clamp(Vec4::ZERO, Vec4::splat(a));
-    [
-        (c.x + 0.5) as u8,
-        (c.y + 0.5) as u8,
-        (c.z + 0.5) as u8,
-        (a + 0.5) as u8,
-    ]
-}
 
 /// What to do with the silhouette coverage of boundary pixels.
 pub(crate) enum Edges<'a> {
@@ -105,8 +28,8 @@ struct Slot {
     centre: Option<Vec4>,
 }
 
-/// A piecewise-affine triangle warp, with reusable scratch: after the first call at a given
-/// output size, warping allocates nothing.
+/// A piecewise-affine triangle warp, with reusable scratch: once warm, warping allocates
+/// nothing (see [`Self::warp_into`]).
 ///
 /// Conventions:
 /// * Pixel `(x, y)` covers `[x, x + 1) × [y, y + 1)`; its centre is `(x + 0.5, y + 0.5)`.
@@ -137,96 +60,10 @@ pub struct Warper {
     edges_scratch_rows: Vec<i64>,
     edges: Vec<(u32, u32)>,
     boundary: Vec<[u32; 2]>,
+    /// The drawn triangles of the current call, set up.
+    setups: Vec<Setup>,
     #[cfg(test)]
     pub(crate) hits: Vec<u16>,
-}
-
-/// One destination triangle, set up for rasterisation.
-struct Setup {
-    /// Snapped destination vertices (1/256 px), counter-clockwise in the y-down frame's math sense
-    /// such that inside points have all three edge functions positive.
-    p: [(i64, i64); 3],
-    /// Per edge `(dx, dy, tie)`.
-    e: [(i64, i64, i64); 3],
-    /// dst → src affine map: `u = m[0] x + m[1] y + m[2]`, `v = m[3] x + m[4] y + m[5]`.
-    m: [f64; 6],
-}
-
-impl Setup {
-    #[inline(always)]
-    fn inside(&self, x: i64, y: i64) -> bool {
-        self.e
-            .iter()
-            .zip(&self.p)
-            .all(|(&(dx, dy, tie), &(ax, ay))| dx * (y - ay) - dy * (x - ax) + tie > 0)
-    }
-
-    /// The inclusive range of pixel columns whose centre at fixed-point row `yc` is inside.
-    fn centre_span(&self, yc: i64) -> (i64, i64) {
-        let (mut lo, mut hi) = (i64::MIN, i64::MAX);
-        for (&(dx, dy, tie), &(ax, ay)) in self.e.iter().zip(&self.p) {
-            // E(X) = -dy * X + (dx * (yc - ay) + dy * ax) + tie > 0 with X = SUB * x + SUB / 2.
-            let k = -dy * SUB;
-            let m = -dy * (SUB / 2) + dx * (yc - ay) + dy * ax + tie;
-            match k.cmp(&0) {
-                std::cmp::Ordering::Greater => lo = lo.max((-m).div_euclid(k) + 1),
-                std::cmp::Ordering::Less => {
-                    let kk = -k;
-                    // x < m / kk  ⇔  x ≤ ceil(m / kk) - 1
-                    hi = hi.min(-((-m).div_euclid(kk)) - 1);
-                }
-                std::cmp::Ordering::Equal => {
-                    if m <= 0 {
-                        return (1, 0);
-                    }
-                }
-            }
-        }
-        (lo, hi)
-    }
-
-    /// The inclusive range of pixel columns whose square meets the triangle in the pixel row
-    /// band `[y0, y0 + SUB]` (fixed point). Conservative by construction of the float clipping.
-    fn band_span(&self, y0: i64) -> (i64, i64) {
-        let (yb0, yb1) = (y0 as f64, (y0 + SUB) as f64);
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for k in 0..3 {
-            let (ax, ay) = self.p[k];
-            let (bx, by) = self.p[(k + 1) % 3];
-            let (ax, ay, bx, by) = (ax as f64, ay as f64, bx as f64, by as f64);
-            let (ylo, yhi) = (ay.min(by), ay.max(by));
-            if yhi < yb0 || ylo > yb1 {
-                continue;
-            }
-            if ay == by {
-                lo = lo.min(ax.min(bx));
-                hi = hi.max(ax.max(bx));
-                continue;
-            }
-            for yc in [ylo.max(yb0), yhi.min(yb1)] {
-                let x = ax + (yc - ay) * (bx - ax) / (by - ay);
-                lo = lo.min(x);
-                hi = hi.max(x);
-            }
-        }
-        if lo > hi {
-            return (1, 0);
-        }
-        // Conservative floor of lo / SUB: the truncated value, minus one (one extra column is
-        // harmless, the subsample tests are exact); hi's column likewise plus one.
-        let (lo, hi) = (lo as i64, hi as i64);
-        (
-            lo.div_euclid(SUB) - i64::from(lo % SUB == 0),
-            hi.div_euclid(SUB),
-        )
-    }
-}
-
-fn snap(p: DVec2) -> (i64, i64) {
-    (
-        (p.x * SUB as f64).round() as i64,
-        (p.y * SUB as f64).round() as i64,
-    )
 }
 
 /// Checks a vertex list: length, finiteness and range.
@@ -328,7 +165,9 @@ impl Warper {
     /// (pixel centres at `(x + 0.5, y + 0.5)`, exact shared edges, 4 × 4 supersampled
     /// silhouette); folded and degenerate triangles are counted in the returned [`WarpStats`].
     ///
-    /// Allocation-free once the scratch has grown to `out`'s size and the triangle count.
+    /// Allocation-free once warm: after a call at the same output size with as many triangles,
+    /// nothing is allocated unless the destination silhouette is longer (in `|Δx| + |Δy|`
+    /// over its edges) than in every call before, which grows the boundary scratch.
     ///
     /// # Errors
     /// [`WarpError::PointCount`] when the vertex lists differ in length,
@@ -365,11 +204,43 @@ impl Warper {
 
     /// The rasteriser. Inputs are validated by the caller; `out` must already hold the
     /// background (pixels outside the mesh are not touched).
+    ///
+    /// Compiled for the widest instruction set `pulp` finds at run time (the per-pixel
+    /// conversions vectorise); the arithmetic is the same on every instruction set.
     #[expect(
         clippy::too_many_arguments,
         reason = "internal entry point shared by three callers"
     )]
     pub(crate) fn rasterize<S: Sampler>(
+        &mut self,
+        sampler: &S,
+        src: &[DVec2],
+        dst: &[DVec2],
+        triangles: &[[u32; 3]],
+        boundary: &[[u32; 2]],
+        out: &mut [[u8; 4]],
+        size: (usize, usize),
+        edges: Edges<'_>,
+    ) -> WarpStats {
+        Arch::new().dispatch(Rasterize {
+            warper: self,
+            sampler,
+            src,
+            dst,
+            triangles,
+            boundary,
+            out,
+            size,
+            edges,
+        })
+    }
+
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the arguments of `rasterize`, unpacked"
+    )]
+    #[inline(always)]
+    fn rasterize_inlined<S: Sampler>(
         &mut self,
         sampler: &S,
         src: &[DVec2],
@@ -392,6 +263,7 @@ impl Warper {
             self.hits.resize(width * height, 0);
         }
         self.slots.clear();
+        self.setups.clear();
         self.mark_boundary(dst, boundary, width, height);
         self.build_runs(width, height);
         stats.boundary_pixels = self.slots.len();
@@ -419,12 +291,25 @@ impl Warper {
                 continue;
             };
             stats.triangles_drawn += 1;
+            self.setups.push(setup);
+        }
+
+        // Pixel centres first: interior spans, and the centre colour of boundary pixels.
+        // Triangles are drawn in order, so where folded ones overlap the last one wins.
+        let setups = std::mem::take(&mut self.setups);
+        for s in &setups {
             let cov = match &mut edges {
                 Edges::Antialias => None,
                 Edges::Separate(cov) => Some(&mut **cov),
             };
-            self.draw(&setup, sampler, out, cov, (width, height), &mut stats);
+            self.draw_centres(s, sampler, out, cov, (width, height), &mut stats);
         }
+        // Then the silhouette's subsamples, whose colours only matter where no centre is
+        // covered.
+        for s in &setups {
+            self.draw_subsamples(s, sampler, (width, height));
+        }
+        self.setups = setups;
 
         // Shade the boundary pixels and restore the all-zero mask.
         for slot in &self.slots {
@@ -449,6 +334,23 @@ impl Warper {
 
     fn mark_boundary(&mut self, dst: &[DVec2], boundary: &[[u32; 2]], width: usize, height: usize) {
         let (w, h) = (width as i64, height as i64);
+        // A segment crosses at most |Δx| + |Δy| + 1 pixels (one more where it only touches
+        // one): reserving that bound up front, the scratch grows only for a longer silhouette.
+        let bound = boundary
+            .iter()
+            .map(|e| {
+                let (a, b) = (snap(dst[e[0] as usize]), snap(dst[e[1] as usize]));
+                ((a.0 - b.0).abs() / SUB + (a.1 - b.1).abs() / SUB + 3) as usize
+            })
+            .fold(0usize, usize::saturating_add)
+            .min(width * height);
+        self.sorted.clear();
+        self.runs.clear();
+        self.edges_scratch_rows.clear();
+        self.slots.reserve(bound);
+        self.sorted.reserve(bound);
+        self.runs.reserve(bound);
+        self.edges_scratch_rows.reserve(bound);
         for e in boundary {
             let (ax, ay) = snap(dst[e[0] as usize]);
             let (bx, by) = snap(dst[e[1] as usize]);
@@ -518,7 +420,16 @@ impl Warper {
         self.edges_scratch_rows = row_of_run;
     }
 
-    fn draw<S: Sampler>(
+    /// The indices into `runs` of output row `row`'s boundary runs.
+    fn run_range(&self, row: i64) -> std::ops::Range<usize> {
+        let r = row as usize;
+        self.row_runs[r] as usize..self.row_runs[r + 1] as usize
+    }
+
+    /// Draws the pixels whose centre is inside the triangle, and records the centre colour of
+    /// those that are boundary pixels.
+    #[inline(always)]
+    fn draw_centres<S: Sampler>(
         &mut self,
         s: &Setup,
         sampler: &S,
@@ -527,66 +438,91 @@ impl Warper {
         (width, height): (usize, usize),
         stats: &mut WarpStats,
     ) {
-        let ys = [s.p[0].1, s.p[1].1, s.p[2].1];
-        let ymin = ys.iter().copied().min().unwrap_or(0);
-        let ymax = ys.iter().copied().max().unwrap_or(0);
-        let row0 = ymin.div_euclid(SUB).max(0);
-        let row1 = ymax.div_euclid(SUB).min(height as i64 - 1);
+        let (row0, row1) = s.rows(height);
+        if row0 > row1 {
+            return;
+        }
+        let mut walks = [0, 1, 2].map(|k| EdgeWalk::new(s.e[k], s.p[k], row0 * SUB + SUB / 2));
         let m = &s.m;
-        let (du, dv) = (m[0] as f32, m[3] as f32);
+        // Source coordinates step by the map's x column from pixel to pixel.
+        let step = (to_fixed(m[0]), to_fixed(m[3]));
         for row in row0..=row1 {
-            let yc = row * SUB + SUB / 2;
-            let (c0, c1) = s.centre_span(yc);
-            let (c0, c1) = (c0.max(0), c1.min(width as i64 - 1));
-            let yf = row as f64 + 0.5;
-            let line = row as usize * width;
-            if c0 <= c1 {
-                let xf = c0 as f64 + 0.5;
-                let u0 = (m[0] * xf + m[1] * yf + m[2]) as f32;
-                let v0 = (m[3] * xf + m[4] * yf + m[5]) as f32;
-                let span = &mut out[line + c0 as usize..=line + c1 as usize];
-                for (i, px) in span.iter_mut().enumerate() {
-                    let fi = i as f32;
-                    *px = store(sampler.sample(u0 + du * fi, v0 + dv * fi));
-                }
-                if let Some(cov) = cov.as_deref_mut() {
-                    cov[line + c0 as usize..=line + c1 as usize].fill(255);
-                }
-                #[cfg(test)]
-                for x in c0..=c1 {
-                    self.hits[line + x as usize] += 1;
-                }
-                stats.interior_pixels += (c1 - c0 + 1) as usize;
+            let (lo, hi) = EdgeWalk::span(&walks);
+            walks.iter_mut().for_each(EdgeWalk::step);
+            let (c0, c1) = (lo.max(0), hi.min(width as i64 - 1));
+            if c0 > c1 {
+                continue;
             }
-            let runs =
-                self.row_runs[row as usize] as usize..self.row_runs[row as usize + 1] as usize;
-            if runs.is_empty() {
+            let (xf, yf) = (c0 as f64 + 0.5, row as f64 + 0.5);
+            let start = (
+                to_fixed(m[0] * xf + m[1] * yf + m[2] - 0.5),
+                to_fixed(m[3] * xf + m[4] * yf + m[5] - 0.5),
+            );
+            let line = row as usize * width;
+            let pixels = line + c0 as usize..=line + c1 as usize;
+            sample_span(sampler, start, step, &mut out[pixels.clone()]);
+            if let Some(cov) = cov.as_deref_mut() {
+                cov[pixels].fill(255);
+            }
+            #[cfg(test)]
+            for x in c0..=c1 {
+                self.hits[line + x as usize] += 1;
+            }
+            stats.interior_pixels += (c1 - c0 + 1) as usize;
+            for k in self.run_range(row) {
+                let (r0, r1) = self.runs[k];
+                for x in r0.max(c0)..=r1.min(c1) {
+                    let centre = s.sample(sampler, x as f64 + 0.5, yf);
+                    let slot = &mut self.slots[self.mask[line + x as usize] as usize - 1];
+                    slot.centre = Some(centre);
+                }
+            }
+        }
+    }
+
+    /// Counts the triangle's subsamples in boundary pixels, and sums their colours for the
+    /// pixels whose centre no triangle covers.
+    #[inline(always)]
+    fn draw_subsamples<S: Sampler>(
+        &mut self,
+        s: &Setup,
+        sampler: &S,
+        (width, height): (usize, usize),
+    ) {
+        let (row0, row1) = s.rows(height);
+        let (x0, x1) = s.columns();
+        for row in row0..=row1 {
+            let runs = &self.runs[self.run_range(row)];
+            // Most rows of most triangles meet no boundary pixel: a cheap test first.
+            if !runs.iter().any(|&(r0, r1)| r0 <= x1 && r1 >= x0) {
                 continue;
             }
             let (b0, b1) = s.band_span(row * SUB);
             if b0 > b1 {
                 continue;
             }
-            let at = |xf: f64, yf: f64| {
-                sampler.sample(
-                    (m[0] * xf + m[1] * yf + m[2]) as f32,
-                    (m[3] * xf + m[4] * yf + m[5]) as f32,
-                )
-            };
-            for &(r0, r1) in &self.runs[runs] {
+            let line = row as usize * width;
+            for k in self.run_range(row) {
+                let (r0, r1) = self.runs[k];
                 for x in r0.max(b0)..=r1.min(b1) {
-                    let pixel = line + x as usize;
-                    let slot = &mut self.slots[self.mask[pixel] as usize - 1];
-                    if x >= c0 && x <= c1 {
-                        slot.centre = Some(at(x as f64 + 0.5, yf));
+                    let mask = s.subsample_mask(x, row);
+                    if mask == 0 {
+                        continue;
                     }
-                    for &oy in &SUB_OFFSETS {
-                        let sy = row * SUB + oy;
-                        for &ox in &SUB_OFFSETS {
-                            let sx = x * SUB + ox;
-                            if s.inside(sx, sy) {
-                                slot.sum += at(sx as f64 / SUB as f64, sy as f64 / SUB as f64);
-                                slot.count += 1;
+                    let slot = &mut self.slots[self.mask[line + x as usize] as usize - 1];
+                    slot.count += mask.count_ones();
+                    if slot.centre.is_some() {
+                        continue;
+                    }
+                    for (j, &oy) in SUB_OFFSETS.iter().enumerate() {
+                        for (i, &ox) in SUB_OFFSETS.iter().enumerate() {
+                            if mask & (1 << (4 * j + i)) != 0 {
+                                let (sx, sy) = (x * SUB + ox, row * SUB + oy);
+                                slot.sum += s.sample(
+                                    sampler,
+                                    sx as f64 / SUB as f64,
+                                    sy as f64 / SUB as f64,
+                                );
                             }
                         }
                     }
@@ -596,38 +532,35 @@ impl Warper {
     }
 }
 
-/// Builds the edge functions and the dst → src affine map of a positively oriented triangle.
-fn setup(p: [(i64, i64); 3], q: [DVec2; 3]) -> Option<Setup> {
-    let e = [0, 1, 2].map(|k| {
-        let (ax, ay) = p[k];
-        let (bx, by) = p[(k + 1) % 3];
-        let (dx, dy) = (bx - ax, by - ay);
-        let tie = i64::from(dy < 0 || (dy == 0 && dx > 0));
-        (dx, dy, tie)
-    });
-    let f = |v: (i64, i64)| DVec2::new(v.0 as f64 / SUB as f64, v.1 as f64 / SUB as f64);
-    let (p0, p1, p2) = (f(p[0]), f(p[1]), f(p[2]));
-    let (d1, d2) = (p1 - p0, p2 - p0);
-    let det = d1.perp_dot(d2);
-    if det == 0.0 {
-        return None;
+/// [`Warper::rasterize`]'s arguments, for `pulp`'s dispatch.
+struct Rasterize<'a, 'e, S> {
+    warper: &'a mut Warper,
+    sampler: &'a S,
+    src: &'a [DVec2],
+    dst: &'a [DVec2],
+    triangles: &'a [[u32; 3]],
+    boundary: &'a [[u32; 2]],
+    out: &'a mut [[u8; 4]],
+    size: (usize, usize),
+    edges: Edges<'e>,
+}
+
+impl<S: Sampler> WithSimd for Rasterize<'_, '_, S> {
+    type Output = WarpStats;
+
+    #[inline(always)]
+    fn with_simd<V: Simd>(self, _simd: V) -> WarpStats {
+        self.warper.rasterize_inlined(
+            self.sampler,
+            self.src,
+            self.dst,
+            self.triangles,
+            self.boundary,
+            self.out,
+            self.size,
+            self.edges,
+        )
     }
-    let (s1, s2) = (q[1] - q[0], q[2] - q[0]);
-    // [s1 s2] · inverse([d1 d2]); inverse([a b; c d]) = [d -b; -c a] / det, columns d1, d2.
-    let inv = [d2.y / det, -d2.x / det, -d1.y / det, d1.x / det];
-    let a = s1.x * inv[0] + s2.x * inv[2];
-    let b = s1.x * inv[1] + s2.x * inv[3];
-    let c = s1.y * inv[0] + s2.y * inv[2];
-    let d = s1.y * inv[1] + s2.y * inv[3];
-    let m = [
-        a,
-        b,
-        q[0].x - a * p0.x - b * p0.y,
-        c,
-        d,
-        q[0].y - c * p0.x - d * p0.y,
-    ];
-    Some(Setup { p, e, m })
 }
 
 /// Allocating convenience for [`Warper::warp_into`]: warps `src` into a new transparent image
@@ -764,11 +697,5 @@ mod tests {
         let (mut scratch, mut out) = (Vec::new(), Vec::new());
         boundary_edges(&t, &mut scratch, &mut out);
         assert_eq!(out, vec![[0, 1], [0, 3], [1, 2], [2, 3]]);
-    }
-
-    #[test]
-    fn store_clamps_to_premultiplied_range() {
-        assert_eq!(store(Vec4::new(300.0, -5.0, 100.0, 90.0)), [90, 0, 90, 90]);
-        assert_eq!(store(Vec4::new(10.0, 10.0, 10.0, 400.0)), [10, 10, 10, 255]);
     }
 }

@@ -1,9 +1,14 @@
 //! [`BlendWarper`]: blend canonical textures and warp them to a new shape in one call.
 
 use glam::{DVec2, Vec4};
+use pulp::{Arch, Simd, WithSimd};
 
-use super::raster::{Edges, Sampler, bilinear, check_points, texel_u8};
+use super::raster::{Edges, check_points};
+use super::sample::Sampler;
 use super::{CanonicalMesh, CanonicalTexture, PremulImage, WarpError, WarpStats, Warper};
+
+/// Channels blended per chunk: 16 texels, held in registers while every texture is added in.
+const CHUNK: usize = 64;
 
 /// The blended texture, premultiplied, in 0–255 units, unclamped.
 struct BlendView<'a> {
@@ -14,14 +19,25 @@ struct BlendView<'a> {
 
 impl Sampler for BlendView<'_> {
     #[inline(always)]
-    fn sample(&self, u: f32, v: f32) -> Vec4 {
-        let d = self.data;
-        bilinear(self.width, self.height, u, v, |i| d[i])
+    fn size(&self) -> (usize, usize) {
+        (self.width, self.height)
+    }
+
+    #[inline(always)]
+    fn texel(&self, i: usize) -> Vec4 {
+        self.data[i]
+    }
+
+    #[inline(always)]
+    fn quad(&self, i: usize) -> [Vec4; 4] {
+        let (top, bottom) = (&self.data[i..i + 2], &self.data[i + self.width..][..2]);
+        [top[0], top[1], bottom[0], bottom[1]]
     }
 }
 
 /// Reusable state for synthesis: the blend buffer and the warp scratch. After the first call
-/// for a given mesh and output size, [`Self::synthesize_into`] allocates nothing.
+/// for a given mesh and output size, [`Self::synthesize_into`] allocates nothing (unless a
+/// shape's silhouette is longer than all before, as for [`Warper::warp_into`]).
 ///
 /// Synthesis renders `[Σ_i b_i t_i] ∘ s` (paper §2): the textures `t_i`, blended with weights
 /// `b_i`, warped by the shape `s` given as destination mesh vertices. Bilinear sampling is
@@ -122,7 +138,7 @@ impl BlendWarper {
             self.blend.resize(w * h, Vec4::ZERO);
             self.mesh_id = mesh.id();
         }
-        self.blend_spans(mesh, textures, weights, w);
+        self.blend_spans(mesh, textures, weights);
 
         out.clear();
         let (ow, oh) = out.dimensions();
@@ -143,28 +159,76 @@ impl BlendWarper {
         ))
     }
 
-    /// `blend = Σ_k weights[k] · textures[k]` over the mesh's texture spans.
+    /// `blend = Σ_k weights[k] · textures[k]` over the texels the mesh's textures can make
+    /// non-zero (the rest of the buffer stays zero).
     fn blend_spans(
         &mut self,
         mesh: &CanonicalMesh,
         textures: &[&CanonicalTexture],
         weights: &[f64],
-        w: usize,
     ) {
-        for (row, &(x0, x1)) in mesh.spans().iter().enumerate() {
-            let (a, b) = (row * w + x0 as usize, row * w + x1 as usize);
-            let acc = &mut self.blend[a..b];
-            acc.fill(Vec4::ZERO);
-            for (t, &wt) in textures.iter().zip(weights) {
-                if wt == 0.0 {
+        Arch::new().dispatch(Blend {
+            runs: mesh.texel_runs(),
+            textures,
+            weights,
+            blend: bytemuck::cast_slice_mut(&mut self.blend),
+        });
+    }
+}
+
+/// The blend, vectorised by the compiler for the widest instruction set `pulp` finds at run
+/// time. Per chunk of [`CHUNK`] channels, the textures are added in ascending order with one
+/// `f32` multiply and one add each, so the result does not depend on the instruction set.
+struct Blend<'a> {
+    runs: &'a [(usize, usize)],
+    textures: &'a [&'a CanonicalTexture],
+    weights: &'a [f64],
+    /// The blend buffer's channels.
+    blend: &'a mut [f32],
+}
+
+impl WithSimd for Blend<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _simd: S) -> Self::Output {
+        for &(a, b) in self.runs {
+            let mut start = 4 * a;
+            let mut chunks = self.blend[4 * a..4 * b].chunks_exact_mut(CHUNK);
+            for chunk in &mut chunks {
+                let mut acc = [0.0f32; CHUNK];
+                for (t, &w) in self.textures.iter().zip(self.weights) {
+                    if w == 0.0 {
+                        continue;
+                    }
+                    // Always `Some`: the textures have the frame's size.
+                    if let Some(texels) = t.image().pixels().as_flattened()[start..].first_chunk() {
+                        add_scaled::<CHUNK>(&mut acc, texels, w as f32);
+                    }
+                }
+                chunk.copy_from_slice(&acc);
+                start += CHUNK;
+            }
+            let rest = chunks.into_remainder();
+            rest.fill(0.0);
+            for (t, &w) in self.textures.iter().zip(self.weights) {
+                if w == 0.0 {
                     continue;
                 }
-                let wt = wt as f32;
-                for (acc, &p) in acc.iter_mut().zip(&t.image().pixels()[a..b]) {
-                    *acc += texel_u8(p) * wt;
+                let (texels, w) = (&t.image().pixels().as_flattened()[start..], w as f32);
+                for (acc, &c) in rest.iter_mut().zip(texels) {
+                    *acc += f32::from(c) * w;
                 }
             }
         }
+    }
+}
+
+/// `acc += w · texels`, on fixed-size arrays so that `acc` stays in registers.
+#[inline(always)]
+fn add_scaled<const N: usize>(acc: &mut [f32; N], texels: &[u8; N], w: f32) {
+    for (acc, &c) in acc.iter_mut().zip(texels) {
+        *acc += f32::from(c) * w;
     }
 }
 

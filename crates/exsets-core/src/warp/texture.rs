@@ -3,11 +3,12 @@
 use glam::DVec2;
 use image::RgbaImage;
 
-use super::raster::{Edges, check_points, store, texel_u8};
+use super::raster::{Edges, check_points};
+use super::sample::{store, texel_u8};
 use super::{CanonicalMesh, PremulImage, WarpError, Warper};
 
 /// Width of the colour bleed written outside the canonical silhouette, in texels.
-const BLEED_PX: usize = 2;
+pub(crate) const BLEED_PX: usize = 2;
 
 /// An example image warped back into the canonical frame: the texture `t_i` with
 /// `y_i = t_i ∘ d_i` (paper §2).
