@@ -11,7 +11,7 @@ use super::polygon::{
     check_simple, contains, distance_to_boundary, mean_value_coordinates, signed_area2,
 };
 use super::raster::{Edges, Warper, check_points};
-use super::sample::Sampler;
+use super::sample::TRANSPARENT;
 use super::texture::BLEED_PX;
 
 /// Most interior vertices a mesh may have; a finer spacing is rejected.
@@ -362,25 +362,6 @@ fn interior_points(
     Ok(out)
 }
 
-/// Reads as transparent everywhere: for rasterising coverage alone.
-struct Transparent {
-    size: (usize, usize),
-}
-
-impl Sampler for Transparent {
-    fn size(&self) -> (usize, usize) {
-        self.size
-    }
-
-    fn texel(&self, _: usize) -> glam::Vec4 {
-        glam::Vec4::ZERO
-    }
-
-    fn quad(&self, _: usize) -> [glam::Vec4; 4] {
-        [glam::Vec4::ZERO; 4]
-    }
-}
-
 /// The texels a texture built on `mesh` can make non-zero: those within [`BLEED_PX`]
 /// (Chebyshev distance, as the bleed spreads over 8-neighbours) of a texel the canonical
 /// silhouette covers, with coverage computed by the same rasteriser as the textures'.
@@ -389,7 +370,7 @@ fn texel_runs(mesh: &CanonicalMesh) -> Vec<(usize, usize)> {
     let mut coverage = vec![0u8; w * h];
     let mut colour = vec![[0u8; 4]; w * h];
     Warper::new().rasterize(
-        &Transparent { size: (w, h) },
+        TRANSPARENT,
         &mesh.frame_vertices,
         &mesh.frame_vertices,
         &mesh.triangles,

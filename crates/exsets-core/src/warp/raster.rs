@@ -5,7 +5,7 @@
 use glam::{DVec2, Vec4};
 use pulp::{Arch, Simd, WithSimd};
 
-use super::sample::{Sampler, sample_span, store, to_fixed};
+use super::sample::{Grid, Kernel, Portable, Texel, sample_span, to_fixed};
 use super::triangle::{EdgeWalk, SUB, SUB_OFFSETS, Setup, setup, snap};
 use super::{PremulImage, WarpError, WarpStats};
 
@@ -21,12 +21,18 @@ pub(crate) enum Edges<'a> {
 }
 
 #[derive(Debug, Clone, Copy)]
+/// A boundary pixel: which drawn triangle (index into `Warper::setups`) covers its centre
+/// and each of its 16 subsamples; where folded triangles overlap, the last one drawn.
 struct Slot {
     pixel: usize,
-    sum: Vec4,
-    count: u32,
-    centre: Option<Vec4>,
+    /// [`NO_TRIANGLE`] when no triangle covers the centre.
+    centre: u32,
+    /// Bit `4 j + i` set when subsample `(i, j)` is covered.
+    covered: u16,
+    subsamples: [u32; 16],
 }
+
+const NO_TRIANGLE: u32 = u32::MAX;
 
 /// A piecewise-affine triangle warp, with reusable scratch: once warm, warping allocates
 /// nothing (see [`Self::warp_into`]).
@@ -45,6 +51,11 @@ struct Slot {
 /// * Pixels crossed by a *boundary* edge (an edge used by exactly one triangle: the silhouette)
 ///   are supersampled on a regular 4 × 4 grid: their colour is the centre sample (or, when the
 ///   centre is outside the mesh, the mean of the covered subsamples) times the covered fraction.
+///   Where folded triangles overlap, every sample (centre or subsample) takes the triangle
+///   drawn last.
+/// * Source coordinates are stepped along each row in fixed point (2⁻³² texel) and the colour
+///   is interpolated in `f32`; the result is within one level per channel of the same warp
+///   computed in `f64` (`tests/warp_reference.rs`).
 #[derive(Debug, Clone, Default)]
 pub struct Warper {
     /// Per output pixel: 0, or 1 + the index of its boundary slot. All zero between calls.
@@ -189,7 +200,7 @@ impl Warper {
         out.clear();
         let (w, h) = out.dimensions();
         let stats = self.rasterize(
-            src,
+            Grid::from(src),
             src_vertices,
             dst_vertices,
             triangles,
@@ -211,9 +222,9 @@ impl Warper {
         clippy::too_many_arguments,
         reason = "internal entry point shared by three callers"
     )]
-    pub(crate) fn rasterize<S: Sampler>(
+    pub(crate) fn rasterize<T: Texel>(
         &mut self,
-        sampler: &S,
+        sampler: Grid<'_, T>,
         src: &[DVec2],
         dst: &[DVec2],
         triangles: &[[u32; 3]],
@@ -222,7 +233,7 @@ impl Warper {
         size: (usize, usize),
         edges: Edges<'_>,
     ) -> WarpStats {
-        Arch::new().dispatch(Rasterize {
+        let op = Rasterize {
             warper: self,
             sampler,
             src,
@@ -232,7 +243,8 @@ impl Warper {
             out,
             size,
             edges,
-        })
+        };
+        Arch::new().dispatch(op)
     }
 
     #[expect(
@@ -240,9 +252,9 @@ impl Warper {
         reason = "the arguments of `rasterize`, unpacked"
     )]
     #[inline(always)]
-    fn rasterize_inlined<S: Sampler>(
+    fn rasterize_inlined<T: Texel, K: Kernel>(
         &mut self,
-        sampler: &S,
+        sampler: Grid<'_, T>,
         src: &[DVec2],
         dst: &[DVec2],
         triangles: &[[u32; 3]],
@@ -250,6 +262,7 @@ impl Warper {
         out: &mut [[u8; 4]],
         (width, height): (usize, usize),
         mut edges: Edges<'_>,
+        kernel: K,
     ) -> WarpStats {
         debug_assert_eq!(out.len(), width * height);
         let mut stats = WarpStats::default();
@@ -302,33 +315,51 @@ impl Warper {
                 Edges::Antialias => None,
                 Edges::Separate(cov) => Some(&mut **cov),
             };
-            self.draw_centres(s, sampler, out, cov, (width, height), &mut stats);
+            stats.interior_pixels +=
+                self.draw_centres(s, sampler, out, cov, (width, height), kernel);
         }
-        // Then the silhouette's subsamples, whose colours only matter where no centre is
-        // covered.
-        for s in &setups {
-            self.draw_subsamples(s, sampler, (width, height));
+        // Then which triangle covers each sample of the boundary pixels.
+        for (t, s) in setups.iter().enumerate() {
+            self.find_samples(t as u32, s, (width, height));
         }
-        self.setups = setups;
 
         // Shade the boundary pixels and restore the all-zero mask.
         for slot in &self.slots {
-            let count = slot.count.min(16);
+            let count = slot.covered.count_ones();
             let coverage = count as f32 / 16.0;
-            let colour = match slot.centre {
-                Some(c) => c,
-                None if slot.count > 0 => slot.sum / slot.count as f32,
-                None => Vec4::ZERO,
+            let (x, row) = ((slot.pixel % width) as i64, (slot.pixel / width) as i64);
+            let colour = if let Some(s) = setups.get(slot.centre as usize) {
+                s.sample(sampler, x as f64 + 0.5, row as f64 + 0.5)
+            } else if count > 0 {
+                let mut sum = Vec4::ZERO;
+                let mut bits = slot.covered;
+                while bits != 0 {
+                    let b = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    if let Some(s) = setups.get(slot.subsamples[b] as usize) {
+                        let (sx, sy) =
+                            (x * SUB + SUB_OFFSETS[b % 4], row * SUB + SUB_OFFSETS[b / 4]);
+                        sum += s.sample(sampler, sx as f64 / SUB as f64, sy as f64 / SUB as f64);
+                    }
+                }
+                sum / count as f32
+            } else {
+                Vec4::ZERO
             };
             match &mut edges {
-                Edges::Antialias => out[slot.pixel] = store(colour * coverage),
+                Edges::Antialias => out[slot.pixel] = kernel.pack(colour * coverage),
                 Edges::Separate(cov) => {
-                    out[slot.pixel] = if count > 0 { store(colour) } else { [0; 4] };
+                    out[slot.pixel] = if count > 0 {
+                        kernel.pack(colour)
+                    } else {
+                        [0; 4]
+                    };
                     cov[slot.pixel] = (coverage * 255.0 + 0.5) as u8;
                 }
             }
             self.mask[slot.pixel] = 0;
         }
+        self.setups = setups;
         stats
     }
 
@@ -378,9 +409,9 @@ impl Warper {
                     if self.mask[pixel] == 0 {
                         self.slots.push(Slot {
                             pixel,
-                            sum: Vec4::ZERO,
-                            count: 0,
-                            centre: None,
+                            centre: NO_TRIANGLE,
+                            covered: 0,
+                            subsamples: [NO_TRIANGLE; 16],
                         });
                         self.mask[pixel] = self.slots.len() as u32;
                     }
@@ -426,26 +457,41 @@ impl Warper {
         self.row_runs[r] as usize..self.row_runs[r + 1] as usize
     }
 
-    /// Draws the pixels whose centre is inside the triangle, and records the centre colour of
-    /// those that are boundary pixels.
+    /// Draws the pixels whose centre is inside the triangle; returns how many.
     #[inline(always)]
-    fn draw_centres<S: Sampler>(
+    fn draw_centres<T: Texel, K: Kernel>(
         &mut self,
         s: &Setup,
-        sampler: &S,
+        sampler: Grid<'_, T>,
         out: &mut [[u8; 4]],
         mut cov: Option<&mut [u8]>,
         (width, height): (usize, usize),
-        stats: &mut WarpStats,
-    ) {
+        kernel: K,
+    ) -> usize {
         let (row0, row1) = s.rows(height);
+        let mut drawn = 0;
         if row0 > row1 {
-            return;
+            return drawn;
         }
         let mut walks = [0, 1, 2].map(|k| EdgeWalk::new(s.e[k], s.p[k], row0 * SUB + SUB / 2));
         let m = &s.m;
-        // Source coordinates step by the map's x column from pixel to pixel.
-        let step = (to_fixed(m[0]), to_fixed(m[3]));
+        // Fixed-point source coordinates (offset by half a texel, see `sample`) of pixel
+        // centres: `origin + x · step + row · down`, in exact integer steps, where no value
+        // over the output can overflow; otherwise per span from the map.
+        let [origin, step, down] = [
+            (
+                m[2] + 0.5 * (m[0] + m[1]) - 0.5,
+                m[5] + 0.5 * (m[3] + m[4]) - 0.5,
+            ),
+            (m[0], m[3]),
+            (m[1], m[4]),
+        ];
+        let reach =
+            |o: f64, a: f64, b: f64| o.abs() + a.abs() * width as f64 + b.abs() * height as f64;
+        let stepped = reach(origin.0, step.0, down.0).max(reach(origin.1, step.1, down.1)) < 1e9;
+        let fixed = |p: (f64, f64)| (to_fixed(p.0), to_fixed(p.1));
+        let (origin, step, down) = (fixed(origin), fixed(step), fixed(down));
+        let steps = kernel.steps(step.0, step.1);
         for row in row0..=row1 {
             let (lo, hi) = EdgeWalk::span(&walks);
             walks.iter_mut().for_each(EdgeWalk::step);
@@ -453,14 +499,29 @@ impl Warper {
             if c0 > c1 {
                 continue;
             }
-            let (xf, yf) = (c0 as f64 + 0.5, row as f64 + 0.5);
-            let start = (
-                to_fixed(m[0] * xf + m[1] * yf + m[2] - 0.5),
-                to_fixed(m[3] * xf + m[4] * yf + m[5] - 0.5),
-            );
+            let yf = row as f64 + 0.5;
+            let start = if stepped {
+                (
+                    origin.0 + c0 * step.0 + row * down.0,
+                    origin.1 + c0 * step.1 + row * down.1,
+                )
+            } else {
+                let xf = c0 as f64 + 0.5;
+                fixed((
+                    m[0] * xf + m[1] * yf + m[2] - 0.5,
+                    m[3] * xf + m[4] * yf + m[5] - 0.5,
+                ))
+            };
             let line = row as usize * width;
             let pixels = line + c0 as usize..=line + c1 as usize;
-            sample_span(sampler, start, step, &mut out[pixels.clone()]);
+            sample_span(
+                sampler,
+                start,
+                step,
+                steps,
+                &mut out[pixels.clone()],
+                kernel,
+            );
             if let Some(cov) = cov.as_deref_mut() {
                 cov[pixels].fill(255);
             }
@@ -468,27 +529,15 @@ impl Warper {
             for x in c0..=c1 {
                 self.hits[line + x as usize] += 1;
             }
-            stats.interior_pixels += (c1 - c0 + 1) as usize;
-            for k in self.run_range(row) {
-                let (r0, r1) = self.runs[k];
-                for x in r0.max(c0)..=r1.min(c1) {
-                    let centre = s.sample(sampler, x as f64 + 0.5, yf);
-                    let slot = &mut self.slots[self.mask[line + x as usize] as usize - 1];
-                    slot.centre = Some(centre);
-                }
-            }
+            drawn += (c1 - c0 + 1) as usize;
         }
+        drawn
     }
 
-    /// Counts the triangle's subsamples in boundary pixels, and sums their colours for the
-    /// pixels whose centre no triangle covers.
+    /// Records triangle `t` as the one covering the centre and subsamples of boundary pixels
+    /// that it covers.
     #[inline(always)]
-    fn draw_subsamples<S: Sampler>(
-        &mut self,
-        s: &Setup,
-        sampler: &S,
-        (width, height): (usize, usize),
-    ) {
+    fn find_samples(&mut self, t: u32, s: &Setup, (width, height): (usize, usize)) {
         let (row0, row1) = s.rows(height);
         let (x0, x1) = s.columns();
         for row in row0..=row1 {
@@ -505,26 +554,20 @@ impl Warper {
             for k in self.run_range(row) {
                 let (r0, r1) = self.runs[k];
                 for x in r0.max(b0)..=r1.min(b1) {
+                    let centre = s.covers(x * SUB + SUB / 2, row * SUB + SUB / 2);
                     let mask = s.subsample_mask(x, row);
-                    if mask == 0 {
+                    if !centre && mask == 0 {
                         continue;
                     }
                     let slot = &mut self.slots[self.mask[line + x as usize] as usize - 1];
-                    slot.count += mask.count_ones();
-                    if slot.centre.is_some() {
-                        continue;
+                    if centre {
+                        slot.centre = t;
                     }
-                    for (j, &oy) in SUB_OFFSETS.iter().enumerate() {
-                        for (i, &ox) in SUB_OFFSETS.iter().enumerate() {
-                            if mask & (1 << (4 * j + i)) != 0 {
-                                let (sx, sy) = (x * SUB + ox, row * SUB + oy);
-                                slot.sum += s.sample(
-                                    sampler,
-                                    sx as f64 / SUB as f64,
-                                    sy as f64 / SUB as f64,
-                                );
-                            }
-                        }
+                    slot.covered |= mask;
+                    let mut bits = mask;
+                    while bits != 0 {
+                        slot.subsamples[bits.trailing_zeros() as usize] = t;
+                        bits &= bits - 1;
                     }
                 }
             }
@@ -533,9 +576,9 @@ impl Warper {
 }
 
 /// [`Warper::rasterize`]'s arguments, for `pulp`'s dispatch.
-struct Rasterize<'a, 'e, S> {
+struct Rasterize<'a, 'e, T> {
     warper: &'a mut Warper,
-    sampler: &'a S,
+    sampler: Grid<'a, T>,
     src: &'a [DVec2],
     dst: &'a [DVec2],
     triangles: &'a [[u32; 3]],
@@ -545,11 +588,9 @@ struct Rasterize<'a, 'e, S> {
     edges: Edges<'e>,
 }
 
-impl<S: Sampler> WithSimd for Rasterize<'_, '_, S> {
-    type Output = WarpStats;
-
+impl<T: Texel> Rasterize<'_, '_, T> {
     #[inline(always)]
-    fn with_simd<V: Simd>(self, _simd: V) -> WarpStats {
+    fn run(self, kernel: impl Kernel) -> WarpStats {
         self.warper.rasterize_inlined(
             self.sampler,
             self.src,
@@ -559,7 +600,22 @@ impl<S: Sampler> WithSimd for Rasterize<'_, '_, S> {
             self.out,
             self.size,
             self.edges,
+            kernel,
         )
+    }
+}
+
+impl<T: Texel> WithSimd for Rasterize<'_, '_, T> {
+    type Output = WarpStats;
+
+    #[inline(always)]
+    fn with_simd<V: Simd>(self, _simd: V) -> WarpStats {
+        // The x86 kernel where AVX2 is there (so in the AVX2 build of this function).
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            return self.run(v3);
+        }
+        self.run(Portable)
     }
 }
 

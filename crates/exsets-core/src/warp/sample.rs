@@ -19,16 +19,84 @@ const ONE: f64 = (1u64 << FRAC_BITS) as f64;
 const WEIGHT_BITS: u32 = 24;
 const INV_WEIGHT_ONE: f32 = 1.0 / (1u32 << WEIGHT_BITS) as f32;
 
-/// A row-major grid of premultiplied texels in 0–255 units, sampled bilinearly.
-pub(crate) trait Sampler {
+/// A texel type a [`Grid`] can hold: premultiplied RGBA in 0–255 units.
+pub(crate) trait Texel: Copy {
+    fn rgba(self) -> Vec4;
+}
+
+impl Texel for [u8; 4] {
+    #[inline(always)]
+    fn rgba(self) -> Vec4 {
+        texel_u8(self)
+    }
+}
+
+impl Texel for Vec4 {
+    #[inline(always)]
+    fn rgba(self) -> Vec4 {
+        self
+    }
+}
+
+/// A row-major grid of texels, sampled bilinearly; a `Copy` view, so that the sampling loops
+/// keep its fields in registers.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Grid<'a, T> {
+    texels: &'a [T],
+    width: usize,
+    height: usize,
+}
+
+impl<'a, T: Texel> Grid<'a, T> {
+    /// The grid of `width × height` texels; `texels.len()` must be `width * height`.
+    pub(crate) fn new(texels: &'a [T], width: usize, height: usize) -> Self {
+        assert_eq!(texels.len(), width * height, "grid size");
+        Self {
+            texels,
+            width,
+            height,
+        }
+    }
+
     /// `(width, height)` in texels.
-    fn size(&self) -> (usize, usize);
+    #[inline(always)]
+    fn size(self) -> (usize, usize) {
+        (self.width, self.height)
+    }
+
     /// Texel `i` (row-major), `i < width * height`.
-    fn texel(&self, i: usize) -> Vec4;
+    #[inline(always)]
+    fn texel(self, i: usize) -> Vec4 {
+        self.texels[i].rgba()
+    }
+
     /// Texels `i`, `i + 1`, `i + width` and `i + width + 1`; the caller guarantees all four
     /// exist.
-    fn quad(&self, i: usize) -> [Vec4; 4];
+    #[inline(always)]
+    fn quad(self, i: usize) -> [Vec4; 4] {
+        let w = self.width;
+        // One range check covers all four.
+        let q = &self.texels[i..i + w + 2];
+        [q[0], q[1], q[w], q[w + 1]].map(T::rgba)
+    }
 }
+
+impl<'a> From<&'a PremulImage> for Grid<'a, [u8; 4]> {
+    fn from(image: &'a PremulImage) -> Self {
+        Self::new(
+            image.pixels(),
+            image.width() as usize,
+            image.height() as usize,
+        )
+    }
+}
+
+/// An empty grid: every sample is transparent (for rasterising coverage alone).
+pub(crate) const TRANSPARENT: Grid<'static, Vec4> = Grid {
+    texels: &[],
+    width: 0,
+    height: 0,
+};
 
 #[inline(always)]
 pub(crate) fn texel_u8(p: [u8; 4]) -> Vec4 {
@@ -38,25 +106,6 @@ pub(crate) fn texel_u8(p: [u8; 4]) -> Vec4 {
         f32::from(p[2]),
         f32::from(p[3]),
     )
-}
-
-impl Sampler for PremulImage {
-    #[inline(always)]
-    fn size(&self) -> (usize, usize) {
-        (self.width() as usize, self.height() as usize)
-    }
-
-    #[inline(always)]
-    fn texel(&self, i: usize) -> Vec4 {
-        texel_u8(self.pixels()[i])
-    }
-
-    #[inline(always)]
-    fn quad(&self, i: usize) -> [Vec4; 4] {
-        let (w, px) = (self.width() as usize, self.pixels());
-        let (top, bottom) = (&px[i..i + 2], &px[i + w..i + w + 2]);
-        [top[0], top[1], bottom[0], bottom[1]].map(texel_u8)
-    }
 }
 
 /// `x` (texels) in fixed point, rounded; saturates far outside any image.
@@ -85,7 +134,7 @@ fn bilinear([t00, t10, t01, t11]: [Vec4; 4], tx: f32, ty: f32) -> Vec4 {
 /// The bilinear sample at fixed-point coordinates `(fx, fy)` (see the module docs);
 /// texels outside the grid read as transparent.
 #[inline(always)]
-pub(crate) fn sample_fixed<S: Sampler>(s: &S, fx: i64, fy: i64) -> Vec4 {
+pub(crate) fn sample_fixed<T: Texel>(s: Grid<'_, T>, fx: i64, fy: i64) -> Vec4 {
     let (w, h) = s.size();
     let (xi, yi) = (fx >> FRAC_BITS, fy >> FRAC_BITS);
     let texels = if xi >= 0 && yi >= 0 && xi + 1 < w as i64 && yi + 1 < h as i64 {
@@ -110,7 +159,7 @@ pub(crate) fn sample_fixed<S: Sampler>(s: &S, fx: i64, fy: i64) -> Vec4 {
 
 /// The bilinear sample at the source point `(u, v)` (pixel units, centres at half-integers).
 #[inline(always)]
-pub(crate) fn sample_at<S: Sampler>(s: &S, u: f64, v: f64) -> Vec4 {
+pub(crate) fn sample_at<T: Texel>(s: Grid<'_, T>, u: f64, v: f64) -> Vec4 {
     sample_fixed(s, to_fixed(u - 0.5), to_fixed(v - 0.5))
 }
 
@@ -148,41 +197,193 @@ fn to_u8(c: Vec4) -> [u8; 4] {
     bits.map(|b| b as u8)
 }
 
+/// Pixels per batch of a span: their texel indices and weights are computed together (the
+/// compiler vectorises that), then each pixel is sampled and packed.
+const BATCH: usize = 8;
+
+/// The texel indices and interpolation weights of a batch of pixels.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Batch {
+    /// `row · width + col` of each footprint's top-left texel (wrapping).
+    index: [u32; BATCH],
+    tx: [f32; BATCH],
+    ty: [f32; BATCH],
+}
+
+/// The per-pixel arithmetic of a span, by the fastest means the instruction set offers.
+/// Every implementation gives the same bits as [`Portable`].
+pub(crate) trait Kernel: Copy {
+    /// Per-span constants of [`Self::batch`].
+    type Steps: Copy;
+
+    /// The constants for steps `(du, dv)` per pixel.
+    fn steps(self, du: i64, dv: i64) -> Self::Steps;
+
+    /// The batch of pixels `j = 0..BATCH` at fixed-point coordinates `(u + j·du, v + j·dv)`
+    /// (wrapping), in a grid of `width` texels per row.
+    fn batch(self, steps: Self::Steps, u: i64, v: i64, width: u32) -> Batch;
+
+    /// Clamps a colour to the valid premultiplied range and rounds it to 8 bits, half up:
+    /// [`store`].
+    fn pack(self, v: Vec4) -> [u8; 4];
+}
+
+/// [`Kernel`] in plain Rust, for any instruction set.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Portable;
+
+impl Kernel for Portable {
+    type Steps = (i64, i64);
+
+    #[inline(always)]
+    fn steps(self, du: i64, dv: i64) -> (i64, i64) {
+        (du, dv)
+    }
+
+    #[inline(always)]
+    fn batch(self, (du, dv): (i64, i64), mut u: i64, mut v: i64, width: u32) -> Batch {
+        let mut b = Batch {
+            index: [0; BATCH],
+            tx: [0.0; BATCH],
+            ty: [0.0; BATCH],
+        };
+        for ((i, x), y) in b.index.iter_mut().zip(&mut b.tx).zip(&mut b.ty) {
+            let (col, row) = ((u >> FRAC_BITS) as u32, (v >> FRAC_BITS) as u32);
+            *i = row.wrapping_mul(width).wrapping_add(col);
+            (*x, *y) = (weight(u), weight(v));
+            u = u.wrapping_add(du);
+            v = v.wrapping_add(dv);
+        }
+        b
+    }
+
+    #[inline(always)]
+    fn pack(self, v: Vec4) -> [u8; 4] {
+        store(v)
+    }
+}
+
+/// [`Kernel`] with AVX2 for the batch (both coordinates of 8 pixels in four 64-bit lanes
+/// twice) and SSE2's conversions for the packing: truncation of `c + 0.5` and saturating
+/// packs to bytes (which also clamp to 255).
+#[cfg(target_arch = "x86_64")]
+impl Kernel for pulp::x86::V3 {
+    /// Per coordinate, the offsets `j · d` of pixels `[0, 1, 4, 5]` and `[2, 3, 6, 7]`:
+    /// the order in which taking the odd (or even) 32-bit halves of two 256-bit vectors
+    /// lane by lane yields pixels `0..8`.
+    type Steps = [(std::arch::x86_64::__m256i, std::arch::x86_64::__m256i); 2];
+
+    #[inline(always)]
+    fn steps(self, du: i64, dv: i64) -> Self::Steps {
+        let avx = self.avx;
+        let (u, v) = (du, dv);
+        let m = i64::wrapping_mul;
+        [
+            (
+                avx._mm256_set_epi64x(m(u, 5), m(u, 4), u, 0),
+                avx._mm256_set_epi64x(m(u, 7), m(u, 6), m(u, 3), m(u, 2)),
+            ),
+            (
+                avx._mm256_set_epi64x(m(v, 5), m(v, 4), v, 0),
+                avx._mm256_set_epi64x(m(v, 7), m(v, 6), m(v, 3), m(v, 2)),
+            ),
+        ]
+    }
+
+    #[inline(always)]
+    fn batch(self, [su, sv]: Self::Steps, u: i64, v: i64, width: u32) -> Batch {
+        let (avx, avx2) = (self.avx, self.avx2);
+        let (col, tx) = split_v3(self, u, su);
+        let (row, ty) = split_v3(self, v, sv);
+        let w = avx._mm256_set1_epi32(width as i32);
+        let index = avx2._mm256_add_epi32(avx2._mm256_mullo_epi32(row, w), col);
+        Batch {
+            index: bytemuck::cast(index),
+            tx: bytemuck::cast(tx),
+            ty: bytemuck::cast(ty),
+        }
+    }
+
+    #[inline(always)]
+    fn pack(self, v: Vec4) -> [u8; 4] {
+        use std::arch::x86_64::__m128;
+        // NaN reads as 0 (`max` returns its second operand then); the upper clamp keeps the
+        // conversion in range.
+        let v = v.max(Vec4::ZERO).min(Vec4::splat(255.0));
+        let c = v.min(Vec4::splat(v.w)) + Vec4::splat(0.5);
+        let sse2 = self.sse2;
+        let i = sse2._mm_cvttps_epi32(__m128::from(c));
+        let w = sse2._mm_packs_epi32(i, i);
+        let b = sse2._mm_packus_epi16(w, w);
+        sse2._mm_cvtsi128_si32(b).to_le_bytes()
+    }
+}
+
+/// The high words and interpolation weights of the 8 fixed-point coordinates
+/// `p + offsets` (see [`Kernel::Steps`] for `pulp::x86::V3`).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn split_v3(
+    simd: pulp::x86::V3,
+    p: i64,
+    (a, b): (std::arch::x86_64::__m256i, std::arch::x86_64::__m256i),
+) -> (std::arch::x86_64::__m256i, std::arch::x86_64::__m256) {
+    let (avx, avx2) = (simd.avx, simd.avx2);
+    let base = avx._mm256_set1_epi64x(p);
+    let a = avx._mm256_castsi256_ps(avx2._mm256_add_epi64(base, a));
+    let b = avx._mm256_castsi256_ps(avx2._mm256_add_epi64(base, b));
+    let high = avx._mm256_castps_si256(avx._mm256_shuffle_ps::<0xDD>(a, b));
+    let low = avx._mm256_castps_si256(avx._mm256_shuffle_ps::<0x88>(a, b));
+    let top = avx2._mm256_srli_epi32::<{ (FRAC_BITS - WEIGHT_BITS) as i32 }>(low);
+    let w = avx._mm256_mul_ps(
+        avx._mm256_cvtepi32_ps(top),
+        avx._mm256_set1_ps(INV_WEIGHT_ONE),
+    );
+    (high, w)
+}
+
 /// Fills `out` with the samples at fixed-point coordinates `(fx + i·dfx, fy + i·dfy)`,
-/// `i = 0..out.len()`, stored as by [`store`].
+/// `i = 0..out.len()`, stored as by [`store`]; `steps` is `kernel.steps(dfx, dfy)`.
 ///
 /// When the footprints of both ends lie inside the grid, all do (the coordinates are affine
 /// in `i`), and the loop reads the four texels without range tests.
 #[inline(always)]
-pub(crate) fn sample_span<S: Sampler>(
-    s: &S,
+pub(crate) fn sample_span<T: Texel, K: Kernel>(
+    s: Grid<'_, T>,
     (fx, fy): (i64, i64),
     (dfx, dfy): (i64, i64),
+    steps: K::Steps,
     out: &mut [[u8; 4]],
+    kernel: K,
 ) {
     let Some(last) = out.len().checked_sub(1) else {
         return;
     };
     let (w, h) = s.size();
     let within = |f: i64, d: i64, size: usize| {
-        let (first, end) = (i128::from(f), i128::from(f) + i128::from(d) * last as i128);
         // The footprint's top-left texel t needs 0 ≤ t and t + 1 < size.
-        let limit = (size as i128 - 1) << FRAC_BITS;
-        first.min(end) >= 0 && first.max(end) < limit
+        let limit = (size as i64 - 1).min(i64::MAX >> FRAC_BITS) << FRAC_BITS;
+        let end = (last as i64).checked_mul(d).and_then(|s| s.checked_add(f));
+        end.is_some_and(|end| f.min(end) >= 0 && f.max(end) < limit)
     };
-    let fast = within(fx, dfx, w) && within(fy, dfy, h);
-    let (mut u, mut v) = (fx, fy);
+    // 32-bit texel indices suffice below 2³² texels.
+    let fast = within(fx, dfx, w) && within(fy, dfy, h) && u32::try_from(s.texels.len()).is_ok();
     if fast {
-        for px in out {
-            let i = (v >> FRAC_BITS) as usize * w + (u >> FRAC_BITS) as usize;
-            *px = store(bilinear(s.quad(i), weight(u), weight(v)));
-            // Past the last sample the values are unused; wrapping keeps them harmless.
-            u = u.wrapping_add(dfx);
-            v = v.wrapping_add(dfy);
+        let (mut u, mut v) = (fx, fy);
+        let batch = BATCH as i64;
+        for chunk in out.chunks_mut(BATCH) {
+            // In range for the pixels of the chunk; past its end the values are unused.
+            let b = kernel.batch(steps, u, v, w as u32);
+            for (((px, &i), &x), &y) in chunk.iter_mut().zip(&b.index).zip(&b.tx).zip(&b.ty) {
+                *px = kernel.pack(bilinear(s.quad(i as usize), x, y));
+            }
+            u = u.wrapping_add(dfx.wrapping_mul(batch));
+            v = v.wrapping_add(dfy.wrapping_mul(batch));
         }
     } else {
+        let (mut u, mut v) = (fx, fy);
         for px in out {
-            *px = store(sample_fixed(s, u, v));
+            *px = kernel.pack(sample_fixed(s, u, v));
             u = u.saturating_add(dfx);
             v = v.saturating_add(dfy);
         }
@@ -212,6 +413,67 @@ mod tests {
                 store(Vec4::splat(below)),
                 [(below + 0.5) as u8; 4],
                 "{below}"
+            );
+        }
+    }
+
+    /// The x86 kernel gives exactly the portable one's bytes: packing (clamping and NaN
+    /// included) and batches.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn simd_pack_equals_store() {
+        let Some(v3) = pulp::x86::V3::try_new() else {
+            return;
+        };
+        let values = [
+            -1e30,
+            -300.0,
+            -0.5,
+            -0.0,
+            0.0,
+            0.25,
+            0.5,
+            0.75,
+            1.5,
+            2.5,
+            127.5,
+            128.49999,
+            254.5,
+            254.99,
+            255.0,
+            255.5,
+            256.0,
+            1e9,
+            3e9,
+            1e30,
+            f32::INFINITY,
+            f32::NAN,
+        ];
+        for &r in &values {
+            for &a in &values {
+                let v = Vec4::new(r, a * 0.5, 200.0, a);
+                assert_eq!(v3.pack(v), store(v), "{v}");
+            }
+        }
+        let w = 1000;
+        for (u, v, du, dv) in [
+            (0, 0, 1 << 31, 3 << 30),
+            (
+                5 << 32 | 12345,
+                7 << 32 | 999,
+                -(1 << 29) - 17,
+                (1 << 33) + 5,
+            ),
+            (i64::MAX - 3, i64::MIN + 5, i64::MAX / 3, -7),
+        ] {
+            let (a, b) = (
+                v3.batch(v3.steps(du, dv), u, v, w),
+                Portable.batch(Portable.steps(du, dv), u, v, w),
+            );
+            assert_eq!(
+                (a.index, a.tx, a.ty),
+                (b.index, b.tx, b.ty),
+                "{u} {v} {du} {dv}"
             );
         }
     }
@@ -247,10 +509,16 @@ mod tests {
             let f = (to_fixed(start.0), to_fixed(start.1));
             let d = (to_fixed(step.0), to_fixed(step.1));
             let mut out = vec![[0u8; 4]; n];
-            sample_span(&img, f, d, &mut out);
+            sample_span(Grid::from(&img), f, d, d, &mut out, Portable);
+            #[cfg(target_arch = "x86_64")]
+            if let Some(v3) = pulp::x86::V3::try_new() {
+                let mut simd = vec![[0u8; 4]; n];
+                sample_span(Grid::from(&img), f, d, v3.steps(d.0, d.1), &mut simd, v3);
+                assert_eq!(simd, out);
+            }
             for (i, &got) in out.iter().enumerate() {
                 let i = i as i64;
-                let want = store(sample_fixed(&img, f.0 + i * d.0, f.1 + i * d.1));
+                let want = store(sample_fixed(Grid::from(&img), f.0 + i * d.0, f.1 + i * d.1));
                 assert_eq!(got, want, "sample {i} of span from {start:?}");
             }
         }

@@ -4,36 +4,11 @@ use glam::{DVec2, Vec4};
 use pulp::{Arch, Simd, WithSimd};
 
 use super::raster::{Edges, check_points};
-use super::sample::Sampler;
+use super::sample::Grid;
 use super::{CanonicalMesh, CanonicalTexture, PremulImage, WarpError, WarpStats, Warper};
 
 /// Channels blended per chunk: 16 texels, held in registers while every texture is added in.
 const CHUNK: usize = 64;
-
-/// The blended texture, premultiplied, in 0–255 units, unclamped.
-struct BlendView<'a> {
-    data: &'a [Vec4],
-    width: usize,
-    height: usize,
-}
-
-impl Sampler for BlendView<'_> {
-    #[inline(always)]
-    fn size(&self) -> (usize, usize) {
-        (self.width, self.height)
-    }
-
-    #[inline(always)]
-    fn texel(&self, i: usize) -> Vec4 {
-        self.data[i]
-    }
-
-    #[inline(always)]
-    fn quad(&self, i: usize) -> [Vec4; 4] {
-        let (top, bottom) = (&self.data[i..i + 2], &self.data[i + self.width..][..2]);
-        [top[0], top[1], bottom[0], bottom[1]]
-    }
-}
 
 /// Reusable state for synthesis: the blend buffer and the warp scratch. After the first call
 /// for a given mesh and output size, [`Self::synthesize_into`] allocates nothing (unless a
@@ -142,13 +117,10 @@ impl BlendWarper {
 
         out.clear();
         let (ow, oh) = out.dimensions();
-        let view = BlendView {
-            data: &self.blend,
-            width: w,
-            height: h,
-        };
+        // The blended texture, premultiplied, in 0–255 units, unclamped.
+        let blend = Grid::new(&self.blend, w, h);
         Ok(self.warper.rasterize(
-            &view,
+            blend,
             mesh.frame_vertices(),
             dst_vertices,
             mesh.triangles(),
@@ -176,6 +148,10 @@ impl BlendWarper {
     }
 }
 
+/// Textures blended per pass over the buffer: their channels and weights sit in a stack
+/// array, so the inner loop chases no pointers.
+const GROUP: usize = 16;
+
 /// The blend, vectorised by the compiler for the widest instruction set `pulp` finds at run
 /// time. Per chunk of [`CHUNK`] channels, the textures are added in ascending order with one
 /// `f32` multiply and one add each, so the result does not depend on the instruction set.
@@ -192,33 +168,56 @@ impl WithSimd for Blend<'_> {
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, _simd: S) -> Self::Output {
-        for &(a, b) in self.runs {
-            let mut start = 4 * a;
-            let mut chunks = self.blend[4 * a..4 * b].chunks_exact_mut(CHUNK);
-            for chunk in &mut chunks {
-                let mut acc = [0.0f32; CHUNK];
-                for (t, &w) in self.textures.iter().zip(self.weights) {
-                    if w == 0.0 {
-                        continue;
-                    }
-                    // Always `Some`: the textures have the frame's size.
-                    if let Some(texels) = t.image().pixels().as_flattened()[start..].first_chunk() {
-                        add_scaled::<CHUNK>(&mut acc, texels, w as f32);
-                    }
-                }
-                chunk.copy_from_slice(&acc);
-                start += CHUNK;
+        let mut used = self
+            .textures
+            .iter()
+            .zip(self.weights)
+            .filter(|&(_, &w)| w != 0.0)
+            .map(|(t, &w)| (t.image().pixels().as_flattened(), w as f32));
+        let mut first = true;
+        loop {
+            let mut group: [(&[u8], f32); GROUP] = [(&[], 0.0); GROUP];
+            let mut n = 0;
+            for (slot, t) in group.iter_mut().zip(&mut used) {
+                *slot = t;
+                n += 1;
             }
-            let rest = chunks.into_remainder();
+            if n == 0 && !first {
+                return;
+            }
+            add_group(self.runs, &group[..n], self.blend, first);
+            first = false;
+        }
+    }
+}
+
+/// `blend (+)= Σ w · texels` over `group`, on `runs`; `=` when `first`.
+#[inline(always)]
+fn add_group(runs: &[(usize, usize)], group: &[(&[u8], f32)], blend: &mut [f32], first: bool) {
+    for &(a, b) in runs {
+        let mut start = 4 * a;
+        let mut chunks = blend[4 * a..4 * b].chunks_exact_mut(CHUNK);
+        for chunk in &mut chunks {
+            let mut acc = [0.0f32; CHUNK];
+            if !first {
+                acc.copy_from_slice(chunk);
+            }
+            for &(texels, w) in group {
+                // Always `Some`: the textures have the frame's size.
+                if let Some(texels) = texels[start..].first_chunk() {
+                    add_scaled::<CHUNK>(&mut acc, texels, w);
+                }
+            }
+            chunk.copy_from_slice(&acc);
+            start += CHUNK;
+        }
+        let rest = chunks.into_remainder();
+        if first {
             rest.fill(0.0);
-            for (t, &w) in self.textures.iter().zip(self.weights) {
-                if w == 0.0 {
-                    continue;
-                }
-                let (texels, w) = (&t.image().pixels().as_flattened()[start..], w as f32);
-                for (acc, &c) in rest.iter_mut().zip(texels) {
-                    *acc += f32::from(c) * w;
-                }
+        }
+        for &(texels, w) in group {
+            for (acc, &c) in rest.iter_mut().zip(&texels[start..]) {
+                *acc += f32::from(c) * w;
             }
         }
     }

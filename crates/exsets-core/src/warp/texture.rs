@@ -4,7 +4,7 @@ use glam::DVec2;
 use image::RgbaImage;
 
 use super::raster::{Edges, check_points};
-use super::sample::{store, texel_u8};
+use super::sample::{Grid, store, texel_u8};
 use super::{CanonicalMesh, PremulImage, WarpError, Warper};
 
 /// Width of the colour bleed written outside the canonical silhouette, in texels.
@@ -72,7 +72,7 @@ impl CanonicalTexture {
         let mut image = PremulImage::new(frame.width(), frame.height())?;
         let mut coverage = vec![0u8; w * h];
         warper.rasterize(
-            example_image,
+            Grid::from(example_image),
             example_vertices,
             mesh.frame_vertices(),
             mesh.triangles(),

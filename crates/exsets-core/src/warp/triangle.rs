@@ -3,7 +3,7 @@
 
 use glam::{DVec2, Vec4};
 
-use super::sample::{Sampler, sample_at};
+use super::sample::{Grid, Texel, sample_at};
 
 /// Fixed-point subpixel resolution: coordinates are multiples of 1/256 px.
 pub(crate) const SUB: i64 = 256;
@@ -107,26 +107,37 @@ impl EdgeWalk {
 }
 
 impl Setup {
+    /// Whether the fixed-point point `(x, y)` is inside: the test that decides pixel centres
+    /// (and [`EdgeWalk`] steps exactly).
+    #[inline(always)]
+    pub(crate) fn covers(&self, x: i64, y: i64) -> bool {
+        self.e
+            .iter()
+            .zip(&self.p)
+            .all(|(&(dx, dy, tie), &(ax, ay))| dx * (y - ay) - dy * (x - ax) + tie > 0)
+    }
+
     /// Bit `4 j + i` set when subsample `(i, j)` of pixel `(x, row)` is inside
     /// (exact; the same test as for pixel centres).
     #[inline(always)]
     pub(crate) fn subsample_mask(&self, x: i64, row: i64) -> u16 {
         let (x0, y0) = (x * SUB, row * SUB);
-        let base = [0, 1, 2].map(|k| {
-            let ((dx, dy, tie), (ax, ay)) = (self.e[k], self.p[k]);
-            dx * (y0 - ay) - dy * (x0 - ax) + tie
-        });
-        let mut mask = 0u16;
-        for (j, &oy) in SUB_OFFSETS.iter().enumerate() {
-            for (i, &ox) in SUB_OFFSETS.iter().enumerate() {
-                let inside = (0..3).all(|k| {
-                    let (dx, dy, _) = self.e[k];
-                    base[k] + dx * oy - dy * ox > 0
-                });
-                mask |= u16::from(inside) << (4 * j + i);
+        // Laid out so that the compiler evaluates a row of four subsamples per vector op.
+        let mut inside = [true; 16];
+        for ((dx, dy, tie), (ax, ay)) in self.e.into_iter().zip(self.p) {
+            let base = dx * (y0 - ay) - dy * (x0 - ax) + tie;
+            let across = SUB_OFFSETS.map(|ox| dy * ox);
+            for (row, &oy) in inside.chunks_exact_mut(4).zip(&SUB_OFFSETS) {
+                let row_base = base + dx * oy;
+                for (v, &a) in row.iter_mut().zip(&across) {
+                    *v &= row_base - a > 0;
+                }
             }
         }
-        mask
+        inside
+            .iter()
+            .enumerate()
+            .fold(0, |mask, (bit, &v)| mask | (u16::from(v) << bit))
     }
 
     /// The rows `row0..=row1` the triangle's vertical extent touches, clipped to `height`.
@@ -148,7 +159,7 @@ impl Setup {
 
     /// The source sample at destination point `(x, y)` (pixels).
     #[inline(always)]
-    pub(crate) fn sample<S: Sampler>(&self, sampler: &S, x: f64, y: f64) -> Vec4 {
+    pub(crate) fn sample<T: Texel>(&self, sampler: Grid<'_, T>, x: f64, y: f64) -> Vec4 {
         let m = &self.m;
         sample_at(
             sampler,
