@@ -43,14 +43,14 @@ impl Texel for Vec4 {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Grid<'a, T> {
     texels: &'a [T],
-    width: usize,
-    height: usize,
+    width: u32,
+    height: u32,
 }
 
 impl<'a, T: Texel> Grid<'a, T> {
     /// The grid of `width × height` texels; `texels.len()` must be `width * height`.
-    pub(crate) fn new(texels: &'a [T], width: usize, height: usize) -> Self {
-        assert_eq!(texels.len(), width * height, "grid size");
+    pub(crate) fn new(texels: &'a [T], width: u32, height: u32) -> Self {
+        assert_eq!(texels.len(), width as usize * height as usize, "grid size");
         Self {
             texels,
             width,
@@ -61,7 +61,7 @@ impl<'a, T: Texel> Grid<'a, T> {
     /// `(width, height)` in texels.
     #[inline(always)]
     fn size(self) -> (usize, usize) {
-        (self.width, self.height)
+        (self.width as usize, self.height as usize)
     }
 
     /// Texel `i` (row-major), `i < width * height`.
@@ -70,12 +70,23 @@ impl<'a, T: Texel> Grid<'a, T> {
         self.texels[i].rgba()
     }
 
-    /// Texels `i`, `i + 1`, `i + width` and `i + width + 1`; the caller guarantees all four
-    /// exist.
+    /// Texels `i`, `i + 1`, `i + width` and `i + width + 1` (transparent if the caller, who
+    /// guarantees they exist, were wrong).
     #[inline(always)]
     fn quad(self, i: usize) -> [Vec4; 4] {
-        let w = self.width;
-        // One range check covers all four.
+        let w = self.width as usize;
+        match self.texels.get(i..i.saturating_add(w + 2)) {
+            Some(q) => [q[0], q[1], q[w], q[w + 1]].map(T::rgba),
+            None => [Vec4::ZERO; 4],
+        }
+    }
+
+    /// [`Self::quad`] at a 32-bit index from a span whose footprints were checked to lie in
+    /// the grid: the end of the range cannot overflow, so a single comparison checks all four
+    /// texels (and a failed one is a bug of the caller, not of the caller's data).
+    #[inline(always)]
+    fn quad32(self, i: u32) -> [Vec4; 4] {
+        let (i, w) = (i as usize, self.width as usize);
         let q = &self.texels[i..i + w + 2];
         [q[0], q[1], q[w], q[w + 1]].map(T::rgba)
     }
@@ -83,11 +94,7 @@ impl<'a, T: Texel> Grid<'a, T> {
 
 impl<'a> From<&'a PremulImage> for Grid<'a, [u8; 4]> {
     fn from(image: &'a PremulImage) -> Self {
-        Self::new(
-            image.pixels(),
-            image.width() as usize,
-            image.height() as usize,
-        )
+        Self::new(image.pixels(), image.width(), image.height())
     }
 }
 
@@ -226,6 +233,15 @@ pub(crate) trait Kernel: Copy {
     /// Clamps a colour to the valid premultiplied range and rounds it to 8 bits, half up:
     /// [`store`].
     fn pack(self, v: Vec4) -> [u8; 4];
+
+    /// Two pixels: each the packed bilinear sample of its four texels at its weights.
+    #[inline(always)]
+    fn pair(self, a: [Vec4; 4], b: [Vec4; 4], wa: (f32, f32), wb: (f32, f32)) -> [[u8; 4]; 2] {
+        [
+            self.pack(bilinear(a, wa.0, wa.1)),
+            self.pack(bilinear(b, wb.0, wb.1)),
+        ]
+    }
 }
 
 /// [`Kernel`] in plain Rust, for any instruction set.
@@ -304,6 +320,34 @@ impl Kernel for pulp::x86::V3 {
         }
     }
 
+    /// Both pixels in one 256-bit register, half each: the same operations lane by lane.
+    #[inline(always)]
+    fn pair(self, a: [Vec4; 4], b: [Vec4; 4], wa: (f32, f32), wb: (f32, f32)) -> [[u8; 4]; 2] {
+        let avx = self.avx;
+        let join = |k: usize| join_v3(self, a[k], b[k]);
+        let (t00, t10, t01, t11) = (join(0), join(1), join(2), join(3));
+        let tx = join_v3(self, Vec4::splat(wa.0), Vec4::splat(wb.0));
+        let ty = join_v3(self, Vec4::splat(wa.1), Vec4::splat(wb.1));
+        let top = lerp_v3(self, t00, t10, tx);
+        let bottom = lerp_v3(self, t01, t11, tx);
+        let v = lerp_v3(self, top, bottom, ty);
+        // As `pack`, per 128-bit half.
+        let v = avx._mm256_min_ps(
+            avx._mm256_max_ps(v, avx._mm256_set1_ps(0.0)),
+            avx._mm256_set1_ps(255.0),
+        );
+        let alpha = avx._mm256_permute_ps::<0xFF>(v);
+        let c = avx._mm256_add_ps(avx._mm256_min_ps(v, alpha), avx._mm256_set1_ps(0.5));
+        let i = avx._mm256_cvttps_epi32(c);
+        let avx2 = self.avx2;
+        let w = avx2._mm256_packs_epi32(i, i);
+        let bytes = avx2._mm256_packus_epi16(w, w);
+        [
+            avx2._mm256_cvtsi256_si32(bytes).to_le_bytes(),
+            avx2._mm256_extract_epi32::<4>(bytes).to_le_bytes(),
+        ]
+    }
+
     #[inline(always)]
     fn pack(self, v: Vec4) -> [u8; 4] {
         use std::arch::x86_64::__m128;
@@ -317,6 +361,28 @@ impl Kernel for pulp::x86::V3 {
         let b = sse2._mm_packus_epi16(w, w);
         sse2._mm_cvtsi128_si32(b).to_le_bytes()
     }
+}
+
+/// `[lo | hi]` in one 256-bit register.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn join_v3(simd: pulp::x86::V3, lo: Vec4, hi: Vec4) -> std::arch::x86_64::__m256 {
+    use std::arch::x86_64::__m128;
+    simd.avx
+        ._mm256_setr_m128(__m128::from(lo), __m128::from(hi))
+}
+
+/// `p + (q - p) · t`, lane by lane, as [`bilinear`] computes it.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn lerp_v3(
+    simd: pulp::x86::V3,
+    p: std::arch::x86_64::__m256,
+    q: std::arch::x86_64::__m256,
+    t: std::arch::x86_64::__m256,
+) -> std::arch::x86_64::__m256 {
+    let avx = simd.avx;
+    avx._mm256_add_ps(p, avx._mm256_mul_ps(avx._mm256_sub_ps(q, p), t))
 }
 
 /// The high words and interpolation weights of the 8 fixed-point coordinates
@@ -374,8 +440,20 @@ pub(crate) fn sample_span<T: Texel, K: Kernel>(
         for chunk in out.chunks_mut(BATCH) {
             // In range for the pixels of the chunk; past its end the values are unused.
             let b = kernel.batch(steps, u, v, w as u32);
-            for (((px, &i), &x), &y) in chunk.iter_mut().zip(&b.index).zip(&b.tx).zip(&b.ty) {
-                *px = kernel.pack(bilinear(s.quad(i as usize), x, y));
+            let last = chunk.len() - 1;
+            let mut pairs = chunk.chunks_exact_mut(2);
+            for (j, pair) in (&mut pairs).enumerate() {
+                let (a, c) = (2 * j, 2 * j + 1);
+                let [pa, pc] = kernel.pair(
+                    s.quad32(b.index[a]),
+                    s.quad32(b.index[c]),
+                    (b.tx[a], b.ty[a]),
+                    (b.tx[c], b.ty[c]),
+                );
+                pair.copy_from_slice(&[pa, pc]);
+            }
+            if let [px] = pairs.into_remainder() {
+                *px = kernel.pack(bilinear(s.quad32(b.index[last]), b.tx[last], b.ty[last]));
             }
             u = u.wrapping_add(dfx.wrapping_mul(batch));
             v = v.wrapping_add(dfy.wrapping_mul(batch));

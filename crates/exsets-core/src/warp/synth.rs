@@ -118,7 +118,7 @@ impl BlendWarper {
         out.clear();
         let (ow, oh) = out.dimensions();
         // The blended texture, premultiplied, in 0–255 units, unclamped.
-        let blend = Grid::new(&self.blend, w, h);
+        let blend = Grid::new(&self.blend, frame.width(), frame.height());
         Ok(self.warper.rasterize(
             blend,
             mesh.frame_vertices(),
