@@ -399,8 +399,13 @@ impl Warper {
                     let xb = fax + (yb - fay) * (fbx - fax) / (fby - fay);
                     (xa.min(xb), xa.max(xb))
                 };
-                let x0 = ((lo / SUB as f64).floor() as i64).max(0);
-                let x1 = ((hi / SUB as f64).floor() as i64).min(w - 1);
+                // ⌊x / SUB⌋ without the libm call.
+                let column = |x: f64| {
+                    let t = x as i64;
+                    (t - i64::from(x < t as f64)).div_euclid(SUB)
+                };
+                let x0 = column(lo).max(0);
+                let x1 = column(hi).min(w - 1);
                 if x0 > x1 {
                     continue;
                 }

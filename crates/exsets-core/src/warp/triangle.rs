@@ -232,10 +232,15 @@ impl Setup {
 }
 
 pub(crate) fn snap(p: DVec2) -> (i64, i64) {
-    (
-        (p.x * SUB as f64).round() as i64,
-        (p.y * SUB as f64).round() as i64,
-    )
+    // `f64::round` (half away from zero) without the libm call: the fraction left by
+    // truncation is exact.
+    let round = |v: f64| {
+        let t = v * SUB as f64;
+        let i = t as i64;
+        let f = t - i as f64;
+        i + i64::from(f >= 0.5) - i64::from(f <= -0.5)
+    };
+    (round(p.x), round(p.y))
 }
 
 /// Builds the edge functions and the dst → src affine map of a positively oriented triangle.
@@ -325,6 +330,23 @@ mod tests {
             }
         }
         assert!(checked > 5000, "{checked}");
+    }
+
+    #[test]
+    fn snapping_rounds_half_away_from_zero() {
+        for v in [
+            0.0f64,
+            1.0 / 512.0,
+            -1.0 / 512.0,
+            0.3,
+            -0.3,
+            1e6,
+            -1e6,
+            0.49999999999999994 / 256.0,
+        ] {
+            let want = (v * 256.0).round() as i64;
+            assert_eq!(snap(DVec2::new(v, -v)), (want, -want), "{v}");
+        }
     }
 
     /// The subsample mask agrees with the edge functions evaluated one by one.
