@@ -153,8 +153,9 @@ impl BlendWarper {
 const GROUP: usize = 16;
 
 /// The blend, vectorised by the compiler for the widest instruction set `pulp` finds at run
-/// time. Per chunk of [`CHUNK`] channels, the textures are added in ascending order with one
-/// `f32` multiply and one add each, so the result does not depend on the instruction set.
+/// time. Per chunk of [`CHUNK`] channels, the textures are added in ascending order, each with
+/// one fused multiply-add where the CPU has FMA (AVX2 machines, aarch64) and one multiply and
+/// one add elsewhere: the result depends only on the inputs and on whether the CPU fuses.
 struct Blend<'a> {
     runs: &'a [(usize, usize)],
     textures: &'a [&'a CanonicalTexture],
@@ -185,15 +186,33 @@ impl WithSimd for Blend<'_> {
             if n == 0 && !first {
                 return;
             }
-            add_group(self.runs, &group[..n], self.blend, first);
+            if fuses() {
+                add_group::<true>(self.runs, &group[..n], self.blend, first);
+            } else {
+                add_group::<false>(self.runs, &group[..n], self.blend, first);
+            }
             first = false;
         }
     }
 }
 
+/// Whether the CPU has fused multiply-add (so `f32::mul_add` is one instruction).
+#[inline(always)]
+fn fuses() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return pulp::x86::V3::try_new().is_some();
+    #[cfg(not(target_arch = "x86_64"))]
+    return cfg!(target_arch = "aarch64");
+}
+
 /// `blend (+)= Σ w · texels` over `group`, on `runs`; `=` when `first`.
 #[inline(always)]
-fn add_group(runs: &[(usize, usize)], group: &[(&[u8], f32)], blend: &mut [f32], first: bool) {
+fn add_group<const FUSED: bool>(
+    runs: &[(usize, usize)],
+    group: &[(&[u8], f32)],
+    blend: &mut [f32],
+    first: bool,
+) {
     for &(a, b) in runs {
         let mut start = 4 * a;
         let mut chunks = blend[4 * a..4 * b].chunks_exact_mut(CHUNK);
@@ -205,7 +224,7 @@ fn add_group(runs: &[(usize, usize)], group: &[(&[u8], f32)], blend: &mut [f32],
             for &(texels, w) in group {
                 // Always `Some`: the textures have the frame's size.
                 if let Some(texels) = texels[start..].first_chunk() {
-                    add_scaled::<CHUNK>(&mut acc, texels, w);
+                    add_scaled::<CHUNK, FUSED>(&mut acc, texels, w);
                 }
             }
             chunk.copy_from_slice(&acc);
@@ -217,7 +236,7 @@ fn add_group(runs: &[(usize, usize)], group: &[(&[u8], f32)], blend: &mut [f32],
         }
         for &(texels, w) in group {
             for (acc, &c) in rest.iter_mut().zip(&texels[start..]) {
-                *acc += f32::from(c) * w;
+                *acc = mul_add::<FUSED>(f32::from(c), w, *acc);
             }
         }
     }
@@ -225,10 +244,16 @@ fn add_group(runs: &[(usize, usize)], group: &[(&[u8], f32)], blend: &mut [f32],
 
 /// `acc += w · texels`, on fixed-size arrays so that `acc` stays in registers.
 #[inline(always)]
-fn add_scaled<const N: usize>(acc: &mut [f32; N], texels: &[u8; N], w: f32) {
+fn add_scaled<const N: usize, const FUSED: bool>(acc: &mut [f32; N], texels: &[u8; N], w: f32) {
     for (acc, &c) in acc.iter_mut().zip(texels) {
-        *acc += f32::from(c) * w;
+        *acc = mul_add::<FUSED>(f32::from(c), w, *acc);
     }
+}
+
+/// `a · b + c`, fused or not.
+#[inline(always)]
+fn mul_add<const FUSED: bool>(a: f32, b: f32, c: f32) -> f32 {
+    if FUSED { a.mul_add(b, c) } else { a * b + c }
 }
 
 /// Allocating convenience for [`BlendWarper::synthesize_into`] into a new image of
