@@ -683,6 +683,51 @@ mod tests {
         (v, t)
     }
 
+    /// The portable kernel and the dispatched one (the x86 one on AVX2 machines) draw the
+    /// same bytes, silhouette included, for a sheared warp of a patterned image.
+    #[test]
+    fn portable_and_dispatched_kernels_agree() {
+        let (v, t) = jittered_grid(9, 2.3, 1.7, 45.9, 40.2);
+        let px: Vec<[u8; 4]> = (0..48 * 44)
+            .map(|i| {
+                let a = (i * 53 % 190 + 60) as u8;
+                [a / 2, a / 3, a, a]
+            })
+            .collect();
+        let src = PremulImage::from_pixels(48, 44, px).unwrap();
+        let dst: Vec<DVec2> = v
+            .iter()
+            .map(|p| DVec2::new(p.x * 0.83 + p.y * 0.21 + 1.3, p.y * 1.07 - p.x * 0.1 + 3.1))
+            .collect();
+        let mut boundary = Vec::new();
+        boundary_edges(&t, &mut Vec::new(), &mut boundary);
+        let draw = |portable: bool| {
+            let mut out = vec![[0u8; 4]; 64 * 60];
+            let mut warper = Warper::new();
+            let op = Rasterize {
+                warper: &mut warper,
+                sampler: Grid::from(&src),
+                src: &v,
+                dst: &dst,
+                triangles: &t,
+                boundary: &boundary,
+                out: &mut out,
+                size: (64, 60),
+                edges: Edges::Antialias,
+            };
+            let stats = if portable {
+                op.run(Portable)
+            } else {
+                Arch::new().dispatch(op)
+            };
+            (out, stats)
+        };
+        let (a, stats) = draw(true);
+        let (b, _) = draw(false);
+        assert!(stats.interior_pixels > 1000 && stats.boundary_pixels > 50);
+        assert_eq!(a, b);
+    }
+
     #[test]
     fn shared_edges_cover_every_centre_exactly_once() {
         let (v, t) = jittered_grid(12, 3.3, 2.7, 57.9, 61.2);

@@ -19,8 +19,9 @@ const CHUNK: usize = 64;
 /// linear, so blending the textures on the canonical frame first and then warping once gives
 /// the same image as sampling every texture at every output pixel and blending the samples,
 /// with k + 1 instead of 4k texel reads per pixel: the blend is a streaming pass over the
-/// silhouette's texels (vectorised), the warp a single bilinear lookup per output pixel. The
-/// result is clamped to the valid premultiplied range after sampling.
+/// texels the mesh's textures can make non-zero (vectorised), the warp a single bilinear
+/// lookup per output pixel. The result is clamped to the valid premultiplied range after
+/// sampling.
 ///
 /// ```
 /// use exsets_core::{CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, BlendWarper};
@@ -272,4 +273,39 @@ pub fn blend_warp(
     let stats =
         BlendWarper::new().synthesize_into(mesh, textures, weights, dst_vertices, &mut out)?;
     Ok((out, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fused and the unfused blend agree to float rounding (they differ only in whether
+    /// each multiply-add rounds once or twice).
+    #[test]
+    fn fused_and_unfused_blends_agree() {
+        let texels: Vec<Vec<u8>> = (0..3)
+            .map(|k| {
+                (0..4 * 300)
+                    .map(|i| ((i * 7 + k * 91) % 256) as u8)
+                    .collect()
+            })
+            .collect();
+        let group: Vec<(&[u8], f32)> = texels
+            .iter()
+            .zip([0.7f32, -0.2, 0.5])
+            .map(|(t, w)| (t.as_slice(), w))
+            .collect();
+        let runs = [(3, 77), (80, 81), (100, 300)];
+        let (mut fused, mut unfused) = (vec![0f32; 4 * 300], vec![0f32; 4 * 300]);
+        add_group::<true>(&runs, &group, &mut fused, true);
+        add_group::<false>(&runs, &group, &mut unfused, true);
+        for (i, (a, b)) in fused.iter().zip(&unfused).enumerate() {
+            assert!((a - b).abs() <= 1e-4, "channel {i}: {a} vs {b}");
+        }
+        // Outside the runs the buffer is untouched; inside, the values are the blend.
+        assert_eq!(fused[4 * 90], 0.0);
+        let want = 0.7 * f32::from(texels[0][4 * 5]) - 0.2 * f32::from(texels[1][4 * 5])
+            + 0.5 * f32::from(texels[2][4 * 5]);
+        assert!((fused[4 * 5] - want).abs() < 1e-3);
+    }
 }
