@@ -1,35 +1,27 @@
 //! [`BlendWarper`]: blend canonical textures and warp them to a new shape in one call.
 
 use glam::{DVec2, Vec4};
+use pulp::{Arch, Simd, WithSimd};
 
-use super::raster::{Edges, Sampler, bilinear, check_points, texel_u8};
+use super::raster::{Edges, check_points};
+use super::sample::Grid;
 use super::{CanonicalMesh, CanonicalTexture, PremulImage, WarpError, WarpStats, Warper};
 
-/// The blended texture, premultiplied, in 0–255 units, unclamped.
-struct BlendView<'a> {
-    data: &'a [Vec4],
-    width: usize,
-    height: usize,
-}
-
-impl Sampler for BlendView<'_> {
-    #[inline(always)]
-    fn sample(&self, u: f32, v: f32) -> Vec4 {
-        let d = self.data;
-        bilinear(self.width, self.height, u, v, |i| d[i])
-    }
-}
+/// Channels blended per chunk: 16 texels, held in registers while every texture is added in.
+const CHUNK: usize = 64;
 
 /// Reusable state for synthesis: the blend buffer and the warp scratch. After the first call
-/// for a given mesh and output size, [`Self::synthesize_into`] allocates nothing.
+/// for a given mesh and output size, [`Self::synthesize_into`] allocates nothing (unless a
+/// shape's silhouette is longer than all before, as for [`Warper::warp_into`]).
 ///
 /// Synthesis renders `[Σ_i b_i t_i] ∘ s` (paper §2): the textures `t_i`, blended with weights
 /// `b_i`, warped by the shape `s` given as destination mesh vertices. Bilinear sampling is
 /// linear, so blending the textures on the canonical frame first and then warping once gives
 /// the same image as sampling every texture at every output pixel and blending the samples,
 /// with k + 1 instead of 4k texel reads per pixel: the blend is a streaming pass over the
-/// silhouette's texels (vectorised), the warp a single bilinear lookup per output pixel. The
-/// result is clamped to the valid premultiplied range after sampling.
+/// texels the mesh's textures can make non-zero (vectorised), the warp a single bilinear
+/// lookup per output pixel. The result is clamped to the valid premultiplied range after
+/// sampling.
 ///
 /// ```
 /// use exsets_core::{CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, BlendWarper};
@@ -122,17 +114,14 @@ impl BlendWarper {
             self.blend.resize(w * h, Vec4::ZERO);
             self.mesh_id = mesh.id();
         }
-        self.blend_spans(mesh, textures, weights, w);
+        self.blend_spans(mesh, textures, weights);
 
         out.clear();
         let (ow, oh) = out.dimensions();
-        let view = BlendView {
-            data: &self.blend,
-            width: w,
-            height: h,
-        };
+        // The blended texture, premultiplied, in 0–255 units, unclamped.
+        let blend = Grid::new(&self.blend, frame.width(), frame.height());
         Ok(self.warper.rasterize(
-            &view,
+            blend,
             mesh.frame_vertices(),
             dst_vertices,
             mesh.triangles(),
@@ -143,29 +132,129 @@ impl BlendWarper {
         ))
     }
 
-    /// `blend = Σ_k weights[k] · textures[k]` over the mesh's texture spans.
+    /// `blend = Σ_k weights[k] · textures[k]` over the texels the mesh's textures can make
+    /// non-zero (the rest of the buffer stays zero).
     fn blend_spans(
         &mut self,
         mesh: &CanonicalMesh,
         textures: &[&CanonicalTexture],
         weights: &[f64],
-        w: usize,
     ) {
-        for (row, &(x0, x1)) in mesh.spans().iter().enumerate() {
-            let (a, b) = (row * w + x0 as usize, row * w + x1 as usize);
-            let acc = &mut self.blend[a..b];
-            acc.fill(Vec4::ZERO);
-            for (t, &wt) in textures.iter().zip(weights) {
-                if wt == 0.0 {
-                    continue;
+        Arch::new().dispatch(Blend {
+            runs: mesh.texel_runs(),
+            textures,
+            weights,
+            blend: bytemuck::cast_slice_mut(&mut self.blend),
+        });
+    }
+}
+
+/// Textures blended per pass over the buffer: their channels and weights sit in a stack
+/// array, so the inner loop chases no pointers.
+const GROUP: usize = 16;
+
+/// The blend, vectorised by the compiler for the widest instruction set `pulp` finds at run
+/// time. Per chunk of [`CHUNK`] channels, the textures are added in ascending order, each with
+/// one fused multiply-add where the CPU has FMA (AVX2 machines, aarch64) and one multiply and
+/// one add elsewhere: the result depends only on the inputs and on whether the CPU fuses.
+struct Blend<'a> {
+    runs: &'a [(usize, usize)],
+    textures: &'a [&'a CanonicalTexture],
+    weights: &'a [f64],
+    /// The blend buffer's channels.
+    blend: &'a mut [f32],
+}
+
+impl WithSimd for Blend<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _simd: S) -> Self::Output {
+        let mut used = self
+            .textures
+            .iter()
+            .zip(self.weights)
+            .filter(|&(_, &w)| w != 0.0)
+            .map(|(t, &w)| (t.image().pixels().as_flattened(), w as f32));
+        let mut first = true;
+        loop {
+            let mut group: [(&[u8], f32); GROUP] = [(&[], 0.0); GROUP];
+            let mut n = 0;
+            for (slot, t) in group.iter_mut().zip(&mut used) {
+                *slot = t;
+                n += 1;
+            }
+            if n == 0 && !first {
+                return;
+            }
+            if fuses() {
+                add_group::<true>(self.runs, &group[..n], self.blend, first);
+            } else {
+                add_group::<false>(self.runs, &group[..n], self.blend, first);
+            }
+            first = false;
+        }
+    }
+}
+
+/// Whether the CPU has fused multiply-add (so `f32::mul_add` is one instruction).
+#[inline(always)]
+fn fuses() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return pulp::x86::V3::try_new().is_some();
+    #[cfg(not(target_arch = "x86_64"))]
+    return cfg!(target_arch = "aarch64");
+}
+
+/// `blend (+)= Σ w · texels` over `group`, on `runs`; `=` when `first`.
+#[inline(always)]
+fn add_group<const FUSED: bool>(
+    runs: &[(usize, usize)],
+    group: &[(&[u8], f32)],
+    blend: &mut [f32],
+    first: bool,
+) {
+    for &(a, b) in runs {
+        let mut start = 4 * a;
+        let mut chunks = blend[4 * a..4 * b].chunks_exact_mut(CHUNK);
+        for chunk in &mut chunks {
+            let mut acc = [0.0f32; CHUNK];
+            if !first {
+                acc.copy_from_slice(chunk);
+            }
+            for &(texels, w) in group {
+                // Always `Some`: the textures have the frame's size.
+                if let Some(texels) = texels[start..].first_chunk() {
+                    add_scaled::<CHUNK, FUSED>(&mut acc, texels, w);
                 }
-                let wt = wt as f32;
-                for (acc, &p) in acc.iter_mut().zip(&t.image().pixels()[a..b]) {
-                    *acc += texel_u8(p) * wt;
-                }
+            }
+            chunk.copy_from_slice(&acc);
+            start += CHUNK;
+        }
+        let rest = chunks.into_remainder();
+        if first {
+            rest.fill(0.0);
+        }
+        for &(texels, w) in group {
+            for (acc, &c) in rest.iter_mut().zip(&texels[start..]) {
+                *acc = mul_add::<FUSED>(f32::from(c), w, *acc);
             }
         }
     }
+}
+
+/// `acc += w · texels`, on fixed-size arrays so that `acc` stays in registers.
+#[inline(always)]
+fn add_scaled<const N: usize, const FUSED: bool>(acc: &mut [f32; N], texels: &[u8; N], w: f32) {
+    for (acc, &c) in acc.iter_mut().zip(texels) {
+        *acc = mul_add::<FUSED>(f32::from(c), w, *acc);
+    }
+}
+
+/// `a · b + c`, fused or not.
+#[inline(always)]
+fn mul_add<const FUSED: bool>(a: f32, b: f32, c: f32) -> f32 {
+    if FUSED { a.mul_add(b, c) } else { a * b + c }
 }
 
 /// Allocating convenience for [`BlendWarper::synthesize_into`] into a new image of
@@ -184,4 +273,39 @@ pub fn blend_warp(
     let stats =
         BlendWarper::new().synthesize_into(mesh, textures, weights, dst_vertices, &mut out)?;
     Ok((out, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fused and the unfused blend agree to float rounding (they differ only in whether
+    /// each multiply-add rounds once or twice).
+    #[test]
+    fn fused_and_unfused_blends_agree() {
+        let texels: Vec<Vec<u8>> = (0..3)
+            .map(|k| {
+                (0..4 * 300)
+                    .map(|i| ((i * 7 + k * 91) % 256) as u8)
+                    .collect()
+            })
+            .collect();
+        let group: Vec<(&[u8], f32)> = texels
+            .iter()
+            .zip([0.7f32, -0.2, 0.5])
+            .map(|(t, w)| (t.as_slice(), w))
+            .collect();
+        let runs = [(3, 77), (80, 81), (100, 300)];
+        let (mut fused, mut unfused) = (vec![0f32; 4 * 300], vec![0f32; 4 * 300]);
+        add_group::<true>(&runs, &group, &mut fused, true);
+        add_group::<false>(&runs, &group, &mut unfused, true);
+        for (i, (a, b)) in fused.iter().zip(&unfused).enumerate() {
+            assert!((a - b).abs() <= 1e-4, "channel {i}: {a} vs {b}");
+        }
+        // Outside the runs the buffer is untouched; inside, the values are the blend.
+        assert_eq!(fused[4 * 90], 0.0);
+        let want = 0.7 * f32::from(texels[0][4 * 5]) - 0.2 * f32::from(texels[1][4 * 5])
+            + 0.5 * f32::from(texels[2][4 * 5]);
+        assert!((fused[4 * 5] - want).abs() < 1e-3);
+    }
 }
