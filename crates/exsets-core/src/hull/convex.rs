@@ -130,8 +130,9 @@ impl Hull {
     /// The convex hull of `points` with the default tolerance (`1e-9 ×` bounding-box diagonal).
     ///
     /// # Errors
-    /// [`HullError::Empty`], [`HullError::ZeroDimension`], [`HullError::DimensionMismatch`] or
-    /// [`HullError::NonFinite`], naming the point (and component) at fault.
+    /// [`HullError::Empty`], [`HullError::ZeroDimension`], [`HullError::DimensionMismatch`],
+    /// [`HullError::NonFinite`] or [`HullError::CoordinateTooLarge`], naming the point (and
+    /// component) at fault.
     pub fn try_new<P: AsRef<[f64]>>(points: &[P]) -> Result<Self, HullError> {
         Self::try_with_tolerance(points, Tolerance::default())
     }

@@ -42,6 +42,19 @@ pub enum HullError {
         /// The offending value.
         value: f64,
     },
+    /// A coordinate is too large in magnitude for distances between points to stay finite
+    /// (beyond `±1e150`; squared distances would overflow to infinity and then NaN).
+    #[error("point {index}: component {component} is {value}, beyond ±{limit}")]
+    CoordinateTooLarge {
+        /// Index of the point at fault.
+        index: usize,
+        /// Component index inside the point.
+        component: usize,
+        /// The offending value.
+        value: f64,
+        /// The largest magnitude accepted.
+        limit: f64,
+    },
     /// The tolerance is not a positive finite number.
     #[error("tolerance must be positive and finite, got {value}")]
     InvalidTolerance {

@@ -2,7 +2,11 @@
 
 use super::HullError;
 
-/// `n` points of dimension `dim ≥ 1`, all finite, stored row-major.
+/// Largest coordinate magnitude accepted: squared distances between points of up to 1,024
+/// components stay finite.
+pub(crate) const MAX_COORD: f64 = 1e150;
+
+/// `n` points of dimension `dim ≥ 1`, all finite and within [`MAX_COORD`], stored row-major.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct PointSet {
     dim: usize,
@@ -14,7 +18,8 @@ impl PointSet {
     ///
     /// # Errors
     /// [`HullError::Empty`], [`HullError::ZeroDimension`], [`HullError::DimensionMismatch`] or
-    /// [`HullError::NonFinite`], naming the first point at fault.
+    /// [`HullError::NonFinite`] or [`HullError::CoordinateTooLarge`], naming the first point
+    /// at fault.
     pub(crate) fn try_from_points<P: AsRef<[f64]>>(points: &[P]) -> Result<Self, HullError> {
         let first = points.first().ok_or(HullError::Empty)?.as_ref();
         let dim = first.len();
@@ -36,6 +41,16 @@ impl PointSet {
                     index,
                     component,
                     value,
+                });
+            }
+            if let Some((component, &value)) =
+                p.iter().enumerate().find(|(_, v)| v.abs() > MAX_COORD)
+            {
+                return Err(HullError::CoordinateTooLarge {
+                    index,
+                    component,
+                    value,
+                    limit: MAX_COORD,
                 });
             }
             coords.extend_from_slice(p);
@@ -97,6 +112,26 @@ pub(crate) fn dist2(a: &[f64], b: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Regression (fuzz target `hull`, `fuzz/regressions/hull/clamp-with-nan-bounds`): two
+    /// collinear points at ±1e300 overflowed the hull's span to NaN, and the first query
+    /// panicked in `f64::clamp`.
+    #[test]
+    fn coordinates_whose_distances_overflow_are_errors() {
+        let far = [[1e300, 0.0], [-1e300, 0.0]];
+        assert_eq!(
+            super::super::Hull::try_new(&far).unwrap_err(),
+            HullError::CoordinateTooLarge {
+                index: 0,
+                component: 0,
+                value: 1e300,
+                limit: MAX_COORD
+            }
+        );
+        let edge = [[MAX_COORD, 0.0], [-MAX_COORD, 1.0]];
+        let hull = super::super::Hull::try_new(&edge).unwrap();
+        assert!(hull.try_contains(&[0.0, 0.5]).unwrap());
+    }
 
     #[test]
     fn errors_name_the_point() {
