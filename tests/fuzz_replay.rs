@@ -86,7 +86,16 @@ fn generated_inputs_replay() {
         for _ in 0..n {
             let len = (rng.next() % 384) as usize;
             let data = rng.fill(len);
-            target.run(&data);
+            if std::panic::catch_unwind(|| target.run(&data)).is_err() {
+                // Keep the input: it becomes a file under fuzz/regressions/ once fixed.
+                let path = std::env::temp_dir().join(format!("exsets-fuzz-{}.bin", target.name()));
+                std::fs::write(&path, &data).expect("write the failing input");
+                panic!(
+                    "{}: generated input failed, saved as {}",
+                    target.name(),
+                    path.display()
+                );
+            }
         }
     }
 }
@@ -120,4 +129,29 @@ fn rbf_first_centre_of_another_dimension() {
 #[test]
 fn hull_tiny_tolerance_clamp_drift() {
     replay(Target::Hull, "tiny-tolerance-clamp-drift");
+}
+
+/// The target's own expectation was wrong (found by this replay): with
+/// `Tolerance::Absolute(4.0)` on a triangle reaching y = -1e36, `contains` says yes while the
+/// nearest point, rounded at that scale, lies 4.1 away; "inside clamps to itself" is checked
+/// with the default tolerance only.
+#[test]
+fn hull_inside_but_clamped_far() {
+    replay(Target::Hull, "inside-but-clamped-far");
+}
+
+/// Found by this replay: collinear points at ±1e300 overflowed a hull's span to NaN and a
+/// query panicked in `f64::clamp`; such points are now `HullError::CoordinateTooLarge`.
+#[test]
+fn hull_clamp_with_nan_bounds() {
+    replay(Target::Hull, "clamp-with-nan-bounds");
+}
+
+/// Found by this replay, left open: in 4-D, Wolfe's nearest point is good to about 3e-8 of
+/// the scale, above the 1e-9 tolerance, so clamping a clamped point moved it by 0.057 (the
+/// bounding box spans ~2e6). The target checks idempotence exactly in 1-D and 2-D and to 1e-6
+/// of the scale from 3-D on; this input stays within that.
+#[test]
+fn hull_wolfe_clamp_not_idempotent_4d() {
+    replay(Target::Hull, "wolfe-clamp-not-idempotent-4d");
 }

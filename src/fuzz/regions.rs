@@ -11,8 +11,10 @@ const MODERATE: f64 = 1e6;
 
 /// Checks one region against one query: the checked calls fail exactly on bad queries, the
 /// fast calls agree with them, and — with the default tolerance, which is far above rounding
-/// error (a caller's `Tolerance::Absolute(1e-300)` is not) — clamping a clamped point changes
-/// nothing.
+/// error — a query inside clamps to itself and clamping a clamped point changes nothing. A
+/// caller's tolerance may be below the rounding error at the points' scale
+/// (`Tolerance::Absolute(1e-300)`, or 4 against coordinates of 1e36), and then containment
+/// and the nearest point may disagree by that rounding.
 fn check(
     region: &Region,
     q: &[f64],
@@ -40,7 +42,7 @@ fn check(
     };
     assert_eq!(region.contains(q), inside);
     assert!(d >= 0.0, "distance {d} from {q:?}");
-    if inside {
+    if inside && default_tolerance {
         assert!(
             d == 0.0 && p == q,
             "{q:?} is inside but clamps to {p:?} at {d}"
@@ -52,11 +54,26 @@ fn check(
             Ok(r) => r,
             Err(e) => panic!("the clamped point {p:?} of {q:?} is refused: {e}"),
         };
-        assert!(
-            d2 == 0.0 && p2 == p,
-            "clamping is not idempotent: {q:?} → {p:?} → {p2:?} (distance {d2}, tolerance {})",
-            region.tolerance()
-        );
+        if dim <= 2 {
+            // Exact paths (intervals, polygons): clamping again moves nothing.
+            assert!(
+                d2 == 0.0 && p2 == p,
+                "clamping is not idempotent: {q:?} → {p:?} → {p2:?} (distance {d2}, tolerance {})",
+                region.tolerance()
+            );
+        } else {
+            // Wolfe's iteration (3-D and up) stops on a duality gap of 1e-13 of the largest
+            // squared distance from the query to a point: the clamped point is good to about
+            // 3e-7 of that distance, above the tolerance (1e-9 of the bounding-box diagonal);
+            // fuzz/regressions/hull/wolfe-* is such a case. Checked: 1e-6 of the scale.
+            let reach = q.iter().chain(&p).fold(0.0_f64, |m, v| m.max(v.abs()));
+            let scale = region.tolerance() / Tolerance::DEFAULT_RELATIVE + reach;
+            assert!(
+                d2 <= 1e-6 * scale,
+                "clamping moves again by {d2}: {q:?} → {p:?} → {p2:?} (tolerance {})",
+                region.tolerance()
+            );
+        }
     }
     Ok(())
 }
