@@ -1,5 +1,7 @@
 //! Errors of the hull and region constructors and of their checked queries.
 
+use super::points::MAX_COORD;
+
 /// Errors in caller-supplied points, tolerances or queries of [`Hull`](super::Hull),
 /// [`SupportRegion`](super::SupportRegion) and [`Region`](super::Region).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -83,6 +85,17 @@ pub enum HullError {
         /// The offending value.
         value: f64,
     },
+    /// A query component is beyond `±1e150`, where distances to the region overflow (checked
+    /// by every `try_*` query, like [`HullError::QueryNonFinite`]).
+    #[error("query component {component} is {value}, beyond ±{limit}")]
+    QueryTooLarge {
+        /// Component index inside the query.
+        component: usize,
+        /// The offending value.
+        value: f64,
+        /// The largest magnitude accepted.
+        limit: f64,
+    },
     /// An output buffer's length differs from the region's dimension.
     #[error("output buffer has length {found}, expected {expected}")]
     OutputDimension {
@@ -103,6 +116,13 @@ pub(crate) fn check_query(dim: usize, q: &[f64], out: Option<&[f64]>) -> Result<
     }
     if let Some((component, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(HullError::QueryNonFinite { component, value });
+    }
+    if let Some((component, &value)) = q.iter().enumerate().find(|(_, v)| v.abs() > MAX_COORD) {
+        return Err(HullError::QueryTooLarge {
+            component,
+            value,
+            limit: MAX_COORD,
+        });
     }
     if let Some(out) = out
         && out.len() != dim

@@ -131,6 +131,16 @@ mod tests {
         let edge = [[MAX_COORD, 0.0], [-MAX_COORD, 1.0]];
         let hull = super::super::Hull::try_new(&edge).unwrap();
         assert!(hull.try_contains(&[0.0, 0.5]).unwrap());
+        // Regression (fuzz target `hull`, `fuzz/regressions/hull/query-distance-overflows`): a
+        // finite query at f64::MAX got a NaN distance; such queries are errors.
+        assert_eq!(
+            hull.try_nearest_point(&[f64::MAX, 0.0]).unwrap_err(),
+            HullError::QueryTooLarge {
+                component: 0,
+                value: f64::MAX,
+                limit: MAX_COORD
+            }
+        );
     }
 
     #[test]
