@@ -155,3 +155,10 @@ fn hull_clamp_with_nan_bounds() {
 fn hull_wolfe_clamp_not_idempotent_4d() {
     replay(Target::Hull, "wolfe-clamp-not-idempotent-4d");
 }
+
+/// A finite query at `f64::MAX` in 4-D got a NaN distance from `try_nearest_point`; queries
+/// beyond ±1e150 are now `HullError::QueryTooLarge`.
+#[test]
+fn hull_query_distance_overflows() {
+    replay(Target::Hull, "query-distance-overflows");
+}

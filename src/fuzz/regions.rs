@@ -22,7 +22,8 @@ fn check(
     u: &mut Unstructured<'_>,
 ) -> Result<()> {
     let dim = region.dim();
-    let well_formed = q.len() == dim && q.iter().all(|v| v.is_finite());
+    // Beyond ±1e150 distances overflow; such queries are refused like non-finite ones.
+    let well_formed = q.len() == dim && q.iter().all(|v| v.abs() <= 1e150);
     let inside = region.try_contains(q);
     assert_eq!(
         inside.is_ok(),
