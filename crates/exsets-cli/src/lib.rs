@@ -16,7 +16,7 @@
 //! # Ok::<(), anyhow::Error>(())
 //! ```
 //!
-//! It sits on top of `exsets-core`; nothing in the workspace but the binary and tests depends on
-//! it.
+//! It sits on top of `exsets-core`; only the binary, the end-to-end tests and the fuzz targets
+//! depend on it.
 
 pub mod format;
