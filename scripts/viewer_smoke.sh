@@ -12,23 +12,9 @@ set -euo pipefail
 bin=${1:-target/debug/exsets-viewer}
 shot=${2:-target/viewer-smoke.png}
 display=:${EXSETS_SMOKE_DISPLAY:-97}
-log=$(mktemp)
-runtime=$(mktemp -d)
-chmod 700 "$runtime"
-
-Xvfb "$display" -screen 0 1280x900x24 -nolisten tcp >/dev/null 2>&1 &
-xvfb=$!
-viewer=
-cleanup() {
-  [ -n "$viewer" ] && kill "$viewer" 2>/dev/null || true
-  kill "$xvfb" 2>/dev/null || true
-  rm -rf "$runtime" "$log"
-}
-trap cleanup EXIT
-sleep 1
-
-DISPLAY=$display XDG_RUNTIME_DIR=$runtime "$bin" --samples 600 --play >"$log" 2>&1 &
-viewer=$!
+# shellcheck source=scripts/xvfb_viewer.sh
+source "$(dirname "$0")/xvfb_viewer.sh"
+start_viewer --samples 600 --play
 
 # The canvas background, theme::BACKGROUND.
 background='(24,26,30'

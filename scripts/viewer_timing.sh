@@ -10,23 +10,9 @@ set -euo pipefail
 
 bin=${1:-target/release/exsets-viewer}
 display=:${EXSETS_TIMING_DISPLAY:-96}
-log=$(mktemp)
-runtime=$(mktemp -d)
-chmod 700 "$runtime"
-
-Xvfb "$display" -screen 0 1280x900x24 -nolisten tcp >/dev/null 2>&1 &
-xvfb=$!
-viewer=
-cleanup() {
-  [ -n "$viewer" ] && kill "$viewer" 2>/dev/null || true
-  kill "$xvfb" 2>/dev/null || true
-  rm -rf "$runtime" "$log"
-}
-trap cleanup EXIT
-sleep 1
-
-DISPLAY=$display XDG_RUNTIME_DIR=$runtime "$bin" --timing >"$log" 2>&1 &
-viewer=$!
+# shellcheck source=scripts/xvfb_viewer.sh
+source "$(dirname "$0")/xvfb_viewer.sh"
+start_viewer --timing
 for _ in $(seq 1 120); do
   grep -q "exsets-viewer: learned" "$log" && break
   kill -0 "$viewer" 2>/dev/null || { cat "$log" >&2; exit 1; }
@@ -53,4 +39,3 @@ n=$(wc -l < "$log.ms")
 median=$(awk -v n="$n" 'NR == int((n + 1) / 2) {print}' "$log.ms")
 p90=$(awk -v n="$n" 'NR == int(n * 0.9) {print}' "$log.ms")
 echo "viewer UI time per dragged frame: median $median ms, p90 $p90 ms ($n frames, $bin)"
-rm -f "$log.ms"

@@ -62,6 +62,14 @@ fn harness(state: ViewerState) -> Harness<'static, ViewerApp> {
     h
 }
 
+fn frame<'a>(h: &'a Harness<'_, ViewerApp>) -> &'a exsets_viewer::Frame {
+    h.state()
+        .state
+        .as_ref()
+        .and_then(|s| s.frame())
+        .expect("a frame")
+}
+
 fn press_at(h: &mut Harness<'_, ViewerApp>, p: DVec2) {
     let rect = h.get_by_label(CANVAS).rect();
     let (w, _) = h.state().state.as_ref().expect("state").scene().size();
@@ -113,12 +121,7 @@ fn textured_arm_inside_a_set() {
         .expect("an inside hand");
     let mut h = harness(state);
     press_at(&mut h, hand);
-    let f = h
-        .state()
-        .state
-        .as_ref()
-        .and_then(|s| s.frame())
-        .expect("frame");
+    let f = frame(&h);
     assert!(!f.synthesis.clamped && f.texture.is_some());
     h.snapshot("textured_arm_inside_a_set");
 }
@@ -132,12 +135,7 @@ fn clamped_flat_arm_with_adjacency() {
     h.state_mut().options.show_texture = false;
     h.state_mut().options.show_adjacency = true;
     press_at(&mut h, DVec2::new(250.0, 10.0));
-    let f = h
-        .state()
-        .state
-        .as_ref()
-        .and_then(|s| s.frame())
-        .expect("frame");
+    let f = frame(&h);
     assert!(f.synthesis.clamped);
     h.snapshot("clamped_flat_arm_with_adjacency");
 }
