@@ -32,3 +32,5 @@ pub use error::HullError;
 pub use region::Region;
 pub use support::SupportRegion;
 pub use tolerance::Tolerance;
+
+pub(crate) use points::MAX_COORD;

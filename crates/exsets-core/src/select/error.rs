@@ -1,5 +1,6 @@
 //! Errors of query-time synthesis.
 
+use crate::hull::MAX_COORD;
 use crate::rbf::RbfError;
 
 /// What can go wrong when building a model or answering a query.
@@ -63,6 +64,17 @@ pub enum SelectError {
         /// Its value.
         value: f64,
     },
+    /// A query component beyond `±1e150`, where distances to regions and kernel values
+    /// overflow to infinity (the bound of [`crate::HullError::QueryTooLarge`]).
+    #[error("query[{component}] = {value} is beyond ±{limit}")]
+    QueryTooLarge {
+        /// Index of the component.
+        component: usize,
+        /// Its value.
+        value: f64,
+        /// The largest magnitude accepted.
+        limit: f64,
+    },
     /// The local baseline's neighbour count is too small or too large.
     #[error("neighbours: k must be in {min}..={max}, got {found}")]
     Neighbours {
@@ -86,8 +98,15 @@ pub(crate) fn check_query(x: &[f64], dim: usize) -> Result<(), SelectError> {
             found: x.len(),
         });
     }
-    match x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        Some((component, &value)) => Err(SelectError::QueryNonFinite { component, value }),
+    if let Some((component, &value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(SelectError::QueryNonFinite { component, value });
+    }
+    match x.iter().enumerate().find(|(_, v)| v.abs() > MAX_COORD) {
+        Some((component, &value)) => Err(SelectError::QueryTooLarge {
+            component,
+            value,
+            limit: MAX_COORD,
+        }),
         None => Ok(()),
     }
 }

@@ -380,6 +380,14 @@ mod tests {
             model.synthesize(&[1.0, f64::NAN]).unwrap_err().to_string(),
             "query[1] is not finite (NaN)"
         );
+        // Finite but so large that distances overflow: refused, where it used to give NaNs.
+        assert!(matches!(
+            model.synthesize(&[1e200, 0.0]).unwrap_err(),
+            SelectError::QueryTooLarge { component: 0, .. }
+        ));
+        // The largest accepted magnitude still clamps to a finite answer.
+        let far = model.synthesize(&[-1e150, 1e150]).unwrap();
+        assert!(far.clamped && far.shape.iter().all(|p| p.is_finite()));
     }
 
     #[test]
