@@ -6,8 +6,8 @@ use std::sync::OnceLock;
 use arbitrary::{Result, Unstructured};
 use exsets_cli::format;
 use exsets_core::{
-    Centres, Example, ExampleSeq, LearnParams, LearnedSets, SetModel, Synthesizer, ValidityMode,
-    learn_trajectory,
+    Centres, Example, ExampleSeq, LearnParams, LearnedSets, SelectError, SetModel, Synthesizer,
+    ValidityMode, learn_trajectory,
 };
 use glam::DVec2;
 use serde_json::{Value, json};
@@ -158,11 +158,14 @@ fn queries(u: &mut Unstructured<'_>, learned: &LearnedSets, dim: usize) -> Resul
     Ok(out)
 }
 
-/// A model that loaded answers every finite query of its dimension.
+/// A model that loaded answers every finite query of its dimension (refusing, as
+/// [`SelectError::QueryTooLarge`], only those beyond ±1e150).
 fn check_answers(model: &SetModel, queries: &[Vec<f64>]) {
     for q in queries.iter().filter(|q| q.len() == model.param_dim()) {
-        if let Err(e) = model.synthesize(q) {
-            panic!("a loaded model refused the finite query {q:?}: {e}");
+        match model.synthesize(q) {
+            Ok(_) => {}
+            Err(SelectError::QueryTooLarge { .. }) if q.iter().any(|v| v.abs() > 1e150) => {}
+            Err(e) => panic!("a loaded model refused the finite query {q:?}: {e}"),
         }
     }
 }

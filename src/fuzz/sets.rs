@@ -2,8 +2,8 @@
 
 use arbitrary::{Result, Unstructured};
 use exsets_core::{
-    Centres, Example, ExampleSeq, Kernel, LearnParams, Learner, RbfParams, Seeds, Session,
-    SetModel, Synthesizer, Tail, ValidityMode, learn_trajectory, learn_unordered,
+    Centres, Example, ExampleSeq, Kernel, LearnParams, Learner, RbfParams, Seeds, SelectError,
+    Session, SetModel, Synthesizer, Tail, ValidityMode, learn_trajectory, learn_unordered,
 };
 use glam::DVec2;
 
@@ -79,10 +79,18 @@ fn examples(u: &mut Unstructured<'_>) -> Result<Vec<Example>> {
 }
 
 /// A model that was built answers every finite query of its dimension, and a session over it
-/// answers a sequence of them.
+/// answers a sequence of them (both refuse, as [`SelectError::QueryTooLarge`], only queries
+/// beyond ±1e150).
 fn check_model(model: &SetModel, queries: &[Vec<f64>]) {
     let mut session = Session::new(model).with_patience(1);
     for q in queries {
+        if q.iter().any(|v| v.abs() > 1e150) {
+            assert!(matches!(
+                model.synthesize(q),
+                Err(SelectError::QueryTooLarge { .. })
+            ));
+            continue;
+        }
         if let Err(e) = model.synthesize(q) {
             panic!("the model refused the finite query {q:?}: {e}");
         }

@@ -66,7 +66,7 @@ pub enum SelectError {
     },
     /// A query component beyond `±1e150`, where distances to regions and kernel values
     /// overflow to infinity (the bound of [`crate::HullError::QueryTooLarge`]).
-    #[error("query[{component}] = {value} is beyond ±{limit}")]
+    #[error("query[{component}] = {value:e} is beyond ±{limit:e}")]
     QueryTooLarge {
         /// Index of the component.
         component: usize,
