@@ -651,6 +651,13 @@ pub(crate) const CASES: &[Case] = &[
         cli: Some(Cli { args: &["synth", "model.json", "--at", "NaN,1", "--out", "out.json"], code: 1, stderr: &["query 0[0] is not finite (NaN)"] }),
     },
     Case {
+        name: "query_too_large",
+        file: "model.json",
+        input: Input::Args,
+        lib: Some(Lib { call: |f| query(f, &[1e200, 1.0]), variant: "Select(QueryTooLarge { component: 0", message: &["query[0] = 1e200 is beyond ±1e150"] }),
+        cli: Some(Cli { args: &["synth", "model.json", "--at", "1e200,1", "--out", "out.json"], code: 1, stderr: &["query[0] = 1e200 is beyond ±1e150"] }),
+    },
+    Case {
         name: "query_not_numbers",
         file: "model.json",
         input: Input::Args,
