@@ -278,7 +278,7 @@ impl ViewerApp {
         }
         let image = egui::ColorImage::from_rgba_premultiplied(
             [w as usize, h as usize],
-            texture.pixels.as_flattened(),
+            texture.image.pixels().as_flattened(),
         );
         let options = egui::TextureOptions::LINEAR;
         match &mut self.texture {

@@ -7,9 +7,9 @@ use std::sync::Arc;
 
 use armsim::{ArmError, ArmPose, Preset, Scene, WalkSpec};
 use exsets_core::{
-    CanonicalTexture, ExampleSeq, GlobalRbf, ImageModel, ImageOptions, ImageSynthesis, LearnParams,
-    LearnedSets, SelectError, Session, SetError, SetModel, SynthError, Synthesis, Synthesizer,
-    Transition, learn_trajectory,
+    BlendWarper, CanonicalTexture, ExampleSeq, GlobalRbf, ImageModel, ImageOptions, ImageSynthesis,
+    LearnParams, LearnedSets, PremulImage, SelectError, Session, SetError, SetModel, SynthError,
+    Synthesis, Synthesizer, Transition, learn_trajectory,
 };
 use glam::DVec2;
 use image::RgbaImage;
@@ -75,11 +75,11 @@ pub enum ViewerError {
 }
 
 /// The textured arm of one frame: the sets' texture blend and where the mesh lands.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FrameTexture {
-    /// The blend of the set's canonical textures, premultiplied RGBA, row-major over the
-    /// canonical frame ([`ImageModel::mesh`]'s `frame()`).
-    pub pixels: Vec<[u8; 4]>,
+    /// The blend of the set's canonical textures over the canonical frame
+    /// ([`ImageModel::mesh`]'s `frame()`), by [`BlendWarper::blend_into`].
+    pub image: PremulImage,
     /// The canonical mesh's vertices for the sets' contour, scene pixels.
     pub vertices: Vec<DVec2>,
 }
@@ -146,7 +146,7 @@ fn file_format(path: &Path) -> Result<String, ViewerError> {
 struct BlendScratch {
     textures: Vec<usize>,
     weights: Vec<f64>,
-    sum: Vec<[f32; 4]>,
+    warper: BlendWarper,
 }
 
 /// The viewer's state: scene, examples, model, session, baseline, current frame and log.
@@ -378,7 +378,16 @@ impl ViewerState {
         }
         let texture = match &self.images {
             Some(images) => {
-                let mut t = texture.take().unwrap_or_default();
+                let mut t = match texture.take() {
+                    Some(t) => t,
+                    None => {
+                        let (w, h) = images.model.mesh().frame().dimensions();
+                        FrameTexture {
+                            image: PremulImage::new(w, h).map_err(SynthError::from)?,
+                            vertices: Vec::new(),
+                        }
+                    }
+                };
                 textured_arm(images, &synthesis, &mut self.scratch, &mut t)?;
                 Some(t)
             }
@@ -519,43 +528,13 @@ fn textured_arm(
     out.vertices.resize(mesh.vertex_count(), DVec2::ZERO);
     mesh.vertices_for_into(&synthesis.shape, &mut out.vertices)
         .map_err(SynthError::from)?;
-    blend(
-        model.textures(),
-        &scratch.textures,
-        &scratch.weights,
-        &mut scratch.sum,
-        &mut out.pixels,
-    );
+    let textures = model.textures();
+    let chosen: Vec<&CanonicalTexture> = scratch.textures.iter().map(|&i| &textures[i]).collect();
+    scratch
+        .warper
+        .blend_into(mesh, &chosen, &scratch.weights, &mut out.image)
+        .map_err(SynthError::from)?;
     Ok(())
-}
-
-/// `Σ weights[k] · textures[indices[k]]` per texel, clamped to valid premultiplied RGBA (the
-/// weights are cardinal RBF weights: they sum to 1 but may be negative).
-fn blend(
-    textures: &[CanonicalTexture],
-    indices: &[usize],
-    weights: &[f64],
-    sum: &mut Vec<[f32; 4]>,
-    out: &mut Vec<[u8; 4]>,
-) {
-    let len = textures.first().map_or(0, |t| t.image().pixels().len());
-    sum.clear();
-    sum.resize(len, [0.0; 4]);
-    for (&i, &w) in indices.iter().zip(weights) {
-        let Some(t) = textures.get(i) else { continue };
-        let w = w as f32;
-        for (s, p) in sum.iter_mut().zip(t.image().pixels()) {
-            for (a, &c) in s.iter_mut().zip(p) {
-                *a += w * f32::from(c);
-            }
-        }
-    }
-    out.clear();
-    out.extend(sum.iter().map(|s| {
-        let a = s[3].clamp(0.0, 255.0);
-        let c = |v: f32| v.clamp(0.0, a).round() as u8;
-        [c(s[0]), c(s[1]), c(s[2]), a.round() as u8]
-    }));
 }
 
 /// Composites premultiplied `arm` over the straight-alpha `picture` of the same size.
@@ -700,18 +679,29 @@ mod tests {
         let t = f.texture.as_ref().unwrap();
         let images = v.images().unwrap();
         // Every texel is valid premultiplied RGBA, and the arm is there.
-        assert!(t.pixels.iter().all(|p| p[..3].iter().all(|&c| c <= p[3])));
-        assert!(t.pixels.iter().filter(|p| p[3] == 255).count() > 500);
+        assert!(
+            t.image
+                .pixels()
+                .iter()
+                .all(|p| p[..3].iter().all(|&c| c <= p[3]))
+        );
+        assert!(t.image.pixels().iter().filter(|p| p[3] == 255).count() > 500);
         // The mesh lands on the synthesized contour.
         let contour = images.mesh().contour_len();
         assert_eq!(&t.vertices[..contour], f.synthesis.shape.as_slice());
-        // A single texture at weight 1 is that texture; weights are clamped into range.
-        let tex = images.textures();
-        let (mut sum, mut out) = (Vec::new(), Vec::new());
-        blend(tex, &[0], &[1.0], &mut sum, &mut out);
-        assert_eq!(out, tex[0].image().pixels());
-        blend(tex, &[0, 1], &[-3.0, 4.0], &mut sum, &mut out);
-        assert!(out.iter().all(|p| p[..3].iter().all(|&c| c <= p[3])));
+        // The texture is the set's blend at the parameter used (the blend itself, single
+        // textures and clamped extrapolation, is tested in exsets-core's warp::synth).
+        let (mut idx, mut w) = (Vec::new(), Vec::new());
+        let s = &f.synthesis;
+        images
+            .texture_weights_into(s.set.unwrap(), &s.param_used, &mut idx, &mut w)
+            .unwrap();
+        let chosen: Vec<&CanonicalTexture> = idx.iter().map(|&i| &images.textures()[i]).collect();
+        let mut want = PremulImage::new(1, 1).unwrap();
+        BlendWarper::new()
+            .blend_into(images.mesh(), &chosen, &w, &mut want)
+            .unwrap();
+        assert_eq!(t.image, want);
     }
 
     #[test]

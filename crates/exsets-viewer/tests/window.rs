@@ -225,8 +225,11 @@ fn the_window_learns_in_the_background_then_relearns_from_the_panel() {
     let mesh = first.images().expect("images").mesh();
     assert_eq!(texture.vertices.len(), mesh.vertex_count());
     let (w, hgt) = mesh.frame().dimensions();
-    assert_eq!(texture.pixels.len(), (w * hgt) as usize);
-    assert!(texture.pixels.iter().any(|p| p[3] == 255), "an opaque arm");
+    assert_eq!(texture.image.dimensions(), (w, hgt));
+    assert!(
+        texture.image.pixels().iter().any(|p| p[3] == 255),
+        "an opaque arm"
+    );
     let hand = frame.hand;
 
     // A larger ε from the panel's draft: fewer, larger sets, the hand kept where it was.

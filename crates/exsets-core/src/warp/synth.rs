@@ -4,7 +4,7 @@ use glam::{DVec2, Vec4};
 use pulp::{Arch, Simd, WithSimd};
 
 use super::raster::{Edges, check_points};
-use super::sample::Grid;
+use super::sample::{Grid, store};
 use super::{CanonicalMesh, CanonicalTexture, PremulImage, WarpError, WarpStats, Warper};
 
 /// Channels blended per chunk: 16 texels, held in registers while every texture is added in.
@@ -88,33 +88,10 @@ impl BlendWarper {
         dst_vertices: &[DVec2],
         out: &mut PremulImage,
     ) -> Result<WarpStats, WarpError> {
-        if textures.is_empty() {
-            return Err(WarpError::NoTextures);
-        }
-        if weights.len() != textures.len() {
-            return Err(WarpError::WeightCount {
-                textures: textures.len(),
-                weights: weights.len(),
-            });
-        }
-        if let Some((index, &value)) = weights.iter().enumerate().find(|(_, w)| !w.is_finite()) {
-            return Err(WarpError::NonFiniteWeight { index, value });
-        }
-        let frame = mesh.frame();
-        for (index, t) in textures.iter().enumerate() {
-            if t.dimensions() != frame.dimensions() || t.vertex_count() != mesh.vertex_count() {
-                return Err(WarpError::ForeignTexture { index });
-            }
-        }
+        check_blend(mesh, textures, weights)?;
         check_points("dst_vertices", dst_vertices, mesh.vertex_count())?;
-
-        let (w, h) = (frame.width() as usize, frame.height() as usize);
-        if self.blend.len() != w * h || self.mesh_id != mesh.id() {
-            self.blend.clear();
-            self.blend.resize(w * h, Vec4::ZERO);
-            self.mesh_id = mesh.id();
-        }
-        self.blend_spans(mesh, textures, weights);
+        self.blend(mesh, textures, weights);
+        let frame = mesh.frame();
 
         out.clear();
         let (ow, oh) = out.dimensions();
@@ -132,6 +109,45 @@ impl BlendWarper {
         ))
     }
 
+    /// The blend alone, clamped to valid premultiplied RGBA, into `out` (resized to the
+    /// mesh's canonical frame): for callers that warp it themselves — the viewer draws it as a
+    /// textured mesh on the GPU, with [`CanonicalMesh::frame_vertices`] as texture
+    /// coordinates. The same texels, weights and rounding as [`Self::synthesize_into`]'s blend.
+    ///
+    /// # Errors
+    /// [`WarpError::NoTextures`], [`WarpError::WeightCount`], [`WarpError::NonFiniteWeight`],
+    /// [`WarpError::ForeignTexture`], as [`Self::synthesize_into`].
+    pub fn blend_into(
+        &mut self,
+        mesh: &CanonicalMesh,
+        textures: &[&CanonicalTexture],
+        weights: &[f64],
+        out: &mut PremulImage,
+    ) -> Result<(), WarpError> {
+        check_blend(mesh, textures, weights)?;
+        self.blend(mesh, textures, weights);
+        let (w, h) = mesh.frame().dimensions();
+        if out.dimensions() != (w, h) {
+            *out = PremulImage::new(w, h)?;
+        }
+        for (o, &b) in out.pixels_mut().iter_mut().zip(&self.blend) {
+            *o = store(b);
+        }
+        Ok(())
+    }
+
+    /// Fills the blend buffer (inputs checked by [`check_blend`]).
+    fn blend(&mut self, mesh: &CanonicalMesh, textures: &[&CanonicalTexture], weights: &[f64]) {
+        let (w, h) = mesh.frame().dimensions();
+        let len = w as usize * h as usize;
+        if self.blend.len() != len || self.mesh_id != mesh.id() {
+            self.blend.clear();
+            self.blend.resize(len, Vec4::ZERO);
+            self.mesh_id = mesh.id();
+        }
+        self.blend_spans(mesh, textures, weights);
+    }
+
     /// `blend = Σ_k weights[k] · textures[k]` over the texels the mesh's textures can make
     /// non-zero (the rest of the buffer stays zero).
     fn blend_spans(
@@ -147,6 +163,33 @@ impl BlendWarper {
             blend: bytemuck::cast_slice_mut(&mut self.blend),
         });
     }
+}
+
+/// The blend's inputs: at least one texture, one finite weight each, textures of `mesh`.
+fn check_blend(
+    mesh: &CanonicalMesh,
+    textures: &[&CanonicalTexture],
+    weights: &[f64],
+) -> Result<(), WarpError> {
+    if textures.is_empty() {
+        return Err(WarpError::NoTextures);
+    }
+    if weights.len() != textures.len() {
+        return Err(WarpError::WeightCount {
+            textures: textures.len(),
+            weights: weights.len(),
+        });
+    }
+    if let Some((index, &value)) = weights.iter().enumerate().find(|(_, w)| !w.is_finite()) {
+        return Err(WarpError::NonFiniteWeight { index, value });
+    }
+    let frame = mesh.frame();
+    for (index, t) in textures.iter().enumerate() {
+        if t.dimensions() != frame.dimensions() || t.vertex_count() != mesh.vertex_count() {
+            return Err(WarpError::ForeignTexture { index });
+        }
+    }
+    Ok(())
 }
 
 /// Textures blended per pass over the buffer: their channels and weights sit in a stack
@@ -278,6 +321,55 @@ pub fn blend_warp(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::warp::MeshOptions;
+
+    #[test]
+    fn the_blend_alone_is_the_weighted_textures_clamped() {
+        let square = |dx: f64| {
+            [(10.0, 10.0), (30.0, 10.0), (30.0, 30.0), (10.0, 30.0)]
+                .map(|(x, y)| DVec2::new(x + dx, y))
+                .to_vec()
+        };
+        let mesh = CanonicalMesh::new(
+            &square(0.0),
+            MeshOptions::default().with_interior_spacing_px(5.0),
+        )
+        .unwrap();
+        let red = PremulImage::from_pixels(64, 40, vec![[255, 0, 0, 255]; 64 * 40]).unwrap();
+        let blue = PremulImage::from_pixels(64, 40, vec![[0, 0, 255, 255]; 64 * 40]).unwrap();
+        let mut v = Vec::new();
+        mesh.vertices_for(&square(0.0), &mut v).unwrap();
+        let t0 = CanonicalTexture::new(&mesh, &red, &v).unwrap();
+        let t1 = CanonicalTexture::new(&mesh, &blue, &v).unwrap();
+        let mut warper = BlendWarper::new();
+        let mut out = PremulImage::new(1, 1).unwrap();
+        warper.blend_into(&mesh, &[&t0], &[1.0], &mut out).unwrap();
+        assert_eq!(out.pixels(), t0.image().pixels());
+        warper
+            .blend_into(&mesh, &[&t0, &t1], &[0.5, 0.5], &mut out)
+            .unwrap();
+        let (w, _) = mesh.frame().dimensions();
+        let centre = (10 * w + 10) as usize;
+        assert_eq!(out.pixels()[centre], [128, 0, 128, 255]);
+        // Extrapolating weights are clamped into valid premultiplied RGBA.
+        warper
+            .blend_into(&mesh, &[&t0, &t1], &[-3.0, 4.0], &mut out)
+            .unwrap();
+        assert_eq!(out.pixels()[centre], [0, 0, 255, 255]);
+        assert!(
+            out.pixels()
+                .iter()
+                .all(|p| p[..3].iter().all(|&c| c <= p[3]))
+        );
+        assert!(matches!(
+            warper.blend_into(&mesh, &[&t0], &[f64::NAN], &mut out),
+            Err(WarpError::NonFiniteWeight { index: 0, .. })
+        ));
+        assert_eq!(
+            warper.blend_into(&mesh, &[], &[], &mut out),
+            Err(WarpError::NoTextures)
+        );
+    }
 
     /// The fused and the unfused blend agree to float rounding (they differ only in whether
     /// each multiply-add rounds once or twice).
