@@ -103,8 +103,13 @@ pub fn records_of(seq: &ExampleSeq, image_paths: Option<&[String]>) -> Vec<Examp
         .collect()
 }
 
-/// Reads `path` as text after checking its size, naming the file in every error.
-fn read_text(path: &Path) -> Result<String> {
+/// Reads `path` as text after checking its size ([`MAX_FILE_BYTES`]), naming the file in
+/// every error. With the `*_from_str` functions, for callers that look at a file before
+/// choosing its loader.
+///
+/// # Errors
+/// A file that cannot be opened or read, is larger than the limit, or is not UTF-8.
+pub fn read_text(path: &Path) -> Result<String> {
     let meta =
         std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
     if meta.len() > MAX_FILE_BYTES {

@@ -125,20 +125,18 @@ enum Pictures<'a> {
     Examples,
 }
 
-/// The `format` field of a JSON file, read without keeping the rest.
-fn file_format(path: &Path) -> Result<String, ViewerError> {
+/// The `format` field of a file's JSON `text`.
+fn file_format(path: &Path, text: &str) -> Result<String, ViewerError> {
     #[derive(serde::Deserialize)]
     struct Header {
         format: String,
     }
-    let fail = |reason: String| ViewerError::File {
-        path: path.to_owned(),
-        reason,
-    };
-    let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
-    let header: Header = serde_json::from_reader(std::io::BufReader::new(file))
-        .map_err(|e| fail(format!("not an exsets file: {e}")))?;
-    Ok(header.format)
+    serde_json::from_str::<Header>(text)
+        .map(|h| h.format)
+        .map_err(|e| ViewerError::File {
+            path: path.to_owned(),
+            reason: format!("not an exsets file: {e}"),
+        })
 }
 
 /// Scratch of the texture blend, kept across frames.
@@ -238,13 +236,15 @@ impl ViewerState {
                 reason: reason.to_owned(),
             }
         };
-        let (seq, learned) = match file_format(path)?.as_str() {
+        let text = exsets_cli::format::read_text(path).map_err(file_error)?;
+        let (seq, learned) = match file_format(path, &text)?.as_str() {
             exsets_cli::format::MODEL_FORMAT => {
-                let file = exsets_cli::format::load_model(path).map_err(file_error)?;
+                let file = exsets_cli::format::model_from_str(path, &text).map_err(file_error)?;
                 (file.seq, Some(file.learned))
             }
             exsets_cli::format::EXAMPLES_FORMAT => {
-                let file = exsets_cli::format::load_examples(path).map_err(file_error)?;
+                let file =
+                    exsets_cli::format::examples_from_str(path, &text).map_err(file_error)?;
                 (file.seq, None)
             }
             other => {
