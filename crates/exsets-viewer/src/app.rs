@@ -15,7 +15,7 @@ use crate::fill::triangulate;
 use crate::job::{LearnJob, Source};
 use crate::panel::side_panel_ui;
 use crate::playback::Playback;
-use crate::state::{ViewerError, ViewerState};
+use crate::state::{ViewerError, ViewerState, hand_of};
 use crate::theme;
 
 /// Transitions listed in the side panel, newest first.
@@ -210,10 +210,7 @@ impl ViewerApp {
                 // Keep the hand where it was, answered by the new model; the first model
                 // starts at its first example.
                 let hand = self.state.as_ref().and_then(|s| s.frame()).map(|f| f.hand);
-                let hand = hand.or_else(|| {
-                    let p = &state.examples().examples().first()?.param;
-                    Some(DVec2::new(*p.first()?, *p.get(1)?))
-                });
+                let hand = hand.or_else(|| state.hands().next());
                 if let Some(hand) = hand {
                     self.last_error = state.drag_to(hand).err().map(|e| e.to_string());
                 }
@@ -377,10 +374,7 @@ impl Mapping {
     }
 
     fn param(self, p: &[f64]) -> Option<Pos2> {
-        match p {
-            [x, y, ..] => Some(self.to_screen(DVec2::new(*x, *y))),
-            _ => None,
-        }
+        hand_of(p).map(|h| self.to_screen(h))
     }
 }
 

@@ -3,7 +3,7 @@
 use armsim::{LissajousSpec, WalkSpec};
 use glam::DVec2;
 
-use crate::state::ViewerState;
+use crate::state::{ViewerState, hand_of};
 
 /// Which path playback follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -96,20 +96,12 @@ fn path_points(kind: PathKind, state: &ViewerState) -> Vec<DVec2> {
         t.seq
             .examples()
             .iter()
-            .map(|e| DVec2::new(e.param[0], e.param[1]))
+            .filter_map(|e| hand_of(&e.param))
             .collect()
     };
     let scene = state.scene();
     match kind {
-        PathKind::Training => state
-            .examples()
-            .examples()
-            .iter()
-            .filter_map(|e| match e.param.as_slice() {
-                [x, y, ..] => Some(DVec2::new(*x, *y)),
-                _ => None,
-            })
-            .collect(),
+        PathKind::Training => state.hands().collect(),
         PathKind::HeldOut => scene
             .random_walk(&WalkSpec {
                 samples: PATH_POINTS,

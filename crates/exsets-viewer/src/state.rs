@@ -115,6 +115,14 @@ struct Images {
     background: RgbaImage,
 }
 
+/// The hand position a parameter names (its first two components; `None` for fewer).
+pub(crate) fn hand_of(param: &[f64]) -> Option<DVec2> {
+    match param {
+        [x, y, ..] => Some(DVec2::new(*x, *y)),
+        _ => None,
+    }
+}
+
 /// Where the examples' pictures come from.
 enum Pictures<'a> {
     /// No image model.
@@ -417,13 +425,10 @@ impl ViewerState {
     /// # Errors
     /// As [`ViewerState::drag_to`].
     pub fn nudge(&mut self, delta: DVec2) -> Result<(), ViewerError> {
-        let from = self.frame.as_ref().map_or_else(
-            || {
-                let p = &self.examples.examples()[0].param;
-                DVec2::new(p[0], p[1])
-            },
-            |f| f.hand,
-        );
+        let from = self
+            .frame
+            .as_ref()
+            .map_or_else(|| self.hands().next().unwrap_or_default(), |f| f.hand);
         self.drag_to(from + delta)
     }
 
@@ -465,6 +470,14 @@ impl ViewerState {
     #[must_use]
     pub fn learned(&self) -> &LearnedSets {
         &self.learned
+    }
+
+    /// The examples' hand positions, in order.
+    pub fn hands(&self) -> impl Iterator<Item = DVec2> + '_ {
+        self.examples
+            .examples()
+            .iter()
+            .filter_map(|e| hand_of(&e.param))
     }
 
     /// What the model was learned from.
@@ -597,13 +610,7 @@ mod tests {
     #[test]
     fn dragging_along_the_examples_hands_over_between_adjacent_sets() {
         let mut v = viewer();
-        let path: Vec<DVec2> = v
-            .examples()
-            .examples()
-            .iter()
-            .take(600)
-            .map(|e| DVec2::new(e.param[0], e.param[1]))
-            .collect();
+        let path: Vec<DVec2> = v.hands().take(600).collect();
         let mut elbows = std::collections::BTreeSet::new();
         let (mut invalid, mut global_invalid) = (0, 0);
         for &hand in &path {

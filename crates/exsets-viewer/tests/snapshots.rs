@@ -91,12 +91,7 @@ fn textured_arm_inside_a_set() {
     let state = state();
     // The example nearest the middle whose surroundings lie inside a set's region (the press
     // lands within a screen point of it).
-    let mut hands: Vec<DVec2> = state
-        .examples()
-        .examples()
-        .iter()
-        .map(|e| DVec2::new(e.param[0], e.param[1]))
-        .collect();
+    let mut hands: Vec<DVec2> = state.hands().collect();
     hands.sort_by(|a, b| {
         let d = |p: &DVec2| p.distance(DVec2::new(150.0, 150.0));
         d(a).total_cmp(&d(b))

@@ -77,13 +77,7 @@ fn click_canvas(h: &mut Harness<'_, ViewerApp>, p: DVec2) {
 fn dragging_across_the_canvas_hands_over_between_sets() {
     let mut h = harness();
     assert!(viewer(&h).frame().is_none());
-    let path: Vec<DVec2> = viewer(&h)
-        .examples()
-        .examples()
-        .iter()
-        .take(300)
-        .map(|e| DVec2::new(e.param[0], e.param[1]))
-        .collect();
+    let path: Vec<DVec2> = viewer(&h).hands().take(300).collect();
     let screen: Vec<Pos2> = path.iter().map(|&p| to_screen(&h, p)).collect();
     h.hover_at(screen[0]);
     h.drag_at(screen[0]);
@@ -263,11 +257,8 @@ fn playback_moves_the_hand_until_the_user_takes_it() {
         h.step();
     }
     assert!(h.state().playback.playing);
-    let ex = viewer(&h).examples().examples();
     let hand = viewer(&h).frame().unwrap().hand;
-    let on_path = ex
-        .iter()
-        .any(|e| (DVec2::new(e.param[0], e.param[1]) - hand).length() < 1e-12);
+    let on_path = viewer(&h).hands().any(|p| (p - hand).length() < 1e-12);
     assert!(on_path, "the hand {hand:?} follows the training trajectory");
     assert!(h.state().playback.position > 20);
     // Taking the hand stops playback.
