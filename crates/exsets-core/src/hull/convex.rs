@@ -226,6 +226,11 @@ impl Hull {
         (i < self.len()).then(|| self.points.point(i))
     }
 
+    /// The input points.
+    pub(crate) fn points(&self) -> &PointSet {
+        &self.points
+    }
+
     /// Dimension of the affine span (0 for a point, 1 for a segment, ..., `d` when full).
     #[must_use]
     pub fn span_dim(&self) -> usize {

@@ -69,6 +69,20 @@ pub enum HullError {
         /// The offending value.
         value: f64,
     },
+    /// A region's triangle names a point that does not exist, or one point twice.
+    #[error("triangles[{triangle}] names a point out of range (< {points}) or one point twice")]
+    TriangleIndex {
+        /// Index of the triangle.
+        triangle: usize,
+        /// Number of points.
+        points: usize,
+    },
+    /// Triangles were given for points that are not 2-D.
+    #[error("a region of triangles needs 2-D points, got dimension {dim}")]
+    TrianglesNotPlanar {
+        /// The points' dimension.
+        dim: usize,
+    },
     /// A query's length differs from the region's dimension.
     #[error("query has dimension {found}, expected {expected}")]
     QueryDimension {

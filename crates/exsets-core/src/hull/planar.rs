@@ -194,6 +194,84 @@ impl Planar {
             .map(|v| owner[v.fix().index()])
             .filter(|&i| !covered[i])
             .collect::<Vec<_>>();
+        Ok(Self::assemble(
+            pts,
+            triangles,
+            boundary,
+            lone_edges,
+            lone_points,
+        ))
+    }
+
+    /// The union of the given triangles (input indices, either orientation) and of the points
+    /// in none of them. Triangles with a repeated index are refused; collinear ones are kept
+    /// (they contain their segment).
+    ///
+    /// # Errors
+    /// [`HullError::TriangleIndex`] for an index out of range or repeated.
+    pub(crate) fn from_triangles(
+        points: &PointSet,
+        mut triangles: Vec<[usize; 3]>,
+    ) -> Result<Self, HullError> {
+        let n = points.len();
+        let pts: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                let p = points.point(i);
+                [p[0], p[1]]
+            })
+            .collect();
+        let mut covered = vec![false; n];
+        for (k, t) in triangles.iter_mut().enumerate() {
+            if t.iter().any(|&i| i >= n) || t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                return Err(HullError::TriangleIndex {
+                    triangle: k,
+                    points: n,
+                });
+            }
+            if cross(pts[t[0]], pts[t[1]], pts[t[2]]) < 0.0 {
+                t.swap(1, 2);
+            }
+            for &i in t.iter() {
+                covered[i] = true;
+            }
+        }
+        // Boundary: the edges of exactly one triangle, in ascending order of their ends.
+        let mut edges: Vec<([usize; 2], [usize; 2])> = triangles
+            .iter()
+            .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
+            .map(|e| ([e[0].min(e[1]), e[0].max(e[1])], e))
+            .collect();
+        edges.sort_unstable();
+        let mut boundary = Vec::new();
+        let mut i = 0;
+        while i < edges.len() {
+            let mut j = i + 1;
+            while j < edges.len() && edges[j].0 == edges[i].0 {
+                j += 1;
+            }
+            if j - i == 1 {
+                boundary.push(edges[i].1);
+            }
+            i = j;
+        }
+        let lone_points = (0..n).filter(|&i| !covered[i]).collect();
+        Ok(Self::assemble(
+            pts,
+            triangles,
+            boundary,
+            Vec::new(),
+            lone_points,
+        ))
+    }
+
+    /// The region from its parts, with its grid index.
+    fn assemble(
+        pts: Vec<[f64; 2]>,
+        triangles: Vec<[usize; 3]>,
+        boundary: Vec<[usize; 2]>,
+        lone_edges: Vec<[usize; 2]>,
+        lone_points: Vec<usize>,
+    ) -> Self {
         let tri_bbox: Vec<[f64; 4]> = triangles
             .iter()
             .map(|t| bbox_of(&[pts[t[0]], pts[t[1]], pts[t[2]]]))
@@ -221,7 +299,7 @@ impl Planar {
             .map(|e| Segment::new(pts[e[0]], pts[e[1]]))
             .chain(lone_points.iter().map(|&i| Segment::new(pts[i], pts[i])))
             .collect();
-        Ok(Self {
+        Self {
             pts,
             triangles,
             tri_bbox,
@@ -236,7 +314,7 @@ impl Planar {
                 prim_cells,
                 segments,
             }),
-        })
+        }
     }
 
     pub(crate) fn triangles(&self) -> &[[usize; 3]] {
@@ -478,6 +556,55 @@ mod tests {
         ] {
             check_against_scan(p, q, tol, limit);
         }
+    }
+
+    #[test]
+    fn given_triangles_make_the_same_region_as_the_delaunay_ones() {
+        // A ring of triangles around a hole: the same triangles, given in either orientation
+        // and any order, answer as the region that chose them by edge length.
+        let mut ring = Vec::new();
+        for k in 0..24 {
+            let a = std::f64::consts::TAU * f64::from(k) / 24.0;
+            ring.push([4.0 * a.cos(), 4.0 * a.sin()]);
+            ring.push([5.0 * a.cos(), 5.0 * a.sin()]);
+        }
+        let chosen = build(&ring, 1.6);
+        let mut given: Vec<[usize; 3]> = chosen.triangles().to_vec();
+        given.reverse();
+        for t in given.iter_mut().step_by(2) {
+            t.swap(0, 1);
+        }
+        let pts = PointSet::try_from_points(&ring).unwrap();
+        let made = Planar::from_triangles(&pts, given).unwrap();
+        assert_eq!(made.triangles().len(), chosen.triangles().len());
+        assert!((made.area() - chosen.area()).abs() < 1e-9);
+        assert!(made.lone_points().is_empty() && made.lone_edges().is_empty());
+        let mut a: Vec<[usize; 2]> = made.boundary_edges().iter().map(|e| sorted(*e)).collect();
+        let mut b: Vec<[usize; 2]> = chosen.boundary_edges().iter().map(|e| sorted(*e)).collect();
+        a.sort_unstable();
+        b.sort_unstable();
+        assert_eq!(a, b);
+        probe(&made, 1e-9, 1.0);
+        assert!(!made.contains([0.0, 0.0], 1e-9) && made.contains([4.5, 0.0], 1e-9));
+        // Points in no triangle are lone points; bad triangles are refused.
+        let extra =
+            PointSet::try_from_points(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [5.0, 5.0]]).unwrap();
+        let one = Planar::from_triangles(&extra, vec![[0, 1, 2]]).unwrap();
+        assert_eq!(one.lone_points(), &[3]);
+        probe(&one, 1e-9, 0.5);
+        for bad in [[0, 1, 4], [0, 0, 1]] {
+            assert_eq!(
+                Planar::from_triangles(&extra, vec![[0, 1, 2], bad]).unwrap_err(),
+                HullError::TriangleIndex {
+                    triangle: 1,
+                    points: 4
+                }
+            );
+        }
+    }
+
+    fn sorted([a, b]: [usize; 2]) -> [usize; 2] {
+        [a.min(b), a.max(b)]
     }
 
     #[test]

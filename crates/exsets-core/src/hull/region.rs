@@ -38,6 +38,22 @@ impl Region {
         }
     }
 
+    /// The bounding box of the region's points, `[lo, hi]` per dimension: the region lies
+    /// inside it.
+    pub(crate) fn bounds(&self) -> Vec<[f64; 2]> {
+        let points = match self {
+            Self::ConvexHull(h) => h.points(),
+            Self::Support(s) => s.points(),
+        };
+        let mut bounds = vec![[f64::INFINITY, f64::NEG_INFINITY]; self.dim()];
+        for p in (0..points.len()).map(|i| points.point(i)) {
+            for (b, &v) in bounds.iter_mut().zip(p) {
+                *b = [b[0].min(v), b[1].max(v)];
+            }
+        }
+        bounds
+    }
+
     /// The absolute tolerance, in parameter units.
     #[must_use]
     pub fn tolerance(&self) -> f64 {

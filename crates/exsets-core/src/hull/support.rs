@@ -59,6 +59,15 @@ pub struct SupportRegion {
     tolerance: Tolerance,
     tol: f64,
     kind: Kind,
+    /// How the kept triangles were chosen: by `max_edge`, or given
+    /// ([`try_from_triangles`](Self::try_from_triangles)).
+    made: Made,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Made {
+    ByMaxEdge,
+    FromTriangles,
 }
 
 #[derive(Debug, Clone)]
@@ -74,14 +83,20 @@ struct SupportData {
     points: Vec<Vec<f64>>,
     max_edge: f64,
     tolerance: Tolerance,
+    /// The kept triangles of a region made from triangles; absent for one made by `max_edge`
+    /// (so files of such regions are as before).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    triangles: Option<Vec<[usize; 3]>>,
 }
 
 impl From<SupportRegion> for SupportData {
     fn from(s: SupportRegion) -> Self {
+        let triangles = (s.made == Made::FromTriangles).then(|| s.triangles().to_vec());
         Self {
             points: s.points.to_vecs(),
             max_edge: s.max_edge,
             tolerance: s.tolerance,
+            triangles,
         }
     }
 }
@@ -89,7 +104,10 @@ impl From<SupportRegion> for SupportData {
 impl TryFrom<SupportData> for SupportRegion {
     type Error = HullError;
     fn try_from(d: SupportData) -> Result<Self, HullError> {
-        Self::try_with_tolerance(&d.points, d.max_edge, d.tolerance)
+        match d.triangles {
+            Some(triangles) => Self::try_from_triangles(&d.points, triangles, d.tolerance),
+            None => Self::try_with_tolerance(&d.points, d.max_edge, d.tolerance),
+        }
     }
 }
 
@@ -134,6 +152,46 @@ impl SupportRegion {
             tolerance,
             tol,
             kind,
+            made: Made::ByMaxEdge,
+        })
+    }
+
+    /// The region made of the given triangles of 2-D `points` (input indices, either
+    /// orientation) and of the points in none of them: for a region whose triangles were
+    /// chosen elsewhere, such as the examples' triangles a set's network was checked on
+    /// ([`ValidityMode::Validated`](crate::ValidityMode::Validated)).
+    /// [`max_edge`](Self::max_edge) is then the longest edge of the triangles (0 for none).
+    ///
+    /// # Errors
+    /// The point errors of [`Hull::try_new`]; [`HullError::TrianglesNotPlanar`] for points
+    /// that are not 2-D; [`HullError::TriangleIndex`] for a triangle naming a point out of
+    /// range or one point twice; [`HullError::InvalidTolerance`].
+    pub fn try_from_triangles<P: AsRef<[f64]>>(
+        points: &[P],
+        triangles: Vec<[usize; 3]>,
+        tolerance: Tolerance,
+    ) -> Result<Self, HullError> {
+        let tolerance = tolerance.check()?;
+        let points = PointSet::try_from_points(points)?;
+        if points.dim() != 2 {
+            return Err(HullError::TrianglesNotPlanar { dim: points.dim() });
+        }
+        let (diag, max_abs) = points.scale();
+        let tol = tolerance.resolve(diag, max_abs);
+        let planar = Planar::from_triangles(&points, triangles)?;
+        let max_edge = planar
+            .triangles()
+            .iter()
+            .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
+            .map(|[a, b]| super::points::dist2(points.point(a), points.point(b)).sqrt())
+            .fold(0.0, f64::max);
+        Ok(Self {
+            points,
+            max_edge,
+            tolerance,
+            tol,
+            kind: Kind::Planar(planar),
+            made: Made::FromTriangles,
         })
     }
 
@@ -159,6 +217,11 @@ impl SupportRegion {
     #[must_use]
     pub fn point(&self, i: usize) -> Option<&[f64]> {
         (i < self.len()).then(|| self.points.point(i))
+    }
+
+    /// The input points.
+    pub(crate) fn points(&self) -> &PointSet {
+        &self.points
     }
 
     /// The longest edge a kept triangle or segment may have.
@@ -458,6 +521,47 @@ mod tests {
             s.try_contains(&[0.0]),
             Err(HullError::QueryDimension { .. })
         ));
+    }
+
+    #[test]
+    fn a_region_of_given_triangles_round_trips_and_checks_its_input() {
+        let pts = l_shape();
+        let by_edge = SupportRegion::try_new(&pts, 1.5).unwrap();
+        let given = by_edge.triangles().to_vec();
+        let made = SupportRegion::try_from_triangles(&pts, given, Tolerance::default()).unwrap();
+        assert_eq!(made.triangles(), by_edge.triangles());
+        assert!(
+            made.max_edge() > 0.0 && made.max_edge() <= 1.5,
+            "{}",
+            made.max_edge()
+        );
+        for q in [[3.0, 1.0], [4.0, 2.5], [0.5, 0.0], [9.0, 9.0]] {
+            assert_eq!(made.contains(&q), by_edge.contains(&q), "{q:?}");
+        }
+        // Saved with its triangles, loaded as the same region; a region made by `max_edge`
+        // saves as before, without them.
+        let json = serde_json::to_string(&made).unwrap();
+        assert!(json.contains("\"triangles\""), "{json}");
+        let back: SupportRegion = serde_json::from_str(&json).unwrap();
+        assert_eq!(back.triangles(), made.triangles());
+        assert_eq!(serde_json::to_string(&back).unwrap(), json);
+        assert!(
+            !serde_json::to_string(&by_edge)
+                .unwrap()
+                .contains("triangles")
+        );
+        let bad = r#"{"points":[[0.0,0.0],[1.0,0.0],[0.0,1.0]],"max_edge":1.0,"tolerance":{"Relative":1e-9},"triangles":[[0,1,3]]}"#;
+        let err = serde_json::from_str::<SupportRegion>(bad).unwrap_err();
+        assert!(err.to_string().contains("triangles[0]"), "{err}");
+        assert_eq!(
+            SupportRegion::try_from_triangles(
+                &[[0.0], [1.0], [2.0]],
+                vec![[0, 1, 2]],
+                Tolerance::default()
+            )
+            .unwrap_err(),
+            HullError::TrianglesNotPlanar { dim: 1 }
+        );
     }
 
     #[test]

@@ -22,8 +22,10 @@ pub enum Reason {
     /// the following frames the session keeps walking the adjacency graph this way.
     Clamped,
     /// The query stayed clamped for [`Session::patience`] consecutive frames while a set that
-    /// is not adjacent contains it: the adjacency graph offers no way there, so the session
-    /// re-chooses among all sets (beyond the paper, which would stay clamped for ever).
+    /// is not adjacent contains it, or — when no set contains it — while another set's region
+    /// lies nearer to it: the adjacency graph offers no way there, so the session re-chooses
+    /// among all sets by the model's own rule (beyond the paper, which would stay clamped,
+    /// and so frozen, for ever).
     Jump,
 }
 
@@ -48,7 +50,8 @@ pub struct Transition {
 /// nearest of their regions (staying put when the active set's own region is nearest) — so a
 /// query that jumps far walks the adjacency graph one set per frame instead of teleporting.
 /// If the query stays clamped for [`Session::patience`] consecutive frames although some
-/// other set's region contains it, the session re-chooses among all sets ([`Reason::Jump`]).
+/// other set's region contains it or lies nearer, the session re-chooses among all sets
+/// ([`Reason::Jump`]): it never stays frozen on a set while a nearer answer exists.
 /// [`Session::reset`] forgets the active set; the next query is chosen among all sets.
 /// Every change of set is recorded as a [`Transition`].
 ///
@@ -146,7 +149,7 @@ impl<M: Borrow<SetModel>> Session<M> {
                 let (s, d) = model.choose(x, neighbours, &mut out.param_used);
                 if d > 0.0 && self.clamped_frames >= self.patience {
                     let (g, gd) = model.choose(x, 0..model.set_count(), &mut out.param_used);
-                    if gd == 0.0 {
+                    if gd < d {
                         (g, gd, Reason::Jump)
                     } else {
                         model.choose(x, std::iter::once(s), &mut out.param_used);
@@ -200,14 +203,9 @@ impl<M: Borrow<SetModel>> Session<M> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sets::{LearnParams, Seeds, learn_trajectory};
-    use crate::testutil::two_blocks;
 
     fn model() -> SetModel {
-        let examples = two_blocks();
-        let learned =
-            learn_trajectory(&examples, LearnParams::new(0.5).with_seeds(Seeds::Count(2))).unwrap();
-        SetModel::new(&examples, &learned).unwrap()
+        crate::select::model::tests::block_model().1
     }
 
     #[test]
@@ -250,6 +248,34 @@ mod tests {
         let last = session.events().last().copied().unwrap();
         assert_eq!(last.reason, Reason::Jump);
         assert_eq!((last.from, last.frame), (Some(a), 4));
+    }
+
+    #[test]
+    fn a_query_outside_every_region_moves_to_the_nearest_set_after_the_patience() {
+        // The regression: with the hand outside every region, the session stayed clamped to
+        // its set for ever, however much nearer another set's region was.
+        let model = model();
+        let mut session = Session::new(&model).with_patience(3);
+        let a = session.synthesize(&[2.0, 5.0]).unwrap().set.unwrap();
+        // Above B and far from A (y ∈ [1, 9] for both): no region contains it, and B's
+        // nearest point (9.25, 9) is much nearer than A's (6, 9).
+        let q = [9.0, 12.0];
+        assert!((0..model.set_count()).all(|i| !model.region(i).contains(&q)));
+        let stateless = model.synthesize(&q).unwrap();
+        assert_ne!(stateless.set, Some(a));
+        for frame in 0..3 {
+            let s = session.synthesize(&q).unwrap();
+            assert_eq!(s.set, Some(a), "frame {frame}");
+            assert!(s.clamp_distance > stateless.clamp_distance + 1.0);
+        }
+        let s = session.synthesize(&q).unwrap();
+        assert_eq!(s.set, stateless.set);
+        assert_eq!(s.param_used, stateless.param_used);
+        let last = session.events().last().copied().unwrap();
+        assert_eq!((last.from, last.reason), (Some(a), Reason::Jump));
+        // And it stays there: the nearest set is kept, no further transition.
+        session.synthesize(&q).unwrap();
+        assert_eq!(session.events().last().copied(), Some(last));
     }
 
     #[test]
