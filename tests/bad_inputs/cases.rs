@@ -548,7 +548,14 @@ pub(crate) const CASES: &[Case] = &[
         file: "ex.json",
         input: Input::Args,
         lib: Some(Lib { call: |f| { learn_with(f, LearnParams::new(1.0).with_validity(ValidityMode::Support { max_edge: -1.0 }),) }, variant: "Set(MaxEdge(-1.0))", message: &["max_edge / step_multiple must be finite and > 0, got -1"] }),
-        cli: Some(Cli { args: &["fit", "ex.json", "--out", "out.json", "--max-edge=-1"], code: 1, stderr: &["--max-edge must be a positive number, got -1"] }),
+        cli: Some(Cli { args: &["fit", "ex.json", "--out", "out.json", "--validity", "support", "--max-edge=-1"], code: 1, stderr: &["--max-edge must be a positive number, got -1"] }),
+    },
+    Case {
+        name: "max_edge_without_support",
+        file: "ex.json",
+        input: Input::Args,
+        lib: None,
+        cli: Some(Cli { args: &["fit", "ex.json", "--out", "out.json", "--max-edge", "12"], code: 1, stderr: &["--max-edge applies to --validity support only", "the validity is validated"] }),
     },
     Case {
         name: "epsilon_too_small_for_any_set",

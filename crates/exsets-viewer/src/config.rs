@@ -120,15 +120,22 @@ pub(crate) enum ValidityChoice {
     ConvexHull,
     Support,
     SupportRelative,
+    Validated,
 }
 
 impl ValidityChoice {
-    pub(crate) const ALL: [Self; 3] = [Self::SupportRelative, Self::Support, Self::ConvexHull];
+    pub(crate) const ALL: [Self; 4] = [
+        Self::Validated,
+        Self::SupportRelative,
+        Self::Support,
+        Self::ConvexHull,
+    ];
 
     pub(crate) fn of(mode: ValidityMode) -> Self {
         match mode {
             ValidityMode::ConvexHull => Self::ConvexHull,
             ValidityMode::Support { .. } => Self::Support,
+            ValidityMode::Validated => Self::Validated,
             _ => Self::SupportRelative,
         }
     }
@@ -137,6 +144,7 @@ impl ValidityChoice {
     pub(crate) fn mode(self, value: f64) -> ValidityMode {
         match self {
             Self::ConvexHull => ValidityMode::ConvexHull,
+            Self::Validated => ValidityMode::Validated,
             Self::Support => ValidityMode::Support { max_edge: value },
             Self::SupportRelative => ValidityMode::SupportRelative {
                 step_multiple: value,
@@ -147,13 +155,15 @@ impl ValidityChoice {
     pub(crate) fn name(self) -> &'static str {
         match self {
             Self::ConvexHull => "convex hull (paper)",
+            Self::Validated => "validated (default)",
             Self::Support => "support, edge in px",
             Self::SupportRelative => "support, edge in steps",
         }
     }
 }
 
-/// The edge length or step multiple of a validity mode (`None` for the convex hull).
+/// The edge length or step multiple of a validity mode (`None` for the convex hull and the
+/// validated regions).
 pub(crate) fn validity_value(mode: ValidityMode) -> Option<f64> {
     match mode {
         ValidityMode::Support { max_edge } => Some(max_edge),
@@ -189,7 +199,8 @@ mod tests {
         for c in ValidityChoice::ALL {
             let m = c.mode(6.0);
             assert_eq!(ValidityChoice::of(m), c);
-            assert_eq!(validity_value(m).is_some(), c != ValidityChoice::ConvexHull);
+            let valued = !matches!(c, ValidityChoice::ConvexHull | ValidityChoice::Validated);
+            assert_eq!(validity_value(m).is_some(), valued);
         }
         assert_eq!(seed_spacing(Seeds::Count(10), 1500), 150);
         assert_eq!(seed_spacing(Seeds::Every(8), 1500), 8);

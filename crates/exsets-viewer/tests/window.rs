@@ -8,7 +8,7 @@ use armsim::Preset;
 use egui::{Key, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use exsets_core::{DEFAULT_PATIENCE, LearnParams, Reason};
+use exsets_core::{DEFAULT_PATIENCE, LearnParams, Reason, Synthesizer};
 use exsets_viewer::{LearnConfig, PathKind, Source, ViewerApp, ViewerState};
 use glam::DVec2;
 
@@ -157,6 +157,83 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
     assert!(log.len() >= 2, "{log:?}");
     assert_eq!(log[0].reason, Reason::Initial);
     assert!(h.state().last_error.is_none());
+}
+
+/// Whether `shape` is answered at `hand`: a valid arm whose hand (of the nearest valid arm)
+/// lies within 1.5 px of it — the benchmark's reach metric.
+fn answered(scene: &armsim::Scene, shape: &[DVec2], hand: DVec2) -> bool {
+    let v = scene.validity(shape).expect("a scorable contour");
+    v.is_valid && scene.arm().forward(&v.fitted).hand.distance(hand) <= 1.5
+}
+
+#[test]
+fn a_dragged_loop_through_the_examples_is_answered_as_often_as_stateless_queries() {
+    // The session keeps its set while the hand stays in the set's region and hands over to
+    // adjacent sets, clamping meanwhile: along a loop through the examples' hull that must cost
+    // little reach against answering every point afresh (the regression: a session whose hand
+    // left every region stayed clamped to its set for ever).
+    let mut h = harness();
+    // The examples' hull shrunk to 80 % about its centroid, walked 1 px a frame.
+    let path: Vec<DVec2> = {
+        let v = viewer(&h);
+        let params: Vec<&[f64]> = v
+            .examples()
+            .examples()
+            .iter()
+            .map(|e| e.param.as_slice())
+            .collect();
+        let hull = exsets_core::Hull::try_new(&params).expect("hull");
+        let corners: Vec<DVec2> = hull
+            .vertices()
+            .iter()
+            .map(|&i| DVec2::new(params[i][0], params[i][1]))
+            .collect();
+        let centroid = corners.iter().copied().sum::<DVec2>() / corners.len() as f64;
+        let corners: Vec<DVec2> = corners
+            .iter()
+            .map(|&c| centroid + 0.8 * (c - centroid))
+            .collect();
+        let mut path = Vec::new();
+        for (k, &a) in corners.iter().enumerate() {
+            let b = corners[(k + 1) % corners.len()];
+            let n = a.distance(b).ceil().max(1.0) as usize;
+            path.extend((0..n).map(|j| a.lerp(b, j as f64 / n as f64)));
+        }
+        path.push(corners[0]);
+        for p in &path {
+            assert!(
+                hull.contains(&[p.x, p.y]),
+                "{p:?} is outside the examples' hull"
+            );
+            assert!(v.scene().arm().can_reach(*p), "{p:?} is out of reach");
+        }
+        path
+    };
+    let screen: Vec<Pos2> = path.iter().map(|&p| to_screen(&h, p)).collect();
+    h.hover_at(screen[0]);
+    h.drag_at(screen[0]);
+    h.step();
+    let (mut session, mut stateless) = (0_usize, 0_usize);
+    for &p in &screen[1..] {
+        h.hover_at(p);
+        h.step();
+        let v = viewer(&h);
+        let f = v.frame().expect("a frame");
+        let q = [f.hand.x, f.hand.y];
+        session += usize::from(answered(v.scene(), &f.synthesis.shape, f.hand));
+        let fresh = v.model().synthesize(&q).expect("query");
+        stateless += usize::from(answered(v.scene(), &fresh.shape, f.hand));
+    }
+    h.drop_at(*screen.last().unwrap());
+    h.run();
+    let n = (screen.len() - 1) as f64;
+    let (a, b) = (session as f64 / n, stateless as f64 / n);
+    eprintln!("answered along the loop: session {a:.3}, stateless {b:.3} of {n} frames");
+    assert!(b > 0.3, "stateless answers only {b:.3} of the loop");
+    assert!(
+        (a - b).abs() <= 0.05,
+        "session {a:.3} against stateless {b:.3}"
+    );
 }
 
 #[test]

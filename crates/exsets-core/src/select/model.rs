@@ -30,7 +30,7 @@ pub struct SetModel {
     dim: usize,
     points: usize,
     entries: Vec<Entry>,
-    /// Per set, the bounding box of its members' parameters grown by the region's tolerance,
+    /// Per set, the bounding box of its region's points grown by the region's tolerance,
     /// `[lo, hi]` per dimension, all sets in one array: the region lies inside it, so it
     /// rejects queries and bounds clamping distances without touching the region.
     bboxes: Vec<[f64; 2]>,
@@ -67,12 +67,9 @@ impl SetModel {
                 let ex = examples.examples();
                 let params: Vec<&[f64]> = centres.iter().map(|&i| ex[i].param.as_slice()).collect();
                 let values: Vec<Vec<f64>> = centres.iter().map(|&i| ex[i].shape_flat()).collect();
-                let mut bbox = vec![[f64::INFINITY, f64::NEG_INFINITY]; examples.param_dim()];
-                for &m in set.members() {
-                    for (b, &v) in bbox.iter_mut().zip(&ex[m].param) {
-                        *b = [b[0].min(v), b[1].max(v)];
-                    }
-                }
+                // The region's own points: a region grown over all examples reaches beyond
+                // the members.
+                let mut bbox = set.region().bounds();
                 let tol = set.region().tolerance();
                 for b in &mut bbox {
                     *b = [b[0] - tol, b[1] + tol];
@@ -246,6 +243,8 @@ fn check_sets(examples: &ExampleSeq, learned: &LearnedSets) -> Result<(), Select
             .members()
             .iter()
             .chain(set.hull_members())
+            .chain(set.region_examples())
+            .chain(set.centres(learned.params().centres))
             .find(|&&m| m >= n)
         {
             return Err(SelectError::MemberIndex {
@@ -304,17 +303,21 @@ pub(crate) fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::sets::{LearnParams, Seeds, learn_trajectory};
+    use crate::sets::{LearnParams, Seeds, ValidityMode, learn_trajectory};
     use crate::testutil::two_blocks;
 
     pub(crate) fn block_model() -> (ExampleSeq, SetModel) {
         let examples = two_blocks();
-        let learned =
-            learn_trajectory(&examples, LearnParams::new(0.5).with_seeds(Seeds::Count(2))).unwrap();
+        // Support regions: the two blocks interleave in x₀ ∈ [4.25, 6], where a region grown
+        // over all examples (the default) is cut up by the other block's examples.
+        let params = LearnParams::new(0.5)
+            .with_seeds(Seeds::Count(2))
+            .with_validity(ValidityMode::SupportRelative { step_multiple: 4.0 });
+        let learned = learn_trajectory(&examples, params).unwrap();
         let model = SetModel::new(&examples, &learned).unwrap();
         (examples, model)
     }

@@ -3,9 +3,11 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::SetError;
-use super::params::{Centres, ValidityMode};
+use super::mesh::ExampleMesh;
+use super::params::{Centres, SUPPORT_STEP_MULTIPLE, ValidLearnParams, ValidityMode};
 use super::problem::{Candidate, Problem};
-use crate::hull::{Region, SupportRegion};
+use super::validated;
+use crate::hull::{Region, SupportRegion, Tolerance};
 
 /// A learned example set: examples well interpolated from the examples on its convex hull
 /// in parameter space, and the region of parameter space where it answers queries.
@@ -16,21 +18,42 @@ pub struct ExampleSet {
     interior_error: f64,
     median_param: Vec<f64>,
     region: Region,
+    /// The example behind each of the region's points, for a region grown over all examples
+    /// ([`ValidityMode::Validated`]); empty for the other modes, whose points are the members.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    region_examples: Vec<usize>,
+    /// The examples a set with a region grown over all examples interpolates from: its hull
+    /// members and the examples its region admitted. Empty for the other modes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    region_centres: Vec<usize>,
+}
+
+/// What every set's region is built from: the settings, and what they need of the examples.
+pub(crate) struct RegionBuilder<'a> {
+    pub(crate) params: &'a ValidLearnParams,
+    /// Median distance between consecutive examples.
+    pub(crate) median_step: f64,
+    /// The examples' triangulation, for [`ValidityMode::Validated`] in 2-D.
+    pub(crate) mesh: Option<&'a ExampleMesh>,
 }
 
 impl ExampleSet {
     pub(crate) fn from_candidate(
         problem: &Problem,
         candidate: Candidate,
-        validity: ValidityMode,
-        median_step: f64,
+        build: &RegionBuilder<'_>,
     ) -> Result<Self, SetError> {
         let mut members = candidate.members;
         members.sort_unstable();
         let mut hull_members = candidate.hull_members;
         hull_members.sort_unstable();
         let points: Vec<&[f64]> = members.iter().map(|&i| problem.param(i)).collect();
-        let region = match validity {
+        let support = |step_multiple: f64| -> Result<Region, SetError> {
+            let max_edge = step_multiple * build.median_step;
+            Ok(Region::Support(SupportRegion::try_new(&points, max_edge)?))
+        };
+        let (mut region_examples, mut region_centres) = (Vec::new(), Vec::new());
+        let region = match build.params.params().validity {
             ValidityMode::ConvexHull => {
                 let hull_points: Vec<&[f64]> =
                     hull_members.iter().map(|&i| problem.param(i)).collect();
@@ -39,10 +62,31 @@ impl ExampleSet {
             ValidityMode::Support { max_edge } => {
                 Region::Support(SupportRegion::try_new(&points, max_edge)?)
             }
-            ValidityMode::SupportRelative { step_multiple } => {
-                let max_edge = step_multiple * median_step;
-                Region::Support(SupportRegion::try_new(&points, max_edge)?)
-            }
+            ValidityMode::SupportRelative { step_multiple } => support(step_multiple)?,
+            ValidityMode::Validated => match build.mesh {
+                Some(mesh) => {
+                    let params = build.params.params();
+                    let grown = validated::grow(
+                        problem,
+                        mesh,
+                        &params.rbf,
+                        &members,
+                        &hull_members,
+                        params.epsilon,
+                    )?;
+                    let coords: Vec<&[f64]> =
+                        grown.examples.iter().map(|&i| problem.param(i)).collect();
+                    let region = SupportRegion::try_from_triangles(
+                        &coords,
+                        grown.triangles,
+                        Tolerance::default(),
+                    )?;
+                    region_examples = grown.examples;
+                    region_centres = grown.centres;
+                    Region::Support(region)
+                }
+                None => support(SUPPORT_STEP_MULTIPLE)?,
+            },
         };
         Ok(Self {
             median_param: median(&points, problem.dim()),
@@ -50,7 +94,18 @@ impl ExampleSet {
             hull_members,
             interior_error: candidate.interior_error,
             region,
+            region_examples,
+            region_centres,
         })
+    }
+
+    /// The examples behind the region's points, ascending, for a region grown over all
+    /// examples ([`ValidityMode::Validated`]): the members and every example the set's
+    /// network was found to reproduce within `ε` there. Empty for the other modes, whose
+    /// region points are the members.
+    #[must_use]
+    pub fn region_examples(&self) -> &[usize] {
+        &self.region_examples
     }
 
     /// Indices (into the learned example sequence) of the members, ascending.
@@ -65,9 +120,14 @@ impl ExampleSet {
         &self.hull_members
     }
 
-    /// The members the set interpolates from under `centres`.
+    /// The examples the set interpolates from under `centres`; for a region grown over all
+    /// examples ([`ValidityMode::Validated`]), always its hull members and the examples its
+    /// region admitted, one cross-validation at a time ([`region_examples`](Self::region_examples)).
     #[must_use]
     pub fn centres(&self, centres: Centres) -> &[usize] {
+        if !self.region_centres.is_empty() {
+            return &self.region_centres;
+        }
         match centres {
             Centres::AllMembers => &self.members,
             Centres::HullMembers => &self.hull_members,
@@ -93,6 +153,16 @@ impl ExampleSet {
     #[must_use]
     pub fn region(&self) -> &Region {
         &self.region
+    }
+
+    /// The examples the set answers around: [`region_examples`](Self::region_examples) where
+    /// the region was grown over all examples, else the members. Ascending.
+    pub(crate) fn covered(&self) -> &[usize] {
+        if self.region_examples.is_empty() {
+            &self.members
+        } else {
+            &self.region_examples
+        }
     }
 
     /// Whether `self`'s members are a subset of (or equal to) `other`'s.

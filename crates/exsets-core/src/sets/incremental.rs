@@ -169,7 +169,11 @@ mod tests {
             .collect();
         pts.extend(back);
         let examples = toy_examples(&pts, 100.0);
-        let mut learner = Learner::new(LearnParams::new(0.5)).unwrap();
+        // The paper's compression holds for regions of the members; validated regions (the
+        // default) interpolate from the examples they admit too.
+        let params = LearnParams::new(0.5)
+            .with_validity(crate::ValidityMode::SupportRelative { step_multiple: 4.0 });
+        let mut learner = Learner::new(params).unwrap();
         let mut outcomes = Vec::new();
         for ex in examples.examples() {
             outcomes.push(learner.push(ex).unwrap());

@@ -4,8 +4,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::error::SetError;
-use super::example_set::ExampleSet;
-use super::params::{LearnParams, ValidLearnParams};
+use super::example_set::{ExampleSet, RegionBuilder};
+use super::mesh::ExampleMesh;
+use super::params::{LearnParams, ValidLearnParams, ValidityMode};
 use super::problem::{Candidate, Problem};
 use super::{trajectory, unordered};
 use crate::example::ExampleSeq;
@@ -112,11 +113,21 @@ impl LearnedSets {
         grown: Vec<Option<Candidate>>,
     ) -> Result<Self, SetError> {
         let seeds_without_set = grown.iter().filter(|c| c.is_none()).count();
-        let median_step = problem.median_step();
+        let validated = params.params().validity == ValidityMode::Validated;
+        let mesh = if validated && problem.dim() == 2 && problem.len() > 0 {
+            Some(ExampleMesh::new(problem)?)
+        } else {
+            None
+        };
+        let build = RegionBuilder {
+            params,
+            median_step: problem.median_step(),
+            mesh: mesh.as_ref(),
+        };
         let all: Vec<ExampleSet> = grown
-            .into_iter()
+            .into_par_iter()
             .flatten()
-            .map(|c| ExampleSet::from_candidate(problem, c, params.params().validity, median_step))
+            .map(|c| ExampleSet::from_candidate(problem, c, &build))
             .collect::<Result<_, _>>()?;
         let before = all.len();
         let sets = remove_subsets(all);
@@ -156,8 +167,10 @@ impl LearnedSets {
     /// member of each are closer than `ε` in appearance (paper §4), or — beyond the paper —
     /// when they share a member: both sets reproduce a shared example within `ε` at its
     /// parameter, so a transition there is seamless, and sets grown along one trajectory
-    /// overlap far more often than their hull members happen to be `ε`-close. Empty for an
-    /// index out of range.
+    /// overlap far more often than their hull members happen to be `ε`-close. Regions grown
+    /// over all examples ([`crate::ValidityMode::Validated`]) count every example of theirs as
+    /// shared in this sense ([`ExampleSet::region_examples`]). Empty for an index out of
+    /// range.
     #[must_use]
     pub fn adjacent(&self, i: usize) -> &[usize] {
         self.adjacency.get(i).map_or(&[], Vec::as_slice)
@@ -299,9 +312,10 @@ fn remove_subsets(sets: Vec<ExampleSet>) -> Vec<ExampleSet> {
         .collect()
 }
 
-/// Whether two sets have a member in common (member lists are sorted).
+/// Whether two sets cover an example in common: a member, or for regions grown over all
+/// examples, an example both networks reproduce within `ε` (the lists are sorted).
 fn shares_member(a: &ExampleSet, b: &ExampleSet) -> bool {
-    let (mut x, mut y) = (a.members().iter().peekable(), b.members().iter().peekable());
+    let (mut x, mut y) = (a.covered().iter().peekable(), b.covered().iter().peekable());
     while let (Some(&&p), Some(&&q)) = (x.peek(), y.peek()) {
         match p.cmp(&q) {
             std::cmp::Ordering::Less => {

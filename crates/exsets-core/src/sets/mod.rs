@@ -16,10 +16,12 @@ mod error;
 mod example_set;
 mod incremental;
 mod learned;
+mod mesh;
 mod params;
 mod problem;
 mod trajectory;
 mod unordered;
+mod validated;
 
 pub use error::SetError;
 pub use example_set::ExampleSet;

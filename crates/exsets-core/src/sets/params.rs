@@ -20,17 +20,36 @@ pub enum ValidityMode {
         max_edge: f64,
     },
     /// [`ValidityMode::Support`] with `max_edge` set from the examples: `step_multiple` times
-    /// the median distance between consecutive examples of the sequence. The default, with
-    /// `step_multiple = 4`.
+    /// the median distance between consecutive examples of the sequence (the default before
+    /// [`ValidityMode::Validated`], with `step_multiple = 4`).
     SupportRelative {
         /// Multiple of the median trajectory step.
         step_multiple: f64,
     },
+    /// Where the examples confirm the set's interpolation: the triangles of the Delaunay
+    /// triangulation of *all* examples — of every set and every pass of the trajectory —
+    /// whose three vertices the set's network reproduces within `epsilon`, grown across
+    /// shared edges from the triangles around the set's members, plus the members. This is the
+    /// paper's `E < ε` test taken over every example the region covers, not only the set's
+    /// own: the region reaches across the space between passes where the examples there show
+    /// interpolation holds, and stops at the first example it fails on, so a triangle that
+    /// straddles an appearance discontinuity is never kept.
+    ///
+    /// The set then interpolates from its hull members and the examples its region admitted.
+    /// The default ([`ValidityMode::DEFAULT`]).
+    ///
+    /// 2-D parameters only for now; in other dimensions the region is a support region with
+    /// edges up to 4 median trajectory steps (`SupportRelative { step_multiple: 4.0 }`).
+    Validated,
 }
 
+/// The `step_multiple` of [`ValidityMode::Validated`]'s region outside 2-D, a support region
+/// (`SupportRelative`).
+pub(crate) const SUPPORT_STEP_MULTIPLE: f64 = 4.0;
+
 impl ValidityMode {
-    /// The default: support regions with edges up to 4 median trajectory steps.
-    pub const DEFAULT: Self = Self::SupportRelative { step_multiple: 4.0 };
+    /// The default: regions validated on all examples ([`ValidityMode::Validated`]).
+    pub const DEFAULT: Self = Self::Validated;
 }
 
 /// Which members of a set its network interpolates from.
@@ -59,11 +78,14 @@ pub enum Seeds {
 /// Defaults: `epsilon` must be chosen by the caller (it is in appearance units: the RMS
 /// distance between corresponding contour points, in pixels); a seed every 8 examples; a linear
 /// kernel `f(r) = r` with an affine tail (the tail is what lets sets grow beyond a handful of
-/// members); support-following validity regions ([`ValidityMode::DEFAULT`]: on the arm
-/// benchmark they cut invalid syntheses by an order of magnitude against the paper's convex
-/// hulls, which span space the trajectory never visited — `ValidityMode::ConvexHull` is the
-/// paper-faithful reference); interpolation from hull members; seed intervals of at most 64
-/// examples.
+/// members); regions validated on all examples ([`ValidityMode::DEFAULT`] =
+/// [`ValidityMode::Validated`]: on the arm benchmark's dense walks they answer about 80 % of
+/// the queries inside the examples' hull with a valid arm at the query, against 45 % for the
+/// support regions that followed one pass of the trajectory, and synthesize no impossible arm
+/// there, where the paper's convex hulls, which span space the trajectory never visited, give
+/// 12–13 % — `ValidityMode::ConvexHull` is the paper-faithful reference); interpolation from
+/// hull members (and, for validated regions, the examples they admitted); seed intervals of at
+/// most 64 examples.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LearnParams {
     /// Largest accepted error, in appearance units (RMS contour-point distance, pixels).
