@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use armsim::{GridSpec, ImageMode, LissajousSpec, Scene, Trajectory, WalkSpec};
+use clap::ValueEnum as _;
 use exsets_core::{
     Centres, ExampleSeq, Kernel, LearnParams, LearnedSets, RbfParams, Seeds, SetModel, Synthesis,
     Synthesizer, Tail, ValidityMode, learn_trajectory, learn_unordered,
@@ -159,7 +160,16 @@ pub(crate) fn learn_params(a: &FitArgs, seq: &ExampleSeq) -> Result<LearnParams>
         TailArg::Constant => Tail::Constant,
         TailArg::Affine => Tail::Affine,
     };
+    if a.max_edge.is_some() && a.validity != ValidityArg::Support {
+        bail!(
+            "--max-edge applies to --validity support only; the validity is {}",
+            a.validity
+                .to_possible_value()
+                .map_or_else(|| format!("{:?}", a.validity), |v| v.get_name().to_owned())
+        );
+    }
     let validity = match a.validity {
+        ValidityArg::Validated => ValidityMode::Validated,
         ValidityArg::ConvexHull => ValidityMode::ConvexHull,
         ValidityArg::Support => {
             let max_edge = a.max_edge.unwrap_or_else(|| 4.0 * median_step(seq));

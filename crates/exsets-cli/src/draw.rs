@@ -16,10 +16,16 @@ pub(crate) mod theme {
     pub(crate) const QUERY: [u8; 4] = [220, 0, 120, 255];
     /// Plain background of contour drawings.
     pub(crate) const PAPER: [u8; 4] = [250, 250, 246, 255];
-    /// A valid cell of the validity map (scaled by the error).
+    /// An answered cell of the validity map.
     pub(crate) const VALID: [u8; 3] = [60, 170, 90];
     /// An invalid cell of the validity map.
     pub(crate) const INVALID: [u8; 3] = [215, 48, 39];
+    /// A valid cell whose hand is off the query.
+    pub(crate) const OFF: [u8; 3] = [240, 170, 40];
+    /// The invalid colour as a line.
+    pub(crate) const INVALID_A: [u8; 4] = [215, 48, 39, 255];
+    /// Plot grid lines.
+    pub(crate) const GRID: [u8; 4] = [0, 0, 0, 40];
 }
 
 fn paint(c: [u8; 4]) -> Paint<'static> {

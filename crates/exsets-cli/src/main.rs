@@ -93,6 +93,8 @@ pub(crate) struct GenArgs {
 /// Validity modes of `fit`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub(crate) enum ValidityArg {
+    /// Grown over all examples where the set's network is confirmed by them (the default).
+    Validated,
     /// The paper's convex hull of the members.
     ConvexHull,
     /// The members' supported Delaunay triangles (needs `--max-edge`).
@@ -161,9 +163,9 @@ pub(crate) struct FitArgs {
     /// RBF polynomial tail.
     #[arg(long, value_enum, default_value = "affine")]
     pub(crate) tail: TailArg,
-    /// Where a set is valid (the library's default: support regions; `convex-hull` is the
-    /// paper's rule).
-    #[arg(long, value_enum, default_value = "support")]
+    /// Where a set is valid (the library's default: validated regions; `convex-hull` is the
+    /// paper's rule, `support` the members' short Delaunay triangles).
+    #[arg(long, value_enum, default_value = "validated")]
     pub(crate) validity: ValidityArg,
     /// Longest Delaunay edge of a support region, parameter units (support mode; default 4 ×
     /// the median step between consecutive examples).

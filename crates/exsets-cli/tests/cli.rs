@@ -270,17 +270,48 @@ fn quick_bench_writes_every_output() {
     ] {
         assert!(d.join("b").join(f).is_file(), "{f} missing");
     }
+    for name in ["paper_walk", "cluttered_sparse_walk", "long_arm_walk"] {
+        let f = format!("frontier_{name}.png");
+        assert!(d.join("b").join(&f).is_file(), "{f} missing");
+    }
     let report = read_json(&d.join("b/report.json"));
     let scenes = report["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 3);
+    assert_eq!(scenes.len(), 7);
+    let held_out = scenes.iter().filter(|s| s["role"] == "held_out").count();
+    assert_eq!(held_out, 4);
     let methods = scenes[0]["methods"].as_array().expect("methods");
-    assert_eq!(methods.len(), 4);
-    let invalid = |i: usize| methods[i]["invalid_fraction"].as_f64().expect("fraction");
-    // The support-following sets are more often valid than the global network.
-    assert!(invalid(3) < invalid(0), "{methods:?}");
+    assert_eq!(methods.len(), 5);
+    let field = |i: usize, f: &str| methods[i][f].as_f64().expect("fraction");
+    // The sets are more often valid than the global network, and the validated regions reach
+    // further than the support regions that follow one pass.
+    assert!(
+        field(4, "invalid_fraction") < field(0, "invalid_fraction"),
+        "{methods:?}"
+    );
+    assert!(
+        field(4, "answered_in_hull_fraction") > field(3, "answered_in_hull_fraction"),
+        "{methods:?}"
+    );
     let md = std::fs::read_to_string(d.join("b/report.md")).expect("md");
     assert!(
-        md.contains("| global RBF |") && md.contains("Scaling"),
+        md.contains("| global RBF |") && md.contains("Scaling") && md.contains("# Held-out"),
         "{md}"
     );
+    // One scene alone, and a scene that does not exist.
+    ok(
+        &[
+            "bench",
+            "--quick",
+            "--out",
+            "one",
+            "--scene",
+            "long_arm_walk",
+        ],
+        d,
+    );
+    let one = read_json(&d.join("one/report.json"));
+    assert_eq!(one["scenes"].as_array().expect("scenes").len(), 1);
+    assert!(one["scaling"].as_array().expect("scaling").is_empty());
+    let err = fails(&["bench", "--quick", "--out", "x", "--scene", "moon"], d);
+    assert!(err.contains("--scene \"moon\": no such scene"), "{err}");
 }

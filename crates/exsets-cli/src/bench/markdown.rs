@@ -2,10 +2,87 @@
 
 use std::fmt::Write as _;
 
-use super::Report;
+use super::scenes::Role;
+use super::score::{ANSWERED_HAND_PX, MethodScore};
+use super::{Report, SceneReport};
+use crate::draw;
 
 fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "–".to_owned(), |v| format!("{v:.digits$}"))
+}
+
+fn pct(v: f64) -> String {
+    format!("{:.1}%", 100.0 * v)
+}
+
+/// The colour of method `name` in the scene's frontier plot, as `#rrggbb`.
+fn colour_of(sc: &SceneReport, name: &str) -> String {
+    let mut names: Vec<&str> = Vec::new();
+    for m in sc.methods.iter().chain(&sc.sweep) {
+        if !names.contains(&m.method.as_str()) {
+            names.push(&m.method);
+        }
+    }
+    let i = names.iter().position(|n| *n == name).unwrap_or(0);
+    let [r, g, b, _] = draw::set_colour(i, 255);
+    format!("#{r:02x}{g:02x}{b:02x}")
+}
+
+fn methods_table(s: &mut String, sc: &SceneReport) {
+    let _ = writeln!(
+        s,
+        "| method | answered in hull | invalid in hull | answered | valid, off | invalid | val. err mean | p95 | endpoint mean (px) | p95 | unclamped | fit (ms) | query (µs) | sets |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for m in &sc.methods {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {:.4} | {:.4} | {:.2} | {:.2} | {} | {} | {} | {} |",
+            m.method,
+            pct(m.answered_in_hull_fraction),
+            pct(m.invalid_in_hull_fraction),
+            pct(m.answered_fraction),
+            pct(m.valid_off_fraction),
+            pct(m.invalid_fraction),
+            m.validity_error_mean,
+            m.validity_error_p95,
+            m.endpoint_error_mean_px,
+            m.endpoint_error_p95_px,
+            pct(m.coverage),
+            opt(m.fit_time_s.map(|t| t * 1e3), 1),
+            opt(m.median_query_us, 1),
+            m.sets.map_or_else(|| "–".to_owned(), |n| n.to_string()),
+        );
+    }
+}
+
+fn frontier_table(s: &mut String, sc: &SceneReport) {
+    let _ = writeln!(
+        s,
+        "Frontier (`frontier_{}.png`: invalid up, answered in hull right; colour by method, \
+         marker size by ε):\n\n| method | colour | ε (px) | answered in hull | invalid | sets | fit (ms) |\n|---|---|---|---|---|---|---|",
+        sc.name
+    );
+    let mut rows: Vec<&MethodScore> = sc.methods.iter().chain(&sc.sweep).collect();
+    rows.sort_by(|a, b| {
+        a.method.cmp(&b.method).then(
+            a.epsilon
+                .unwrap_or(0.0)
+                .total_cmp(&b.epsilon.unwrap_or(0.0)),
+        )
+    });
+    for m in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            m.method,
+            colour_of(sc, &m.method),
+            m.epsilon.map_or_else(|| "–".to_owned(), |e| e.to_string()),
+            pct(m.answered_in_hull_fraction),
+            pct(m.invalid_fraction),
+            m.sets.map_or_else(|| "–".to_owned(), |n| n.to_string()),
+            opt(m.fit_time_s.map(|t| t * 1e3), 1),
+        );
+    }
 }
 
 pub(super) fn markdown(r: &Report) -> String {
@@ -13,103 +90,46 @@ pub(super) fn markdown(r: &Report) -> String {
     let _ = writeln!(s, "# exsets benchmark\n\nCommand: `{}`\n", r.command);
     let _ = writeln!(
         s,
-        "Validity error: RMS distance from the synthesized contour to the nearest valid arm, in \
-         upper-arm lengths (invalid above {} or when it penetrates an obstacle). Endpoint error: \
-         distance from the query to the hand of that nearest arm (the clamping error). Coverage: \
-         fraction of queries answered without clamping (the RBF baselines never clamp). Sets use \
-         ε = 1 px, a linear kernel with an affine tail; the support mode's max edge is 4 × the \
-         median step between consecutive examples.\n",
+        "A query is *answered* when the synthesized figure is valid and the hand of the nearest \
+         valid arm lies within {ANSWERED_HAND_PX} px of it; *valid, off* when the figure is valid \
+         but its hand is farther (clamped, or interpolated off); *invalid* otherwise. \"In hull\" \
+         counts only the queries inside the examples' convex hull. Validity error: RMS distance \
+         from the synthesized contour to the nearest valid arm, in upper-arm lengths (invalid \
+         above {} or when it penetrates an obstacle). Endpoint error: distance from the query to \
+         the hand of that nearest arm. Unclamped: queries answered without clamping (the RBF \
+         baselines never clamp). Sets use ε = 1 px, a linear kernel with an affine tail; the \
+         support mode's max edge is 4 × the median step between consecutive examples.\n\n\
+         Defaults were chosen on the *tuning* scenes only; the *held-out* scenes were scored \
+         with those defaults and chose nothing.\n",
         armsim::VALIDITY_THRESHOLD_UPPER_ARM
     );
-    for sc in &r.scenes {
-        let _ = writeln!(
-            s,
-            "## {} ({} examples, {} queries, support max edge {:.1} px)\n",
-            sc.name, sc.examples, sc.queries, sc.support_max_edge_px
-        );
-        let _ = writeln!(
-            s,
-            "| method | invalid | val. err mean | p95 | max | endpoint mean (px) | p95 | coverage | fit (ms) | query (µs) | sets |\n|---|---|---|---|---|---|---|---|---|---|---|"
-        );
-        for m in &sc.methods {
+    for role in [Role::Tuning, Role::HeldOut] {
+        let title = match role {
+            Role::Tuning => "Tuning scenes",
+            Role::HeldOut => "Held-out scenes",
+        };
+        let _ = writeln!(s, "# {title}\n");
+        for sc in r.scenes.iter().filter(|sc| sc.role == role) {
             let _ = writeln!(
                 s,
-                "| {} | {:.1}% | {:.4} | {:.4} | {:.4} | {:.2} | {:.2} | {:.1}% | {} | {} | {} |",
-                m.method,
-                100.0 * m.invalid_fraction,
-                m.validity_error_mean,
-                m.validity_error_p95,
-                m.validity_error_max,
-                m.endpoint_error_mean_px,
-                m.endpoint_error_p95_px,
-                100.0 * m.coverage,
-                opt(m.fit_time_s.map(|t| t * 1e3), 1),
-                opt(m.median_query_us, 1),
-                m.sets.map_or_else(|| "–".to_owned(), |n| n.to_string()),
+                "## {} ({} examples, {} queries, {} inside the examples' hull, support max edge {:.1} px)\n",
+                sc.name, sc.examples, sc.queries, sc.queries_in_hull, sc.support_max_edge_px
             );
-        }
-        let _ = writeln!(s);
-    }
-    let _ = writeln!(
-        s,
-        "## ε and validity mode (paper preset, walk)\n\n| ε (px) | validity | invalid | coverage | endpoint mean (px) | sets | fit (s) |\n|---|---|---|---|---|---|---|"
-    );
-    for row in &r.sweep {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {:.1}% | {:.1}% | {:.2} | {} | {:.3} |",
-            row.epsilon,
-            row.validity,
-            100.0 * row.invalid_fraction,
-            100.0 * row.coverage,
-            row.endpoint_error_mean_px,
-            row.sets,
-            row.fit_time_s
-        );
-    }
-    let best = r
-        .sweep
-        .iter()
-        .filter(|row| row.coverage >= 0.5)
-        .min_by(|a, b| a.invalid_fraction.total_cmp(&b.invalid_fraction));
-    let lowest = r
-        .sweep
-        .iter()
-        .min_by(|a, b| a.invalid_fraction.total_cmp(&b.invalid_fraction));
-    if let Some(b) = lowest {
-        let _ = writeln!(
-            s,
-            "\nLowest invalid fraction: ε = {}, {} ({:.1}% invalid, {:.1}% coverage).",
-            b.epsilon,
-            b.validity,
-            100.0 * b.invalid_fraction,
-            100.0 * b.coverage
-        );
-    }
-    match best {
-        Some(b) => {
-            let _ = writeln!(
-                s,
-                "Lowest invalid fraction with coverage ≥ 50%: ε = {}, {} ({:.1}% invalid, {:.1}% coverage).",
-                b.epsilon,
-                b.validity,
-                100.0 * b.invalid_fraction,
-                100.0 * b.coverage
-            );
-        }
-        None => {
-            let _ = writeln!(s, "No configuration reaches 50% coverage.");
+            methods_table(&mut s, sc);
+            let _ = writeln!(s);
+            frontier_table(&mut s, sc);
+            let _ = writeln!(s);
         }
     }
     let _ = writeln!(
         s,
-        "\n## Scaling of set learning (paper preset, walk, ε = 1 px, convex hull)\n\n| examples | learn (s) | sets |\n|---|---|---|"
+        "## Scaling of set learning (paper preset, walk, ε = 1 px)\n\n| examples | validity | learn (s) | sets |\n|---|---|---|---|"
     );
     for row in &r.scaling {
         let _ = writeln!(
             s,
-            "| {} | {:.3} | {} |",
-            row.examples, row.learn_time_s, row.sets
+            "| {} | {} | {:.3} | {} |",
+            row.examples, row.validity, row.learn_time_s, row.sets
         );
     }
     s
@@ -117,34 +137,24 @@ pub(super) fn markdown(r: &Report) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Report, ScalingRow, SweepRow};
+    use super::super::{Report, ScalingRow};
     use super::*;
 
     #[test]
-    fn the_best_row_respects_the_coverage_floor() {
-        let row = |epsilon, invalid_fraction, coverage| SweepRow {
-            epsilon,
-            validity: "support".to_owned(),
-            invalid_fraction,
-            coverage,
-            endpoint_error_mean_px: 1.0,
-            sets: 3,
-            fit_time_s: 0.1,
-        };
+    fn scaling_rows_and_roles_are_written() {
         let r = Report {
             quick: true,
             command: "exsets bench --quick".to_owned(),
             scenes: Vec::new(),
-            sweep: vec![row(0.5, 0.01, 0.2), row(1.0, 0.1, 0.6)],
             scaling: vec![ScalingRow {
                 examples: 10,
+                validity: "validated".to_owned(),
                 learn_time_s: 0.5,
                 sets: 2,
             }],
         };
         let md = markdown(&r);
-        assert!(md.contains("Lowest invalid fraction: ε = 0.5"), "{md}");
-        assert!(md.contains("coverage ≥ 50%: ε = 1,"), "{md}");
-        assert!(md.contains("| 10 | 0.500 | 2 |"), "{md}");
+        assert!(md.contains("# Held-out scenes"), "{md}");
+        assert!(md.contains("| 10 | validated | 0.500 | 2 |"), "{md}");
     }
 }

@@ -1,0 +1,156 @@
+//! The benchmark's figures: Fig. 1-style panels, outcome maps and the reach/validity frontier.
+
+use anyhow::Result;
+use armsim::Scene;
+use exsets_core::{ExampleSeq, SetModel, Synthesizer};
+use glam::DVec2;
+
+use super::score::{MethodScore, Outcome, Queries};
+use crate::draw;
+
+/// A Fig. 1-style panel: the scene, the sets' valid regions, the examples and the contours
+/// synthesized at the boundary queries.
+///
+/// # Errors
+/// A failed synthesis.
+pub(crate) fn panel(
+    scene: &Scene,
+    seq: &ExampleSeq,
+    model: Option<&SetModel>,
+    s: &dyn Synthesizer,
+    picks: &[Vec<f64>],
+) -> Result<image::RgbaImage> {
+    let mut pix = draw::from_image(&scene.render_figure(&[], &[]))?;
+    if let Some(model) = model {
+        let (w, h) = scene.size();
+        let step = 2;
+        for y in (0..h).step_by(step) {
+            for x in (0..w).step_by(step) {
+                let q = [f64::from(x) + 1.0, f64::from(y) + 1.0];
+                if let Some(i) = (0..model.set_count()).find(|&i| model.region(i).contains(&q)) {
+                    draw::cell(
+                        &mut pix,
+                        x as f32,
+                        y as f32,
+                        2.0,
+                        2.0,
+                        draw::set_colour(i, 110),
+                    );
+                }
+            }
+        }
+    }
+    for ex in seq.examples() {
+        draw::dot(
+            &mut pix,
+            DVec2::new(ex.param[0], ex.param[1]),
+            0.8,
+            draw::theme::DOT,
+        );
+    }
+    for q in picks {
+        let out = s.synthesize(q)?;
+        draw::contour(&mut pix, &out.shape, DVec2::ZERO, draw::theme::CONTOUR_FILL);
+        draw::dot(&mut pix, DVec2::new(q[0], q[1]), 2.5, draw::theme::QUERY);
+    }
+    Ok(draw::to_image(&pix))
+}
+
+/// The outcome map of one method: a cell per query, green when answered, amber when valid but
+/// off, red when invalid.
+///
+/// # Errors
+/// A canvas that cannot be made.
+pub(crate) fn outcome_map(
+    scene: &Scene,
+    queries: &Queries,
+    score: &MethodScore,
+    cell: f32,
+) -> Result<image::RgbaImage> {
+    let mut pix = draw::from_image(&scene.render_figure(&[], &[]))?;
+    for (q, o) in queries.params.iter().zip(&score.outcomes) {
+        let [r, g, b] = match o {
+            Outcome::Answered => draw::theme::VALID,
+            Outcome::ValidOff => draw::theme::OFF,
+            Outcome::Invalid => draw::theme::INVALID,
+        };
+        let half = cell / 2.0;
+        draw::cell(
+            &mut pix,
+            q[0] as f32 - half,
+            q[1] as f32 - half,
+            cell,
+            cell,
+            [r, g, b, 230],
+        );
+    }
+    Ok(draw::to_image(&pix))
+}
+
+/// The frontier: invalid % (up) against answered % inside the examples' hull (right), one
+/// marker per method and ε — colour by method (the order of `methods`' first appearance),
+/// size by ε (larger ε, larger marker). Grid lines every 10 % answered and every 1 % invalid
+/// (5 % when the axis runs past 10 %); the dashed line is the 0.5 % invalid target.
+///
+/// # Errors
+/// A canvas that cannot be made.
+pub(crate) fn frontier(points: &[&MethodScore]) -> Result<image::RgbaImage> {
+    let (w, h) = (360_u32, 300_u32);
+    let (left, right, top, bottom) = (24.0_f32, 12.0_f32, 12.0_f32, 24.0_f32);
+    let (pw, ph) = (w as f32 - left - right, h as f32 - top - bottom);
+    let worst = points
+        .iter()
+        .map(|m| m.invalid_fraction)
+        .fold(0.0_f64, f64::max);
+    let step = if worst > 0.1 { 0.05 } else { 0.01 };
+    let y_max = ((worst / step).ceil().max(1.0) * step).max(0.02);
+    let at = |answered: f64, invalid: f64| {
+        DVec2::new(
+            f64::from(left) + answered * f64::from(pw),
+            f64::from(top) + (1.0 - invalid / y_max) * f64::from(ph),
+        )
+    };
+    let mut pix = draw::canvas(w, h)?;
+    let grid = draw::theme::GRID;
+    for k in 0..=10 {
+        let x = left + pw * k as f32 / 10.0;
+        draw::cell(&mut pix, x, top, 1.0, ph, grid);
+    }
+    let lines = (y_max / step).round() as usize;
+    for k in 0..=lines {
+        let y = top + ph * (1.0 - (k as f64 * step / y_max) as f32);
+        draw::cell(&mut pix, left, y, pw, 1.0, grid);
+    }
+    let target = at(0.0, 0.005).y as f32;
+    for k in (0..pw as u32).step_by(8) {
+        draw::cell(
+            &mut pix,
+            left + k as f32,
+            target,
+            4.0,
+            1.0,
+            draw::theme::INVALID_A,
+        );
+    }
+    let mut names: Vec<&str> = Vec::new();
+    for m in points {
+        if !names.contains(&m.method.as_str()) {
+            names.push(&m.method);
+        }
+    }
+    for m in points {
+        let i = names.iter().position(|n| *n == m.method).unwrap_or(0);
+        let radius = match m.epsilon {
+            Some(e) if e < 1.0 => 3.0,
+            Some(e) if e > 1.0 => 6.5,
+            _ => 4.5,
+        };
+        draw::dot(
+            &mut pix,
+            at(m.answered_in_hull_fraction, m.invalid_fraction),
+            radius,
+            draw::set_colour(i, 230),
+        );
+    }
+    Ok(draw::to_image(&pix))
+}

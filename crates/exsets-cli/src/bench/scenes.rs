@@ -1,0 +1,167 @@
+//! The benchmark's scenes: the three that defaults may be chosen on, and held-out ones that no
+//! default is chosen on.
+
+use anyhow::{Context, Result};
+use armsim::{
+    ArmSpec, ImageMode, LissajousSpec, Obstacle, Preset, Scene, SceneSpec, Trajectory, WalkSpec,
+};
+use exsets_core::ExampleSeq;
+use glam::DVec2;
+
+/// Who may look at a scene's results when defaults are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum Role {
+    /// Defaults were chosen on it.
+    Tuning,
+    /// No default was chosen on it: it reports how the defaults carry over.
+    HeldOut,
+}
+
+/// One scene and its example trajectory.
+pub(crate) struct Case {
+    pub(crate) name: &'static str,
+    pub(crate) role: Role,
+    pub(crate) scene: Scene,
+    pub(crate) examples: ExampleSeq,
+}
+
+fn walk(scene: &Scene, samples: usize, seed: u64, step_px: f64) -> Result<Trajectory> {
+    Ok(scene.random_walk(&WalkSpec {
+        samples,
+        seed,
+        step_px,
+        images: ImageMode::None,
+        ..WalkSpec::default()
+    })?)
+}
+
+fn case(name: &'static str, role: Role, scene: Scene, t: Result<Trajectory>) -> Result<Case> {
+    let t = t.with_context(|| format!("scene {name}"))?;
+    Ok(Case {
+        name,
+        role,
+        scene,
+        examples: t.seq,
+    })
+}
+
+/// An arm of other proportions (longer upper arm, shorter forearm, shoulder elsewhere) among
+/// obstacles laid out unlike any preset's.
+fn long_arm() -> Result<Scene> {
+    let mut spec: SceneSpec = Preset::Paper.spec();
+    spec.arm = ArmSpec {
+        base: DVec2::new(76.0, 136.0),
+        upper_len: 82.0,
+        fore_len: 48.0,
+        upper_width: 18.0,
+        fore_width: 12.0,
+    };
+    spec.obstacles = vec![
+        Obstacle::Disc {
+            center: DVec2::new(150.0, 66.0),
+            radius: 13.0,
+        },
+        Obstacle::Rect {
+            center: DVec2::new(196.0, 176.0),
+            half_size: DVec2::new(9.0, 18.0),
+            angle_rad: -0.4,
+        },
+    ];
+    Ok(spec.check()?)
+}
+
+/// A forearm longer than the upper arm, one box below the shoulder.
+fn long_forearm() -> Result<Scene> {
+    let mut spec: SceneSpec = Preset::Paper.spec();
+    spec.arm = ArmSpec {
+        base: DVec2::new(96.0, 120.0),
+        upper_len: 56.0,
+        fore_len: 70.0,
+        upper_width: 15.0,
+        fore_width: 12.0,
+    };
+    spec.obstacles = vec![Obstacle::Rect {
+        center: DVec2::new(120.0, 196.0),
+        half_size: DVec2::new(22.0, 10.0),
+        angle_rad: 0.25,
+    }];
+    Ok(spec.check()?)
+}
+
+/// Every scene, tuning scenes first. `quick` shortens the trajectories.
+pub(crate) fn cases(quick: bool) -> Result<Vec<Case>> {
+    let walk_len = if quick { 600 } else { 2000 };
+    let paper = Preset::Paper.scene();
+    let cluttered = Preset::Cluttered.scene();
+    let lissajous = |scene: &Scene, samples, frequency, center, amplitude, phase_rad| {
+        Ok(scene.lissajous(&LissajousSpec {
+            samples,
+            center,
+            amplitude,
+            frequency,
+            phase_rad,
+            images: ImageMode::None,
+        })?)
+    };
+    let long_arm = long_arm()?;
+    let long_forearm = long_forearm()?;
+    Ok(vec![
+        case(
+            "paper_walk",
+            Role::Tuning,
+            paper.clone(),
+            walk(&paper, walk_len, 1, 3.0),
+        )?,
+        case(
+            "paper_lissajous",
+            Role::Tuning,
+            paper.clone(),
+            lissajous(
+                &paper,
+                if quick { 400 } else { 1000 },
+                LissajousSpec::default().frequency,
+                LissajousSpec::default().center,
+                LissajousSpec::default().amplitude,
+                LissajousSpec::default().phase_rad,
+            ),
+        )?,
+        case(
+            "cluttered_walk",
+            Role::Tuning,
+            cluttered.clone(),
+            walk(&cluttered, walk_len, 1, 3.0),
+        )?,
+        case(
+            "long_arm_walk",
+            Role::HeldOut,
+            long_arm.clone(),
+            walk(&long_arm, walk_len, 7, 3.0),
+        )?,
+        case(
+            "long_forearm_walk",
+            Role::HeldOut,
+            long_forearm.clone(),
+            walk(&long_forearm, if quick { 500 } else { 1200 }, 3, 4.0),
+        )?,
+        case(
+            "paper_lissajous_5_4",
+            Role::HeldOut,
+            paper.clone(),
+            lissajous(
+                &paper,
+                if quick { 500 } else { 1400 },
+                [5, 4],
+                DVec2::new(124.0, 146.0),
+                DVec2::new(62.0, 70.0),
+                0.3,
+            ),
+        )?,
+        case(
+            "cluttered_sparse_walk",
+            Role::HeldOut,
+            cluttered.clone(),
+            walk(&cluttered, 240, 5, 8.0),
+        )?,
+    ])
+}
