@@ -89,14 +89,15 @@ pub(crate) fn outcome_map(
 
 /// The frontier: invalid % (up) against answered % inside the examples' hull (right), one
 /// marker per method and ε — colour by method (the order of `methods`' first appearance),
-/// size by ε (larger ε, larger marker). Grid lines every 10 % answered and every 1 % invalid
-/// (5 % when the axis runs past 10 %); the dashed line is the 0.5 % invalid target.
+/// size by ε (larger ε, larger marker). Grid lines every 10 % answered (labelled every 20 %)
+/// and every 1 % invalid (5 % when the axis runs past 10 %), labelled; the dashed line is the
+/// 0.5 % invalid target.
 ///
 /// # Errors
 /// A canvas that cannot be made.
 pub(crate) fn frontier(points: &[&MethodScore]) -> Result<image::RgbaImage> {
     let (w, h) = (360_u32, 300_u32);
-    let (left, right, top, bottom) = (24.0_f32, 12.0_f32, 12.0_f32, 24.0_f32);
+    let (left, right, top, bottom) = (34.0_f32, 20.0_f32, 12.0_f32, 22.0_f32);
     let (pw, ph) = (w as f32 - left - right, h as f32 - top - bottom);
     let worst = points
         .iter()
@@ -112,14 +113,23 @@ pub(crate) fn frontier(points: &[&MethodScore]) -> Result<image::RgbaImage> {
     };
     let mut pix = draw::canvas(w, h)?;
     let grid = draw::theme::GRID;
+    let label = draw::theme::LABEL;
     for k in 0..=10 {
         let x = left + pw * k as f32 / 10.0;
         draw::cell(&mut pix, x, top, 1.0, ph, grid);
+        if k % 2 == 0 {
+            let t = format!("{}%", 10 * k);
+            let w = draw::text_width(&t, 2.0);
+            draw::text(&mut pix, x - w / 2.0, top + ph + 6.0, &t, 2.0, label);
+        }
     }
     let lines = (y_max / step).round() as usize;
     for k in 0..=lines {
         let y = top + ph * (1.0 - (k as f64 * step / y_max) as f32);
         draw::cell(&mut pix, left, y, pw, 1.0, grid);
+        let t = format!("{}%", (100.0 * k as f64 * step).round());
+        let w = draw::text_width(&t, 2.0);
+        draw::text(&mut pix, left - w - 4.0, y - 5.0, &t, 2.0, label);
     }
     let target = at(0.0, 0.005).y as f32;
     for k in (0..pw as u32).step_by(8) {
