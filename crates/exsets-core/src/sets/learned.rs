@@ -192,7 +192,7 @@ impl LearnedSets {
         let mut covered = vec![false; n];
         let mut used = vec![false; n];
         for set in &self.sets {
-            for &m in set.members() {
+            for &m in set.covered() {
                 if let Some(c) = covered.get_mut(m) {
                     *c = true;
                 }
@@ -284,7 +284,8 @@ pub struct LearnReport {
     pub sets: Vec<SetSummary>,
     /// Examples given.
     pub examples: usize,
-    /// Examples that belong to at least one set.
+    /// Examples that belong to at least one set, or to a region grown over all examples
+    /// ([`crate::ExampleSet::region_examples`]).
     pub covered_examples: usize,
     /// Examples synthesis needs: the union of the sets' interpolation centres.
     pub used_examples: usize,
