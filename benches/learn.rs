@@ -22,6 +22,7 @@ fn learn(c: &mut Criterion) {
         for (name, validity) in [
             ("convex hull", ValidityMode::ConvexHull),
             ("support", ValidityMode::Support { max_edge: 12.0 }),
+            ("validated", ValidityMode::Validated),
         ] {
             let params = LearnParams::new(1.0).with_validity(validity);
             group.bench_with_input(BenchmarkId::new(name, samples), &examples, |b, ex| {

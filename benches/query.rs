@@ -20,17 +20,6 @@ fn query(c: &mut Criterion) {
         })
         .expect("walk")
         .seq;
-    let params = LearnParams::new(2.0)
-        .with_seeds(Seeds::Every(8))
-        .with_validity(ValidityMode::Support { max_edge: 12.0 });
-    let learned = learn_trajectory(&examples, params).expect("learn");
-    let model = SetModel::new(&examples, &learned).expect("model");
-    eprintln!(
-        "model: {} examples, {} sets, {} contour points",
-        examples.len(),
-        model.set_count(),
-        model.shape_len()
-    );
     let queries: Vec<Vec<f64>> = scene
         .grid(&GridSpec {
             columns: 32,
@@ -43,36 +32,54 @@ fn query(c: &mut Criterion) {
         .iter()
         .map(|e| e.param.clone())
         .collect();
-    let mut out = Synthesis::with_sizes(model.shape_len(), 2);
-    let mut group = c.benchmark_group("query");
-    let mut i = 0;
-    group.bench_function("set model, one query", |b| {
-        b.iter(|| {
-            i = (i + 1) % queries.len();
-            model
-                .synthesize_into(black_box(&queries[i]), &mut out)
-                .expect("query");
-        });
-    });
     let path: Vec<&[f64]> = examples
         .examples()
         .iter()
         .map(|e| e.param.as_slice())
         .collect();
-    let mut session = Session::new(&model);
-    let mut j = 0;
-    group.bench_function("session, one step along the trajectory", |b| {
-        b.iter(|| {
-            j = (j + 1) % path.len();
-            session
-                .synthesize_into(black_box(path[j]), &mut out)
-                .expect("query");
+    for (name, validity) in [
+        ("support", ValidityMode::Support { max_edge: 12.0 }),
+        ("validated", ValidityMode::Validated),
+    ] {
+        let params = LearnParams::new(2.0)
+            .with_seeds(Seeds::Every(8))
+            .with_validity(validity);
+        let learned = learn_trajectory(&examples, params).expect("learn");
+        let model = SetModel::new(&examples, &learned).expect("model");
+        let centres: usize = (0..model.set_count()).map(|s| model.centres(s).len()).sum();
+        eprintln!(
+            "{name}: {} examples, {} sets, {:.1} centres a set, {} contour points",
+            examples.len(),
+            model.set_count(),
+            centres as f64 / model.set_count() as f64,
+            model.shape_len()
+        );
+        let mut out = Synthesis::with_sizes(model.shape_len(), 2);
+        let mut group = c.benchmark_group(format!("query/{name}"));
+        let mut i = 0;
+        group.bench_function("set model, one query", |b| {
+            b.iter(|| {
+                i = (i + 1) % queries.len();
+                model
+                    .synthesize_into(black_box(&queries[i]), &mut out)
+                    .expect("query");
+            });
         });
-    });
-    group.bench_function("set model, 1024-query batch (rayon)", |b| {
-        b.iter(|| model.synthesize_batch(black_box(&queries)).expect("batch"));
-    });
-    group.finish();
+        let mut session = Session::new(&model);
+        let mut j = 0;
+        group.bench_function("session, one step along the trajectory", |b| {
+            b.iter(|| {
+                j = (j + 1) % path.len();
+                session
+                    .synthesize_into(black_box(path[j]), &mut out)
+                    .expect("query");
+            });
+        });
+        group.bench_function("set model, 1024-query batch (rayon)", |b| {
+            b.iter(|| model.synthesize_batch(black_box(&queries)).expect("batch"));
+        });
+        group.finish();
+    }
 }
 
 criterion_group!(benches, query);
