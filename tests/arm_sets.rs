@@ -106,3 +106,43 @@ fn dragging_across_the_elbow_boundary_logs_transitions_between_adjacent_sets() {
         assert_ne!(t.reason, Reason::Jump);
     }
 }
+
+/// The regression: `exsets gen --samples 250 --seed 630` (and 689, 984, 1393, 1508, …) wrote
+/// walks with a repeated hand position, which learning refused with `DuplicateParam`. Repeats
+/// are data now: of the generator's seeds 0–2,000, every walk that repeats a hand position
+/// learns, and so does every 100th walk (learning all 2,001 would take two minutes here).
+#[test]
+fn every_generator_seed_learns_its_walk() {
+    let scene = Preset::Paper.scene();
+    let mut repeating = Vec::new();
+    for seed in 0..=2000 {
+        let seq = scene
+            .random_walk(&WalkSpec {
+                samples: 250,
+                seed,
+                ..WalkSpec::default()
+            })
+            .expect("walk")
+            .seq;
+        let mut params: Vec<&[f64]> = seq.examples().iter().map(|e| e.param.as_slice()).collect();
+        params.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+        let repeats = params.windows(2).any(|w| w[0] == w[1]);
+        if !repeats && seed % 100 != 0 {
+            continue;
+        }
+        let learned = learn_trajectory(&seq, LearnParams::new(1.0))
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        assert_eq!(learned.example_count(), seq.len(), "seed {seed}");
+        assert_eq!(
+            learned.diagnostics().duplicates_merged > 0,
+            repeats,
+            "seed {seed}"
+        );
+        if repeats {
+            repeating.push(seed);
+        }
+    }
+    for seed in [630, 689, 984, 1393, 1508] {
+        assert!(repeating.contains(&seed), "seed {seed}: {repeating:?}");
+    }
+}

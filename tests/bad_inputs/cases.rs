@@ -495,13 +495,6 @@ pub(crate) const CASES: &[Case] = &[
     },
     // ---- learning (`exsets fit`; the library: `learn_trajectory`, `SetModel::new`) ----
     Case {
-        name: "duplicate_params",
-        file: "in.json",
-        input: Input::Examples(|v| v["examples"][1]["param"] = v["examples"][0]["param"].clone()),
-        lib: Some(Lib { call: |f| learn_with(f, LearnParams::new(1.0)), variant: "Set(DuplicateParam { first: 0, second: 1 })", message: &["examples 0 and 1 have the same parameter"] }),
-        cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: learning failed", "examples 0 and 1 have the same parameter"] }),
-    },
-    Case {
         name: "too_few_examples",
         file: "in.json",
         input: Input::Examples(|v| v["examples"].as_array_mut().expect("examples").truncate(3)),

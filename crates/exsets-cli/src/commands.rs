@@ -359,6 +359,7 @@ struct InspectOut {
     params: LearnParams,
     adjacency_mean_degree: f64,
     adjacency_max_degree: usize,
+    diagnostics: exsets_core::LearnDiagnostics,
 }
 
 /// `exsets inspect`.
@@ -376,6 +377,7 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
             params: model.learned.params().clone(),
             adjacency_mean_degree: mean_deg,
             adjacency_max_degree: max_deg,
+            diagnostics: model.learned.diagnostics().clone(),
         };
         serde_json::to_writer_pretty(&mut stdout, &doc)?;
         writeln!(stdout)?;
@@ -400,6 +402,12 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
         stdout,
         "examples: {} (covered {}, used {}), compression {:.3}",
         report.examples, report.covered_examples, report.used_examples, report.compression
+    )?;
+    let d = model.learned.diagnostics();
+    writeln!(
+        stdout,
+        "learning: {} seeds ({} without a set), {} subsets removed, {} repeated examples merged",
+        d.seeds, d.seeds_without_set, d.subsets_removed, d.duplicates_merged
     )?;
     match report.area_fraction {
         Some(f) => writeln!(stdout, "area fraction of the examples' hull: {f:.3}")?,

@@ -59,6 +59,34 @@ fn fitted() -> (tempfile::TempDir, PathBuf, PathBuf) {
     (dir, ex, model)
 }
 
+/// The regression: the generator's own walk for seed 630 repeats a hand position, and `fit`
+/// refused it (`DuplicateParam`). Now the repeat is merged and said.
+#[test]
+fn a_walk_that_repeats_a_hand_position_fits() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    ok(
+        &[
+            "gen",
+            "--samples",
+            "250",
+            "--seed",
+            "630",
+            "--out",
+            "ex.json",
+        ],
+        d,
+    );
+    ok(
+        &["fit", "ex.json", "--out", "model.json", "--epsilon", "1"],
+        d,
+    );
+    let out = ok(&["inspect", "model.json", "--json"], d);
+    let report: Value = serde_json::from_slice(&out.stdout).expect("json");
+    let merged = &report["diagnostics"]["duplicates_merged"];
+    assert!(merged.as_u64().is_some_and(|m| m > 0), "{report}");
+}
+
 #[test]
 fn gen_fit_synth_inspect_round_trip() {
     let (dir, ex, model) = fitted();

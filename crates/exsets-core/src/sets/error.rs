@@ -36,14 +36,6 @@ pub enum SetError {
         /// Examples given.
         found: usize,
     },
-    /// Two examples share a parameter vector.
-    #[error("examples {first} and {second} have the same parameter; drop or perturb one")]
-    DuplicateParam {
-        /// Lower index.
-        first: usize,
-        /// Higher index.
-        second: usize,
-    },
     /// The examples themselves are invalid.
     #[error(transparent)]
     Data(#[from] DataError),

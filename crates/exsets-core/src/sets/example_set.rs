@@ -155,6 +155,20 @@ impl ExampleSet {
         &self.region
     }
 
+    /// Turns indices into the examples `kept` (learned on alone) into the full sequence's.
+    pub(crate) fn renumber(&mut self, kept: &[usize]) {
+        for list in [
+            &mut self.members,
+            &mut self.hull_members,
+            &mut self.region_examples,
+            &mut self.region_centres,
+        ] {
+            for i in list.iter_mut() {
+                *i = kept[*i];
+            }
+        }
+    }
+
     /// The examples the set answers around: [`region_examples`](Self::region_examples) where
     /// the region was grown over all examples, else the members. Ascending.
     pub(crate) fn covered(&self) -> &[usize] {

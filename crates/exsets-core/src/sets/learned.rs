@@ -34,6 +34,12 @@ pub struct LearnDiagnostics {
     pub seeds_without_set: usize,
     /// Sets removed because they were a subset of (or equal to) another.
     pub subsets_removed: usize,
+    /// Examples left out of learning because an earlier example has the same parameter
+    /// (within 1e-9 of the diagonal of the parameters' bounding box) and an appearance within
+    /// `ε` of theirs: a figure that pauses repeats its parameter. Examples at one parameter
+    /// whose appearances differ by more are all kept, and never share a set.
+    #[serde(default)]
+    pub duplicates_merged: usize,
 }
 
 /// Learns example sets by growing them along the trajectory (paper §3).
@@ -41,8 +47,10 @@ pub struct LearnDiagnostics {
 /// `examples` must be in observation order. A trajectory on which no set can be formed gives
 /// an empty result whose [`LearnedSets::diagnostics`] say why, not an error.
 ///
+/// Repeated parameters are data, not an error: see [`LearnDiagnostics::duplicates_merged`].
+///
 /// # Errors
-/// Invalid parameters, fewer than `d + 2` examples, duplicate parameters.
+/// Invalid parameters, fewer than `d + 2` examples.
 pub fn learn_trajectory(
     examples: &ExampleSeq,
     params: LearnParams,
@@ -72,13 +80,70 @@ fn learn_with(
     grow: impl Fn(&Problem, &ValidLearnParams, usize) -> Result<Option<Candidate>, SetError> + Sync,
 ) -> Result<LearnedSets, SetError> {
     let params = params.check()?;
-    let problem = prepare(examples, &params)?;
+    let full = prepare(examples, &params)?;
+    let same = merge_duplicates(&full, params.params().epsilon);
+    let problem = match &same {
+        Some(m) => full.subset(&m.kept),
+        None => full,
+    };
     let seeds = params.seed_indices(problem.len());
     let grown: Vec<Option<Candidate>> = seeds
         .par_iter()
         .map(|&seed| grow(&problem, &params, seed))
         .collect::<Result<_, _>>()?;
-    LearnedSets::from_candidates(&problem, &params, seeds.len(), grown)
+    let learned = LearnedSets::from_candidates(&problem, &params, seeds.len(), grown)?;
+    Ok(match same {
+        Some(m) => learned.renumbered(&m.kept, examples.len(), m.merged),
+        None => learned,
+    })
+}
+
+/// Parameters within this fraction of the diagonal of the parameters' bounding box of each
+/// other are the same parameter (the relative tolerance [`crate::Tolerance`] uses by default).
+pub(crate) const SAME_PARAM_RELATIVE: f64 = 1e-9;
+
+/// Examples merged into others before learning.
+struct Merged {
+    /// The examples learning sees, ascending.
+    kept: Vec<usize>,
+    /// How many were merged away.
+    merged: usize,
+}
+
+/// Merges repeated parameters — a figure that pauses gives them — into the first example at
+/// that parameter: an example within [`SAME_PARAM_RELATIVE`] of an earlier kept one whose
+/// appearance lies within `epsilon` of it adds nothing and is left out of learning (it is
+/// answered as its representative is). One whose appearance differs by more is the paper's
+/// "same parameter, two appearances" and stays: the set criterion keeps the two apart, since
+/// no network reproduces both. `None` when nothing merges.
+fn merge_duplicates(problem: &Problem, epsilon: f64) -> Option<Merged> {
+    let diagonal = problem.param_diagonal();
+    let tol = if diagonal.is_finite() {
+        SAME_PARAM_RELATIVE * diagonal
+    } else {
+        0.0
+    };
+    let pairs = problem.near_pairs(tol);
+    if pairs.is_empty() {
+        return None;
+    }
+    let n = problem.len();
+    let mut kept = vec![true; n];
+    // Pairs are ascending by their later example: each example looks back at the earlier
+    // ones it repeats, once those are settled.
+    let mut by_later = pairs;
+    by_later.sort_unstable_by_key(|&(i, j)| (j, i));
+    for (i, j) in by_later {
+        if kept[j]
+            && kept[i]
+            && problem.distance(problem.appearance(i), problem.appearance(j)) < epsilon
+        {
+            kept[j] = false;
+        }
+    }
+    let kept: Vec<usize> = (0..n).filter(|&i| kept[i]).collect();
+    let merged = n - kept.len();
+    (merged > 0).then_some(Merged { kept, merged })
 }
 
 pub(crate) fn prepare(
@@ -98,9 +163,6 @@ pub(crate) fn prepare(
             min: needed,
             found: params.params().max_seed_len,
         });
-    }
-    if let Some((first, second)) = problem.duplicate_param() {
-        return Err(SetError::DuplicateParam { first, second });
     }
     Ok(problem)
 }
@@ -139,10 +201,22 @@ impl LearnedSets {
                 seeds,
                 seeds_without_set,
                 subsets_removed: before - sets.len(),
+                duplicates_merged: 0,
             },
             sets,
             adjacency,
         })
+    }
+
+    /// The sets learned on the examples `kept` of a sequence of `examples`, their indices
+    /// turned into the sequence's; `merged` examples were left out as repeats.
+    fn renumbered(mut self, kept: &[usize], examples: usize, merged: usize) -> Self {
+        for set in &mut self.sets {
+            set.renumber(kept);
+        }
+        self.examples = examples;
+        self.diagnostics.duplicates_merged = merged;
+        self
     }
 
     /// The sets.
@@ -355,7 +429,7 @@ mod tests {
     use super::*;
     use crate::rbf::Rbf;
     use crate::sets::{Seeds, ValidityMode};
-    use crate::testutil::{toy_examples, walk};
+    use crate::testutil::{toy_examples, toy_shape, walk};
 
     /// The paper-faithful settings.
     fn params(epsilon: f64) -> LearnParams {
@@ -557,21 +631,51 @@ mod tests {
                 found: 3
             }
         );
-        let mut pts = walk(20, 0.5, 1);
-        pts[7] = pts[3];
-        let examples = toy_examples(&pts, 5.0);
-        assert_eq!(
-            learn_trajectory(&examples, params(0.05)).unwrap_err(),
-            SetError::DuplicateParam {
-                first: 3,
-                second: 7
-            }
-        );
         let examples = toy_examples(&walk(20, 0.5, 1), 5.0);
         assert_eq!(
             learn_trajectory(&examples, params(-1.0)).unwrap_err(),
             SetError::Epsilon(-1.0)
         );
+    }
+
+    #[test]
+    fn repeated_parameters_are_merged_or_kept_apart() {
+        // A pause: examples 40..44 repeat example 39 exactly, and 70 repeats 20 to within
+        // rounding. Learning merges them and answers as before.
+        let mut pts = walk(120, 0.4, 3);
+        for k in 40..44 {
+            pts[k] = pts[39];
+        }
+        pts[70] = [pts[20][0] + 1e-12, pts[20][1]];
+        let paused = toy_examples(&pts, 100.0);
+        let learned = learn_trajectory(&paused, params(0.1)).unwrap();
+        assert_eq!(learned.diagnostics().duplicates_merged, 5);
+        assert_eq!(learned.example_count(), 120);
+        let merged = [40, 41, 42, 43, 70];
+        for set in learned.sets() {
+            for list in [set.members(), set.hull_members(), set.region_examples()] {
+                assert!(list.iter().all(|m| !merged.contains(m)), "{list:?}");
+                assert!(list.windows(2).all(|w| w[0] < w[1]) && list.iter().all(|&m| m < 120));
+            }
+        }
+        let model = crate::SetModel::new(&paused, &learned).unwrap();
+        let out = crate::Synthesizer::synthesize(&model, &pts[41]).unwrap();
+        assert!(!out.clamped);
+        // The same parameter, two appearances: example 60 gets the mirrored figure at
+        // example 10's parameter. Both stay; no set holds both.
+        let mut examples: Vec<crate::Example> =
+            toy_examples(&walk(120, 0.4, 3), 100.0).examples().to_vec();
+        examples[60] = crate::Example::new(
+            examples[10].param.clone(),
+            toy_shape([examples[10].param[0], examples[10].param[1]], -100.0),
+        );
+        let two = ExampleSeq::new(examples).unwrap();
+        let learned = learn_trajectory(&two, params(0.1)).unwrap();
+        assert_eq!(learned.diagnostics().duplicates_merged, 0);
+        for set in learned.sets() {
+            let m = set.members();
+            assert!(!(m.contains(&10) && m.contains(&60)), "{m:?}");
+        }
     }
 
     #[test]
@@ -584,7 +688,7 @@ mod tests {
                 .map(|(i, &x)| {
                     crate::Example::new(
                         x.to_vec(),
-                        crate::testutil::toy_shape(x, if i % 2 == 0 { 100.0 } else { -100.0 }),
+                        toy_shape(x, if i % 2 == 0 { 100.0 } else { -100.0 }),
                     )
                 })
                 .collect(),

@@ -103,23 +103,69 @@ impl Problem {
         self.appearance.extend_from_slice(appearance);
     }
 
-    /// First pair of examples with identical parameters, if any.
-    pub(crate) fn duplicate_param(&self) -> Option<(usize, usize)> {
+    /// The examples `keep` (indices, ascending) as a problem of their own, in that order.
+    pub(crate) fn subset(&self, keep: &[usize]) -> Self {
+        let mut params = Vec::with_capacity(keep.len() * self.dim);
+        let mut appearance = Vec::with_capacity(keep.len() * self.width);
+        for &i in keep {
+            params.extend_from_slice(self.param(i));
+            appearance.extend_from_slice(self.appearance(i));
+        }
+        Self {
+            dim: self.dim,
+            width: self.width,
+            params,
+            appearance,
+            norm_scale: self.norm_scale,
+        }
+    }
+
+    /// Pairs `(i, j)`, `i < j`, of examples whose parameters lie within `tol` of each other
+    /// (Euclidean), ascending.
+    pub(crate) fn near_pairs(&self, tol: f64) -> Vec<(usize, usize)> {
         let mut order: Vec<usize> = (0..self.len()).collect();
         order.sort_by(|&a, &b| {
-            self.param(a)
-                .iter()
-                .zip(self.param(b))
-                .map(|(x, y)| x.total_cmp(y))
-                .find(|o| o.is_ne())
-                .unwrap_or(std::cmp::Ordering::Equal)
+            self.param(a)[0]
+                .total_cmp(&self.param(b)[0])
                 .then(a.cmp(&b))
         });
-        order
-            .windows(2)
-            .filter(|w| self.param(w[0]) == self.param(w[1]))
-            .map(|w| (w[0].min(w[1]), w[0].max(w[1])))
-            .min()
+        let mut pairs = Vec::new();
+        for (k, &i) in order.iter().enumerate() {
+            // Only examples within `tol` along the first axis can be within `tol`.
+            for &j in order[k + 1..]
+                .iter()
+                .take_while(|&&j| self.param(j)[0] - self.param(i)[0] <= tol)
+            {
+                let d2: f64 = self
+                    .param(i)
+                    .iter()
+                    .zip(self.param(j))
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum();
+                if d2.sqrt() <= tol {
+                    pairs.push((i.min(j), i.max(j)));
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs
+    }
+
+    /// The diagonal of the parameters' bounding box (0 for one example or all equal).
+    pub(crate) fn param_diagonal(&self) -> f64 {
+        let mut lo = vec![f64::INFINITY; self.dim];
+        let mut hi = vec![f64::NEG_INFINITY; self.dim];
+        for p in self.params.chunks_exact(self.dim) {
+            for k in 0..self.dim {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        lo.iter()
+            .zip(&hi)
+            .map(|(l, h)| (h - l) * (h - l))
+            .sum::<f64>()
+            .sqrt()
     }
 
     /// Fits the network of `centres` (global indices).
