@@ -6,8 +6,8 @@ use std::sync::OnceLock;
 use arbitrary::{Result, Unstructured};
 use exsets_cli::format;
 use exsets_core::{
-    Centres, Example, ExampleSeq, LearnParams, LearnedSets, SelectError, SetModel, Synthesizer,
-    ValidityMode, learn_trajectory,
+    Centres, Example, ExampleSeq, LearnParams, LearnedSets, RbfError, SelectError, SetModel,
+    Synthesizer, ValidityMode, learn_trajectory,
 };
 use glam::DVec2;
 use serde_json::{Value, json};
@@ -158,12 +158,17 @@ fn queries(u: &mut Unstructured<'_>, learned: &LearnedSets, dim: usize) -> Resul
     Ok(out)
 }
 
-/// A model that loaded answers every finite query of its dimension (refusing, as
-/// [`SelectError::QueryTooLarge`], only those beyond ±1e150).
+/// A model that loaded answers every finite query of its dimension with a finite shape
+/// (refusing only those beyond ±1e150, as [`SelectError::QueryTooLarge`], and those where the
+/// network overflows, as `RbfError::NonFiniteOutput`).
 fn check_answers(model: &SetModel, queries: &[Vec<f64>]) {
     for q in queries.iter().filter(|q| q.len() == model.param_dim()) {
         match model.synthesize(q) {
-            Ok(_) => {}
+            Ok(out) => assert!(
+                out.shape.iter().all(|p| p.is_finite()),
+                "a loaded model gave a non-finite shape at {q:?}"
+            ),
+            Err(SelectError::Rbf(RbfError::NonFiniteOutput)) => {}
             Err(SelectError::QueryTooLarge { .. }) if q.iter().any(|v| v.abs() > 1e150) => {}
             Err(e) => panic!("a loaded model refused the finite query {q:?}: {e}"),
         }

@@ -1,7 +1,7 @@
 //! RBF networks and cardinal weights on arbitrary inputs.
 
 use arbitrary::{Result, Unstructured};
-use exsets_core::{CardinalRbf, Kernel, Rbf, RbfParams, SolveMethod, Tail};
+use exsets_core::{CardinalRbf, Kernel, Rbf, RbfError, RbfParams, SolveMethod, Tail};
 
 use super::input::{number, points};
 
@@ -55,8 +55,15 @@ pub(crate) fn rbf(u: &mut Unstructured<'_>) -> Result<()> {
     if let Ok(net) = Rbf::fit(&params, &centres, &values) {
         let _ = net.condition_estimate();
         for q in &queries {
-            let y = net.eval(q);
-            assert_eq!(y.is_ok(), well_formed(q, net.dim()), "eval at {q:?}: {y:?}");
+            // Every output is finite, or a typed error says why not.
+            match net.eval(q) {
+                Ok(y) => {
+                    assert!(well_formed(q, net.dim()), "eval at {q:?}");
+                    assert!(y.iter().all(|v| v.is_finite()), "eval at {q:?}: {y:?}");
+                }
+                Err(RbfError::NonFiniteOutput) => assert!(well_formed(q, net.dim())),
+                Err(e) => assert!(!well_formed(q, net.dim()), "eval at {q:?}: {e}"),
+            }
             let w = net.weights(q);
             assert_eq!(
                 w.is_ok(),
@@ -66,25 +73,27 @@ pub(crate) fn rbf(u: &mut Unstructured<'_>) -> Result<()> {
             let mut short = vec![0.0; net.n_outputs().saturating_sub(1)];
             assert!(net.eval_into(q, &mut short).is_err());
         }
-        let batch = net.eval_batch(&queries);
-        assert_eq!(
-            batch.is_ok(),
-            queries.iter().all(|q| well_formed(q, net.dim()))
-        );
-        if let Ok(b) = batch {
-            assert_eq!(b.len(), queries.len() * net.n_outputs());
+        let all_well_formed = queries.iter().all(|q| well_formed(q, net.dim()));
+        match net.eval_batch(&queries) {
+            Ok(b) => {
+                assert!(all_well_formed);
+                assert_eq!(b.len(), queries.len() * net.n_outputs());
+                assert!(b.iter().all(|v| v.is_finite()), "batch: {b:?}");
+            }
+            Err(RbfError::NonFiniteOutput) => assert!(all_well_formed),
+            Err(e) => assert!(!all_well_formed, "batch: {e}"),
         }
     }
     if let Ok(card) = CardinalRbf::fit(&params, &centres) {
         for q in &queries {
-            let b = card.weights(q);
-            assert_eq!(
-                b.is_ok(),
-                well_formed(q, card.dim()),
-                "cardinal weights at {q:?}: {b:?}"
-            );
-            if let Ok(b) = b {
-                assert_eq!(b.len(), card.n_centres());
+            match card.weights(q) {
+                Ok(b) => {
+                    assert!(well_formed(q, card.dim()), "cardinal weights at {q:?}");
+                    assert_eq!(b.len(), card.n_centres());
+                    assert!(b.iter().all(|v| v.is_finite()), "weights at {q:?}: {b:?}");
+                }
+                Err(RbfError::NonFiniteOutput) => assert!(well_formed(q, card.dim())),
+                Err(e) => assert!(!well_formed(q, card.dim()), "weights at {q:?}: {e}"),
             }
             let mut long = vec![0.0; card.n_centres() + 1];
             assert!(card.weights_into(q, &mut long).is_err());

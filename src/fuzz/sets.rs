@@ -2,8 +2,9 @@
 
 use arbitrary::{Result, Unstructured};
 use exsets_core::{
-    Centres, Example, ExampleSeq, Kernel, LearnParams, Learner, RbfParams, Seeds, SelectError,
-    Session, SetModel, Synthesizer, Tail, ValidityMode, learn_trajectory, learn_unordered,
+    Centres, Example, ExampleSeq, Kernel, LearnParams, Learner, RbfError, RbfParams, Seeds,
+    SelectError, Session, SetModel, Synthesizer, Tail, ValidityMode, learn_trajectory,
+    learn_unordered,
 };
 use glam::DVec2;
 
@@ -78,9 +79,10 @@ fn examples(u: &mut Unstructured<'_>) -> Result<Vec<Example>> {
         .collect()
 }
 
-/// A model that was built answers every finite query of its dimension, and a session over it
-/// answers a sequence of them (both refuse, as [`SelectError::QueryTooLarge`], only queries
-/// beyond ±1e150).
+/// A model that was built answers every finite query of its dimension with a finite shape, and
+/// a session over it answers a sequence of them (both refuse only queries beyond ±1e150, as
+/// [`SelectError::QueryTooLarge`], and queries where the network overflows, as
+/// `RbfError::NonFiniteOutput`).
 fn check_model(model: &SetModel, queries: &[Vec<f64>]) {
     let mut session = Session::new(model).with_patience(1);
     for q in queries {
@@ -91,11 +93,19 @@ fn check_model(model: &SetModel, queries: &[Vec<f64>]) {
             ));
             continue;
         }
-        if let Err(e) = model.synthesize(q) {
-            panic!("the model refused the finite query {q:?}: {e}");
-        }
-        if let Err(e) = session.synthesize(q) {
-            panic!("the session refused the finite query {q:?}: {e}");
+        // Every answer is finite, or a typed error says the network overflows there.
+        for (who, answer) in [
+            ("model", model.synthesize(q)),
+            ("session", session.synthesize(q)),
+        ] {
+            match answer {
+                Ok(out) => assert!(
+                    out.shape.iter().all(|p| p.is_finite()),
+                    "the {who} gave a non-finite shape at {q:?}"
+                ),
+                Err(SelectError::Rbf(RbfError::NonFiniteOutput)) => {}
+                Err(e) => panic!("the {who} refused the finite query {q:?}: {e}"),
+            }
         }
     }
 }

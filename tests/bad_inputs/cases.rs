@@ -594,6 +594,13 @@ pub(crate) const CASES: &[Case] = &[
         cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: learned.params", "epsilon must be finite and > 0, got -1"] }),
     },
     Case {
+        name: "model_kernel_shape_overflows",
+        file: "in.json",
+        input: Input::Model(|v| v["learned"]["params"]["rbf"]["kernel"] = json!({"Multiquadric": {"epsilon": 1e160}})),
+        lib: Some(Lib { call: core_model, variant: "Select(Rbf(NonFiniteFit", message: &["the fitted coefficients are not finite"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json", "the fitted coefficients are not finite"] }),
+    },
+    Case {
         name: "model_sets_empty",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["sets"] = json!([])),

@@ -52,7 +52,8 @@ impl CardinalRbf {
     /// # Errors
     ///
     /// [`RbfError::QueryDimension`] or [`RbfError::NonFinite`] for a bad query,
-    /// [`RbfError::OutputLength`] when `out` has the wrong length.
+    /// [`RbfError::OutputLength`] when `out` has the wrong length, [`RbfError::NonFiniteOutput`]
+    /// when the weights overflow there (a kernel or shape too steep for `f64`).
     pub fn weights_into(&self, x: &[f64], out: &mut [f64]) -> Result<(), RbfError> {
         self.inner.eval_into(x, out).map_err(|e| match e {
             RbfError::OutputLength {

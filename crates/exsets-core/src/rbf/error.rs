@@ -126,6 +126,17 @@ pub enum RbfError {
         /// Length given.
         found: usize,
     },
+    /// The fitted coefficients are not all finite: the values or the kernel's values at the
+    /// centres' distances are too large for `f64` arithmetic (say, values near `f64::MAX`, or
+    /// a huge shape parameter).
+    #[error(
+        "the fitted coefficients are not finite: the values or the kernel values are too large"
+    )]
+    NonFiniteFit,
+    /// The network's output at a query is not finite: its coefficients times the kernel's
+    /// values there overflow.
+    #[error("the output at the query is not finite: the network's values overflow there")]
+    NonFiniteOutput,
     /// The eigendecomposition behind the pseudo-inverse did not converge (or the system held
     /// non-finite numbers, which cannot come from checked input unless it overflowed).
     #[error("the pseudo-inverse failed: {reason}")]

@@ -51,7 +51,8 @@ impl Rbf {
     /// [`RbfError::ZeroWidth`], [`RbfError::ValueWidth`] and [`RbfError::NonFinite`] for
     /// malformed data; [`RbfError::TooFewCentres`] and [`RbfError::TailRankDeficient`] when
     /// the centres do not determine the tail; [`RbfError::SolveFailed`] if the
-    /// eigendecomposition behind the pseudo-inverse does not converge.
+    /// eigendecomposition behind the pseudo-inverse does not converge; [`RbfError::NonFiniteFit`]
+    /// when the values or kernel values are too large for finite coefficients.
     pub fn fit<P, V>(params: &RbfParams, centres: &[P], values: &[V]) -> Result<Self, RbfError>
     where
         P: AsRef<[f64]>,
@@ -92,6 +93,9 @@ impl Rbf {
             }
         }
         let sol = solve(&basis, &params, rhs, m)?;
+        if !sol.coeffs.iter().all(|c| c.is_finite()) {
+            return Err(RbfError::NonFiniteFit);
+        }
         Ok(Self {
             params,
             basis,
@@ -108,7 +112,8 @@ impl Rbf {
     /// # Errors
     ///
     /// [`RbfError::QueryDimension`] or [`RbfError::NonFinite`] for a bad query,
-    /// [`RbfError::OutputLength`] when `out` has the wrong length.
+    /// [`RbfError::OutputLength`] when `out` has the wrong length, [`RbfError::NonFiniteOutput`]
+    /// when the output overflows (`out` then holds it as computed).
     pub fn eval_into(&self, x: &[f64], out: &mut [f64]) -> Result<(), RbfError> {
         self.basis.check_query(x, 0)?;
         if out.len() != self.m {
@@ -119,7 +124,11 @@ impl Rbf {
             });
         }
         self.basis.combine(x, &self.coeffs, out);
-        Ok(())
+        if out.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(RbfError::NonFiniteOutput)
+        }
     }
 
     /// Evaluates the network at `x`.
@@ -141,7 +150,8 @@ impl Rbf {
     ///
     /// # Errors
     ///
-    /// [`RbfError::QueryDimension`] or [`RbfError::NonFinite`] naming the first bad query.
+    /// [`RbfError::QueryDimension`] or [`RbfError::NonFinite`] naming the first bad query,
+    /// [`RbfError::NonFiniteOutput`] when an output overflows.
     pub fn eval_batch<P: AsRef<[f64]> + Sync>(&self, queries: &[P]) -> Result<Vec<f64>, RbfError> {
         let mut out = vec![0.0; queries.len() * self.m];
         self.eval_batch_into(queries, &mut out)?;
@@ -183,7 +193,11 @@ impl Rbf {
                 .zip(out.chunks_mut(BATCH_BLOCK * self.m))
                 .for_each(block);
         }
-        Ok(())
+        if out.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(RbfError::NonFiniteOutput)
+        }
     }
 
     /// One block of checked queries.
@@ -436,6 +450,45 @@ mod tests {
         // A constant tail is fine on the same centres.
         let p = RbfParams::new(Kernel::Linear).with_tail(Tail::Constant);
         assert!(Rbf::fit(&p, &collinear, &[[1.0], [2.0], [0.0], [1.0]]).is_ok());
+    }
+
+    /// The regressions: values near `f64::MAX` fitted "successfully" and then gave NaN, and a
+    /// finite network could overflow at a far query. Neither leaves the library as a number.
+    #[test]
+    fn nothing_non_finite_leaves_a_fit_or_a_query() {
+        let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+        let centres = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
+        // A multiquadric of shape 1e160: its kernel values overflow at every distance.
+        let steep = RbfParams::new(Kernel::Multiquadric { epsilon: 1e160 }).with_tail(Tail::Affine);
+        let values = [[1.0], [2.0], [3.0], [4.0]];
+        assert_eq!(
+            Rbf::fit(&steep, &centres, &values).unwrap_err(),
+            RbfError::NonFiniteFit
+        );
+        // Values near f64::MAX fit, but no query gives a non-finite number.
+        let huge = [[1.2e308], [-1.2e308], [1.2e308], [-1.2e308]];
+        if let Ok(net) = Rbf::fit(&params, &centres, &huge) {
+            let mut out = [0.0];
+            for q in [[0.5, 0.5], [3.0, -2.0], [1e6, 1e6]] {
+                match net.eval_into(&q, &mut out) {
+                    Ok(()) => assert!(out[0].is_finite()),
+                    Err(e) => assert_eq!(e, RbfError::NonFiniteOutput),
+                }
+            }
+        }
+        let big = [[1e300], [-1e300], [-1e300], [1e300]];
+        let net = Rbf::fit(&params, &centres, &big).unwrap();
+        let mut out = [0.0];
+        assert!(net.eval_into(&[0.5, 0.5], &mut out).is_ok() && out[0].is_finite());
+        let far = [1e140, -1e140];
+        assert_eq!(
+            net.eval_into(&far, &mut out).unwrap_err(),
+            RbfError::NonFiniteOutput
+        );
+        assert_eq!(
+            net.eval_batch(&[[0.5, 0.5], far]).unwrap_err(),
+            RbfError::NonFiniteOutput
+        );
     }
 
     #[test]
