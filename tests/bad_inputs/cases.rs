@@ -693,6 +693,20 @@ pub(crate) const CASES: &[Case] = &[
         cli: Some(Cli { args: &["synth", "model.json", "--queries", "in.csv", "--out", "out.json"], code: 1, stderr: &["in.csv: line 3: invalid float literal"] }),
     },
     Case {
+        name: "queries_csv_first_line_a_mistyped_query",
+        file: "in.csv",
+        input: Input::Bytes(b"170,120x\n1,2\n"),
+        lib: None,
+        cli: Some(Cli { args: &["synth", "model.json", "--queries", "in.csv", "--out", "out.json"], code: 1, stderr: &["in.csv: line 1: invalid float literal", "a header line holds no number"] }),
+    },
+    Case {
+        name: "inspect_area_samples_unbounded",
+        file: "in.json",
+        input: Input::Args,
+        lib: None,
+        cli: Some(Cli { args: &["inspect", "model.json", "--area-samples", "18446744073709551615"], code: 1, stderr: &["--area-samples must be at most 4096"] }),
+    },
+    Case {
         name: "queries_json_wrong_format",
         file: "in.json",
         input: Input::Bytes(br#"{"format": "exsets-examples", "version": 1, "queries": [[1, 2]]}"#),

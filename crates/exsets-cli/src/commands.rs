@@ -362,11 +362,20 @@ struct InspectOut {
     diagnostics: exsets_core::LearnDiagnostics,
 }
 
+/// Largest `--area-samples`: a 4,096² grid of containment tests.
+const MAX_AREA_SAMPLES: usize = 4096;
+
 /// `exsets inspect`.
 ///
 /// # Errors
 /// A bad model file.
 pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
+    if a.area_samples > MAX_AREA_SAMPLES {
+        bail!(
+            "--area-samples must be at most {MAX_AREA_SAMPLES} (the estimate's grid grows with its square), got {}",
+            a.area_samples
+        );
+    }
     let model = format::load_model(&a.model)?;
     let report = model.learned.report(&model.seq, a.area_samples);
     let (mean_deg, max_deg) = adjacency_degree(&model.learned);

@@ -434,7 +434,7 @@ pub fn queries_from_json_str(path: &Path, text: &str, dim: usize) -> Result<Vec<
 }
 
 /// Loads queries from CSV: one query per line, comma-separated numbers; an optional first line
-/// that is not numeric is a header; blank lines are skipped.
+/// with no number in it is a header; blank lines are skipped.
 ///
 /// # Errors
 /// Unreadable or oversized file, a field that is not a number, a wrong dimension.
@@ -459,6 +459,14 @@ pub fn queries_from_csv_str(path: &Path, text: &str, dim: usize) -> Result<Vec<V
             Ok(q) => {
                 check_query(path, &format!("line {}", line_no + 1), &q, dim)?;
                 out.push(q);
+            }
+            // A header names its columns: a first line with a number in it is a mistyped
+            // query, not a header.
+            Err(e) if line_no == 0 && line.split(',').any(|f| f.trim().parse::<f64>().is_ok()) => {
+                bail!(
+                    "{}: line 1: {e} (a header line holds no number; this one does, so it is read as a query)",
+                    path.display()
+                )
             }
             Err(_) if line_no == 0 => {}
             Err(e) => bail!("{}: line {}: {e}", path.display(), line_no + 1),

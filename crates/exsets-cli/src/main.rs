@@ -204,7 +204,7 @@ pub(crate) struct InspectArgs {
     /// Print the report as JSON instead of a table.
     #[arg(long)]
     pub(crate) json: bool,
-    /// Samples per side for the area fraction (0 skips it).
+    /// Samples per side for the area fraction (0 skips it; at most 4,096).
     #[arg(long, default_value_t = 200)]
     pub(crate) area_samples: usize,
 }
