@@ -98,6 +98,16 @@ fn bbox_of(ps: &[[f64; 2]]) -> [f64; 4] {
     )
 }
 
+/// The points of a 2-D point set as arrays.
+fn planar_points(points: &PointSet) -> Vec<[f64; 2]> {
+    (0..points.len())
+        .map(|i| {
+            let p = points.point(i);
+            [p[0], p[1]]
+        })
+        .collect()
+}
+
 fn cross(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
@@ -107,12 +117,7 @@ impl Planar {
     /// [`HullError::CoordinateOutOfRange`] for coordinates beyond spade's range.
     pub(crate) fn build(points: &PointSet, max_edge: f64) -> Result<Self, HullError> {
         let n = points.len();
-        let pts: Vec<[f64; 2]> = (0..n)
-            .map(|i| {
-                let p = points.point(i);
-                [p[0], p[1]]
-            })
-            .collect();
+        let pts = planar_points(points);
         let mut tri: DelaunayTriangulation<Point2<f64>> = DelaunayTriangulation::new();
         // Vertex handle index -> lowest input index at that position.
         let mut owner: Vec<usize> = Vec::with_capacity(n);
@@ -214,12 +219,7 @@ impl Planar {
         mut triangles: Vec<[usize; 3]>,
     ) -> Result<Self, HullError> {
         let n = points.len();
-        let pts: Vec<[f64; 2]> = (0..n)
-            .map(|i| {
-                let p = points.point(i);
-                [p[0], p[1]]
-            })
-            .collect();
+        let pts = planar_points(points);
         let mut covered = vec![false; n];
         for (k, t) in triangles.iter_mut().enumerate() {
             if t.iter().any(|&i| i >= n) || t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
