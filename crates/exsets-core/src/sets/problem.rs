@@ -169,7 +169,7 @@ impl Problem {
     }
 
     /// Fits the network of `centres` (global indices).
-    fn fit(&self, rbf: &RbfParams, centres: &[usize]) -> Result<Rbf, RbfError> {
+    pub(crate) fn fit(&self, rbf: &RbfParams, centres: &[usize]) -> Result<Rbf, RbfError> {
         let params: Vec<&[f64]> = centres.iter().map(|&i| self.param(i)).collect();
         let values: Vec<&[f64]> = centres.iter().map(|&i| self.appearance(i)).collect();
         Rbf::fit(rbf, &params, &values)

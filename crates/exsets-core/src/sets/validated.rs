@@ -4,7 +4,7 @@
 use super::error::SetError;
 use super::mesh::ExampleMesh;
 use super::problem::Problem;
-use crate::rbf::{Rbf, RbfParams};
+use crate::rbf::RbfParams;
 
 /// A set's validated region before it becomes a [`crate::SupportRegion`]: the examples it
 /// admitted (its network's centres) and its triangles over them.
@@ -53,11 +53,7 @@ pub(crate) fn grow(
     for &m in members {
         inside[m] = true;
     }
-    let fit = |centres: &[usize]| {
-        let params: Vec<&[f64]> = centres.iter().map(|&i| problem.param(i)).collect();
-        let values: Vec<&[f64]> = centres.iter().map(|&i| problem.appearance(i)).collect();
-        Rbf::fit(rbf, &params, &values)
-    };
+    let fit = |centres: &[usize]| problem.fit(rbf, centres);
     let mut centres: Vec<usize> = hull_members.to_vec();
     let mut net = fit(&centres)?;
     let mut scratch = vec![0.0; problem.width()];
