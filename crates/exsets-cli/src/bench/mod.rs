@@ -101,14 +101,37 @@ fn set_methods(max_edge: f64) -> [(&'static str, ValidityMode); 3] {
     ]
 }
 
+/// What answers a method's queries.
+enum Answerer {
+    /// An RBF baseline.
+    Baseline(Box<dyn Synthesizer>),
+    /// Example sets, whose regions the panels draw.
+    Sets(SetModel),
+}
+
 /// One method of a case, fitted.
 struct Fitted {
     name: &'static str,
     epsilon: Option<f64>,
-    synth: Box<dyn Synthesizer>,
+    answerer: Answerer,
     fit_time_s: f64,
     sets: Option<usize>,
-    model: Option<SetModel>,
+}
+
+impl Fitted {
+    fn synth(&self) -> &dyn Synthesizer {
+        match &self.answerer {
+            Answerer::Baseline(b) => b.as_ref(),
+            Answerer::Sets(m) => m,
+        }
+    }
+
+    fn model(&self) -> Option<&SetModel> {
+        match &self.answerer {
+            Answerer::Baseline(_) => None,
+            Answerer::Sets(m) => Some(m),
+        }
+    }
 }
 
 fn rbf() -> RbfParams {
@@ -124,10 +147,9 @@ fn fit_sets(seq: &ExampleSeq, name: &'static str, params: LearnParams) -> Result
     Ok(Fitted {
         name,
         epsilon: Some(epsilon),
-        synth: Box::new(model.clone()),
+        answerer: Answerer::Sets(model),
         fit_time_s: t.elapsed().as_secs_f64(),
         sets: Some(learned.sets().len()),
-        model: Some(model),
     })
 }
 
@@ -216,18 +238,16 @@ fn run_case(
         Fitted {
             name: "global RBF",
             epsilon: None,
-            synth: Box::new(global),
+            answerer: Answerer::Baseline(Box::new(global)),
             fit_time_s: global_fit,
             sets: None,
-            model: None,
         },
         Fitted {
             name: "local RBF (k = 12)",
             epsilon: None,
-            synth: Box::new(local),
+            answerer: Answerer::Baseline(Box::new(local)),
             fit_time_s: local_fit,
             sets: None,
-            model: None,
         },
     ];
     for (name, mode) in set_methods(max_edge) {
@@ -245,15 +265,9 @@ fn run_case(
     let cell = 240.0 / (side.max(2) - 1) as f32;
     for f in &fitted {
         bar.set_message(format!("{}: scoring {}", case.name, f.name));
-        let mut score = evaluate(scene, &*f.synth, f.name, &queries, f.fit_time_s, f.sets)?;
+        let mut score = evaluate(scene, f.synth(), f.name, &queries, f.fit_time_s, f.sets)?;
         score.epsilon = f.epsilon;
-        panels.push(figures::panel(
-            scene,
-            seq,
-            f.model.as_ref(),
-            &*f.synth,
-            &picks,
-        )?);
+        panels.push(figures::panel(scene, seq, f.model(), f.synth(), &picks)?);
         maps.push(figures::outcome_map(scene, &queries, &score, cell)?);
         scores.push(score);
     }
@@ -264,7 +278,7 @@ fn run_case(
         for (name, mode) in set_methods(max_edge) {
             bar.set_message(format!("{}: {name}, ε = {epsilon}", case.name));
             let f = fit_sets(seq, name, LearnParams::new(epsilon).with_validity(mode))?;
-            let mut score = evaluate(scene, &*f.synth, f.name, &queries, f.fit_time_s, f.sets)?;
+            let mut score = evaluate(scene, f.synth(), f.name, &queries, f.fit_time_s, f.sets)?;
             score.epsilon = f.epsilon;
             sweep.push(score);
         }
