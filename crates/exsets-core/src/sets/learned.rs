@@ -83,7 +83,7 @@ fn learn_with(
     let full = prepare(examples, &params)?;
     let same = merge_duplicates(&full, params.params().epsilon);
     let problem = match &same {
-        Some(m) => full.subset(&m.kept),
+        Some(kept) => full.subset(kept),
         None => full,
     };
     let seeds = params.seed_indices(problem.len());
@@ -93,7 +93,7 @@ fn learn_with(
         .collect::<Result<_, _>>()?;
     let learned = LearnedSets::from_candidates(&problem, &params, seeds.len(), grown)?;
     Ok(match same {
-        Some(m) => learned.renumbered(&m.kept, examples.len(), m.merged),
+        Some(kept) => learned.renumbered(&kept, examples.len()),
         None => learned,
     })
 }
@@ -102,21 +102,14 @@ fn learn_with(
 /// other are the same parameter (the relative tolerance [`crate::Tolerance`] uses by default).
 pub(crate) const SAME_PARAM_RELATIVE: f64 = 1e-9;
 
-/// Examples merged into others before learning.
-struct Merged {
-    /// The examples learning sees, ascending.
-    kept: Vec<usize>,
-    /// How many were merged away.
-    merged: usize,
-}
-
 /// Merges repeated parameters — a figure that pauses gives them — into the first example at
 /// that parameter: an example within [`SAME_PARAM_RELATIVE`] of an earlier kept one whose
 /// appearance lies within `epsilon` of it adds nothing and is left out of learning (it is
 /// answered as its representative is). One whose appearance differs by more is the paper's
 /// "same parameter, two appearances" and stays: the set criterion keeps the two apart, since
-/// no network reproduces both. `None` when nothing merges.
-fn merge_duplicates(problem: &Problem, epsilon: f64) -> Option<Merged> {
+/// no network reproduces both. Returns the examples learning sees, ascending; `None` when
+/// nothing merges.
+fn merge_duplicates(problem: &Problem, epsilon: f64) -> Option<Vec<usize>> {
     let diagonal = problem.param_diagonal();
     let tol = if diagonal.is_finite() {
         SAME_PARAM_RELATIVE * diagonal
@@ -142,8 +135,7 @@ fn merge_duplicates(problem: &Problem, epsilon: f64) -> Option<Merged> {
         }
     }
     let kept: Vec<usize> = (0..n).filter(|&i| kept[i]).collect();
-    let merged = n - kept.len();
-    (merged > 0).then_some(Merged { kept, merged })
+    (kept.len() < n).then_some(kept)
 }
 
 pub(crate) fn prepare(
@@ -209,13 +201,13 @@ impl LearnedSets {
     }
 
     /// The sets learned on the examples `kept` of a sequence of `examples`, their indices
-    /// turned into the sequence's; `merged` examples were left out as repeats.
-    fn renumbered(mut self, kept: &[usize], examples: usize, merged: usize) -> Self {
+    /// turned into the sequence's; the others were left out as repeats.
+    fn renumbered(mut self, kept: &[usize], examples: usize) -> Self {
         for set in &mut self.sets {
             set.renumber(kept);
         }
         self.examples = examples;
-        self.diagnostics.duplicates_merged = merged;
+        self.diagnostics.duplicates_merged = examples - kept.len();
         self
     }
 
