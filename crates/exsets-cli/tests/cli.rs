@@ -298,15 +298,35 @@ fn quick_bench_writes_every_output() {
     ] {
         assert!(d.join("b").join(f).is_file(), "{f} missing");
     }
-    for name in ["paper_walk", "cluttered_sparse_walk", "long_arm_walk"] {
+    for name in [
+        "paper_walk",
+        "cluttered_sparse_walk",
+        "long_arm_walk",
+        "rail_walk_3d",
+    ] {
         let f = format!("frontier_{name}.png");
         assert!(d.join("b").join(&f).is_file(), "{f} missing");
     }
+    // The 3-D scene has no hand-plane panels or maps.
+    assert!(!d.join("b/fig1_rail_walk_3d.png").exists());
     let report = read_json(&d.join("b/report.json"));
     let scenes = report["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 7);
+    assert_eq!(scenes.len(), 8);
     let held_out = scenes.iter().filter(|s| s["role"] == "held_out").count();
-    assert_eq!(held_out, 4);
+    assert_eq!(held_out, 5);
+    let rail = scenes
+        .iter()
+        .find(|s| s["name"] == "rail_walk_3d")
+        .expect("the 3-D scene");
+    assert!(rail["queries_in_hull"].as_u64().expect("count") > 0);
+    // Its learning time is in the scaling table.
+    let rails = report["scaling"]
+        .as_array()
+        .expect("scaling")
+        .iter()
+        .filter(|r| r["scene"] == "rail")
+        .count();
+    assert_eq!(rails, 2);
     let methods = scenes[0]["methods"].as_array().expect("methods");
     assert_eq!(methods.len(), 5);
     let field = |i: usize, f: &str| methods[i][f].as_f64().expect("fraction");

@@ -87,7 +87,12 @@ fn frontier_table(s: &mut String, sc: &SceneReport) {
 
 pub(super) fn markdown(r: &Report) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# exsets benchmark\n\nCommand: `{}`\n", r.command);
+    let _ = writeln!(
+        s,
+        "# exsets benchmark\n\nCommand: `{}`; rayon worker threads: {} ( learning builds regions in \
+         parallel, queries run on one).\n",
+        r.command, r.threads
+    );
     let _ = writeln!(
         s,
         "A query is *answered* when the synthesized figure is valid and the hand of the nearest \
@@ -123,13 +128,13 @@ pub(super) fn markdown(r: &Report) -> String {
     }
     let _ = writeln!(
         s,
-        "## Scaling of set learning (paper preset, walk, ε = 1 px)\n\n| examples | validity | learn (s) | sets |\n|---|---|---|---|"
+        "## Scaling of set learning (walks, ε = 1 px; paper: the paper preset's 2-D hand; rail: rail_walk_3d's 3-D parameter)\n\n| walk | examples | validity | learn (s) | sets |\n|---|---|---|---|---|"
     );
     for row in &r.scaling {
         let _ = writeln!(
             s,
-            "| {} | {} | {:.3} | {} |",
-            row.examples, row.validity, row.learn_time_s, row.sets
+            "| {} | {} | {} | {:.3} | {} |",
+            row.scene, row.examples, row.validity, row.learn_time_s, row.sets
         );
     }
     s
@@ -146,7 +151,9 @@ mod tests {
             quick: true,
             command: "exsets bench --quick".to_owned(),
             scenes: Vec::new(),
+            threads: 2,
             scaling: vec![ScalingRow {
+                scene: "paper",
                 examples: 10,
                 validity: "validated".to_owned(),
                 learn_time_s: 0.5,
@@ -155,6 +162,10 @@ mod tests {
         };
         let md = markdown(&r);
         assert!(md.contains("# Held-out scenes"), "{md}");
-        assert!(md.contains("| 10 | validated | 0.500 | 2 |"), "{md}");
+        assert!(
+            md.contains("| paper | 10 | validated | 0.500 | 2 |"),
+            "{md}"
+        );
+        assert!(md.contains("rayon worker threads: 2"), "{md}");
     }
 }

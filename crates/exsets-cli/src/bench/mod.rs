@@ -18,11 +18,12 @@ use serde::{Deserialize, Serialize};
 
 mod figures;
 mod markdown;
+mod rail;
 mod scenes;
 mod score;
 
-use scenes::{Case, Role};
-use score::{MethodScore, Queries, evaluate, score_shapes};
+use scenes::{Case, Role, World};
+use score::{Judge, MethodScore, Queries, evaluate, score_shapes};
 
 use crate::commands::{median_step, trajectory};
 use crate::{TrajectoryKind, draw, format};
@@ -61,6 +62,8 @@ struct SceneReport {
 
 #[derive(Debug, Serialize)]
 struct ScalingRow {
+    /// The walk's scene: `paper` (2-D hand parameter) or `rail` (3-D).
+    scene: &'static str,
     examples: usize,
     validity: String,
     learn_time_s: f64,
@@ -71,6 +74,8 @@ struct ScalingRow {
 struct Report {
     quick: bool,
     command: String,
+    /// Rayon's worker threads in this run.
+    threads: usize,
     scenes: Vec<SceneReport>,
     scaling: Vec<ScalingRow>,
 }
@@ -223,9 +228,15 @@ fn run_case(
     exports: Exports,
     bar: &indicatif::ProgressBar,
 ) -> Result<(SceneReport, Option<Export>)> {
-    let (scene, seq) = (&case.scene, &case.examples);
+    let seq = &case.examples;
     let side = if quick { 20 } else { 60 };
-    let queries = query_grid(scene, seq, side)?;
+    let (queries, judge): (Queries, &dyn Judge) = match &case.world {
+        World::Arm(scene) => (query_grid(scene, seq, side)?, scene),
+        World::Rail(rail) => (
+            rail.queries(seq, side / 2, if quick { 3 } else { 5 })?,
+            rail,
+        ),
+    };
     let max_edge = 4.0 * median_step(seq);
     bar.set_message(format!("{}: RBF baselines", case.name));
     let t0 = Instant::now();
@@ -258,17 +269,20 @@ fn run_case(
             LearnParams::new(1.0).with_validity(mode),
         )?);
     }
-    let picks = boundary_queries(scene, &queries.params, 6);
     let mut scores = Vec::new();
     let mut panels = Vec::new();
     let mut maps = Vec::new();
     let cell = 240.0 / (side.max(2) - 1) as f32;
     for f in &fitted {
         bar.set_message(format!("{}: scoring {}", case.name, f.name));
-        let mut score = evaluate(scene, f.synth(), f.name, &queries, f.fit_time_s, f.sets)?;
+        let mut score = evaluate(judge, f.synth(), f.name, &queries, f.fit_time_s, f.sets)?;
         score.epsilon = f.epsilon;
-        panels.push(figures::panel(scene, seq, f.model(), f.synth(), &picks)?);
-        maps.push(figures::outcome_map(scene, &queries, &score, cell)?);
+        // The panels and maps draw the 2-D hand plane of an arm scene.
+        if let World::Arm(scene) = &case.world {
+            let picks = boundary_queries(scene, &queries.params, 6);
+            panels.push(figures::panel(scene, seq, f.model(), f.synth(), &picks)?);
+            maps.push(figures::outcome_map(scene, &queries, &score, cell)?);
+        }
         scores.push(score);
     }
     bar.inc(1);
@@ -278,35 +292,38 @@ fn run_case(
         for (name, mode) in set_methods(max_edge) {
             bar.set_message(format!("{}: {name}, ε = {epsilon}", case.name));
             let f = fit_sets(seq, name, LearnParams::new(epsilon).with_validity(mode))?;
-            let mut score = evaluate(scene, f.synth(), f.name, &queries, f.fit_time_s, f.sets)?;
+            let mut score = evaluate(judge, f.synth(), f.name, &queries, f.fit_time_s, f.sets)?;
             score.epsilon = f.epsilon;
             sweep.push(score);
         }
     }
     let frontier: Vec<&MethodScore> = scores.iter().chain(&sweep).collect();
-    format::save_png(
-        &out_dir.join(format!("fig1_{}.png", case.name)),
-        &draw::side_by_side(&panels, 6),
-    )?;
-    format::save_png(
-        &out_dir.join(format!("validity_{}.png", case.name)),
-        &draw::side_by_side(&maps, 6),
-    )?;
+    if !panels.is_empty() {
+        format::save_png(
+            &out_dir.join(format!("fig1_{}.png", case.name)),
+            &draw::side_by_side(&panels, 6),
+        )?;
+        format::save_png(
+            &out_dir.join(format!("validity_{}.png", case.name)),
+            &draw::side_by_side(&maps, 6),
+        )?;
+    }
     format::save_png(
         &out_dir.join(format!("frontier_{}.png", case.name)),
         &figures::frontier(&frontier)?,
     )?;
     let queries_in_hull = queries.in_hull_count();
-    let export = if exports == Exports::Write {
-        let records = format::records_of(seq, None);
-        format::save_examples(&out_dir.join("examples.json"), &records)?;
-        format::save_queries(&out_dir.join("queries.json"), &queries.params)?;
-        Some(Export {
-            scene: scene.clone(),
-            queries,
-        })
-    } else {
-        None
+    let export = match (&case.world, exports) {
+        (World::Arm(scene), Exports::Write) => {
+            let records = format::records_of(seq, None);
+            format::save_examples(&out_dir.join("examples.json"), &records)?;
+            format::save_queries(&out_dir.join("queries.json"), &queries.params)?;
+            Some(Export {
+                scene: scene.clone(),
+                queries,
+            })
+        }
+        _ => None,
     };
     Ok((
         SceneReport {
@@ -332,17 +349,28 @@ fn scaling(quick: bool, bar: &indicatif::ProgressBar) -> Result<Vec<ScalingRow>>
     } else {
         &[500, 1000, 2000, 5000, 10_000, 20_000]
     };
+    let rail = rail::Rail::new();
+    let rail_sizes: &[usize] = if quick { &[500] } else { &[500, 2000] };
+    let walks = sizes
+        .iter()
+        .map(|&n| ("paper", n))
+        .chain(rail_sizes.iter().map(|&n| ("rail", n)));
     let mut rows = Vec::new();
-    for &n in sizes {
-        let seq = trajectory(&scene, TrajectoryKind::Walk, n, 1, armsim::ImageMode::None)?.seq;
+    for (name, n) in walks {
+        let seq = if name == "rail" {
+            rail.walk(n, 1, 3.0)?
+        } else {
+            trajectory(&scene, TrajectoryKind::Walk, n, 1, armsim::ImageMode::None)?.seq
+        };
         for (label, mode) in [
             ("convex hull", ValidityMode::ConvexHull),
             ("validated", ValidityMode::Validated),
         ] {
-            bar.set_message(format!("scaling: {n} examples, {label}"));
+            bar.set_message(format!("scaling: {name}, {n} examples, {label}"));
             let t = Instant::now();
             let learned = learn_trajectory(&seq, LearnParams::new(1.0).with_validity(mode))?;
             rows.push(ScalingRow {
+                scene: name,
                 examples: seq.len(),
                 validity: label.to_owned(),
                 learn_time_s: t.elapsed().as_secs_f64(),
@@ -439,7 +467,7 @@ pub(crate) fn run(a: &BenchArgs) -> Result<()> {
     if a.score_external.is_some() && cases.first().is_none_or(|c| c.name != "paper_walk") {
         bail!("--score-external scores the paper_walk scene: keep it among --scene");
     }
-    let scalings = if a.quick { 3 } else { 6 };
+    let scalings = if a.quick { 4 } else { 8 };
     let bar = indicatif::ProgressBar::new((cases.len() + scalings) as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
@@ -486,6 +514,7 @@ pub(crate) fn run(a: &BenchArgs) -> Result<()> {
     let report = Report {
         quick: a.quick,
         command,
+        threads: rayon::current_num_threads(),
         scenes,
         scaling,
     };

@@ -8,6 +8,8 @@ use armsim::{
 use exsets_core::ExampleSeq;
 use glam::DVec2;
 
+use super::rail::Rail;
+
 /// Who may look at a scene's results when defaults are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -18,11 +20,19 @@ pub(crate) enum Role {
     HeldOut,
 }
 
+/// The figure a scene shows.
+pub(crate) enum World {
+    /// An armsim scene: the parameter is the hand position.
+    Arm(Scene),
+    /// The arm with its shoulder on a rail: a 3-D parameter.
+    Rail(Rail),
+}
+
 /// One scene and its example trajectory.
 pub(crate) struct Case {
     pub(crate) name: &'static str,
     pub(crate) role: Role,
-    pub(crate) scene: Scene,
+    pub(crate) world: World,
     pub(crate) examples: ExampleSeq,
 }
 
@@ -41,7 +51,7 @@ fn case(name: &'static str, role: Role, scene: Scene, t: Result<Trajectory>) -> 
     Ok(Case {
         name,
         role,
-        scene,
+        world: World::Arm(scene),
         examples: t.seq,
     })
 }
@@ -163,5 +173,17 @@ pub(crate) fn cases(quick: bool) -> Result<Vec<Case>> {
             cluttered.clone(),
             walk(&cluttered, 240, 5, 8.0),
         )?,
+        {
+            let rail = Rail::new();
+            let examples = rail
+                .walk(if quick { 500 } else { 1000 }, 11, 3.0)
+                .context("scene rail_walk_3d")?;
+            Case {
+                name: "rail_walk_3d",
+                role: Role::HeldOut,
+                world: World::Rail(rail),
+                examples,
+            }
+        },
     ])
 }

@@ -25,6 +25,43 @@ pub(crate) enum Outcome {
     Invalid,
 }
 
+/// What a figure's judge says of one synthesized contour.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Verdict {
+    /// Whether the contour is a physically valid figure.
+    pub(crate) valid: bool,
+    /// RMS distance to the nearest valid figure, in upper-arm lengths.
+    pub(crate) rms_upper_arm: f64,
+    /// Distance from the query to the parameter read back from that nearest figure (for the
+    /// arm, its hand), pixels.
+    pub(crate) off_px: f64,
+}
+
+/// Scores contours synthesized for a figure's parameters (armsim's validity metric, for the
+/// arm of the parameter).
+pub(crate) trait Judge {
+    /// The verdict on `shape` synthesized for parameter `q`.
+    ///
+    /// # Errors
+    /// A contour that cannot be scored (wrong length, non-finite).
+    fn judge(&self, q: &[f64], shape: &[DVec2]) -> Result<Verdict>;
+}
+
+impl Judge for Scene {
+    /// `q` is the hand position.
+    fn judge(&self, q: &[f64], shape: &[DVec2]) -> Result<Verdict> {
+        let v = self
+            .validity(shape)
+            .context("validity of a synthesized contour")?;
+        let hand = self.arm().forward(&v.fitted).hand;
+        Ok(Verdict {
+            valid: v.is_valid,
+            rms_upper_arm: v.rms_upper_arm,
+            off_px: hand.distance(DVec2::new(q[0], q[1])),
+        })
+    }
+}
+
 /// The queries of a scene, and which of them lie inside the examples' convex hull.
 pub(crate) struct Queries {
     pub(crate) params: Vec<Vec<f64>>,
@@ -99,7 +136,7 @@ fn fraction(part: usize, whole: usize) -> f64 {
 /// # Errors
 /// A contour armsim cannot score (wrong length, non-finite).
 pub(crate) fn score_shapes(
-    scene: &Scene,
+    judge: &dyn Judge,
     method: String,
     queries: &Queries,
     shapes: &[Vec<DVec2>],
@@ -110,14 +147,11 @@ pub(crate) fn score_shapes(
     let mut endpoint = Vec::with_capacity(n);
     let mut outcomes = Vec::with_capacity(n);
     for (q, shape) in queries.params.iter().zip(shapes) {
-        let v = scene
-            .validity(shape)
-            .context("validity of a synthesized contour")?;
-        let hand = scene.arm().forward(&v.fitted).hand;
-        let off = hand.distance(DVec2::new(q[0], q[1]));
+        let v = judge.judge(q, shape)?;
+        let off = v.off_px;
         endpoint.push(off);
         errors.push(v.rms_upper_arm);
-        outcomes.push(if !v.is_valid {
+        outcomes.push(if !v.valid {
             Outcome::Invalid
         } else if off <= ANSWERED_HAND_PX {
             Outcome::Answered
@@ -164,7 +198,7 @@ pub(crate) fn score_shapes(
 /// # Errors
 /// A failed synthesis or an unscorable contour.
 pub(crate) fn evaluate(
-    scene: &Scene,
+    judge: &dyn Judge,
     s: &dyn Synthesizer,
     name: &str,
     queries: &Queries,
@@ -187,7 +221,7 @@ pub(crate) fn evaluate(
         clamped.push(out.clamped);
     }
     times.sort_by(f64::total_cmp);
-    let mut score = score_shapes(scene, name.to_owned(), queries, &shapes, &clamped)?;
+    let mut score = score_shapes(judge, name.to_owned(), queries, &shapes, &clamped)?;
     score.fit_time_s = Some(fit_time_s);
     score.median_query_us = Some(percentile(&times, 0.5));
     score.sets = sets;

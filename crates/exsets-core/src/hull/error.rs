@@ -83,6 +83,15 @@ pub enum HullError {
         /// The points' dimension.
         dim: usize,
     },
+    /// Tetrahedra were given for points that are not 3-D.
+    #[error("a region of tetrahedra needs 3-D points, got dimension {dim}")]
+    TetrahedraNotSolid {
+        /// The points' dimension.
+        dim: usize,
+    },
+    /// A serialized region names both triangles and tetrahedra.
+    #[error("a region has either `triangles` (2-D) or `tetrahedra` (3-D), not both")]
+    TrianglesAndTetrahedra,
     /// A query's length differs from the region's dimension.
     #[error("query has dimension {found}, expected {expected}")]
     QueryDimension {

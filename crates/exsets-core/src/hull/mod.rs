@@ -15,6 +15,7 @@
 //! bounding-box diagonal); errors are [`HullError`].
 
 mod convex;
+mod delaunay3;
 mod error;
 mod grid;
 mod intervals;
@@ -22,6 +23,7 @@ mod planar;
 mod points;
 mod polygon;
 mod region;
+mod solid;
 mod span;
 mod support;
 mod tolerance;
@@ -33,4 +35,5 @@ pub use region::Region;
 pub use support::SupportRegion;
 pub use tolerance::Tolerance;
 
+pub(crate) use delaunay3::tetrahedralize;
 pub(crate) use points::MAX_COORD;

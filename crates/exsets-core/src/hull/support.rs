@@ -6,6 +6,7 @@ use super::error::check_query;
 use super::intervals::Intervals;
 use super::planar::Planar;
 use super::points::PointSet;
+use super::solid::Solid;
 use super::{Hull, HullError, Tolerance};
 
 /// A valid region that follows the members rather than covering their convex hull.
@@ -19,6 +20,10 @@ use super::{Hull, HullError, Tolerance};
 /// * `d = 1` (fallback): the union of the intervals between consecutive sorted members whose gap
 ///   is `≤ max_edge`; an isolated member is a zero-length interval.
 /// * `d ≥ 3` (fallback): the members' convex hull ([`Hull`]); `max_edge` is kept but unused.
+///
+/// A region may also be made of given simplices: triangles in 2-D
+/// ([`try_from_triangles`](Self::try_from_triangles)) or tetrahedra in 3-D
+/// ([`try_from_tetrahedra`](Self::try_from_tetrahedra)), with the points in none of them.
 ///
 /// Containment and nearest point use the same tolerance as [`Hull`]: a query within
 /// [`tolerance`](Self::tolerance) is contained, and [`nearest_point_into`](Self::nearest_point_into)
@@ -67,7 +72,8 @@ pub struct SupportRegion {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Made {
     ByMaxEdge,
-    FromTriangles,
+    /// Triangles (2-D) or tetrahedra (3-D) given.
+    FromSimplices,
 }
 
 #[derive(Debug, Clone)]
@@ -75,6 +81,7 @@ enum Kind {
     Planar(Planar),
     Intervals(Intervals),
     Hull(Hull),
+    Solid(Solid),
 }
 
 /// Serialized form of a [`SupportRegion`].
@@ -87,16 +94,24 @@ struct SupportData {
     /// (so files of such regions are as before).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     triangles: Option<Vec<[usize; 3]>>,
+    /// The kept tetrahedra of a 3-D region made from tetrahedra.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    tetrahedra: Option<Vec<[usize; 4]>>,
 }
 
 impl From<SupportRegion> for SupportData {
     fn from(s: SupportRegion) -> Self {
-        let triangles = (s.made == Made::FromTriangles).then(|| s.triangles().to_vec());
+        let given = s.made == Made::FromSimplices;
+        let (triangles, tetrahedra) = match &s.kind {
+            Kind::Solid(solid) => (None, given.then(|| solid.tetrahedra().to_vec())),
+            _ => (given.then(|| s.triangles().to_vec()), None),
+        };
         Self {
             points: s.points.to_vecs(),
             max_edge: s.max_edge,
             tolerance: s.tolerance,
             triangles,
+            tetrahedra,
         }
     }
 }
@@ -104,9 +119,11 @@ impl From<SupportRegion> for SupportData {
 impl TryFrom<SupportData> for SupportRegion {
     type Error = HullError;
     fn try_from(d: SupportData) -> Result<Self, HullError> {
-        match d.triangles {
-            Some(triangles) => Self::try_from_triangles(&d.points, triangles, d.tolerance),
-            None => Self::try_with_tolerance(&d.points, d.max_edge, d.tolerance),
+        match (d.triangles, d.tetrahedra) {
+            (Some(_), Some(_)) => Err(HullError::TrianglesAndTetrahedra),
+            (Some(triangles), None) => Self::try_from_triangles(&d.points, triangles, d.tolerance),
+            (None, Some(tets)) => Self::try_from_tetrahedra(&d.points, tets, d.tolerance),
+            (None, None) => Self::try_with_tolerance(&d.points, d.max_edge, d.tolerance),
         }
     }
 }
@@ -191,7 +208,46 @@ impl SupportRegion {
             tolerance,
             tol,
             kind: Kind::Planar(planar),
-            made: Made::FromTriangles,
+            made: Made::FromSimplices,
+        })
+    }
+
+    /// The 3-D region made of the given tetrahedra of `points` (input indices, either
+    /// orientation) and of the points in none of them: the 3-D counterpart of
+    /// [`try_from_triangles`](Self::try_from_triangles), for the examples' tetrahedra a set's
+    /// network was checked on ([`ValidityMode::Validated`](crate::ValidityMode::Validated)).
+    /// [`max_edge`](Self::max_edge) is the longest edge of the tetrahedra (0 for none).
+    ///
+    /// # Errors
+    /// The point errors of [`Hull::try_new`]; [`HullError::TetrahedraNotSolid`] for points
+    /// that are not 3-D; [`HullError::TriangleIndex`] for a tetrahedron naming a point out of
+    /// range or one point twice; [`HullError::InvalidTolerance`].
+    pub fn try_from_tetrahedra<P: AsRef<[f64]>>(
+        points: &[P],
+        tetrahedra: Vec<[usize; 4]>,
+        tolerance: Tolerance,
+    ) -> Result<Self, HullError> {
+        let tolerance = tolerance.check()?;
+        let points = PointSet::try_from_points(points)?;
+        if points.dim() != 3 {
+            return Err(HullError::TetrahedraNotSolid { dim: points.dim() });
+        }
+        let (diag, max_abs) = points.scale();
+        let tol = tolerance.resolve(diag, max_abs);
+        let solid = Solid::from_tetrahedra(&points, tetrahedra)?;
+        let max_edge = solid
+            .tetrahedra()
+            .iter()
+            .flat_map(|t| (0..4).flat_map(move |i| (i + 1..4).map(move |j| [t[i], t[j]])))
+            .map(|[a, b]| super::points::dist2(points.point(a), points.point(b)).sqrt())
+            .fold(0.0, f64::max);
+        Ok(Self {
+            points,
+            max_edge,
+            tolerance,
+            tol,
+            kind: Kind::Solid(solid),
+            made: Made::FromSimplices,
         })
     }
 
@@ -264,11 +320,33 @@ impl SupportRegion {
         }
     }
 
-    /// Members in no kept triangle or edge (2-D), ascending; empty for `d ≠ 2`.
+    /// Kept tetrahedra of a 3-D region made from tetrahedra
+    /// ([`try_from_tetrahedra`](Self::try_from_tetrahedra)), positively oriented, as input
+    /// indices; empty otherwise.
+    #[must_use]
+    pub fn tetrahedra(&self) -> &[[usize; 4]] {
+        match &self.kind {
+            Kind::Solid(s) => s.tetrahedra(),
+            _ => &[],
+        }
+    }
+
+    /// Volume of the kept tetrahedra of a 3-D region made from tetrahedra; `None` otherwise.
+    #[must_use]
+    pub fn volume(&self) -> Option<f64> {
+        match &self.kind {
+            Kind::Solid(s) => Some(s.volume()),
+            _ => None,
+        }
+    }
+
+    /// Members in no kept triangle or edge (2-D) or tetrahedron (3-D), ascending; empty
+    /// otherwise.
     #[must_use]
     pub fn isolated_points(&self) -> &[usize] {
         match &self.kind {
             Kind::Planar(p) => p.lone_points(),
+            Kind::Solid(s) => s.lone_points(),
             _ => &[],
         }
     }
@@ -325,6 +403,7 @@ impl SupportRegion {
             Kind::Planar(p) => p.contains([q[0], q[1]], self.tol),
             Kind::Intervals(iv) => iv.nearest(q[0]).1 <= self.tol,
             Kind::Hull(h) => h.contains(q),
+            Kind::Solid(s) => s.contains([q[0], q[1], q[2]], self.tol),
         }
     }
 
@@ -370,6 +449,13 @@ impl SupportRegion {
                 d
             }
             Kind::Hull(h) => return h.nearest_point_into(q, out),
+            Kind::Solid(s) => {
+                let Some((n, d)) = s.nearest_within([q[0], q[1], q[2]], limit.max(self.tol)) else {
+                    return f64::INFINITY;
+                };
+                out.copy_from_slice(&n);
+                d
+            }
         };
         if d <= self.tol {
             out.copy_from_slice(q);

@@ -33,7 +33,7 @@ pub(crate) struct RegionBuilder<'a> {
     pub(crate) params: &'a ValidLearnParams,
     /// Median distance between consecutive examples.
     pub(crate) median_step: f64,
-    /// The examples' triangulation, for [`ValidityMode::Validated`] in 2-D.
+    /// The examples' triangulation, for [`ValidityMode::Validated`] in 2-D and 3-D.
     pub(crate) mesh: Option<&'a ExampleMesh>,
 }
 
@@ -76,11 +76,21 @@ impl ExampleSet {
                     )?;
                     let coords: Vec<&[f64]> =
                         grown.examples.iter().map(|&i| problem.param(i)).collect();
-                    let region = SupportRegion::try_from_triangles(
-                        &coords,
-                        grown.triangles,
-                        Tolerance::default(),
-                    )?;
+                    let region = if grown.arity == 4 {
+                        let tets = grown
+                            .simplices
+                            .chunks_exact(4)
+                            .map(|t| [t[0], t[1], t[2], t[3]])
+                            .collect();
+                        SupportRegion::try_from_tetrahedra(&coords, tets, Tolerance::default())?
+                    } else {
+                        let triangles = grown
+                            .simplices
+                            .chunks_exact(3)
+                            .map(|t| [t[0], t[1], t[2]])
+                            .collect();
+                        SupportRegion::try_from_triangles(&coords, triangles, Tolerance::default())?
+                    };
                     region_examples = grown.examples;
                     region_centres = grown.centres;
                     Region::Support(region)

@@ -168,7 +168,7 @@ impl LearnedSets {
     ) -> Result<Self, SetError> {
         let seeds_without_set = grown.iter().filter(|c| c.is_none()).count();
         let validated = params.params().validity == ValidityMode::Validated;
-        let mesh = if validated && problem.dim() == 2 && problem.len() > 0 {
+        let mesh = if validated && ExampleMesh::supports(problem.dim()) && problem.len() > 0 {
             Some(ExampleMesh::new(problem)?)
         } else {
             None
@@ -364,9 +364,15 @@ pub struct LearnReport {
 /// Deletes every set that is a proper subset of another, and every repeat of an equal set
 /// (the first is kept). Order is preserved.
 fn remove_subsets(sets: Vec<ExampleSet>) -> Vec<ExampleSet> {
+    // A set can only be a subset of a set that holds its first member: look only there.
+    let holding = sets_holding(&sets, ExampleSet::members);
     let keep: Vec<bool> = (0..sets.len())
         .map(|i| {
-            !sets.iter().enumerate().any(|(j, other)| {
+            let Some(&first) = sets[i].members().first() else {
+                return true;
+            };
+            !holding[first].iter().any(|&j| {
+                let other = &sets[j];
                 j != i
                     && sets[i].is_subset_of(other)
                     && (other.members().len() > sets[i].members().len() || j < i)
@@ -379,39 +385,78 @@ fn remove_subsets(sets: Vec<ExampleSet>) -> Vec<ExampleSet> {
         .collect()
 }
 
-/// Whether two sets cover an example in common: a member, or for regions grown over all
-/// examples, an example both networks reproduce within `ε` (the lists are sorted).
-fn shares_member(a: &ExampleSet, b: &ExampleSet) -> bool {
-    let (mut x, mut y) = (a.covered().iter().peekable(), b.covered().iter().peekable());
-    while let (Some(&&p), Some(&&q)) = (x.peek(), y.peek()) {
-        match p.cmp(&q) {
-            std::cmp::Ordering::Less => {
-                x.next();
-            }
-            std::cmp::Ordering::Greater => {
-                y.next();
-            }
-            std::cmp::Ordering::Equal => return true,
+/// Per example, the sets whose `list` holds it, ascending.
+fn sets_holding(sets: &[ExampleSet], list: fn(&ExampleSet) -> &[usize]) -> Vec<Vec<usize>> {
+    let n = sets
+        .iter()
+        .flat_map(|s| list(s).iter().copied())
+        .max()
+        .map_or(0, |m| m + 1);
+    let mut holding = vec![Vec::new(); n];
+    for (k, set) in sets.iter().enumerate() {
+        for &m in list(set) {
+            holding[m].push(k);
         }
     }
-    false
+    holding
 }
 
+/// The adjacency of [`LearnedSets::adjacent`]. Linear in the examples rather than quadratic
+/// in the sets: shared examples come from the sets covering each example, and ε-close hull
+/// members from a sweep over them sorted along the appearance coordinate of largest spread
+/// (a coordinate difference bounds the distance, so the sweep misses no pair).
 fn adjacency(problem: &Problem, sets: &[ExampleSet], epsilon: f64) -> Vec<Vec<usize>> {
-    let mut adjacent = vec![Vec::new(); sets.len()];
-    for i in 0..sets.len() {
-        for j in i + 1..sets.len() {
-            let close = shares_member(&sets[i], &sets[j])
-                || sets[i].hull_members().iter().any(|&a| {
-                    sets[j].hull_members().iter().any(|&b| {
-                        problem.distance(problem.appearance(a), problem.appearance(b)) < epsilon
-                    })
-                });
-            if close {
-                adjacent[i].push(j);
-                adjacent[j].push(i);
+    let mut pairs: Vec<(usize, usize)> = Vec::new();
+    for holders in sets_holding(sets, ExampleSet::covered) {
+        for (a, &i) in holders.iter().enumerate() {
+            pairs.extend(holders[a + 1..].iter().map(|&j| (i, j)));
+        }
+    }
+    // Hull members of every set, as (example, set).
+    let mut hull: Vec<(usize, usize)> = sets
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| s.hull_members().iter().map(move |&m| (m, k)))
+        .collect();
+    if !hull.is_empty() && problem.width() > 0 {
+        let spread = |c: usize| {
+            let (lo, hi) =
+                hull.iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &(m, _)| {
+                        let v = problem.appearance(m)[c];
+                        (lo.min(v), hi.max(v))
+                    });
+            hi - lo
+        };
+        let axis = (0..problem.width())
+            .max_by(|&a, &b| spread(a).total_cmp(&spread(b)))
+            .unwrap_or(0);
+        let key = |m: usize| problem.appearance(m)[axis];
+        hull.sort_by(|a, b| key(a.0).total_cmp(&key(b.0)).then(a.cmp(b)));
+        // distance = ‖a − b‖₂ · norm_scale ≥ |a_axis − b_axis| · norm_scale.
+        let window = epsilon / problem.distance(&[1.0], &[0.0]).max(f64::MIN_POSITIVE);
+        for (x, &(a, i)) in hull.iter().enumerate() {
+            for &(b, j) in &hull[x + 1..] {
+                if key(b) - key(a) >= window {
+                    break;
+                }
+                if i != j
+                    && problem.distance(problem.appearance(a), problem.appearance(b)) < epsilon
+                {
+                    pairs.push((i.min(j), i.max(j)));
+                }
             }
         }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    let mut adjacent = vec![Vec::new(); sets.len()];
+    for (i, j) in pairs {
+        adjacent[i].push(j);
+        adjacent[j].push(i);
+    }
+    for a in &mut adjacent {
+        a.sort_unstable();
     }
     adjacent
 }

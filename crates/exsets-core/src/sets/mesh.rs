@@ -1,5 +1,6 @@
-//! The Delaunay triangulation of all examples' parameters (2-D), over which validated regions
-//! grow ([`ValidityMode::Validated`](super::ValidityMode::Validated)).
+//! The Delaunay triangulation of all examples' parameters (triangles in 2-D, tetrahedra in
+//! 3-D), over which validated regions grow
+//! ([`ValidityMode::Validated`](super::ValidityMode::Validated)).
 
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
@@ -7,26 +8,48 @@ use super::error::SetError;
 use super::problem::Problem;
 use crate::hull::HullError;
 
-/// Triangles of the examples' Delaunay triangulation, and the triangles around each example.
+/// Simplices (triangles or tetrahedra) of the examples' Delaunay triangulation, and the
+/// simplices around each example.
 ///
 /// Vertices are example indices; examples at one parameter are represented by the lowest
-/// index (the others belong to no triangle). Collinear examples have no triangle at all.
+/// index (the others belong to no simplex). Collinear (2-D) or coplanar (3-D) examples have no
+/// simplex at all.
 #[derive(Debug, Clone)]
 pub(crate) struct ExampleMesh {
-    /// Counter-clockwise, as example indices.
-    triangles: Vec<[usize; 3]>,
-    /// Per example, the triangles it is a vertex of (`incident[start[i]..start[i + 1]]`).
+    /// Vertices per simplex: `d + 1`.
+    arity: usize,
+    /// Simplex `t` is `vertices[arity·t..arity·(t + 1)]`, positively oriented.
+    vertices: Vec<usize>,
+    /// Per example, the simplices it is a vertex of (`incident[start[i]..start[i + 1]]`).
     start: Vec<usize>,
     incident: Vec<usize>,
 }
 
 impl ExampleMesh {
-    /// The triangulation of the 2-D parameters of `problem`.
+    /// Whether parameters of dimension `dim` have a mesh: 2 and 3.
+    pub(crate) fn supports(dim: usize) -> bool {
+        matches!(dim, 2 | 3)
+    }
+
+    /// The triangulation of the 2-D or 3-D parameters of `problem`.
     ///
     /// # Errors
-    /// [`HullError::CoordinateOutOfRange`] for a parameter beyond spade's range.
+    /// [`HullError::CoordinateOutOfRange`] for a 2-D parameter beyond spade's range.
     pub(crate) fn new(problem: &Problem) -> Result<Self, SetError> {
-        debug_assert_eq!(problem.dim(), 2, "the example mesh is 2-D");
+        debug_assert!(
+            Self::supports(problem.dim()),
+            "the example mesh is 2-D or 3-D"
+        );
+        if problem.dim() == 3 {
+            let points: Vec<[f64; 3]> = (0..problem.len())
+                .map(|i| {
+                    let p = problem.param(i);
+                    [p[0], p[1], p[2]]
+                })
+                .collect();
+            let tets = crate::hull::tetrahedralize(&points);
+            return Ok(Self::from_simplices(problem.len(), 4, tets.concat()));
+        }
         let n = problem.len();
         let mut tri: DelaunayTriangulation<Point2<f64>> = DelaunayTriangulation::new();
         // Vertex handle index -> lowest example index at that position.
@@ -60,20 +83,17 @@ impl ExampleMesh {
                 owner[h.index()] = index;
             }
         }
-        let mut triangles = Vec::with_capacity(tri.num_inner_faces());
+        let mut vertices = Vec::with_capacity(3 * tri.num_inner_faces());
         for f in tri.inner_faces() {
-            let v = f.vertices();
-            triangles.push([
-                owner[v[0].fix().index()],
-                owner[v[1].fix().index()],
-                owner[v[2].fix().index()],
-            ]);
+            vertices.extend(f.vertices().map(|v| owner[v.fix().index()]));
         }
+        Ok(Self::from_simplices(n, 3, vertices))
+    }
+
+    fn from_simplices(n: usize, arity: usize, vertices: Vec<usize>) -> Self {
         let mut count = vec![0_usize; n + 1];
-        for t in &triangles {
-            for &v in t {
-                count[v + 1] += 1;
-            }
+        for &v in &vertices {
+            count[v + 1] += 1;
         }
         for i in 0..n {
             count[i + 1] += count[i];
@@ -81,24 +101,30 @@ impl ExampleMesh {
         let start = count.clone();
         let mut fill = count;
         let mut incident = vec![0; start[n]];
-        for (k, t) in triangles.iter().enumerate() {
+        for (k, t) in vertices.chunks_exact(arity).enumerate() {
             for &v in t {
                 incident[fill[v]] = k;
                 fill[v] += 1;
             }
         }
-        Ok(Self {
-            triangles,
+        Self {
+            arity,
+            vertices,
             start,
             incident,
-        })
+        }
     }
 
-    pub(crate) fn triangle(&self, t: usize) -> [usize; 3] {
-        self.triangles[t]
+    /// Vertices per simplex: 3 in 2-D, 4 in 3-D.
+    pub(crate) fn arity(&self) -> usize {
+        self.arity
     }
 
-    /// The triangles example `i` is a vertex of.
+    pub(crate) fn simplex(&self, t: usize) -> &[usize] {
+        &self.vertices[self.arity * t..self.arity * (t + 1)]
+    }
+
+    /// The simplices example `i` is a vertex of.
     pub(crate) fn incident(&self, i: usize) -> &[usize] {
         &self.incident[self.start[i]..self.start[i + 1]]
     }

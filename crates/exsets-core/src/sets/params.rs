@@ -38,12 +38,17 @@ pub enum ValidityMode {
     /// The set then interpolates from its hull members and the examples its region admitted.
     /// The default ([`ValidityMode::DEFAULT`]).
     ///
-    /// 2-D parameters only for now; in other dimensions the region is a support region with
-    /// edges up to 4 median trajectory steps (`SupportRelative { step_multiple: 4.0 }`).
+    /// In 2-D the mesh is spade's Delaunay triangulation; in 3-D it is the Delaunay
+    /// tetrahedralization of the examples (exact predicates) and the region is a union of
+    /// tetrahedra, checked the same way (all four vertices admitted, the network agreeing
+    /// with the vertices' blend at the centroid). In 1-D and above 3-D the region is a support
+    /// region with edges up to 4 median trajectory steps
+    /// (`SupportRelative { step_multiple: 4.0 }`), which above 3-D is the members' convex
+    /// hull: there, as in the paper, a set is trusted on the hull of its members.
     Validated,
 }
 
-/// The `step_multiple` of [`ValidityMode::Validated`]'s region outside 2-D, a support region
+/// The `step_multiple` of [`ValidityMode::Validated`]'s region in 1-D and above 3-D, a support region
 /// (`SupportRelative`).
 pub(crate) const SUPPORT_STEP_MULTIPLE: f64 = 4.0;
 

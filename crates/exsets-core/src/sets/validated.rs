@@ -1,5 +1,6 @@
 //! Validated regions ([`ValidityMode::Validated`](super::ValidityMode::Validated)): the
-//! triangles of all examples on which a set's network holds.
+//! simplices (triangles in 2-D, tetrahedra in 3-D) of all examples on which a set's network
+//! holds.
 
 use super::error::SetError;
 use super::mesh::ExampleMesh;
@@ -7,14 +8,16 @@ use super::problem::Problem;
 use crate::rbf::RbfParams;
 
 /// A set's validated region before it becomes a [`crate::SupportRegion`]: the examples it
-/// admitted (its network's centres) and its triangles over them.
+/// admitted (its network's centres) and its simplices over them.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Validated {
     /// Example indices, ascending: the members and every example admitted (the region's
     /// points).
     pub(crate) examples: Vec<usize>,
-    /// Kept triangles, as indices into `examples`.
-    pub(crate) triangles: Vec<[usize; 3]>,
+    /// Vertices per simplex (3 or 4).
+    pub(crate) arity: usize,
+    /// Kept simplices, flat (`arity` indices into `examples` each).
+    pub(crate) simplices: Vec<usize>,
     /// The examples the set interpolates from, ascending: its hull members and the admitted
     /// examples.
     pub(crate) centres: Vec<usize>,
@@ -27,16 +30,16 @@ pub(crate) const MAX_ADMITTED: usize = 96;
 
 /// Grows the region of a set across the examples' triangulation by online cross-validation —
 /// the paper's `E_E(s, p) < ε` test, on examples of any set and any pass of the trajectory.
-/// In rounds: every example sharing a triangle with a newly admitted one (at first, with a
+/// In rounds: every example sharing a simplex with a newly admitted one (at first, with a
 /// member) is predicted by the set's network, and joins when the prediction is within
 /// `epsilon` of its appearance; then the network is refitted on the set's hull members and all
 /// examples admitted so far. Growth stops when a round admits nothing or [`MAX_ADMITTED`] are
-/// in (the best predicted first). The region is the triangles whose three vertices are members
+/// in (the best predicted first). The region is the simplices whose vertices are all members
 /// or admitted, plus the members; the set then interpolates from its hull members and the
 /// admitted examples.
 ///
 /// An example on the other side of an appearance discontinuity is predicted far off and never
-/// joins, so no kept triangle straddles the discontinuity.
+/// joins, so no kept simplex straddles the discontinuity.
 ///
 /// # Errors
 /// [`SetError::Rbf`] when the network cannot be evaluated.
@@ -65,7 +68,7 @@ pub(crate) fn grow(
         let mut frontier = Vec::new();
         for &m in &fresh {
             for &t in mesh.incident(m) {
-                for v in mesh.triangle(t) {
+                for &v in mesh.simplex(t) {
                     if !inside[v] && proposed[v] != round {
                         proposed[v] = round;
                         frontier.push(v);
@@ -112,25 +115,26 @@ pub(crate) fn grow(
     let mut candidates: Vec<usize> = within
         .iter()
         .flat_map(|&m| mesh.incident(m).iter().copied())
-        .filter(|&t| mesh.triangle(t).iter().all(|&v| inside[v]))
+        .filter(|&t| mesh.simplex(t).iter().all(|&v| inside[v]))
         .collect();
     candidates.sort_unstable();
     candidates.dedup();
-    // A triangle's inside is interpolated, not checked at any example: keep it only where the
-    // network agrees within ε with the plain blend of its three vertices at its centroid, so
-    // the appearance is near-linear over it. A triangle spanning a gap over which appearance
-    // bends (a far pass, a fold of the figure) is dropped; a small one between near examples
-    // always passes.
+    // A simplex's inside is interpolated, not checked at any example: keep it only where the
+    // network agrees within ε with the plain blend of its vertices at its centroid, so the
+    // appearance is near-linear over it. A simplex spanning a gap over which appearance bends
+    // (a far pass, a fold of the figure) is dropped; a small one between near examples always
+    // passes.
     let mut kept = Vec::with_capacity(candidates.len());
     let mut centroid = vec![0.0; problem.dim()];
     let mut blend = vec![0.0; problem.width()];
     for t in candidates {
-        let v = mesh.triangle(t);
+        let v = mesh.simplex(t);
+        let share = 1.0 / v.len() as f64;
         for (k, c) in centroid.iter_mut().enumerate() {
-            *c = v.iter().map(|&i| problem.param(i)[k]).sum::<f64>() / 3.0;
+            *c = v.iter().map(|&i| problem.param(i)[k]).sum::<f64>() * share;
         }
         for (k, b) in blend.iter_mut().enumerate() {
-            *b = v.iter().map(|&i| problem.appearance(i)[k]).sum::<f64>() / 3.0;
+            *b = v.iter().map(|&i| problem.appearance(i)[k]).sum::<f64>() * share;
         }
         net.eval_into(&centroid, &mut scratch)?;
         if problem.distance(&scratch, &blend) < epsilon {
@@ -142,13 +146,14 @@ pub(crate) fn grow(
     for (k, &i) in examples.iter().enumerate() {
         local[i] = k;
     }
-    let triangles = kept
+    let simplices = kept
         .iter()
-        .map(|&t| mesh.triangle(t).map(|i| local[i]))
+        .flat_map(|&t| mesh.simplex(t).iter().map(|&i| local[i]))
         .collect();
     Ok(Validated {
         examples,
-        triangles,
+        arity: mesh.arity(),
+        simplices,
         centres,
     })
 }
@@ -198,6 +203,96 @@ mod tests {
             .map(|(a, b)| a.distance(*b))
             .fold(0.0, f64::max);
         assert!(worst < 0.3, "{worst}");
+    }
+
+    /// A figure over a 3-D parameter: the toy figure at `(x₀, x₁)`, shifted and stretched with
+    /// `x₂`, mirrored for `x₀ ≥ split`.
+    fn toy_examples_3d(params: &[[f64; 3]], split: f64) -> crate::ExampleSeq {
+        let examples = params
+            .iter()
+            .map(|&[a, b, c]| {
+                let shape = toy_shape([a, b], split)
+                    .into_iter()
+                    .map(|p| glam::DVec2::new(p.x + 0.5 * c, p.y * (1.0 + 0.05 * c)))
+                    .collect();
+                crate::Example::new(vec![a, b, c], shape)
+            })
+            .collect();
+        crate::ExampleSeq::new(examples).unwrap()
+    }
+
+    /// A serpentine over two layers of rows a long way apart in `x₂`.
+    fn two_layers() -> Vec<[f64; 3]> {
+        let mut params = Vec::new();
+        for (layer, z) in [0.0, 4.0].into_iter().enumerate() {
+            for (row, y) in [1.0, 2.0, 3.0, 4.0].into_iter().enumerate() {
+                for i in 0..=16 {
+                    let i = if (row + layer) % 2 == 0 { i } else { 16 - i };
+                    params.push([0.5 + 0.5 * f64::from(i), y, z]);
+                }
+            }
+        }
+        params
+    }
+
+    #[test]
+    fn a_3d_region_is_made_of_tetrahedra_and_reaches_between_layers() {
+        let params = two_layers();
+        let examples = toy_examples_3d(&params, 100.0);
+        let learned = learn_trajectory(
+            &examples,
+            LearnParams::new(0.3)
+                .with_seeds(Seeds::Count(4))
+                .with_validity(ValidityMode::Validated),
+        )
+        .unwrap();
+        let Region::Support(region) = learned.sets()[0].region() else {
+            panic!("a validated region is a support region");
+        };
+        assert!(!region.tetrahedra().is_empty() && region.volume().unwrap() > 0.0);
+        assert!(region.hull().is_none(), "not the convex-hull fallback");
+        let model = SetModel::new(&examples, &learned).unwrap();
+        // Between the layers, over the rows: no example within 2 units.
+        let q = [4.0, 2.5, 2.0];
+        let out = model.synthesize(&q).unwrap();
+        assert!(!out.clamped, "clamped by {}", out.clamp_distance);
+        let truth = toy_examples_3d(&[q], 100.0).examples()[0].shape.clone();
+        let worst = out
+            .shape
+            .iter()
+            .zip(&truth)
+            .map(|(a, b)| a.distance(*b))
+            .fold(0.0, f64::max);
+        assert!(worst < 0.3, "{worst}");
+        // Outside the examples' extent it clamps.
+        assert!(model.synthesize(&[4.0, 2.5, 9.0]).unwrap().clamped);
+        // The region survives a round trip through serde.
+        let json = serde_json::to_string(&learned).unwrap();
+        let back: crate::LearnedSets = serde_json::from_str(&json).unwrap();
+        let Region::Support(again) = back.sets()[0].region() else {
+            panic!("the variant is kept");
+        };
+        assert_eq!(again.tetrahedra(), region.tetrahedra());
+    }
+
+    #[test]
+    fn a_3d_region_stops_at_an_appearance_switch() {
+        // The figure mirrors at x₀ = 4.2: no region may hold examples of both sides.
+        let params = two_layers();
+        let examples = toy_examples_3d(&params, 4.2);
+        let learned = learn_trajectory(
+            &examples,
+            LearnParams::new(0.5).with_validity(ValidityMode::Validated),
+        )
+        .unwrap();
+        for (s, set) in learned.sets().iter().enumerate() {
+            let side = |i: usize| params[i][0] >= 4.2;
+            let first = side(set.region_examples()[0]);
+            assert!(
+                set.region_examples().iter().all(|&i| side(i) == first),
+                "set {s} straddles the switch"
+            );
+        }
     }
 
     #[test]
