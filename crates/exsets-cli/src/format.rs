@@ -495,6 +495,8 @@ pub fn check_query(path: &Path, at: &str, q: &[f64], dim: usize) -> Result<()> {
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed and
 /// synced, then renamed over `path`. On error nothing is left at `path` (nor the temporary).
+/// A `path` that names a symbolic link writes the file it points to (the link stays); one that
+/// names a directory, device, FIFO or socket is refused.
 ///
 /// # Errors
 /// Any I/O failure, naming `path`.
@@ -504,6 +506,23 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()
         _ => Path::new("."),
     };
     let ctx = || format!("{}: cannot write", path.display());
+    // Replacing a device node, a FIFO or a directory by a regular file would break what the
+    // name stood for (`--out /dev/null` as root): only a regular file is replaced. A symbolic
+    // link stays; the file it names is written.
+    match std::fs::symlink_metadata(path) {
+        Ok(meta) if meta.file_type().is_symlink() => {
+            return write_atomic(&link_target(path)?, write);
+        }
+        Ok(meta) if !meta.file_type().is_file() => {
+            let what = if meta.is_dir() {
+                "a directory"
+            } else {
+                "not a regular file (a device, FIFO or socket)"
+            };
+            bail!("{}: is {what}; refusing to replace it", path.display());
+        }
+        _ => {}
+    }
     let mut builder = tempfile::Builder::new();
     builder.prefix(".exsets-").suffix(".tmp");
     // Ordinary permissions for an output file (tempfile's default is owner-only).
@@ -521,6 +540,26 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()
     tmp.as_file().sync_all().with_context(ctx)?;
     tmp.persist(path).map_err(|e| e.error).with_context(ctx)?;
     Ok(())
+}
+
+/// The path a chain of symbolic links at `path` ends at (which need not exist yet).
+fn link_target(path: &Path) -> Result<PathBuf> {
+    let mut at = path.to_path_buf();
+    // As the kernel does (`ELOOP`), give up on a chain this long: it is a loop.
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&at) {
+            Ok(meta) if meta.file_type().is_symlink() => {
+                let next = std::fs::read_link(&at)
+                    .with_context(|| format!("{}: cannot read the link", at.display()))?;
+                at = match at.parent() {
+                    Some(dir) if next.is_relative() => dir.join(next),
+                    _ => next,
+                };
+            }
+            _ => return Ok(at),
+        }
+    }
+    bail!("{}: too many levels of symbolic links", path.display())
 }
 
 /// `value` as the bytes of a file: compact JSON and a newline.

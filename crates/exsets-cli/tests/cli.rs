@@ -87,6 +87,82 @@ fn a_walk_that_repeats_a_hand_position_fits() {
     assert!(merged.as_u64().is_some_and(|m| m > 0), "{report}");
 }
 
+/// `--out` replaces a regular file only: a symbolic link is written through (and stays a
+/// link), a directory or a device is refused and left alone.
+#[test]
+fn out_writes_through_a_link_and_never_replaces_a_device_or_directory() {
+    let (dir, _, _) = fitted();
+    let d = dir.path();
+    std::fs::create_dir(d.join("real")).expect("mkdir");
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink("real/model.json", d.join("link.json")).expect("symlink");
+        ok(
+            &["fit", "ex.json", "--out", "link.json", "--epsilon", "1"],
+            d,
+        );
+        let meta = std::fs::symlink_metadata(d.join("link.json")).expect("meta");
+        assert!(meta.file_type().is_symlink(), "the link was replaced");
+        assert_eq!(
+            read_json(&d.join("real/model.json"))["format"],
+            "exsets-model"
+        );
+        let err = fails(
+            &["fit", "ex.json", "--out", "/dev/null", "--epsilon", "1"],
+            d,
+        );
+        assert!(
+            err.contains("/dev/null") && err.contains("not a regular file"),
+            "{err}"
+        );
+        assert!(
+            std::fs::metadata("/dev/null")
+                .expect("meta")
+                .file_type()
+                .is_char_device_like()
+        );
+    }
+    let err = fails(&["fit", "ex.json", "--out", "real", "--epsilon", "1"], d);
+    assert!(err.contains("real") && err.contains("directory"), "{err}");
+    assert!(d.join("real").is_dir());
+}
+
+#[cfg(unix)]
+trait CharDevice {
+    fn is_char_device_like(&self) -> bool;
+}
+
+#[cfg(unix)]
+impl CharDevice for std::fs::FileType {
+    fn is_char_device_like(&self) -> bool {
+        use std::os::unix::fs::FileTypeExt as _;
+        self.is_char_device()
+    }
+}
+
+/// A missing `--score-external` file fails at once, before the bench writes anything.
+#[test]
+fn a_missing_external_file_fails_before_the_bench_runs() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let err = fails(
+        &[
+            "bench",
+            "--quick",
+            "--out",
+            "b",
+            "--score-external",
+            "missing.json",
+        ],
+        d,
+    );
+    assert!(
+        err.contains("missing.json") && err.contains("--score-external"),
+        "{err}"
+    );
+    assert!(!d.join("b/report.md").exists() && !d.join("b/examples.json").exists());
+}
+
 #[test]
 fn gen_fit_synth_inspect_round_trip() {
     let (dir, ex, model) = fitted();

@@ -382,8 +382,8 @@ fn scaling(quick: bool, bar: &indicatif::ProgressBar) -> Result<Vec<ScalingRow>>
     Ok(rows)
 }
 
-/// Reads and checks an external file against the exported queries' count.
-fn read_external(path: &Path, queries: usize) -> Result<ExternalFile> {
+/// Reads and checks an external file (before the bench runs, so a bad file fails at once).
+fn read_external(path: &Path) -> Result<ExternalFile> {
     let meta =
         std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
     if meta.len() > format::MAX_FILE_BYTES {
@@ -406,6 +406,12 @@ fn read_external(path: &Path, queries: usize) -> Result<ExternalFile> {
             format::VERSION
         );
     }
+    Ok(file)
+}
+
+/// Scores an external file against the exported queries.
+fn score_external(path: &Path, file: &ExternalFile, export: &Export) -> Result<Vec<MethodScore>> {
+    let queries = export.queries.params.len();
     for (m, method) in file.methods.iter().enumerate() {
         if method.shapes.len() != queries {
             bail!(
@@ -415,12 +421,6 @@ fn read_external(path: &Path, queries: usize) -> Result<ExternalFile> {
             );
         }
     }
-    Ok(file)
-}
-
-/// Scores an external file against the exported queries.
-fn score_external(path: &Path, export: &Export) -> Result<Vec<MethodScore>> {
-    let file = read_external(path, export.queries.params.len())?;
     let mut scores = Vec::new();
     for (m, method) in file.methods.iter().enumerate() {
         let shapes: Vec<Vec<DVec2>> = method
@@ -467,6 +467,12 @@ pub(crate) fn run(a: &BenchArgs) -> Result<()> {
     if a.score_external.is_some() && cases.first().is_none_or(|c| c.name != "paper_walk") {
         bail!("--score-external scores the paper_walk scene: keep it among --scene");
     }
+    let external = a
+        .score_external
+        .as_deref()
+        .map(read_external)
+        .transpose()
+        .context("--score-external")?;
     let scalings = if a.quick { 4 } else { 8 };
     let bar = indicatif::ProgressBar::new((cases.len() + scalings) as u64);
     bar.set_style(
@@ -487,8 +493,8 @@ pub(crate) fn run(a: &BenchArgs) -> Result<()> {
             export = ex;
         }
     }
-    if let (Some(path), Some(export)) = (&a.score_external, &export) {
-        let extra = score_external(path, export)?;
+    if let (Some(path), Some(file), Some(export)) = (&a.score_external, &external, &export) {
+        let extra = score_external(path, file, export)?;
         if let Some(first) = scenes.first_mut() {
             first.methods.extend(extra);
         }
@@ -549,12 +555,13 @@ mod tests {
         let doc = serde_json::json!({"format": "exsets-external", "version": 1,
             "methods": [{"name": "truth", "shapes": [shape]}]});
         std::fs::write(&p, doc.to_string()).unwrap();
-        let scores = score_external(&p, &export(1)).unwrap();
+        let file = read_external(&p).unwrap();
+        let scores = score_external(&p, &file, &export(1)).unwrap();
         assert_eq!(scores.len(), 1);
         assert!(scores[0].invalid_fraction.abs() < 1e-12);
         assert!(scores[0].endpoint_error_mean_px < 1e-6);
         assert!((scores[0].answered_fraction - 1.0).abs() < 1e-12);
-        let msg = format!("{:#}", score_external(&p, &export(2)).unwrap_err());
+        let msg = format!("{:#}", score_external(&p, &file, &export(2)).unwrap_err());
         assert!(
             msg.contains("methods[0] has 1 shapes, there are 2 queries"),
             "{msg}"
