@@ -423,6 +423,16 @@ impl Planar {
         if self.in_triangle(q) {
             return Some((q, 0.0));
         }
+        self.nearest_outside_within(q, limit)
+    }
+
+    /// [`nearest_within`](Self::nearest_within) for a `q` known to lie outside the region
+    /// ([`contains`](Self::contains) said so): the triangles are not tested again.
+    pub(crate) fn nearest_outside_within(
+        &self,
+        q: [f64; 2],
+        limit: f64,
+    ) -> Option<([f64; 2], f64)> {
         // Every `d2` with `sqrt(d2) ≤ limit` is `≤ limit2` (room for rounding).
         let limit2 = limit * limit * (1.0 + 1e-12);
         match self.nearest_prim(q, limit2, false) {

@@ -104,13 +104,14 @@ impl Region {
         }
     }
 
-    /// [`nearest_point_into`](Self::nearest_point_into) when the region lies within `limit`
-    /// of `q`; when it lies farther, may return +∞ sooner with `out` unspecified.
+    /// [`nearest_point_into`](Self::nearest_point_into) for a `q` the region is known not to
+    /// contain ([`contains`](Self::contains) said so), when the region lies within `limit` of
+    /// `q`; when it lies farther, may return +∞ sooner with `out` unspecified.
     #[inline]
-    pub(crate) fn nearest_point_within(&self, q: &[f64], out: &mut [f64], limit: f64) -> f64 {
+    pub(crate) fn nearest_point_outside(&self, q: &[f64], out: &mut [f64], limit: f64) -> f64 {
         match self {
             Self::ConvexHull(h) => h.nearest_point_into(q, out),
-            Self::Support(s) => s.nearest_point_within(q, out, limit),
+            Self::Support(s) => s.nearest_point_within(q, out, limit, true),
         }
     }
 

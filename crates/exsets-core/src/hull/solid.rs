@@ -276,6 +276,16 @@ impl Solid {
                 return Some((q, 0.0));
             }
         }
+        self.nearest_outside_within(q, limit)
+    }
+
+    /// [`nearest_within`](Self::nearest_within) for a `q` known to lie outside the union
+    /// ([`contains`](Self::contains) said so): the tetrahedra are not tested again.
+    pub(crate) fn nearest_outside_within(
+        &self,
+        q: [f64; 3],
+        limit: f64,
+    ) -> Option<([f64; 3], f64)> {
         let mut best: Option<([f64; 3], f64)> = None;
         let mut best2 = limit * limit;
         for (prim, b) in self.prims.iter().zip(&self.prim_bbox) {

@@ -422,14 +422,22 @@ impl SupportRegion {
     /// When `q` or `out` has the wrong length, `out` is left alone and NaN is returned; a
     /// non-finite query gives NaN. Allocation-free for `d ≤ 2`.
     pub fn nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> f64 {
-        self.nearest_point_within(q, out, f64::INFINITY)
+        self.nearest_point_within(q, out, f64::INFINITY, false)
     }
 
     /// [`nearest_point_into`](Self::nearest_point_into) when the region lies within `limit`
     /// of `q` (same point, same distance); when it lies farther, may give up early and return
     /// +∞ with `out` unspecified. Clamping among several regions passes the best distance so
-    /// far.
-    pub(crate) fn nearest_point_within(&self, q: &[f64], out: &mut [f64], limit: f64) -> f64 {
+    /// far. With `outside`, the caller knows that the region does not contain `q`
+    /// ([`contains`](Self::contains) said so, or its bounding box does not hold `q`), and the
+    /// inside of the region is not searched again.
+    pub(crate) fn nearest_point_within(
+        &self,
+        q: &[f64],
+        out: &mut [f64],
+        limit: f64,
+        outside: bool,
+    ) -> f64 {
         debug_assert_eq!(q.len(), self.dim(), "query dimension");
         debug_assert_eq!(out.len(), self.dim(), "output dimension");
         if q.len() != self.dim() || out.len() != self.dim() || !q.iter().all(|v| v.is_finite()) {
@@ -437,7 +445,13 @@ impl SupportRegion {
         }
         let d = match &self.kind {
             Kind::Planar(p) => {
-                let Some((n, d)) = p.nearest_within([q[0], q[1]], limit.max(self.tol)) else {
+                let (q, limit) = ([q[0], q[1]], limit.max(self.tol));
+                let found = if outside {
+                    p.nearest_outside_within(q, limit)
+                } else {
+                    p.nearest_within(q, limit)
+                };
+                let Some((n, d)) = found else {
                     return f64::INFINITY;
                 };
                 out.copy_from_slice(&n);
@@ -450,7 +464,13 @@ impl SupportRegion {
             }
             Kind::Hull(h) => return h.nearest_point_into(q, out),
             Kind::Solid(s) => {
-                let Some((n, d)) = s.nearest_within([q[0], q[1], q[2]], limit.max(self.tol)) else {
+                let (q, limit) = ([q[0], q[1], q[2]], limit.max(self.tol));
+                let found = if outside {
+                    s.nearest_outside_within(q, limit)
+                } else {
+                    s.nearest_within(q, limit)
+                };
+                let Some((n, d)) = found else {
                     return f64::INFINITY;
                 };
                 out.copy_from_slice(&n);

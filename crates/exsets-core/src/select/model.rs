@@ -151,21 +151,49 @@ impl SetModel {
         // One pass: the containing regions (only where the box contains `x`) compete by
         // median; meanwhile the candidate with the nearest box (lowest index on a tie) is
         // noted to start the clamping search.
-        let mut best: Option<(usize, f64)> = None;
+        //
+        // The regions whose box holds `x` are tested in order of their median's distance (then
+        // of the candidates' order), so the first that contains `x` wins and the rest are not
+        // tested; up to `ORDERED` of them are ordered on the stack, beyond that all are tested
+        // in the candidates' order. Both give the same set.
+        const ORDERED: usize = 32;
+        // (distance², position among the candidates, set)
+        let mut boxed = [(0.0_f64, 0_usize, 0_usize); ORDERED];
+        let mut count = 0;
         let mut nearest_box: Option<(usize, f64)> = None;
         for i in candidates.clone() {
             let b = self.bbox_distance_sq(i, x);
             if nearest_box.is_none_or(|(n, nb)| b < nb || (b == nb && i < n)) {
                 nearest_box = Some((i, b));
             }
-            if b == 0.0 && self.entries[i].region.contains(x) {
-                let d = squared_distance(&self.entries[i].median, x);
-                if best.is_none_or(|(_, bd)| d < bd) {
-                    best = Some((i, d));
+            if b == 0.0 {
+                if count < ORDERED {
+                    boxed[count] = (squared_distance(&self.entries[i].median, x), count, i);
                 }
+                count += 1;
             }
         }
-        if let Some((i, _)) = best {
+        let winner = if count <= ORDERED {
+            let boxed = &mut boxed[..count];
+            // Equal distances keep the candidates' order, as the full scan does.
+            boxed.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            boxed
+                .iter()
+                .find(|&&(_, _, i)| self.entries[i].region.contains(x))
+                .map(|&(_, _, i)| i)
+        } else {
+            let mut best: Option<(usize, f64)> = None;
+            for i in candidates.clone() {
+                if self.bbox_distance_sq(i, x) == 0.0 && self.entries[i].region.contains(x) {
+                    let d = squared_distance(&self.entries[i].median, x);
+                    if best.is_none_or(|(_, bd)| d < bd) {
+                        best = Some((i, d));
+                    }
+                }
+            }
+            best.map(|(i, _)| i)
+        };
+        if let Some(i) = winner {
             param_used.copy_from_slice(x);
             return (i, 0.0);
         }
@@ -179,9 +207,12 @@ impl SetModel {
         // else recomputed) so the winner never costs a second region query.
         let dim = x.len();
         let mut kept = [0.0; 8];
+        // No region contains `x`, so each is searched for its nearest point outside only.
         let mut best = (
             first,
-            self.entries[first].region.nearest_point_into(x, param_used),
+            self.entries[first]
+                .region
+                .nearest_point_outside(x, param_used, f64::INFINITY),
         );
         if dim <= kept.len() {
             kept[..dim].copy_from_slice(param_used);
@@ -192,7 +223,7 @@ impl SetModel {
             }
             let d = self.entries[i]
                 .region
-                .nearest_point_within(x, param_used, best.1);
+                .nearest_point_outside(x, param_used, best.1);
             if d < best.1 || (d == best.1 && i < best.0) {
                 best = (i, d);
                 if dim <= kept.len() {
@@ -204,7 +235,9 @@ impl SetModel {
         if dim <= kept.len() {
             param_used.copy_from_slice(&kept[..dim]);
         } else {
-            self.entries[set].region.nearest_point_into(x, param_used);
+            self.entries[set]
+                .region
+                .nearest_point_outside(x, param_used, f64::INFINITY);
         }
         (set, distance)
     }
