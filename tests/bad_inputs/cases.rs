@@ -636,6 +636,45 @@ pub(crate) const CASES: &[Case] = &[
         cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: learned.adjacency[0] names set 99"] }),
     },
     Case {
+        name: "model_hull_member_not_a_member",
+        file: "in.json",
+        input: Input::Model(|v| {
+            // An example that is no member of set 0: the one after its last member.
+            let last = v["learned"]["sets"][0]["members"]
+                .as_array()
+                .and_then(|m| m.last())
+                .and_then(Value::as_u64)
+                .expect("members");
+            v["learned"]["sets"][0]["hull_members"] = json!([last + 1]);
+        }),
+        lib: Some(Lib { call: core_model, variant: "Select(SetInconsistent { set: 0, field: \"hull_members\"", message: &["set 0: hull_members are not a non-empty subset of members"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "set 0: hull_members are not a non-empty subset of members"] }),
+    },
+    Case {
+        name: "model_region_tolerance_huge",
+        file: "in.json",
+        input: Input::Model(|v| v["learned"]["sets"][0]["region"]["Support"]["tolerance"] = json!({"Absolute": 1e300})),
+        lib: Some(Lib { call: core_model, variant: "Select(SetInconsistent { set: 0, field: \"region.tolerance\"", message: &["set 0: region.tolerance is not below 1e-6 of the examples' parameter extent"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "region.tolerance is not below"] }),
+    },
+    Case {
+        name: "model_region_of_other_points",
+        file: "in.json",
+        input: Input::Model(|v| {
+            let p = &mut v["learned"]["sets"][0]["region"]["Support"]["points"][0];
+            p[0] = json!(p[0].as_f64().expect("coordinate") + 5.0);
+        }),
+        lib: Some(Lib { call: core_model, variant: "Select(SetInconsistent { set: 0, field: \"region\"", message: &["set 0: region is not built from the parameters of the set's examples"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "region is not built from"] }),
+    },
+    Case {
+        name: "model_adjacency_self_loop",
+        file: "in.json",
+        input: Input::Model(|v| v["learned"]["adjacency"][0] = json!([0])),
+        lib: Some(Lib { call: core_model, variant: "Select(SetInconsistent { set: 0, field: \"adjacency\"", message: &["set 0: adjacency is not ascending, or names the set itself"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "names the set itself"] }),
+    },
+    Case {
         name: "model_median_of_other_dimension",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["sets"][0]["median_param"] = json!([1.0, 2.0, 3.0])),

@@ -54,6 +54,22 @@ impl Region {
         bounds
     }
 
+    /// Number of the points the region was built from.
+    pub(crate) fn point_count(&self) -> usize {
+        match self {
+            Self::ConvexHull(h) => h.points().len(),
+            Self::Support(s) => s.points().len(),
+        }
+    }
+
+    /// Point `i` of the points the region was built from.
+    pub(crate) fn point(&self, i: usize) -> &[f64] {
+        match self {
+            Self::ConvexHull(h) => h.points().point(i),
+            Self::Support(s) => s.points().point(i),
+        }
+    }
+
     /// The absolute tolerance, in parameter units.
     #[must_use]
     pub fn tolerance(&self) -> f64 {

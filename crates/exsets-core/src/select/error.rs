@@ -48,6 +48,18 @@ pub enum SelectError {
         /// Number of sets.
         sets: usize,
     },
+    /// A set that its examples cannot have produced: a list out of order, hull members that
+    /// are not members, a region not built from the set's examples, a tolerance out of range,
+    /// an adjacency that is not symmetric or names the set itself.
+    #[error("set {set}: {field} {problem}")]
+    SetInconsistent {
+        /// Index of the set.
+        set: usize,
+        /// The field at fault.
+        field: &'static str,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
     /// A query of the wrong dimension.
     #[error("query has dimension {found}, the model's parameters have {expected}")]
     QueryDimension {

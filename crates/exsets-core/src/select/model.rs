@@ -303,6 +303,126 @@ fn check_sets(examples: &ExampleSeq, learned: &LearnedSets) -> Result<(), Select
                 sets,
             });
         }
+        check_set_consistency(examples, learned, s)?;
+    }
+    Ok(())
+}
+
+/// A region's absolute tolerance may be at most this fraction of the examples' parameter
+/// extent (learning uses `1e-9` of the region's own extent).
+const MAX_TOLERANCE_OF_EXTENT: f64 = 1e-6;
+
+/// What learning guarantees of set `s`, checked for sets that come from elsewhere (a file):
+/// ascending lists without repeats, hull members among the members, centres among the
+/// region's examples, a region built from exactly the points learning builds it from, a
+/// tolerance far below the examples' extent, a finite median, and an adjacency without
+/// self-loops that is symmetric. Indices are known to be in range.
+fn check_set_consistency(
+    examples: &ExampleSeq,
+    learned: &LearnedSets,
+    s: usize,
+) -> Result<(), SelectError> {
+    let set = &learned.sets()[s];
+    let bad = |field: &'static str, problem: &'static str| SelectError::SetInconsistent {
+        set: s,
+        field,
+        problem,
+    };
+    let ascending = |list: &[usize]| list.windows(2).all(|w| w[0] < w[1]);
+    let within =
+        |part: &[usize], whole: &[usize]| part.iter().all(|m| whole.binary_search(m).is_ok());
+    if set.members().is_empty() {
+        return Err(bad("members", "is empty"));
+    }
+    for (field, list) in [
+        ("members", set.members()),
+        ("hull_members", set.hull_members()),
+        ("region_examples", set.region_examples()),
+        ("region_centres", set.region_centres()),
+    ] {
+        if !ascending(list) {
+            return Err(bad(field, "is not ascending without repeats"));
+        }
+    }
+    if set.hull_members().is_empty() || !within(set.hull_members(), set.members()) {
+        return Err(bad("hull_members", "are not a non-empty subset of members"));
+    }
+    let validated = !set.region_examples().is_empty();
+    if validated {
+        if !within(set.members(), set.region_examples()) {
+            return Err(bad("region_examples", "do not include every member"));
+        }
+        if !within(set.region_centres(), set.region_examples())
+            || !within(set.hull_members(), set.region_centres())
+        {
+            return Err(bad(
+                "region_centres",
+                "are not hull members and region examples",
+            ));
+        }
+    } else if !set.region_centres().is_empty() {
+        return Err(bad("region_centres", "are given without region_examples"));
+    }
+    // The region's points are the parameters of the examples learning builds it from.
+    let from = match set.region() {
+        Region::ConvexHull(_) => set.hull_members(),
+        Region::Support(_) if validated => set.region_examples(),
+        Region::Support(_) => set.members(),
+    };
+    let region = set.region();
+    let same_points = region.point_count() == from.len()
+        && from
+            .iter()
+            .enumerate()
+            .all(|(k, &i)| region.point(k) == examples.examples()[i].param.as_slice());
+    if !same_points {
+        return Err(bad(
+            "region",
+            "is not built from the parameters of the set's examples",
+        ));
+    }
+    let extent = {
+        let mut lo = vec![f64::INFINITY; examples.param_dim()];
+        let mut hi = vec![f64::NEG_INFINITY; examples.param_dim()];
+        for e in examples.examples() {
+            for (k, &v) in e.param.iter().enumerate() {
+                lo[k] = lo[k].min(v);
+                hi[k] = hi[k].max(v);
+            }
+        }
+        let diag = lo
+            .iter()
+            .zip(&hi)
+            .map(|(a, b)| (b - a) * (b - a))
+            .sum::<f64>()
+            .sqrt();
+        let max_abs = lo.iter().chain(&hi).fold(0.0_f64, |m, v| m.max(v.abs()));
+        if diag > 0.0 { diag } else { max_abs.max(1.0) }
+    };
+    // NaN-proof: a tolerance that is not below the bound (NaN included) is refused.
+    if region.tolerance().partial_cmp(&(MAX_TOLERANCE_OF_EXTENT * extent))
+        != Some(std::cmp::Ordering::Less)
+    {
+        return Err(bad(
+            "region.tolerance",
+            "is not below 1e-6 of the examples' parameter extent",
+        ));
+    }
+    if !set.median_param().iter().all(|v| v.is_finite()) {
+        return Err(bad("median_param", "is not finite"));
+    }
+    let adjacent = learned.adjacent(s);
+    if !ascending(adjacent) || adjacent.contains(&s) {
+        return Err(bad(
+            "adjacency",
+            "is not ascending, or names the set itself",
+        ));
+    }
+    if adjacent
+        .iter()
+        .any(|&a| learned.adjacent(a).binary_search(&s).is_err())
+    {
+        return Err(bad("adjacency", "is not symmetric"));
     }
     Ok(())
 }

@@ -144,6 +144,12 @@ impl ExampleSet {
         }
     }
 
+    /// The centres of a set with a validated region (its hull members and admitted examples,
+    /// ascending); empty for the other modes.
+    pub(crate) fn region_centres(&self) -> &[usize] {
+        &self.region_centres
+    }
+
     /// `E_I(s)`: the largest error of an interior member interpolated from the hull members,
     /// in appearance units.
     #[must_use]
