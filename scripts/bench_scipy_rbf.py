@@ -67,6 +67,10 @@ def main() -> None:
     c, v, _ = problem(1000, 128, 0)
     show("a_fit_n1000_m128", median_time(lambda: fit(c, v), 15, 1))
 
+    for n in (250, 4000):
+        c, v, _ = problem(n, 128, 0)
+        show(f"a_fit_sizes/n{n}_m128", median_time(lambda: fit(c, v), 7 if n > 1000 else 15, 1))
+
     c, v, q = problem(1000, 128, 1000)
     interp = fit(c, v)
     show("b_eval_batch_1000q_n1000_m128", median_time(lambda: interp(q), 15, 1))

@@ -56,6 +56,20 @@ fn benches(c: &mut Criterion) {
         });
     });
 
+    // Around the size where the fit switches to every rayon thread, and below it.
+    for n in [250, 4000] {
+        let (centres, values, _) = problem(n, 128, 0);
+        let mut group = c.benchmark_group("a_fit_sizes");
+        group.sample_size(10);
+        group.bench_function(format!("n{n}_m128"), |b| {
+            b.iter(|| {
+                Rbf::fit(&p, black_box(&centres), black_box(&values))
+                    .expect("benchmark problem is well posed")
+            });
+        });
+        group.finish();
+    }
+
     let (centres, values, queries) = problem(1000, 128, 1000);
     let rbf = Rbf::fit(&p, &centres, &values).expect("benchmark problem is well posed");
     eprintln!(

@@ -505,14 +505,14 @@ mod tests {
 
     #[test]
     fn lu_and_pseudo_inverse_agree_small_and_large() {
-        for k in [4, 14] {
-            // k = 14: 196 centres + constant tail, above the small-LU threshold (faer's LU).
+        for (k, direct) in [(4, Solver::Lu), (14, Solver::Lblt)] {
+            // k = 14: 196 centres + constant tail, above the small-LU threshold (faer's LBLᵀ).
             let c = grid(k);
             let v = values(&c, 5);
             let p = RbfParams::new(Kernel::Linear).with_tail(Tail::Constant);
             let lu = Rbf::fit(&p, &c, &v).unwrap();
             let pinv = Rbf::fit(&p.with_method(SolveMethod::PseudoInverse), &c, &v).unwrap();
-            assert_eq!(lu.solver(), Solver::Lu);
+            assert_eq!(lu.solver(), direct);
             assert_eq!(pinv.solver(), Solver::PseudoInverse);
             assert!(lu.condition_estimate().is_finite() && lu.condition_estimate() >= 1.0);
             for x in [[0.33, 0.71], [0.05, 0.9], [1.2, -0.1]] {

@@ -20,8 +20,11 @@ pub enum SolveMethod {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Solver {
-    /// LU with partial pivoting (the fast path).
+    /// LU with partial pivoting (the fast path for systems up to 160 unknowns).
     Lu,
+    /// LBLᵀ with Bunch–Kaufman pivoting (the fast path for larger systems, which are
+    /// symmetric: half the work of an LU).
+    Lblt,
     /// Pseudo-inverse: eigenvalues below `tolerance · max |λ|` in magnitude are discarded.
     PseudoInverse,
 }

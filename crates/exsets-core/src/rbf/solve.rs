@@ -1,8 +1,12 @@
-//! The augmented system `[[Φ + λI, P], [Pᵀ, 0]] [C; A] = [D; 0]`: LU fast path with a condition
+//! The augmented system `[[Φ + λI, P], [Pᵀ, 0]] [C; A] = [D; 0]`: a direct fast path (LU for
+//! small systems, faer's LBLᵀ for large ones: the system is symmetric) with a condition
 //! estimate, pseudo-inverse fallback.
 
-use faer::linalg::solvers::Solve;
-use faer::{Mat, MatMut, MatRef, Par, Side};
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::lblt;
+use faer::perm::Perm;
+use faer::{Conj, Mat, MatMut, MatRef, Par, Side};
 
 use super::basis::Basis;
 use super::error::RbfError;
@@ -10,7 +14,7 @@ use super::params::{SolveMethod, Solver, ValidRbfParams};
 use super::simd::combine_rows;
 
 /// Systems up to this size use the allocation-light, single-threaded LU below; larger ones
-/// faer's blocked, parallel LU.
+/// faer's blocked LBLᵀ.
 const SMALL: usize = 160;
 
 /// A factorisation of the system matrix, kept for solves against new right-hand sides.
@@ -19,8 +23,15 @@ pub(crate) enum Factor {
     /// Packed row-major LU (unit-lower L below the diagonal, U on and above) with row order
     /// `perm` (row `i` of `LU` is row `perm[i]` of the matrix).
     SmallLu { lu: Vec<f64>, perm: Vec<usize> },
-    /// faer's LU with partial pivoting.
-    Lu(faer::linalg::solvers::PartialPivLu<f64>),
+    /// faer's LBLᵀ with Bunch–Kaufman pivoting of the symmetric system: half the work of an
+    /// LU. `l` is unit lower triangular, `diag` and `subdiag` the block-diagonal `B`.
+    Lblt {
+        l: Mat<f64>,
+        diag: Diag<f64>,
+        subdiag: Diag<f64>,
+        perm: Perm<usize>,
+        par: Par,
+    },
     /// Row-major symmetric pseudo-inverse.
     Pinv { inv: Vec<f64> },
 }
@@ -82,7 +93,7 @@ pub(crate) fn solve(
         let lu = if size <= SMALL {
             small_lu(a.clone(), size)
         } else {
-            faer_lu(&a, size)
+            faer_lblt(&a, size)
         };
         if let Some(factor) = lu {
             let condition = norm * inverse_norm1_estimate(&factor, size);
@@ -90,10 +101,14 @@ pub(crate) fn solve(
                 let mut coeffs = rhs.clone();
                 factor.solve_rows(&mut coeffs, size, m);
                 if coeffs.iter().all(|v| v.is_finite()) {
+                    let solver = match factor {
+                        Factor::Lblt { .. } => Solver::Lblt,
+                        _ => Solver::Lu,
+                    };
                     return Ok(Solution {
                         coeffs,
                         factor,
-                        solver: Solver::Lu,
+                        solver,
                         condition,
                     });
                 }
@@ -141,18 +156,70 @@ fn small_lu(mut a: Vec<f64>, size: usize) -> Option<Factor> {
     Some(Factor::SmallLu { lu: a, perm })
 }
 
-/// faer's LU; `None` when U has a zero or non-finite diagonal entry.
-fn faer_lu(a: &[f64], size: usize) -> Option<Factor> {
-    let mat = MatRef::from_row_major_slice(a, size, size);
-    let lu = mat.partial_piv_lu();
-    let u = lu.U();
-    if (0..size).any(|i| {
-        let d = u[(i, i)];
-        !(d != 0.0 && d.is_finite())
-    }) {
+/// Systems of at least this size factor and solve on every rayon thread; smaller ones on one.
+/// Measured on 2 cores (`cargo bench -p exsets-core --bench rbf`): at N = 1,000 faer's
+/// parallel LBLᵀ took 58 ms against 37 ms on one thread, the synchronisation costing more than
+/// the second core gives back.
+const PARALLEL_SIZE: usize = 4096;
+
+fn parallelism(size: usize) -> Par {
+    if size >= PARALLEL_SIZE {
+        Par::rayon(0)
+    } else {
+        Par::Seq
+    }
+}
+
+/// The LBLᵀ factorisation (Bunch–Kaufman) of the symmetric row-major `a`, in faer's column
+/// major order (the same numbers, `a` being symmetric). A singular system is left for the
+/// condition estimate and the solve's finiteness check to refuse.
+fn faer_lblt(a: &[f64], size: usize) -> Option<Factor> {
+    let par = parallelism(size);
+    let mut l = Mat::<f64>::zeros(size, size);
+    l.copy_from_triangular_lower(MatRef::from_column_major_slice(a, size, size));
+    let mut subdiag = Diag::<f64>::zeros(size);
+    let mut forward = vec![0usize; size];
+    let mut inverse = vec![0usize; size];
+    let mut mem = MemBuffer::new(lblt::factor::cholesky_in_place_scratch::<usize, f64>(
+        size,
+        par,
+        Default::default(),
+    ));
+    lblt::factor::cholesky_in_place(
+        l.as_mut(),
+        subdiag.as_mut(),
+        &mut forward,
+        &mut inverse,
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    );
+    let mut diag = Diag::<f64>::zeros(size);
+    diag.as_mut()
+        .column_vector_mut()
+        .copy_from(l.diagonal().column_vector());
+    if !diag
+        .column_vector()
+        .iter()
+        .chain(subdiag.column_vector().iter())
+        .all(|v| v.is_finite())
+    {
         return None;
     }
-    Some(Factor::Lu(lu))
+    for j in 0..size {
+        l[(j, j)] = 1.0;
+        for i in 0..j {
+            l[(i, j)] = 0.0;
+        }
+    }
+    let perm = Perm::new_checked(forward.into_boxed_slice(), inverse.into_boxed_slice(), size);
+    Some(Factor::Lblt {
+        l,
+        diag,
+        subdiag,
+        perm,
+        par,
+    })
 }
 
 impl Factor {
@@ -184,9 +251,27 @@ impl Factor {
                 }
                 b.copy_from_slice(&x);
             }
-            Self::Lu(lu) => {
+            Self::Lblt {
+                l,
+                diag,
+                subdiag,
+                perm,
+                par,
+            } => {
                 let mut x = Mat::from_fn(size, m, |i, j| b[i * m + j]);
-                lu.solve_in_place(x.as_mut());
+                let mut mem = MemBuffer::new(lblt::solve::solve_in_place_scratch::<usize, f64>(
+                    size, m, *par,
+                ));
+                lblt::solve::solve_in_place_with_conj(
+                    l.as_ref(),
+                    diag.as_ref(),
+                    subdiag.as_ref(),
+                    Conj::No,
+                    perm.as_ref(),
+                    x.as_mut(),
+                    *par,
+                    MemStack::new(&mut mem),
+                );
                 for i in 0..size {
                     for j in 0..m {
                         b[i * m + j] = x[(i, j)];
@@ -224,7 +309,7 @@ impl Factor {
                 }
                 b.copy_from_slice(&x);
             }
-            Self::Lu(_) | Self::Pinv { .. } => self.solve_rows(b, size, 1),
+            Self::Lblt { .. } | Self::Pinv { .. } => self.solve_rows(b, size, 1),
         }
     }
 }
@@ -392,13 +477,54 @@ mod tests {
         a
     }
 
+    /// A symmetric indefinite matrix like the augmented RBF system: a kernel block bordered by
+    /// a polynomial block with zeros in the corner, so Bunch–Kaufman needs 2 × 2 pivots.
+    fn augmented(n: usize) -> (Vec<f64>, usize) {
+        let size = n + 3;
+        let mut a = vec![0.0; size * size];
+        let x = |i: usize| [(i as f64 * 0.7).sin() * 3.0, (i as f64 * 1.3).cos() * 2.0];
+        for i in 0..n {
+            for j in 0..n {
+                let (p, q) = (x(i), x(j));
+                a[i * size + j] = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+            }
+            for (k, v) in [1.0, x(i)[0], x(i)[1]].into_iter().enumerate() {
+                a[i * size + n + k] = v;
+                a[(n + k) * size + i] = v;
+            }
+        }
+        (a, size)
+    }
+
     #[test]
-    fn small_and_faer_lu_solve_alike() {
+    fn small_lu_and_lblt_solve_alike() {
+        for (a, size) in [(matrix(12), 12), augmented(20)] {
+            let b: Vec<f64> = (0..size * 3).map(|i| (i as f64).sin()).collect();
+            let small = small_lu(a.clone(), size).unwrap();
+            let big = faer_lblt(&a, size).unwrap();
+            let (mut x1, mut x2) = (b.clone(), b.clone());
+            small.solve_rows(&mut x1, size, 3);
+            big.solve_rows(&mut x2, size, 3);
+            for (p, q) in x1.iter().zip(&x2) {
+                assert!((p - q).abs() < 1e-9 * (1.0 + p.abs()), "{p} vs {q}");
+            }
+            // A x = b.
+            for i in 0..size {
+                for j in 0..3 {
+                    let ax: f64 = (0..size).map(|k| a[i * size + k] * x2[k * 3 + j]).sum();
+                    assert!((ax - b[i * 3 + j]).abs() < 1e-9, "{ax} vs {}", b[i * 3 + j]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn small_lu_and_lblt_agree_on_a_positive_definite_matrix() {
         let size = 12;
         let a = matrix(size);
         let b: Vec<f64> = (0..size * 3).map(|i| (i as f64).sin()).collect();
         let small = small_lu(a.clone(), size).unwrap();
-        let big = faer_lu(&a, size).unwrap();
+        let big = faer_lblt(&a, size).unwrap();
         let (mut x1, mut x2) = (b.clone(), b.clone());
         small.solve_rows(&mut x1, size, 3);
         big.solve_rows(&mut x2, size, 3);
@@ -439,9 +565,13 @@ mod tests {
     }
 
     #[test]
-    fn singular_matrix_has_no_lu() {
+    fn singular_matrix_has_no_lu_and_an_infinite_condition() {
         let a = vec![1.0, 2.0, 2.0, 4.0];
         assert!(small_lu(a.clone(), 2).is_none());
-        assert!(faer_lu(&a, 2).is_none());
+        // LBLᵀ leaves the zero pivot for the condition estimate to refuse.
+        match faer_lblt(&a, 2) {
+            None => {}
+            Some(f) => assert!(!inverse_norm1_estimate(&f, 2).is_finite()),
+        }
     }
 }

@@ -400,7 +400,9 @@ fn check_set_consistency(
         if diag > 0.0 { diag } else { max_abs.max(1.0) }
     };
     // NaN-proof: a tolerance that is not below the bound (NaN included) is refused.
-    if region.tolerance().partial_cmp(&(MAX_TOLERANCE_OF_EXTENT * extent))
+    if region
+        .tolerance()
+        .partial_cmp(&(MAX_TOLERANCE_OF_EXTENT * extent))
         != Some(std::cmp::Ordering::Less)
     {
         return Err(bad(
