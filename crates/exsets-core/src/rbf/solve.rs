@@ -30,7 +30,6 @@ pub(crate) enum Factor {
         diag: Diag<f64>,
         subdiag: Diag<f64>,
         perm: Perm<usize>,
-        par: Par,
     },
     /// Row-major symmetric pseudo-inverse.
     Pinv { inv: Vec<f64> },
@@ -156,25 +155,17 @@ fn small_lu(mut a: Vec<f64>, size: usize) -> Option<Factor> {
     Some(Factor::SmallLu { lu: a, perm })
 }
 
-/// Systems of at least this size factor and solve on every rayon thread; smaller ones on one.
-/// Measured on 2 cores (`cargo bench -p exsets-core --bench rbf`): at N = 1,000 faer's
-/// parallel LBLᵀ took 58 ms against 37 ms on one thread, the synchronisation costing more than
-/// the second core gives back.
-const PARALLEL_SIZE: usize = 4096;
-
-fn parallelism(size: usize) -> Par {
-    if size >= PARALLEL_SIZE {
-        Par::rayon(0)
-    } else {
-        Par::Seq
-    }
-}
+/// The factorisation and its solves run on one thread. Measured on 2 cores
+/// (`cargo bench -p exsets-core --bench rbf`, N = 250 / 1,000 / 4,000, m = 128): faer's
+/// parallel LBLᵀ took 2.9 ms / 43 ms / 1.28 s against 1.6 ms / 30 ms / 1.16 s on one thread,
+/// the synchronisation costing more than the second core gives back.
+const PAR: Par = Par::Seq;
 
 /// The LBLᵀ factorisation (Bunch–Kaufman) of the symmetric row-major `a`, in faer's column
 /// major order (the same numbers, `a` being symmetric). A singular system is left for the
 /// condition estimate and the solve's finiteness check to refuse.
 fn faer_lblt(a: &[f64], size: usize) -> Option<Factor> {
-    let par = parallelism(size);
+    let par = PAR;
     let mut l = Mat::<f64>::zeros(size, size);
     l.copy_from_triangular_lower(MatRef::from_column_major_slice(a, size, size));
     let mut subdiag = Diag::<f64>::zeros(size);
@@ -218,7 +209,6 @@ fn faer_lblt(a: &[f64], size: usize) -> Option<Factor> {
         diag,
         subdiag,
         perm,
-        par,
     })
 }
 
@@ -256,11 +246,10 @@ impl Factor {
                 diag,
                 subdiag,
                 perm,
-                par,
             } => {
                 let mut x = Mat::from_fn(size, m, |i, j| b[i * m + j]);
                 let mut mem = MemBuffer::new(lblt::solve::solve_in_place_scratch::<usize, f64>(
-                    size, m, *par,
+                    size, m, PAR,
                 ));
                 lblt::solve::solve_in_place_with_conj(
                     l.as_ref(),
@@ -269,7 +258,7 @@ impl Factor {
                     Conj::No,
                     perm.as_ref(),
                     x.as_mut(),
-                    *par,
+                    PAR,
                     MemStack::new(&mut mem),
                 );
                 for i in 0..size {
