@@ -459,6 +459,20 @@ pub(crate) const CASES: &[Case] = &[
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[0].image", "nope.png", "No such file"] }),
     },
     Case {
+        name: "image_path_leaves_the_directory",
+        file: "in.json",
+        input: Input::Examples(|v| images(v, "../ex.json")),
+        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[0].image \"../ex.json\" must stay inside the file's directory"] }),
+        cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[0].image \"../ex.json\" must stay inside the file's directory"] }),
+    },
+    Case {
+        name: "examples_repeated_key",
+        file: "in.json",
+        input: Input::ExamplesText(|t| t.replacen("\"version\":1", "\"version\":1,\"version\":1", 1)),
+        lib: Some(Lib { call: load_examples, variant: "File", message: &["in.json: not valid JSON", "duplicate key \"version\""] }),
+        cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: not valid JSON", "duplicate key \"version\""] }),
+    },
+    Case {
         name: "image_path_absolute",
         file: "in.json",
         input: Input::Examples(|v| images(v, "/etc/hostname")),
@@ -490,8 +504,8 @@ pub(crate) const CASES: &[Case] = &[
         name: "examples_file_is_a_directory",
         file: "in.json",
         input: Input::Directory,
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["in.json: cannot read"] }),
-        cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: cannot read", "directory"] }),
+        lib: Some(Lib { call: load_examples, variant: "File", message: &["in.json: is a directory; give a file"] }),
+        cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: is a directory; give a file"] }),
     },
     // ---- learning (`exsets fit`; the library: `learn_trajectory`, `SetModel::new`) ----
     Case {

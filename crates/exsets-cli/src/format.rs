@@ -6,7 +6,7 @@
 //! messages and anchors relative image paths. The `*_to_vec` functions give the exact bytes
 //! the `save_*` functions write.
 
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, Read, Write};
 use std::path::{Component, Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
@@ -35,6 +35,9 @@ pub const MAX_PARAM_DIM: usize = 1_024;
 pub const MAX_SHAPE_POINTS: usize = 100_000;
 /// Images larger than this on a side are refused before decoding.
 pub const MAX_IMAGE_SIDE: u32 = 16_384;
+/// At most this many image pixels over all the images of one file (2 GiB decoded as RGBA),
+/// checked from each image's header before it is decoded.
+pub const MAX_TOTAL_IMAGE_PIXELS: u64 = 1 << 29;
 
 /// One example as stored: parameter, contour and maybe an image path relative to the file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -110,8 +113,7 @@ pub fn records_of(seq: &ExampleSeq, image_paths: Option<&[String]>) -> Vec<Examp
 /// # Errors
 /// A file that cannot be opened or read, is larger than the limit, or is not UTF-8.
 pub fn read_text(path: &Path) -> Result<String> {
-    let meta =
-        std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
+    let meta = regular_file(path)?;
     if meta.len() > MAX_FILE_BYTES {
         bail!(
             "{}: file is {} bytes, more than the limit of {MAX_FILE_BYTES}",
@@ -119,12 +121,125 @@ pub fn read_text(path: &Path) -> Result<String> {
             meta.len()
         );
     }
-    std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))
+    // The read is bounded too: a file that grows while it is read stops at the limit.
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .with_context(|| format!("{}: cannot open", path.display()))?
+        .take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        bail!(
+            "{}: file grew past the limit of {MAX_FILE_BYTES} bytes while it was read",
+            path.display()
+        );
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        anyhow!(
+            "{}: cannot read: stream did not contain valid UTF-8 ({e})",
+            path.display()
+        )
+    })
 }
 
-/// Parses `text` (the content of `path`) as JSON, naming the file in the error.
+/// The metadata of `path` when it is a regular file (after symbolic links). A device (such as
+/// `/dev/zero`), a FIFO (whose open would wait for a writer) or a directory is refused before
+/// it is opened.
+fn regular_file(path: &Path) -> Result<std::fs::Metadata> {
+    let meta =
+        std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
+    if !meta.is_file() {
+        let what = if meta.is_dir() {
+            "a directory"
+        } else {
+            "not a regular file (a device, FIFO or socket)"
+        };
+        bail!("{}: is {what}; give a file", path.display());
+    }
+    Ok(meta)
+}
+
+/// Parses `text` (the content of `path`) as JSON, naming the file in the error. An object
+/// that repeats a key is an error (serde_json would keep the last value silently).
 fn parse_json(path: &Path, text: &str) -> Result<Value> {
-    serde_json::from_str(text).with_context(|| format!("{}: not valid JSON", path.display()))
+    serde_json::from_str::<Unique>(text)
+        .map(|u| u.0)
+        .with_context(|| format!("{}: not valid JSON", path.display()))
+}
+
+/// A JSON value whose objects hold each key once.
+struct Unique(Value);
+
+impl<'de> Deserialize<'de> for Unique {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(UniqueVisitor).map(Unique)
+    }
+}
+
+struct UniqueVisitor;
+
+impl<'de> serde::de::Visitor<'de> for UniqueVisitor {
+    type Value = Value;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, v: bool) -> Result<Value, E> {
+        Ok(Value::Bool(v))
+    }
+
+    fn visit_i64<E>(self, v: i64) -> Result<Value, E> {
+        Ok(Value::from(v))
+    }
+
+    fn visit_u64<E>(self, v: u64) -> Result<Value, E> {
+        Ok(Value::from(v))
+    }
+
+    fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Value, E> {
+        serde_json::Number::from_f64(v)
+            .map(Value::Number)
+            .ok_or_else(|| E::custom("a number that is not finite"))
+    }
+
+    fn visit_str<E>(self, v: &str) -> Result<Value, E> {
+        Ok(Value::String(v.to_owned()))
+    }
+
+    fn visit_string<E>(self, v: String) -> Result<Value, E> {
+        Ok(Value::String(v))
+    }
+
+    fn visit_unit<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+
+    fn visit_none<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        let mut out = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(4096));
+        while let Some(Unique(v)) = seq.next_element()? {
+            out.push(v);
+        }
+        Ok(Value::Array(out))
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut out = serde_json::Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if out.contains_key(&key) {
+                return Err(serde::de::Error::custom(format_args!(
+                    "duplicate key {key:?}"
+                )));
+            }
+            let Unique(v) = map.next_value()?;
+            out.insert(key, v);
+        }
+        Ok(Value::Object(out))
+    }
 }
 
 /// Checks `format` and `version` of a parsed file.
@@ -245,12 +360,26 @@ fn image_path(path: &Path, index: usize, rel: &str) -> Result<PathBuf> {
             path.display()
         );
     }
+    if p.components().any(|c| matches!(c, Component::ParentDir)) {
+        bail!(
+            "{}: examples[{index}].image {rel:?} must stay inside the file's directory (no `..`)",
+            path.display()
+        );
+    }
     let dir = path.parent().unwrap_or_else(|| Path::new("."));
     Ok(dir.join(p))
 }
 
-/// Loads one image, checking its declared size before decoding.
-fn load_image(path: &Path, index: usize, rel: &str) -> Result<RgbaImage> {
+/// Loads one image, checking its declared size before decoding: each side at most
+/// [`MAX_IMAGE_SIDE`], and `pixels` (the file's images so far) at most
+/// [`MAX_TOTAL_IMAGE_PIXELS`] with it.
+fn load_image(
+    path: &Path,
+    index: usize,
+    rel: &str,
+    pixels: &mut u64,
+    limit: u64,
+) -> Result<RgbaImage> {
     let full = image_path(path, index, rel)?;
     let ctx = || {
         format!(
@@ -259,6 +388,7 @@ fn load_image(path: &Path, index: usize, rel: &str) -> Result<RgbaImage> {
             full.display()
         )
     };
+    regular_file(&full).with_context(ctx)?;
     let reader = image::ImageReader::open(&full)
         .with_context(ctx)?
         .with_guessed_format()
@@ -270,17 +400,33 @@ fn load_image(path: &Path, index: usize, rel: &str) -> Result<RgbaImage> {
             ctx()
         );
     }
+    *pixels += u64::from(w) * u64::from(h);
+    if *pixels > limit {
+        bail!(
+            "{}: the file's images reach {} pixels with this one, more than the limit of \
+             {limit} (4 bytes each decoded): split the examples over several files or use \
+             smaller images",
+            ctx(),
+            *pixels
+        );
+    }
     Ok(image::open(&full).with_context(ctx)?.to_rgba8())
 }
 
 /// Builds the validated sequence from records, loading images.
 fn to_seq(path: &Path, records: &[ExampleRecord]) -> Result<ExampleSeq> {
+    to_seq_within(path, records, MAX_TOTAL_IMAGE_PIXELS)
+}
+
+/// [`to_seq`] with at most `limit` image pixels over all the images.
+fn to_seq_within(path: &Path, records: &[ExampleRecord], limit: u64) -> Result<ExampleSeq> {
     let mut examples = Vec::with_capacity(records.len());
+    let mut pixels = 0;
     for (i, rec) in records.iter().enumerate() {
         let shape = rec.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
         let mut ex = Example::new(rec.param.clone(), shape);
         if let Some(rel) = &rec.image {
-            ex = ex.with_image(load_image(path, i, rel)?);
+            ex = ex.with_image(load_image(path, i, rel, &mut pixels, limit)?);
         }
         examples.push(ex);
     }
@@ -666,6 +812,80 @@ mod tests {
 
     const GOOD: &str = r#"{"format":"exsets-examples","version":1,"examples":[
         {"param":[0,0],"shape":[[0,0],[1,1]]},{"param":[1,0],"shape":[[1,0],[2,1]]}]}"#;
+
+    /// A repeated key is an error, at any depth, not a silent "last one wins".
+    #[test]
+    fn a_repeated_key_is_an_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let top = GOOD.replacen(r#""version":1"#, r#""version":1,"version":1"#, 1);
+        let inner = GOOD.replacen(r#""param":[0,0]"#, r#""param":[0,0],"param":[5,5]"#, 1);
+        for (name, text) in [("top.json", top), ("inner.json", inner)] {
+            let p = write(dir.path(), name, &text);
+            let err = format!("{:#}", load_examples(&p).unwrap_err());
+            assert!(err.contains(name) && err.contains("duplicate key"), "{err}");
+        }
+        // Without repeats the same text loads.
+        assert!(load_examples(&write(dir.path(), "good.json", GOOD)).is_ok());
+    }
+
+    /// Images are budgeted over the whole file, from their headers, before decoding.
+    #[test]
+    fn the_images_of_a_file_share_one_pixel_budget() {
+        let dir = tempfile::tempdir().unwrap();
+        for name in ["a.png", "b.png"] {
+            save_png(&dir.path().join(name), &RgbaImage::new(8, 8)).unwrap();
+        }
+        let records: Vec<ExampleRecord> = ["a.png", "b.png"]
+            .iter()
+            .enumerate()
+            .map(|(i, name)| ExampleRecord {
+                param: vec![i as f64, 0.0],
+                shape: vec![[0.0, 0.0], [1.0, 1.0]],
+                image: Some((*name).to_owned()),
+            })
+            .collect();
+        let path = dir.path().join("ex.json");
+        assert!(to_seq_within(&path, &records, 128).is_ok());
+        let err = format!("{:#}", to_seq_within(&path, &records, 100).unwrap_err());
+        assert!(
+            err.contains("examples[1].image")
+                && err.contains("128 pixels")
+                && err.contains("limit of 100"),
+            "{err}"
+        );
+    }
+
+    /// A device, a FIFO or a directory is refused before it is opened (a FIFO's open would
+    /// wait for a writer for ever), and so is an image path that leaves the file's directory.
+    #[test]
+    fn only_regular_files_are_read() {
+        let err = format!("{:#}", read_text(Path::new("/dev/zero")).unwrap_err());
+        assert!(
+            err.contains("/dev/zero") && err.contains("not a regular file"),
+            "{err}"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let err = format!("{:#}", read_text(dir.path()).unwrap_err());
+        assert!(err.contains("a directory"), "{err}");
+        #[cfg(unix)]
+        {
+            let fifo = dir.path().join("pipe");
+            let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+            if made.is_ok_and(|s| s.success()) {
+                let err = format!("{:#}", read_text(&fifo).unwrap_err());
+                assert!(err.contains("not a regular file"), "{err}");
+            }
+        }
+        let up = r#"{"format":"exsets-examples","version":1,"examples":[
+            {"param":[0,0],"shape":[[0,0],[1,1]],"image":"../x.png"},
+            {"param":[1,0],"shape":[[1,0],[2,1]],"image":"../x.png"}]}"#;
+        let p = write(dir.path(), "up.json", up);
+        let err = format!("{:#}", load_examples(&p).unwrap_err());
+        assert!(
+            err.contains("examples[0].image") && err.contains("inside the file's directory"),
+            "{err}"
+        );
+    }
 
     #[test]
     fn a_good_file_loads_and_round_trips() {

@@ -89,9 +89,9 @@ pub(super) fn markdown(r: &Report) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "# exsets benchmark\n\nCommand: `{}`; rayon worker threads: {} ( learning builds regions in \
-         parallel, queries run on one).\n",
-        r.command, r.threads
+        "# exsets benchmark\n\nCommand: `{}`; rayon worker threads: {} (learning builds regions in \
+         parallel, queries run on one); machine: {}.\n",
+        r.command, r.threads, r.machine
     );
     let _ = writeln!(
         s,
@@ -152,6 +152,7 @@ mod tests {
             command: "exsets bench --quick".to_owned(),
             scenes: Vec::new(),
             threads: 2,
+            machine: "a test CPU, 2 logical CPUs".to_owned(),
             scaling: vec![ScalingRow {
                 scene: "paper",
                 examples: 10,

@@ -76,6 +76,8 @@ struct Report {
     command: String,
     /// Rayon's worker threads in this run.
     threads: usize,
+    /// The machine: CPU model (from `/proc/cpuinfo` where there is one) and logical CPUs.
+    machine: String,
     scenes: Vec<SceneReport>,
     scaling: Vec<ScalingRow>,
 }
@@ -384,17 +386,7 @@ fn scaling(quick: bool, bar: &indicatif::ProgressBar) -> Result<Vec<ScalingRow>>
 
 /// Reads and checks an external file (before the bench runs, so a bad file fails at once).
 fn read_external(path: &Path) -> Result<ExternalFile> {
-    let meta =
-        std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
-    if meta.len() > format::MAX_FILE_BYTES {
-        bail!(
-            "{}: larger than {} bytes",
-            path.display(),
-            format::MAX_FILE_BYTES
-        );
-    }
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read", path.display()))?;
+    let text = format::read_text(path)?;
     let file: ExternalFile = serde_json::from_str(&text)
         .with_context(|| format!("{}: not a valid external file", path.display()))?;
     if file.format != "exsets-external" || file.version != format::VERSION {
@@ -440,6 +432,21 @@ fn score_external(path: &Path, file: &ExternalFile, export: &Export) -> Result<V
         scores.push(score);
     }
     Ok(scores)
+}
+
+/// The CPU model and the number of logical CPUs, for the report.
+fn machine() -> String {
+    let model = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|info| {
+            info.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, v)| v.trim().to_owned())
+        })
+        .unwrap_or_else(|| "unknown CPU".to_owned());
+    let cpus = std::thread::available_parallelism().map_or(0, std::num::NonZero::get);
+    format!("{model}, {cpus} logical CPUs")
 }
 
 /// `exsets bench`.
@@ -521,6 +528,7 @@ pub(crate) fn run(a: &BenchArgs) -> Result<()> {
         quick: a.quick,
         command,
         threads: rayon::current_num_threads(),
+        machine: machine(),
         scenes,
         scaling,
     };
