@@ -221,8 +221,39 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", printable(&format!("{e:#}")));
             ExitCode::FAILURE
         }
+    }
+}
+
+/// `text` with every control character but the tab written as an escape (`\u{1b}`), so text
+/// taken from a file (a field name, a path) cannot move the cursor, clear the terminal or forge
+/// a line of the message.
+fn printable(text: &str) -> String {
+    text.chars()
+        .flat_map(|c| {
+            let escaped = c.is_control() && c != '\t';
+            let shown: Vec<char> = if escaped {
+                c.escape_unicode().collect()
+            } else {
+                vec![c]
+            };
+            shown
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::printable;
+
+    #[test]
+    fn control_characters_are_escaped_in_messages() {
+        assert_eq!(
+            printable("a\u{1b}[2Jb\nc\0d\te"),
+            "a\\u{1b}[2Jb\\u{a}c\\u{0}d\te"
+        );
+        assert_eq!(printable("plain: ok ±1e9"), "plain: ok ±1e9");
     }
 }

@@ -11,6 +11,20 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "–".to_owned(), |v| format!("{v:.digits$}"))
 }
 
+/// `text` safe in a table cell: control characters escaped (`\u{1b}`), `|` backslashed. Method
+/// names can come from an external file.
+fn cell(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '|' => out.push_str("\\|"),
+            c if c.is_control() => out.extend(c.escape_unicode()),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
 fn pct(v: f64) -> String {
     format!("{:.1}%", 100.0 * v)
 }
@@ -37,7 +51,7 @@ fn methods_table(s: &mut String, sc: &SceneReport) {
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} | {:.4} | {:.4} | {:.2} | {:.2} | {} | {} | {} | {} |",
-            m.method,
+            cell(&m.method),
             pct(m.answered_in_hull_fraction),
             pct(m.invalid_in_hull_fraction),
             pct(m.answered_fraction),
@@ -74,7 +88,7 @@ fn frontier_table(s: &mut String, sc: &SceneReport) {
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} | {} |",
-            m.method,
+            cell(&m.method),
             colour_of(sc, &m.method),
             m.epsilon.map_or_else(|| "–".to_owned(), |e| e.to_string()),
             pct(m.answered_in_hull_fraction),
@@ -163,6 +177,7 @@ mod tests {
         };
         let md = markdown(&r);
         assert!(md.contains("# Held-out scenes"), "{md}");
+        assert_eq!(cell("a|b\u{1b}[31m\n"), "a\\|b\\u{1b}[31m\\u{a}");
         assert!(
             md.contains("| paper | 10 | validated | 0.500 | 2 |"),
             "{md}"
