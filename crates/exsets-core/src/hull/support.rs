@@ -193,23 +193,30 @@ impl SupportRegion {
         if points.dim() != 2 {
             return Err(HullError::TrianglesNotPlanar { dim: points.dim() });
         }
+        let planar = Planar::from_triangles(&points, triangles)?;
+        let simplices: Vec<&[usize]> = planar.triangles().iter().map(|t| &t[..]).collect();
+        let max_edge = longest_edge(&points, &simplices);
+        Ok(Self::of_simplices(
+            points,
+            tolerance,
+            max_edge,
+            Kind::Planar(planar),
+        ))
+    }
+
+    /// A region of given simplices: the tolerance resolved on `points`, `max_edge` the
+    /// simplices' longest edge.
+    fn of_simplices(points: PointSet, tolerance: Tolerance, max_edge: f64, kind: Kind) -> Self {
         let (diag, max_abs) = points.scale();
         let tol = tolerance.resolve(diag, max_abs);
-        let planar = Planar::from_triangles(&points, triangles)?;
-        let max_edge = planar
-            .triangles()
-            .iter()
-            .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
-            .map(|[a, b]| super::points::dist2(points.point(a), points.point(b)).sqrt())
-            .fold(0.0, f64::max);
-        Ok(Self {
+        Self {
             points,
             max_edge,
             tolerance,
             tol,
-            kind: Kind::Planar(planar),
+            kind,
             made: Made::FromSimplices,
-        })
+        }
     }
 
     /// The 3-D region made of the given tetrahedra of `points` (input indices, either
@@ -232,23 +239,15 @@ impl SupportRegion {
         if points.dim() != 3 {
             return Err(HullError::TetrahedraNotSolid { dim: points.dim() });
         }
-        let (diag, max_abs) = points.scale();
-        let tol = tolerance.resolve(diag, max_abs);
         let solid = Solid::from_tetrahedra(&points, tetrahedra)?;
-        let max_edge = solid
-            .tetrahedra()
-            .iter()
-            .flat_map(|t| (0..4).flat_map(move |i| (i + 1..4).map(move |j| [t[i], t[j]])))
-            .map(|[a, b]| super::points::dist2(points.point(a), points.point(b)).sqrt())
-            .fold(0.0, f64::max);
-        Ok(Self {
+        let simplices: Vec<&[usize]> = solid.tetrahedra().iter().map(|t| &t[..]).collect();
+        let max_edge = longest_edge(&points, &simplices);
+        Ok(Self::of_simplices(
             points,
-            max_edge,
             tolerance,
-            tol,
-            kind: Kind::Solid(solid),
-            made: Made::FromSimplices,
-        })
+            max_edge,
+            Kind::Solid(solid),
+        ))
     }
 
     /// Dimension `d` of the points.
@@ -504,6 +503,19 @@ impl SupportRegion {
         let d = self.try_nearest_point_into(q, &mut out)?;
         Ok((out, d))
     }
+}
+
+/// The longest edge of any of `simplices` (index lists into `points`); 0 for none.
+fn longest_edge(points: &PointSet, simplices: &[&[usize]]) -> f64 {
+    let mut longest = 0.0_f64;
+    for v in simplices {
+        for (k, &a) in v.iter().enumerate() {
+            for &b in &v[k + 1..] {
+                longest = longest.max(super::points::dist2(points.point(a), points.point(b)));
+            }
+        }
+    }
+    longest.sqrt()
 }
 
 #[cfg(test)]
