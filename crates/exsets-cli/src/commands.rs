@@ -63,6 +63,7 @@ pub(crate) fn gen_examples(a: &GenArgs) -> Result<()> {
     if a.samples == 0 || a.samples > format::MAX_EXAMPLES {
         bail!("--samples must be in 1..={}", format::MAX_EXAMPLES);
     }
+    format::check_output(&a.out).context("--out")?;
     let scene = a.preset.preset().scene();
     let mode = if a.images {
         ImageMode::Render
@@ -195,6 +196,7 @@ pub(crate) fn learn_params(a: &FitArgs, seq: &ExampleSeq) -> Result<LearnParams>
 /// # Errors
 /// A bad examples file, bad parameters, learning that finds no set, an unwritable output.
 pub(crate) fn fit(a: &FitArgs) -> Result<()> {
+    format::check_output(&a.out).context("--out")?;
     let file = format::load_examples(&a.examples)?;
     let params = learn_params(a, &file.seq)?;
     let spinner = indicatif::ProgressBar::new_spinner().with_message("learning example sets");
@@ -277,6 +279,9 @@ fn shape_bounds(seq: &ExampleSeq) -> (DVec2, DVec2) {
 /// # Errors
 /// A bad model or query, an unwritable output.
 pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
+    if let Some(path) = &a.out {
+        format::check_output(path).context("--out")?;
+    }
     let model = format::load_model(&a.model)?;
     let dim = model.seq.param_dim();
     let mut queries = parse_at(&a.at, dim)?;
@@ -309,30 +314,55 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
             clamp_distance: out.clamp_distance,
         });
     }
-    if let Some(dir) = &a.png {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create", dir.display()))?;
-        let (lo, hi) = shape_bounds(&model.seq);
-        let size = (hi - lo).ceil().clamp(DVec2::ONE, DVec2::splat(4096.0));
-        for (i, r) in results.iter().enumerate() {
-            let mut pix = draw::canvas(size.x as u32, size.y as u32)?;
-            let shape: Vec<DVec2> = r.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
-            draw::contour(&mut pix, &shape, -lo, draw::theme::CONTOUR_FILL);
-            let q = DVec2::new(r.query[0], r.query.get(1).copied().unwrap_or(0.0)) - lo;
-            draw::dot(&mut pix, q, 2.5, draw::theme::QUERY);
-            format::save_png(
-                &dir.join(format!("query_{i:04}.png")),
-                &draw::to_image(&pix),
-            )?;
+    // The PNGs this run writes, removed again if a later output fails: a failed `synth`
+    // leaves no outputs of its own behind.
+    let mut pngs: Vec<PathBuf> = Vec::new();
+    let written = write_pngs(a, &model.seq, &results, &mut pngs).and_then(|()| {
+        let doc = SynthOut {
+            format: "exsets-synthesis",
+            version: format::VERSION,
+            results,
+        };
+        write_synthesis(a, &doc)
+    });
+    if written.is_err() {
+        for p in &pngs {
+            let _ = std::fs::remove_file(p);
         }
     }
-    let doc = SynthOut {
-        format: "exsets-synthesis",
-        version: format::VERSION,
-        results,
+    written
+}
+
+/// Draws each result into `a.png` (when given), noting every file written in `written`.
+fn write_pngs(
+    a: &SynthArgs,
+    seq: &ExampleSeq,
+    results: &[SynthRecord],
+    written: &mut Vec<PathBuf>,
+) -> Result<()> {
+    let Some(dir) = &a.png else {
+        return Ok(());
     };
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let (lo, hi) = shape_bounds(seq);
+    let size = (hi - lo).ceil().clamp(DVec2::ONE, DVec2::splat(4096.0));
+    for (i, r) in results.iter().enumerate() {
+        let mut pix = draw::canvas(size.x as u32, size.y as u32)?;
+        let shape: Vec<DVec2> = r.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
+        draw::contour(&mut pix, &shape, -lo, draw::theme::CONTOUR_FILL);
+        let q = DVec2::new(r.query[0], r.query.get(1).copied().unwrap_or(0.0)) - lo;
+        draw::dot(&mut pix, q, 2.5, draw::theme::QUERY);
+        let path = dir.join(format!("query_{i:04}.png"));
+        format::save_png(&path, &draw::to_image(&pix))?;
+        written.push(path);
+    }
+    Ok(())
+}
+
+/// Writes the synthesis document to `a.out`, or to standard output.
+fn write_synthesis(a: &SynthArgs, doc: &SynthOut) -> Result<()> {
     match &a.out {
-        Some(path) => format::save_value(path, &doc)?,
+        Some(path) => format::save_value(path, doc)?,
         None => {
             let mut stdout = std::io::stdout().lock();
             serde_json::to_writer_pretty(&mut stdout, &doc)?;

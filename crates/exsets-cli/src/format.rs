@@ -688,6 +688,40 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()
     Ok(())
 }
 
+/// Checks, before any work, that [`write_atomic`] can be asked to write `path`: its directory
+/// exists and it names no directory, device, FIFO or socket (a link is followed).
+///
+/// # Errors
+/// A missing directory or a target that is not a regular file, naming `path`.
+pub fn check_output(path: &Path) -> Result<()> {
+    let path = match std::fs::symlink_metadata(path) {
+        Ok(meta) if meta.file_type().is_symlink() => link_target(path)?,
+        _ => path.to_path_buf(),
+    };
+    if let Ok(meta) = std::fs::metadata(&path)
+        && !meta.is_file()
+    {
+        let what = if meta.is_dir() {
+            "a directory"
+        } else {
+            "not a regular file (a device, FIFO or socket)"
+        };
+        bail!("{}: is {what}; refusing to replace it", path.display());
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        bail!(
+            "{}: cannot write: directory {} does not exist",
+            path.display(),
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
 /// The path a chain of symbolic links at `path` ends at (which need not exist yet).
 fn link_target(path: &Path) -> Result<PathBuf> {
     let mut at = path.to_path_buf();

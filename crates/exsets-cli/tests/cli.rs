@@ -140,6 +140,47 @@ impl CharDevice for std::fs::FileType {
     }
 }
 
+/// A `synth` whose `--out` cannot be written fails before any work and leaves no PNG; one
+/// that succeeds writes both.
+#[test]
+fn a_failed_synth_leaves_no_outputs() {
+    let (dir, _, _) = fitted();
+    let d = dir.path();
+    let err = fails(
+        &[
+            "synth",
+            "model.json",
+            "--at",
+            "150,150",
+            "--png",
+            "pngs",
+            "--out",
+            "missing/out.json",
+        ],
+        d,
+    );
+    assert!(
+        err.contains("--out") && err.contains("does not exist"),
+        "{err}"
+    );
+    let left = std::fs::read_dir(d.join("pngs")).map_or(0, |r| r.count());
+    assert_eq!(left, 0, "PNGs left behind");
+    ok(
+        &[
+            "synth",
+            "model.json",
+            "--at",
+            "150,150",
+            "--png",
+            "pngs",
+            "--out",
+            "out.json",
+        ],
+        d,
+    );
+    assert!(d.join("pngs/query_0000.png").is_file() && d.join("out.json").is_file());
+}
+
 /// A missing `--score-external` file fails at once, before the bench writes anything.
 #[test]
 fn a_missing_external_file_fails_before_the_bench_runs() {
