@@ -66,14 +66,7 @@ pub(crate) fn tetrahedralize(points: &[[f64; 3]]) -> Vec<[usize; 4]> {
         mesh.insert(v as u32);
     }
     let real = jittered.len() as u32;
-    let c = |i: usize| {
-        let p = points[i];
-        Coord3D {
-            x: p[0],
-            y: p[1],
-            z: p[2],
-        }
-    };
+    let c = |i: usize| coord(points[i]);
     let mut out = Vec::new();
     for t in 0..mesh.verts.len() {
         if !mesh.alive[t] || mesh.verts[t].iter().any(|&v| v >= real) {
@@ -147,6 +140,10 @@ struct Mesh {
     in_cavity: Vec<bool>,
     cavity: Vec<u32>,
     stack: Vec<u32>,
+    created: Vec<u32>,
+    /// Per edge of a new tetrahedron opposite `q`, the first new tetrahedron met on it and the
+    /// face.
+    edges: HashMap<(u32, u32), (u32, usize)>,
 }
 
 impl Mesh {
@@ -180,6 +177,8 @@ impl Mesh {
             in_cavity: vec![false],
             cavity: Vec::new(),
             stack: Vec::new(),
+            created: Vec::new(),
+            edges: HashMap::new(),
         }
     }
 
@@ -259,7 +258,8 @@ impl Mesh {
             }
         }
         // Cone from `q` over the cavity's boundary faces.
-        let mut created: Vec<u32> = Vec::with_capacity(2 * self.cavity.len() + 2);
+        let mut created = std::mem::take(&mut self.created);
+        created.clear();
         let cavity = std::mem::take(&mut self.cavity);
         for &t in &cavity {
             for i in 0..4 {
@@ -291,8 +291,8 @@ impl Mesh {
         // Link the new tetrahedra to each other across their faces through `q`: the face
         // opposite vertex `j ≠ q` is shared by the new tetrahedron on the same edge (the two
         // vertices other than `q` and `j`).
-        let mut edges: HashMap<(u32, u32), (u32, usize)> =
-            HashMap::with_capacity(3 * created.len());
+        let mut edges = std::mem::take(&mut self.edges);
+        edges.clear();
         for &t in &created {
             let v = self.verts[t as usize];
             for j in 0..4 {
@@ -312,6 +312,8 @@ impl Mesh {
         }
         debug_assert!(edges.is_empty(), "the cavity's boundary is closed");
         self.last = created[0];
+        self.created = created;
+        self.edges = edges;
     }
 }
 

@@ -3,7 +3,7 @@
 //! of the tetrahedra and of the points in none of them.
 
 use super::HullError;
-use super::points::PointSet;
+use super::points::{PointSet, dist2};
 
 /// A union of tetrahedra and lone points in 3-D.
 ///
@@ -124,7 +124,7 @@ impl Triangle {
             // nearest vertex.
             return [a, b, c]
                 .into_iter()
-                .min_by(|u, v| dot(sub(p, *u), sub(p, *u)).total_cmp(&dot(sub(p, *v), sub(p, *v))))
+                .min_by(|u, v| dist2(&p, u).total_cmp(&dist2(&p, v)))
                 .unwrap_or(a);
         }
         let v = vb / denom;
@@ -293,8 +293,7 @@ impl Solid {
                 continue;
             }
             let p = prim.nearest(q);
-            let d = sub(p, q);
-            let d2 = dot(d, d);
+            let d2 = dist2(&p, &q);
             if d2 <= best2 {
                 best2 = d2;
                 best = Some((p, d2.sqrt()));

@@ -37,7 +37,6 @@ pub struct Rbf {
     coeffs: Vec<f64>,
     m: usize,
     factor: Factor,
-    solver: Solver,
     condition: f64,
 }
 
@@ -102,7 +101,6 @@ impl Rbf {
             coeffs: sol.coeffs,
             m,
             factor: sol.factor,
-            solver: sol.solver,
             condition: sol.condition,
         })
     }
@@ -294,7 +292,7 @@ impl Rbf {
     /// Which solver the fit used.
     #[must_use]
     pub fn solver(&self) -> Solver {
-        self.solver
+        self.factor.solver()
     }
 
     /// Condition estimate of the system matrix: the 1-norm estimate `‖A‖₁ · est(‖A⁻¹‖₁)`

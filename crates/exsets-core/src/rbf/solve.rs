@@ -41,7 +41,6 @@ pub(crate) struct Solution {
     /// Row-major `(n + q) × m` coefficients.
     pub(crate) coeffs: Vec<f64>,
     pub(crate) factor: Factor,
-    pub(crate) solver: Solver,
     pub(crate) condition: f64,
 }
 
@@ -100,14 +99,9 @@ pub(crate) fn solve(
                 let mut coeffs = rhs.clone();
                 factor.solve_rows(&mut coeffs, size, m);
                 if coeffs.iter().all(|v| v.is_finite()) {
-                    let solver = match factor {
-                        Factor::Lblt { .. } => Solver::Lblt,
-                        _ => Solver::Lu,
-                    };
                     return Ok(Solution {
                         coeffs,
                         factor,
-                        solver,
                         condition,
                     });
                 }
@@ -165,7 +159,6 @@ const PAR: Par = Par::Seq;
 /// major order (the same numbers, `a` being symmetric). A singular system is left for the
 /// condition estimate and the solve's finiteness check to refuse.
 fn faer_lblt(a: &[f64], size: usize) -> Option<Factor> {
-    let par = PAR;
     let mut l = Mat::<f64>::zeros(size, size);
     l.copy_from_triangular_lower(MatRef::from_column_major_slice(a, size, size));
     let mut subdiag = Diag::<f64>::zeros(size);
@@ -173,7 +166,7 @@ fn faer_lblt(a: &[f64], size: usize) -> Option<Factor> {
     let mut inverse = vec![0usize; size];
     let mut mem = MemBuffer::new(lblt::factor::cholesky_in_place_scratch::<usize, f64>(
         size,
-        par,
+        PAR,
         Default::default(),
     ));
     lblt::factor::cholesky_in_place(
@@ -181,7 +174,7 @@ fn faer_lblt(a: &[f64], size: usize) -> Option<Factor> {
         subdiag.as_mut(),
         &mut forward,
         &mut inverse,
-        par,
+        PAR,
         MemStack::new(&mut mem),
         Default::default(),
     );
@@ -213,6 +206,15 @@ fn faer_lblt(a: &[f64], size: usize) -> Option<Factor> {
 }
 
 impl Factor {
+    /// The solver this factorisation stands for.
+    pub(crate) fn solver(&self) -> Solver {
+        match self {
+            Self::SmallLu { .. } => Solver::Lu,
+            Self::Lblt { .. } => Solver::Lblt,
+            Self::Pinv { .. } => Solver::PseudoInverse,
+        }
+    }
+
     /// Solves `A X = B` in place, `B` row-major `size × m`.
     pub(crate) fn solve_rows(&self, b: &mut [f64], size: usize, m: usize) {
         match self {
@@ -445,7 +447,6 @@ fn pseudo_inverse(
     Ok(Solution {
         coeffs,
         factor: Factor::Pinv { inv },
-        solver: Solver::PseudoInverse,
         condition,
     })
 }

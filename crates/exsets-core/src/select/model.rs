@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use super::error::{SelectError, check_query};
 use super::synthesis::{Synthesis, Synthesizer};
 use crate::example::ExampleSeq;
-use crate::hull::Region;
+use crate::hull::{Region, Tolerance};
 use crate::rbf::Rbf;
 use crate::sets::LearnedSets;
 
@@ -271,6 +271,7 @@ impl SetModel {
 /// and is adjacent only to sets that exist.
 fn check_sets(examples: &ExampleSeq, learned: &LearnedSets) -> Result<(), SelectError> {
     let (n, dim, sets) = (examples.len(), examples.param_dim(), learned.sets().len());
+    let max_tolerance = max_region_tolerance(examples);
     for (s, set) in learned.sets().iter().enumerate() {
         if let Some(&index) = set
             .members()
@@ -303,7 +304,7 @@ fn check_sets(examples: &ExampleSeq, learned: &LearnedSets) -> Result<(), Select
                 sets,
             });
         }
-        check_set_consistency(examples, learned, s)?;
+        check_set_consistency(examples, learned, s, max_tolerance)?;
     }
     Ok(())
 }
@@ -312,15 +313,38 @@ fn check_sets(examples: &ExampleSeq, learned: &LearnedSets) -> Result<(), Select
 /// extent (learning uses `1e-9` of the region's own extent).
 const MAX_TOLERANCE_OF_EXTENT: f64 = 1e-6;
 
+/// The largest absolute tolerance a region of a set over `examples` may have:
+/// [`MAX_TOLERANCE_OF_EXTENT`] of the parameters' extent, resolved as a relative
+/// [`Tolerance`] is (the bounding-box diagonal, or the largest magnitude when that is 0).
+fn max_region_tolerance(examples: &ExampleSeq) -> f64 {
+    let mut lo = vec![f64::INFINITY; examples.param_dim()];
+    let mut hi = vec![f64::NEG_INFINITY; examples.param_dim()];
+    for e in examples.examples() {
+        for (k, &v) in e.param.iter().enumerate() {
+            lo[k] = lo[k].min(v);
+            hi[k] = hi[k].max(v);
+        }
+    }
+    let diag = lo
+        .iter()
+        .zip(&hi)
+        .map(|(a, b)| (b - a) * (b - a))
+        .sum::<f64>()
+        .sqrt();
+    let max_abs = lo.iter().chain(&hi).fold(0.0_f64, |m, v| m.max(v.abs()));
+    Tolerance::Relative(MAX_TOLERANCE_OF_EXTENT).resolve(diag, max_abs)
+}
+
 /// What learning guarantees of set `s`, checked for sets that come from elsewhere (a file):
 /// ascending lists without repeats, hull members among the members, centres among the
 /// region's examples, a region built from exactly the points learning builds it from, a
-/// tolerance far below the examples' extent, a finite median, and an adjacency without
-/// self-loops that is symmetric. Indices are known to be in range.
+/// tolerance below `max_tolerance` ([`max_region_tolerance`]), a finite median, and an
+/// adjacency without self-loops that is symmetric. Indices are known to be in range.
 fn check_set_consistency(
     examples: &ExampleSeq,
     learned: &LearnedSets,
     s: usize,
+    max_tolerance: f64,
 ) -> Result<(), SelectError> {
     let set = &learned.sets()[s];
     let bad = |field: &'static str, problem: &'static str| SelectError::SetInconsistent {
@@ -381,30 +405,8 @@ fn check_set_consistency(
             "is not built from the parameters of the set's examples",
         ));
     }
-    let extent = {
-        let mut lo = vec![f64::INFINITY; examples.param_dim()];
-        let mut hi = vec![f64::NEG_INFINITY; examples.param_dim()];
-        for e in examples.examples() {
-            for (k, &v) in e.param.iter().enumerate() {
-                lo[k] = lo[k].min(v);
-                hi[k] = hi[k].max(v);
-            }
-        }
-        let diag = lo
-            .iter()
-            .zip(&hi)
-            .map(|(a, b)| (b - a) * (b - a))
-            .sum::<f64>()
-            .sqrt();
-        let max_abs = lo.iter().chain(&hi).fold(0.0_f64, |m, v| m.max(v.abs()));
-        if diag > 0.0 { diag } else { max_abs.max(1.0) }
-    };
     // NaN-proof: a tolerance that is not below the bound (NaN included) is refused.
-    if region
-        .tolerance()
-        .partial_cmp(&(MAX_TOLERANCE_OF_EXTENT * extent))
-        != Some(std::cmp::Ordering::Less)
-    {
+    if region.tolerance().partial_cmp(&max_tolerance) != Some(std::cmp::Ordering::Less) {
         return Err(bad(
             "region.tolerance",
             "is not below 1e-6 of the examples' parameter extent",

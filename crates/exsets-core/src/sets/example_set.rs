@@ -76,20 +76,19 @@ impl ExampleSet {
                     )?;
                     let coords: Vec<&[f64]> =
                         grown.examples.iter().map(|&i| problem.param(i)).collect();
+                    let tolerance = Tolerance::default();
                     let region = if grown.arity == 4 {
-                        let tets = grown
-                            .simplices
-                            .chunks_exact(4)
-                            .map(|t| [t[0], t[1], t[2], t[3]])
-                            .collect();
-                        SupportRegion::try_from_tetrahedra(&coords, tets, Tolerance::default())?
+                        SupportRegion::try_from_tetrahedra(
+                            &coords,
+                            arrays(&grown.simplices),
+                            tolerance,
+                        )?
                     } else {
-                        let triangles = grown
-                            .simplices
-                            .chunks_exact(3)
-                            .map(|t| [t[0], t[1], t[2]])
-                            .collect();
-                        SupportRegion::try_from_triangles(&coords, triangles, Tolerance::default())?
+                        SupportRegion::try_from_triangles(
+                            &coords,
+                            arrays(&grown.simplices),
+                            tolerance,
+                        )?
                     };
                     region_examples = grown.examples;
                     region_centres = grown.centres;
@@ -206,6 +205,13 @@ impl ExampleSet {
             theirs.next_if_eq(&m).is_some()
         })
     }
+}
+
+/// Flat simplices of `K` vertices as arrays.
+fn arrays<const K: usize>(flat: &[usize]) -> Vec<[usize; K]> {
+    flat.chunks_exact(K)
+        .map(|t| std::array::from_fn(|k| t[k]))
+        .collect()
 }
 
 fn median(points: &[&[f64]], dim: usize) -> Vec<f64> {
