@@ -149,14 +149,18 @@ fn regular_file(path: &Path) -> Result<std::fs::Metadata> {
     let meta =
         std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
     if !meta.is_file() {
-        let what = if meta.is_dir() {
-            "a directory"
-        } else {
-            "not a regular file (a device, FIFO or socket)"
-        };
-        bail!("{}: is {what}; give a file", path.display());
+        bail!("{}: is {}; give a file", path.display(), not_a_file(&meta));
     }
     Ok(meta)
+}
+
+/// What a path that is not a regular file names, for messages.
+fn not_a_file(meta: &std::fs::Metadata) -> &'static str {
+    if meta.is_dir() {
+        "a directory"
+    } else {
+        "not a regular file (a device, FIFO or socket)"
+    }
 }
 
 /// Parses `text` (the content of `path`) as JSON, naming the file in the error. An object
@@ -647,28 +651,10 @@ pub fn check_query(path: &Path, at: &str, q: &[f64], dim: usize) -> Result<()> {
 /// # Errors
 /// Any I/O failure, naming `path`.
 pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let target = output_target(path)?;
+    let path = target.as_path();
+    let dir = directory_of(path);
     let ctx = || format!("{}: cannot write", path.display());
-    // Replacing a device node, a FIFO or a directory by a regular file would break what the
-    // name stood for (`--out /dev/null` as root): only a regular file is replaced. A symbolic
-    // link stays; the file it names is written.
-    match std::fs::symlink_metadata(path) {
-        Ok(meta) if meta.file_type().is_symlink() => {
-            return write_atomic(&link_target(path)?, write);
-        }
-        Ok(meta) if !meta.file_type().is_file() => {
-            let what = if meta.is_dir() {
-                "a directory"
-            } else {
-                "not a regular file (a device, FIFO or socket)"
-            };
-            bail!("{}: is {what}; refusing to replace it", path.display());
-        }
-        _ => {}
-    }
     let mut builder = tempfile::Builder::new();
     builder.prefix(".exsets-").suffix(".tmp");
     // Ordinary permissions for an output file (tempfile's default is owner-only).
@@ -694,32 +680,42 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()
 /// # Errors
 /// A missing directory or a target that is not a regular file, naming `path`.
 pub fn check_output(path: &Path) -> Result<()> {
-    let path = match std::fs::symlink_metadata(path) {
-        Ok(meta) if meta.file_type().is_symlink() => link_target(path)?,
-        _ => path.to_path_buf(),
-    };
-    if let Ok(meta) = std::fs::metadata(&path)
-        && !meta.is_file()
-    {
-        let what = if meta.is_dir() {
-            "a directory"
-        } else {
-            "not a regular file (a device, FIFO or socket)"
-        };
-        bail!("{}: is {what}; refusing to replace it", path.display());
-    }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let target = output_target(path)?;
+    let dir = directory_of(&target);
     if !dir.is_dir() {
         bail!(
             "{}: cannot write: directory {} does not exist",
-            path.display(),
+            target.display(),
             dir.display()
         );
     }
     Ok(())
+}
+
+/// The file an output `path` writes: the end of its chain of symbolic links (a link stays; the
+/// file it names is written), which must be a regular file or not exist yet. Replacing a
+/// device node, a FIFO or a directory by a regular file would break what the name stood for
+/// (`--out /dev/null` as root).
+fn output_target(path: &Path) -> Result<PathBuf> {
+    let target = link_target(path)?;
+    if let Ok(meta) = std::fs::symlink_metadata(&target)
+        && !meta.is_file()
+    {
+        bail!(
+            "{}: is {}; refusing to replace it",
+            target.display(),
+            not_a_file(&meta)
+        );
+    }
+    Ok(target)
+}
+
+/// The directory `path` is in (`.` for a bare file name).
+fn directory_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
 }
 
 /// The path a chain of symbolic links at `path` ends at (which need not exist yet).

@@ -230,18 +230,16 @@ fn main() -> ExitCode {
 /// `text` with every control character but the tab written as an escape (`\u{1b}`), so text
 /// taken from a file (a field name, a path) cannot move the cursor, clear the terminal or forge
 /// a line of the message.
-fn printable(text: &str) -> String {
-    text.chars()
-        .flat_map(|c| {
-            let escaped = c.is_control() && c != '\t';
-            let shown: Vec<char> = if escaped {
-                c.escape_unicode().collect()
-            } else {
-                vec![c]
-            };
-            shown
-        })
-        .collect()
+pub(crate) fn printable(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() && c != '\t' {
+            out.extend(c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 #[cfg(test)]

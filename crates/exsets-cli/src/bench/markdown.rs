@@ -11,18 +11,10 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "–".to_owned(), |v| format!("{v:.digits$}"))
 }
 
-/// `text` safe in a table cell: control characters escaped (`\u{1b}`), `|` backslashed. Method
-/// names can come from an external file.
+/// `text` safe in a table cell: control characters escaped as in error messages
+/// ([`crate::printable`]), `|` backslashed. Method names can come from an external file.
 fn cell(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '|' => out.push_str("\\|"),
-            c if c.is_control() => out.extend(c.escape_unicode()),
-            c => out.push(c),
-        }
-    }
-    out
+    crate::printable(text).replace('|', "\\|")
 }
 
 fn pct(v: f64) -> String {
