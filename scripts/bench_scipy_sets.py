@@ -22,11 +22,11 @@ import numpy as np
 from scipy.interpolate import RBFInterpolator
 
 
-def load(path, fmt, field):
+def load(path, fmt, field, versions=(1,)):
     with open(path) as f:
         doc = json.load(f)
-    if doc.get("format") != fmt or doc.get("version") != 1:
-        sys.exit(f"{path}: expected format {fmt!r} version 1")
+    if doc.get("format") != fmt or doc.get("version") not in versions:
+        sys.exit(f"{path}: expected format {fmt!r} version {' or '.join(map(str, versions))}")
     return doc[field]
 
 
@@ -34,7 +34,7 @@ def main():
     if len(sys.argv) != 3:
         sys.exit("usage: bench_scipy_sets.py BENCH_OUT_DIR OUTPUT.json")
     out_dir, output = sys.argv[1], sys.argv[2]
-    examples = load(f"{out_dir}/examples.json", "exsets-examples", "examples")
+    examples = load(f"{out_dir}/examples.json", "exsets-examples", "examples", versions=(1, 2))
     queries = np.asarray(load(f"{out_dir}/queries.json", "exsets-queries", "queries"), dtype=float)
     params = np.asarray([e["param"] for e in examples], dtype=float)
     shapes = np.asarray([np.asarray(e["shape"], dtype=float).ravel() for e in examples])

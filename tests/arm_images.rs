@@ -1,22 +1,25 @@
 //! End to end on the arm world: images synthesized by example sets (shape and texture
 //! coupled) against armsim's ground-truth renders, and against the single global network.
 //!
-//! Quality is PSNR over the union of the true and synthesized arm's bounding boxes (plus
-//! 3 px), the synthesized arm composited over the scene without arm.
+//! Quality is PSNR over the window around the true and the synthesized arm
+//! ([`armsim::Window::around`]), the synthesized arm composited over the scene without arm:
+//! the bench's measure.
 //!
-//! Measured (paper preset, 256 × 256, 500-example rendered walk, ε = 1): about 17–18.5 dB mean,
-//! 14.5–16 dB worst, even at an example's own parameter. The ceiling is the sleeve texture
-//! and the renderer, not the interpolation: the sleeve's 1-px dark rings and the dark outline
-//! stroke (half of it outside the contour, so outside the silhouette the warp draws) are
-//! blurred or lost by bilinear resampling to the canonical frame and back, and where the
-//! forearm overlaps the upper arm at the elbow one silhouette cannot layer two links. The
-//! floors below sit about 1 dB under the measured values.
+//! Measured (paper preset, 256 × 256, 500-example rendered walk, ε = 1, two parts, canonical
+//! textures of 2 texels per pixel): 28.8 dB mean (worst 20.6) at the textured examples' own
+//! parameters — 31.0 dB where the set that answers interpolates from that example, 25.2 dB
+//! where another set answers and the example's shape comes back within ε only; 25.6 dB mean
+//! (worst 19.0) at held-out hands inside regions; 12.9 dB at the elbow switch, where the sets
+//! clamp to the nearest region (2–3 px away, in the other configuration) and the global
+//! network blends both configurations (10.5 dB). The floors below sit about 1 dB under the
+//! measured values.
 
 use armsim::{ImageMode, Preset, Scene, WalkSpec};
 use exsets_core::{
-    ExampleSeq, GlobalImageRbf, ImageModel, ImageOptions, ImageSynthesis, Kernel, LearnParams,
-    PremulImage, RbfParams, Tail, learn_trajectory,
+    BlendWarper, ExampleSeq, GlobalImageRbf, ImageModel, ImageOptions, ImageSynthesis, Kernel,
+    LearnParams, PremulImage, RbfParams, Tail, learn_trajectory,
 };
+use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 use glam::DVec2;
@@ -53,7 +56,7 @@ fn build_world() -> World {
     let t = walk(&scene, SAMPLES, 1, ImageMode::Render);
     let learned = learn_trajectory(&t.seq, LearnParams::new(1.0)).expect("learn");
     let model = ImageModel::new(&t.seq, &learned, ImageOptions::new()).expect("image model");
-    let background = scene.render_poses(&[], 1.0);
+    let background = scene.backdrop();
     World {
         scene,
         examples: t.seq,
@@ -63,41 +66,17 @@ fn build_world() -> World {
     }
 }
 
-/// PSNR (dB) of `synth` composited over `background` against `truth`, over the bounding box
-/// of both contours plus 3 px.
+/// PSNR (dB) of `synth` composited over `background` against `truth`, over the window
+/// around both contours ([`armsim::Window::around`]): the bench's measure.
 fn psnr(
     truth: &RgbaImage,
     background: &RgbaImage,
     synth: &PremulImage,
     contours: [&[DVec2]; 2],
 ) -> f64 {
-    let (w, h) = truth.dimensions();
-    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-    for p in contours.iter().flat_map(|c| c.iter()) {
-        lo = lo.min(*p);
-        hi = hi.max(*p);
-    }
-    let x0 = (lo.x - 3.0).floor().max(0.0) as u32;
-    let y0 = (lo.y - 3.0).floor().max(0.0) as u32;
-    let x1 = ((hi.x + 3.0).ceil() as u32).min(w);
-    let y1 = ((hi.y + 3.0).ceil() as u32).min(h);
-    let (mut sum, mut n) = (0.0, 0usize);
-    for y in y0..y1 {
-        for x in x0..x1 {
-            let s = synth.get(x, y).expect("in the image");
-            let bg = background.get_pixel(x, y).0;
-            let t = truth.get_pixel(x, y).0;
-            let a = f64::from(s[3]) / 255.0;
-            for c in 0..3 {
-                let v = f64::from(s[c]) + f64::from(bg[c]) * (1.0 - a);
-                let d = v - f64::from(t[c]);
-                sum += d * d;
-                n += 1;
-            }
-        }
-    }
-    let mse = (sum / n as f64).max(1e-12);
-    10.0 * (255.0 * 255.0 / mse).log10()
+    let image = armsim::composite(background, synth).expect("same size");
+    let window = armsim::Window::around(&contours, truth.dimensions());
+    armsim::psnr(truth, &image, window).expect("a window")
 }
 
 fn hand(p: &[f64]) -> DVec2 {
@@ -142,8 +121,8 @@ fn set_images_match_the_true_render_inside_set_regions() {
         "held-out inside regions: {} queries, PSNR mean {mean:.2} dB, worst {worst:.2} dB",
         values.len()
     );
-    assert!(mean > 16.5, "mean PSNR {mean:.2} dB");
-    assert!(worst > 13.5, "worst PSNR {worst:.2} dB");
+    assert!(mean > 24.5, "mean PSNR {mean:.2} dB");
+    assert!(worst > 18.0, "worst PSNR {worst:.2} dB");
 }
 
 #[test]
@@ -170,8 +149,8 @@ fn at_an_examples_own_parameter_its_image_comes_back() {
         "examples' own parameters: {} examples, PSNR mean {mean:.2} dB, worst {worst:.2} dB",
         values.len()
     );
-    assert!(mean > 17.5, "mean PSNR {mean:.2} dB");
-    assert!(worst > 14.5, "worst PSNR {worst:.2} dB");
+    assert!(mean > 27.5, "mean PSNR {mean:.2} dB");
+    assert!(worst > 19.5, "worst PSNR {worst:.2} dB");
 }
 
 #[test]
@@ -218,4 +197,137 @@ fn near_the_elbow_boundary_sets_beat_the_global_network() {
         mean(&sets),
         mean(&single)
     );
+}
+
+/// Every pose of a 64 × 64 grid over both joint angles, each part of the true contour warped
+/// through its canonical mesh: no triangle folds, and no pixel of either link's body is left
+/// open where the parts meet (the single outline's self-intersection at the inner elbow used
+/// to open a sliver there).
+#[test]
+fn no_fold_or_sliver_at_any_pose() {
+    let world = world();
+    let scene = &world.scene;
+    let arm = scene.arm();
+    let parts = world.model.parts();
+    let size = world.model.image_size();
+    let mut warper = BlendWarper::new();
+    let mut layers = [
+        PremulImage::new(size.0, size.1).expect("size"),
+        PremulImage::new(size.0, size.1).expect("size"),
+    ];
+    let mut vertices = Vec::new();
+    let (mut folded, mut open, mut body) = (0, 0, 0);
+    for i in 0..64 {
+        for k in 0..64 {
+            let pose = armsim::ArmPose::new(
+                -PI + 2.0 * PI * f64::from(i) / 64.0,
+                -PI + 2.0 * PI * f64::from(k) / 64.0,
+            );
+            let contour = scene.contour(&pose);
+            for (part, layer) in parts.iter().zip(&mut layers) {
+                part.mesh()
+                    .vertices_for(&contour[part.points()], &mut vertices)
+                    .expect("vertices");
+                let stats = warper
+                    .synthesize_into(
+                        part.mesh(),
+                        &[&part.textures()[0]],
+                        &[1.0],
+                        &vertices,
+                        layer,
+                    )
+                    .expect("warp");
+                folded += stats.folded;
+            }
+            // Pixels a pixel or more inside either link's body must be covered.
+            let j = arm.forward(&pose);
+            let links = [
+                (j.shoulder, j.elbow, arm.upper_width() / 2.0),
+                (j.elbow, j.hand, arm.fore_width() / 2.0),
+            ];
+            let (lo, hi) = contour.iter().fold(
+                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+            );
+            let (x0, y0) = (lo.x.max(0.0) as u32, lo.y.max(0.0) as u32);
+            let (x1, y1) = (
+                (hi.x.ceil() as u32).min(size.0),
+                (hi.y.ceil() as u32).min(size.1),
+            );
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let c = DVec2::new(f64::from(x) + 0.5, f64::from(y) + 0.5);
+                    let inside = links
+                        .iter()
+                        .any(|&(a, b, r)| segment_distance(c, a, b) <= r - 1.0);
+                    if !inside {
+                        continue;
+                    }
+                    body += 1;
+                    let covered = layers
+                        .iter()
+                        .any(|l| l.get(x, y).is_some_and(|p| p[3] == 255));
+                    open += usize::from(!covered);
+                }
+            }
+        }
+    }
+    assert!(body > 4096 * 1000, "{body} body pixels");
+    assert_eq!((folded, open), (0, 0), "folded triangles, open body pixels");
+}
+
+fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+    p.distance(a + ab * t)
+}
+
+/// The round trip of an example's image through its canonical textures (example → canonical
+/// frame → synthesized at its own shape, weight 1): what texture resolution alone costs.
+/// Measured: 26.6 dB mean at 1 texel per pixel, 31.0 at the default 2, 33.2 at 3, 34.4 at 4,
+/// 36.1 at 8 (two bilinear resamplings; the rest is the silhouette's antialiasing).
+#[test]
+fn the_round_trip_keeps_an_examples_image() {
+    let world = world();
+    let learned = learn_trajectory(&world.examples, LearnParams::new(1.0)).expect("learn");
+    let round_trip = |texels_per_px: u32| {
+        let options = ImageOptions::new().with_texels_per_px(texels_per_px);
+        let model = ImageModel::new(&world.examples, &learned, options).expect("image model");
+        let size = model.image_size();
+        let mut warper = BlendWarper::new();
+        let mut layer = PremulImage::new(size.0, size.1).expect("size");
+        let mut vertices = Vec::new();
+        let mut values = Vec::new();
+        for (t, &i) in model.textured_examples().iter().enumerate().step_by(5) {
+            let ex = &world.examples.examples()[i];
+            let mut image = world.background.clone();
+            for part in model.parts() {
+                part.mesh()
+                    .vertices_for(&ex.shape[part.points()], &mut vertices)
+                    .expect("vertices");
+                warper
+                    .synthesize_into(
+                        part.mesh(),
+                        &[&part.textures()[t]],
+                        &[1.0],
+                        &vertices,
+                        &mut layer,
+                    )
+                    .expect("warp");
+                image = armsim::composite(&image, &layer).expect("size");
+            }
+            let window = armsim::Window::around(&[&ex.shape], size);
+            values.push(
+                armsim::psnr(ex.image.as_ref().expect("image"), &image, window).expect("window"),
+            );
+        }
+        values.iter().sum::<f64>() / values.len() as f64
+    };
+    let (coarse, default) = (
+        round_trip(1),
+        round_trip(exsets_core::DEFAULT_TEXELS_PER_PX),
+    );
+    eprintln!("round trip: {coarse:.2} dB at 1 texel per pixel, {default:.2} dB by default");
+    assert!(default > 30.0, "{default:.2} dB");
+    assert!(default > coarse + 3.0, "{default:.2} vs {coarse:.2} dB");
 }

@@ -28,11 +28,12 @@ fn the_matrix_has_at_least_30_rows_with_both_halves_and_unique_names() {
 fn the_library_refuses_every_bad_input_with_the_expected_typed_error() {
     let seq = base_seq();
     let records = format::records_of(&seq, None);
-    let examples =
-        String::from_utf8(format::examples_to_vec(&records).expect("save")).expect("utf-8");
+    let examples = String::from_utf8(format::examples_to_vec(&records, seq.parts()).expect("save"))
+        .expect("utf-8");
     let learned = learn_trajectory(&seq, LearnParams::new(1.0)).expect("learn");
     let model =
-        String::from_utf8(format::model_to_vec(&records, &learned).expect("save")).expect("utf-8");
+        String::from_utf8(format::model_to_vec(&records, seq.parts(), &learned).expect("save"))
+            .expect("utf-8");
     let mut failures = Vec::new();
     for case in CASES {
         let Some(lib) = &case.lib else { continue };

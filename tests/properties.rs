@@ -46,7 +46,7 @@ fn learn(seq: &ExampleSeq, support: bool) -> LearnedSets {
 
 /// The bytes the command line saves for `seq` and `learned`.
 fn model_bytes(seq: &ExampleSeq, learned: &LearnedSets) -> Vec<u8> {
-    format::model_to_vec(&format::records_of(seq, None), learned).expect("serialize")
+    format::model_to_vec(&format::records_of(seq, None), seq.parts(), learned).expect("serialize")
 }
 
 proptest! {
@@ -117,7 +117,11 @@ proptest! {
         let saved = model_bytes(&seq, &learned);
         let text = String::from_utf8(saved.clone()).expect("utf-8");
         let loaded = format::model_from_str(Path::new("model.json"), &text).expect("load");
-        let again = format::model_to_vec(&format::records_of(&loaded.seq, None), &loaded.learned)
+        let again = format::model_to_vec(
+            &format::records_of(&loaded.seq, None),
+            loaded.seq.parts(),
+            &loaded.learned,
+        )
             .expect("serialize");
         prop_assert!(saved == again, "save → load → save changed the model file");
     }
@@ -158,7 +162,10 @@ proptest! {
     #[test]
     fn examples_files_round_trip_byte_identically(records in records()) {
         let path = Path::new("examples.json");
-        let saved = format::examples_to_vec(&records).expect("serialize");
+        // Shapes of six points or more are split into two parts (a version 2 file).
+        let points = records[0].shape.len();
+        let parts = if points >= 6 { vec![3, points - 3] } else { vec![points] };
+        let saved = format::examples_to_vec(&records, &parts).expect("serialize");
         let loaded = format::examples_from_str(path, std::str::from_utf8(&saved).expect("utf-8"))
             .expect("load");
         // Exactly the values written, signed zeros included.
@@ -166,7 +173,8 @@ proptest! {
             prop_assert!(a.param.iter().zip(&b.param).all(|(x, y)| x.to_bits() == y.to_bits()));
             prop_assert!(a.shape.iter().flatten().zip(b.shape.iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits()));
         }
-        let again = format::examples_to_vec(&loaded.records).expect("serialize");
+        prop_assert_eq!(loaded.seq.parts(), parts.as_slice());
+        let again = format::examples_to_vec(&loaded.records, loaded.seq.parts()).expect("serialize");
         prop_assert!(saved == again, "save → load → save changed the examples file");
     }
 }

@@ -68,20 +68,20 @@ fn check_examples(path: &Path, text: &str) {
     let Ok(file) = format::examples_from_str(path, text) else {
         return;
     };
-    let saved = resave_examples(&file.records);
+    let saved = resave_examples(&file.records, file.seq.parts());
     let again = match format::examples_from_str(path, &saved) {
         Ok(f) => f,
         Err(e) => panic!("a saved examples file does not load: {e:#}\n{saved}"),
     };
     assert_eq!(
         saved,
-        resave_examples(&again.records),
+        resave_examples(&again.records, again.seq.parts()),
         "save → load → save differs"
     );
 }
 
-fn resave_examples(records: &[format::ExampleRecord]) -> String {
-    match format::examples_to_vec(records).map(String::from_utf8) {
+fn resave_examples(records: &[format::ExampleRecord], parts: &[usize]) -> String {
+    match format::examples_to_vec(records, parts).map(String::from_utf8) {
         Ok(Ok(s)) => s,
         Ok(Err(e)) => panic!("saved examples are not UTF-8: {e}"),
         Err(e) => panic!("saving loaded examples failed: {e:#}"),
@@ -130,7 +130,7 @@ fn base_models() -> &'static [Value] {
         ]
         .into_iter()
         .filter_map(|p| learn_trajectory(&seq, p).ok())
-        .filter_map(|learned| format::model_to_vec(&records, &learned).ok())
+        .filter_map(|learned| format::model_to_vec(&records, seq.parts(), &learned).ok())
         .filter_map(|bytes| serde_json::from_slice(&bytes).ok())
         .collect()
     })
@@ -185,14 +185,14 @@ pub(crate) fn model_file(u: &mut Unstructured<'_>) -> Result<()> {
         let qs = queries(u, &file.learned, file.seq.param_dim())?;
         check_answers(&file.model, &qs);
         let records = format::records_of(&file.seq, None);
-        let saved = resave_model(&records, &file.learned);
+        let saved = resave_model(&records, file.seq.parts(), &file.learned);
         let again = match format::model_from_str(&path, &saved) {
             Ok(f) => f,
             Err(e) => panic!("a saved model file does not load: {e:#}"),
         };
         assert_eq!(
             saved,
-            resave_model(&records, &again.learned),
+            resave_model(&records, again.seq.parts(), &again.learned),
             "save → load → save differs"
         );
     }
@@ -233,8 +233,12 @@ pub(crate) fn model_file(u: &mut Unstructured<'_>) -> Result<()> {
     Ok(())
 }
 
-fn resave_model(records: &[format::ExampleRecord], learned: &LearnedSets) -> String {
-    match format::model_to_vec(records, learned).map(String::from_utf8) {
+fn resave_model(
+    records: &[format::ExampleRecord],
+    parts: &[usize],
+    learned: &LearnedSets,
+) -> String {
+    match format::model_to_vec(records, parts, learned).map(String::from_utf8) {
         Ok(Ok(s)) => s,
         Ok(Err(e)) => panic!("a saved model is not UTF-8: {e}"),
         Err(e) => panic!("saving a loaded model failed: {e:#}"),

@@ -34,6 +34,7 @@ mod arm;
 mod contour;
 mod error;
 mod obstacle;
+mod quality;
 mod render;
 mod rng;
 mod scene;
@@ -42,9 +43,12 @@ mod trajectory;
 mod validity;
 
 pub use arm::{Arm, ArmPose, ArmSpec, Elbow, Joints};
-pub use contour::{ContourCounts, ContourLayout, DEFAULT_CONTOUR_POINTS, MIN_CONTOUR_POINTS};
+pub use contour::{
+    CONTOUR_OUTSET_PX, ContourCounts, ContourLayout, DEFAULT_CONTOUR_POINTS, MIN_CONTOUR_POINTS,
+};
 pub use error::ArmError;
 pub use obstacle::Obstacle;
+pub use quality::{SSIM_WINDOW, WINDOW_MARGIN_PX, Window, composite, psnr, ssim};
 pub use render::MAX_CANVAS_SIDE;
 pub use scene::{Configuration, Preset, Scene, SceneSpec, Truth};
 pub use texture::{SLEEVE_HEIGHT, SLEEVE_WIDTH, sleeve_texture};

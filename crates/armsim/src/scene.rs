@@ -525,8 +525,9 @@ mod tests {
         let half = scene.scaled(0.5).unwrap();
         assert_eq!(half.size(), (128, 128));
         let pose = ArmPose::new(-0.5, 1.0);
+        // The body scales; the contour's outset around it is fixed in pixels, as the stroke.
         for (p, q) in scene.contour(&pose).iter().zip(half.contour(&pose)) {
-            assert!((*p * 0.5 - q).length() < 1e-9);
+            assert!((*p * 0.5 - q).length() <= 0.5 * crate::CONTOUR_OUTSET_PX + 1e-9);
         }
         assert!(matches!(
             scene.scaled(0.0),

@@ -202,7 +202,8 @@ impl<'a> Builder<'a> {
             });
         }
         Ok(Trajectory {
-            seq: ExampleSeq::new(self.examples)?,
+            seq: ExampleSeq::new(self.examples)?
+                .with_parts(self.scene.layout().parts().to_vec())?,
             elbows: self.elbows,
             poses: self.poses,
             visited: self.visited,

@@ -3,7 +3,7 @@
 use glam::DVec2;
 
 use crate::arm::{ArmPose, Elbow, wrap_angle};
-use crate::contour::Link;
+use crate::contour::{CONTOUR_OUTSET_PX, Link};
 use crate::error::ArmError;
 use crate::scene::Scene;
 
@@ -11,8 +11,10 @@ use crate::scene::Scene;
 /// fraction of the upper-arm length (2 %: 1.4 px for the presets' 70 px upper arm).
 pub const VALIDITY_THRESHOLD_UPPER_ARM: f64 = 0.02;
 
-/// Depth, in pixels, by which a contour point or the fitted arm may enter an obstacle before it
-/// counts as penetrating (half a pixel: invisible at the canvas resolution).
+/// Depth, in pixels, by which the body behind a contour point or the fitted arm may enter an
+/// obstacle before it counts as penetrating (half a pixel: invisible at the canvas
+/// resolution). Contour points run [`CONTOUR_OUTSET_PX`] outside the body, so a point counts
+/// as inside when it is deeper than the sum of the two.
 pub const PENETRATION_TOLERANCE_PX: f64 = 0.5;
 
 /// How physically valid a contour is; see [`Scene::validity`].
@@ -27,11 +29,13 @@ pub struct Validity {
     pub fitted: ArmPose,
     /// The configuration of the fitted pose.
     pub fitted_elbow: Elbow,
-    /// Contour points deeper than [`PENETRATION_TOLERANCE_PX`] inside an obstacle.
+    /// Contour points deeper than [`PENETRATION_TOLERANCE_PX`] + [`CONTOUR_OUTSET_PX`] inside
+    /// an obstacle.
     pub points_inside: usize,
     /// `points_inside` over the number of points.
     pub inside_fraction: f64,
-    /// Deepest penetration of a contour point into an obstacle, pixels (0 when none is inside).
+    /// Deepest penetration of the body behind a contour point into an obstacle: the point's
+    /// depth less [`CONTOUR_OUTSET_PX`], pixels (0 when none is inside).
     pub max_penetration_px: f64,
     /// Whether the fitted arm overlaps an obstacle by more than [`PENETRATION_TOLERANCE_PX`].
     pub fitted_collides: bool,
@@ -72,7 +76,7 @@ impl Scene {
             let depth = self
                 .obstacles()
                 .iter()
-                .map(|o| -o.signed_distance(*p))
+                .map(|o| -o.signed_distance(*p) - CONTOUR_OUTSET_PX)
                 .fold(0.0, f64::max);
             max_penetration_px = max_penetration_px.max(depth);
             if depth > PENETRATION_TOLERANCE_PX {
@@ -149,16 +153,15 @@ impl Scene {
     fn starts(&self, contour: &[DVec2]) -> Vec<ArmPose> {
         let arm = self.arm();
         let base = arm.base();
-        let c = self.layout().counts();
-        let (nu, nf) = (c.upper_side, c.fore_side);
-        let fore_a = nu;
-        let fore_b = nu + nf + c.hand_cap;
-        let upper_b = fore_b + nf;
+        let layout = self.layout();
+        let (upper_a, upper_b) = layout.sides(Link::Upper);
+        let (fore_a, fore_b) = layout.sides(Link::Fore);
+        let (nu, nf) = (upper_a.len(), fore_a.len());
         // Axis points: the mean of the two sides at the same fraction along a link.
         let upper_dir: DVec2 = (0..nu)
-            .map(|i| (contour[i] + contour[upper_b + nu - 1 - i]) / 2.0 - base)
+            .map(|i| (contour[upper_a.start + i] + contour[upper_b.end - 1 - i]) / 2.0 - base)
             .sum();
-        let fore_axis = |i: usize| (contour[fore_a + i] + contour[fore_b + nf - 1 - i]) / 2.0;
+        let fore_axis = |i: usize| (contour[fore_a.start + i] + contour[fore_b.end - 1 - i]) / 2.0;
         let (first, last) = (fore_axis(0), fore_axis(nf - 1));
         let fore_dir = last - first;
         let shoulder = upper_dir.y.atan2(upper_dir.x);

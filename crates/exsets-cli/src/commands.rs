@@ -77,7 +77,7 @@ pub(crate) fn gen_examples(a: &GenArgs) -> Result<()> {
         None
     };
     let records = format::records_of(&t.seq, paths.as_deref());
-    format::save_examples(&a.out, &records)?;
+    format::save_examples(&a.out, &records, t.seq.parts())?;
     eprintln!(
         "wrote {} examples to {} ({} visited, {} out of reach, {} blocked)",
         t.seq.len(),
@@ -219,7 +219,7 @@ pub(crate) fn fit(a: &FitArgs) -> Result<()> {
     }
     // Check the model can be built before saving it.
     SetModel::new(&file.seq, &learned).context("building the set model")?;
-    format::save_model(&a.out, &file.records, &learned)?;
+    format::save_model(&a.out, &file.records, file.seq.parts(), &learned)?;
     eprintln!(
         "learned {} sets from {} examples in {:.2} s; wrote {}",
         learned.sets().len(),
@@ -349,7 +349,13 @@ fn write_pngs(
     for (i, r) in results.iter().enumerate() {
         let mut pix = draw::canvas(size.x as u32, size.y as u32)?;
         let shape: Vec<DVec2> = r.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
-        draw::contour(&mut pix, &shape, -lo, draw::theme::CONTOUR_FILL);
+        draw::contour(
+            &mut pix,
+            &shape,
+            seq.parts(),
+            -lo,
+            draw::theme::CONTOUR_FILL,
+        );
         let q = DVec2::new(r.query[0], r.query.get(1).copied().unwrap_or(0.0)) - lo;
         draw::dot(&mut pix, q, 2.5, draw::theme::QUERY);
         let path = dir.join(format!("query_{i:04}.png"));

@@ -72,18 +72,32 @@ pub(crate) fn to_image(pixmap: &Pixmap) -> RgbaImage {
     RgbaImage::from_raw(w, h, data).unwrap_or_else(|| RgbaImage::new(w, h))
 }
 
-/// Draws a closed contour, filled translucent and outlined, shifted by `offset`.
-pub(crate) fn contour(pixmap: &mut Pixmap, shape: &[DVec2], offset: DVec2, fill: [u8; 4]) {
+/// Draws a figure's shape, filled translucent and outlined, shifted by `offset`: each part (of
+/// `parts` points, in order; see [`exsets_core::ExampleSeq::parts`]) a closed contour.
+pub(crate) fn contour(
+    pixmap: &mut Pixmap,
+    shape: &[DVec2],
+    parts: &[usize],
+    offset: DVec2,
+    fill: [u8; 4],
+) {
     let mut pb = PathBuilder::new();
-    for (i, p) in shape.iter().enumerate() {
-        let q = *p + offset;
-        if i == 0 {
-            pb.move_to(q.x as f32, q.y as f32);
-        } else {
-            pb.line_to(q.x as f32, q.y as f32);
+    let mut start = 0;
+    for &n in parts {
+        let Some(part) = shape.get(start..start + n) else {
+            break;
+        };
+        start += n;
+        for (i, p) in part.iter().enumerate() {
+            let q = *p + offset;
+            if i == 0 {
+                pb.move_to(q.x as f32, q.y as f32);
+            } else {
+                pb.line_to(q.x as f32, q.y as f32);
+            }
         }
+        pb.close();
     }
-    pb.close();
     let Some(path) = pb.finish() else { return };
     pixmap.fill_path(
         &path,
@@ -212,6 +226,21 @@ pub(crate) fn side_by_side(images: &[RgbaImage], gap: u32) -> RgbaImage {
     out
 }
 
+/// Places images one under the other with a `gap` (px) between them.
+#[must_use]
+pub(crate) fn stacked(images: &[RgbaImage], gap: u32) -> RgbaImage {
+    let w = images.iter().map(RgbaImage::width).max().unwrap_or(1);
+    let h: u32 = images.iter().map(RgbaImage::height).sum::<u32>()
+        + gap * (images.len().saturating_sub(1) as u32);
+    let mut out = RgbaImage::from_pixel(w, h.max(1), image::Rgba([255, 255, 255, 255]));
+    let mut y = 0;
+    for im in images {
+        image::imageops::overlay(&mut out, im, 0, i64::from(y));
+        y += im.height() + gap;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,10 +254,21 @@ mod tests {
             DVec2::new(15.0, 15.0),
             DVec2::new(5.0, 15.0),
         ];
-        contour(&mut p, &square, DVec2::ZERO, [255, 0, 0, 255]);
+        contour(&mut p, &square, &[4], DVec2::ZERO, [255, 0, 0, 255]);
         let im = to_image(&p);
         assert_eq!(im.get_pixel(10, 10).0, [255, 0, 0, 255]);
         assert_eq!(im.get_pixel(1, 1).0, theme::PAPER);
+        // Two parts: two squares, nothing drawn between them.
+        let mut p = canvas(40, 20).unwrap();
+        let two: Vec<DVec2> = square
+            .iter()
+            .copied()
+            .chain(square.iter().map(|q| *q + DVec2::new(20.0, 0.0)))
+            .collect();
+        contour(&mut p, &two, &[4, 4], DVec2::ZERO, [255, 0, 0, 255]);
+        let im = to_image(&p);
+        assert_eq!(im.get_pixel(30, 10).0, [255, 0, 0, 255]);
+        assert_eq!(im.get_pixel(18, 10).0, theme::PAPER);
     }
 
     #[test]

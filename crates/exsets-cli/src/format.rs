@@ -22,8 +22,13 @@ pub const EXAMPLES_FORMAT: &str = "exsets-examples";
 pub const MODEL_FORMAT: &str = "exsets-model";
 /// `format` of a queries file.
 pub const QUERIES_FORMAT: &str = "exsets-queries";
-/// The one version of every format so far.
+/// The version of the queries file, the synthesis output and the bench's external file, and
+/// of examples and model files whose figure is one part (the only kind before parts).
 pub const VERSION: u64 = 1;
+/// The version of examples and model files that give `parts`: the point count of each part
+/// of the shapes, in draw order. Files of [`VERSION`] (one part) are read as before, and a
+/// one-part figure is still written as version 1.
+pub const PARTS_VERSION: u64 = 2;
 
 /// Files larger than this are refused before reading (1 GiB).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
@@ -56,6 +61,8 @@ pub struct ExampleRecord {
 struct ExamplesFileOut<'a> {
     format: &'a str,
     version: u64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    parts: Option<&'a [usize]>,
     examples: &'a [ExampleRecord],
 }
 
@@ -63,8 +70,19 @@ struct ExamplesFileOut<'a> {
 struct ModelFileOut<'a> {
     format: &'a str,
     version: u64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    parts: Option<&'a [usize]>,
     examples: &'a [ExampleRecord],
     learned: &'a LearnedSets,
+}
+
+/// The version to write and the `parts` field for a figure of `parts`.
+fn parts_header(parts: &[usize]) -> (u64, Option<&[usize]>) {
+    if parts.len() > 1 {
+        (PARTS_VERSION, Some(parts))
+    } else {
+        (VERSION, None)
+    }
 }
 
 #[derive(Serialize)]
@@ -246,8 +264,8 @@ impl<'de> serde::de::Visitor<'de> for UniqueVisitor {
     }
 }
 
-/// Checks `format` and `version` of a parsed file.
-fn check_header(path: &Path, value: &Value, format: &str) -> Result<()> {
+/// Checks `format` and `version` of a parsed file (1 to `newest`) and returns the version.
+fn check_header(path: &Path, value: &Value, format: &str, newest: u64) -> Result<u64> {
     let obj = value
         .as_object()
         .ok_or_else(|| anyhow!("{}: top level must be a JSON object", path.display()))?;
@@ -260,9 +278,13 @@ fn check_header(path: &Path, value: &Value, format: &str) -> Result<()> {
         None => bail!("{}: field `format` missing or not a string", path.display()),
     }
     match obj.get("version").and_then(Value::as_u64) {
-        Some(VERSION) => Ok(()),
-        Some(v) => bail!(
+        Some(v) if (VERSION..=newest).contains(&v) => Ok(v),
+        Some(v) if newest == VERSION => bail!(
             "{}: field `version` is {v}, this program reads version {VERSION}",
+            path.display()
+        ),
+        Some(v) => bail!(
+            "{}: field `version` is {v}, this program reads versions {VERSION} to {newest}",
             path.display()
         ),
         None => bail!(
@@ -417,9 +439,44 @@ fn load_image(
     Ok(image::open(&full).with_context(ctx)?.to_rgba8())
 }
 
-/// Builds the validated sequence from records, loading images.
-fn to_seq(path: &Path, records: &[ExampleRecord]) -> Result<ExampleSeq> {
-    to_seq_within(path, records, MAX_TOTAL_IMAGE_PIXELS)
+/// The `parts` field of a file of `version`: absent (one part), or in version
+/// [`PARTS_VERSION`] an array of point counts (checked against the shapes in [`to_seq`]).
+fn parse_parts(path: &Path, value: &Value, version: u64) -> Result<Option<Vec<usize>>> {
+    let Some(field) = value.get("parts") else {
+        return Ok(None);
+    };
+    if version < PARTS_VERSION {
+        bail!(
+            "{}: field `parts` needs version {PARTS_VERSION}, the file says version {version}",
+            path.display()
+        );
+    }
+    let parts: Vec<usize> = serde_json::from_value(field.clone()).with_context(|| {
+        format!(
+            "{}: field `parts` must be an array of point counts",
+            path.display()
+        )
+    })?;
+    if parts.is_empty() || parts.len() > MAX_SHAPE_POINTS {
+        bail!(
+            "{}: field `parts` has {} entries, expected 1..={MAX_SHAPE_POINTS}",
+            path.display(),
+            parts.len()
+        );
+    }
+    Ok(Some(parts))
+}
+
+/// Builds the validated sequence from records, loading images, with the shapes split into
+/// `parts` when given.
+fn to_seq(path: &Path, records: &[ExampleRecord], parts: Option<Vec<usize>>) -> Result<ExampleSeq> {
+    let seq = to_seq_within(path, records, MAX_TOTAL_IMAGE_PIXELS)?;
+    match parts {
+        Some(parts) => seq
+            .with_parts(parts)
+            .with_context(|| format!("{}: field `parts`", path.display())),
+        None => Ok(seq),
+    }
 }
 
 /// [`to_seq`] with at most `limit` image pixels over all the images.
@@ -453,9 +510,10 @@ pub fn load_examples(path: &Path) -> Result<ExamplesFile> {
 /// As [`load_examples`], less the reading.
 pub fn examples_from_str(path: &Path, text: &str) -> Result<ExamplesFile> {
     let value = parse_json(path, text)?;
-    check_header(path, &value, EXAMPLES_FORMAT)?;
+    let version = check_header(path, &value, EXAMPLES_FORMAT, PARTS_VERSION)?;
+    let parts = parse_parts(path, &value, version)?;
     let records = parse_records(path, &value)?;
-    let seq = to_seq(path, &records)?;
+    let seq = to_seq(path, &records, parts)?;
     Ok(ExamplesFile { records, seq })
 }
 
@@ -538,14 +596,15 @@ pub fn load_model(path: &Path) -> Result<ModelFile> {
 /// As [`load_model`], less the reading.
 pub fn model_from_str(path: &Path, text: &str) -> Result<ModelFile> {
     let value = parse_json(path, text)?;
-    check_header(path, &value, MODEL_FORMAT)?;
+    let version = check_header(path, &value, MODEL_FORMAT, PARTS_VERSION)?;
+    let parts = parse_parts(path, &value, version)?;
     let records = parse_records(path, &value)?;
     let learned_value = value
         .get("learned")
         .ok_or_else(|| anyhow!("{}: field `learned` missing", path.display()))?;
     let learned: LearnedSets = serde_json::from_value(learned_value.clone())
         .with_context(|| format!("{}: field `learned`", path.display()))?;
-    let seq = to_seq(path, &records)?;
+    let seq = to_seq(path, &records, parts)?;
     check_learned(path, &learned, &seq)?;
     let model = SetModel::new(&seq, &learned)
         .with_context(|| format!("{}: rebuilding the set model", path.display()))?;
@@ -571,7 +630,7 @@ pub fn load_queries_json(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>> {
 /// As [`load_queries_json`], less the reading.
 pub fn queries_from_json_str(path: &Path, text: &str, dim: usize) -> Result<Vec<Vec<f64>>> {
     let value = parse_json(path, text)?;
-    check_header(path, &value, QUERIES_FORMAT)?;
+    check_header(path, &value, QUERIES_FORMAT, VERSION)?;
     let arr = array_field(path, &value, "queries")?;
     let mut out = Vec::with_capacity(arr.len());
     for (i, v) in arr.iter().enumerate() {
@@ -755,10 +814,12 @@ fn save_json<T: Serialize>(path: &Path, value: &T) -> Result<()> {
 ///
 /// # Errors
 /// A value JSON cannot represent (none is expected).
-pub fn examples_to_vec(records: &[ExampleRecord]) -> Result<Vec<u8>> {
+pub fn examples_to_vec(records: &[ExampleRecord], parts: &[usize]) -> Result<Vec<u8>> {
+    let (version, parts) = parts_header(parts);
     json_to_vec(&ExamplesFileOut {
         format: EXAMPLES_FORMAT,
-        version: VERSION,
+        version,
+        parts,
         examples: records,
     })
 }
@@ -767,30 +828,42 @@ pub fn examples_to_vec(records: &[ExampleRecord]) -> Result<Vec<u8>> {
 ///
 /// # Errors
 /// A value JSON cannot represent (none is expected).
-pub fn model_to_vec(records: &[ExampleRecord], learned: &LearnedSets) -> Result<Vec<u8>> {
+pub fn model_to_vec(
+    records: &[ExampleRecord],
+    parts: &[usize],
+    learned: &LearnedSets,
+) -> Result<Vec<u8>> {
+    let (version, parts) = parts_header(parts);
     json_to_vec(&ModelFileOut {
         format: MODEL_FORMAT,
-        version: VERSION,
+        version,
+        parts,
         examples: records,
         learned,
     })
 }
 
-/// Saves an examples file.
+/// Saves an examples file of a figure made of `parts` ([`ExampleSeq::parts`]): version 1
+/// for one part, [`PARTS_VERSION`] with a `parts` field for more.
 ///
 /// # Errors
 /// As [`write_atomic`].
-pub fn save_examples(path: &Path, records: &[ExampleRecord]) -> Result<()> {
-    let bytes = examples_to_vec(records)?;
+pub fn save_examples(path: &Path, records: &[ExampleRecord], parts: &[usize]) -> Result<()> {
+    let bytes = examples_to_vec(records, parts)?;
     write_atomic(path, |w| Ok(w.write_all(&bytes)?))
 }
 
-/// Saves a model file.
+/// Saves a model file, with `parts` as for [`save_examples`].
 ///
 /// # Errors
 /// As [`write_atomic`].
-pub fn save_model(path: &Path, records: &[ExampleRecord], learned: &LearnedSets) -> Result<()> {
-    let bytes = model_to_vec(records, learned)?;
+pub fn save_model(
+    path: &Path,
+    records: &[ExampleRecord],
+    parts: &[usize],
+    learned: &LearnedSets,
+) -> Result<()> {
+    let bytes = model_to_vec(records, parts, learned)?;
     write_atomic(path, |w| Ok(w.write_all(&bytes)?))
 }
 
@@ -924,9 +997,46 @@ mod tests {
         let f = load_examples(&p).unwrap();
         assert_eq!(f.seq.len(), 2);
         let q = dir.path().join("b.json");
-        save_examples(&q, &f.records).unwrap();
+        save_examples(&q, &f.records, f.seq.parts()).unwrap();
         let g = load_examples(&q).unwrap();
         assert_eq!(g.records, f.records);
+        // One part: written as version 1, byte for byte what older programs read.
+        assert!(
+            std::fs::read_to_string(&q)
+                .unwrap()
+                .contains("\"version\":1,")
+        );
+    }
+
+    #[test]
+    fn parts_need_version_2_and_add_up_to_the_shape() {
+        let dir = tempfile::tempdir().unwrap();
+        let four = r#"{"format":"exsets-examples","version":2,"parts":[3,3],"examples":[
+            {"param":[0,0],"shape":[[0,0],[1,0],[0,1],[5,5],[6,5],[5,6]]},
+            {"param":[1,0],"shape":[[1,0],[2,0],[1,1],[6,5],[7,5],[6,6]]}]}"#;
+        let p = write(dir.path(), "parts.json", four);
+        let f = load_examples(&p).unwrap();
+        assert_eq!(f.seq.parts(), [3, 3]);
+        let bytes = examples_to_vec(&f.records, f.seq.parts()).unwrap();
+        let text = std::str::from_utf8(&bytes).unwrap();
+        assert!(text.starts_with(r#"{"format":"exsets-examples","version":2,"parts":[3,3],"#));
+        let again = examples_from_str(&p, text).unwrap();
+        assert_eq!(again.seq, f.seq);
+        for (text, needle) in [
+            (
+                four.replace("\"version\":2", "\"version\":1"),
+                "`parts` needs version 2",
+            ),
+            (four.replace("[3,3]", "[3,4]"), "parts hold 7 points in all"),
+            (four.replace("[3,3]", "[4,2]"), "parts[1] has 2 points"),
+            (four.replace("[3,3]", "[]"), "`parts` has 0 entries"),
+            (four.replace("[3,3]", "[3,-3]"), "`parts` must be an array"),
+        ] {
+            let p = write(dir.path(), "bad.json", &text);
+            let msg = format!("{:#}", load_examples(&p).unwrap_err());
+            assert!(msg.contains(needle), "{needle:?} not in {msg:?}");
+            assert!(msg.contains("bad.json"), "{msg}");
+        }
     }
 
     /// Regression (fuzz target `examples_file`): serde_json's default float parser read this
@@ -939,18 +1049,18 @@ mod tests {
             shape: vec![[v, 0.1]],
             image: None,
         }];
-        let bytes = examples_to_vec(&records).unwrap();
+        let bytes = examples_to_vec(&records, &[1]).unwrap();
         let text = std::str::from_utf8(&bytes).unwrap();
         let f = examples_from_str(Path::new("a.json"), text).unwrap();
         assert_eq!(f.records[0].param[0].to_bits(), v.to_bits());
-        assert_eq!(examples_to_vec(&f.records).unwrap(), bytes);
+        assert_eq!(examples_to_vec(&f.records, f.seq.parts()).unwrap(), bytes);
     }
 
     #[test]
     fn errors_name_the_field_and_index() {
         let dir = tempfile::tempdir().unwrap();
         let cases = [
-            (GOOD.replace("\"version\":1", "\"version\":2"), "version"),
+            (GOOD.replace("\"version\":1", "\"version\":3"), "version"),
             (GOOD.replace("exsets-examples", "exsets-model"), "format"),
             // serde_json refuses an overflowing number itself, with line and column.
             (

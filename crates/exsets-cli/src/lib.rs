@@ -10,9 +10,9 @@
 //! let file = exsets_cli::format::examples_from_str(Path::new("ex.json"), text)?;
 //! assert_eq!(file.seq.len(), 1);
 //! // Saving gives canonical bytes: loading and saving them again changes nothing.
-//! let bytes = exsets_cli::format::examples_to_vec(&file.records)?;
+//! let bytes = exsets_cli::format::examples_to_vec(&file.records, file.seq.parts())?;
 //! let again = exsets_cli::format::examples_from_str(Path::new("ex.json"), std::str::from_utf8(&bytes)?)?;
-//! assert_eq!(exsets_cli::format::examples_to_vec(&again.records)?, bytes);
+//! assert_eq!(exsets_cli::format::examples_to_vec(&again.records, again.seq.parts())?, bytes);
 //! # Ok::<(), anyhow::Error>(())
 //! ```
 //!

@@ -31,7 +31,8 @@ fn the_command_line_refuses_every_bad_input_and_writes_nothing() {
     let base = tempfile::tempdir().expect("tempdir");
     let records = format::records_of(&base_seq(), None);
     let examples =
-        String::from_utf8(format::examples_to_vec(&records).expect("save")).expect("utf-8");
+        String::from_utf8(format::examples_to_vec(&records, base_seq().parts()).expect("save"))
+            .expect("utf-8");
     std::fs::write(base.path().join("ex.json"), &examples).expect("write");
     let fit = Command::new(env!("CARGO_BIN_EXE_exsets"))
         .args(["fit", "ex.json", "--out", "model.json"])

@@ -210,11 +210,17 @@ fn gen_fit_synth_inspect_round_trip() {
     let d = dir.path();
     let examples = read_json(&ex);
     assert_eq!(examples["format"], "exsets-examples");
-    assert_eq!(examples["version"], 1);
+    // armsim's arm is two parts: version 2, with the parts' point counts.
+    assert_eq!(examples["version"], 2);
+    assert_eq!(examples["parts"], serde_json::json!([34, 30]));
     let n = examples["examples"].as_array().expect("array").len();
     assert!(n > 250 && n <= 300, "{n} examples");
     let m = read_json(&model);
     assert_eq!(m["format"], "exsets-model");
+    assert_eq!(
+        (&m["version"], &m["parts"]),
+        (&examples["version"], &examples["parts"])
+    );
     assert_eq!(m["examples"].as_array().expect("array").len(), n);
 
     // A query on the trajectory is answered without clamping and close to the truth.
@@ -337,7 +343,7 @@ fn bad_inputs_fail_clearly_and_write_nothing() {
         ),
         (
             "version.json",
-            text.replacen("\"version\":1", "\"version\":7", 1),
+            text.replacen("\"version\":2", "\"version\":7", 1),
             "version",
         ),
         (

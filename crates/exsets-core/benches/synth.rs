@@ -1,11 +1,14 @@
 //! Image synthesis speed: one frame from an `ImageModel` (set selection, shape network,
 //! cardinal weights, texture blend, warp) at 256 × 256 (armsim's canvas) and at 512 × 512
-//! (the same world scaled ×2), answered by a set with at most 16 centres.
+//! (the same world scaled ×2), answered by a set with at most 16 centres, with the default
+//! image options (canonical textures of 2 texels per pixel).
 //!
 //! The world is the warp fixtures' bent two-link strip with armsim's proportions (upper link
 //! 70 px, forearm 58 px, 14 px wide at 256 × 256), posed along a serpentine walk over its two
 //! joint angles and painted with a smooth pattern; core's benches cannot use armsim itself
-//! (armsim depends on core). Run with `cargo bench -p exsets-core --bench synth`.
+//! (armsim depends on core). The `*_two_parts` frames draw the same arm as armsim's figure is
+//! drawn: two parts, each link a capsule with its own mesh and textures, the forearm
+//! composited over the upper arm. Run with `cargo bench -p exsets-core --bench synth`.
 
 #[path = "../tests/warp_support/mod.rs"]
 mod warp_support;
@@ -17,7 +20,7 @@ use exsets_core::{
     Example, ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnParams, learn_trajectory,
 };
 use glam::DVec2;
-use warp_support::{arm_contour, pattern, render};
+use warp_support::{PART_POINTS, arm_contour, pattern, render, render_parts, two_part_arm};
 
 const MAX_CENTRES: usize = 16;
 
@@ -32,8 +35,26 @@ fn contour(scale: f64, a1: f64, bend: f64) -> Vec<DVec2> {
     )
 }
 
+fn parts(scale: f64, a1: f64, bend: f64) -> Vec<DVec2> {
+    two_part_arm(
+        DVec2::new(64.0, 150.0) * scale,
+        70.0 * scale,
+        58.0 * scale,
+        a1,
+        bend,
+        14.0 * scale,
+    )
+}
+
+/// The figure of a bench: one bent strip, or two capsules.
+#[derive(Clone, Copy)]
+enum Figure {
+    Strip,
+    TwoParts,
+}
+
 /// The model and a query answered by a set with at most [`MAX_CENTRES`] centres.
-fn fixture(scale: f64) -> (ImageModel, Vec<f64>, usize) {
+fn fixture(scale: f64, figure: Figure) -> (ImageModel, Vec<f64>, usize) {
     let side = (256.0 * scale) as u32;
     let (cols, rows) = (12, 10);
     let mut examples = Vec::new();
@@ -42,12 +63,31 @@ fn fixture(scale: f64) -> (ImageModel, Vec<f64>, usize) {
             let c = if r % 2 == 0 { k } else { cols - 1 - k };
             let a1 = -0.9 + 0.8 * f64::from(c) / f64::from(cols - 1);
             let bend = 0.2 + 1.2 * f64::from(r) / f64::from(rows - 1);
-            let shape = contour(scale, a1, bend);
-            let image = render(&shape, (side, side), |p| pattern(p / scale, 11.0));
+            let (shape, image) = match figure {
+                Figure::Strip => {
+                    let shape = contour(scale, a1, bend);
+                    let image = render(&shape, (side, side), |p| pattern(p / scale, 11.0));
+                    (shape, image)
+                }
+                Figure::TwoParts => {
+                    let shape = parts(scale, a1, bend);
+                    let (upper, fore) = shape.split_at(PART_POINTS);
+                    let image = render_parts(&[upper, fore], (side, side), |k, p| {
+                        pattern(p / scale, 11.0 + 3.0 * k as f64)
+                    });
+                    (shape, image)
+                }
+            };
             examples.push(Example::new(vec![a1, bend], shape).with_image(image));
         }
     }
     let seq = ExampleSeq::new(examples).expect("valid examples");
+    let seq = match figure {
+        Figure::Strip => seq,
+        Figure::TwoParts => seq
+            .with_parts(vec![PART_POINTS, PART_POINTS])
+            .expect("two parts"),
+    };
     let learned = learn_trajectory(&seq, LearnParams::new(0.5 * scale)).expect("learnable");
     let model = ImageModel::new(&seq, &learned, ImageOptions::new()).expect("image model");
     let sets = model.set_model();
@@ -61,21 +101,32 @@ fn fixture(scale: f64) -> (ImageModel, Vec<f64>, usize) {
 }
 
 fn bench(c: &mut Criterion) {
-    for (scale, name) in [(1.0, "image_frame_256"), (2.0, "image_frame_512")] {
-        let (model, query, set) = fixture(scale);
+    for (scale, figure, name) in [
+        (1.0, Figure::Strip, "image_frame_256"),
+        (2.0, Figure::Strip, "image_frame_512"),
+        (1.0, Figure::TwoParts, "image_frame_256_two_parts"),
+        (2.0, Figure::TwoParts, "image_frame_512_two_parts"),
+    ] {
+        let (model, query, set) = fixture(scale, figure);
         let mut out = ImageSynthesis::new();
         model
             .synthesize_into(&query, &mut out)
             .expect("valid query");
         eprintln!(
-            "{name}: {} sets, {} of 120 examples textured, query at set {set}'s median answered by set {:?} with {} centres, mesh {} vertices / {} triangles, canonical frame {:?}",
+            "{name}: {} sets, {} of 120 examples textured, query at set {set}'s median answered by set {:?} with {} centres, meshes (vertices, triangles, canonical frame) {:?}",
             model.set_model().set_count(),
             model.textured_examples().len(),
             out.synthesis().set,
             out.weights().len(),
-            model.mesh().vertex_count(),
-            model.mesh().triangles().len(),
-            model.mesh().frame().dimensions(),
+            model
+                .parts()
+                .iter()
+                .map(|p| (
+                    p.mesh().vertex_count(),
+                    p.mesh().triangles().len(),
+                    p.mesh().frame().dimensions()
+                ))
+                .collect::<Vec<_>>(),
         );
         c.bench_function(name, |b| {
             b.iter(|| {

@@ -81,13 +81,34 @@ pub enum DataError {
         /// `(width, height)` found.
         found: (u32, u32),
     },
+    /// The parts' point counts do not add up to the shape's.
+    #[error("parts hold {found} points in all, the shapes have {expected}")]
+    PartTotal {
+        /// Points per shape.
+        expected: usize,
+        /// Sum of the parts' point counts.
+        found: usize,
+    },
+    /// A part has fewer than [`MIN_PART_POINTS`] points.
+    #[error("parts[{part}] has {found} points, a part needs at least {MIN_PART_POINTS}")]
+    PartTooSmall {
+        /// Index of the part at fault.
+        part: usize,
+        /// Its point count.
+        found: usize,
+    },
 }
+
+/// The fewest points a part of a shape may have: a closed contour needs three.
+pub const MIN_PART_POINTS: usize = 3;
 
 /// One example: where it is in parameter space, what it looks like.
 ///
 /// * `param` — the example's parameter `x` (for the arm: the hand position), any dimension ≥ 1.
 /// * `shape` — its contour as ordered 2-D points in image pixels. Point `k` of every example
-///   is the same physical point, which gives the dense correspondence between examples.
+///   is the same physical point, which gives the dense correspondence between examples. A
+///   figure made of parts (an arm's upper arm and forearm) concatenates the parts' closed
+///   contours in draw order; [`ExampleSeq::with_parts`] says where each part starts.
 /// * `image` — optionally, its picture (straight-alpha RGBA).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Example {
@@ -132,9 +153,17 @@ impl Example {
 /// Every example has the same parameter dimension, the same number of shape points, finite
 /// values, and either all or none carry images of one size. Duplicate parameters are allowed
 /// here (real recordings have them); algorithms that cannot use them say so.
+///
+/// The shapes are made of one or more *parts*, closed contours concatenated in draw order
+/// (one part unless [`Self::with_parts`] says otherwise). Learning, selection and validity
+/// see the concatenated contour, so `ε` keeps its meaning; image synthesis meshes, textures
+/// and warps each part on its own and composites them in order, so a link drawn over
+/// another stays over it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ExampleSeq {
     examples: Vec<Example>,
+    /// Points per part, in draw order; they add up to the shape length.
+    parts: Vec<usize>,
 }
 
 impl ExampleSeq {
@@ -210,7 +239,51 @@ impl ExampleSeq {
                 }
             }
         }
-        Ok(Self { examples })
+        let parts = vec![points];
+        Ok(Self { examples, parts })
+    }
+
+    /// The same examples with shapes made of parts of `points_per_part` points each, in draw
+    /// order (the first part is drawn first, under the others).
+    ///
+    /// # Errors
+    /// [`DataError::PartTotal`] when the counts do not add up to [`Self::shape_len`],
+    /// [`DataError::PartTooSmall`] for a part of fewer than [`MIN_PART_POINTS`] points.
+    pub fn with_parts(mut self, points_per_part: Vec<usize>) -> Result<Self, DataError> {
+        if let Some((part, &found)) = points_per_part
+            .iter()
+            .enumerate()
+            .find(|(_, n)| **n < MIN_PART_POINTS)
+        {
+            return Err(DataError::PartTooSmall { part, found });
+        }
+        let found = points_per_part
+            .iter()
+            .try_fold(0usize, |sum, &n| sum.checked_add(n))
+            .unwrap_or(usize::MAX);
+        if found != self.shape_len() {
+            return Err(DataError::PartTotal {
+                expected: self.shape_len(),
+                found,
+            });
+        }
+        self.parts = points_per_part;
+        Ok(self)
+    }
+
+    /// Points per part, in draw order (one entry, the shape length, for a single contour).
+    #[must_use]
+    pub fn parts(&self) -> &[usize] {
+        &self.parts
+    }
+
+    /// The range of shape points of each part, in draw order.
+    pub fn part_ranges(&self) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        self.parts.iter().scan(0, |start, &n| {
+            let range = *start..*start + n;
+            *start += n;
+            Some(range)
+        })
     }
 
     /// The examples, in order.
@@ -261,9 +334,15 @@ impl<'de> Deserialize<'de> for ExampleSeq {
         #[derive(Deserialize)]
         struct Raw {
             examples: Vec<Example>,
+            #[serde(default)]
+            parts: Option<Vec<usize>>,
         }
         let raw = Raw::deserialize(deserializer)?;
-        Self::new(raw.examples).map_err(serde::de::Error::custom)
+        let seq = Self::new(raw.examples).map_err(serde::de::Error::custom)?;
+        match raw.parts {
+            Some(parts) => seq.with_parts(parts).map_err(serde::de::Error::custom),
+            None => Ok(seq),
+        }
     }
 }
 
@@ -372,5 +451,42 @@ mod tests {
             r#"{"examples":[{"param":[1.0],"shape":[[0.0,1.0]]},{"param":[1.0,2.0],"shape":[[0.0,1.0]]}]}"#,
         );
         assert!(bad.unwrap_err().to_string().contains("example 1"));
+        let parted: ExampleSeq = serde_json::from_str(
+            r#"{"examples":[{"param":[1.0],"shape":[[0,0],[1,0],[0,1],[5,5],[6,5],[5,6],[6,6]]}],"parts":[3,4]}"#,
+        )
+        .unwrap();
+        assert_eq!(parted.parts(), [3, 4]);
+        let bad = serde_json::from_str::<ExampleSeq>(
+            r#"{"examples":[{"param":[1.0],"shape":[[0,0],[1,0],[0,1]]}],"parts":[2,1]}"#,
+        );
+        assert!(bad.unwrap_err().to_string().contains("parts[0]"));
+    }
+
+    #[test]
+    fn parts_split_the_shape_in_draw_order() {
+        let seq = ExampleSeq::new(vec![ex(&[0.0], 10), ex(&[1.0], 10)]).unwrap();
+        assert_eq!(seq.parts(), [10]);
+        assert_eq!(seq.part_ranges().collect::<Vec<_>>(), vec![0..10]);
+        let seq = seq.with_parts(vec![4, 6]).unwrap();
+        assert_eq!(seq.part_ranges().collect::<Vec<_>>(), [0..4, 4..10]);
+        let again = seq.clone().with_parts(vec![3, 3, 3]);
+        assert_eq!(
+            again,
+            Err(DataError::PartTotal {
+                expected: 10,
+                found: 9
+            })
+        );
+        assert_eq!(
+            seq.clone().with_parts(vec![8, 2]),
+            Err(DataError::PartTooSmall { part: 1, found: 2 })
+        );
+        assert_eq!(
+            seq.with_parts(vec![usize::MAX, 11]),
+            Err(DataError::PartTotal {
+                expected: 10,
+                found: usize::MAX
+            })
+        );
     }
 }

@@ -62,7 +62,7 @@ mod synth;
 mod testutil;
 mod warp;
 
-pub use example::{DataError, Example, ExampleSeq};
+pub use example::{DataError, Example, ExampleSeq, MIN_PART_POINTS};
 pub use hull::{Hull, HullError, Region, SupportRegion, Tolerance};
 pub use rbf::{
     CardinalRbf, Kernel, Rbf, RbfError, RbfParams, SolveMethod, Solver, Tail, ValidRbfParams,
@@ -75,8 +75,11 @@ pub use sets::{
     Centres, ExampleSet, LearnDiagnostics, LearnParams, LearnReport, LearnedSets, Learner, Pushed,
     Seeds, SetError, SetSummary, ValidLearnParams, ValidityMode, learn_trajectory, learn_unordered,
 };
-pub use synth::{GlobalImageRbf, ImageModel, ImageOptions, ImageSynthesis, SynthError};
+pub use synth::{
+    DEFAULT_TEXELS_PER_PX, GlobalImageRbf, ImageModel, ImageOptions, ImagePart, ImageSynthesis,
+    SynthError,
+};
 pub use warp::{
-    BlendWarper, CanonicalFrame, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage,
-    WarpError, WarpStats, Warper, blend_warp, warp,
+    BlendWarper, CanonicalFrame, CanonicalMesh, CanonicalTexture, MAX_TEXELS_PER_PX, MeshOptions,
+    PremulImage, WarpError, WarpStats, Warper, blend_warp, warp,
 };

@@ -80,7 +80,8 @@ pub struct ViewerApp {
     pub show_ui_time: bool,
     /// A job to start on the first pass (it needs the context to wake the window).
     pending: Option<Source>,
-    texture: Option<(egui::TextureHandle, u64)>,
+    /// The uploaded part textures and the frame serial they show.
+    textures: Option<(Vec<egui::TextureHandle>, u64)>,
 }
 
 impl ViewerApp {
@@ -116,7 +117,7 @@ impl ViewerApp {
             log_timing: false,
             show_ui_time: true,
             pending: None,
-            texture: None,
+            textures: None,
         }
     }
 
@@ -174,13 +175,13 @@ impl ViewerApp {
                 egui::ScrollArea::vertical().show(ui, |ui| side_panel_ui(ui, self));
             });
         let mut request = None;
-        let texture = if self.options.show_texture {
-            self.upload_texture(&ctx)
+        let textures = if self.options.show_texture {
+            self.upload_textures(&ctx)
         } else {
             None
         };
         egui::CentralPanel::default().show(ui, |ui| match &self.state {
-            Some(state) => request = arm_view_ui(ui, state, self.options, texture),
+            Some(state) => request = arm_view_ui(ui, state, self.options, textures.as_deref()),
             None => learning_placeholder_ui(ui, self.job.as_ref()),
         });
         let moved = self.update_state(ui, request);
@@ -226,7 +227,7 @@ impl ViewerApp {
                     eprintln!("exsets-viewer: {status}");
                 }
                 self.playback.forget_path();
-                self.texture = None;
+                self.textures = None;
                 self.state = Some(state);
             }
             Err(e) => self.last_error = Some(e.to_string()),
@@ -262,33 +263,41 @@ impl ViewerApp {
         moved
     }
 
-    /// Uploads the current frame's blended texture (once per frame); the texture to draw.
-    fn upload_texture(&mut self, ctx: &egui::Context) -> Option<egui::TextureId> {
+    /// Uploads the current frame's blended textures, one per part (once per frame); the
+    /// textures to draw, in draw order.
+    fn upload_textures(&mut self, ctx: &egui::Context) -> Option<Vec<egui::TextureId>> {
         let state = self.state.as_ref()?;
         let frame = state.frame()?;
         let texture = frame.texture.as_ref()?;
-        let (w, h) = state.images()?.mesh().frame().dimensions();
-        if let Some((handle, serial)) = &self.texture
+        if let Some((handles, serial)) = &self.textures
             && *serial == frame.serial
+            && handles.len() == texture.parts.len()
         {
-            return Some(handle.id());
+            return Some(handles.iter().map(egui::TextureHandle::id).collect());
         }
-        let image = egui::ColorImage::from_rgba_premultiplied(
-            [w as usize, h as usize],
-            texture.image.pixels().as_flattened(),
-        );
         let options = egui::TextureOptions::LINEAR;
-        match &mut self.texture {
-            Some((handle, serial)) => {
-                handle.set(image, options);
-                *serial = frame.serial;
-            }
-            None => {
-                let handle = ctx.load_texture("exsets-arm-texture", image, options);
-                self.texture = Some((handle, frame.serial));
+        let mut handles = match self.textures.take() {
+            Some((handles, _)) if handles.len() == texture.parts.len() => handles,
+            _ => Vec::new(),
+        };
+        for (k, part) in texture.parts.iter().enumerate() {
+            let (w, h) = part.image.dimensions();
+            let image = egui::ColorImage::from_rgba_premultiplied(
+                [w as usize, h as usize],
+                part.image.pixels().as_flattened(),
+            );
+            match handles.get_mut(k) {
+                Some(handle) => handle.set(image, options),
+                None => handles.push(ctx.load_texture(
+                    format!("exsets-arm-texture-{k}"),
+                    image,
+                    options,
+                )),
             }
         }
-        self.texture.as_ref().map(|(h, _)| h.id())
+        let ids = handles.iter().map(egui::TextureHandle::id).collect();
+        self.textures = Some((handles, frame.serial));
+        Some(ids)
     }
 }
 
@@ -384,7 +393,7 @@ fn arm_view_ui(
     ui: &mut egui::Ui,
     state: &ViewerState,
     options: ViewOptions,
-    texture: Option<egui::TextureId>,
+    textures: Option<&[egui::TextureId]>,
 ) -> Option<DVec2> {
     let (w, h) = state.scene().size();
     let side = ui.available_size().min_elem().max(64.0);
@@ -406,7 +415,7 @@ fn arm_view_ui(
     if options.show_adjacency {
         adjacency_ui(&painter, state, map);
     }
-    arms_ui(&painter, state, options, texture, map);
+    arms_ui(&painter, state, options, textures, map);
     let held = response.is_pointer_button_down_on() || response.clicked();
     held.then(|| response.interact_pointer_pos())
         .flatten()
@@ -555,76 +564,98 @@ fn adjacency_ui(painter: &egui::Painter, state: &ViewerState, map: Mapping) {
     }
 }
 
-/// The sets' arm as a textured mesh: the canonical mesh's triangles with the synthesized
-/// vertex positions and the canonical positions as texture coordinates, so the GPU does the
-/// piecewise-affine warp of the blended texture.
-fn textured_arm_mesh(
+/// The sets' arm as textured meshes, one per part in draw order: each part's canonical mesh
+/// triangles with the synthesized vertex positions and the canonical positions as texture
+/// coordinates, so the GPU does the piecewise-affine warp of the part's blended texture.
+fn textured_arm_meshes(
     state: &ViewerState,
-    texture: egui::TextureId,
+    textures: &[egui::TextureId],
     map: Mapping,
-) -> Option<egui::Mesh> {
+) -> Option<Vec<egui::Mesh>> {
     let frame = state.frame()?;
     let arm = frame.texture.as_ref()?;
-    let mesh = state.images()?.mesh();
-    let (w, h) = mesh.frame().dimensions();
-    let size = DVec2::new(f64::from(w), f64::from(h));
-    let mut out = egui::Mesh::with_texture(texture);
-    for (&p, &uv) in arm.vertices.iter().zip(mesh.frame_vertices()) {
-        let uv = uv / size;
-        out.vertices.push(egui::epaint::Vertex {
-            pos: map.to_screen(p),
-            uv: Pos2::new(uv.x as f32, uv.y as f32),
-            color: Color32::WHITE,
-        });
+    let parts = state.images()?.parts();
+    if parts.len() != arm.parts.len() || parts.len() != textures.len() {
+        return None;
     }
-    for t in mesh.triangles() {
-        out.add_triangle(t[0], t[1], t[2]);
-    }
-    Some(out)
+    let meshes = parts
+        .iter()
+        .zip(&arm.parts)
+        .zip(textures)
+        .map(|((part, t), &texture)| {
+            let mesh = part.mesh();
+            let (w, h) = mesh.frame().dimensions();
+            let size = DVec2::new(f64::from(w), f64::from(h));
+            let mut out = egui::Mesh::with_texture(texture);
+            for (&p, &uv) in t.vertices.iter().zip(mesh.frame_vertices()) {
+                let uv = uv / size;
+                out.vertices.push(egui::epaint::Vertex {
+                    pos: map.to_screen(p),
+                    uv: Pos2::new(uv.x as f32, uv.y as f32),
+                    color: Color32::WHITE,
+                });
+            }
+            for t in mesh.triangles() {
+                out.add_triangle(t[0], t[1], t[2]);
+            }
+            out
+        })
+        .collect();
+    Some(meshes)
 }
 
 fn arms_ui(
     painter: &egui::Painter,
     state: &ViewerState,
     options: ViewOptions,
-    texture: Option<egui::TextureId>,
+    textures: Option<&[egui::TextureId]>,
     map: Mapping,
 ) {
     let Some(frame) = state.frame() else {
         return;
     };
-    let screen = |c: &[DVec2]| c.iter().map(|&p| map.to_screen(p)).collect::<Vec<_>>();
+    let parts: Vec<std::ops::Range<usize>> = state.examples().part_ranges().collect();
+    // Each part's closed outline (a figure's shape concatenates its parts' contours).
+    let outline = |c: &[DVec2], colour: Color32| {
+        for range in &parts {
+            let Some(part) = c.get(range.clone()) else {
+                continue;
+            };
+            painter.add(Shape::closed_line(
+                part.iter().map(|&p| map.to_screen(p)).collect(),
+                Stroke::new(theme::OUTLINE_WIDTH, colour),
+            ));
+        }
+    };
     let shape = &frame.synthesis.shape;
-    if let Some(mesh) = texture.and_then(|t| textured_arm_mesh(state, t, map)) {
-        painter.add(Shape::mesh(mesh));
-    } else if let Some(tris) = triangulate(shape) {
-        let mut mesh = egui::Mesh::default();
-        for &p in shape {
-            mesh.colored_vertex(map.to_screen(p), theme::SYNTH_FILL);
+    if let Some(meshes) = textures.and_then(|t| textured_arm_meshes(state, t, map)) {
+        for mesh in meshes {
+            painter.add(Shape::mesh(mesh));
         }
-        for [a, b, c] in tris {
-            // Contours have a few dozen points, far below u32::MAX.
-            mesh.add_triangle(a as u32, b as u32, c as u32);
+    } else {
+        for part in parts.iter().filter_map(|r| shape.get(r.clone())) {
+            let Some(tris) = triangulate(part) else {
+                continue;
+            };
+            let mut mesh = egui::Mesh::default();
+            for &p in part {
+                mesh.colored_vertex(map.to_screen(p), theme::SYNTH_FILL);
+            }
+            for [a, b, c] in tris {
+                // Contours have a few dozen points, far below u32::MAX.
+                mesh.add_triangle(a as u32, b as u32, c as u32);
+            }
+            painter.add(Shape::mesh(mesh));
         }
-        painter.add(Shape::mesh(mesh));
     }
-    painter.add(Shape::closed_line(
-        screen(shape),
-        Stroke::new(theme::OUTLINE_WIDTH, theme::SYNTH_EDGE),
-    ));
+    outline(shape, theme::SYNTH_EDGE);
     if options.show_global {
-        painter.add(Shape::closed_line(
-            screen(&frame.global_shape),
-            Stroke::new(theme::OUTLINE_WIDTH, theme::GLOBAL),
-        ));
+        outline(&frame.global_shape, theme::GLOBAL);
     }
     if options.show_truth
         && let Some(truth) = &frame.truth
     {
-        painter.add(Shape::closed_line(
-            screen(truth),
-            Stroke::new(theme::OUTLINE_WIDTH, theme::TRUTH),
-        ));
+        outline(truth, theme::TRUTH);
     }
     let hand = map.to_screen(frame.hand);
     painter.circle_stroke(hand, 4.0, Stroke::new(1.5, theme::HAND));

@@ -74,14 +74,23 @@ pub enum ViewerError {
     JobFailed,
 }
 
-/// The textured arm of one frame: the sets' texture blend and where the mesh lands.
+/// One part of the textured arm of one frame: the set's texture blend and where the part's
+/// mesh lands.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FrameTexture {
-    /// The blend of the set's canonical textures over the canonical frame
-    /// ([`ImageModel::mesh`]'s `frame()`), by [`BlendWarper::blend_into`].
+pub struct PartTexture {
+    /// The blend of the set's canonical textures of this part over its canonical frame
+    /// ([`exsets_core::ImagePart::mesh`]'s `frame()`), by [`BlendWarper::blend_into`].
     pub image: PremulImage,
-    /// The canonical mesh's vertices for the sets' contour, scene pixels.
+    /// The part's canonical mesh vertices for the sets' contour, scene pixels.
     pub vertices: Vec<DVec2>,
+}
+
+/// The textured arm of one frame: one [`PartTexture`] per part of the figure
+/// ([`ImageModel::parts`]), in draw order.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FrameTexture {
+    /// The parts, drawn first to last.
+    pub parts: Vec<PartTexture>,
 }
 
 /// Everything shown for one query.
@@ -386,16 +395,7 @@ impl ViewerState {
         }
         let texture = match &self.images {
             Some(images) => {
-                let mut t = match texture.take() {
-                    Some(t) => t,
-                    None => {
-                        let (w, h) = images.model.mesh().frame().dimensions();
-                        FrameTexture {
-                            image: PremulImage::new(w, h).map_err(SynthError::from)?,
-                            vertices: Vec::new(),
-                        }
-                    }
-                };
+                let mut t = texture.take().unwrap_or_default();
                 textured_arm(images, &synthesis, &mut self.scratch, &mut t)?;
                 Some(t)
             }
@@ -522,7 +522,8 @@ impl ViewerState {
 }
 
 /// The sets' textured arm for `synthesis`: blend weights of its set at the parameter used,
-/// the blend over the canonical frame, and the mesh vertices of its contour.
+/// then for each part the blend over its canonical frame and its mesh vertices for the
+/// contour.
 fn textured_arm(
     images: &Images,
     synthesis: &Synthesis,
@@ -537,16 +538,27 @@ fn textured_arm(
         &mut scratch.textures,
         &mut scratch.weights,
     )?;
-    let mesh = model.mesh();
-    out.vertices.resize(mesh.vertex_count(), DVec2::ZERO);
-    mesh.vertices_for_into(&synthesis.shape, &mut out.vertices)
-        .map_err(SynthError::from)?;
-    let textures = model.textures();
-    let chosen: Vec<&CanonicalTexture> = scratch.textures.iter().map(|&i| &textures[i]).collect();
-    scratch
-        .warper
-        .blend_into(mesh, &chosen, &scratch.weights, &mut out.image)
-        .map_err(SynthError::from)?;
+    let parts = model.parts();
+    out.parts.truncate(parts.len());
+    while out.parts.len() < parts.len() {
+        out.parts.push(PartTexture {
+            image: PremulImage::new(1, 1).map_err(SynthError::from)?,
+            vertices: Vec::new(),
+        });
+    }
+    for (part, t) in parts.iter().zip(&mut out.parts) {
+        let mesh = part.mesh();
+        t.vertices.resize(mesh.vertex_count(), DVec2::ZERO);
+        mesh.vertices_for_into(&synthesis.shape[part.points()], &mut t.vertices)
+            .map_err(SynthError::from)?;
+        let textures = part.textures();
+        let chosen: Vec<&CanonicalTexture> =
+            scratch.textures.iter().map(|&i| &textures[i]).collect();
+        scratch
+            .warper
+            .blend_into(mesh, &chosen, &scratch.weights, &mut t.image)
+            .map_err(SynthError::from)?;
+    }
     Ok(())
 }
 
@@ -683,32 +695,36 @@ mod tests {
         let ex = &v.examples().examples()[50].param;
         v.drag_to(DVec2::new(ex[0], ex[1])).unwrap();
         let f = v.frame().unwrap();
-        let t = f.texture.as_ref().unwrap();
+        let texture = f.texture.as_ref().unwrap();
         let images = v.images().unwrap();
-        // Every texel is valid premultiplied RGBA, and the arm is there.
-        assert!(
-            t.image
-                .pixels()
-                .iter()
-                .all(|p| p[..3].iter().all(|&c| c <= p[3]))
-        );
-        assert!(t.image.pixels().iter().filter(|p| p[3] == 255).count() > 500);
-        // The mesh lands on the synthesized contour.
-        let contour = images.mesh().contour_len();
-        assert_eq!(&t.vertices[..contour], f.synthesis.shape.as_slice());
-        // The texture is the set's blend at the parameter used (the blend itself, single
-        // textures and clamped extrapolation, is tested in exsets-core's warp::synth).
+        // The arm's two parts, upper arm then forearm.
+        assert_eq!(texture.parts.len(), 2);
         let (mut idx, mut w) = (Vec::new(), Vec::new());
         let s = &f.synthesis;
         images
             .texture_weights_into(s.set.unwrap(), &s.param_used, &mut idx, &mut w)
             .unwrap();
-        let chosen: Vec<&CanonicalTexture> = idx.iter().map(|&i| &images.textures()[i]).collect();
-        let mut want = PremulImage::new(1, 1).unwrap();
-        BlendWarper::new()
-            .blend_into(images.mesh(), &chosen, &w, &mut want)
-            .unwrap();
-        assert_eq!(t.image, want);
+        for (t, part) in texture.parts.iter().zip(images.parts()) {
+            // Every texel is valid premultiplied RGBA, and the link is there.
+            assert!(
+                t.image
+                    .pixels()
+                    .iter()
+                    .all(|p| p[..3].iter().all(|&c| c <= p[3]))
+            );
+            assert!(t.image.pixels().iter().filter(|p| p[3] == 255).count() > 500);
+            // The mesh lands on the part's points of the synthesized contour.
+            let contour = part.mesh().contour_len();
+            assert_eq!(&t.vertices[..contour], &f.synthesis.shape[part.points()]);
+            // The texture is the set's blend at the parameter used (the blend itself, single
+            // textures and clamped extrapolation, is tested in exsets-core's warp::synth).
+            let chosen: Vec<&CanonicalTexture> = idx.iter().map(|&i| &part.textures()[i]).collect();
+            let mut want = PremulImage::new(1, 1).unwrap();
+            BlendWarper::new()
+                .blend_into(part.mesh(), &chosen, &w, &mut want)
+                .unwrap();
+            assert_eq!(t.image, want);
+        }
     }
 
     #[test]
@@ -722,9 +738,10 @@ mod tests {
         let built = ViewerState::build(&config, &Progress::default()).unwrap();
         let records = exsets_cli::format::records_of(built.examples(), None);
         let examples = dir.path().join("ex.json");
-        exsets_cli::format::save_examples(&examples, &records).unwrap();
+        exsets_cli::format::save_examples(&examples, &records, built.examples().parts()).unwrap();
         let model = dir.path().join("model.json");
-        exsets_cli::format::save_model(&model, &records, built.learned()).unwrap();
+        exsets_cli::format::save_model(&model, &records, built.examples().parts(), built.learned())
+            .unwrap();
 
         // An examples file learned with the same parameters is the built model again.
         let from_examples = ViewerState::open(&examples, &config, &Progress::default()).unwrap();

@@ -293,14 +293,17 @@ fn the_window_learns_in_the_background_then_relearns_from_the_panel() {
     // The first model starts with the hand on its first example, textured.
     let frame = first.frame().expect("a first frame");
     let texture = frame.texture.as_ref().expect("a textured arm");
-    let mesh = first.images().expect("images").mesh();
-    assert_eq!(texture.vertices.len(), mesh.vertex_count());
-    let (w, hgt) = mesh.frame().dimensions();
-    assert_eq!(texture.image.dimensions(), (w, hgt));
-    assert!(
-        texture.image.pixels().iter().any(|p| p[3] == 255),
-        "an opaque arm"
-    );
+    let parts = first.images().expect("images").parts();
+    assert_eq!(texture.parts.len(), 2, "upper arm and forearm");
+    for (t, part) in texture.parts.iter().zip(parts) {
+        let mesh = part.mesh();
+        assert_eq!(t.vertices.len(), mesh.vertex_count());
+        assert_eq!(t.image.dimensions(), mesh.frame().dimensions());
+        assert!(
+            t.image.pixels().iter().any(|p| p[3] == 255),
+            "an opaque link"
+        );
+    }
     let hand = frame.hand;
 
     // A larger ε from the panel's draft: fewer, larger sets, the hand kept where it was.
@@ -395,7 +398,13 @@ fn opening_files_from_the_panel_shows_errors_and_keeps_the_model() {
     let sets = viewer(&h).learned().sets().len();
     let records = exsets_cli::format::records_of(viewer(&h).examples(), None);
     let model = dir.path().join("model.json");
-    exsets_cli::format::save_model(&model, &records, viewer(&h).learned()).unwrap();
+    exsets_cli::format::save_model(
+        &model,
+        &records,
+        viewer(&h).examples().parts(),
+        viewer(&h).learned(),
+    )
+    .unwrap();
     let broken = dir.path().join("broken.json");
     std::fs::write(
         &broken,

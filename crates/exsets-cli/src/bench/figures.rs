@@ -50,7 +50,13 @@ pub(crate) fn panel(
     }
     for q in picks {
         let out = s.synthesize(q)?;
-        draw::contour(&mut pix, &out.shape, DVec2::ZERO, draw::theme::CONTOUR_FILL);
+        draw::contour(
+            &mut pix,
+            &out.shape,
+            seq.parts(),
+            DVec2::ZERO,
+            draw::theme::CONTOUR_FILL,
+        );
         draw::dot(&mut pix, DVec2::new(q[0], q[1]), 2.5, draw::theme::QUERY);
     }
     Ok(draw::to_image(&pix))

@@ -91,6 +91,34 @@ fn frontier_table(s: &mut String, sc: &SceneReport) {
     }
 }
 
+fn images_table(s: &mut String, sc: &SceneReport) {
+    let Some(images) = &sc.images else {
+        return;
+    };
+    let _ = writeln!(
+        s,
+        "Images (`images_{}.png`, one row per query: truth, sets (validated, ε = 1 px), global          RBF; canonical textures of {} texels per pixel). PSNR and SSIM over the window around          the true and the synthesized arm, each composited over the scene without arm:
+
+         | query | at | sets PSNR (dB) | sets SSIM | sets clamped | global PSNR (dB) | global SSIM |
+|---|---|---|---|---|---|---|",
+        sc.name, images.texels_per_px
+    );
+    for row in &images.rows {
+        let _ = writeln!(
+            s,
+            "| {} | ({:.1}, {:.1}) | {:.2} | {:.3} | {} | {:.2} | {:.3} |",
+            row.kind.label(),
+            row.query[0],
+            row.query[1],
+            row.sets.psnr_db,
+            row.sets.ssim,
+            if row.sets_clamped { "yes" } else { "no" },
+            row.global.psnr_db,
+            row.global.ssim,
+        );
+    }
+}
+
 pub(super) fn markdown(r: &Report) -> String {
     let mut s = String::new();
     let _ = writeln!(
@@ -130,6 +158,10 @@ pub(super) fn markdown(r: &Report) -> String {
             let _ = writeln!(s);
             frontier_table(&mut s, sc);
             let _ = writeln!(s);
+            if sc.images.is_some() {
+                images_table(&mut s, sc);
+                let _ = writeln!(s);
+            }
         }
     }
     let _ = writeln!(

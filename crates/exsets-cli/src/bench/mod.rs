@@ -17,6 +17,7 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 mod figures;
+mod images;
 mod markdown;
 mod rail;
 mod scenes;
@@ -58,6 +59,8 @@ struct SceneReport {
     methods: Vec<MethodScore>,
     /// The set methods at the other ε of the sweep (the frontier adds `methods`).
     sweep: Vec<MethodScore>,
+    /// Synthesized images against the true renders (arm scenes).
+    images: Option<images::ImageReport>,
 }
 
 #[derive(Debug, Serialize)]
@@ -99,12 +102,15 @@ struct ExternalMethod {
     fit_time_s: Option<f64>,
 }
 
+/// The name of the default method among [`set_methods`].
+const DEFAULT_METHOD: &str = "sets, validated";
+
 /// The set methods: name and validity mode, given the support region's max edge.
 fn set_methods(max_edge: f64) -> [(&'static str, ValidityMode); 3] {
     [
         ("sets, convex hull (paper)", ValidityMode::ConvexHull),
         ("sets, support", ValidityMode::Support { max_edge }),
-        ("sets, validated", ValidityMode::Validated),
+        (DEFAULT_METHOD, ValidityMode::Validated),
     ]
 }
 
@@ -123,6 +129,8 @@ struct Fitted {
     answerer: Answerer,
     fit_time_s: f64,
     sets: Option<usize>,
+    /// The learned sets of a set method.
+    learned: Option<exsets_core::LearnedSets>,
 }
 
 impl Fitted {
@@ -157,6 +165,7 @@ fn fit_sets(seq: &ExampleSeq, name: &'static str, params: LearnParams) -> Result
         answerer: Answerer::Sets(model),
         fit_time_s: t.elapsed().as_secs_f64(),
         sets: Some(learned.sets().len()),
+        learned: Some(learned),
     })
 }
 
@@ -254,6 +263,7 @@ fn run_case(
             answerer: Answerer::Baseline(Box::new(global)),
             fit_time_s: global_fit,
             sets: None,
+            learned: None,
         },
         Fitted {
             name: "local RBF (k = 12)",
@@ -261,6 +271,7 @@ fn run_case(
             answerer: Answerer::Baseline(Box::new(local)),
             fit_time_s: local_fit,
             sets: None,
+            learned: None,
         },
     ];
     for (name, mode) in set_methods(max_edge) {
@@ -287,6 +298,21 @@ fn run_case(
         }
         scores.push(score);
     }
+    // Images from the default method and the global network (arm scenes: the rail's figure
+    // has no renderer of its own).
+    let default = fitted.iter().find(|f| f.name == DEFAULT_METHOD);
+    let image_report = match (&case.world, default) {
+        (World::Arm(scene), Some(f)) => match (f.model(), &f.learned) {
+            (Some(sets), Some(learned)) => {
+                bar.set_message(format!("{}: images", case.name));
+                let (report, figure) = images::images(scene, seq, sets, learned, &rbf())?;
+                format::save_png(&out_dir.join(format!("images_{}.png", case.name)), &figure)?;
+                Some(report)
+            }
+            _ => None,
+        },
+        _ => None,
+    };
     bar.inc(1);
     let epsilons: &[f64] = if quick { &[] } else { &[0.5, 2.0] };
     let mut sweep = Vec::new();
@@ -318,7 +344,7 @@ fn run_case(
     let export = match (&case.world, exports) {
         (World::Arm(scene), Exports::Write) => {
             let records = format::records_of(seq, None);
-            format::save_examples(&out_dir.join("examples.json"), &records)?;
+            format::save_examples(&out_dir.join("examples.json"), &records, seq.parts())?;
             format::save_queries(&out_dir.join("queries.json"), &queries.params)?;
             Some(Export {
                 scene: scene.clone(),
@@ -337,6 +363,7 @@ fn run_case(
             support_max_edge_px: max_edge,
             methods: scores,
             sweep,
+            images: image_report,
         },
         export,
     ))

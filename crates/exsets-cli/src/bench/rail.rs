@@ -121,7 +121,8 @@ impl Rail {
             }
             examples.push(Example::new(p.to_vec(), contour.clone()));
         }
-        Ok(ExampleSeq::new(examples)?)
+        let parts = self.scene_at(self.spec.arm.base.x)?.layout().parts();
+        Ok(ExampleSeq::new(examples)?.with_parts(parts.to_vec())?)
     }
 
     /// The hands of a `side × side` canvas grid at `layers` shoulder positions across the

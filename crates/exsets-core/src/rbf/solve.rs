@@ -85,6 +85,10 @@ pub(crate) fn solve(
 ) -> Result<Solution, RbfError> {
     let size = basis.size();
     let a = system_matrix(basis, params.smoothing());
+    // Kernel values that overflow (a huge shape parameter) leave nothing to factor.
+    if !a.iter().all(|v| v.is_finite()) {
+        return Err(RbfError::NonFiniteFit);
+    }
     if params.method() == SolveMethod::Auto {
         let max_condition = 0.1 / params.tolerance();
         let norm = norm1(&a, size);

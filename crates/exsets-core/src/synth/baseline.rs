@@ -1,12 +1,12 @@
 //! [`GlobalImageRbf`]: the single-network image baseline.
 
-use super::canonical::{canonical_mesh, example_image, textures};
-use super::{ImageOptions, ImageSynthesis, SynthError};
+use super::canonical::{canonical_meshes, example_image, part_textures};
+use super::{ImageOptions, ImagePart, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::{CardinalRbf, RbfParams};
 use crate::select::check_query;
 use crate::select::{GlobalRbf, Synthesizer};
-use crate::warp::{CanonicalMesh, CanonicalTexture};
+use crate::warp::PremulImage;
 
 /// The paper's "full network" for images: shape from one [`GlobalRbf`] over every example,
 /// texture from the cardinal weights of one network over every example. It blends elbow-up
@@ -24,8 +24,7 @@ pub struct GlobalImageRbf {
     shape: GlobalRbf,
     card: CardinalRbf,
     canonical: usize,
-    mesh: CanonicalMesh,
-    textures: Vec<CanonicalTexture>,
+    parts: Vec<ImagePart>,
     threshold: f64,
     size: (u32, u32),
 }
@@ -42,10 +41,44 @@ impl GlobalImageRbf {
         rbf: &RbfParams,
         options: ImageOptions,
     ) -> Result<Self, SynthError> {
-        options.check()?;
-        let Some(size) = examples.image_size() else {
+        if examples.image_size().is_none() {
             return Err(SynthError::NoImages);
-        };
+        }
+        Self::build(examples, rbf, options, |i| example_image(examples, i))
+    }
+
+    /// Like [`Self::new`] for examples that carry no images: `image_of(i)` gives example
+    /// `i`'s image (every example's is asked for once, from several threads at once), so a
+    /// caller that renders or loads images on demand never holds them all.
+    ///
+    /// # Errors
+    /// As [`Self::new`]; an error `image_of` returns; [`SynthError::ImageSize`] when its
+    /// images differ in size.
+    pub fn with_images<F>(
+        examples: &ExampleSeq,
+        rbf: &RbfParams,
+        options: ImageOptions,
+        image_of: F,
+    ) -> Result<Self, SynthError>
+    where
+        F: Fn(usize) -> Result<image::RgbaImage, SynthError> + Sync,
+    {
+        Self::build(examples, rbf, options, |index| {
+            PremulImage::from_rgba(&image_of(index)?)
+                .map_err(|source| SynthError::Texture { index, source })
+        })
+    }
+
+    fn build<F>(
+        examples: &ExampleSeq,
+        rbf: &RbfParams,
+        options: ImageOptions,
+        image_of: F,
+    ) -> Result<Self, SynthError>
+    where
+        F: Fn(usize) -> Result<PremulImage, SynthError> + Sync,
+    {
+        options.check()?;
         let shape = GlobalRbf::new(examples, rbf)?;
         let params: Vec<&[f64]> = examples
             .examples()
@@ -53,15 +86,24 @@ impl GlobalImageRbf {
             .map(|e| e.param.as_slice())
             .collect();
         let card = CardinalRbf::fit(rbf, &params)?;
-        let (canonical, mesh) = canonical_mesh(examples, &options)?;
+        let (canonical, meshes) = canonical_meshes(examples, &options)?;
         let all: Vec<usize> = (0..examples.len()).collect();
-        let (textures, _) = textures(&mesh, examples, &all, |i| example_image(examples, i))?;
+        let (textures, size) = part_textures(&meshes, examples, &all, image_of)?;
+        let parts = examples
+            .part_ranges()
+            .zip(meshes)
+            .zip(textures)
+            .map(|((points, mesh), textures)| ImagePart {
+                points,
+                mesh,
+                textures,
+            })
+            .collect();
         Ok(Self {
             shape,
             card,
             canonical,
-            mesh,
-            textures,
+            parts,
             threshold: options.weight_threshold(),
             size,
         })
@@ -75,12 +117,8 @@ impl GlobalImageRbf {
     pub fn synthesize_into(&self, x: &[f64], out: &mut ImageSynthesis) -> Result<(), SynthError> {
         check_query(x, self.shape.param_dim())?;
         self.shape.synthesize_into(x, &mut out.shape)?;
-        out.vertices
-            .resize(self.mesh.vertex_count(), glam::DVec2::ZERO);
-        self.mesh
-            .vertices_for_into(&out.shape.shape, &mut out.vertices)?;
         // All weights first (in `weights`), then keep the large ones in place.
-        out.weights.resize(self.textures.len(), 0.0);
+        out.weights.resize(self.card.n_centres(), 0.0);
         self.card.weights_into(x, &mut out.weights)?;
         out.chosen.clear();
         let mut kept = 0;
@@ -98,7 +136,7 @@ impl GlobalImageRbf {
         if self.threshold > 0.0 && kept > 0 && sum.abs() > f64::EPSILON {
             out.weights.iter_mut().for_each(|w| *w /= sum);
         }
-        out.render(&self.mesh, &self.textures, self.size)?;
+        out.render(&self.parts, self.size)?;
         Ok(())
     }
 
@@ -118,16 +156,16 @@ impl GlobalImageRbf {
         self.canonical
     }
 
-    /// The canonical mesh.
+    /// The figure's parts in draw order, with their meshes and textures (one per example).
     #[must_use]
-    pub fn mesh(&self) -> &CanonicalMesh {
-        &self.mesh
+    pub fn parts(&self) -> &[ImagePart] {
+        &self.parts
     }
 
     /// Number of canonical textures (one per example).
     #[must_use]
     pub fn texture_count(&self) -> usize {
-        self.textures.len()
+        self.card.n_centres()
     }
 
     /// Size `(width, height)` of the synthesized images.
@@ -164,6 +202,25 @@ mod tests {
         assert!((sum - 1.0).abs() < 1e-9);
         let (worst, count) = interior_error(p, out.image().unwrap());
         assert!(count > 200 && worst <= 6, "worst {worst} over {count}");
+    }
+
+    #[test]
+    fn images_given_on_demand_make_the_same_baseline() {
+        let ex = examples(60, true);
+        let bare = examples(60, false);
+        let global = GlobalImageRbf::new(&ex, &rbf(), ImageOptions::new()).unwrap();
+        let asked = std::sync::atomic::AtomicUsize::new(0);
+        let on_demand = GlobalImageRbf::with_images(&bare, &rbf(), ImageOptions::new(), |i| {
+            asked.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            ex.examples()[i].image.clone().ok_or(SynthError::NoImages)
+        })
+        .unwrap();
+        assert_eq!(asked.into_inner(), ex.len());
+        let p = [5.5, 4.5];
+        assert_eq!(
+            on_demand.synthesize(&p).unwrap().image(),
+            global.synthesize(&p).unwrap().image()
+        );
     }
 
     #[test]

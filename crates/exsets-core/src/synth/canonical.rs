@@ -3,21 +3,21 @@
 use glam::DVec2;
 use rayon::prelude::*;
 
-use super::{ImageOptions, SynthError};
+use super::{ImageOptions, SynthError, occlusion};
 use crate::example::ExampleSeq;
 use crate::warp::{CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, Warper};
 
-/// The canonical example and its mesh.
+/// The canonical example and one mesh per part of its shape, in draw order.
 ///
 /// The canonical example is the one whose contour is closest (sum of squared point distances)
 /// to the mean contour of all examples, the lower index on a tie: a "typical" pose, so every
-/// other example's mesh is as little distorted as the data allow. If its contour cannot be
-/// meshed (degenerate or not simple — an arm contour whose inner elbow side folds over
-/// itself, say), the next closest is tried, and so on through every example.
-pub(crate) fn canonical_mesh(
+/// other example's mesh is as little distorted as the data allow. If one of its parts cannot
+/// be meshed (degenerate or not simple — an arm's single outline whose inner elbow side folds
+/// over itself, say), the next closest is tried, and so on through every example.
+pub(crate) fn canonical_meshes(
     examples: &ExampleSeq,
     options: &ImageOptions,
-) -> Result<(usize, CanonicalMesh), SynthError> {
+) -> Result<(usize, Vec<CanonicalMesh>), SynthError> {
     let ex = examples.examples();
     let points = examples.shape_len();
     let mut mean = vec![DVec2::ZERO; points];
@@ -43,18 +43,25 @@ pub(crate) fn canonical_mesh(
         .collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut first_error = None;
-    for &(_, index) in &order {
-        let contour = &ex[index].shape;
-        let spacing = options.spacing_for(area(contour));
-        match CanonicalMesh::new(
-            contour,
-            MeshOptions::default().with_interior_spacing_px(spacing),
-        ) {
-            Ok(mesh) => return Ok((index, mesh)),
-            Err(source) => {
-                first_error.get_or_insert((index, source));
+    'examples: for &(_, index) in &order {
+        let mut meshes = Vec::with_capacity(examples.parts().len());
+        for range in examples.part_ranges() {
+            let contour = &ex[index].shape[range];
+            let spacing = options.spacing_for(area(contour));
+            match CanonicalMesh::new(
+                contour,
+                MeshOptions::default()
+                    .with_interior_spacing_px(spacing)
+                    .with_texels_per_px(options.texels_per_px()),
+            ) {
+                Ok(mesh) => meshes.push(mesh),
+                Err(source) => {
+                    first_error.get_or_insert((index, source));
+                    continue 'examples;
+                }
             }
         }
+        return Ok((index, meshes));
     }
     match first_error {
         Some((index, source)) => Err(SynthError::DegenerateCanonical { index, source }),
@@ -62,38 +69,60 @@ pub(crate) fn canonical_mesh(
     }
 }
 
-/// Canonical textures of the examples `indices`, in that order (built in parallel), from
-/// the images `image_of(index)` gives, which must all be of one size (returned).
-/// [`example_image`] reads them from the examples.
-pub(crate) fn textures<F>(
-    mesh: &CanonicalMesh,
+/// The canonical textures of one part, one per textured example.
+pub(crate) type PartTextures = Vec<CanonicalTexture>;
+
+/// Canonical textures of the examples `indices`, per part (`[part][k]` is part `part` of
+/// example `indices[k]`; built in parallel), from the images `image_of(index)` gives, which
+/// must all be of one size (returned). Each image is read once and warped to every part's
+/// frame. [`example_image`] reads them from the examples. Texels a later part covered in an
+/// example's image are taken from the nearest examples that show them
+/// ([`occlusion::complete`]).
+pub(crate) fn part_textures<F>(
+    meshes: &[CanonicalMesh],
     examples: &ExampleSeq,
     indices: &[usize],
     image_of: F,
-) -> Result<(Vec<CanonicalTexture>, (u32, u32)), SynthError>
+) -> Result<(Vec<PartTextures>, (u32, u32)), SynthError>
 where
     F: Fn(usize) -> Result<PremulImage, SynthError> + Sync,
 {
     let ex = examples.examples();
-    let textures: Vec<(CanonicalTexture, (u32, u32))> = indices
+    let ranges: Vec<_> = examples.part_ranges().collect();
+    type Built = (Vec<(CanonicalTexture, Vec<bool>)>, (u32, u32));
+    let per_example: Vec<Built> = indices
         .par_iter()
         .map_init(
             || (Warper::new(), Vec::new()),
             |(warper, vertices), &index| {
                 let wrap = |source| SynthError::Texture { index, source };
                 let premul: PremulImage = image_of(index)?;
-                mesh.vertices_for(&ex[index].shape, vertices)
-                    .map_err(wrap)?;
-                let texture =
-                    CanonicalTexture::new_with(warper, mesh, &premul, vertices).map_err(wrap)?;
-                Ok::<_, SynthError>((texture, premul.dimensions()))
+                let shape = &ex[index].shape;
+                let mut parts = Vec::with_capacity(meshes.len());
+                for (k, (mesh, range)) in meshes.iter().zip(&ranges).enumerate() {
+                    mesh.vertices_for(&shape[range.clone()], vertices)
+                        .map_err(wrap)?;
+                    let texture = CanonicalTexture::new_with(warper, mesh, &premul, vertices)
+                        .map_err(wrap)?;
+                    let later: Vec<&[DVec2]> =
+                        ranges[k + 1..].iter().map(|r| &shape[r.clone()]).collect();
+                    let unknown = if later.is_empty() {
+                        Vec::new()
+                    } else {
+                        let mask =
+                            occlusion::occluder_mask(premul.dimensions(), &later).map_err(wrap)?;
+                        occlusion::unknown_texels(warper, mesh, &mask, vertices).map_err(wrap)?
+                    };
+                    parts.push((texture, unknown));
+                }
+                Ok::<_, SynthError>((parts, premul.dimensions()))
             },
         )
         .collect::<Result<_, _>>()?;
-    let Some(&(_, size)) = textures.first() else {
+    let Some(&(_, size)) = per_example.first() else {
         return Err(SynthError::NoSets);
     };
-    if let Some((k, &(_, found))) = textures
+    if let Some((k, &(_, found))) = per_example
         .iter()
         .enumerate()
         .find(|(_, (_, found))| *found != size)
@@ -104,7 +133,26 @@ where
             found,
         });
     }
-    Ok((textures.into_iter().map(|(t, _)| t).collect(), size))
+    let mut by_part: Vec<(Vec<CanonicalTexture>, Vec<Vec<bool>>)> = meshes
+        .iter()
+        .map(|_| {
+            (
+                Vec::with_capacity(indices.len()),
+                Vec::with_capacity(indices.len()),
+            )
+        })
+        .collect();
+    for (parts, _) in per_example {
+        for ((textures, unknown), (texture, hidden)) in by_part.iter_mut().zip(parts) {
+            textures.push(texture);
+            unknown.push(hidden);
+        }
+    }
+    let params: Vec<&[f64]> = indices.iter().map(|&i| ex[i].param.as_slice()).collect();
+    by_part
+        .par_iter_mut()
+        .for_each(|(textures, unknown)| occlusion::complete(textures, unknown, &params));
+    Ok((by_part.into_iter().map(|(t, _)| t).collect(), size))
 }
 
 /// Example `index`'s own image, premultiplied.
@@ -151,9 +199,10 @@ mod tests {
         )
         .unwrap();
         // Mean x0 = 11: example 1 (x0 = 10) is closest.
-        let (index, mesh) = canonical_mesh(&seq, &ImageOptions::new()).unwrap();
+        let (index, meshes) = canonical_meshes(&seq, &ImageOptions::new()).unwrap();
         assert_eq!(index, 1);
-        assert!(mesh.vertex_count() > 4, "interior vertices expected");
+        assert_eq!(meshes.len(), 1);
+        assert!(meshes[0].vertex_count() > 4, "interior vertices expected");
         assert!((area(&square(0.0, 20.0)) - 400.0).abs() < 1e-9);
     }
 
@@ -166,7 +215,7 @@ mod tests {
         ];
         let seq = ExampleSeq::new(vec![Example::new(vec![0.0], flat)]).unwrap();
         assert!(matches!(
-            canonical_mesh(&seq, &ImageOptions::new()),
+            canonical_meshes(&seq, &ImageOptions::new()),
             Err(SynthError::DegenerateCanonical { index: 0, .. })
         ));
     }

@@ -68,6 +68,53 @@ pub(crate) fn examples(n: usize, images: bool) -> ExampleSeq {
     ExampleSeq::new(seq).expect("valid fixture")
 }
 
+/// The badge of the two-part figure: a square drawn over the rectangle, sliding along it
+/// with `p[1]`; corners `(x0, y0, x1, y1)`.
+pub(crate) fn badge(p: [f64; 2]) -> (f64, f64, f64, f64) {
+    let (x0, y0, _, _) = rect(p);
+    let (bx, by) = (x0 + 6.0 + 1.5 * p[1], y0 + 3.0);
+    (bx, by, bx + 12.0, by + 12.0)
+}
+
+/// The badge's colour.
+pub(crate) const BADGE: [u8; 3] = [20, 40, 230];
+
+/// A walk of `n` examples of the two-part figure: the rectangle, then the badge over it,
+/// each a closed contour of `4 * PER_SIDE` points.
+pub(crate) fn parted_examples(n: usize) -> ExampleSeq {
+    let seq = walk(n, 0.4, 7)
+        .into_iter()
+        .map(|p| {
+            let (bx0, by0, bx1, by1) = badge(p);
+            let mut shape = contour(p);
+            let corners = [
+                DVec2::new(bx0, by0),
+                DVec2::new(bx1, by0),
+                DVec2::new(bx1, by1),
+                DVec2::new(bx0, by1),
+            ];
+            shape.extend((0..4).flat_map(|s| {
+                let (a, b) = (corners[s], corners[(s + 1) % 4]);
+                (0..PER_SIDE).map(move |k| a + (b - a) * (k as f64 / PER_SIDE as f64))
+            }));
+            let mut image = render(p);
+            for y in 0..SIZE.1 {
+                for x in 0..SIZE.0 {
+                    let (cx, cy) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+                    if (bx0..bx1).contains(&cx) && (by0..by1).contains(&cy) {
+                        let [r, g, b] = BADGE;
+                        image.put_pixel(x, y, Rgba([r, g, b, 255]));
+                    }
+                }
+            }
+            Example::new(p.to_vec(), shape).with_image(image)
+        })
+        .collect();
+    ExampleSeq::new(seq)
+        .and_then(|s| s.with_parts(vec![4 * PER_SIDE, 4 * PER_SIDE]))
+        .expect("valid fixture")
+}
+
 /// Sets learned on [`examples`].
 pub(crate) fn learned(examples: &ExampleSeq) -> LearnedSets {
     learn_trajectory(examples, LearnParams::new(0.5)).expect("learnable fixture")

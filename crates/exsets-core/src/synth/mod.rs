@@ -18,11 +18,14 @@ mod error;
 #[cfg(test)]
 mod fixture;
 mod model;
+mod occlusion;
 mod options;
 mod output;
+mod part;
 
 pub use baseline::GlobalImageRbf;
 pub use error::SynthError;
 pub use model::ImageModel;
-pub use options::ImageOptions;
+pub use options::{DEFAULT_TEXELS_PER_PX, ImageOptions};
 pub use output::ImageSynthesis;
+pub use part::ImagePart;

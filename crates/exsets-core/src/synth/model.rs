@@ -2,13 +2,13 @@
 
 use rayon::prelude::*;
 
-use super::canonical::{canonical_mesh, example_image, textures};
-use super::{ImageOptions, ImageSynthesis, SynthError};
+use super::canonical::{canonical_meshes, example_image, part_textures};
+use super::{ImageOptions, ImagePart, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::CardinalRbf;
 use crate::select::{Session, SetModel, Synthesizer, check_query};
 use crate::sets::LearnedSets;
-use crate::warp::{CanonicalMesh, CanonicalTexture, PremulImage};
+use crate::warp::PremulImage;
 
 /// Example sets that answer a query with an image (paper §2 and §4, Fig. 3).
 ///
@@ -23,14 +23,20 @@ use crate::warp::{CanonicalMesh, CanonicalTexture, PremulImage};
 /// texture: the paper's compression — the other examples' images are never stored.
 /// The canonical example is the one whose contour is closest to the mean contour (see
 /// [`ImageOptions`] for the mesh's interior spacing).
+///
+/// A figure made of parts ([`ExampleSeq::with_parts`]) gets one mesh and one texture per
+/// example for each part ([`Self::parts`]); the parts are warped with the same weights and
+/// composited in draw order, so where the forearm crosses the upper arm it is drawn over it.
+/// A part's texture is taken from the example's image inside that part's contour, so where
+/// a later part covered it in the example, it holds the later part's pixels: hidden at the
+/// example's own parameter, and blended with the other examples' views elsewhere.
 #[derive(Debug, Clone)]
 pub struct ImageModel {
     sets: SetModel,
     canonical: usize,
-    mesh: CanonicalMesh,
     /// Example index of each texture, ascending.
     textured: Vec<usize>,
-    textures: Vec<CanonicalTexture>,
+    parts: Vec<ImagePart>,
     /// Per set: its cardinal network and, per centre, the texture index.
     nets: Vec<(CardinalRbf, Vec<usize>)>,
     size: (u32, u32),
@@ -141,7 +147,7 @@ impl ImageModel {
                 found: examples.len(),
             });
         }
-        let (canonical, mesh) = canonical_mesh(examples, &options)?;
+        let (canonical, meshes) = canonical_meshes(examples, &options)?;
 
         let mut textured: Vec<usize> = (0..sets.set_count())
             .flat_map(|s| sets.centres(s).iter().copied())
@@ -154,7 +160,17 @@ impl ImageModel {
                 found: examples.len(),
             });
         }
-        let (textures, size) = textures(&mesh, examples, &textured, image_of)?;
+        let (textures, size) = part_textures(&meshes, examples, &textured, image_of)?;
+        let parts = examples
+            .part_ranges()
+            .zip(meshes)
+            .zip(textures)
+            .map(|((points, mesh), textures)| ImagePart {
+                points,
+                mesh,
+                textures,
+            })
+            .collect();
 
         let rbf = learned.params().rbf;
         let ex = examples.examples();
@@ -174,9 +190,8 @@ impl ImageModel {
         Ok(Self {
             sets,
             canonical,
-            mesh,
             textured,
-            textures,
+            parts,
             nets,
             size,
         })
@@ -259,15 +274,11 @@ impl ImageModel {
         let set = out.shape.set.unwrap_or(usize::MAX);
         self.check_set(set)?;
         let (card, slots) = &self.nets[set];
-        out.vertices
-            .resize(self.mesh.vertex_count(), glam::DVec2::ZERO);
-        self.mesh
-            .vertices_for_into(&out.shape.shape, &mut out.vertices)?;
         out.weights.resize(slots.len(), 0.0);
         card.weights_into(&out.shape.param_used, &mut out.weights)?;
         out.chosen.clear();
         out.chosen.extend_from_slice(slots);
-        out.render(&self.mesh, &self.textures, self.size)?;
+        out.render(&self.parts, self.size)?;
         Ok(())
     }
 
@@ -283,10 +294,11 @@ impl ImageModel {
         self.canonical
     }
 
-    /// The canonical mesh.
+    /// The figure's parts in draw order (one for a single contour): each part's points,
+    /// canonical mesh and textures.
     #[must_use]
-    pub fn mesh(&self) -> &CanonicalMesh {
-        &self.mesh
+    pub fn parts(&self) -> &[ImagePart] {
+        &self.parts
     }
 
     /// The examples that have a canonical texture (those some set interpolates from),
@@ -296,12 +308,6 @@ impl ImageModel {
         &self.textured
     }
 
-    /// The canonical textures, one per [`Self::textured_examples`] entry.
-    #[must_use]
-    pub fn textures(&self) -> &[CanonicalTexture] {
-        &self.textures
-    }
-
     /// Size `(width, height)` of the synthesized images (the examples' image size).
     #[must_use]
     pub fn image_size(&self) -> (u32, u32) {
@@ -309,10 +315,11 @@ impl ImageModel {
     }
 
     /// The texture blend of set `set` at `param`, without rendering: `textures` receives the
-    /// indices into [`Self::textures`] of the set's centres and `weights` their cardinal
-    /// weights, as [`Self::synthesize_with_set_into`] would blend them. For callers that warp
-    /// on their own (the viewer draws the blend as a textured mesh on the GPU); together with
-    /// [`CanonicalMesh::vertices_for_into`] of the set's contour it is everything a render needs.
+    /// indices into every part's [`ImagePart::textures`] of the set's centres and `weights` their cardinal
+    /// weights, as [`Self::synthesize_with_set_into`] would blend them (the same weights for
+    /// every part). For callers that warp on their own (the viewer draws each part's blend as
+    /// a textured mesh on the GPU); together with [`crate::CanonicalMesh::vertices_for_into`]
+    /// of each part's points of the set's contour it is everything a render needs.
     ///
     /// # Errors
     /// [`SynthError::SetIndex`] for a set that does not exist, [`SynthError::Select`] for a
@@ -390,7 +397,8 @@ mod tests {
         centres.sort_unstable();
         centres.dedup();
         assert_eq!(model.textured_examples(), centres.as_slice());
-        assert_eq!(model.textures().len(), centres.len());
+        assert_eq!(model.parts().len(), 1);
+        assert_eq!(model.parts()[0].textures().len(), centres.len());
         assert!(
             centres.len() < ex.len() / 2,
             "{} of {}",
@@ -418,6 +426,61 @@ mod tests {
             .unwrap();
         assert_eq!(by_session.synthesis().set, Some(set));
         assert_eq!(by_session.image(), by_model.image());
+    }
+
+    #[test]
+    fn parts_are_drawn_in_order_each_with_its_own_mesh() {
+        use crate::synth::fixture::{BADGE, badge, parted_examples, rect, truth_at};
+        let ex = parted_examples(200);
+        // As one contour, two disjoint squares are no simple polygon: nothing to mesh.
+        let single = ExampleSeq::new(ex.examples().to_vec()).unwrap();
+        assert!(matches!(
+            ImageModel::new(&single, &learned(&single), ImageOptions::new()),
+            Err(SynthError::DegenerateCanonical { .. })
+        ));
+        let model = ImageModel::new(&ex, &learned(&ex), ImageOptions::new()).unwrap();
+        assert_eq!(model.parts().len(), 2);
+        // The badge slides along the rectangle, so each example's image hides another stretch
+        // of it; those texels come from the examples that show them. Without that, a ghost of
+        // the badge would show beside it, blended from the set's examples.
+        assert_eq!(model.parts()[1].points(), 24..48);
+        let mut out = ImageSynthesis::new();
+        for p in [[3.3, 4.1], [6.2, 5.5]] {
+            model.synthesize_into(&p, &mut out).unwrap();
+            assert!(!out.synthesis().clamped, "{p:?}");
+            assert_eq!(out.stats().folded, 0);
+            let img = out.image().unwrap();
+            let (bx0, by0, bx1, by1) = badge(p);
+            let (x0, y0, x1, y1) = rect(p);
+            let (mut on_badge, mut on_rect) = (0, 0);
+            for y in 0..SIZE.1 {
+                for x in 0..SIZE.0 {
+                    let (cx, cy) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+                    let inside = |(a, b, c, d): (f64, f64, f64, f64)| {
+                        cx > a + 2.0 && cx < c - 2.0 && cy > b + 2.0 && cy < d - 2.0
+                    };
+                    let near = |(a, b, c, d): (f64, f64, f64, f64)| {
+                        cx > a - 2.0 && cx < c + 2.0 && cy > b - 2.0 && cy < d + 2.0
+                    };
+                    let s = img.get(x, y).unwrap();
+                    let want = if inside((bx0, by0, bx1, by1)) {
+                        on_badge += 1;
+                        BADGE
+                    } else if inside((x0, y0, x1, y1)) && !near((bx0, by0, bx1, by1)) {
+                        on_rect += 1;
+                        truth_at(p, x, y).unwrap()
+                    } else {
+                        continue;
+                    };
+                    let worst = (0..3).map(|c| want[c].abs_diff(s[c])).max().unwrap();
+                    assert!(
+                        worst <= 6 && s[3] == 255,
+                        "{p:?} at ({x}, {y}): {s:?} vs {want:?}"
+                    );
+                }
+            }
+            assert!(on_badge > 40 && on_rect > 40, "{on_badge} {on_rect}");
+        }
     }
 
     #[test]

@@ -11,8 +11,13 @@ use super::SynthError;
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ImageOptions {
     interior_spacing_px: Option<f64>,
+    texels_per_px: Option<u32>,
     weight_threshold: f64,
 }
+
+/// Texels per pixel of the canonical textures unless [`ImageOptions::with_texels_per_px`]
+/// says otherwise.
+pub const DEFAULT_TEXELS_PER_PX: u32 = 2;
 
 /// Smallest default interior spacing, px.
 const MIN_DEFAULT_SPACING_PX: f64 = 2.0;
@@ -29,6 +34,21 @@ impl ImageOptions {
     pub fn with_interior_spacing_px(mut self, spacing_px: f64) -> Self {
         self.interior_spacing_px = Some(spacing_px);
         self
+    }
+
+    /// Canonical textures of `texels_per_px` texels per pixel along each axis (1 to
+    /// [`crate::MAX_TEXELS_PER_PX`]; default [`DEFAULT_TEXELS_PER_PX`]). See
+    /// [`crate::MeshOptions::with_texels_per_px`].
+    #[must_use]
+    pub fn with_texels_per_px(mut self, texels_per_px: u32) -> Self {
+        self.texels_per_px = Some(texels_per_px);
+        self
+    }
+
+    /// Texels per pixel of the canonical textures.
+    #[must_use]
+    pub fn texels_per_px(&self) -> u32 {
+        self.texels_per_px.unwrap_or(DEFAULT_TEXELS_PER_PX)
     }
 
     /// Texture weights with `|b_i|` at most this are dropped and the rest renormalised to sum
@@ -61,6 +81,14 @@ impl ImageOptions {
                 field: "interior_spacing_px",
                 value: s,
                 reason: "must be finite and positive",
+            });
+        }
+        let d = self.texels_per_px();
+        if !(1..=crate::MAX_TEXELS_PER_PX).contains(&d) {
+            return Err(SynthError::BadOption {
+                field: "texels_per_px",
+                value: f64::from(d),
+                reason: "must be 1 to MAX_TEXELS_PER_PX (8)",
             });
         }
         let t = self.weight_threshold;

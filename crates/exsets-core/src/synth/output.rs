@@ -2,8 +2,9 @@
 
 use glam::DVec2;
 
+use super::ImagePart;
 use crate::select::Synthesis;
-use crate::warp::{BlendWarper, CanonicalMesh, CanonicalTexture, PremulImage, WarpStats};
+use crate::warp::{BlendWarper, CanonicalTexture, PremulImage, WarpStats};
 
 /// The answer to one image query, and the scratch that makes the next one allocation-free.
 ///
@@ -13,6 +14,8 @@ use crate::warp::{BlendWarper, CanonicalMesh, CanonicalTexture, PremulImage, War
 #[derive(Debug, Clone, Default)]
 pub struct ImageSynthesis {
     pub(crate) image: Option<PremulImage>,
+    /// Where the parts after the first are drawn before they are composited.
+    layer: Option<PremulImage>,
     pub(crate) shape: Synthesis,
     pub(crate) stats: WarpStats,
     pub(crate) vertices: Vec<DVec2>,
@@ -64,29 +67,66 @@ impl ImageSynthesis {
         &self.chosen
     }
 
-    /// Blends `textures[chosen[k]]` with `weights[k]` and warps the blend to `vertices` into
-    /// the image (of `size`).
+    /// For each part in order: blends the part's `textures[chosen[k]]` with `weights[k]`,
+    /// warps the blend to the part's mesh vertices for the synthesized shape, and composites
+    /// it over the parts before it, into the image (of `size`).
     pub(crate) fn render(
         &mut self,
-        mesh: &CanonicalMesh,
-        textures: &[CanonicalTexture],
+        parts: &[ImagePart],
         size: (u32, u32),
     ) -> Result<(), crate::warp::WarpError> {
         if self.image.as_ref().map(PremulImage::dimensions) != Some(size) {
             self.image = Some(PremulImage::new(size.0, size.1)?);
         }
-        let Some(image) = self.image.as_mut() else {
+        if parts.len() > 1 && self.layer.as_ref().map(PremulImage::dimensions) != Some(size) {
+            self.layer = Some(PremulImage::new(size.0, size.1)?);
+        }
+        let (Some(image), mut layer) = (self.image.as_mut(), self.layer.as_mut()) else {
             unreachable!("the image was just made")
         };
-        let mut refs = recycle(std::mem::take(&mut self.refs));
-        refs.extend(self.chosen.iter().map(|&i| &textures[i]));
-        let result = self
-            .warper
-            .synthesize_into(mesh, &refs, &self.weights, &self.vertices, image);
-        self.refs = recycle(refs);
-        self.stats = result?;
+        self.stats = WarpStats::default();
+        for (k, part) in parts.iter().enumerate() {
+            self.vertices.resize(part.mesh.vertex_count(), DVec2::ZERO);
+            part.mesh
+                .vertices_for_into(&self.shape.shape[part.points.clone()], &mut self.vertices)?;
+            let mut refs = recycle(std::mem::take(&mut self.refs));
+            refs.extend(self.chosen.iter().map(|&i| &part.textures[i]));
+            let target = match (k, layer.as_deref_mut()) {
+                (0, _) | (_, None) => &mut *image,
+                (_, Some(layer)) => layer,
+            };
+            let result = self.warper.synthesize_into(
+                &part.mesh,
+                &refs,
+                &self.weights,
+                &self.vertices,
+                target,
+            );
+            self.refs = recycle(refs);
+            self.stats += result?;
+            if k > 0
+                && let Some(layer) = layer.as_deref()
+            {
+                let (lo, hi) = pixel_bounds(&self.vertices);
+                image.composite_over(layer, lo, hi);
+            }
+        }
         Ok(())
     }
+}
+
+/// The pixels `lo.0..hi.0 × lo.1..hi.1` that a mesh with these vertices can touch (its
+/// antialiased edge included), clamped at zero; the caller clamps at the image size.
+fn pixel_bounds(vertices: &[DVec2]) -> ((u32, u32), (u32, u32)) {
+    let (lo, hi) = vertices.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+    );
+    let at = |v: f64| v.clamp(0.0, f64::from(u32::MAX)) as u32;
+    (
+        (at(lo.x.floor() - 1.0), at(lo.y.floor() - 1.0)),
+        (at(hi.x.ceil() + 2.0), at(hi.y.ceil() + 2.0)),
+    )
 }
 
 /// Empties a vector of references and hands its allocation back with another lifetime.

@@ -23,7 +23,11 @@ static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct MeshOptions {
     interior_spacing_px: Option<f64>,
+    texels_per_px: Option<u32>,
 }
+
+/// Most texels per pixel [`MeshOptions::with_texels_per_px`] accepts.
+pub const MAX_TEXELS_PER_PX: u32 = 8;
 
 impl MeshOptions {
     /// Adds interior (Steiner) vertices on a square grid of this spacing, keeping those at
@@ -40,6 +44,22 @@ impl MeshOptions {
     #[must_use]
     pub fn interior_spacing_px(&self) -> Option<f64> {
         self.interior_spacing_px
+    }
+
+    /// Canonical textures of `texels_per_px` texels per pixel along each axis (1 to
+    /// [`MAX_TEXELS_PER_PX`]; the default is 1). Finer textures keep more of the examples'
+    /// detail through the two resamplings of synthesis (example to canonical frame, canonical
+    /// frame to output), at `texels_per_px²` times the memory and blend work.
+    #[must_use]
+    pub fn with_texels_per_px(mut self, texels_per_px: u32) -> Self {
+        self.texels_per_px = Some(texels_per_px);
+        self
+    }
+
+    /// Texels per pixel of the canonical frame.
+    #[must_use]
+    pub fn texels_per_px(&self) -> u32 {
+        self.texels_per_px.unwrap_or(1)
     }
 }
 
@@ -81,7 +101,7 @@ impl CanonicalMesh {
     /// [`WarpError::OutOfRange`] for a bad coordinate, [`WarpError::ZeroArea`] for a
     /// degenerate polygon, [`WarpError::DuplicatePoint`] / [`WarpError::SelfIntersection`]
     /// when it is not simple, [`WarpError::BadOption`] for a non-positive, non-finite or
-    /// too fine interior spacing, [`WarpError::Triangulation`] if spade rejects a point.
+    /// too fine interior spacing or a texel density out of range, [`WarpError::Triangulation`] if spade rejects a point.
     pub fn new(canonical_contour: &[DVec2], options: MeshOptions) -> Result<Self, WarpError> {
         let n = canonical_contour.len();
         if n < 3 {
@@ -101,6 +121,14 @@ impl CanonicalMesh {
             });
         }
         check_simple(canonical_contour)?;
+        let texels_per_px = options.texels_per_px();
+        if !(1..=MAX_TEXELS_PER_PX).contains(&texels_per_px) {
+            return Err(WarpError::BadOption {
+                field: "texels_per_px",
+                value: f64::from(texels_per_px),
+                reason: "must be 1 to MAX_TEXELS_PER_PX (8)",
+            });
+        }
 
         let interior = interior_points(canonical_contour, min, max, options)?;
         let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
@@ -200,7 +228,7 @@ impl CanonicalMesh {
             interior_weights.extend(mean_value_coordinates(canonical_contour, p));
         }
         let boundary = (0..n as u32).map(|i| [i, (i + 1) % n as u32]).collect();
-        let frame = CanonicalFrame::around(min, max);
+        let frame = CanonicalFrame::around(min, max, texels_per_px);
         let mut mesh = Self {
             contour_len: n,
             canonical_vertices: Vec::new(),
@@ -214,7 +242,7 @@ impl CanonicalMesh {
         };
         let mut vertices = Vec::new();
         mesh.vertices_for(canonical_contour, &mut vertices)?;
-        mesh.frame_vertices = vertices.iter().map(|&v| v - frame.origin_px).collect();
+        mesh.frame_vertices = vertices.iter().map(|&v| frame.frame_point(v)).collect();
         mesh.canonical_vertices = vertices;
         mesh.texel_runs = texel_runs(&mesh);
         Ok(mesh)

@@ -27,7 +27,7 @@ mod triangle;
 
 pub use error::WarpError;
 pub use frame::CanonicalFrame;
-pub use mesh::{CanonicalMesh, MeshOptions};
+pub use mesh::{CanonicalMesh, MAX_TEXELS_PER_PX, MeshOptions};
 pub use premul::PremulImage;
 pub use raster::{Warper, warp};
 pub use stats::WarpStats;

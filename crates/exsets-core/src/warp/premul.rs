@@ -133,6 +133,38 @@ impl PremulImage {
 }
 
 /// Rejects a zero-size image.
+impl PremulImage {
+    /// Composites `top` over this image (premultiplied "over": `top + self · (1 − αtop)`)
+    /// inside the pixel rectangle `x0..x1 × y0..y1` (clamped to the image); elsewhere `top`
+    /// is taken to be transparent. Both images have this image's size.
+    pub(crate) fn composite_over(
+        &mut self,
+        top: &PremulImage,
+        (x0, y0): (u32, u32),
+        (x1, y1): (u32, u32),
+    ) {
+        debug_assert_eq!(self.dimensions(), top.dimensions());
+        let (x1, y1) = (x1.min(self.width), y1.min(self.height));
+        if x0 >= x1 || y0 >= y1 {
+            return;
+        }
+        let w = self.width as usize;
+        for y in y0 as usize..y1 as usize {
+            let row = y * w + x0 as usize..y * w + x1 as usize;
+            for (under, over) in self.pixels[row.clone()].iter_mut().zip(&top.pixels[row]) {
+                let keep = 255 - u32::from(over[3]);
+                if keep == 255 {
+                    continue;
+                }
+                for c in 0..4 {
+                    let below = (u32::from(under[c]) * keep + 127) / 255;
+                    under[c] = (u32::from(over[c]) + below).min(255) as u8;
+                }
+            }
+        }
+    }
+}
+
 pub(crate) fn check_size(field: &'static str, width: u32, height: u32) -> Result<(), WarpError> {
     if width == 0 || height == 0 {
         return Err(WarpError::EmptyImage {
@@ -180,6 +212,28 @@ mod tests {
         for (got, want) in [(r, 200), (g, 100), (b, 50)] {
             assert!(got.abs_diff(want) <= 1, "{got} vs {want}");
         }
+    }
+
+    #[test]
+    fn over_keeps_what_shows_through() {
+        let mut under = PremulImage::from_pixels(3, 1, vec![[200, 100, 0, 255]; 3]).unwrap();
+        let top = PremulImage::from_pixels(
+            3,
+            1,
+            vec![[0, 0, 0, 0], [0, 0, 128, 128], [10, 20, 30, 255]],
+        )
+        .unwrap();
+        let mut all = under.clone();
+        all.composite_over(&top, (0, 0), (3, 1));
+        assert_eq!(
+            all.pixels(),
+            [[200, 100, 0, 255], [100, 50, 128, 255], [10, 20, 30, 255]]
+        );
+        // Outside the rectangle nothing changes.
+        under.composite_over(&top, (0, 0), (2, 9));
+        assert_eq!(under.pixels()[2], [200, 100, 0, 255]);
+        under.composite_over(&top, (2, 0), (2, 1));
+        assert_eq!(under.pixels()[2], [200, 100, 0, 255]);
     }
 
     #[test]

@@ -22,3 +22,14 @@ pub struct WarpStats {
     /// Pixels crossed by the mesh boundary, shaded by 4 × 4 supersampling.
     pub boundary_pixels: usize,
 }
+
+impl std::ops::AddAssign for WarpStats {
+    /// Counts of two warps together (the parts of one figure).
+    fn add_assign(&mut self, other: Self) {
+        self.triangles_drawn += other.triangles_drawn;
+        self.folded += other.folded;
+        self.degenerate += other.degenerate;
+        self.interior_pixels += other.interior_pixels;
+        self.boundary_pixels += other.boundary_pixels;
+    }
+}

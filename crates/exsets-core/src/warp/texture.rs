@@ -108,6 +108,11 @@ impl CanonicalTexture {
         self.image.dimensions()
     }
 
+    /// The texels, for completing occluded ones from other examples' textures.
+    pub(crate) fn pixels_mut(&mut self) -> &mut [[u8; 4]] {
+        self.image.pixels_mut()
+    }
+
     pub(crate) fn vertex_count(&self) -> usize {
         self.vertex_count
     }

@@ -49,6 +49,70 @@ pub(crate) fn arm_contour(
     out
 }
 
+/// Points per part of [`two_part_arm`]: 12 per side and 4 per cap of each capsule.
+pub(crate) const PART_POINTS: usize = 32;
+
+/// The same arm as two parts, each link a capsule of radius `width / 2` around its segment
+/// (caps at both joints), upper link first: `2 * PART_POINTS` points, concatenated.
+pub(crate) fn two_part_arm(
+    shoulder: DVec2,
+    l1: f64,
+    l2: f64,
+    a1: f64,
+    bend: f64,
+    width: f64,
+) -> Vec<DVec2> {
+    let r = width / 2.0;
+    let capsule = |from: DVec2, angle: f64, len: f64| -> Vec<DVec2> {
+        let (d, n) = (DVec2::from_angle(angle), DVec2::from_angle(angle).perp());
+        let mut out = Vec::with_capacity(PART_POINTS);
+        for i in 0..12 {
+            out.push(from + d * (len * (i as f64 + 0.5) / 12.0) - n * r);
+        }
+        for i in 0..4 {
+            let a = -std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * (i as f64 + 0.5) / 4.0;
+            out.push(from + d * len + d.rotate(DVec2::from_angle(a)) * r);
+        }
+        for i in 0..12 {
+            out.push(from + d * (len * (1.0 - (i as f64 + 0.5) / 12.0)) + n * r);
+        }
+        for i in 0..4 {
+            let a = std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * (i as f64 + 0.5) / 4.0;
+            out.push(from + d.rotate(DVec2::from_angle(a)) * r);
+        }
+        out
+    };
+    let elbow = shoulder + DVec2::from_angle(a1) * l1;
+    let mut out = capsule(shoulder, a1, l1);
+    out.extend(capsule(elbow, a1 + bend, l2));
+    out
+}
+
+/// Renders `polygons` in order, each over the ones before, as [`render`] does one.
+pub(crate) fn render_parts(
+    polygons: &[&[DVec2]],
+    size: (u32, u32),
+    paint: impl Fn(usize, DVec2) -> [u8; 3],
+) -> RgbaImage {
+    let mut img = RgbaImage::new(size.0, size.1);
+    for (k, poly) in polygons.iter().enumerate() {
+        let layer = render(poly, size, |p| paint(k, p));
+        for (dst, src) in img.pixels_mut().zip(layer.pixels()) {
+            let a = f32::from(src[3]) / 255.0;
+            let below = f32::from(dst[3]) / 255.0 * (1.0 - a);
+            let out_a = a + below;
+            if out_a > 0.0 {
+                for c in 0..3 {
+                    let v = (f32::from(src[c]) * a + f32::from(dst[c]) * below) / out_a;
+                    dst[c] = v.round() as u8;
+                }
+                dst[3] = (out_a * 255.0).round() as u8;
+            }
+        }
+    }
+    img
+}
+
 /// Even-odd point-in-polygon test.
 pub(crate) fn inside(poly: &[DVec2], p: DVec2) -> bool {
     let n = poly.len();

@@ -1,0 +1,51 @@
+//! Files written before figures had parts (format version 1, one contour per example) load
+//! and give the answers they gave: the fixtures in `tests/fixtures/v1/` were written by
+//! `exsets gen --samples 50 --seed 3`, `exsets fit` and `exsets synth --queries queries.csv`
+//! of the last version-1 program (commit ec69ce3).
+
+use std::path::{Path, PathBuf};
+
+use exsets_cli::format;
+use exsets_core::Synthesizer;
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/v1")
+        .join(name)
+}
+
+#[test]
+fn version_1_examples_load_as_one_part() {
+    let file = format::load_examples(&fixture("examples.json")).expect("a version 1 file");
+    assert_eq!(file.seq.len(), 50);
+    assert_eq!(file.seq.parts(), [file.seq.shape_len()]);
+    // Saved again, a one-part figure is still version 1, byte for byte.
+    let text = std::fs::read(fixture("examples.json")).expect("read");
+    let again = format::examples_to_vec(&file.records, file.seq.parts()).expect("save");
+    assert_eq!(again, text);
+}
+
+#[test]
+fn a_version_1_model_gives_the_answers_it_gave() {
+    let model = format::load_model(&fixture("model.json")).expect("a version 1 model");
+    let queries =
+        format::load_queries_csv(&fixture("queries.csv"), model.seq.param_dim()).expect("queries");
+    let text = std::fs::read_to_string(fixture("synthesis.json")).expect("read");
+    let saved: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let results = saved["results"].as_array().expect("results");
+    assert_eq!(results.len(), queries.len());
+    for (q, r) in queries.iter().zip(results) {
+        let out = model.model.synthesize(q).expect("query");
+        assert_eq!(Some(out.set), r["set"].as_u64().map(|s| Some(s as usize)));
+        assert_eq!(Some(out.clamped), r["clamped"].as_bool());
+        let shape = r["shape"].as_array().expect("shape");
+        assert_eq!(shape.len(), out.shape.len());
+        for (p, s) in out.shape.iter().zip(shape) {
+            let (x, y) = (s[0].as_f64().expect("x"), s[1].as_f64().expect("y"));
+            assert!(
+                (p.x - x).abs() < 1e-9 && (p.y - y).abs() < 1e-9,
+                "{q:?}: {p} vs ({x}, {y})"
+            );
+        }
+    }
+}
