@@ -19,7 +19,9 @@ textures first (one tensordot in float32) and warps once, as the Rust synthesize
   vertices, so its triangles differ from ours and cover the convex hull); the vertex
   correspondence and the images are the same.
 
-Reported: the median wall time per 512 x 512 frame over --reps runs, single-threaded by default.
+Reported: the median wall time per 512 x 512 frame over --reps runs, single-threaded by default,
+and how far OpenCV's 16-texture frame (an independent piecewise-affine warp of the same blend)
+is from ours (target/warp-bench/exsets_16_textures.png), over the pixels both cover fully.
 """
 
 import argparse
@@ -132,6 +134,16 @@ def main():
           f"numpy {np.__version__}; {len(tris)} triangles, {len(src)} vertices, output {shape[1]}x{shape[0]}")
     for name, ms in results.items():
         print(f"{name:24s} median {ms:9.2f} ms")
+    ours_path = DATA / "exsets_16_textures.png"
+    if ours_path.exists():
+        ours = cv2.cvtColor(cv2.imread(str(ours_path), cv2.IMREAD_UNCHANGED), cv2.COLOR_BGRA2RGBA)
+        theirs = to_u8(opencv_frame(blend(stack, weights), src, dst, tris, shape))
+        # Interior pixels: fully covered in ours (our silhouette is antialiased, OpenCV's is not)
+        # and opaque in OpenCV's (its bilinear footprint stays inside the texture's silhouette).
+        both = (ours[..., 3] == 255) & (theirs[..., 3] == 255)
+        diff = np.abs(ours[both].astype(np.int16) - theirs[both].astype(np.int16))[:, :3]
+        print(f"ours vs OpenCV, 16 textures: {both.sum()} interior pixels, channel difference "
+              f"mean {diff.mean():.3f}, max {diff.max()}, within 1 level {100.0 * (diff <= 1).mean():.2f}%")
 
 
 if __name__ == "__main__":

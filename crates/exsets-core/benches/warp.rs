@@ -2,8 +2,9 @@
 //! arm-like mesh (64 contour points, interior grid every 16 px).
 //!
 //! Run with `cargo bench -p exsets-core --bench warp`. The setup also writes the mesh, the
-//! weights and the textures to `target/warp-bench/` for `scripts/bench_warp_python.py`, which
-//! times scikit-image and OpenCV on the same data.
+//! weights, the textures and our 16-texture frame to `target/warp-bench/` for
+//! `scripts/bench_warp_python.py`, which times scikit-image and OpenCV on the same data and
+//! compares OpenCV's frame, an independent piecewise-affine warp, with ours.
 
 #[path = "../tests/warp_support/mod.rs"]
 mod warp_support;
@@ -86,6 +87,16 @@ fn export(f: &Fixture) {
     let _ = std::fs::write(dir.join("mesh.json"), json.to_string());
 }
 
+/// Writes our 16-texture frame (premultiplied RGBA stored as PNG bytes) beside the fixture.
+fn export_frame(frame: &PremulImage) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/warp-bench");
+    let (w, h) = frame.dimensions();
+    let raw: Vec<u8> = frame.pixels().iter().flatten().copied().collect();
+    if let Some(img) = image::RgbaImage::from_raw(w, h, raw) {
+        let _ = img.save(dir.join("exsets_16_textures.png"));
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let f = fixture();
     export(&f);
@@ -95,6 +106,7 @@ fn bench(c: &mut Criterion) {
     synth
         .synthesize_into(&f.mesh, &refs, &f.weights, &f.dst, &mut out)
         .expect("valid input");
+    export_frame(&out);
     let covered: f64 = out.pixels().iter().map(|p| f64::from(p[3]) / 255.0).sum();
     eprintln!(
         "warp bench: {} vertices, {} triangles, silhouette covers {:.1}% of the {SIZE}x{SIZE} frame, canonical frame {:?}",

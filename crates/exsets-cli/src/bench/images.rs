@@ -19,8 +19,9 @@ use crate::draw;
 /// switches fewer times).
 const PER_KIND: [usize; 3] = [3, 3, 2];
 
-/// Side of each cell of the figure, pixels: a crop of the scene around the true arm.
-const CELL_PX: u32 = 128;
+/// Side of each cell of the figure, pixels: a crop of the scene around the true arm (room for
+/// an outstretched arm of the presets).
+const CELL_PX: u32 = 160;
 
 /// Where a query lies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -117,7 +118,11 @@ pub(crate) fn images(
         let p = [q.x, q.y];
         let (by_sets, sets_image, sets_clamped) = score(&|o| model.synthesize_into(&p, o))?;
         let (by_global, global_image, _) = score(&|o| global.synthesize_into(&p, o))?;
-        let centre = truth.contour.iter().copied().sum::<DVec2>() / truth.contour.len() as f64;
+        let (lo, hi) = truth.contour.iter().fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        let centre = (lo + hi) / 2.0;
         cells.push(draw::side_by_side(
             &[
                 crop(&truth_image, centre),
