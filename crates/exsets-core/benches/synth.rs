@@ -24,19 +24,15 @@ use warp_support::{PART_POINTS, arm_contour, pattern, render, render_parts, two_
 
 const MAX_CENTRES: usize = 16;
 
-fn contour(scale: f64, a1: f64, bend: f64) -> Vec<DVec2> {
-    arm_contour(
-        DVec2::new(64.0, 150.0) * scale,
-        70.0 * scale,
-        58.0 * scale,
-        a1,
-        bend,
-        14.0 * scale,
-    )
-}
-
-fn parts(scale: f64, a1: f64, bend: f64) -> Vec<DVec2> {
-    two_part_arm(
+/// The arm with armsim's proportions at `scale`, drawn by `figure` ([`arm_contour`] or
+/// [`two_part_arm`]).
+fn arm(
+    figure: fn(DVec2, f64, f64, f64, f64, f64) -> Vec<DVec2>,
+    scale: f64,
+    a1: f64,
+    bend: f64,
+) -> Vec<DVec2> {
+    figure(
         DVec2::new(64.0, 150.0) * scale,
         70.0 * scale,
         58.0 * scale,
@@ -65,12 +61,12 @@ fn fixture(scale: f64, figure: Figure) -> (ImageModel, Vec<f64>, usize) {
             let bend = 0.2 + 1.2 * f64::from(r) / f64::from(rows - 1);
             let (shape, image) = match figure {
                 Figure::Strip => {
-                    let shape = contour(scale, a1, bend);
+                    let shape = arm(arm_contour, scale, a1, bend);
                     let image = render(&shape, (side, side), |p| pattern(p / scale, 11.0));
                     (shape, image)
                 }
                 Figure::TwoParts => {
-                    let shape = parts(scale, a1, bend);
+                    let shape = arm(two_part_arm, scale, a1, bend);
                     let (upper, fore) = shape.split_at(PART_POINTS);
                     let image = render_parts(&[upper, fore], (side, side), |k, p| {
                         pattern(p / scale, 11.0 + 3.0 * k as f64)

@@ -1,6 +1,6 @@
 //! [`GlobalImageRbf`]: the single-network image baseline.
 
-use super::canonical::{canonical_meshes, example_image, part_textures};
+use super::canonical::{canonical_meshes, example_image, image_parts};
 use super::{ImageOptions, ImagePart, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::{CardinalRbf, RbfParams};
@@ -88,17 +88,7 @@ impl GlobalImageRbf {
         let card = CardinalRbf::fit(rbf, &params)?;
         let (canonical, meshes) = canonical_meshes(examples, &options)?;
         let all: Vec<usize> = (0..examples.len()).collect();
-        let (textures, size) = part_textures(&meshes, examples, &all, image_of)?;
-        let parts = examples
-            .part_ranges()
-            .zip(meshes)
-            .zip(textures)
-            .map(|((points, mesh), textures)| ImagePart {
-                points,
-                mesh,
-                textures,
-            })
-            .collect();
+        let (parts, size) = image_parts(meshes, examples, &all, image_of)?;
         Ok(Self {
             shape,
             card,

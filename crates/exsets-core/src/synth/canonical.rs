@@ -3,7 +3,7 @@
 use glam::DVec2;
 use rayon::prelude::*;
 
-use super::{ImageOptions, SynthError, occlusion};
+use super::{ImageOptions, ImagePart, SynthError, occlusion};
 use crate::example::ExampleSeq;
 use crate::warp::{CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, Warper};
 
@@ -69,21 +69,19 @@ pub(crate) fn canonical_meshes(
     }
 }
 
-/// The canonical textures of one part, one per textured example.
-pub(crate) type PartTextures = Vec<CanonicalTexture>;
-
-/// Canonical textures of the examples `indices`, per part (`[part][k]` is part `part` of
-/// example `indices[k]`; built in parallel), from the images `image_of(index)` gives, which
-/// must all be of one size (returned). Each image is read once and warped to every part's
+/// The parts of the figure: each part's points, its mesh (of `meshes`, in order) and the
+/// canonical textures of the examples `indices` on it (texture `k` of a part is example
+/// `indices[k]`'s; built in parallel), from the images `image_of(index)` gives, which must all
+/// be of one size (returned). Each image is read once and warped to every part's
 /// frame. [`example_image`] reads them from the examples. Texels a later part covered in an
 /// example's image are taken from the nearest examples that show them
 /// ([`occlusion::complete`]).
-pub(crate) fn part_textures<F>(
-    meshes: &[CanonicalMesh],
+pub(crate) fn image_parts<F>(
+    meshes: Vec<CanonicalMesh>,
     examples: &ExampleSeq,
     indices: &[usize],
     image_of: F,
-) -> Result<(Vec<PartTextures>, (u32, u32)), SynthError>
+) -> Result<(Vec<ImagePart>, (u32, u32)), SynthError>
 where
     F: Fn(usize) -> Result<PremulImage, SynthError> + Sync,
 {
@@ -152,7 +150,17 @@ where
     by_part
         .par_iter_mut()
         .for_each(|(textures, unknown)| occlusion::complete(textures, unknown, &params));
-    Ok((by_part.into_iter().map(|(t, _)| t).collect(), size))
+    let parts = ranges
+        .into_iter()
+        .zip(meshes)
+        .zip(by_part)
+        .map(|((points, mesh), (textures, _))| ImagePart {
+            points,
+            mesh,
+            textures,
+        })
+        .collect();
+    Ok((parts, size))
 }
 
 /// Example `index`'s own image, premultiplied.

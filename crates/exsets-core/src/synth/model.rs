@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use super::canonical::{canonical_meshes, example_image, part_textures};
+use super::canonical::{canonical_meshes, example_image, image_parts};
 use super::{ImageOptions, ImagePart, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::CardinalRbf;
@@ -160,17 +160,7 @@ impl ImageModel {
                 found: examples.len(),
             });
         }
-        let (textures, size) = part_textures(&meshes, examples, &textured, image_of)?;
-        let parts = examples
-            .part_ranges()
-            .zip(meshes)
-            .zip(textures)
-            .map(|((points, mesh), textures)| ImagePart {
-                points,
-                mesh,
-                textures,
-            })
-            .collect();
+        let (parts, size) = image_parts(meshes, examples, &textured, image_of)?;
 
         let rbf = learned.params().rbf;
         let ex = examples.examples();
