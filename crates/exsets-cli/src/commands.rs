@@ -7,15 +7,17 @@ use anyhow::{Context, Result, bail};
 use armsim::{GridSpec, ImageMode, LissajousSpec, Scene, Trajectory, WalkSpec};
 use clap::ValueEnum as _;
 use exsets_core::{
-    Centres, ExampleSeq, Kernel, LearnParams, LearnedSets, RbfParams, Seeds, SetModel, Synthesis,
-    Synthesizer, Tail, ValidityMode, learn_trajectory, learn_unordered,
+    Centres, ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, Kernel, LearnParams,
+    LearnedSets, RbfParams, Seeds, SetModel, Synthesis, Synthesizer, Tail, ValidityMode,
+    learn_trajectory, learn_unordered,
 };
 use glam::DVec2;
+use image::RgbaImage;
 use serde::Serialize;
 
 use crate::format;
 use crate::{
-    CentresArg, FitArgs, GenArgs, InspectArgs, KernelArg, OrderArg, SynthArgs, TailArg,
+    Background, CentresArg, FitArgs, GenArgs, InspectArgs, KernelArg, OrderArg, SynthArgs, TailArg,
     TrajectoryKind, ValidityArg, draw,
 };
 
@@ -72,7 +74,7 @@ pub(crate) fn gen_examples(a: &GenArgs) -> Result<()> {
     };
     let t = trajectory(&scene, a.trajectory, a.samples, a.seed, mode)?;
     let paths = if a.images {
-        Some(write_images(&a.out, &t.seq)?)
+        Some(write_images(a, &t.seq)?)
     } else {
         None
     };
@@ -89,33 +91,69 @@ pub(crate) fn gen_examples(a: &GenArgs) -> Result<()> {
     Ok(())
 }
 
-/// Writes each example's image as `<stem>_images/NNNNNN.png` next to `out`; the paths relative
-/// to `out`'s directory.
-fn write_images(out: &Path, seq: &ExampleSeq) -> Result<Vec<String>> {
-    let stem = out.file_stem().map_or_else(
+/// Writes each example's image as `<stem>_images-<run>/NNNNNN.png` next to `a.out`, and returns
+/// the paths relative to `a.out`'s directory.
+///
+/// `<run>` is a digest of what the images depend on (the program version, preset, trajectory,
+/// sample count and seed), so runs of different settings never share a folder and the
+/// examples file, written after it, names exactly its own images. The images go to a
+/// temporary folder first, renamed to its name when complete: a folder of that name is always
+/// complete, and a run that finds it already there (the same settings, so the same images)
+/// keeps it. Older folders are left alone.
+fn write_images(a: &GenArgs, seq: &ExampleSeq) -> Result<Vec<String>> {
+    let stem = a.out.file_stem().map_or_else(
         || "examples".to_owned(),
         |s| s.to_string_lossy().into_owned(),
     );
-    let dir_name = format!("{stem}_images");
-    let parent = match out.parent() {
+    let settings = format!(
+        "{} {:?} {:?} {} {}",
+        env!("CARGO_PKG_VERSION"),
+        a.preset,
+        a.trajectory,
+        a.samples,
+        a.seed
+    );
+    let dir_name = format!("{stem}_images-{:016x}", fnv1a(settings.as_bytes()));
+    let parent = match a.out.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
     let dir = parent.join(&dir_name);
-    std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let paths: Vec<String> = (0..seq.len())
+        .map(|i| format!("{dir_name}/{i:06}.png"))
+        .collect();
+    if dir.is_dir() {
+        return Ok(paths);
+    }
+    let temp = tempfile::Builder::new()
+        .prefix(&format!(".{dir_name}."))
+        .tempdir_in(&parent)
+        .with_context(|| format!("{}: cannot create a folder", parent.display()))?;
     let bar = indicatif::ProgressBar::new(seq.len() as u64);
-    let mut paths = Vec::with_capacity(seq.len());
     for (i, ex) in seq.examples().iter().enumerate() {
         let Some(image) = &ex.image else {
             bail!("example {i} has no rendered image");
         };
-        let name = format!("{i:06}.png");
-        format::save_png(&dir.join(&name), image)?;
-        paths.push(format!("{dir_name}/{name}"));
+        format::save_png(&temp.path().join(format!("{i:06}.png")), image)?;
         bar.inc(1);
     }
     bar.finish_and_clear();
+    let written = temp.keep();
+    if let Err(e) = std::fs::rename(&written, &dir) {
+        // Another run of the same settings got there first: its folder is complete.
+        let _ = std::fs::remove_dir_all(&written);
+        if !dir.is_dir() {
+            return Err(e).with_context(|| format!("{}: cannot create", dir.display()));
+        }
+    }
     Ok(paths)
+}
+
+/// 64-bit FNV-1a: a digest that stays the same across Rust releases (unlike std's hasher).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
 }
 
 /// The median distance between consecutive examples' parameters.
@@ -239,6 +277,16 @@ struct SynthRecord {
     param_used: Vec<f64>,
     clamped: bool,
     clamp_distance: f64,
+    /// With `--images`: the examples whose textures were blended, and their weights.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    textures: Vec<TextureWeight>,
+}
+
+/// One texture of a synthesized image: its example and its cardinal weight.
+#[derive(Debug, Serialize)]
+struct TextureWeight {
+    example: usize,
+    weight: f64,
 }
 
 #[derive(Debug, Serialize)]
@@ -283,6 +331,23 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
         format::check_output(path).context("--out")?;
     }
     let model = format::load_model(&a.model)?;
+    let images = match &a.images {
+        Some(_) if model.seq.image_size().is_none() => bail!(
+            "{}: --images needs a model whose examples have images (fit an examples file \
+             written with `exsets gen --images`, or one whose examples name their images)",
+            a.model.display()
+        ),
+        Some(_) => Some(
+            ImageModel::from_set_model(
+                model.model.clone(),
+                &model.seq,
+                &model.learned,
+                ImageOptions::new(),
+            )
+            .with_context(|| format!("{}: building the image model", a.model.display()))?,
+        ),
+        None => None,
+    };
     let dim = model.seq.param_dim();
     let mut queries = parse_at(&a.at, dim)?;
     if let Some(path) = &a.queries {
@@ -299,38 +364,82 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
         bail!("no query: give --at X,Y or --queries FILE");
     }
     let mut out = Synthesis::with_sizes(model.model.shape_len(), dim);
+    let mut image_out = ImageSynthesis::new();
     let mut results = Vec::with_capacity(queries.len());
-    for (i, q) in queries.iter().enumerate() {
-        model
-            .model
-            .synthesize_into(q, &mut out)
-            .with_context(|| format!("query {i}"))?;
-        results.push(SynthRecord {
-            query: q.clone(),
-            shape: out.shape.iter().map(|p| [p.x, p.y]).collect(),
-            set: out.set,
-            param_used: out.param_used.clone(),
-            clamped: out.clamped,
-            clamp_distance: out.clamp_distance,
-        });
-    }
-    // The PNGs this run writes, removed again if a later output fails: a failed `synth`
-    // leaves no outputs of its own behind.
+    // The PNGs this run writes, removed again if a later step fails: a failed `synth` leaves
+    // no outputs of its own behind. Images are written as they are made (one in memory).
     let mut pngs: Vec<PathBuf> = Vec::new();
-    let written = write_pngs(a, &model.seq, &results, &mut pngs).and_then(|()| {
+    let written = (|| -> Result<()> {
+        if let Some(dir) = &a.images {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("{}: cannot create", dir.display()))?;
+        }
+        for (i, q) in queries.iter().enumerate() {
+            let (synthesis, textures) = match (&images, &a.images) {
+                (Some(im), Some(dir)) => {
+                    im.synthesize_into(q, &mut image_out)
+                        .with_context(|| format!("query {i}"))?;
+                    let textured = im.textured_examples();
+                    let textures = image_out
+                        .texture_indices()
+                        .iter()
+                        .zip(image_out.weights())
+                        .map(|(&t, &weight)| TextureWeight {
+                            example: textured[t],
+                            weight,
+                        })
+                        .collect();
+                    if let Some(frame) = image_out.image() {
+                        let path = dir.join(format!("image_{i:04}.png"));
+                        format::save_png(&path, &over_background(frame, a.background))?;
+                        pngs.push(path);
+                    }
+                    (image_out.synthesis(), textures)
+                }
+                _ => {
+                    model
+                        .model
+                        .synthesize_into(q, &mut out)
+                        .with_context(|| format!("query {i}"))?;
+                    (&out, Vec::new())
+                }
+            };
+            results.push(SynthRecord {
+                query: q.clone(),
+                shape: synthesis.shape.iter().map(|p| [p.x, p.y]).collect(),
+                set: synthesis.set,
+                param_used: synthesis.param_used.clone(),
+                clamped: synthesis.clamped,
+                clamp_distance: synthesis.clamp_distance,
+                textures,
+            });
+        }
+        write_pngs(a, &model.seq, &results, &mut pngs)?;
         let doc = SynthOut {
             format: "exsets-synthesis",
             version: format::VERSION,
             results,
         };
         write_synthesis(a, &doc)
-    });
+    })();
     if written.is_err() {
         for p in &pngs {
             let _ = std::fs::remove_file(p);
         }
     }
     written
+}
+
+/// A synthesized image (premultiplied) as straight RGBA over `background`.
+fn over_background(frame: &exsets_core::PremulImage, background: Background) -> RgbaImage {
+    match background {
+        Background::Transparent => frame.to_rgba(),
+        Background::Colour([r, g, b]) => {
+            let (w, h) = frame.dimensions();
+            let canvas = RgbaImage::from_pixel(w, h, image::Rgba([r, g, b, 255]));
+            armsim::composite(&canvas, frame).unwrap_or(canvas)
+        }
+    }
 }
 
 /// Draws each result into `a.png` (when given), noting every file written in `written`.

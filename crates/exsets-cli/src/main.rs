@@ -82,7 +82,8 @@ pub(crate) struct GenArgs {
     /// RNG seed (walk only).
     #[arg(long, default_value_t = 1)]
     pub(crate) seed: u64,
-    /// Also render each example's image, written as PNGs in `<out stem>_images/`.
+    /// Also render each example's image, written as PNGs in `<out stem>_images-<run>/` (`<run>`
+    /// a digest of the settings, so runs of other settings never share the folder).
     #[arg(long)]
     pub(crate) images: bool,
     /// The examples file to write.
@@ -195,6 +196,43 @@ pub(crate) struct SynthArgs {
     /// Also draw each synthesized contour as `DIR/query_NNNN.png`.
     #[arg(long, value_name = "DIR")]
     pub(crate) png: Option<PathBuf>,
+    /// Also synthesize each query's image, its set's example images blended and warped to its
+    /// shape, as `DIR/image_NNNN.png` (the model's examples must have images); the results
+    /// then say which examples' textures were blended with what weights.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) images: Option<PathBuf>,
+    /// The colour behind the synthesized figure in `--images`: `RRGGBB` hex, or
+    /// `transparent` (the figure alone, straight alpha).
+    #[arg(long, value_name = "RRGGBB", default_value = "transparent", value_parser = parse_background)]
+    pub(crate) background: Background,
+}
+
+/// What `synth --images` draws the figure over.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Background {
+    /// Nothing: the figure alone, transparent around it.
+    Transparent,
+    /// An opaque colour.
+    Colour([u8; 3]),
+}
+
+/// Parses `--background`: `transparent` or six hex digits (an optional leading `#`).
+fn parse_background(text: &str) -> Result<Background, String> {
+    if text.eq_ignore_ascii_case("transparent") {
+        return Ok(Background::Transparent);
+    }
+    let hex = text.strip_prefix('#').unwrap_or(text);
+    let byte = |k: usize| {
+        hex.get(k..k + 2)
+            .and_then(|h| u8::from_str_radix(h, 16).ok())
+    };
+    match (hex.len(), byte(0), byte(2), byte(4)) {
+        (6, Some(r), Some(g), Some(b)) => Ok(Background::Colour([r, g, b])),
+        _ => Err(format!(
+            "{}: expected `transparent` or a colour as six hex digits, RRGGBB",
+            printable(text)
+        )),
+    }
 }
 
 #[derive(Debug, Args)]

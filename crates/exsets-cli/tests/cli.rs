@@ -314,6 +314,49 @@ fn gen_with_images_writes_pngs_the_fit_loads() {
     assert!(!d.join("m.json").exists());
 }
 
+/// Runs of other settings write their images to folders of their own, so an examples file is
+/// never paired with another run's images; a run of the same settings reuses its folder.
+#[test]
+fn each_gen_run_names_its_own_image_folder() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let folder = |seed: &str| {
+        ok(
+            &[
+                "gen",
+                "--samples",
+                "12",
+                "--seed",
+                seed,
+                "--images",
+                "--out",
+                "img.json",
+            ],
+            d,
+        );
+        let ex = read_json(&d.join("img.json"));
+        let rel = ex["examples"][0]["image"]
+            .as_str()
+            .expect("image path")
+            .to_owned();
+        rel.split('/').next().expect("a folder").to_owned()
+    };
+    let (a, b, again) = (folder("1"), folder("2"), folder("1"));
+    assert_ne!(a, b);
+    assert_eq!(a, again);
+    assert!(a.starts_with("img_images-"), "{a}");
+    let mut names: Vec<String> = std::fs::read_dir(d)
+        .expect("read dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    // Both folders, complete, and no temporary folder left behind.
+    assert_eq!(names.len(), 3, "{names:?}");
+    for f in [&a, &b] {
+        assert_eq!(std::fs::read_dir(d.join(f)).expect("folder").count(), 12);
+    }
+}
+
 #[test]
 fn support_mode_fits_with_the_default_max_edge() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -485,4 +528,96 @@ fn quick_bench_writes_every_output() {
     assert!(one["scaling"].as_array().expect("scaling").is_empty());
     let err = fails(&["bench", "--quick", "--out", "x", "--scene", "moon"], d);
     assert!(err.contains("--scene \"moon\": no such scene"), "{err}");
+}
+
+/// `synth --images`: the image of each query from a model fitted on rendered examples, over
+/// the chosen background, with the blended examples and their weights in the results.
+#[test]
+fn synth_writes_images_and_says_what_it_blended() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    ok(
+        &["gen", "--samples", "200", "--images", "--out", "ex.json"],
+        d,
+    );
+    ok(&["fit", "ex.json", "--out", "model.json"], d);
+    let examples = read_json(&d.join("ex.json"));
+    let n = examples["examples"].as_array().expect("array").len();
+    let first = &examples["examples"][20]["param"];
+    let at = format!("{},{}", first[0], first[1]);
+    ok(
+        &[
+            "synth",
+            "model.json",
+            "--at",
+            &at,
+            "--at",
+            "250,10",
+            "--images",
+            "img",
+            "--background",
+            "#20242c",
+            "--out",
+            "out.json",
+        ],
+        d,
+    );
+    let out = read_json(&d.join("out.json"));
+    for (k, r) in out["results"]
+        .as_array()
+        .expect("results")
+        .iter()
+        .enumerate()
+    {
+        let image = image::open(d.join(format!("img/image_{k:04}.png")))
+            .expect("an image per query")
+            .to_rgba8();
+        assert_eq!(image.dimensions(), (256, 256));
+        // Opaque everywhere, the background in the corner, the figure somewhere.
+        assert!(image.pixels().all(|p| p[3] == 255));
+        assert_eq!(image.get_pixel(0, 0).0, [0x20, 0x24, 0x2c, 255]);
+        assert!(image.pixels().any(|p| p.0 != [0x20, 0x24, 0x2c, 255]));
+        let textures = r["textures"].as_array().expect("textures");
+        assert!(!textures.is_empty());
+        let sum: f64 = textures
+            .iter()
+            .map(|t| t["weight"].as_f64().expect("w"))
+            .sum();
+        assert!((sum - 1.0).abs() < 1e-6, "weights sum to {sum}");
+        assert!(
+            textures
+                .iter()
+                .all(|t| t["example"].as_u64().is_some_and(|e| (e as usize) < n))
+        );
+    }
+    // Without images in the model, --images says what is missing; nothing is written.
+    ok(&["gen", "--samples", "200", "--out", "bare.json"], d);
+    ok(&["fit", "bare.json", "--out", "bare-model.json"], d);
+    let err = fails(
+        &[
+            "synth",
+            "bare-model.json",
+            "--at",
+            &at,
+            "--images",
+            "none",
+            "--out",
+            "never.json",
+        ],
+        d,
+    );
+    assert!(
+        err.contains("bare-model.json")
+            && err.contains("--images needs a model whose examples have images"),
+        "{err}"
+    );
+    assert!(!d.join("never.json").exists() && !d.join("none").exists());
+    let err = fails(
+        &["synth", "model.json", "--at", &at, "--background", "red"],
+        d,
+    );
+    assert!(
+        err.contains("--background") && err.contains("RRGGBB"),
+        "{err}"
+    );
 }
