@@ -45,6 +45,16 @@ pub enum SynthError {
         /// Examples given.
         found: usize,
     },
+    /// The set model was built for examples of another shape or parameter dimension.
+    #[error("the set model has {field} {model}, the examples have {examples}")]
+    Dimension {
+        /// `"shape_len"` (points per shape) or `"param_dim"`.
+        field: &'static str,
+        /// The set model's value.
+        model: usize,
+        /// The examples' value.
+        examples: usize,
+    },
     /// A set index out of range.
     #[error("set {set} does not exist; the model has {count} sets")]
     SetIndex {

@@ -71,7 +71,8 @@ impl ImageModel {
     ///
     /// # Errors
     /// [`SynthError::BadOption`]; [`SynthError::NoSets`]; [`SynthError::ExampleCount`] /
-    /// [`SynthError::SetCount`] when the pieces do not belong together;
+    /// [`SynthError::SetCount`] / [`SynthError::Dimension`] when the pieces do not belong
+    /// together;
     /// [`SynthError::NoImages`] when the examples carry none;
     /// [`SynthError::DegenerateCanonical`] when no contour can be meshed;
     /// [`SynthError::Texture`] when an example's image cannot be warped;
@@ -141,11 +142,17 @@ impl ImageModel {
                 learned: learned.sets().len(),
             });
         }
-        if sets.shape_len() != examples.shape_len() || sets.param_dim() != examples.param_dim() {
-            return Err(SynthError::ExampleCount {
-                expected: learned.example_count(),
-                found: examples.len(),
-            });
+        for (field, model, given) in [
+            ("shape_len", sets.shape_len(), examples.shape_len()),
+            ("param_dim", sets.param_dim(), examples.param_dim()),
+        ] {
+            if model != given {
+                return Err(SynthError::Dimension {
+                    field,
+                    model,
+                    examples: given,
+                });
+            }
         }
         let (canonical, meshes) = canonical_meshes(examples, &options)?;
 
@@ -631,6 +638,34 @@ mod tests {
             ),
             Err(SynthError::ExampleCount { .. })
         ));
+        // The same examples with four points fewer per shape: not the model's examples.
+        let shorter = ExampleSeq::new(
+            ex.examples()
+                .iter()
+                .map(|e| {
+                    let mut e = e.clone();
+                    e.shape.truncate(e.shape.len() - 4);
+                    e
+                })
+                .collect(),
+        )
+        .unwrap();
+        let err = ImageModel::from_set_model(
+            model.set_model().clone(),
+            &shorter,
+            &sets,
+            ImageOptions::new(),
+        )
+        .unwrap_err();
+        assert_eq!(
+            err,
+            SynthError::Dimension {
+                field: "shape_len",
+                model: ex.shape_len(),
+                examples: ex.shape_len() - 4
+            }
+        );
+        assert!(err.to_string().contains("shape_len"), "{err}");
         assert!(matches!(
             ImageModel::new(
                 &ex,
