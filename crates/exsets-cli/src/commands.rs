@@ -235,7 +235,10 @@ pub(crate) fn learn_params(a: &FitArgs, seq: &ExampleSeq) -> Result<LearnParams>
 /// A bad examples file, bad parameters, learning that finds no set, an unwritable output.
 pub(crate) fn fit(a: &FitArgs) -> Result<()> {
     format::check_output(&a.out).context("--out")?;
-    let file = format::load_examples(&a.examples)?;
+    let limits = format::Limits {
+        image_pixels: a.max_image_pixels,
+    };
+    let file = format::load_examples_with(&a.examples, limits)?;
     let params = learn_params(a, &file.seq)?;
     let spinner = indicatif::ProgressBar::new_spinner().with_message("learning example sets");
     spinner.enable_steady_tick(std::time::Duration::from_millis(120));
@@ -330,7 +333,10 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     if let Some(path) = &a.out {
         format::check_output(path).context("--out")?;
     }
-    let model = format::load_model(&a.model)?;
+    let limits = format::Limits {
+        image_pixels: a.max_image_pixels,
+    };
+    let model = format::load_model_with(&a.model, limits)?;
     let images = match &a.images {
         Some(_) if model.seq.image_size().is_none() => bail!(
             "{}: --images needs a model whose examples have images (fit an examples file \
@@ -521,7 +527,10 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
             a.area_samples
         );
     }
-    let model = format::load_model(&a.model)?;
+    let limits = format::Limits {
+        image_pixels: a.max_image_pixels,
+    };
+    let model = format::load_model_with(&a.model, limits)?;
     let report = model.learned.report(&model.seq, a.area_samples);
     let (mean_deg, max_deg) = adjacency_degree(&model.learned);
     let mut stdout = std::io::stdout().lock();

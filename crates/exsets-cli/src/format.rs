@@ -44,6 +44,23 @@ pub const MAX_IMAGE_SIDE: u32 = 16_384;
 /// checked from each image's header before it is decoded.
 pub const MAX_TOTAL_IMAGE_PIXELS: u64 = 1 << 29;
 
+/// What a file may make the program decode, where the caller may choose (the fixed limits
+/// are the `MAX_*` constants).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// At most this many image pixels over all the images of one file (4 bytes each decoded);
+    /// [`MAX_TOTAL_IMAGE_PIXELS`] by default (`--max-image-pixels` on the command line).
+    pub image_pixels: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            image_pixels: MAX_TOTAL_IMAGE_PIXELS,
+        }
+    }
+}
+
 /// One example as stored: parameter, contour and maybe an image path relative to the file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -430,8 +447,8 @@ fn load_image(
     if *pixels > limit {
         bail!(
             "{}: the file's images reach {} pixels with this one, more than the limit of \
-             {limit} (4 bytes each decoded): split the examples over several files or use \
-             smaller images",
+             {limit} (4 bytes each decoded): raise it with --max-image-pixels if the memory is \
+             there, or split the examples over several files, or use smaller images",
             ctx(),
             *pixels
         );
@@ -469,8 +486,13 @@ fn parse_parts(path: &Path, value: &Value, version: u64) -> Result<Option<Vec<us
 
 /// Builds the validated sequence from records, loading images, with the shapes split into
 /// `parts` when given.
-fn to_seq(path: &Path, records: &[ExampleRecord], parts: Option<Vec<usize>>) -> Result<ExampleSeq> {
-    let seq = to_seq_within(path, records, MAX_TOTAL_IMAGE_PIXELS)?;
+fn to_seq(
+    path: &Path,
+    records: &[ExampleRecord],
+    parts: Option<Vec<usize>>,
+    limits: Limits,
+) -> Result<ExampleSeq> {
+    let seq = to_seq_within(path, records, limits.image_pixels)?;
     match parts {
         Some(parts) => seq
             .with_parts(parts)
@@ -500,7 +522,15 @@ fn to_seq_within(path: &Path, records: &[ExampleRecord], limit: u64) -> Result<E
 /// Unreadable or oversized file, invalid JSON, wrong `format`/`version`, a bad example (the
 /// message names its index and field), a missing or undecodable image.
 pub fn load_examples(path: &Path) -> Result<ExamplesFile> {
-    examples_from_str(path, &read_text(path)?)
+    load_examples_with(path, Limits::default())
+}
+
+/// [`load_examples`] under `limits`.
+///
+/// # Errors
+/// As [`load_examples`].
+pub fn load_examples_with(path: &Path, limits: Limits) -> Result<ExamplesFile> {
+    examples_from_str_with(path, &read_text(path)?, limits)
 }
 
 /// Parses and validates the text of an examples file; `path` names it in messages and is
@@ -509,11 +539,19 @@ pub fn load_examples(path: &Path) -> Result<ExamplesFile> {
 /// # Errors
 /// As [`load_examples`], less the reading.
 pub fn examples_from_str(path: &Path, text: &str) -> Result<ExamplesFile> {
+    examples_from_str_with(path, text, Limits::default())
+}
+
+/// [`examples_from_str`] under `limits`.
+///
+/// # Errors
+/// As [`examples_from_str`].
+pub fn examples_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<ExamplesFile> {
     let value = parse_json(path, text)?;
     let version = check_header(path, &value, EXAMPLES_FORMAT, PARTS_VERSION)?;
     let parts = parse_parts(path, &value, version)?;
     let records = parse_records(path, &value)?;
-    let seq = to_seq(path, &records, parts)?;
+    let seq = to_seq(path, &records, parts, limits)?;
     Ok(ExamplesFile { records, seq })
 }
 
@@ -586,7 +624,15 @@ fn check_learned(path: &Path, learned: &LearnedSets, seq: &ExampleSeq) -> Result
 /// As [`load_examples`], plus a `learned` value that does not parse or does not match the
 /// examples, or a set network that cannot be fitted.
 pub fn load_model(path: &Path) -> Result<ModelFile> {
-    model_from_str(path, &read_text(path)?)
+    load_model_with(path, Limits::default())
+}
+
+/// [`load_model`] under `limits`.
+///
+/// # Errors
+/// As [`load_model`].
+pub fn load_model_with(path: &Path, limits: Limits) -> Result<ModelFile> {
+    model_from_str_with(path, &read_text(path)?, limits)
 }
 
 /// Parses and validates the text of a model file and rebuilds the query-time model; `path`
@@ -595,6 +641,14 @@ pub fn load_model(path: &Path) -> Result<ModelFile> {
 /// # Errors
 /// As [`load_model`], less the reading.
 pub fn model_from_str(path: &Path, text: &str) -> Result<ModelFile> {
+    model_from_str_with(path, text, Limits::default())
+}
+
+/// [`model_from_str`] under `limits`.
+///
+/// # Errors
+/// As [`model_from_str`].
+pub fn model_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<ModelFile> {
     let value = parse_json(path, text)?;
     let version = check_header(path, &value, MODEL_FORMAT, PARTS_VERSION)?;
     let parts = parse_parts(path, &value, version)?;
@@ -604,7 +658,7 @@ pub fn model_from_str(path: &Path, text: &str) -> Result<ModelFile> {
         .ok_or_else(|| anyhow!("{}: field `learned` missing", path.display()))?;
     let learned: LearnedSets = serde_json::from_value(learned_value.clone())
         .with_context(|| format!("{}: field `learned`", path.display()))?;
-    let seq = to_seq(path, &records, parts)?;
+    let seq = to_seq(path, &records, parts, limits)?;
     check_learned(path, &learned, &seq)?;
     let model = SetModel::new(&seq, &learned)
         .with_context(|| format!("{}: rebuilding the set model", path.display()))?;

@@ -304,6 +304,37 @@ fn gen_with_images_writes_pngs_the_fit_loads() {
     let ex = read_json(&d.join("img.json"));
     let rel = ex["examples"][0]["image"].as_str().expect("image path");
     assert!(d.join(rel).is_file(), "{rel}");
+    // Twenty 256² images are 1.3 M pixels: a lower budget refuses them and says how to raise it.
+    let err = fails(
+        &[
+            "fit",
+            "img.json",
+            "--out",
+            "m.json",
+            "--max-image-pixels",
+            "200000",
+        ],
+        d,
+    );
+    assert!(
+        err.contains("img.json")
+            && err.contains("limit of 200000")
+            && err.contains("--max-image-pixels"),
+        "{err}"
+    );
+    assert!(!d.join("m.json").exists());
+    let err = fails(
+        &[
+            "fit",
+            "img.json",
+            "--out",
+            "m.json",
+            "--max-image-pixels",
+            "0",
+        ],
+        d,
+    );
+    assert!(err.contains("--max-image-pixels"), "{err}");
     // Missing image: a clear error naming the example, and no model written.
     std::fs::remove_file(d.join(rel)).expect("rm");
     let err = fails(&["fit", "img.json", "--out", "m.json"], d);
