@@ -129,6 +129,7 @@ fn write_images(a: &GenArgs, seq: &ExampleSeq) -> Result<Vec<String>> {
         .prefix(&format!(".{dir_name}."))
         .tempdir_in(&parent)
         .with_context(|| format!("{}: cannot create a folder", parent.display()))?;
+    let _unfinished = format::unfinished(temp.path().to_path_buf());
     let bar = indicatif::ProgressBar::new(seq.len() as u64);
     for (i, ex) in seq.examples().iter().enumerate() {
         let Some(image) = &ex.image else {
@@ -374,7 +375,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     let mut results = Vec::with_capacity(queries.len());
     // The PNGs this run writes, removed again if a later step fails: a failed `synth` leaves
     // no outputs of its own behind. Images are written as they are made (one in memory).
-    let mut pngs: Vec<PathBuf> = Vec::new();
+    let mut pngs = Outputs::default();
     let written = (|| -> Result<()> {
         if let Some(dir) = &a.images {
             std::fs::create_dir_all(dir)
@@ -397,8 +398,8 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
                         .collect();
                     if let Some(frame) = image_out.image() {
                         let path = dir.join(format!("image_{i:04}.png"));
-                        format::save_png(&path, &over_background(frame, a.background))?;
-                        pngs.push(path);
+                        let image = over_background(frame, a.background);
+                        pngs.add(format::save_png_unfinished(&path, &image)?, path);
                     }
                     (image_out.synthesis(), textures)
                 }
@@ -429,11 +430,31 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
         write_synthesis(a, &doc)
     })();
     if written.is_err() {
-        for p in &pngs {
+        pngs.remove();
+    }
+    written
+}
+
+/// The files a command wrote, unfinished (removed by an interrupt, see
+/// [`format::remove_unfinished`]) until it drops them, and removed by [`Self::remove`] when a
+/// later step fails: a failed command leaves no outputs of its own behind.
+#[derive(Debug, Default)]
+struct Outputs {
+    paths: Vec<PathBuf>,
+    guards: Vec<format::Unfinished>,
+}
+
+impl Outputs {
+    fn add(&mut self, guard: format::Unfinished, path: PathBuf) {
+        self.guards.push(guard);
+        self.paths.push(path);
+    }
+
+    fn remove(&self) {
+        for p in &self.paths {
             let _ = std::fs::remove_file(p);
         }
     }
-    written
 }
 
 /// A synthesized image (premultiplied) as straight RGBA over `background`.
@@ -448,12 +469,12 @@ fn over_background(frame: &exsets_core::PremulImage, background: Background) -> 
     }
 }
 
-/// Draws each result into `a.png` (when given), noting every file written in `written`.
+/// Draws each result into `a.png` (when given), adding every file written to `written`.
 fn write_pngs(
     a: &SynthArgs,
     seq: &ExampleSeq,
     results: &[SynthRecord],
-    written: &mut Vec<PathBuf>,
+    written: &mut Outputs,
 ) -> Result<()> {
     let Some(dir) = &a.png else {
         return Ok(());
@@ -474,8 +495,10 @@ fn write_pngs(
         let q = DVec2::new(r.query[0], r.query.get(1).copied().unwrap_or(0.0)) - lo;
         draw::dot(&mut pix, q, 2.5, draw::theme::QUERY);
         let path = dir.join(format!("query_{i:04}.png"));
-        format::save_png(&path, &draw::to_image(&pix))?;
-        written.push(path);
+        written.add(
+            format::save_png_unfinished(&path, &draw::to_image(&pix))?,
+            path,
+        );
     }
     Ok(())
 }

@@ -8,6 +8,7 @@
 
 use std::io::{BufWriter, Read, Write};
 use std::path::{Component, Path, PathBuf};
+use std::sync::Mutex;
 
 use anyhow::{Context, Result, anyhow, bail};
 use exsets_core::{Example, ExampleSeq, LearnedSets, SetModel};
@@ -764,6 +765,24 @@ pub fn check_query(path: &Path, at: &str, q: &[f64], dim: usize) -> Result<()> {
 /// # Errors
 /// Any I/O failure, naming `path`.
 pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    write_atomic_as(path, write, Registration::None).map(drop)
+}
+
+/// Whether [`write_atomic_as`] leaves the written file registered as unfinished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Registration {
+    None,
+    /// Registered in the same step as the rename, so no interrupt falls between.
+    Unfinished,
+}
+
+/// [`write_atomic`], and with [`Registration::Unfinished`] the written file registered as
+/// unfinished output (the guard returned).
+fn write_atomic_as(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> Result<()>,
+    registration: Registration,
+) -> Result<Option<Unfinished>> {
     let target = output_target(path)?;
     let path = target.as_path();
     let dir = directory_of(path);
@@ -776,15 +795,91 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()
         use std::os::unix::fs::PermissionsExt as _;
         builder.permissions(std::fs::Permissions::from_mode(0o644));
     }
-    let tmp = builder.tempfile_in(dir).with_context(ctx)?;
+    // Created and registered as one step against an interrupt (see [`UNFINISHED`]).
+    let (tmp, _unfinished) = {
+        let mut list = unfinished_list();
+        let tmp = builder.tempfile_in(dir).with_context(ctx)?;
+        let path = tmp.path().to_path_buf();
+        list.push(path.clone());
+        (tmp, Unfinished { path })
+    };
     {
         let mut w = BufWriter::new(tmp.as_file());
         write(&mut w).with_context(ctx)?;
         w.flush().with_context(ctx)?;
     }
     tmp.as_file().sync_all().with_context(ctx)?;
-    tmp.persist(path).map_err(|e| e.error).with_context(ctx)?;
-    Ok(())
+    let persisted = {
+        let mut list = unfinished_list();
+        let done = tmp.persist(path);
+        if done.is_ok() && registration == Registration::Unfinished {
+            list.push(path.to_path_buf());
+        }
+        done
+    };
+    persisted.map_err(|e| e.error).with_context(ctx)?;
+    Ok(
+        (registration == Registration::Unfinished).then(|| Unfinished {
+            path: path.to_path_buf(),
+        }),
+    )
+}
+
+/// Outputs under way: temporary files of [`write_atomic`], and whatever a command registers
+/// with [`unfinished`] until it is complete. Its lock also serialises [`write_atomic`]'s
+/// creating and renaming of a temporary file with [`exit_removing_unfinished`], so that an
+/// interrupt never falls between a file's appearing and its registration.
+static UNFINISHED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn unfinished_list() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    UNFINISHED
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Keeps `path` registered as unfinished output until dropped (see
+/// [`exit_removing_unfinished`]).
+#[derive(Debug)]
+#[must_use = "the path is unregistered when the guard drops"]
+pub struct Unfinished {
+    path: PathBuf,
+}
+
+/// Registers `path` (a file or a folder, existing or about to be written) as output under
+/// way.
+pub fn unfinished(path: PathBuf) -> Unfinished {
+    unfinished_list().push(path.clone());
+    Unfinished { path }
+}
+
+impl Drop for Unfinished {
+    fn drop(&mut self) {
+        let mut list = unfinished_list();
+        if let Some(k) = list.iter().rposition(|p| *p == self.path) {
+            list.swap_remove(k);
+        }
+    }
+}
+
+/// Removes every registered output (files, and folders with what they hold). Errors are
+/// ignored.
+fn remove_all(list: &mut Vec<PathBuf>) {
+    for path in list.drain(..) {
+        if path.is_dir() {
+            let _ = std::fs::remove_dir_all(&path);
+        } else {
+            let _ = std::fs::remove_file(&path);
+        }
+    }
+}
+
+/// For the binary's Ctrl-C / SIGTERM handler: removes every output still under way and exits
+/// with `code`, holding the registry, so that no save completes or starts in between: an
+/// interrupted command leaves no temporary file and no half-written output behind.
+pub fn exit_removing_unfinished(code: i32) -> ! {
+    let mut list = unfinished_list();
+    remove_all(&mut list);
+    std::process::exit(code)
 }
 
 /// Checks, before any work, that [`write_atomic`] can be asked to write `path`: its directory
@@ -949,12 +1044,27 @@ pub fn save_value<T: Serialize>(path: &Path, value: &T) -> Result<()> {
 /// # Errors
 /// As [`write_atomic`], or an encoding failure.
 pub fn save_png(path: &Path, image: &RgbaImage) -> Result<()> {
-    write_atomic(path, |w| {
-        let mut buf = std::io::Cursor::new(Vec::new());
-        image.write_to(&mut buf, image::ImageFormat::Png)?;
-        w.write_all(buf.get_ref())?;
-        Ok(())
-    })
+    write_atomic(path, |w| write_png(w, image))
+}
+
+/// [`save_png`] for one of several outputs of a command: the PNG stays registered as
+/// unfinished (an interrupt removes it, see [`exit_removing_unfinished`]) until the guard
+/// drops, when the command is done.
+///
+/// # Errors
+/// As [`save_png`].
+pub fn save_png_unfinished(path: &Path, image: &RgbaImage) -> Result<Unfinished> {
+    match write_atomic_as(path, |w| write_png(w, image), Registration::Unfinished)? {
+        Some(guard) => Ok(guard),
+        None => unreachable!("an unfinished registration returns its guard"),
+    }
+}
+
+fn write_png(w: &mut dyn Write, image: &RgbaImage) -> Result<()> {
+    let mut buf = std::io::Cursor::new(Vec::new());
+    image.write_to(&mut buf, image::ImageFormat::Png)?;
+    w.write_all(buf.get_ref())?;
+    Ok(())
 }
 
 #[cfg(test)]
@@ -1153,6 +1263,44 @@ mod tests {
             msg.contains("more than the limit") && msg.contains("huge.json"),
             "{msg}"
         );
+    }
+
+    #[test]
+    fn unfinished_outputs_are_registered_until_done_and_removed_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let (file, folder, done) = (
+            dir.path().join("part.tmp"),
+            dir.path().join("images.tmp"),
+            dir.path().join("done.png"),
+        );
+        std::fs::write(&file, b"half").unwrap();
+        std::fs::create_dir(&folder).unwrap();
+        std::fs::write(folder.join("000000.png"), b"x").unwrap();
+        std::fs::write(&done, b"whole").unwrap();
+        let mine = || -> Vec<PathBuf> {
+            let mut v: Vec<PathBuf> = unfinished_list()
+                .iter()
+                .filter(|p| p.starts_with(dir.path()))
+                .cloned()
+                .collect();
+            v.sort();
+            v
+        };
+        let guards = [unfinished(file.clone()), unfinished(folder.clone())];
+        // A guard that dropped: its output was finished.
+        drop(unfinished(done.clone()));
+        assert_eq!(mine(), vec![folder.clone(), file.clone()]);
+        // What the interrupt handler does with the list (the global one is other tests' too).
+        remove_all(&mut mine());
+        assert!(!file.exists() && !folder.exists() && done.exists());
+        drop(guards);
+        assert!(mine().is_empty());
+        // A PNG saved as one of several outputs stays registered until its guard drops.
+        let png = dir.path().join("frame.png");
+        let guard = save_png_unfinished(&png, &RgbaImage::new(2, 2)).unwrap();
+        assert!(png.is_file() && mine() == vec![png.clone()]);
+        drop(guard);
+        assert!(png.is_file() && mine().is_empty());
     }
 
     #[test]

@@ -264,6 +264,13 @@ pub(crate) struct InspectArgs {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Interrupted (Ctrl-C, SIGTERM): remove the temporary files of saves under way and the
+    // outputs of an unfinished command, then exit as a shell expects of an interrupt.
+    if let Err(e) = ctrlc::set_handler(|| format::exit_removing_unfinished(130)) {
+        eprintln!(
+            "warning: no interrupt handler ({e}); an interrupted save may leave a temporary file"
+        );
+    }
     let result = match cli.command {
         Command::Gen(a) => commands::gen_examples(&a),
         Command::Fit(a) => commands::fit(&a),

@@ -652,3 +652,64 @@ fn synth_writes_images_and_says_what_it_blended() {
         "{err}"
     );
 }
+
+/// Interrupted while it writes images, `synth` removes what it wrote — the images so far and
+/// any temporary file — and exits with 130, as a shell expects of Ctrl-C.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_synth_leaves_nothing_behind() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    ok(
+        &["gen", "--samples", "150", "--images", "--out", "ex.json"],
+        d,
+    );
+    ok(&["fit", "ex.json", "--out", "model.json"], d);
+    // Enough queries that the run is still writing images when it is interrupted.
+    let queries: String = (0..4000)
+        .map(|i| format!("{},{}\n", 100 + i % 80, 100 + i / 80))
+        .collect();
+    std::fs::write(d.join("q.csv"), queries).expect("write");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_exsets"))
+        .args([
+            "synth",
+            "model.json",
+            "--queries",
+            "q.csv",
+            "--images",
+            "img",
+            "--out",
+            "out.json",
+        ])
+        .current_dir(d)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn");
+    let first = d.join("img/image_0000.png");
+    let started = std::time::Instant::now();
+    while !first.exists() {
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(120),
+            "no image written"
+        );
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "synth ended early"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(killed.success());
+    let status = child.wait().expect("wait");
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    let left: Vec<String> = std::fs::read_dir(d.join("img"))
+        .expect("img")
+        .chain(std::fs::read_dir(d).expect("dir"))
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".png") || n.starts_with(".exsets-") || n == "out.json")
+        .collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+}
