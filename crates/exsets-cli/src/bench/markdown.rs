@@ -97,10 +97,10 @@ fn images_table(s: &mut String, sc: &SceneReport) {
     };
     let _ = writeln!(
         s,
-        "Images (`images_{}.png`, one row per query: truth, sets (validated, ε = 1 px), global          RBF; canonical textures of {} texels per pixel). PSNR and SSIM over the window around          the true and the synthesized arm, each composited over the scene without arm:
-
-         | query | at | sets PSNR (dB) | sets SSIM | sets clamped | global PSNR (dB) | global SSIM |
-|---|---|---|---|---|---|---|",
+        "Images (`images_{}.png`, one row per query: truth, sets (validated, ε = 1 px), global \
+         RBF; canonical textures of {} texels per pixel). PSNR and SSIM over the window around \
+         the true and the synthesized arm, each composited over the scene without arm:\n\n\
+         | query | at | sets PSNR (dB) | sets SSIM | sets clamped | global PSNR (dB) | global SSIM |\n|---|---|---|---|---|---|---|",
         sc.name, images.texels_per_px
     );
     for row in &images.rows {
@@ -207,5 +207,47 @@ mod tests {
             "{md}"
         );
         assert!(md.contains("rayon worker threads: 2"), "{md}");
+    }
+
+    /// The images table is a Markdown table: its header starts a line (text indented four
+    /// spaces or more would be a code block).
+    #[test]
+    fn the_images_table_is_a_table() {
+        use super::super::images::{ImageReport, ImageRow, Kind, Quality};
+        let q = Quality {
+            psnr_db: 30.0,
+            ssim: 0.98,
+        };
+        let sc = SceneReport {
+            name: "walk".to_owned(),
+            role: Role::Tuning,
+            examples: 1,
+            queries: 1,
+            queries_in_hull: 1,
+            support_max_edge_px: 1.0,
+            methods: Vec::new(),
+            sweep: Vec::new(),
+            images: Some(ImageReport {
+                rows: vec![ImageRow {
+                    kind: Kind::HeldOut,
+                    query: [1.0, 2.0],
+                    sets: q,
+                    sets_clamped: false,
+                    global: q,
+                }],
+                texels_per_px: 2,
+            }),
+        };
+        let mut s = String::new();
+        images_table(&mut s, &sc);
+        let lines: Vec<&str> = s.lines().collect();
+        assert!(lines[0].starts_with("Images (`images_walk.png`") && !lines[0].contains("  "));
+        assert_eq!(lines[1], "");
+        assert!(lines[2].starts_with("| query | at |"), "{s}");
+        assert_eq!(lines[3], "|---|---|---|---|---|---|---|");
+        assert_eq!(
+            lines[4],
+            "| held out | (1.0, 2.0) | 30.00 | 0.980 | no | 30.00 | 0.980 |"
+        );
     }
 }
