@@ -114,10 +114,7 @@ fn write_images(a: &GenArgs, seq: &ExampleSeq) -> Result<Vec<String>> {
         a.seed
     );
     let dir_name = format!("{stem}_images-{:016x}", fnv1a(settings.as_bytes()));
-    let parent = match a.out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    let parent = format::directory_of(&a.out);
     let dir = parent.join(&dir_name);
     let paths: Vec<String> = (0..seq.len())
         .map(|i| format!("{dir_name}/{i:06}.png"))
@@ -127,7 +124,7 @@ fn write_images(a: &GenArgs, seq: &ExampleSeq) -> Result<Vec<String>> {
     }
     let temp = tempfile::Builder::new()
         .prefix(&format!(".{dir_name}."))
-        .tempdir_in(&parent)
+        .tempdir_in(parent)
         .with_context(|| format!("{}: cannot create a folder", parent.display()))?;
     let _unfinished = format::unfinished(temp.path().to_path_buf());
     let bar = indicatif::ProgressBar::new(seq.len() as u64);
@@ -236,10 +233,7 @@ pub(crate) fn learn_params(a: &FitArgs, seq: &ExampleSeq) -> Result<LearnParams>
 /// A bad examples file, bad parameters, learning that finds no set, an unwritable output.
 pub(crate) fn fit(a: &FitArgs) -> Result<()> {
     format::check_output(&a.out).context("--out")?;
-    let limits = format::Limits {
-        image_pixels: a.max_image_pixels,
-    };
-    let file = format::load_examples_with(&a.examples, limits)?;
+    let file = format::load_examples_with(&a.examples, a.limits.limits())?;
     let params = learn_params(a, &file.seq)?;
     let spinner = indicatif::ProgressBar::new_spinner().with_message("learning example sets");
     spinner.enable_steady_tick(std::time::Duration::from_millis(120));
@@ -334,17 +328,15 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     if let Some(path) = &a.out {
         format::check_output(path).context("--out")?;
     }
-    let limits = format::Limits {
-        image_pixels: a.max_image_pixels,
-    };
-    let model = format::load_model_with(&a.model, limits)?;
+    let model = format::load_model_with(&a.model, a.limits.limits())?;
+    // With `--images`: the image model and the folder its images go to.
     let images = match &a.images {
         Some(_) if model.seq.image_size().is_none() => bail!(
             "{}: --images needs a model whose examples have images (fit an examples file \
              written with `exsets gen --images`, or one whose examples name their images)",
             a.model.display()
         ),
-        Some(_) => Some(
+        Some(dir) => Some((
             ImageModel::from_set_model(
                 model.model.clone(),
                 &model.seq,
@@ -352,7 +344,8 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
                 ImageOptions::new(),
             )
             .with_context(|| format!("{}: building the image model", a.model.display()))?,
-        ),
+            dir,
+        )),
         None => None,
     };
     let dim = model.seq.param_dim();
@@ -377,13 +370,13 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     // no outputs of its own behind. Images are written as they are made (one in memory).
     let mut pngs = Outputs::default();
     let written = (|| -> Result<()> {
-        if let Some(dir) = &a.images {
+        if let Some((_, dir)) = &images {
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("{}: cannot create", dir.display()))?;
         }
         for (i, q) in queries.iter().enumerate() {
-            let (synthesis, textures) = match (&images, &a.images) {
-                (Some(im), Some(dir)) => {
+            let (synthesis, textures) = match &images {
+                Some((im, dir)) => {
                     im.synthesize_into(q, &mut image_out)
                         .with_context(|| format!("query {i}"))?;
                     let textured = im.textured_examples();
@@ -403,7 +396,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
                     }
                     (image_out.synthesis(), textures)
                 }
-                _ => {
+                None => {
                     model
                         .model
                         .synthesize_into(q, &mut out)
@@ -436,7 +429,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
 }
 
 /// The files a command wrote, unfinished (removed by an interrupt, see
-/// [`format::remove_unfinished`]) until it drops them, and removed by [`Self::remove`] when a
+/// [`format::exit_removing_unfinished`]) until it drops them, and removed by [`Self::remove`] when a
 /// later step fails: a failed command leaves no outputs of its own behind.
 #[derive(Debug, Default)]
 struct Outputs {
@@ -550,10 +543,7 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
             a.area_samples
         );
     }
-    let limits = format::Limits {
-        image_pixels: a.max_image_pixels,
-    };
-    let model = format::load_model_with(&a.model, limits)?;
+    let model = format::load_model_with(&a.model, a.limits.limits())?;
     let report = model.learned.report(&model.seq, a.area_samples);
     let (mean_deg, max_deg) = adjacency_degree(&model.learned);
     let mut stdout = std::io::stdout().lock();

@@ -485,36 +485,31 @@ fn parse_parts(path: &Path, value: &Value, version: u64) -> Result<Option<Vec<us
     Ok(Some(parts))
 }
 
-/// Builds the validated sequence from records, loading images, with the shapes split into
-/// `parts` when given.
+/// Builds the validated sequence from records, loading images within `limits`, with the
+/// shapes split into `parts` when given.
 fn to_seq(
     path: &Path,
     records: &[ExampleRecord],
     parts: Option<Vec<usize>>,
     limits: Limits,
 ) -> Result<ExampleSeq> {
-    let seq = to_seq_within(path, records, limits.image_pixels)?;
-    match parts {
-        Some(parts) => seq
-            .with_parts(parts)
-            .with_context(|| format!("{}: field `parts`", path.display())),
-        None => Ok(seq),
-    }
-}
-
-/// [`to_seq`] with at most `limit` image pixels over all the images.
-fn to_seq_within(path: &Path, records: &[ExampleRecord], limit: u64) -> Result<ExampleSeq> {
     let mut examples = Vec::with_capacity(records.len());
     let mut pixels = 0;
     for (i, rec) in records.iter().enumerate() {
         let shape = rec.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
         let mut ex = Example::new(rec.param.clone(), shape);
         if let Some(rel) = &rec.image {
-            ex = ex.with_image(load_image(path, i, rel, &mut pixels, limit)?);
+            ex = ex.with_image(load_image(path, i, rel, &mut pixels, limits.image_pixels)?);
         }
         examples.push(ex);
     }
-    ExampleSeq::new(examples).with_context(|| format!("{}: examples", path.display()))
+    let seq = ExampleSeq::new(examples).with_context(|| format!("{}: examples", path.display()))?;
+    match parts {
+        Some(parts) => seq
+            .with_parts(parts)
+            .with_context(|| format!("{}: field `parts`", path.display())),
+        None => Ok(seq),
+    }
 }
 
 /// Loads and validates an examples file.
@@ -765,24 +760,17 @@ pub fn check_query(path: &Path, at: &str, q: &[f64], dim: usize) -> Result<()> {
 /// # Errors
 /// Any I/O failure, naming `path`.
 pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
-    write_atomic_as(path, write, Registration::None).map(drop)
+    write_atomic_then(path, write, |_, _| {})
 }
 
-/// Whether [`write_atomic_as`] leaves the written file registered as unfinished.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Registration {
-    None,
-    /// Registered in the same step as the rename, so no interrupt falls between.
-    Unfinished,
-}
-
-/// [`write_atomic`], and with [`Registration::Unfinished`] the written file registered as
-/// unfinished output (the guard returned).
-fn write_atomic_as(
+/// [`write_atomic`], calling `renamed` with the registry of [`unfinished`] outputs and the
+/// written path in the same step as the rename (so no interrupt falls between them); returns
+/// what `renamed` returns.
+fn write_atomic_then<T>(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> Result<()>,
-    registration: Registration,
-) -> Result<Option<Unfinished>> {
+    renamed: impl FnOnce(&mut Vec<PathBuf>, &Path) -> T,
+) -> Result<T> {
     let target = output_target(path)?;
     let path = target.as_path();
     let dir = directory_of(path);
@@ -809,20 +797,9 @@ fn write_atomic_as(
         w.flush().with_context(ctx)?;
     }
     tmp.as_file().sync_all().with_context(ctx)?;
-    let persisted = {
-        let mut list = unfinished_list();
-        let done = tmp.persist(path);
-        if done.is_ok() && registration == Registration::Unfinished {
-            list.push(path.to_path_buf());
-        }
-        done
-    };
-    persisted.map_err(|e| e.error).with_context(ctx)?;
-    Ok(
-        (registration == Registration::Unfinished).then(|| Unfinished {
-            path: path.to_path_buf(),
-        }),
-    )
+    let mut list = unfinished_list();
+    tmp.persist(path).map_err(|e| e.error).with_context(ctx)?;
+    Ok(renamed(&mut list, path))
 }
 
 /// Outputs under way: temporary files of [`write_atomic`], and whatever a command registers
@@ -919,7 +896,7 @@ fn output_target(path: &Path) -> Result<PathBuf> {
 }
 
 /// The directory `path` is in (`.` for a bare file name).
-fn directory_of(path: &Path) -> &Path {
+pub fn directory_of(path: &Path) -> &Path {
     match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -1054,10 +1031,16 @@ pub fn save_png(path: &Path, image: &RgbaImage) -> Result<()> {
 /// # Errors
 /// As [`save_png`].
 pub fn save_png_unfinished(path: &Path, image: &RgbaImage) -> Result<Unfinished> {
-    match write_atomic_as(path, |w| write_png(w, image), Registration::Unfinished)? {
-        Some(guard) => Ok(guard),
-        None => unreachable!("an unfinished registration returns its guard"),
-    }
+    write_atomic_then(
+        path,
+        |w| write_png(w, image),
+        |list, written| {
+            list.push(written.to_path_buf());
+            Unfinished {
+                path: written.to_path_buf(),
+            }
+        },
+    )
 }
 
 fn write_png(w: &mut dyn Write, image: &RgbaImage) -> Result<()> {
@@ -1112,8 +1095,9 @@ mod tests {
             })
             .collect();
         let path = dir.path().join("ex.json");
-        assert!(to_seq_within(&path, &records, 128).is_ok());
-        let err = format!("{:#}", to_seq_within(&path, &records, 100).unwrap_err());
+        let within = |image_pixels| to_seq(&path, &records, None, Limits { image_pixels });
+        assert!(within(128).is_ok());
+        let err = format!("{:#}", within(100).unwrap_err());
         assert!(
             err.contains("examples[1].image")
                 && err.contains("128 pixels")

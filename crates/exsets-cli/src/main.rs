@@ -178,11 +178,27 @@ pub(crate) struct FitArgs {
     /// How sets grow.
     #[arg(long, value_enum, default_value = "trajectory")]
     pub(crate) order: OrderArg,
+    #[command(flatten)]
+    pub(crate) limits: LimitArgs,
+}
+
+/// What a file loaded by `fit`, `synth` or `inspect` may make the program decode.
+#[derive(Debug, Args)]
+pub(crate) struct LimitArgs {
     /// At most this many image pixels over all the images the file names (4 bytes each
     /// decoded; default 2^29, 2 GiB decoded).
     #[arg(long, value_name = "N", default_value_t = format::MAX_TOTAL_IMAGE_PIXELS,
           value_parser = clap::value_parser!(u64).range(1..=1 << 40))]
     pub(crate) max_image_pixels: u64,
+}
+
+impl LimitArgs {
+    /// The loaders' limits.
+    pub(crate) fn limits(&self) -> format::Limits {
+        format::Limits {
+            image_pixels: self.max_image_pixels,
+        }
+    }
 }
 
 #[derive(Debug, Args)]
@@ -210,11 +226,8 @@ pub(crate) struct SynthArgs {
     /// `transparent` (the figure alone, straight alpha).
     #[arg(long, value_name = "RRGGBB", default_value = "transparent", value_parser = parse_background)]
     pub(crate) background: Background,
-    /// At most this many image pixels over all the images the file names (4 bytes each
-    /// decoded; default 2^29, 2 GiB decoded).
-    #[arg(long, value_name = "N", default_value_t = format::MAX_TOTAL_IMAGE_PIXELS,
-          value_parser = clap::value_parser!(u64).range(1..=1 << 40))]
-    pub(crate) max_image_pixels: u64,
+    #[command(flatten)]
+    pub(crate) limits: LimitArgs,
 }
 
 /// What `synth --images` draws the figure over.
@@ -255,11 +268,8 @@ pub(crate) struct InspectArgs {
     /// Samples per side for the area fraction (0 skips it; at most 4,096).
     #[arg(long, default_value_t = 200)]
     pub(crate) area_samples: usize,
-    /// At most this many image pixels over all the images the file names (4 bytes each
-    /// decoded; default 2^29, 2 GiB decoded).
-    #[arg(long, value_name = "N", default_value_t = format::MAX_TOTAL_IMAGE_PIXELS,
-          value_parser = clap::value_parser!(u64).range(1..=1 << 40))]
-    pub(crate) max_image_pixels: u64,
+    #[command(flatten)]
+    pub(crate) limits: LimitArgs,
 }
 
 fn main() -> ExitCode {

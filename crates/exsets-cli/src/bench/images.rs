@@ -4,7 +4,7 @@
 //! PSNR and SSIM, and the figure `images_<scene>.png`.
 
 use anyhow::{Context, Result};
-use armsim::{Elbow, Scene, Window};
+use armsim::{ArmPose, Elbow, Scene, Window};
 use exsets_core::{
     ExampleSeq, GlobalImageRbf, ImageModel, ImageOptions, ImageSynthesis, LearnedSets, RbfParams,
     SetModel, SynthError,
@@ -83,11 +83,13 @@ pub(crate) fn images(
     rbf: &RbfParams,
 ) -> Result<(ImageReport, RgbaImage)> {
     let options = ImageOptions::new();
-    let render = |i: usize| -> Result<RgbaImage, SynthError> {
-        let shape = &seq.examples()[i].shape;
-        let (pose, _) = scene.fit_pose(shape).map_err(|_| SynthError::NoImages)?;
-        Ok(scene.render(&pose))
-    };
+    // The examples' poses, fitted once for their images and their configurations.
+    let poses = seq
+        .examples()
+        .iter()
+        .map(|e| Ok(scene.fit_pose(&e.shape)?.0))
+        .collect::<Result<Vec<ArmPose>, armsim::ArmError>>()?;
+    let render = |i: usize| -> Result<RgbaImage, SynthError> { Ok(scene.render(&poses[i])) };
     let model = ImageModel::from_set_model_with_images(sets.clone(), seq, learned, options, render)
         .context("the sets' image model")?;
     let global = GlobalImageRbf::with_images(seq, rbf, options, render)
@@ -96,7 +98,7 @@ pub(crate) fn images(
     let mut rows = Vec::new();
     let mut cells = Vec::new();
     let mut out = ImageSynthesis::new();
-    for (kind, q) in queries(scene, seq, &model)? {
+    for (kind, q) in queries(scene, seq, &poses, &model) {
         let truth = scene.truth(q).context("a query's truth")?;
         let truth_image = scene.render(&truth.pose);
         let mut score = |synth: &dyn Fn(&mut ImageSynthesis) -> Result<(), SynthError>| {
@@ -148,14 +150,17 @@ pub(crate) fn images(
     ))
 }
 
-/// The figure's queries, in order of [`Kind`], spread along the trajectory.
-fn queries(scene: &Scene, seq: &ExampleSeq, model: &ImageModel) -> Result<Vec<(Kind, DVec2)>> {
+/// The figure's queries, in order of [`Kind`], spread along the trajectory (`poses`: the
+/// examples' poses).
+fn queries(
+    scene: &Scene,
+    seq: &ExampleSeq,
+    poses: &[ArmPose],
+    model: &ImageModel,
+) -> Vec<(Kind, DVec2)> {
     let ex = seq.examples();
     let hand = |i: usize| DVec2::new(ex[i].param[0], ex[i].param[1]);
-    let elbows = ex
-        .iter()
-        .map(|e| Ok(Elbow::of_pose(&scene.fit_pose(&e.shape)?.0)))
-        .collect::<Result<Vec<_>, armsim::ArmError>>()?;
+    let elbows: Vec<Elbow> = poses.iter().map(Elbow::of_pose).collect();
     let reachable = |q: DVec2| scene.truth(q).is_ok();
     let textured = model.textured_examples();
     let at: Vec<DVec2> = textured.iter().map(|&i| hand(i)).collect();
@@ -188,7 +193,7 @@ fn queries(scene: &Scene, seq: &ExampleSeq, model: &ImageModel) -> Result<Vec<(K
             .into_iter()
             .map(|q| (Kind::Switch, q)),
     );
-    Ok(out)
+    out
 }
 
 /// `n` of `items`, evenly spaced (all of them when there are at most `n`).
