@@ -240,7 +240,7 @@ fn allocate(arm: &Arm, n: usize) -> ContourCounts {
     let caps = n - 2 * (upper_side + fore_side);
     let radii = [r1, r1, r2, r2];
     let quota = |k: usize| (caps - 4) as f64 * radii[k] / (2.0 * (r1 + r2));
-    let mut cap = [0usize; 4].map(|_| 1);
+    let mut cap = [1usize; 4];
     for (k, c) in cap.iter_mut().enumerate() {
         *c += quota(k).floor() as usize;
     }

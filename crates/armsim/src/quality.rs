@@ -70,23 +70,14 @@ impl Window {
     }
 }
 
-/// `figure` (premultiplied RGBA) composited over the opaque `backdrop` of the same size;
-/// `None` when the sizes differ.
+/// `figure` (premultiplied RGBA) composited over the opaque `backdrop` of the same size
+/// ([`PremulImage::draw_over`]); `None` when the sizes differ.
 #[must_use]
 pub fn composite(backdrop: &RgbaImage, figure: &PremulImage) -> Option<RgbaImage> {
-    if backdrop.dimensions() != figure.dimensions() {
-        return None;
-    }
-    let mut out = backdrop.clone();
-    for (dst, src) in out.pixels_mut().zip(figure.pixels()) {
-        let keep = 255 - u32::from(src[3]);
-        for c in 0..3 {
-            let v = u32::from(src[c]) + (u32::from(dst[c]) * keep + 127) / 255;
-            dst[c] = v.min(255) as u8;
-        }
-        dst[3] = 255;
-    }
-    Some(out)
+    // Opaque, the backdrop's straight and premultiplied values are the same.
+    let mut out = PremulImage::from_rgba(backdrop).ok()?;
+    out.draw_over(figure).ok()?;
+    Some(out.to_rgba())
 }
 
 /// Peak signal-to-noise ratio of `image` against `truth` over `window`, dB, on the RGB

@@ -83,6 +83,10 @@ pub(crate) fn complete(
     unknown: &[Vec<bool>],
     params: &[&[f64]],
 ) {
+    // The last part, and any part nothing covers: no texel to take, no copy to make.
+    if unknown.iter().all(|u| !u.contains(&true)) {
+        return;
+    }
     let originals: Vec<Vec<[u8; 4]>> = textures
         .iter()
         .map(|t| t.image().pixels().to_vec())

@@ -83,12 +83,14 @@ impl ImageOptions {
                 reason: "must be finite and positive",
             });
         }
+        // Checked here too, before any mesh: the mesh's own refusal would come only after
+        // every example had been tried as the canonical one.
         let d = self.texels_per_px();
-        if !(1..=crate::MAX_TEXELS_PER_PX).contains(&d) {
+        if !crate::warp::texels_per_px_ok(d) {
             return Err(SynthError::BadOption {
                 field: "texels_per_px",
                 value: f64::from(d),
-                reason: "must be 1 to MAX_TEXELS_PER_PX (8)",
+                reason: crate::warp::TEXELS_PER_PX_RULE,
             });
         }
         let t = self.weight_threshold;

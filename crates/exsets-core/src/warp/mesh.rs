@@ -29,6 +29,14 @@ pub struct MeshOptions {
 /// Most texels per pixel [`MeshOptions::with_texels_per_px`] accepts.
 pub const MAX_TEXELS_PER_PX: u32 = 8;
 
+/// Why a texel density is refused, for every option that sets one.
+pub(crate) const TEXELS_PER_PX_RULE: &str = "must be 1 to MAX_TEXELS_PER_PX (8)";
+
+/// Whether `texels_per_px` is a density [`MeshOptions::with_texels_per_px`] accepts.
+pub(crate) fn texels_per_px_ok(texels_per_px: u32) -> bool {
+    (1..=MAX_TEXELS_PER_PX).contains(&texels_per_px)
+}
+
 impl MeshOptions {
     /// Adds interior (Steiner) vertices on a square grid of this spacing, keeping those at
     /// least half a spacing inside the contour. More vertices give better-shaped triangles
@@ -122,11 +130,11 @@ impl CanonicalMesh {
         }
         check_simple(canonical_contour)?;
         let texels_per_px = options.texels_per_px();
-        if !(1..=MAX_TEXELS_PER_PX).contains(&texels_per_px) {
+        if !texels_per_px_ok(texels_per_px) {
             return Err(WarpError::BadOption {
                 field: "texels_per_px",
                 value: f64::from(texels_per_px),
-                reason: "must be 1 to MAX_TEXELS_PER_PX (8)",
+                reason: TEXELS_PER_PX_RULE,
             });
         }
 

@@ -28,6 +28,7 @@ mod triangle;
 pub use error::WarpError;
 pub use frame::CanonicalFrame;
 pub use mesh::{CanonicalMesh, MAX_TEXELS_PER_PX, MeshOptions};
+pub(crate) use mesh::{TEXELS_PER_PX_RULE, texels_per_px_ok};
 pub use premul::PremulImage;
 pub use raster::{Warper, warp};
 pub use stats::WarpStats;

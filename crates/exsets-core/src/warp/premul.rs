@@ -134,6 +134,23 @@ impl PremulImage {
 
 /// Rejects a zero-size image.
 impl PremulImage {
+    /// Composites `top` over this image: premultiplied "over", `top + self · (1 − αtop)`,
+    /// rounded to nearest.
+    ///
+    /// # Errors
+    /// [`WarpError::ImageSize`] when `top` is of another size.
+    pub fn draw_over(&mut self, top: &PremulImage) -> Result<(), WarpError> {
+        if top.dimensions() != self.dimensions() {
+            return Err(WarpError::ImageSize {
+                field: "top",
+                expected: self.dimensions(),
+                found: top.dimensions(),
+            });
+        }
+        self.composite_over(top, (0, 0), self.dimensions());
+        Ok(())
+    }
+
     /// Composites `top` over this image (premultiplied "over": `top + self · (1 − αtop)`)
     /// inside the pixel rectangle `x0..x1 × y0..y1` (clamped to the image); elsewhere `top`
     /// is taken to be transparent. Both images have this image's size.
@@ -229,6 +246,13 @@ mod tests {
             all.pixels(),
             [[200, 100, 0, 255], [100, 50, 128, 255], [10, 20, 30, 255]]
         );
+        let mut whole = PremulImage::from_pixels(3, 1, vec![[200, 100, 0, 255]; 3]).unwrap();
+        whole.draw_over(&top).unwrap();
+        assert_eq!(whole, all);
+        assert!(matches!(
+            whole.draw_over(&PremulImage::new(2, 1).unwrap()),
+            Err(WarpError::ImageSize { field: "top", .. })
+        ));
         // Outside the rectangle nothing changes.
         under.composite_over(&top, (0, 0), (2, 9));
         assert_eq!(under.pixels()[2], [200, 100, 0, 255]);
