@@ -490,9 +490,19 @@ mod tests {
         (a, size)
     }
 
+    /// Our LU and faer's LBLᵀ on the same systems: a positive definite matrix (to 1e-12) and
+    /// an RBF system with an affine tail, indefinite (to 1e-9 relative, residuals 1e-9).
     #[test]
     fn small_lu_and_lblt_solve_alike() {
-        for (a, size) in [(matrix(12), 12), augmented(20)] {
+        let (tailed, tailed_size) = augmented(20);
+        for (a, size, definite) in [(matrix(12), 12, true), (tailed, tailed_size, false)] {
+            let close = |p: f64, q: f64| {
+                if definite {
+                    (p - q).abs() < 1e-12
+                } else {
+                    (p - q).abs() < 1e-9 * (1.0 + p.abs())
+                }
+            };
             let b: Vec<f64> = (0..size * 3).map(|i| (i as f64).sin()).collect();
             let small = small_lu(a.clone(), size).unwrap();
             let big = faer_lblt(&a, size).unwrap();
@@ -500,43 +510,25 @@ mod tests {
             small.solve_rows(&mut x1, size, 3);
             big.solve_rows(&mut x2, size, 3);
             for (p, q) in x1.iter().zip(&x2) {
-                assert!((p - q).abs() < 1e-9 * (1.0 + p.abs()), "{p} vs {q}");
+                assert!(close(*p, *q), "{p} vs {q}");
             }
-            // A x = b.
-            for i in 0..size {
-                for j in 0..3 {
-                    let ax: f64 = (0..size).map(|k| a[i * size + k] * x2[k * 3 + j]).sum();
-                    assert!((ax - b[i * 3 + j]).abs() < 1e-9, "{ax} vs {}", b[i * 3 + j]);
+            // A x = b, for both.
+            let residual = if definite { 1e-12 } else { 1e-9 };
+            for x in [&x1, &x2] {
+                for i in 0..size {
+                    for j in 0..3 {
+                        let ax: f64 = (0..size).map(|k| a[i * size + k] * x[k * 3 + j]).sum();
+                        let want = b[i * 3 + j];
+                        assert!((ax - want).abs() < residual, "{ax} vs {want}");
+                    }
                 }
             }
+            let mut v: Vec<f64> = (0..size).map(|i| i as f64).collect();
+            let mut w = v.clone();
+            small.solve_vec(&mut v);
+            big.solve_vec(&mut w);
+            assert!(v.iter().zip(&w).all(|(p, q)| close(*p, *q)));
         }
-    }
-
-    #[test]
-    fn small_lu_and_lblt_agree_on_a_positive_definite_matrix() {
-        let size = 12;
-        let a = matrix(size);
-        let b: Vec<f64> = (0..size * 3).map(|i| (i as f64).sin()).collect();
-        let small = small_lu(a.clone(), size).unwrap();
-        let big = faer_lblt(&a, size).unwrap();
-        let (mut x1, mut x2) = (b.clone(), b.clone());
-        small.solve_rows(&mut x1, size, 3);
-        big.solve_rows(&mut x2, size, 3);
-        for (p, q) in x1.iter().zip(&x2) {
-            assert!((p - q).abs() < 1e-12);
-        }
-        // A x = b.
-        for i in 0..size {
-            for j in 0..3 {
-                let ax: f64 = (0..size).map(|k| a[i * size + k] * x1[k * 3 + j]).sum();
-                assert!((ax - b[i * 3 + j]).abs() < 1e-12);
-            }
-        }
-        let mut v: Vec<f64> = (0..size).map(|i| i as f64).collect();
-        let mut w = v.clone();
-        small.solve_vec(&mut v);
-        big.solve_vec(&mut w);
-        assert!(v.iter().zip(&w).all(|(p, q)| (p - q).abs() < 1e-12));
     }
 
     #[test]
