@@ -22,6 +22,7 @@ fn learn(c: &mut Criterion) {
         for (name, validity) in [
             ("convex hull", ValidityMode::ConvexHull),
             ("support", ValidityMode::Support { max_edge: 12.0 }),
+            ("validated, no margin", ValidityMode::ValidatedCore),
             ("validated", ValidityMode::Validated),
         ] {
             let params = LearnParams::new(1.0).with_validity(validity);

@@ -39,6 +39,7 @@ fn query(c: &mut Criterion) {
         .collect();
     for (name, validity) in [
         ("support", ValidityMode::Support { max_edge: 12.0 }),
+        ("validated, no margin", ValidityMode::ValidatedCore),
         ("validated", ValidityMode::Validated),
     ] {
         let params = LearnParams::new(2.0)

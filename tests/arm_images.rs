@@ -99,30 +99,49 @@ fn set_images_match_the_true_render_inside_set_regions() {
     let world = world();
     let held_out = walk(&world.scene, 400, 2, ImageMode::None);
     let mut out = ImageSynthesis::new();
-    let mut values = Vec::new();
+    // Inside the answering set's region, and in its margin only (where its error bound, not
+    // an example, vouches for it).
+    let (mut region, mut margin) = (Vec::new(), Vec::new());
     for ex in held_out.seq.examples() {
         world
             .model
             .synthesize_into(&ex.param, &mut out)
             .expect("query");
-        if out.synthesis().clamped {
+        let s = out.synthesis();
+        if s.clamped {
             continue;
         }
-        values.push(truth_psnr(world, &out, hand(&ex.param)));
+        let set = s.set.expect("a set answers");
+        let value = truth_psnr(world, &out, hand(&ex.param));
+        if world.model.set_model().region(set).contains(&ex.param) {
+            region.push(value);
+        } else {
+            margin.push(value);
+        }
     }
-    assert!(
-        values.len() >= 10,
-        "{} unclamped held-out queries",
-        values.len()
-    );
-    let mean = values.iter().sum::<f64>() / values.len() as f64;
-    let worst = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let stats = |v: &[f64]| {
+        let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+        (mean, v.iter().copied().fold(f64::INFINITY, f64::min))
+    };
+    let ((mean, worst), (margin_mean, margin_worst)) = (stats(&region), stats(&margin));
     eprintln!(
-        "held-out inside regions: {} queries, PSNR mean {mean:.2} dB, worst {worst:.2} dB",
-        values.len()
+        "held-out inside regions: {} queries, PSNR mean {mean:.2} dB, worst {worst:.2} dB; \
+         in margins: {} queries, mean {margin_mean:.2} dB, worst {margin_worst:.2} dB",
+        region.len(),
+        margin.len()
+    );
+    assert!(
+        region.len() >= 10,
+        "{} held-out queries in regions",
+        region.len()
     );
     assert!(mean > 24.5, "mean PSNR {mean:.2} dB");
     assert!(worst > 18.0, "worst PSNR {worst:.2} dB");
+    assert!(!margin.is_empty(), "no held-out query in a margin");
+    assert!(
+        margin_mean > 20.0,
+        "mean PSNR in margins {margin_mean:.2} dB"
+    );
 }
 
 #[test]

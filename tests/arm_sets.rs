@@ -92,7 +92,7 @@ fn dragging_across_the_elbow_boundary_logs_transitions_between_adjacent_sets() {
     for ex in examples.examples().iter().take(800) {
         let out = session.synthesize(&ex.param).expect("query");
         let set = out.set.expect("a set answers");
-        assert!(model.region(set).contains(&out.param_used));
+        assert!(model.covers(set, &out.param_used));
     }
     let events = session.events();
     assert!(events.len() > 3, "{} transitions", events.len());

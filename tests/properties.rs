@@ -67,10 +67,13 @@ proptest! {
             let q = [x, y];
             for out in [model.synthesize(&q).expect("query"), session.synthesize(&q).expect("query")] {
                 let set = out.set.expect("a set answers");
-                prop_assert!(
-                    model.region(set).contains(&out.param_used),
-                    "{q:?} → {:?} is outside set {set}'s region", out.param_used
-                );
+                // Clamping goes to a region, never to a margin.
+                let inside = if out.clamped {
+                    model.region(set).contains(&out.param_used)
+                } else {
+                    model.covers(set, &out.param_used)
+                };
+                prop_assert!(inside, "{q:?} → {:?} is outside set {set}'s region", out.param_used);
                 prop_assert_eq!(out.clamped, out.clamp_distance > 0.0);
                 if !out.clamped {
                     prop_assert_eq!(&out.param_used[..], &q[..]);

@@ -115,7 +115,7 @@ fn brute_force(learned: &LearnedSets, model: &SetModel, q: &[f64]) -> (usize, Ve
     };
     let mut inside: Option<(usize, f64)> = None;
     for i in 0..model.set_count() {
-        if model.region(i).contains(q) && inside.is_none_or(|(_, d)| median_d2(i) < d) {
+        if model.covers(i, q) && inside.is_none_or(|(_, d)| median_d2(i) < d) {
             inside = Some((i, median_d2(i)));
         }
     }

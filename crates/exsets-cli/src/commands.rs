@@ -207,6 +207,7 @@ pub(crate) fn learn_params(a: &FitArgs, seq: &ExampleSeq) -> Result<LearnParams>
     }
     let validity = match a.validity {
         ValidityArg::Validated => ValidityMode::Validated,
+        ValidityArg::ValidatedCore => ValidityMode::ValidatedCore,
         ValidityArg::ConvexHull => ValidityMode::ConvexHull,
         ValidityArg::Support => {
             let max_edge = a.max_edge.unwrap_or_else(|| 4.0 * median_step(seq));

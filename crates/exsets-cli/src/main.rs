@@ -94,8 +94,11 @@ pub(crate) struct GenArgs {
 /// Validity modes of `fit`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub(crate) enum ValidityArg {
-    /// Grown over all examples where the set's network is confirmed by them (the default).
+    /// Grown over all examples where the set's network is confirmed by them, with the margin
+    /// where its error bound stays below ε (the default).
     Validated,
+    /// `validated` without the margin.
+    ValidatedCore,
     /// The paper's convex hull of the members.
     ConvexHull,
     /// The members' supported Delaunay triangles (needs `--max-edge`).

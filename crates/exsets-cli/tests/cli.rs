@@ -525,16 +525,28 @@ fn quick_bench_writes_every_output() {
         .count();
     assert_eq!(rails, 2);
     let methods = scenes[0]["methods"].as_array().expect("methods");
-    assert_eq!(methods.len(), 5);
-    let field = |i: usize, f: &str| methods[i][f].as_f64().expect("fraction");
-    // The sets are more often valid than the global network, and the validated regions reach
-    // further than the support regions that follow one pass.
+    assert_eq!(methods.len(), 6);
+    let field = |name: &str, f: &str| {
+        methods
+            .iter()
+            .find(|m| m["method"] == name)
+            .unwrap_or_else(|| panic!("no method {name}: {methods:?}"))[f]
+            .as_f64()
+            .expect("fraction")
+    };
+    // The sets are more often valid than the global network; the validated regions reach
+    // further than the support regions that follow one pass, and their margins further still.
     assert!(
-        field(4, "invalid_fraction") < field(0, "invalid_fraction"),
+        field("sets, validated", "invalid_fraction") < field("global RBF", "invalid_fraction"),
+        "{methods:?}"
+    );
+    let reach = |name: &str| field(name, "answered_in_hull_fraction");
+    assert!(
+        reach("sets, validated, no margin") > reach("sets, support"),
         "{methods:?}"
     );
     assert!(
-        field(4, "answered_in_hull_fraction") > field(3, "answered_in_hull_fraction"),
+        reach("sets, validated") > reach("sets, validated, no margin"),
         "{methods:?}"
     );
     let md = std::fs::read_to_string(d.join("b/report.md")).expect("md");

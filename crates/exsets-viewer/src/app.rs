@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use armsim::Obstacle;
 use egui::{Color32, Key, Pos2, Sense, Shape, Stroke, Vec2};
-use exsets_core::Region;
+use exsets_core::{Region, SupportRegion};
 use glam::DVec2;
 
 use crate::config::LearnConfig;
@@ -470,6 +470,10 @@ fn regions_ui(painter: &egui::Painter, state: &ViewerState, options: ViewOptions
             (theme::REGION, Stroke::NONE)
         };
         region_ui(painter, set.region(), fill, stroke, map);
+        if let Some(margin) = set.margin() {
+            // Where the set still answers, by its error bound: fainter, without an outline.
+            support_ui(painter, margin, fill.gamma_multiply(0.5), Stroke::NONE, map);
+        }
     }
 }
 
@@ -481,44 +485,7 @@ fn region_ui(
     map: Mapping,
 ) {
     match region {
-        Region::Support(s) => {
-            let pt = |i: usize| s.point(i).and_then(|p| map.param(p));
-            if s.triangles().is_empty() {
-                // A region of segments or points (no kept triangle): its members as dots.
-                for p in (0..s.len()).filter_map(pt) {
-                    painter.circle_filled(p, theme::DEGENERATE_RADIUS, fill);
-                }
-            }
-            // One mesh for the fill (no seams, no per-triangle feathering), the outline drawn
-            // on its boundary edges only.
-            let mut mesh = egui::Mesh::default();
-            for i in 0..s.len() {
-                mesh.colored_vertex(pt(i).unwrap_or(Pos2::ZERO), fill);
-            }
-            for t in s.triangles() {
-                // Region members are far fewer than u32::MAX.
-                mesh.add_triangle(t[0] as u32, t[1] as u32, t[2] as u32);
-            }
-            painter.add(Shape::mesh(mesh));
-            // Short edges in no kept triangle are part of the region too.
-            let lone = if stroke == Stroke::NONE {
-                Stroke::new(theme::DEGENERATE_RADIUS, fill)
-            } else {
-                stroke
-            };
-            for [a, b] in s.edges() {
-                if let (Some(a), Some(b)) = (pt(*a), pt(*b)) {
-                    painter.line_segment([a, b], lone);
-                }
-            }
-            if stroke != Stroke::NONE {
-                for [a, b] in s.boundary_edges() {
-                    if let (Some(a), Some(b)) = (pt(*a), pt(*b)) {
-                        painter.line_segment([a, b], stroke);
-                    }
-                }
-            }
-        }
+        Region::Support(s) => support_ui(painter, s, fill, stroke, map),
         Region::ConvexHull(hull) => {
             let pt = |i: &usize| hull.point(*i).and_then(|p| map.param(p));
             match hull.polygon_ccw() {
@@ -534,6 +501,51 @@ fn region_ui(
             }
         }
         _ => {}
+    }
+}
+
+fn support_ui(
+    painter: &egui::Painter,
+    s: &SupportRegion,
+    fill: Color32,
+    stroke: Stroke,
+    map: Mapping,
+) {
+    let pt = |i: usize| s.point(i).and_then(|p| map.param(p));
+    if s.triangles().is_empty() {
+        // A region of segments or points (no kept triangle): its members as dots.
+        for p in (0..s.len()).filter_map(pt) {
+            painter.circle_filled(p, theme::DEGENERATE_RADIUS, fill);
+        }
+    }
+    // One mesh for the fill (no seams, no per-triangle feathering), the outline drawn
+    // on its boundary edges only.
+    let mut mesh = egui::Mesh::default();
+    for i in 0..s.len() {
+        mesh.colored_vertex(pt(i).unwrap_or(Pos2::ZERO), fill);
+    }
+    for t in s.triangles() {
+        // Region members are far fewer than u32::MAX.
+        mesh.add_triangle(t[0] as u32, t[1] as u32, t[2] as u32);
+    }
+    painter.add(Shape::mesh(mesh));
+    // Short edges in no kept triangle are part of the region too.
+    let lone = if stroke == Stroke::NONE {
+        Stroke::new(theme::DEGENERATE_RADIUS, fill)
+    } else {
+        stroke
+    };
+    for [a, b] in s.edges() {
+        if let (Some(a), Some(b)) = (pt(*a), pt(*b)) {
+            painter.line_segment([a, b], lone);
+        }
+    }
+    if stroke != Stroke::NONE {
+        for [a, b] in s.boundary_edges() {
+            if let (Some(a), Some(b)) = (pt(*a), pt(*b)) {
+                painter.line_segment([a, b], stroke);
+            }
+        }
     }
 }
 

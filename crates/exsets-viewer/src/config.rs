@@ -121,11 +121,13 @@ pub(crate) enum ValidityChoice {
     Support,
     SupportRelative,
     Validated,
+    ValidatedCore,
 }
 
 impl ValidityChoice {
-    pub(crate) const ALL: [Self; 4] = [
+    pub(crate) const ALL: [Self; 5] = [
         Self::Validated,
+        Self::ValidatedCore,
         Self::SupportRelative,
         Self::Support,
         Self::ConvexHull,
@@ -136,6 +138,7 @@ impl ValidityChoice {
             ValidityMode::ConvexHull => Self::ConvexHull,
             ValidityMode::Support { .. } => Self::Support,
             ValidityMode::Validated => Self::Validated,
+            ValidityMode::ValidatedCore => Self::ValidatedCore,
             _ => Self::SupportRelative,
         }
     }
@@ -145,6 +148,7 @@ impl ValidityChoice {
         match self {
             Self::ConvexHull => ValidityMode::ConvexHull,
             Self::Validated => ValidityMode::Validated,
+            Self::ValidatedCore => ValidityMode::ValidatedCore,
             Self::Support => ValidityMode::Support { max_edge: value },
             Self::SupportRelative => ValidityMode::SupportRelative {
                 step_multiple: value,
@@ -156,6 +160,7 @@ impl ValidityChoice {
         match self {
             Self::ConvexHull => "convex hull (paper)",
             Self::Validated => "validated (default)",
+            Self::ValidatedCore => "validated, no margin",
             Self::Support => "support, edge in px",
             Self::SupportRelative => "support, edge in steps",
         }
@@ -199,7 +204,12 @@ mod tests {
         for c in ValidityChoice::ALL {
             let m = c.mode(6.0);
             assert_eq!(ValidityChoice::of(m), c);
-            let valued = !matches!(c, ValidityChoice::ConvexHull | ValidityChoice::Validated);
+            let valued = !matches!(
+                c,
+                ValidityChoice::ConvexHull
+                    | ValidityChoice::Validated
+                    | ValidityChoice::ValidatedCore
+            );
             assert_eq!(validity_value(m).is_some(), valued);
         }
         assert_eq!(seed_spacing(Seeds::Count(10), 1500), 150);

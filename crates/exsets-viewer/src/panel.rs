@@ -184,7 +184,7 @@ fn learning_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
         ValidityChoice::SupportRelative => {
             ui.add(egui::Slider::new(&mut value, 1.0..=32.0).text("max edge (steps)"));
         }
-        ValidityChoice::ConvexHull | ValidityChoice::Validated => {}
+        ValidityChoice::ConvexHull | ValidityChoice::Validated | ValidityChoice::ValidatedCore => {}
     }
     d.params.validity = validity.mode(value);
     ui.checkbox(&mut d.images, "images (textured arm, export)");

@@ -27,7 +27,7 @@ pub(crate) fn panel(
         for y in (0..h).step_by(step) {
             for x in (0..w).step_by(step) {
                 let q = [f64::from(x) + 1.0, f64::from(y) + 1.0];
-                if let Some(i) = (0..model.set_count()).find(|&i| model.region(i).contains(&q)) {
+                if let Some(i) = (0..model.set_count()).find(|&i| model.covers(i, &q)) {
                     draw::cell(
                         &mut pix,
                         x as f32,

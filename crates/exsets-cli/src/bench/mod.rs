@@ -106,10 +106,11 @@ struct ExternalMethod {
 const DEFAULT_METHOD: &str = "sets, validated";
 
 /// The set methods: name and validity mode, given the support region's max edge.
-fn set_methods(max_edge: f64) -> [(&'static str, ValidityMode); 3] {
+fn set_methods(max_edge: f64) -> [(&'static str, ValidityMode); 4] {
     [
         ("sets, convex hull (paper)", ValidityMode::ConvexHull),
         ("sets, support", ValidityMode::Support { max_edge }),
+        ("sets, validated, no margin", ValidityMode::ValidatedCore),
         (DEFAULT_METHOD, ValidityMode::Validated),
     ]
 }

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use super::error::{SelectError, check_query};
 use super::synthesis::{Synthesis, Synthesizer};
 use crate::example::ExampleSeq;
-use crate::hull::{Region, Tolerance};
+use crate::hull::{Region, SupportRegion, Tolerance};
 use crate::rbf::Rbf;
 use crate::sets::LearnedSets;
 
@@ -13,18 +13,29 @@ use crate::sets::LearnedSets;
 #[derive(Debug, Clone)]
 struct Entry {
     region: Region,
+    /// The region's margin, where the set answers too but no query is clamped to.
+    margin: Option<Region>,
     median: Vec<f64>,
     net: Rbf,
     centres: Vec<usize>,
 }
 
+impl Entry {
+    #[inline]
+    fn covers(&self, x: &[f64]) -> bool {
+        self.region.contains(x) || self.margin.as_ref().is_some_and(|m| m.contains(x))
+    }
+}
+
 /// Learned example sets that answer queries: each query is answered by one set only.
 ///
-/// Selection (paper §4): among the sets whose valid region contains the query, the one whose
-/// median parameter ([`crate::ExampleSet::median_param`]) is closest to it (the lower index
-/// on a tie); if no region contains it, the query is *clamped* to the nearest point of any
-/// set's region and that set answers — never extrapolation. The set interpolates from its
-/// hull members or from all its members, as [`crate::LearnParams::centres`] says.
+/// Selection (paper §4): among the sets whose valid region contains the query (or its margin,
+/// [`crate::ExampleSet::margin`]: where the set's error bound is still below `ε`), the one
+/// whose median parameter ([`crate::ExampleSet::median_param`]) is closest to it (the lower
+/// index on a tie); if none contains it, the query is *clamped* to the nearest point of any
+/// set's region — not of a margin — and that set answers: never extrapolation beyond the
+/// bound. The set interpolates from its hull members or from all its members, as
+/// [`crate::LearnParams::centres`] says.
 #[derive(Debug, Clone)]
 pub struct SetModel {
     dim: usize,
@@ -69,13 +80,17 @@ impl SetModel {
                 let values: Vec<Vec<f64>> = centres.iter().map(|&i| ex[i].shape_flat()).collect();
                 // The region's own points: a region grown over all examples reaches beyond
                 // the members.
-                let mut bbox = set.region().bounds();
-                let tol = set.region().tolerance();
-                for b in &mut bbox {
-                    *b = [b[0] - tol, b[1] + tol];
+                let margin = set.margin().cloned().map(Region::Support);
+                let mut bbox = vec![[f64::INFINITY, f64::NEG_INFINITY]; examples.param_dim()];
+                for r in std::iter::once(set.region()).chain(margin.as_ref()) {
+                    let tol = r.tolerance();
+                    for (b, [lo, hi]) in bbox.iter_mut().zip(r.bounds()) {
+                        *b = [b[0].min(lo - tol), b[1].max(hi + tol)];
+                    }
                 }
                 let entry = Entry {
                     region: set.region().clone(),
+                    margin,
                     median: set.median_param().to_vec(),
                     net: Rbf::fit(rbf, &params, &values)?,
                     centres,
@@ -108,6 +123,25 @@ impl SetModel {
     #[must_use]
     pub fn region(&self, i: usize) -> &Region {
         &self.entries[i].region
+    }
+
+    /// The margin of set `i`'s region ([`crate::ExampleSet::margin`]), if it has one.
+    ///
+    /// # Panics
+    /// If `i` is not a set index.
+    #[must_use]
+    pub fn margin(&self, i: usize) -> Option<&Region> {
+        self.entries[i].margin.as_ref()
+    }
+
+    /// Whether set `i` answers `x` unclamped: its region or its margin contains `x`.
+    ///
+    /// # Panics
+    /// If `i` is not a set index.
+    #[must_use]
+    #[inline]
+    pub fn covers(&self, i: usize, x: &[f64]) -> bool {
+        self.entries[i].covers(x)
     }
 
     /// The examples set `i` interpolates from (indices into the learned sequence).
@@ -179,12 +213,12 @@ impl SetModel {
             boxed.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
             boxed
                 .iter()
-                .find(|&&(_, _, i)| self.entries[i].region.contains(x))
+                .find(|&&(_, _, i)| self.entries[i].covers(x))
                 .map(|&(_, _, i)| i)
         } else {
             let mut best: Option<(usize, f64)> = None;
             for i in candidates.clone() {
-                if self.bbox_distance_sq(i, x) == 0.0 && self.entries[i].region.contains(x) {
+                if self.bbox_distance_sq(i, x) == 0.0 && self.entries[i].covers(x) {
                     let d = squared_distance(&self.entries[i].median, x);
                     if best.is_none_or(|(_, bd)| d < bd) {
                         best = Some((i, d));
@@ -289,6 +323,7 @@ fn check_sets(examples: &ExampleSeq, learned: &LearnedSets) -> Result<(), Select
         }
         if let Some(found) = [set.region().dim(), set.median_param().len()]
             .into_iter()
+            .chain(set.margin().map(SupportRegion::dim))
             .find(|&d| d != dim)
         {
             return Err(SelectError::SetDimension {
@@ -309,14 +344,8 @@ fn check_sets(examples: &ExampleSeq, learned: &LearnedSets) -> Result<(), Select
     Ok(())
 }
 
-/// A region's absolute tolerance may be at most this fraction of the examples' parameter
-/// extent (learning uses `1e-9` of the region's own extent).
-const MAX_TOLERANCE_OF_EXTENT: f64 = 1e-6;
-
-/// The largest absolute tolerance a region of a set over `examples` may have:
-/// [`MAX_TOLERANCE_OF_EXTENT`] of the parameters' extent, resolved as a relative
-/// [`Tolerance`] is (the bounding-box diagonal, or the largest magnitude when that is 0).
-fn max_region_tolerance(examples: &ExampleSeq) -> f64 {
+/// The lowest and highest value of each parameter component over `examples`.
+fn param_bounds(examples: &ExampleSeq) -> (Vec<f64>, Vec<f64>) {
     let mut lo = vec![f64::INFINITY; examples.param_dim()];
     let mut hi = vec![f64::NEG_INFINITY; examples.param_dim()];
     for e in examples.examples() {
@@ -325,6 +354,18 @@ fn max_region_tolerance(examples: &ExampleSeq) -> f64 {
             hi[k] = hi[k].max(v);
         }
     }
+    (lo, hi)
+}
+
+/// A region's absolute tolerance may be at most this fraction of the examples' parameter
+/// extent (learning uses `1e-9` of the region's own extent).
+const MAX_TOLERANCE_OF_EXTENT: f64 = 1e-6;
+
+/// The largest absolute tolerance a region of a set over `examples` may have:
+/// [`MAX_TOLERANCE_OF_EXTENT`] of the parameters' extent, resolved as a relative
+/// [`Tolerance`] is (the bounding-box diagonal, or the largest magnitude when that is 0).
+fn max_region_tolerance(examples: &ExampleSeq) -> f64 {
+    let (lo, hi) = param_bounds(examples);
     let diag = lo
         .iter()
         .zip(&hi)
@@ -386,6 +427,30 @@ fn check_set_consistency(
         }
     } else if !set.region_centres().is_empty() {
         return Err(bad("region_centres", "are given without region_examples"));
+    }
+    if let Some(margin) = set.margin() {
+        if !validated {
+            return Err(bad("margin", "is given without region_examples"));
+        }
+        // A margin lies in simplices of the examples: inside their bounding box.
+        let (lo, hi) = param_bounds(examples);
+        let inside = (0..margin.len()).filter_map(|k| margin.point(k)).all(|p| {
+            p.iter()
+                .zip(lo.iter().zip(&hi))
+                .all(|(&v, (&l, &h))| v >= l - max_tolerance && v <= h + max_tolerance)
+        });
+        if !inside {
+            return Err(bad(
+                "margin",
+                "has a point outside the examples' parameter bounds",
+            ));
+        }
+        if margin.tolerance().partial_cmp(&max_tolerance) != Some(std::cmp::Ordering::Less) {
+            return Err(bad(
+                "margin.tolerance",
+                "is not below 1e-6 of the examples' parameter extent",
+            ));
+        }
     }
     // The region's points are the parameters of the examples learning builds it from.
     let from = match set.region() {
@@ -620,6 +685,31 @@ pub(crate) mod tests {
             err.to_string(),
             "set 0 has dimension 1, the examples' parameters have 2"
         );
+        // A margin reaching past the examples would answer queries no example is near.
+        let with_margin = (0..learned.sets().len())
+            .find(|&s| learned.sets()[s].margin().is_some())
+            .expect("a validated set with a margin");
+        let err = edited(&|v| v["sets"][with_margin]["margin"]["points"][0][0] = 1e6.into());
+        assert!(
+            matches!(&err, SelectError::SetInconsistent { set, field: "margin", .. } if *set == with_margin),
+            "{err:?}"
+        );
+        // A margin belongs to a region grown over all examples.
+        let err = edited(&|v| {
+            let set = v["sets"][with_margin].as_object_mut().unwrap();
+            set.remove("region_examples");
+            set.remove("region_centres");
+        });
+        assert!(
+            matches!(
+                &err,
+                SelectError::SetInconsistent {
+                    field: "margin",
+                    ..
+                }
+            ),
+            "{err:?}"
+        );
     }
 
     #[test]
@@ -641,7 +731,11 @@ pub(crate) mod tests {
             let (_, model) = block_model();
             let s = model.synthesize(&[x, y]).unwrap();
             let set = s.set.unwrap();
-            prop_assert!(model.region(set).contains(&s.param_used));
+            if s.clamped {
+                prop_assert!(model.region(set).contains(&s.param_used));
+            } else {
+                prop_assert!(model.covers(set, &s.param_used));
+            }
             let again = model.synthesize(&s.param_used).unwrap();
             prop_assert!(!again.clamped || again.clamp_distance < 1e-9);
             for (a, b) in again.param_used.iter().zip(&s.param_used) {

@@ -53,7 +53,9 @@ pub struct Transition {
 /// other set's region contains it or lies nearer, the session re-chooses among all sets
 /// ([`Reason::Jump`]): it never stays frozen on a set while a nearer answer exists.
 /// [`Session::reset`] forgets the active set; the next query is chosen among all sets.
-/// Every change of set is recorded as a [`Transition`].
+/// Every change of set is recorded as a [`Transition`]. Here a set's region includes its
+/// margin ([`crate::ExampleSet::margin`]) wherever containment is asked; clamping goes to
+/// the regions alone, as in [`SetModel`].
 ///
 /// `M` is how the session holds its model: `&SetModel` (`Session::new(&model)`) or an owning
 /// handle such as `Arc<SetModel>` for a session that lives beside its model.
@@ -140,7 +142,7 @@ impl<M: Borrow<SetModel>> Session<M> {
                 let (s, d) = model.choose(x, 0..model.set_count(), &mut out.param_used);
                 (s, d, Reason::Initial)
             }
-            Some(a) if model.region(a).contains(x) => {
+            Some(a) if model.covers(a, x) => {
                 out.param_used.copy_from_slice(x);
                 (a, 0.0, Reason::LeftRegion)
             }
@@ -260,7 +262,7 @@ mod tests {
         // Above B and far from A (y ∈ [1, 9] for both): no region contains it, and B's
         // nearest point (9.25, 9) is much nearer than A's (6, 9).
         let q = [9.0, 12.0];
-        assert!((0..model.set_count()).all(|i| !model.region(i).contains(&q)));
+        assert!((0..model.set_count()).all(|i| !model.covers(i, &q)));
         let stateless = model.synthesize(&q).unwrap();
         assert_ne!(stateless.set, Some(a));
         for frame in 0..3 {

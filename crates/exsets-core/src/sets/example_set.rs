@@ -26,6 +26,11 @@ pub struct ExampleSet {
     /// members and the examples its region admitted. Empty for the other modes.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     region_centres: Vec<usize>,
+    /// Around a region grown over all examples, where the set's error bound is still below
+    /// `ε` ([`margin`](Self::margin)); absent for the other modes, and in files written before
+    /// margins existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    margin: Option<SupportRegion>,
 }
 
 /// What every set's region is built from: the settings, and what they need of the examples.
@@ -52,7 +57,7 @@ impl ExampleSet {
             let max_edge = step_multiple * build.median_step;
             Ok(Region::Support(SupportRegion::try_new(&points, max_edge)?))
         };
-        let (mut region_examples, mut region_centres) = (Vec::new(), Vec::new());
+        let (mut region_examples, mut region_centres, mut margin) = (Vec::new(), Vec::new(), None);
         let region = match build.params.params().validity {
             ValidityMode::ConvexHull => {
                 let hull_points: Vec<&[f64]> =
@@ -63,16 +68,19 @@ impl ExampleSet {
                 Region::Support(SupportRegion::try_new(&points, max_edge)?)
             }
             ValidityMode::SupportRelative { step_multiple } => support(step_multiple)?,
-            ValidityMode::Validated => match build.mesh {
+            mode @ (ValidityMode::Validated | ValidityMode::ValidatedCore) => match build.mesh {
                 Some(mesh) => {
                     let params = build.params.params();
                     let grown = validated::grow(
                         problem,
                         mesh,
                         &params.rbf,
-                        &members,
-                        &hull_members,
+                        validated::Seed {
+                            members: &members,
+                            hull_members: &hull_members,
+                        },
                         params.epsilon,
+                        mode == ValidityMode::Validated,
                     )?;
                     let coords: Vec<&[f64]> =
                         grown.examples.iter().map(|&i| problem.param(i)).collect();
@@ -90,6 +98,21 @@ impl ExampleSet {
                             tolerance,
                         )?
                     };
+                    if !grown.margin_simplices.is_empty() {
+                        margin = Some(if grown.arity == 4 {
+                            SupportRegion::try_from_tetrahedra(
+                                &grown.margin_points,
+                                arrays(&grown.margin_simplices),
+                                tolerance,
+                            )?
+                        } else {
+                            SupportRegion::try_from_triangles(
+                                &grown.margin_points,
+                                arrays(&grown.margin_simplices),
+                                tolerance,
+                            )?
+                        });
+                    }
                     region_examples = grown.examples;
                     region_centres = grown.centres;
                     Region::Support(region)
@@ -105,6 +128,7 @@ impl ExampleSet {
             region,
             region_examples,
             region_centres,
+            margin,
         })
     }
 
@@ -168,6 +192,22 @@ impl ExampleSet {
     #[must_use]
     pub fn region(&self) -> &Region {
         &self.region
+    }
+
+    /// The margin of a region grown over all examples ([`ValidityMode::Validated`]): the parts
+    /// of the simplices across the region's edge where the set's error, interpolated linearly
+    /// from 0 at the examples it reproduces to its measured error at the examples it does not,
+    /// stays below `ε`. The set answers queries there as in its region, but a query outside
+    /// both is clamped to the region alone, never to the margin. `None` for the other modes.
+    #[must_use]
+    pub fn margin(&self) -> Option<&SupportRegion> {
+        self.margin.as_ref()
+    }
+
+    /// Whether the set answers `x` unclamped: its region or its margin contains it.
+    #[must_use]
+    pub fn covers(&self, x: &[f64]) -> bool {
+        self.region.contains(x) || self.margin.as_ref().is_some_and(|m| m.contains(x))
     }
 
     /// Turns indices into the examples `kept` (learned on alone) into the full sequence's.

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::error::SetError;
 use super::example_set::{ExampleSet, RegionBuilder};
 use super::mesh::ExampleMesh;
-use super::params::{LearnParams, ValidLearnParams, ValidityMode};
+use super::params::{LearnParams, ValidLearnParams};
 use super::problem::{Candidate, Problem};
 use super::{trajectory, unordered};
 use crate::example::ExampleSeq;
@@ -167,7 +167,7 @@ impl LearnedSets {
         grown: Vec<Option<Candidate>>,
     ) -> Result<Self, SetError> {
         let seeds_without_set = grown.iter().filter(|c| c.is_none()).count();
-        let validated = params.params().validity == ValidityMode::Validated;
+        let validated = params.params().validity.is_validated();
         let mesh = if validated && ExampleMesh::supports(problem.dim()) && problem.len() > 0 {
             Some(ExampleMesh::new(problem)?)
         } else {
@@ -288,8 +288,8 @@ impl LearnedSets {
         }
     }
 
-    /// Fraction of the examples' convex hull covered by the union of the sets' regions,
-    /// estimated on a `samples × samples` grid over the examples' bounding box.
+    /// Fraction of the examples' convex hull covered by the union of the sets' regions and
+    /// margins, estimated on a `samples × samples` grid over the examples' bounding box.
     fn area_fraction(&self, examples: &ExampleSeq, samples: usize) -> Option<f64> {
         if examples.param_dim() != 2 || samples == 0 {
             return None;
@@ -318,11 +318,11 @@ impl LearnedSets {
                     inside += 1;
                     // A region of another dimension (possible in deserialized sets) covers
                     // nothing; `contains` would assert on it in debug builds.
-                    if self
-                        .sets
-                        .iter()
-                        .any(|s| s.region().dim() == 2 && s.region().contains(&q))
-                    {
+                    if self.sets.iter().any(|s| {
+                        s.region().dim() == 2
+                            && s.margin().is_none_or(|m| m.dim() == 2)
+                            && s.covers(&q)
+                    }) {
                         covered += 1;
                     }
                 }
@@ -357,7 +357,8 @@ pub struct LearnReport {
     pub used_examples: usize,
     /// `used_examples / examples`: the paper's compression claim.
     pub compression: f64,
-    /// Fraction of the examples' convex hull covered by the union of valid regions (2-D only).
+    /// Fraction of the examples' convex hull covered by the union of valid regions and their
+    /// margins (2-D only): where a query is answered without clamping.
     pub area_fraction: Option<f64>,
 }
 

@@ -36,7 +36,11 @@ pub enum ValidityMode {
     /// straddles an appearance discontinuity is never kept.
     ///
     /// The set then interpolates from its hull members and the examples its region admitted.
-    /// The default ([`ValidityMode::DEFAULT`]).
+    /// Around the region lies its margin ([`crate::ExampleSet::margin`]): the parts of the
+    /// triangles across the region's edge where the set's error, interpolated linearly from 0
+    /// at the examples it reproduces to its measured error at those it does not, stays below
+    /// `epsilon`. The set answers queries in its margin as in its region; clamping goes to the
+    /// region alone. The default ([`ValidityMode::DEFAULT`]).
     ///
     /// In 2-D the mesh is spade's Delaunay triangulation; in 3-D it is the Delaunay
     /// tetrahedralization of the examples (exact predicates) and the region is a union of
@@ -46,6 +50,9 @@ pub enum ValidityMode {
     /// (`SupportRelative { step_multiple: 4.0 }`), which above 3-D is the members' convex
     /// hull: there, as in the paper, a set is trusted on the hull of its members.
     Validated,
+    /// [`ValidityMode::Validated`] without the margin: the set answers only on the simplices
+    /// whose vertices it reproduces (the default before margins, kept as a reference).
+    ValidatedCore,
 }
 
 /// The `step_multiple` of [`ValidityMode::Validated`]'s region in 1-D and above 3-D, a support region
@@ -55,6 +62,13 @@ pub(crate) const SUPPORT_STEP_MULTIPLE: f64 = 4.0;
 impl ValidityMode {
     /// The default: regions validated on all examples ([`ValidityMode::Validated`]).
     pub const DEFAULT: Self = Self::Validated;
+
+    /// Whether regions are grown over all examples: [`ValidityMode::Validated`] or
+    /// [`ValidityMode::ValidatedCore`].
+    #[must_use]
+    pub fn is_validated(self) -> bool {
+        matches!(self, Self::Validated | Self::ValidatedCore)
+    }
 }
 
 /// Which members of a set its network interpolates from.
@@ -84,11 +98,12 @@ pub enum Seeds {
 /// distance between corresponding contour points, in pixels); a seed every 8 examples; a linear
 /// kernel `f(r) = r` with an affine tail (the tail is what lets sets grow beyond a handful of
 /// members); regions validated on all examples ([`ValidityMode::DEFAULT`] =
-/// [`ValidityMode::Validated`]: on the arm benchmark's dense walks they answer about 80 % of
-/// the queries inside the examples' hull with a valid arm at the query, against 45 % for the
-/// support regions that followed one pass of the trajectory, and synthesize no impossible arm
-/// there, where the paper's convex hulls, which span space the trajectory never visited, give
-/// 12–13 % — `ValidityMode::ConvexHull` is the paper-faithful reference); interpolation from
+/// [`ValidityMode::Validated`], with margins: on the arm benchmark's dense walks they answer
+/// 72–84 % of the queries inside the examples' hull with a valid arm at the query, against
+/// 33–46 % for the support regions that follow one pass of the trajectory, and synthesize an
+/// impossible arm for 0.0–1.4 % of them, where the paper's convex hulls, which span space the
+/// trajectory never visited, give 9–12 % — `ValidityMode::ConvexHull` is the paper-faithful
+/// reference); interpolation from
 /// hull members (and, for validated regions, the examples they admitted); seed intervals of at
 /// most 64 examples.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -21,6 +21,19 @@ pub(crate) struct Validated {
     /// The examples the set interpolates from, ascending: its hull members and the admitted
     /// examples.
     pub(crate) centres: Vec<usize>,
+    /// The region's margin: its points (not examples' parameters)...
+    pub(crate) margin_points: Vec<Vec<f64>>,
+    /// ...and its simplices over them (`arity` indices into `margin_points` each, flat).
+    pub(crate) margin_simplices: Vec<usize>,
+}
+
+/// The set a region grows from.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Seed<'a> {
+    /// The set's members, ascending.
+    pub(crate) members: &'a [usize],
+    /// Its hull members, ascending.
+    pub(crate) hull_members: &'a [usize],
 }
 
 /// Most examples a validated region admits beyond the set's members: bounds each set's
@@ -47,10 +60,14 @@ pub(crate) fn grow(
     problem: &Problem,
     mesh: &ExampleMesh,
     rbf: &RbfParams,
-    members: &[usize],
-    hull_members: &[usize],
+    seed: Seed<'_>,
     epsilon: f64,
+    with_margin: bool,
 ) -> Result<Validated, SetError> {
+    let Seed {
+        members,
+        hull_members,
+    } = seed;
     let n = problem.len();
     let mut inside = vec![false; n];
     for &m in members {
@@ -150,12 +167,134 @@ pub(crate) fn grow(
         .iter()
         .flat_map(|&t| mesh.simplex(t).iter().map(|&i| local[i]))
         .collect();
+    let (margin_points, margin_simplices) = if with_margin {
+        margin(problem, mesh, &net, &inside, epsilon)?
+    } else {
+        (Vec::new(), Vec::new())
+    };
     Ok(Validated {
         examples,
         arity: mesh.arity(),
         simplices,
         centres,
+        margin_points,
+        margin_simplices,
     })
+}
+
+/// The margin of a grown region: the part of every simplex with vertices on both sides of the
+/// region's edge (some admitted, some not) where the set's error bound stays below `epsilon`.
+///
+/// The set's error is 0 at an admitted example (a centre of its network, or predicted within
+/// `ε` and then made one) and measured at every other vertex `v`, `e_v`: the distance from
+/// the network's prediction to `v`'s appearance. Over the simplex the bound is the error
+/// interpolated linearly between its vertices, `Σ λ_v e_v` in barycentric coordinates, and the
+/// margin is where it is below `ε`: the simplex cut by one plane, which crosses each edge
+/// from a vertex below `ε` to one above where the interpolated error reaches `ε`. A vertex the
+/// network predicts badly (another pass, the other configuration of the arm, a fold) pulls the
+/// cut close to the admitted side; one it nearly predicts leaves most of the simplex.
+///
+/// Returns the margin's points and its simplices (triangles in 2-D, tetrahedra in 3-D) over
+/// them, flat. Simplices whose vertices are all admitted belong to the region or were refused
+/// by its centroid check, and get no margin.
+///
+/// # Errors
+/// [`SetError::Rbf`] when the network cannot be evaluated.
+fn margin(
+    problem: &Problem,
+    mesh: &ExampleMesh,
+    net: &crate::rbf::Rbf,
+    inside: &[bool],
+    epsilon: f64,
+) -> Result<(Vec<Vec<f64>>, Vec<usize>), SetError> {
+    let n = problem.len();
+    let dim = problem.dim();
+    let mut border: Vec<usize> = (0..n)
+        .filter(|&i| inside[i])
+        .flat_map(|i| mesh.incident(i).iter().copied())
+        .filter(|&t| !mesh.simplex(t).iter().all(|&v| inside[v]))
+        .collect();
+    border.sort_unstable();
+    border.dedup();
+    let mut error: Vec<f64> = vec![f64::NAN; n];
+    let mut scratch = vec![0.0; problem.width()];
+    let mut points: Vec<Vec<f64>> = Vec::new();
+    // Shared points: an example's parameter, or the cut on an edge (lower, higher example).
+    let mut at_example: std::collections::HashMap<usize, usize> = Default::default();
+    let mut at_cut: std::collections::HashMap<(usize, usize), usize> = Default::default();
+    let mut simplices = Vec::new();
+    let mut corners: Vec<usize> = Vec::new();
+    for t in border {
+        let v = mesh.simplex(t);
+        for &i in v {
+            if inside[i] {
+                error[i] = 0.0;
+            } else if error[i].is_nan() {
+                net.eval_into(problem.param(i), &mut scratch)?;
+                let e = problem.distance(&scratch, problem.appearance(i));
+                error[i] = if e.is_nan() { f64::INFINITY } else { e };
+            }
+        }
+        corners.clear();
+        for (a, &i) in v.iter().enumerate() {
+            if error[i] < epsilon {
+                let k = *at_example.entry(i).or_insert_with(|| {
+                    points.push(problem.param(i).to_vec());
+                    points.len() - 1
+                });
+                corners.push(k);
+                continue;
+            }
+            for &j in v.iter().take(a).chain(v.iter().skip(a + 1)) {
+                if error[j] >= epsilon {
+                    continue;
+                }
+                // From j (below ε) towards i (at or above): the error reaches ε at `s`.
+                let s = (epsilon - error[j]) / (error[i] - error[j]);
+                let key = (i.min(j), i.max(j));
+                let k = *at_cut.entry(key).or_insert_with(|| {
+                    let (pj, pi) = (problem.param(j), problem.param(i));
+                    points.push((0..dim).map(|c| pj[c] + s * (pi[c] - pj[c])).collect());
+                    points.len() - 1
+                });
+                corners.push(k);
+            }
+        }
+        split_convex(&points, &corners, dim, &mut simplices);
+    }
+    Ok((points, simplices))
+}
+
+/// Appends simplices filling the convex polytope with vertices `points[corners]` (the cut
+/// simplex: 3 or 4 corners in 2-D, 4 to 6 in 3-D), dropping degenerate ones.
+fn split_convex(points: &[Vec<f64>], corners: &[usize], dim: usize, out: &mut Vec<usize>) {
+    if dim == 2 {
+        // A convex polygon: order the corners by angle around their centroid, then fan.
+        let m = corners.len() as f64;
+        let cx = corners.iter().map(|&k| points[k][0]).sum::<f64>() / m;
+        let cy = corners.iter().map(|&k| points[k][1]).sum::<f64>() / m;
+        let mut ring = corners.to_vec();
+        ring.sort_by(|&a, &b| {
+            let angle = |k: usize| (points[k][1] - cy).atan2(points[k][0] - cx);
+            angle(a).total_cmp(&angle(b))
+        });
+        for w in 1..ring.len().saturating_sub(1) {
+            let (a, b, c) = (&points[ring[0]], &points[ring[w]], &points[ring[w + 1]]);
+            let area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+            if area.abs() > 0.0 {
+                out.extend([ring[0], ring[w], ring[w + 1]]);
+            }
+        }
+        return;
+    }
+    // 3-D: the corners are in convex position, so their Delaunay tetrahedra fill the polytope.
+    let coords: Vec<[f64; 3]> = corners
+        .iter()
+        .map(|&k| [points[k][0], points[k][1], points[k][2]])
+        .collect();
+    for tet in crate::hull::tetrahedralize(&coords) {
+        out.extend(tet.map(|k| corners[k]));
+    }
 }
 
 #[cfg(test)]
@@ -203,6 +342,72 @@ mod tests {
             .map(|(a, b)| a.distance(*b))
             .fold(0.0, f64::max);
         assert!(worst < 0.3, "{worst}");
+    }
+
+    #[test]
+    fn a_margin_reaches_past_the_last_example_only_as_far_as_the_error_bound() {
+        // The figure mirrors at x₀ = 4.2, between the examples at 4.1 and 4.3 of each row.
+        let split = 4.2;
+        let params = two_passes();
+        let examples = toy_examples(&params, split);
+        let learn = |validity| {
+            let p = LearnParams::new(0.3).with_validity(validity);
+            learn_trajectory(&examples, p).unwrap()
+        };
+        let learned = learn(ValidityMode::Validated);
+        let core = learn(ValidityMode::ValidatedCore);
+        let model = SetModel::new(&examples, &learned).unwrap();
+        let mut margins = 0;
+        for (set, without) in learned.sets().iter().zip(core.sets()) {
+            // The margin adds to the region, which is the same with or without it.
+            assert_eq!(set.region_examples(), without.region_examples());
+            assert!(without.margin().is_none());
+            let Some(margin) = set.margin() else {
+                continue;
+            };
+            margins += 1;
+            let left = params[set.members()[0]][0] < split;
+            for k in 0..margin.len() {
+                let p = margin.point(k).unwrap();
+                // Past the switch the error is the whole mirror image: the cut stays within a
+                // small part of the 0.2 gap to the next example.
+                if left {
+                    assert!(
+                        p[0] < split - 0.05,
+                        "margin point {p:?} of a set left of the switch"
+                    );
+                } else {
+                    assert!(
+                        p[0] > split + 0.05,
+                        "margin point {p:?} of a set right of the switch"
+                    );
+                }
+            }
+        }
+        assert!(margins > 0, "no set has a margin");
+        // Just past the last example of a row, short of the switch: the margin answers,
+        // unclamped, with the figure of its side.
+        let q = [4.11, 1.5];
+        let out = model.synthesize(&q).unwrap();
+        assert!(!out.clamped, "clamped by {}", out.clamp_distance);
+        let truth = toy_shape(q, split);
+        let rms = (out
+            .shape
+            .iter()
+            .zip(&truth)
+            .map(|(a, b)| a.distance_squared(*b))
+            .sum::<f64>()
+            / truth.len() as f64)
+            .sqrt();
+        assert!(rms < 0.3, "{rms}");
+        let core_model = SetModel::new(&examples, &core).unwrap();
+        assert!(core_model.synthesize(&q).unwrap().clamped);
+        // On the switch itself nothing answers unclamped, and clamping goes to a region, not
+        // a margin.
+        let q = [split, 1.5];
+        let out = model.synthesize(&q).unwrap();
+        assert!(out.clamped);
+        assert!(model.region(out.set.unwrap()).contains(&out.param_used));
     }
 
     /// A figure over a 3-D parameter: the toy figure at `(x₀, x₁)`, shifted and stretched with
