@@ -703,6 +703,18 @@ pub(crate) const CASES: &[Case] = &[
         cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "region is not built from"] }),
     },
     Case {
+        name: "model_margin_beyond_the_examples",
+        file: "in.json",
+        input: Input::Model(|v| {
+            // A margin point far outside the examples would make the set answer there.
+            let sets = v["learned"]["sets"].as_array_mut().expect("sets");
+            let set = sets.iter_mut().find(|s| s.get("margin").is_some()).expect("a set with a margin");
+            set["margin"]["points"][0][0] = json!(1e6);
+        }),
+        lib: Some(Lib { call: core_model, variant: "Select(SetInconsistent { set: 0, field: \"margin\"", message: &["margin has a point outside the examples' parameter bounds"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "margin has a point outside the examples' parameter bounds"] }),
+    },
+    Case {
         name: "model_adjacency_self_loop",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["adjacency"][0] = json!([0])),

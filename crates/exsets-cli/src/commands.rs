@@ -154,25 +154,6 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// The median distance between consecutive examples' parameters.
-#[must_use]
-pub(crate) fn median_step(seq: &ExampleSeq) -> f64 {
-    let ex = seq.examples();
-    let mut steps: Vec<f64> = ex
-        .windows(2)
-        .map(|w| {
-            w[0].param
-                .iter()
-                .zip(&w[1].param)
-                .map(|(a, b)| (a - b).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .collect();
-    steps.sort_by(f64::total_cmp);
-    steps.get(steps.len() / 2).copied().unwrap_or(0.0)
-}
-
 /// Learning parameters from `fit`'s flags.
 ///
 /// # Errors
@@ -210,7 +191,7 @@ pub(crate) fn learn_params(a: &FitArgs, seq: &ExampleSeq) -> Result<LearnParams>
         ValidityArg::ValidatedCore => ValidityMode::ValidatedCore,
         ValidityArg::ConvexHull => ValidityMode::ConvexHull,
         ValidityArg::Support => {
-            let max_edge = a.max_edge.unwrap_or_else(|| 4.0 * median_step(seq));
+            let max_edge = a.max_edge.unwrap_or_else(|| 4.0 * seq.median_step());
             if !(max_edge.is_finite() && max_edge > 0.0) {
                 bail!("--max-edge must be a positive number, got {max_edge}");
             }

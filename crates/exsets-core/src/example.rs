@@ -166,6 +166,31 @@ pub struct ExampleSeq {
     parts: Vec<usize>,
 }
 
+/// Median distance between consecutive points of `params` (1 for fewer than two points, or
+/// when every step is zero); see [`ExampleSeq::median_step`].
+pub(crate) fn median_step<'a>(params: impl Iterator<Item = &'a [f64]>) -> f64 {
+    let mut previous: Option<&[f64]> = None;
+    let mut steps = Vec::new();
+    for p in params {
+        if let Some(q) = previous {
+            steps.push(
+                p.iter()
+                    .zip(q)
+                    .map(|(x, y)| (x - y) * (x - y))
+                    .sum::<f64>()
+                    .sqrt(),
+            );
+        }
+        previous = Some(p);
+    }
+    if steps.is_empty() {
+        return 1.0;
+    }
+    steps.sort_unstable_by(f64::total_cmp);
+    let m = steps[steps.len() / 2];
+    if m > 0.0 { m } else { 1.0 }
+}
+
 impl ExampleSeq {
     /// Validates and wraps `examples`.
     ///
@@ -304,6 +329,14 @@ impl ExampleSeq {
         self.examples.is_empty()
     }
 
+    /// Median parameter distance between consecutive examples: the trajectory's typical step,
+    /// the unit of [`crate::ValidityMode::SupportRelative`]. 1 when there is only one example
+    /// or every step is zero, so that a multiple of it is always a usable length.
+    #[must_use]
+    pub fn median_step(&self) -> f64 {
+        median_step(self.examples.iter().map(|e| e.param.as_slice()))
+    }
+
     /// Dimension `d` of every parameter vector.
     #[must_use]
     pub fn param_dim(&self) -> usize {
@@ -352,6 +385,22 @@ mod tests {
 
     fn ex(param: &[f64], n: usize) -> Example {
         Example::new(param.to_vec(), vec![DVec2::new(1.0, 2.0); n])
+    }
+
+    #[test]
+    fn the_median_step_is_of_consecutive_examples_and_never_zero() {
+        let seq = |params: &[[f64; 2]]| {
+            ExampleSeq::new(params.iter().map(|p| ex(p, 3)).collect()).unwrap()
+        };
+        // Steps 5, 1, 3 (a 3-4-5 step first): the median is 3.
+        let walk = seq(&[[0.0, 0.0], [3.0, 4.0], [3.0, 5.0], [3.0, 8.0]]);
+        assert_eq!(walk.median_step(), 3.0);
+        // One example, or a figure that never moves: 1, a usable unit.
+        assert_eq!(seq(&[[2.0, 2.0]]).median_step(), 1.0);
+        assert_eq!(
+            seq(&[[2.0, 2.0], [2.0, 2.0], [2.0, 2.0]]).median_step(),
+            1.0
+        );
     }
 
     #[test]

@@ -26,7 +26,7 @@ mod score;
 use scenes::{Case, Role, World};
 use score::{Judge, MethodScore, Queries, evaluate, score_shapes};
 
-use crate::commands::{median_step, trajectory};
+use crate::commands::trajectory;
 use crate::{TrajectoryKind, draw, format};
 
 #[derive(Debug, Args)]
@@ -249,7 +249,7 @@ fn run_case(
             rail,
         ),
     };
-    let max_edge = 4.0 * median_step(seq);
+    let max_edge = 4.0 * seq.median_step();
     bar.set_message(format!("{}: RBF baselines", case.name));
     let t0 = Instant::now();
     let global = GlobalRbf::new(seq, &rbf())?;

@@ -195,9 +195,9 @@ impl ExampleSet {
     }
 
     /// The margin of a region grown over all examples ([`ValidityMode::Validated`]): the parts
-    /// of the simplices across the region's edge where the set's error, interpolated linearly
-    /// from 0 at the examples it reproduces to its measured error at the examples it does not,
-    /// stays below `ε`. The set answers queries there as in its region, but a query outside
+    /// of the simplices across the region's edge where the set's error, measured at the
+    /// simplices' vertices (below `ε` at the examples it reproduces, far above at those it
+    /// does not) and interpolated linearly between them, stays below `ε`. The set answers queries there as in its region, but a query outside
     /// both is clamped to the region alone, never to the margin. `None` for the other modes.
     #[must_use]
     pub fn margin(&self) -> Option<&SupportRegion> {

@@ -37,9 +37,8 @@ pub enum ValidityMode {
     ///
     /// The set then interpolates from its hull members and the examples its region admitted.
     /// Around the region lies its margin ([`crate::ExampleSet::margin`]): the parts of the
-    /// triangles across the region's edge where the set's error, interpolated linearly from 0
-    /// at the examples it reproduces to its measured error at those it does not, stays below
-    /// `epsilon`. The set answers queries in its margin as in its region; clamping goes to the
+    /// triangles across the region's edge where the set's error, measured at their vertices
+    /// and interpolated linearly between them, stays below `epsilon`. The set answers queries in its margin as in its region; clamping goes to the
     /// region alone. The default ([`ValidityMode::DEFAULT`]).
     ///
     /// In 2-D the mesh is spade's Delaunay triangulation; in 3-D it is the Delaunay

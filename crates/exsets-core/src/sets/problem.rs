@@ -73,22 +73,7 @@ impl Problem {
     /// Median parameter distance between consecutive examples (1 when there are fewer than
     /// two, or when every step is zero).
     pub(crate) fn median_step(&self) -> f64 {
-        let mut steps: Vec<f64> = (1..self.len())
-            .map(|i| {
-                let (a, b) = (self.param(i - 1), self.param(i));
-                a.iter()
-                    .zip(b)
-                    .map(|(x, y)| (x - y) * (x - y))
-                    .sum::<f64>()
-                    .sqrt()
-            })
-            .collect();
-        if steps.is_empty() {
-            return 1.0;
-        }
-        steps.sort_unstable_by(f64::total_cmp);
-        let m = steps[steps.len() / 2];
-        if m > 0.0 { m } else { 1.0 }
+        crate::example::median_step((0..self.len()).map(|i| self.param(i)))
     }
 
     /// The appearance norm of `a − b`.

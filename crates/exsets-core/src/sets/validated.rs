@@ -185,9 +185,9 @@ pub(crate) fn grow(
 /// The margin of a grown region: the part of every simplex with vertices on both sides of the
 /// region's edge (some admitted, some not) where the set's error bound stays below `epsilon`.
 ///
-/// The set's error is 0 at an admitted example (a centre of its network, or predicted within
-/// `ε` and then made one) and measured at every other vertex `v`, `e_v`: the distance from
-/// the network's prediction to `v`'s appearance. Over the simplex the bound is the error
+/// The set's error `e_v` at each vertex `v` is the distance from the network's prediction to
+/// `v`'s appearance: about 0 at the network's centres, below `ε` at the other members and
+/// admitted examples, measured at the rest. Over the simplex the bound is the error
 /// interpolated linearly between its vertices, `Σ λ_v e_v` in barycentric coordinates, and the
 /// margin is where it is below `ε`: the simplex cut by one plane, which crosses each edge
 /// from a vertex below `ε` to one above where the interpolated error reaches `ε`. A vertex the
@@ -227,9 +227,7 @@ fn margin(
     for t in border {
         let v = mesh.simplex(t);
         for &i in v {
-            if inside[i] {
-                error[i] = 0.0;
-            } else if error[i].is_nan() {
+            if error[i].is_nan() {
                 net.eval_into(problem.param(i), &mut scratch)?;
                 let e = problem.distance(&scratch, problem.appearance(i));
                 error[i] = if e.is_nan() { f64::INFINITY } else { e };
