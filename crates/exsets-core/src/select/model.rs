@@ -305,7 +305,7 @@ impl SetModel {
 /// and is adjacent only to sets that exist.
 fn check_sets(examples: &ExampleSeq, learned: &LearnedSets) -> Result<(), SelectError> {
     let (n, dim, sets) = (examples.len(), examples.param_dim(), learned.sets().len());
-    let max_tolerance = max_region_tolerance(examples);
+    let extent = Extent::of(examples);
     for (s, set) in learned.sets().iter().enumerate() {
         if let Some(&index) = set
             .members()
@@ -339,53 +339,75 @@ fn check_sets(examples: &ExampleSeq, learned: &LearnedSets) -> Result<(), Select
                 sets,
             });
         }
-        check_set_consistency(examples, learned, s, max_tolerance)?;
+        check_set_consistency(examples, learned, s, &extent)?;
     }
     Ok(())
-}
-
-/// The lowest and highest value of each parameter component over `examples`.
-fn param_bounds(examples: &ExampleSeq) -> (Vec<f64>, Vec<f64>) {
-    let mut lo = vec![f64::INFINITY; examples.param_dim()];
-    let mut hi = vec![f64::NEG_INFINITY; examples.param_dim()];
-    for e in examples.examples() {
-        for (k, &v) in e.param.iter().enumerate() {
-            lo[k] = lo[k].min(v);
-            hi[k] = hi[k].max(v);
-        }
-    }
-    (lo, hi)
 }
 
 /// A region's absolute tolerance may be at most this fraction of the examples' parameter
 /// extent (learning uses `1e-9` of the region's own extent).
 const MAX_TOLERANCE_OF_EXTENT: f64 = 1e-6;
 
-/// The largest absolute tolerance a region of a set over `examples` may have:
-/// [`MAX_TOLERANCE_OF_EXTENT`] of the parameters' extent, resolved as a relative
-/// [`Tolerance`] is (the bounding-box diagonal, or the largest magnitude when that is 0).
-fn max_region_tolerance(examples: &ExampleSeq) -> f64 {
-    let (lo, hi) = param_bounds(examples);
-    let diag = lo
-        .iter()
-        .zip(&hi)
-        .map(|(a, b)| (b - a) * (b - a))
-        .sum::<f64>()
-        .sqrt();
-    let max_abs = lo.iter().chain(&hi).fold(0.0_f64, |m, v| m.max(v.abs()));
-    Tolerance::Relative(MAX_TOLERANCE_OF_EXTENT).resolve(diag, max_abs)
+/// The examples' parameter box, and the largest tolerance a region over them may have.
+struct Extent {
+    /// The lowest and highest value of each parameter component.
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    /// [`MAX_TOLERANCE_OF_EXTENT`] of the parameters' extent, resolved as a relative
+    /// [`Tolerance`] is (the bounding-box diagonal, or the largest magnitude when that is 0).
+    max_tolerance: f64,
+}
+
+impl Extent {
+    fn of(examples: &ExampleSeq) -> Self {
+        let mut lo = vec![f64::INFINITY; examples.param_dim()];
+        let mut hi = vec![f64::NEG_INFINITY; examples.param_dim()];
+        for e in examples.examples() {
+            for (k, &v) in e.param.iter().enumerate() {
+                lo[k] = lo[k].min(v);
+                hi[k] = hi[k].max(v);
+            }
+        }
+        let diag = lo
+            .iter()
+            .zip(&hi)
+            .map(|(a, b)| (b - a) * (b - a))
+            .sum::<f64>()
+            .sqrt();
+        let max_abs = lo.iter().chain(&hi).fold(0.0_f64, |m, v| m.max(v.abs()));
+        let max_tolerance = Tolerance::Relative(MAX_TOLERANCE_OF_EXTENT).resolve(diag, max_abs);
+        Self {
+            lo,
+            hi,
+            max_tolerance,
+        }
+    }
+
+    /// Whether a region's tolerance is below the bound (NaN-proof: NaN is not).
+    fn allows_tolerance(&self, tolerance: f64) -> bool {
+        tolerance.partial_cmp(&self.max_tolerance) == Some(std::cmp::Ordering::Less)
+    }
+
+    /// Whether `p` lies in the parameter box, grown by the largest tolerance.
+    fn holds(&self, p: &[f64]) -> bool {
+        let t = self.max_tolerance;
+        p.iter()
+            .zip(self.lo.iter().zip(&self.hi))
+            .all(|(&v, (&l, &h))| v >= l - t && v <= h + t)
+    }
 }
 
 /// What learning guarantees of set `s`, checked for sets that come from elsewhere (a file):
 /// ascending lists without repeats, hull members among the members, centres among the
-/// region's examples, a region built from exactly the points learning builds it from, a
-/// tolerance below `max_tolerance` ([`max_region_tolerance`]), a finite median, and an
-/// adjacency without self-loops that is symmetric. Indices are known to be in range.
+/// region's examples, a region built from exactly the points learning builds it from,
+/// tolerances below the examples' bound ([`Extent`]), a margin only around a validated region
+/// and inside the examples' box, a finite median, and an adjacency without self-loops that is
+/// symmetric. Indices are known to be in range.
 fn check_set_consistency(
     examples: &ExampleSeq,
     learned: &LearnedSets,
     s: usize,
-    max_tolerance: f64,
+    extent: &Extent,
 ) -> Result<(), SelectError> {
     let set = &learned.sets()[s];
     let bad = |field: &'static str, problem: &'static str| SelectError::SetInconsistent {
@@ -433,19 +455,16 @@ fn check_set_consistency(
             return Err(bad("margin", "is given without region_examples"));
         }
         // A margin lies in simplices of the examples: inside their bounding box.
-        let (lo, hi) = param_bounds(examples);
-        let inside = (0..margin.len()).filter_map(|k| margin.point(k)).all(|p| {
-            p.iter()
-                .zip(lo.iter().zip(&hi))
-                .all(|(&v, (&l, &h))| v >= l - max_tolerance && v <= h + max_tolerance)
-        });
-        if !inside {
+        if !(0..margin.len())
+            .filter_map(|k| margin.point(k))
+            .all(|p| extent.holds(p))
+        {
             return Err(bad(
                 "margin",
                 "has a point outside the examples' parameter bounds",
             ));
         }
-        if margin.tolerance().partial_cmp(&max_tolerance) != Some(std::cmp::Ordering::Less) {
+        if !extent.allows_tolerance(margin.tolerance()) {
             return Err(bad(
                 "margin.tolerance",
                 "is not below 1e-6 of the examples' parameter extent",
@@ -470,8 +489,7 @@ fn check_set_consistency(
             "is not built from the parameters of the set's examples",
         ));
     }
-    // NaN-proof: a tolerance that is not below the bound (NaN included) is refused.
-    if region.tolerance().partial_cmp(&max_tolerance) != Some(std::cmp::Ordering::Less) {
+    if !extent.allows_tolerance(region.tolerance()) {
         return Err(bad(
             "region.tolerance",
             "is not below 1e-6 of the examples' parameter extent",
