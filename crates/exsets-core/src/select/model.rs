@@ -135,6 +135,7 @@ impl SetModel {
     }
 
     /// Whether set `i` answers `x` unclamped: its region or its margin contains `x`.
+    /// Unchecked, like [`Region::contains`]: `x` must have the model's parameter dimension.
     ///
     /// # Panics
     /// If `i` is not a set index.

@@ -196,15 +196,17 @@ impl ExampleSet {
 
     /// The margin of a region grown over all examples ([`ValidityMode::Validated`]): the parts
     /// of the simplices across the region's edge where the set's error, measured at the
-    /// simplices' vertices (below `ε` at the examples it reproduces, far above at those it
-    /// does not) and interpolated linearly between them, stays below `ε`. The set answers queries there as in its region, but a query outside
-    /// both is clamped to the region alone, never to the margin. `None` for the other modes.
+    /// simplices' vertices (below `ε` at the examples it reproduces, above at those it does
+    /// not) and interpolated linearly between them, stays below `ε`. The set answers queries
+    /// there as in its region, but a query outside both is clamped to the region alone, never
+    /// to the margin. `None` for the other modes.
     #[must_use]
     pub fn margin(&self) -> Option<&SupportRegion> {
         self.margin.as_ref()
     }
 
-    /// Whether the set answers `x` unclamped: its region or its margin contains it.
+    /// Whether the set answers `x` unclamped: its region or its margin contains it. Unchecked,
+    /// like [`Region::contains`]: `x` must have the set's dimension.
     #[must_use]
     pub fn covers(&self, x: &[f64]) -> bool {
         self.region.contains(x) || self.margin.as_ref().is_some_and(|m| m.contains(x))

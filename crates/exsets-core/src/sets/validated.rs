@@ -52,7 +52,8 @@ pub(crate) const MAX_ADMITTED: usize = 96;
 /// admitted examples.
 ///
 /// An example on the other side of an appearance discontinuity is predicted far off and never
-/// joins, so no kept simplex straddles the discontinuity.
+/// joins, so no kept simplex straddles the discontinuity. With `with_margin`, the region's
+/// [`margin`] is built too.
 ///
 /// # Errors
 /// [`SetError::Rbf`] when the network cannot be evaluated.
