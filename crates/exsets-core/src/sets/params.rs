@@ -98,7 +98,7 @@ pub enum Seeds {
 /// kernel `f(r) = r` with an affine tail (the tail is what lets sets grow beyond a handful of
 /// members); regions validated on all examples ([`ValidityMode::DEFAULT`] =
 /// [`ValidityMode::Validated`], with margins: on the arm benchmark's dense walks they answer
-/// 72–84 % of the queries inside the examples' hull with a valid arm at the query, against
+/// 71–84 % of the queries inside the examples' hull with a valid arm at the query, against
 /// 33–46 % for the support regions that follow one pass of the trajectory, and synthesize an
 /// impossible arm for 0.0–1.4 % of them, where the paper's convex hulls, which span space the
 /// trajectory never visited, give 9–12 % — `ValidityMode::ConvexHull` is the paper-faithful
