@@ -787,9 +787,8 @@ fn write_atomic_then<T>(
     let (tmp, _unfinished) = {
         let mut list = unfinished_list();
         let tmp = builder.tempfile_in(dir).with_context(ctx)?;
-        let path = tmp.path().to_path_buf();
-        list.push(path.clone());
-        (tmp, Unfinished { path })
+        let guard = register(&mut list, tmp.path().to_path_buf());
+        (tmp, guard)
     };
     {
         let mut w = BufWriter::new(tmp.as_file());
@@ -825,7 +824,12 @@ pub struct Unfinished {
 /// Registers `path` (a file or a folder, existing or about to be written) as output under
 /// way.
 pub fn unfinished(path: PathBuf) -> Unfinished {
-    unfinished_list().push(path.clone());
+    register(&mut unfinished_list(), path)
+}
+
+/// Adds `path` to the locked registry `list`, returning its guard.
+fn register(list: &mut Vec<PathBuf>, path: PathBuf) -> Unfinished {
+    list.push(path.clone());
     Unfinished { path }
 }
 
@@ -1034,12 +1038,7 @@ pub fn save_png_unfinished(path: &Path, image: &RgbaImage) -> Result<Unfinished>
     write_atomic_then(
         path,
         |w| write_png(w, image),
-        |list, written| {
-            list.push(written.to_path_buf());
-            Unfinished {
-                path: written.to_path_buf(),
-            }
-        },
+        |list, written| register(list, written.to_path_buf()),
     )
 }
 

@@ -59,6 +59,19 @@ fn fitted() -> (tempfile::TempDir, PathBuf, PathBuf) {
     (dir, ex, model)
 }
 
+/// `samples` rendered examples (`gen --images`) as `ex.json` and their fitted model as
+/// `model.json`, in a fresh directory.
+fn fitted_with_images(samples: &str) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    ok(
+        &["gen", "--samples", samples, "--images", "--out", "ex.json"],
+        d,
+    );
+    ok(&["fit", "ex.json", "--out", "model.json"], d);
+    dir
+}
+
 /// The regression: the generator's own walk for seed 630 repeats a hand position, and `fit`
 /// refused it (`DuplicateParam`). Now the repeat is merged and said.
 #[test]
@@ -577,13 +590,8 @@ fn quick_bench_writes_every_output() {
 /// the chosen background, with the blended examples and their weights in the results.
 #[test]
 fn synth_writes_images_and_says_what_it_blended() {
-    let dir = tempfile::tempdir().expect("tempdir");
+    let dir = fitted_with_images("200");
     let d = dir.path();
-    ok(
-        &["gen", "--samples", "200", "--images", "--out", "ex.json"],
-        d,
-    );
-    ok(&["fit", "ex.json", "--out", "model.json"], d);
     let examples = read_json(&d.join("ex.json"));
     let n = examples["examples"].as_array().expect("array").len();
     let first = &examples["examples"][20]["param"];
@@ -670,13 +678,8 @@ fn synth_writes_images_and_says_what_it_blended() {
 #[cfg(unix)]
 #[test]
 fn an_interrupted_synth_leaves_nothing_behind() {
-    let dir = tempfile::tempdir().expect("tempdir");
+    let dir = fitted_with_images("150");
     let d = dir.path();
-    ok(
-        &["gen", "--samples", "150", "--images", "--out", "ex.json"],
-        d,
-    );
-    ok(&["fit", "ex.json", "--out", "model.json"], d);
     // Enough queries that the run is still writing images when it is interrupted.
     let queries: String = (0..4000)
         .map(|i| format!("{},{}\n", 100 + i % 80, 100 + i / 80))

@@ -79,29 +79,43 @@ impl PointSet {
 
     /// Per-axis minimum and maximum.
     pub(crate) fn bbox(&self) -> (Vec<f64>, Vec<f64>) {
-        let mut lo = self.point(0).to_vec();
-        let mut hi = lo.clone();
-        for p in self.coords.chunks_exact(self.dim) {
-            for ((l, h), &v) in lo.iter_mut().zip(hi.iter_mut()).zip(p) {
-                *l = l.min(v);
-                *h = h.max(v);
-            }
-        }
-        (lo, hi)
+        bbox_of(self.dim, self.coords.chunks_exact(self.dim))
     }
 
     /// Diagonal of the bounding box and the largest absolute coordinate.
     pub(crate) fn scale(&self) -> (f64, f64) {
         let (lo, hi) = self.bbox();
-        let diag = lo
-            .iter()
-            .zip(&hi)
-            .map(|(l, h)| (h - l) * (h - l))
-            .sum::<f64>()
-            .sqrt();
-        let max_abs = self.coords.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        (diag, max_abs)
+        box_scale(&lo, &hi)
     }
+}
+
+/// Per-axis minimum and maximum of `points` of dimension `dim` (infinite for none).
+pub(crate) fn bbox_of<'a>(
+    dim: usize,
+    points: impl IntoIterator<Item = &'a [f64]>,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut lo = vec![f64::INFINITY; dim];
+    let mut hi = vec![f64::NEG_INFINITY; dim];
+    for p in points {
+        for ((l, h), &v) in lo.iter_mut().zip(hi.iter_mut()).zip(p) {
+            *l = l.min(v);
+            *h = h.max(v);
+        }
+    }
+    (lo, hi)
+}
+
+/// The diagonal of the box `lo..hi` and the largest magnitude of a coordinate inside it (of
+/// its corners): the scale a relative [`super::Tolerance`] resolves against.
+pub(crate) fn box_scale(lo: &[f64], hi: &[f64]) -> (f64, f64) {
+    let diag = lo
+        .iter()
+        .zip(hi)
+        .map(|(l, h)| (h - l) * (h - l))
+        .sum::<f64>()
+        .sqrt();
+    let max_abs = lo.iter().chain(hi).fold(0.0_f64, |m, v| m.max(v.abs()));
+    (diag, max_abs)
 }
 
 /// Squared Euclidean distance.

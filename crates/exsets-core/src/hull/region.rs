@@ -45,13 +45,8 @@ impl Region {
             Self::ConvexHull(h) => h.points(),
             Self::Support(s) => s.points(),
         };
-        let mut bounds = vec![[f64::INFINITY, f64::NEG_INFINITY]; self.dim()];
-        for p in (0..points.len()).map(|i| points.point(i)) {
-            for (b, &v) in bounds.iter_mut().zip(p) {
-                *b = [b[0].min(v), b[1].max(v)];
-            }
-        }
-        bounds
+        let (lo, hi) = points.bbox();
+        lo.into_iter().zip(hi).map(|(l, h)| [l, h]).collect()
     }
 
     /// Number of the points the region was built from.

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use super::error::{SelectError, check_query};
 use super::synthesis::{Synthesis, Synthesizer};
 use crate::example::ExampleSeq;
-use crate::hull::{Region, SupportRegion, Tolerance};
+use crate::hull::{Region, SupportRegion, Tolerance, bbox_of, box_scale};
 use crate::rbf::Rbf;
 use crate::sets::LearnedSets;
 
@@ -361,21 +361,11 @@ struct Extent {
 
 impl Extent {
     fn of(examples: &ExampleSeq) -> Self {
-        let mut lo = vec![f64::INFINITY; examples.param_dim()];
-        let mut hi = vec![f64::NEG_INFINITY; examples.param_dim()];
-        for e in examples.examples() {
-            for (k, &v) in e.param.iter().enumerate() {
-                lo[k] = lo[k].min(v);
-                hi[k] = hi[k].max(v);
-            }
-        }
-        let diag = lo
-            .iter()
-            .zip(&hi)
-            .map(|(a, b)| (b - a) * (b - a))
-            .sum::<f64>()
-            .sqrt();
-        let max_abs = lo.iter().chain(&hi).fold(0.0_f64, |m, v| m.max(v.abs()));
+        let (lo, hi) = bbox_of(
+            examples.param_dim(),
+            examples.examples().iter().map(|e| e.param.as_slice()),
+        );
+        let (diag, max_abs) = box_scale(&lo, &hi);
         let max_tolerance = Tolerance::Relative(MAX_TOLERANCE_OF_EXTENT).resolve(diag, max_abs);
         Self {
             lo,
@@ -415,6 +405,16 @@ fn check_set_consistency(
         set: s,
         field,
         problem,
+    };
+    let check_tolerance = |field: &'static str, tolerance: f64| {
+        if extent.allows_tolerance(tolerance) {
+            Ok(())
+        } else {
+            Err(bad(
+                field,
+                "is not below 1e-6 of the examples' parameter extent",
+            ))
+        }
     };
     let ascending = |list: &[usize]| list.windows(2).all(|w| w[0] < w[1]);
     let within =
@@ -465,12 +465,7 @@ fn check_set_consistency(
                 "has a point outside the examples' parameter bounds",
             ));
         }
-        if !extent.allows_tolerance(margin.tolerance()) {
-            return Err(bad(
-                "margin.tolerance",
-                "is not below 1e-6 of the examples' parameter extent",
-            ));
-        }
+        check_tolerance("margin.tolerance", margin.tolerance())?;
     }
     // The region's points are the parameters of the examples learning builds it from.
     let from = match set.region() {
@@ -490,12 +485,7 @@ fn check_set_consistency(
             "is not built from the parameters of the set's examples",
         ));
     }
-    if !extent.allows_tolerance(region.tolerance()) {
-        return Err(bad(
-            "region.tolerance",
-            "is not below 1e-6 of the examples' parameter extent",
-        ));
-    }
+    check_tolerance("region.tolerance", region.tolerance())?;
     if !set.median_param().iter().all(|v| v.is_finite()) {
         return Err(bad("median_param", "is not finite"));
     }
