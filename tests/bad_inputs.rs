@@ -5,8 +5,8 @@
 #[path = "bad_inputs/cases.rs"]
 mod cases;
 
-use exsets_cli::format;
 use exsets_core::{LearnParams, learn_trajectory};
+use exsets_format as format;
 
 use cases::{CASES, Fixture, base_seq, write_input};
 

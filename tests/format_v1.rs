@@ -5,8 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use exsets_cli::format;
 use exsets_core::Synthesizer;
+use exsets_format as format;
 
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -102,7 +102,7 @@ fn generated_inputs_replay() {
 
 // Crashes the fuzzers found, each replayed by name (the input files hold the exact bytes).
 
-/// `exsets_cli::format`: serde_json's default float parser read `-2.3806077786722974e-258` one
+/// `exsets_format`: serde_json's default float parser read `-2.3806077786722974e-258` one
 /// ulp off, so save → load → save changed the file. Fixed by serde_json's `float_roundtrip`.
 #[test]
 fn examples_file_float_parse_off_by_one_ulp() {

@@ -11,11 +11,11 @@
 use std::path::Path;
 
 use armsim::{Preset, WalkSpec};
-use exsets_cli::format;
 use exsets_core::{
     Centres, ExampleSeq, LearnParams, LearnedSets, Session, SetModel, Synthesizer, ValidityMode,
     learn_trajectory, learn_unordered,
 };
+use exsets_format as format;
 use proptest::prelude::*;
 
 /// A random walk of `samples` hand positions through the paper's scene.

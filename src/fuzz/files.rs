@@ -1,14 +1,14 @@
-//! The command line's examples and model files (`exsets_cli::format`).
+//! The command line's examples and model files (`exsets_format`).
 
 use std::path::Path;
 use std::sync::OnceLock;
 
 use arbitrary::{Result, Unstructured};
-use exsets_cli::format;
 use exsets_core::{
     Centres, Example, ExampleSeq, LearnParams, LearnedSets, RbfError, SelectError, SetModel,
     Synthesizer, ValidityMode, learn_trajectory,
 };
+use exsets_format as format;
 use glam::DVec2;
 use serde_json::{Value, json};
 

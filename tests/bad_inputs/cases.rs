@@ -2,7 +2,7 @@
 //! the library and from the command line.
 //!
 //! Two drivers run it. `tests/bad_inputs.rs` (this package) runs the library half: the same
-//! input through the library path the command line takes (`exsets_cli::format`, then
+//! input through the library path the command line takes (`exsets_format`, then
 //! `exsets-core`), and checks the typed error variant and its message. The command-line half
 //! runs in `crates/exsets-cli/tests/bad_inputs.rs`, which includes this file with `#[path]`:
 //! Cargo builds a package's binary for that package's own integration tests only and tells
@@ -22,12 +22,12 @@
 use std::path::{Path, PathBuf};
 
 use armsim::{Preset, WalkSpec};
-use exsets_cli::format;
 use exsets_core::{
     CanonicalMesh, DataError, Example, ExampleSeq, Hull, HullError, Kernel, LearnParams,
     LearnedSets, MeshOptions, Rbf, RbfError, RbfParams, Seeds, SelectError, SetError, SetModel,
     SupportRegion, Synthesizer, Tail, ValidityMode, WarpError, learn_trajectory,
 };
+use exsets_format as format;
 use glam::DVec2;
 use image::RgbaImage;
 use serde_json::{Value, json};

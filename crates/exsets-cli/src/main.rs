@@ -7,7 +7,7 @@ mod bench;
 mod commands;
 mod draw;
 
-use exsets_cli::format;
+use exsets_format as format;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

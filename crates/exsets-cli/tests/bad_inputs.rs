@@ -11,7 +11,7 @@ mod cases;
 use std::path::Path;
 use std::process::Command;
 
-use exsets_cli::format;
+use exsets_format as format;
 
 use cases::{CASES, base_seq, write_input};
 

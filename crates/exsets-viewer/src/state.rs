@@ -1,7 +1,6 @@
 //! [`ViewerState`]: what the viewer shows, computed from the dragged hand position.
 
 use std::collections::VecDeque;
-use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -241,27 +240,18 @@ impl ViewerState {
     ) -> Result<Self, ViewerError> {
         progress.enter(Stage::Examples)?;
         // The loaders' messages start with the path, sometimes twice; it is said once here.
-        let file_error = |e: anyhow::Error| {
-            let full = format!("{e:#}");
-            let prefix = format!("{}: ", path.display());
-            let mut reason = full.as_str();
-            while let Some(rest) = reason.strip_prefix(&prefix) {
-                reason = rest;
-            }
-            ViewerError::File {
-                path: path.to_owned(),
-                reason: reason.to_owned(),
-            }
+        let file_error = |e: anyhow::Error| ViewerError::File {
+            path: path.to_owned(),
+            reason: reason_without_path(path, &e),
         };
-        let text = exsets_cli::format::read_text(path).map_err(file_error)?;
+        let text = exsets_format::read_text(path).map_err(file_error)?;
         let (seq, learned) = match file_format(path, &text)?.as_str() {
-            exsets_cli::format::MODEL_FORMAT => {
-                let file = exsets_cli::format::model_from_str(path, &text).map_err(file_error)?;
+            exsets_format::MODEL_FORMAT => {
+                let file = exsets_format::model_from_str(path, &text).map_err(file_error)?;
                 (file.seq, Some(file.learned))
             }
-            exsets_cli::format::EXAMPLES_FORMAT => {
-                let file =
-                    exsets_cli::format::examples_from_str(path, &text).map_err(file_error)?;
+            exsets_format::EXAMPLES_FORMAT => {
+                let file = exsets_format::examples_from_str(path, &text).map_err(file_error)?;
                 (file.seq, None)
             }
             other => {
@@ -269,8 +259,8 @@ impl ViewerState {
                     path: path.to_owned(),
                     reason: format!(
                         "field `format` is {other:?}; the viewer opens {:?} and {:?} files",
-                        exsets_cli::format::EXAMPLES_FORMAT,
-                        exsets_cli::format::MODEL_FORMAT
+                        exsets_format::EXAMPLES_FORMAT,
+                        exsets_format::MODEL_FORMAT
                     ),
                 });
             }
@@ -562,6 +552,18 @@ fn textured_arm(
     Ok(())
 }
 
+/// A loader's or writer's message without the leading `path: ` (said once by the viewer's
+/// own error; the messages start with the path, sometimes twice).
+fn reason_without_path(path: &Path, e: &anyhow::Error) -> String {
+    let full = format!("{e:#}");
+    let prefix = format!("{}: ", path.display());
+    let mut reason = full.as_str();
+    while let Some(rest) = reason.strip_prefix(&prefix) {
+        reason = rest;
+    }
+    reason.to_owned()
+}
+
 /// Composites premultiplied `arm` over the straight-alpha `picture` of the same size.
 fn over(picture: &mut RgbaImage, arm: &[[u8; 4]]) {
     for (dst, src) in picture.pixels_mut().zip(arm) {
@@ -582,31 +584,12 @@ fn over(picture: &mut RgbaImage, arm: &[[u8; 4]]) {
     }
 }
 
-/// Writes `picture` as PNG to a temporary file beside `path`, then renames it over `path`.
+/// Writes `picture` as PNG with the formats' atomic writer: complete or not at all.
 fn write_png_atomically(path: &Path, picture: &RgbaImage) -> Result<(), ViewerError> {
-    let fail = |reason: String| ViewerError::Write {
+    exsets_format::save_png(path, picture).map_err(|e| ViewerError::Write {
         path: path.to_owned(),
-        reason,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".exsets-export-")
-        .suffix(".png.tmp")
-        .tempfile_in(dir)
-        .map_err(|e| fail(format!("cannot create a file in {}: {e}", dir.display())))?;
-    {
-        let mut w = BufWriter::new(tmp.as_file_mut());
-        picture
-            .write_to(&mut w, image::ImageFormat::Png)
-            .map_err(|e| fail(e.to_string()))?;
-        w.flush().map_err(|e| fail(e.to_string()))?;
-    }
-    tmp.as_file().sync_all().map_err(|e| fail(e.to_string()))?;
-    tmp.persist(path).map_err(|e| fail(e.error.to_string()))?;
-    Ok(())
+        reason: reason_without_path(path, &e),
+    })
 }
 
 #[cfg(test)]
@@ -736,11 +719,11 @@ mod tests {
             ..LearnConfig::default()
         };
         let built = ViewerState::build(&config, &Progress::default()).unwrap();
-        let records = exsets_cli::format::records_of(built.examples(), None);
+        let records = exsets_format::records_of(built.examples(), None);
         let examples = dir.path().join("ex.json");
-        exsets_cli::format::save_examples(&examples, &records, built.examples().parts()).unwrap();
+        exsets_format::save_examples(&examples, &records, built.examples().parts()).unwrap();
         let model = dir.path().join("model.json");
-        exsets_cli::format::save_model(&model, &records, built.examples().parts(), built.learned())
+        exsets_format::save_model(&model, &records, built.examples().parts(), built.learned())
             .unwrap();
 
         // An examples file learned with the same parameters is the built model again.

@@ -396,9 +396,9 @@ fn opening_files_from_the_panel_shows_errors_and_keeps_the_model() {
     let dir = tempfile::tempdir().unwrap();
     let mut h = harness();
     let sets = viewer(&h).learned().sets().len();
-    let records = exsets_cli::format::records_of(viewer(&h).examples(), None);
+    let records = exsets_format::records_of(viewer(&h).examples(), None);
     let model = dir.path().join("model.json");
-    exsets_cli::format::save_model(
+    exsets_format::save_model(
         &model,
         &records,
         viewer(&h).examples().parts(),

@@ -1,0 +1,95 @@
+//! The versioned JSON file formats of exsets (examples, model, queries), with their checked,
+//! size-capped loading and atomic saving: the one place the command line, the viewer, the
+//! benchmark and the tests read and write files. The formats are described in the command
+//! line's README (`crates/exsets-cli/README.md`).
+//!
+//! Every `load_*` function reads a file and hands its text to the matching `*_from_str`
+//! function, which does all the checking; the path given to those only names the file in
+//! messages and anchors relative image paths. The `*_to_vec` functions give the exact bytes
+//! the `save_*` functions write.
+//!
+//! ```
+//! use std::path::Path;
+//!
+//! let text = r#"{"format": "exsets-examples", "version": 1, "examples": [
+//!     {"param": [0.0, 0.0], "shape": [[0.0, 0.0], [1.0, 1.0]]}]}"#;
+//! let file = exsets_format::examples_from_str(Path::new("ex.json"), text)?;
+//! assert_eq!(file.seq.len(), 1);
+//! // Saving gives canonical bytes: loading and saving them again changes nothing.
+//! let bytes = exsets_format::examples_to_vec(&file.records, file.seq.parts())?;
+//! let again = exsets_format::examples_from_str(Path::new("ex.json"), std::str::from_utf8(&bytes)?)?;
+//! assert_eq!(exsets_format::examples_to_vec(&again.records, again.seq.parts())?, bytes);
+//! # Ok::<(), anyhow::Error>(())
+//! ```
+
+mod examples;
+mod model;
+mod queries;
+mod read;
+mod write;
+
+pub use examples::{
+    ExampleRecord, ExamplesFile, examples_from_str, examples_from_str_with, examples_to_vec,
+    load_examples, load_examples_with, records_of, save_examples,
+};
+pub use model::{
+    ModelFile, load_model, load_model_with, model_from_str, model_from_str_with, model_to_vec,
+    save_model,
+};
+pub use queries::{
+    check_query, load_queries_csv, load_queries_json, queries_from_csv_str, queries_from_json_str,
+    save_queries,
+};
+pub use read::read_text;
+pub use write::{
+    Unfinished, check_output, directory_of, exit_removing_unfinished, save_png,
+    save_png_unfinished, save_value, unfinished, write_atomic,
+};
+
+/// `format` of an examples file.
+pub const EXAMPLES_FORMAT: &str = "exsets-examples";
+/// `format` of a model file.
+pub const MODEL_FORMAT: &str = "exsets-model";
+/// `format` of a queries file.
+pub const QUERIES_FORMAT: &str = "exsets-queries";
+/// The version of the queries file, the synthesis output and the bench's external file, and
+/// of examples and model files whose figure is one part (the only kind before parts).
+pub const VERSION: u64 = 1;
+/// The version of examples and model files that give `parts`: the point count of each part
+/// of the shapes, in draw order. Files of [`VERSION`] (one part) are read as before, and a
+/// one-part figure is still written as version 1.
+pub const PARTS_VERSION: u64 = 2;
+
+/// Files larger than this are refused before reading (1 GiB).
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+/// At most this many examples (or queries) in one file.
+pub const MAX_EXAMPLES: usize = 1_000_000;
+/// At most this many parameter components.
+pub const MAX_PARAM_DIM: usize = 1_024;
+/// At most this many contour points per shape.
+pub const MAX_SHAPE_POINTS: usize = 100_000;
+/// Images larger than this on a side are refused before decoding.
+pub const MAX_IMAGE_SIDE: u32 = 16_384;
+/// At most this many image pixels over all the images of one file (2 GiB decoded as RGBA),
+/// checked from each image's header before it is decoded.
+pub const MAX_TOTAL_IMAGE_PIXELS: u64 = 1 << 29;
+
+/// What a file may make the program decode, where the caller may choose (the fixed limits
+/// are the `MAX_*` constants).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// At most this many image pixels over all the images of one file (4 bytes each decoded);
+    /// [`MAX_TOTAL_IMAGE_PIXELS`] by default (`--max-image-pixels` on the command line).
+    pub image_pixels: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            image_pixels: MAX_TOTAL_IMAGE_PIXELS,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

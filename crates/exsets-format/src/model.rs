@@ -1,0 +1,180 @@
+//! Model files: an examples file's records plus the learned sets, rebuilt into a
+//! [`SetModel`] on load.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, anyhow, bail};
+use exsets_core::{ExampleSeq, LearnedSets, SetModel};
+use serde::Serialize;
+
+use crate::examples::{ExampleRecord, parse_parts, parse_records, parts_header, to_seq};
+use crate::read::{check_header, check_values, parse_json, read_text};
+use crate::write::{json_to_vec, write_atomic};
+use crate::{Limits, MODEL_FORMAT, PARTS_VERSION};
+
+#[derive(Serialize)]
+struct ModelFileOut<'a> {
+    format: &'a str,
+    version: u64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    parts: Option<&'a [usize]>,
+    examples: &'a [ExampleRecord],
+    learned: &'a LearnedSets,
+}
+
+/// A loaded model file: its examples, the learned sets, and the query-time model.
+pub struct ModelFile {
+    /// The validated examples.
+    pub seq: ExampleSeq,
+    /// The learned sets.
+    pub learned: LearnedSets,
+    /// The query-time model rebuilt from them.
+    pub model: SetModel,
+}
+
+/// Checks that `learned` refers only to examples and sets that exist.
+fn check_learned(path: &Path, learned: &LearnedSets, seq: &ExampleSeq) -> Result<()> {
+    let n = seq.len();
+    if learned.example_count() != n {
+        bail!(
+            "{}: learned sets were learned from {} examples, the file has {n}",
+            path.display(),
+            learned.example_count()
+        );
+    }
+    if learned.sets().is_empty() {
+        bail!("{}: learned.sets is empty", path.display());
+    }
+    learned
+        .params()
+        .clone()
+        .check()
+        .with_context(|| format!("{}: learned.params", path.display()))?;
+    let sets = learned.sets().len();
+    for (s, set) in learned.sets().iter().enumerate() {
+        for (field, ids) in [
+            ("members", set.members()),
+            ("hull_members", set.hull_members()),
+        ] {
+            if ids.is_empty() {
+                bail!("{}: learned.sets[{s}].{field} is empty", path.display());
+            }
+            if let Some((k, &m)) = ids.iter().enumerate().find(|(_, m)| **m >= n) {
+                bail!(
+                    "{}: learned.sets[{s}].{field}[{k}] = {m} is not an example index (< {n})",
+                    path.display()
+                );
+            }
+        }
+        if set.region().dim() != seq.param_dim() || set.median_param().len() != seq.param_dim() {
+            bail!(
+                "{}: learned.sets[{s}] has dimension {}, the examples have {}",
+                path.display(),
+                set.region().dim(),
+                seq.param_dim()
+            );
+        }
+        check_values(
+            path,
+            &format!("learned.sets[{s}].median_param"),
+            set.median_param(),
+        )?;
+        if !set.interior_error().is_finite() {
+            bail!(
+                "{}: learned.sets[{s}].interior_error is not finite",
+                path.display()
+            );
+        }
+        if let Some(&a) = learned.adjacent(s).iter().find(|&&a| a >= sets) {
+            bail!(
+                "{}: learned.adjacency[{s}] names set {a}, there are {sets}",
+                path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Loads and validates a model file and rebuilds the query-time model.
+///
+/// # Errors
+/// As [`load_examples`], plus a `learned` value that does not parse or does not match the
+/// examples, or a set network that cannot be fitted.
+pub fn load_model(path: &Path) -> Result<ModelFile> {
+    load_model_with(path, Limits::default())
+}
+
+/// [`load_model`] under `limits`.
+///
+/// # Errors
+/// As [`load_model`].
+pub fn load_model_with(path: &Path, limits: Limits) -> Result<ModelFile> {
+    model_from_str_with(path, &read_text(path)?, limits)
+}
+
+/// Parses and validates the text of a model file and rebuilds the query-time model; `path`
+/// as for [`examples_from_str`].
+///
+/// # Errors
+/// As [`load_model`], less the reading.
+pub fn model_from_str(path: &Path, text: &str) -> Result<ModelFile> {
+    model_from_str_with(path, text, Limits::default())
+}
+
+/// [`model_from_str`] under `limits`.
+///
+/// # Errors
+/// As [`model_from_str`].
+pub fn model_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<ModelFile> {
+    let value = parse_json(path, text)?;
+    let version = check_header(path, &value, MODEL_FORMAT, PARTS_VERSION)?;
+    let parts = parse_parts(path, &value, version)?;
+    let records = parse_records(path, &value)?;
+    let learned_value = value
+        .get("learned")
+        .ok_or_else(|| anyhow!("{}: field `learned` missing", path.display()))?;
+    let learned: LearnedSets = serde_json::from_value(learned_value.clone())
+        .with_context(|| format!("{}: field `learned`", path.display()))?;
+    let seq = to_seq(path, &records, parts, limits)?;
+    check_learned(path, &learned, &seq)?;
+    let model = SetModel::new(&seq, &learned)
+        .with_context(|| format!("{}: rebuilding the set model", path.display()))?;
+    Ok(ModelFile {
+        seq,
+        learned,
+        model,
+    })
+}
+
+/// The bytes [`save_model`] writes.
+///
+/// # Errors
+/// A value JSON cannot represent (none is expected).
+pub fn model_to_vec(
+    records: &[ExampleRecord],
+    parts: &[usize],
+    learned: &LearnedSets,
+) -> Result<Vec<u8>> {
+    let (version, parts) = parts_header(parts);
+    json_to_vec(&ModelFileOut {
+        format: MODEL_FORMAT,
+        version,
+        parts,
+        examples: records,
+        learned,
+    })
+}
+
+/// Saves a model file, with `parts` as for [`crate::save_examples`].
+///
+/// # Errors
+/// As [`write_atomic`].
+pub fn save_model(
+    path: &Path,
+    records: &[ExampleRecord],
+    parts: &[usize],
+    learned: &LearnedSets,
+) -> Result<()> {
+    let bytes = model_to_vec(records, parts, learned)?;
+    write_atomic(path, |w| Ok(w.write_all(&bytes)?))
+}

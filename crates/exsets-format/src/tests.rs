@@ -1,0 +1,268 @@
+//! Unit tests of the formats.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::bail;
+
+use image::RgbaImage;
+
+use super::*;
+use crate::examples::to_seq;
+use crate::write::{remove_all, unfinished_list};
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const GOOD: &str = r#"{"format":"exsets-examples","version":1,"examples":[
+    {"param":[0,0],"shape":[[0,0],[1,1]]},{"param":[1,0],"shape":[[1,0],[2,1]]}]}"#;
+
+/// A repeated key is an error, at any depth, not a silent "last one wins".
+#[test]
+fn a_repeated_key_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let top = GOOD.replacen(r#""version":1"#, r#""version":1,"version":1"#, 1);
+    let inner = GOOD.replacen(r#""param":[0,0]"#, r#""param":[0,0],"param":[5,5]"#, 1);
+    for (name, text) in [("top.json", top), ("inner.json", inner)] {
+        let p = write(dir.path(), name, &text);
+        let err = format!("{:#}", load_examples(&p).unwrap_err());
+        assert!(err.contains(name) && err.contains("duplicate key"), "{err}");
+    }
+    // Without repeats the same text loads.
+    assert!(load_examples(&write(dir.path(), "good.json", GOOD)).is_ok());
+}
+
+/// Images are budgeted over the whole file, from their headers, before decoding.
+#[test]
+fn the_images_of_a_file_share_one_pixel_budget() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["a.png", "b.png"] {
+        save_png(&dir.path().join(name), &RgbaImage::new(8, 8)).unwrap();
+    }
+    let records: Vec<ExampleRecord> = ["a.png", "b.png"]
+        .iter()
+        .enumerate()
+        .map(|(i, name)| ExampleRecord {
+            param: vec![i as f64, 0.0],
+            shape: vec![[0.0, 0.0], [1.0, 1.0]],
+            image: Some((*name).to_owned()),
+        })
+        .collect();
+    let path = dir.path().join("ex.json");
+    let within = |image_pixels| to_seq(&path, &records, None, Limits { image_pixels });
+    assert!(within(128).is_ok());
+    let err = format!("{:#}", within(100).unwrap_err());
+    assert!(
+        err.contains("examples[1].image")
+            && err.contains("128 pixels")
+            && err.contains("limit of 100"),
+        "{err}"
+    );
+}
+
+/// A device, a FIFO or a directory is refused before it is opened (a FIFO's open would
+/// wait for a writer for ever), and so is an image path that leaves the file's directory.
+#[test]
+fn only_regular_files_are_read() {
+    let err = format!("{:#}", read_text(Path::new("/dev/zero")).unwrap_err());
+    assert!(
+        err.contains("/dev/zero") && err.contains("not a regular file"),
+        "{err}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let err = format!("{:#}", read_text(dir.path()).unwrap_err());
+    assert!(err.contains("a directory"), "{err}");
+    #[cfg(unix)]
+    {
+        let fifo = dir.path().join("pipe");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let err = format!("{:#}", read_text(&fifo).unwrap_err());
+            assert!(err.contains("not a regular file"), "{err}");
+        }
+    }
+    let up = r#"{"format":"exsets-examples","version":1,"examples":[
+        {"param":[0,0],"shape":[[0,0],[1,1]],"image":"../x.png"},
+        {"param":[1,0],"shape":[[1,0],[2,1]],"image":"../x.png"}]}"#;
+    let p = write(dir.path(), "up.json", up);
+    let err = format!("{:#}", load_examples(&p).unwrap_err());
+    assert!(
+        err.contains("examples[0].image") && err.contains("inside the file's directory"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_good_file_loads_and_round_trips() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "a.json", GOOD);
+    let f = load_examples(&p).unwrap();
+    assert_eq!(f.seq.len(), 2);
+    let q = dir.path().join("b.json");
+    save_examples(&q, &f.records, f.seq.parts()).unwrap();
+    let g = load_examples(&q).unwrap();
+    assert_eq!(g.records, f.records);
+    // One part: written as version 1, byte for byte what older programs read.
+    assert!(
+        std::fs::read_to_string(&q)
+            .unwrap()
+            .contains("\"version\":1,")
+    );
+}
+
+#[test]
+fn parts_need_version_2_and_add_up_to_the_shape() {
+    let dir = tempfile::tempdir().unwrap();
+    let four = r#"{"format":"exsets-examples","version":2,"parts":[3,3],"examples":[
+        {"param":[0,0],"shape":[[0,0],[1,0],[0,1],[5,5],[6,5],[5,6]]},
+        {"param":[1,0],"shape":[[1,0],[2,0],[1,1],[6,5],[7,5],[6,6]]}]}"#;
+    let p = write(dir.path(), "parts.json", four);
+    let f = load_examples(&p).unwrap();
+    assert_eq!(f.seq.parts(), [3, 3]);
+    let bytes = examples_to_vec(&f.records, f.seq.parts()).unwrap();
+    let text = std::str::from_utf8(&bytes).unwrap();
+    assert!(text.starts_with(r#"{"format":"exsets-examples","version":2,"parts":[3,3],"#));
+    let again = examples_from_str(&p, text).unwrap();
+    assert_eq!(again.seq, f.seq);
+    for (text, needle) in [
+        (
+            four.replace("\"version\":2", "\"version\":1"),
+            "`parts` needs version 2",
+        ),
+        (four.replace("[3,3]", "[3,4]"), "parts hold 7 points in all"),
+        (four.replace("[3,3]", "[4,2]"), "parts[1] has 2 points"),
+        (four.replace("[3,3]", "[]"), "`parts` has 0 entries"),
+        (four.replace("[3,3]", "[3,-3]"), "`parts` must be an array"),
+    ] {
+        let p = write(dir.path(), "bad.json", &text);
+        let msg = format!("{:#}", load_examples(&p).unwrap_err());
+        assert!(msg.contains(needle), "{needle:?} not in {msg:?}");
+        assert!(msg.contains("bad.json"), "{msg}");
+    }
+}
+
+/// Regression (fuzz target `examples_file`): serde_json's default float parser read this
+/// value one ulp off, so a saved file did not load back to the values saved.
+#[test]
+fn numbers_load_back_exactly() {
+    let v = -2.380_607_778_672_297_4e-258;
+    let records = vec![ExampleRecord {
+        param: vec![v, 1.0],
+        shape: vec![[v, 0.1]],
+        image: None,
+    }];
+    let bytes = examples_to_vec(&records, &[1]).unwrap();
+    let text = std::str::from_utf8(&bytes).unwrap();
+    let f = examples_from_str(Path::new("a.json"), text).unwrap();
+    assert_eq!(f.records[0].param[0].to_bits(), v.to_bits());
+    assert_eq!(examples_to_vec(&f.records, f.seq.parts()).unwrap(), bytes);
+}
+
+#[test]
+fn errors_name_the_field_and_index() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (GOOD.replace("\"version\":1", "\"version\":3"), "version"),
+        (GOOD.replace("exsets-examples", "exsets-model"), "format"),
+        // serde_json refuses an overflowing number itself, with line and column.
+        (
+            GOOD.replace("[1,0],\"shape\"", "[1e999,0],\"shape\""),
+            "number out of range at line 2",
+        ),
+        (
+            GOOD.replace("[1,0],\"shape\"", "[1,0,3],\"shape\""),
+            "examples[1].param",
+        ),
+        (
+            GOOD.replace("[[1,0],[2,1]]", "[[1,0]]"),
+            "examples[1].shape",
+        ),
+        (GOOD[..40].to_owned(), "not valid JSON"),
+    ];
+    for (text, needle) in cases {
+        let p = write(dir.path(), "bad.json", &text);
+        let msg = format!("{:#}", load_examples(&p).unwrap_err());
+        assert!(msg.contains(needle), "{needle:?} not in {msg:?}");
+        assert!(msg.contains("bad.json"), "{msg}");
+    }
+}
+
+#[test]
+fn an_oversized_file_is_refused_before_reading() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("huge.json");
+    // Sparse: no disk is used.
+    std::fs::File::create(&p)
+        .unwrap()
+        .set_len(MAX_FILE_BYTES + 1)
+        .unwrap();
+    let msg = format!("{:#}", load_examples(&p).unwrap_err());
+    assert!(
+        msg.contains("more than the limit") && msg.contains("huge.json"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn unfinished_outputs_are_registered_until_done_and_removed_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let (file, folder, done) = (
+        dir.path().join("part.tmp"),
+        dir.path().join("images.tmp"),
+        dir.path().join("done.png"),
+    );
+    std::fs::write(&file, b"half").unwrap();
+    std::fs::create_dir(&folder).unwrap();
+    std::fs::write(folder.join("000000.png"), b"x").unwrap();
+    std::fs::write(&done, b"whole").unwrap();
+    let mine = || -> Vec<PathBuf> {
+        let mut v: Vec<PathBuf> = unfinished_list()
+            .iter()
+            .filter(|p| p.starts_with(dir.path()))
+            .cloned()
+            .collect();
+        v.sort();
+        v
+    };
+    let guards = [unfinished(file.clone()), unfinished(folder.clone())];
+    // A guard that dropped: its output was finished.
+    drop(unfinished(done.clone()));
+    assert_eq!(mine(), vec![folder.clone(), file.clone()]);
+    // What the interrupt handler does with the list (the global one is other tests' too).
+    remove_all(&mut mine());
+    assert!(!file.exists() && !folder.exists() && done.exists());
+    drop(guards);
+    assert!(mine().is_empty());
+    // A PNG saved as one of several outputs stays registered until its guard drops.
+    let png = dir.path().join("frame.png");
+    let guard = save_png_unfinished(&png, &RgbaImage::new(2, 2)).unwrap();
+    assert!(png.is_file() && mine() == vec![png.clone()]);
+    drop(guard);
+    assert!(png.is_file() && mine().is_empty());
+}
+
+#[test]
+fn a_failed_write_leaves_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("out.json");
+    let r = write_atomic(&p, |w| {
+        w.write_all(b"partial")?;
+        bail!("boom")
+    });
+    assert!(r.is_err());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn csv_queries_accept_a_header_and_check_dimensions() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "q.csv", "x,y\n1,2\n\n3,4\n");
+    assert_eq!(
+        load_queries_csv(&p, 2).unwrap(),
+        vec![vec![1.0, 2.0], vec![3.0, 4.0]]
+    );
+    let msg = format!("{:#}", load_queries_csv(&p, 3).unwrap_err());
+    assert!(msg.contains("line 2"), "{msg}");
+}

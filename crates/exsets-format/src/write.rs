@@ -1,0 +1,237 @@
+//! Atomic writing, the registry of outputs under way (removed on an interrupt), and the
+//! checks of an output path.
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use anyhow::{Context, Result, bail};
+use image::RgbaImage;
+use serde::Serialize;
+
+use crate::read::not_a_file;
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed and
+/// synced, then renamed over `path`. On error nothing is left at `path` (nor the temporary).
+/// A `path` that names a symbolic link writes the file it points to (the link stays); one that
+/// names a directory, device, FIFO or socket is refused.
+///
+/// # Errors
+/// Any I/O failure, naming `path`.
+pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    write_atomic_then(path, write, |_, _| {})
+}
+
+/// [`write_atomic`], calling `renamed` with the registry of [`unfinished`] outputs and the
+/// written path in the same step as the rename (so no interrupt falls between them); returns
+/// what `renamed` returns.
+fn write_atomic_then<T>(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> Result<()>,
+    renamed: impl FnOnce(&mut Vec<PathBuf>, &Path) -> T,
+) -> Result<T> {
+    let target = output_target(path)?;
+    let path = target.as_path();
+    let dir = directory_of(path);
+    let ctx = || format!("{}: cannot write", path.display());
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".exsets-").suffix(".tmp");
+    // Ordinary permissions for an output file (tempfile's default is owner-only).
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        builder.permissions(std::fs::Permissions::from_mode(0o644));
+    }
+    // Created and registered as one step against an interrupt (see [`UNFINISHED`]).
+    let (tmp, _unfinished) = {
+        let mut list = unfinished_list();
+        let tmp = builder.tempfile_in(dir).with_context(ctx)?;
+        let guard = register(&mut list, tmp.path().to_path_buf());
+        (tmp, guard)
+    };
+    {
+        let mut w = BufWriter::new(tmp.as_file());
+        write(&mut w).with_context(ctx)?;
+        w.flush().with_context(ctx)?;
+    }
+    tmp.as_file().sync_all().with_context(ctx)?;
+    let mut list = unfinished_list();
+    tmp.persist(path).map_err(|e| e.error).with_context(ctx)?;
+    Ok(renamed(&mut list, path))
+}
+
+/// Outputs under way: temporary files of [`write_atomic`], and whatever a command registers
+/// with [`unfinished`] until it is complete. Its lock also serialises [`write_atomic`]'s
+/// creating and renaming of a temporary file with [`exit_removing_unfinished`], so that an
+/// interrupt never falls between a file's appearing and its registration.
+static UNFINISHED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+pub(crate) fn unfinished_list() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    UNFINISHED
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Keeps `path` registered as unfinished output until dropped (see
+/// [`exit_removing_unfinished`]).
+#[derive(Debug)]
+#[must_use = "the path is unregistered when the guard drops"]
+pub struct Unfinished {
+    path: PathBuf,
+}
+
+/// Registers `path` (a file or a folder, existing or about to be written) as output under
+/// way.
+pub fn unfinished(path: PathBuf) -> Unfinished {
+    register(&mut unfinished_list(), path)
+}
+
+/// Adds `path` to the locked registry `list`, returning its guard.
+fn register(list: &mut Vec<PathBuf>, path: PathBuf) -> Unfinished {
+    list.push(path.clone());
+    Unfinished { path }
+}
+
+impl Drop for Unfinished {
+    fn drop(&mut self) {
+        let mut list = unfinished_list();
+        if let Some(k) = list.iter().rposition(|p| *p == self.path) {
+            list.swap_remove(k);
+        }
+    }
+}
+
+/// Removes every registered output (files, and folders with what they hold). Errors are
+/// ignored.
+pub(crate) fn remove_all(list: &mut Vec<PathBuf>) {
+    for path in list.drain(..) {
+        if path.is_dir() {
+            let _ = std::fs::remove_dir_all(&path);
+        } else {
+            let _ = std::fs::remove_file(&path);
+        }
+    }
+}
+
+/// For the binary's Ctrl-C / SIGTERM handler: removes every output still under way and exits
+/// with `code`, holding the registry, so that no save completes or starts in between: an
+/// interrupted command leaves no temporary file and no half-written output behind.
+pub fn exit_removing_unfinished(code: i32) -> ! {
+    let mut list = unfinished_list();
+    remove_all(&mut list);
+    std::process::exit(code)
+}
+
+/// Checks, before any work, that [`write_atomic`] can be asked to write `path`: its directory
+/// exists and it names no directory, device, FIFO or socket (a link is followed).
+///
+/// # Errors
+/// A missing directory or a target that is not a regular file, naming `path`.
+pub fn check_output(path: &Path) -> Result<()> {
+    let target = output_target(path)?;
+    let dir = directory_of(&target);
+    if !dir.is_dir() {
+        bail!(
+            "{}: cannot write: directory {} does not exist",
+            target.display(),
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// The file an output `path` writes: the end of its chain of symbolic links (a link stays; the
+/// file it names is written), which must be a regular file or not exist yet. Replacing a
+/// device node, a FIFO or a directory by a regular file would break what the name stood for
+/// (`--out /dev/null` as root).
+fn output_target(path: &Path) -> Result<PathBuf> {
+    let target = link_target(path)?;
+    if let Ok(meta) = std::fs::symlink_metadata(&target)
+        && !meta.is_file()
+    {
+        bail!(
+            "{}: is {}; refusing to replace it",
+            target.display(),
+            not_a_file(&meta)
+        );
+    }
+    Ok(target)
+}
+
+/// The directory `path` is in (`.` for a bare file name).
+pub fn directory_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+/// The path a chain of symbolic links at `path` ends at (which need not exist yet).
+fn link_target(path: &Path) -> Result<PathBuf> {
+    let mut at = path.to_path_buf();
+    // As the kernel does (`ELOOP`), give up on a chain this long: it is a loop.
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&at) {
+            Ok(meta) if meta.file_type().is_symlink() => {
+                let next = std::fs::read_link(&at)
+                    .with_context(|| format!("{}: cannot read the link", at.display()))?;
+                at = match at.parent() {
+                    Some(dir) if next.is_relative() => dir.join(next),
+                    _ => next,
+                };
+            }
+            _ => return Ok(at),
+        }
+    }
+    bail!("{}: too many levels of symbolic links", path.display())
+}
+
+/// `value` as the bytes of a file: compact JSON and a newline.
+pub(crate) fn json_to_vec<T: Serialize>(value: &T) -> Result<Vec<u8>> {
+    let mut bytes = serde_json::to_vec(value)?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+/// Saves `value` as JSON, atomically.
+pub(crate) fn save_json<T: Serialize>(path: &Path, value: &T) -> Result<()> {
+    let bytes = json_to_vec(value)?;
+    write_atomic(path, |w| Ok(w.write_all(&bytes)?))
+}
+
+/// Saves any serializable value as JSON, atomically.
+///
+/// # Errors
+/// As [`write_atomic`].
+pub fn save_value<T: Serialize>(path: &Path, value: &T) -> Result<()> {
+    save_json(path, value)
+}
+
+/// Saves a PNG atomically.
+///
+/// # Errors
+/// As [`write_atomic`], or an encoding failure.
+pub fn save_png(path: &Path, image: &RgbaImage) -> Result<()> {
+    write_atomic(path, |w| write_png(w, image))
+}
+
+/// [`save_png`] for one of several outputs of a command: the PNG stays registered as
+/// unfinished (an interrupt removes it, see [`exit_removing_unfinished`]) until the guard
+/// drops, when the command is done.
+///
+/// # Errors
+/// As [`save_png`].
+pub fn save_png_unfinished(path: &Path, image: &RgbaImage) -> Result<Unfinished> {
+    write_atomic_then(
+        path,
+        |w| write_png(w, image),
+        |list, written| register(list, written.to_path_buf()),
+    )
+}
+
+fn write_png(w: &mut dyn Write, image: &RgbaImage) -> Result<()> {
+    let mut buf = std::io::Cursor::new(Vec::new());
+    image.write_to(&mut buf, image::ImageFormat::Png)?;
+    w.write_all(buf.get_ref())?;
+    Ok(())
+}
