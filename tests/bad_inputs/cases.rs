@@ -625,8 +625,8 @@ pub(crate) const CASES: &[Case] = &[
         name: "model_params_invalid",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["params"]["epsilon"] = json!(-1.0)),
-        lib: Some(Lib { call: load_model, variant: "Set(Epsilon(-1.0))", message: &["epsilon must be finite and > 0, got -1"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: learned.params", "epsilon must be finite and > 0, got -1"] }),
+        lib: Some(Lib { call: core_model, variant: "Select(Params(Epsilon(-1.0)))", message: &["params: epsilon must be finite and > 0, got -1"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "epsilon must be finite and > 0, got -1"] }),
     },
     Case {
         name: "model_kernel_shape_overflows",
@@ -640,35 +640,35 @@ pub(crate) const CASES: &[Case] = &[
         file: "in.json",
         input: Input::Model(|v| v["learned"]["sets"] = json!([])),
         lib: Some(Lib { call: core_model, variant: "Select(NoSets)", message: &["the model has no example set"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: learned.sets is empty"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "the model has no example set"] }),
     },
     Case {
         name: "model_fewer_examples",
         file: "in.json",
         input: Input::Model(|v| v["examples"].as_array_mut().expect("examples").truncate(50)),
         lib: Some(Lib { call: core_model, variant: "Select(ExampleCount", message: &["learned from", "examples, but 50 were given"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: learned sets were learned from", "the file has 50"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "examples, but 50 were given"] }),
     },
     Case {
         name: "model_member_not_an_example",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["sets"][0]["members"][0] = json!(100_000)),
         lib: Some(Lib { call: core_model, variant: "Select(MemberIndex { set: 0, index: 100000", message: &["set 0 names example 100000"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: learned.sets[0].members[0] = 100000 is not an example index"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "set 0 names example 100000"] }),
     },
     Case {
         name: "model_hull_member_not_an_example",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["sets"][0]["hull_members"][0] = json!(100_000)),
         lib: Some(Lib { call: core_model, variant: "Select(MemberIndex { set: 0, index: 100000", message: &["set 0 names example 100000"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: learned.sets[0].hull_members[0] = 100000 is not an example index"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "set 0 names example 100000"] }),
     },
     Case {
         name: "model_adjacent_set_missing",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["adjacency"][0] = json!([99])),
         lib: Some(Lib { call: core_model, variant: "Select(AdjacentIndex { set: 0, adjacent: 99", message: &["set 0 is adjacent to set 99"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: learned.adjacency[0] names set 99"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "set 0 is adjacent to set 99"] }),
     },
     Case {
         name: "model_hull_member_not_a_member",
@@ -683,14 +683,14 @@ pub(crate) const CASES: &[Case] = &[
             v["learned"]["sets"][0]["hull_members"] = json!([last + 1]);
         }),
         lib: Some(Lib { call: core_model, variant: "Select(SetInconsistent { set: 0, field: \"hull_members\"", message: &["set 0: hull_members are not a non-empty subset of members"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "set 0: hull_members are not a non-empty subset of members"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "set 0: hull_members are not a non-empty subset of members"] }),
     },
     Case {
         name: "model_region_tolerance_huge",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["sets"][0]["region"]["Support"]["tolerance"] = json!({"Absolute": 1e300})),
         lib: Some(Lib { call: core_model, variant: "Select(SetInconsistent { set: 0, field: \"region.tolerance\"", message: &["set 0: region.tolerance is not below 1e-6 of the examples' parameter extent"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "region.tolerance is not below"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "region.tolerance is not below"] }),
     },
     Case {
         name: "model_region_of_other_points",
@@ -700,7 +700,7 @@ pub(crate) const CASES: &[Case] = &[
             p[0] = json!(p[0].as_f64().expect("coordinate") + 5.0);
         }),
         lib: Some(Lib { call: core_model, variant: "Select(SetInconsistent { set: 0, field: \"region\"", message: &["set 0: region is not built from the parameters of the set's examples"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "region is not built from"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "region is not built from"] }),
     },
     Case {
         name: "model_margin_beyond_the_examples",
@@ -712,21 +712,21 @@ pub(crate) const CASES: &[Case] = &[
             set["margin"]["points"][0][0] = json!(1e6);
         }),
         lib: Some(Lib { call: core_model, variant: "Select(SetInconsistent { set: 0, field: \"margin\"", message: &["margin has a point outside the examples' parameter bounds"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "margin has a point outside the examples' parameter bounds"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "margin has a point outside the examples' parameter bounds"] }),
     },
     Case {
         name: "model_adjacency_self_loop",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["adjacency"][0] = json!([0])),
         lib: Some(Lib { call: core_model, variant: "Select(SetInconsistent { set: 0, field: \"adjacency\"", message: &["set 0: adjacency is not ascending, or names the set itself"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: rebuilding the set model", "names the set itself"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "names the set itself"] }),
     },
     Case {
         name: "model_median_of_other_dimension",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["sets"][0]["median_param"] = json!([1.0, 2.0, 3.0])),
         lib: Some(Lib { call: core_model, variant: "Select(SetDimension { set: 0", message: &["set 0 has dimension 3"] }),
-        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: learned.sets[0] has dimension"] }),
+        cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "set 0 has dimension 3"] }),
     },
     // ---- queries (`exsets synth model.json`; the library: `SetModel::synthesize`) ----
     Case {

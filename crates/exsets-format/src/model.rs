@@ -3,12 +3,12 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Context, Result, anyhow};
 use exsets_core::{ExampleSeq, LearnedSets, SetModel};
 use serde::Serialize;
 
 use crate::examples::{ExampleRecord, parse_parts, parse_records, parts_header, to_seq};
-use crate::read::{check_header, check_values, parse_json, read_text};
+use crate::read::{check_header, parse_json, read_text};
 use crate::write::{json_to_vec, write_atomic};
 use crate::{Limits, MODEL_FORMAT, PARTS_VERSION};
 
@@ -30,69 +30,6 @@ pub struct ModelFile {
     pub learned: LearnedSets,
     /// The query-time model rebuilt from them.
     pub model: SetModel,
-}
-
-/// Checks that `learned` refers only to examples and sets that exist.
-fn check_learned(path: &Path, learned: &LearnedSets, seq: &ExampleSeq) -> Result<()> {
-    let n = seq.len();
-    if learned.example_count() != n {
-        bail!(
-            "{}: learned sets were learned from {} examples, the file has {n}",
-            path.display(),
-            learned.example_count()
-        );
-    }
-    if learned.sets().is_empty() {
-        bail!("{}: learned.sets is empty", path.display());
-    }
-    learned
-        .params()
-        .clone()
-        .check()
-        .with_context(|| format!("{}: learned.params", path.display()))?;
-    let sets = learned.sets().len();
-    for (s, set) in learned.sets().iter().enumerate() {
-        for (field, ids) in [
-            ("members", set.members()),
-            ("hull_members", set.hull_members()),
-        ] {
-            if ids.is_empty() {
-                bail!("{}: learned.sets[{s}].{field} is empty", path.display());
-            }
-            if let Some((k, &m)) = ids.iter().enumerate().find(|(_, m)| **m >= n) {
-                bail!(
-                    "{}: learned.sets[{s}].{field}[{k}] = {m} is not an example index (< {n})",
-                    path.display()
-                );
-            }
-        }
-        if set.region().dim() != seq.param_dim() || set.median_param().len() != seq.param_dim() {
-            bail!(
-                "{}: learned.sets[{s}] has dimension {}, the examples have {}",
-                path.display(),
-                set.region().dim(),
-                seq.param_dim()
-            );
-        }
-        check_values(
-            path,
-            &format!("learned.sets[{s}].median_param"),
-            set.median_param(),
-        )?;
-        if !set.interior_error().is_finite() {
-            bail!(
-                "{}: learned.sets[{s}].interior_error is not finite",
-                path.display()
-            );
-        }
-        if let Some(&a) = learned.adjacent(s).iter().find(|&&a| a >= sets) {
-            bail!(
-                "{}: learned.adjacency[{s}] names set {a}, there are {sets}",
-                path.display()
-            );
-        }
-    }
-    Ok(())
 }
 
 /// Loads and validates a model file and rebuilds the query-time model.
@@ -136,9 +73,9 @@ pub fn model_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<Mo
     let learned: LearnedSets = serde_json::from_value(learned_value.clone())
         .with_context(|| format!("{}: field `learned`", path.display()))?;
     let seq = to_seq(path, &records, parts, limits)?;
-    check_learned(path, &learned, &seq)?;
+    // The core's one check of learned sets against their examples, then the networks.
     let model = SetModel::new(&seq, &learned)
-        .with_context(|| format!("{}: rebuilding the set model", path.display()))?;
+        .with_context(|| format!("{}: field `learned`", path.display()))?;
     Ok(ModelFile {
         seq,
         learned,

@@ -2,6 +2,7 @@
 
 use crate::hull::MAX_COORD;
 use crate::rbf::RbfError;
+use crate::sets::SetError;
 
 /// What can go wrong when building a model or answering a query.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -100,6 +101,9 @@ pub enum SelectError {
     /// A network could not be fitted.
     #[error("rbf: {0}")]
     Rbf(#[from] RbfError),
+    /// The learning parameters stored with the sets are out of range.
+    #[error("params: {0}")]
+    Params(#[source] SetError),
 }
 
 /// Checks a query's dimension and finiteness.

@@ -55,9 +55,11 @@ impl SetModel {
     /// # Errors
     /// [`SelectError::NoSets`] when `learned` has no set; [`SelectError::ExampleCount`] when
     /// `examples` is not the sequence the sets were learned from; [`SelectError::MemberIndex`],
-    /// [`SelectError::SetDimension`] or [`SelectError::AdjacentIndex`] for sets that do not fit
-    /// the examples or each other (deserialized sets are not checked against examples
-    /// before); [`SelectError::Rbf`] when a set's network cannot be fitted.
+    /// [`SelectError::SetDimension`], [`SelectError::AdjacentIndex`] or
+    /// [`SelectError::SetInconsistent`] for sets that do not fit the examples or each other
+    /// (deserialized sets are not checked against examples before: this is the one check of a
+    /// loaded model, which the file formats use too); [`SelectError::Params`] for learning
+    /// parameters out of range; [`SelectError::Rbf`] when a set's network cannot be fitted.
     pub fn new(examples: &ExampleSeq, learned: &LearnedSets) -> Result<Self, SelectError> {
         if learned.sets().is_empty() {
             return Err(SelectError::NoSets);
@@ -68,6 +70,11 @@ impl SetModel {
                 found: examples.len(),
             });
         }
+        learned
+            .params()
+            .clone()
+            .check()
+            .map_err(SelectError::Params)?;
         check_sets(examples, learned)?;
         let rbf = &learned.params().rbf;
         let entries = learned
@@ -489,6 +496,9 @@ fn check_set_consistency(
     if !set.median_param().iter().all(|v| v.is_finite()) {
         return Err(bad("median_param", "is not finite"));
     }
+    if !set.interior_error().is_finite() {
+        return Err(bad("interior_error", "is not finite"));
+    }
     let adjacent = learned.adjacent(s);
     if !ascending(adjacent) || adjacent.contains(&s) {
         return Err(bad(
@@ -538,7 +548,7 @@ pub(crate) mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::sets::{LearnParams, Seeds, ValidityMode, learn_trajectory};
+    use crate::sets::{LearnParams, Seeds, SetError, ValidityMode, learn_trajectory};
     use crate::testutil::two_blocks;
 
     pub(crate) fn block_model() -> (ExampleSeq, SetModel) {
@@ -693,6 +703,11 @@ pub(crate) mod tests {
         assert_eq!(
             err.to_string(),
             "set 0 has dimension 1, the examples' parameters have 2"
+        );
+        // The stored learning parameters are checked as learning checks them.
+        assert_eq!(
+            edited(&|v| v["params"]["epsilon"] = (-1.0).into()),
+            SelectError::Params(SetError::Epsilon(-1.0))
         );
         // A margin reaching past the examples would answer queries no example is near.
         let with_margin = (0..learned.sets().len())
