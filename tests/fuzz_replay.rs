@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use exsets_core::rng::SplitMix64;
 use exsets_e2e::Target;
 
 /// The committed inputs of `target`.
@@ -31,21 +32,9 @@ fn replay(target: Target, name: &str) {
     target.run(&data);
 }
 
-/// splitmix64: a fixed stream of pseudo-random bytes.
-struct Bytes(u64);
-
-impl Bytes {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    fn fill(&mut self, len: usize) -> Vec<u8> {
-        (0..len).map(|_| self.next() as u8).collect()
-    }
+/// `len` pseudo-random bytes of a fixed stream (splitmix64's low bytes).
+fn fill(rng: &mut SplitMix64, len: usize) -> Vec<u8> {
+    (0..len).map(|_| rng.next_u64() as u8).collect()
 }
 
 fn cases() -> usize {
@@ -82,10 +71,10 @@ fn committed_inputs_replay() {
 fn generated_inputs_replay() {
     let n = cases();
     for (k, target) in Target::ALL.into_iter().enumerate() {
-        let mut rng = Bytes(0x5eed_0000 + k as u64);
+        let mut rng = SplitMix64::new(0x5eed_0000 + k as u64);
         for _ in 0..n {
-            let len = (rng.next() % 384) as usize;
-            let data = rng.fill(len);
+            let len = (rng.next_u64() % 384) as usize;
+            let data = fill(&mut rng, len);
             if std::panic::catch_unwind(|| target.run(&data)).is_err() {
                 // Keep the input: it becomes a file under fuzz/regressions/ once fixed.
                 let path = std::env::temp_dir().join(format!("exsets-fuzz-{}.bin", target.name()));

@@ -36,7 +36,6 @@ mod error;
 mod obstacle;
 mod quality;
 mod render;
-mod rng;
 mod scene;
 mod texture;
 mod trajectory;

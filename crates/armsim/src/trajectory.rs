@@ -8,8 +8,8 @@ use glam::DVec2;
 
 use crate::arm::{ArmPose, Elbow};
 use crate::error::{ArmError, finite, positive};
-use crate::rng::SplitMix64;
 use crate::scene::Scene;
+use exsets_core::rng::SplitMix64;
 
 /// Whether trajectory examples carry rendered images (rendering thousands is slow).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

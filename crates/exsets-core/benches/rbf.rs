@@ -6,26 +6,15 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use exsets_core::rng::SplitMix64;
 use exsets_core::{CardinalRbf, Kernel, Rbf, RbfParams, Tail};
 
-/// splitmix64, mirrored in the Python script so both sides see the same numbers.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn matrix(&mut self, rows: usize, cols: usize) -> Vec<Vec<f64>> {
-        (0..rows)
-            .map(|_| (0..cols).map(|_| self.next_f64()).collect())
-            .collect()
-    }
+/// `rows` × `cols` uniforms from splitmix64 (mirrored in the Python script, so both sides see
+/// the same numbers).
+fn matrix(rng: &mut SplitMix64, rows: usize, cols: usize) -> Vec<Vec<f64>> {
+    (0..rows)
+        .map(|_| (0..cols).map(|_| rng.uniform()).collect())
+        .collect()
 }
 
 /// Centres, values and queries of one problem.
@@ -33,10 +22,10 @@ type Problem = (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>);
 
 /// One problem, seeded by its size.
 fn problem(n: usize, m: usize, queries: usize) -> Problem {
-    let mut rng = SplitMix(n as u64 * 1_000_003 + m as u64);
-    let centres = rng.matrix(n, 2);
-    let values = rng.matrix(n, m);
-    let qs = rng.matrix(queries, 2);
+    let mut rng = SplitMix64::new(n as u64 * 1_000_003 + m as u64);
+    let centres = matrix(&mut rng, n, 2);
+    let values = matrix(&mut rng, n, m);
+    let qs = matrix(&mut rng, queries, 2);
     (centres, values, qs)
 }
 

@@ -55,6 +55,7 @@
 mod example;
 mod hull;
 mod rbf;
+pub mod rng;
 mod select;
 mod sets;
 mod synth;

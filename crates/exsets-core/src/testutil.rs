@@ -4,31 +4,17 @@ use glam::DVec2;
 
 use crate::example::{Example, ExampleSeq};
 
-/// SplitMix64: a tiny deterministic generator for test data.
-pub(crate) struct SplitMix(pub(crate) u64);
-
-impl SplitMix {
-    pub(crate) fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// A smooth random walk with momentum inside `[0, 10]²`, steps of about `step`.
 pub(crate) fn walk(n: usize, step: f64, seed: u64) -> Vec<[f64; 2]> {
-    let mut rng = SplitMix(seed);
+    let mut rng = crate::rng::SplitMix64::new(seed);
     let mut p = [5.0, 5.0];
-    let mut heading = rng.next_f64() * std::f64::consts::TAU;
+    let mut heading = rng.uniform() * std::f64::consts::TAU;
     (0..n)
         .map(|_| {
-            heading += (rng.next_f64() - 0.5) * 0.8;
+            heading += (rng.uniform() - 0.5) * 0.8;
             let mut next = [p[0] + step * heading.cos(), p[1] + step * heading.sin()];
             if !(0.5..9.5).contains(&next[0]) || !(0.5..9.5).contains(&next[1]) {
-                heading += std::f64::consts::PI * (0.5 + 0.5 * rng.next_f64());
+                heading += std::f64::consts::PI * (0.5 + 0.5 * rng.uniform());
                 next = [
                     (p[0] + step * heading.cos()).clamp(0.5, 9.5),
                     (p[1] + step * heading.sin()).clamp(0.5, 9.5),

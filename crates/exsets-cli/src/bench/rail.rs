@@ -6,6 +6,7 @@
 
 use anyhow::{Context, Result};
 use armsim::{Preset, Scene, SceneSpec};
+use exsets_core::rng::SplitMix64;
 use exsets_core::{Example, ExampleSeq, Hull};
 use glam::DVec2;
 
@@ -18,23 +19,11 @@ pub(crate) struct Rail {
     shoulder: [f64; 2],
 }
 
-/// SplitMix64 and a Box–Muller normal: the walk's own seeded RNG.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1_u64 << 53) as f64
-    }
-
-    fn normal(&mut self) -> f64 {
-        let u = self.uniform().max(f64::MIN_POSITIVE);
-        let v = self.uniform();
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
+/// A standard normal by Box–Muller from two of `rng`'s uniforms.
+fn normal(rng: &mut SplitMix64) -> f64 {
+    let u = rng.uniform().max(f64::MIN_POSITIVE);
+    let v = rng.uniform();
+    (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
 }
 
 /// The hand stays this far inside the canvas, pixels.
@@ -81,7 +70,7 @@ impl Rail {
     /// `step_px`, the shoulder moving a quarter as fast as the hand), turning back where the
     /// hand leaves the canvas or reach or the arm is blocked.
     pub(crate) fn walk(&self, samples: usize, seed: u64, step_px: f64) -> Result<ExampleSeq> {
-        let mut rng = Rng(seed);
+        let mut rng = SplitMix64::new(seed);
         let (w, h) = (f64::from(self.spec.width), f64::from(self.spec.height));
         let mut start = None;
         for _ in 0..10_000 {
@@ -99,12 +88,12 @@ impl Rail {
         let scale = [1.0, 1.0, 0.25];
         let momentum = 0.95_f64;
         let noise = (1.0 - momentum * momentum).sqrt();
-        let mut v = [rng.normal(), rng.normal(), rng.normal()];
+        let mut v = [normal(&mut rng), normal(&mut rng), normal(&mut rng)];
         let mut examples = Vec::with_capacity(samples);
         examples.push(Example::new(p.to_vec(), contour.clone()));
         while examples.len() < samples {
             for x in &mut v {
-                *x = momentum * *x + noise * rng.normal();
+                *x = momentum * *x + noise * normal(&mut rng);
             }
             let speed = v.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-12);
             let unit = v.map(|x| x / speed);

@@ -98,11 +98,9 @@ fn bounds(points: impl Iterator<Item = [f64; 3]>) -> ([f64; 3], [f64; 3]) {
     (lo, hi)
 }
 
-fn splitmix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
+/// One SplitMix64 step from state `z`: a 64-bit hash of `z`.
+fn splitmix(z: u64) -> u64 {
+    crate::rng::SplitMix64::new(z).next_u64()
 }
 
 /// Interleaves the low 10 bits of each coordinate.

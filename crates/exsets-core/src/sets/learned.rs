@@ -634,9 +634,9 @@ mod tests {
     fn unordered_growing_separates_the_two_sides() {
         let mut params_list = walk(300, 0.5, 5);
         // Shuffle deterministically: the order carries no information.
-        let mut rng = crate::testutil::SplitMix(9);
+        let mut rng = crate::rng::SplitMix64::new(9);
         for i in (1..params_list.len()).rev() {
-            let j = (rng.next_f64() * (i + 1) as f64) as usize;
+            let j = (rng.uniform() * (i + 1) as f64) as usize;
             params_list.swap(i, j.min(i));
         }
         let examples = toy_examples(&params_list, 5.0);

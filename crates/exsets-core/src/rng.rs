@@ -1,18 +1,23 @@
 //! SplitMix64: a tiny, well-known generator whose output is fixed by its integer arithmetic,
-//! hence identical on every platform.
+//! hence identical on every platform. The one generator of the workspace: the 3-D
+//! triangulation's jitter, armsim's trajectories, the benchmarks' data and the tests' inputs
+//! all draw from it, so a seed means the same numbers everywhere.
 
 /// SplitMix64 (Steele, Lea & Flood, 2014; the seeding generator of xoshiro).
 #[derive(Debug, Clone)]
-pub(crate) struct SplitMix64 {
+pub struct SplitMix64 {
     state: u64,
 }
 
 impl SplitMix64 {
-    pub(crate) fn new(seed: u64) -> Self {
+    /// A generator whose state starts at `seed`.
+    #[must_use]
+    pub fn new(seed: u64) -> Self {
         Self { state: seed }
     }
 
-    pub(crate) fn next_u64(&mut self) -> u64 {
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.state;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -21,13 +26,13 @@ impl SplitMix64 {
     }
 
     /// Uniform in `[0, 1)`, 53 random bits.
-    pub(crate) fn uniform(&mut self) -> f64 {
+    pub fn uniform(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
     /// Approximately standard normal: the Irwin–Hall sum of four uniforms, centred and scaled
     /// to unit variance. Uses only additions and multiplications, so it is bit-exact everywhere.
-    pub(crate) fn normal(&mut self) -> f64 {
+    pub fn normal(&mut self) -> f64 {
         let s = self.uniform() + self.uniform() + self.uniform() + self.uniform();
         // Var of a sum of 4 uniforms is 4/12 = 1/3.
         (s - 2.0) * 1.732_050_807_568_877_2
