@@ -1,14 +1,10 @@
-//! The bad-input matrix (`tests/bad_inputs/cases.rs`), library half: each row's input through
-//! the library, which must return the typed error of the row, with the row's message. The
-//! command-line half is `crates/exsets-cli/tests/bad_inputs.rs`.
-
-#[path = "bad_inputs/cases.rs"]
-mod cases;
+//! The bad-input matrix's library half: each row's input through the library, which must
+//! return the typed error of the row, with the row's message.
 
 use exsets_core::{LearnParams, learn_trajectory};
 use exsets_format as format;
 
-use cases::{CASES, Fixture, base_seq, write_input};
+use crate::cases::{CASES, Fixture, base_seq, write_input};
 
 #[test]
 fn the_matrix_has_at_least_30_rows_with_both_halves_and_unique_names() {

@@ -1,24 +1,16 @@
 //! The bad-input matrix: one row per case — its name, the input, and the error expected from
 //! the library and from the command line.
 //!
-//! Two drivers run it. `tests/bad_inputs.rs` (this package) runs the library half: the same
-//! input through the library path the command line takes (`exsets_format`, then
-//! `exsets-core`), and checks the typed error variant and its message. The command-line half
-//! runs in `crates/exsets-cli/tests/bad_inputs.rs`, which includes this file with `#[path]`:
-//! Cargo builds a package's binary for that package's own integration tests only and tells
-//! them where it is (`CARGO_BIN_EXE_exsets`), so the binary is always fresh and of the profile
-//! under test. Looking for `target/*/exsets` from here instead would find a stale binary, or
-//! none, whenever this package is tested alone, and guess wrong under `--target` or a custom
-//! target directory.
+//! Two halves run it, in one test target of the command line's package. `library.rs` runs the
+//! library half: the same input through the library path the command line takes
+//! (`exsets_format`, then `exsets-core`), and checks the typed error variant and its message.
+//! `main.rs` runs the command-line half through the `exsets` binary: Cargo builds a package's
+//! binary for that package's own integration tests only and tells them where it is
+//! (`CARGO_BIN_EXE_exsets`), so the binary is always fresh and of the profile under test.
 //!
 //! Every input is written to `in.json` (or the row's own file name) in a scratch directory
 //! that also holds the base files `ex.json` (a 200-sample walk through the paper's scene, as
 //! `exsets gen --samples 200` writes it) and `model.json` (its fitted model).
-#![allow(
-    dead_code,
-    reason = "each driver uses its own half of the rows and of these helpers"
-)]
-
 use std::path::{Path, PathBuf};
 
 use armsim::{Preset, WalkSpec};

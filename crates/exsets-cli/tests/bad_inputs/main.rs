@@ -1,12 +1,13 @@
-//! The bad-input matrix (`tests/bad_inputs/cases.rs` at the repository root), command-line
-//! half: each row's input through the built `exsets` binary, which must exit with the row's
-//! code, name what is wrong on standard error, and leave no output behind — neither a new file
-//! nor a temporary, and an existing output file keeps its content. The matrix lives with the
-//! end-to-end tests; it is driven from here because Cargo gives the binary's path
-//! (`CARGO_BIN_EXE_exsets`) to this package's integration tests only (see the matrix's docs).
+//! The bad-input matrix (`cases.rs`), both halves in one test target. `library.rs`: each
+//! row's input through the library, which must return the row's typed error and message.
+//! Here, the command-line half: each row's input through the built `exsets` binary, which must
+//! exit with the row's code, name what is wrong on standard error, and leave no output behind
+//! — neither a new file nor a temporary, and an existing output file keeps its content. The
+//! matrix lives in this package because Cargo gives the binary's path (`CARGO_BIN_EXE_exsets`)
+//! to a package's own integration tests only (see the matrix's docs).
 
-#[path = "../../../tests/bad_inputs/cases.rs"]
 mod cases;
+mod library;
 
 use std::path::Path;
 use std::process::Command;
