@@ -37,6 +37,7 @@ mod panel;
 mod playback;
 mod state;
 mod theme;
+mod view;
 
 pub use app::{LOG_SHOWN, ViewOptions, ViewerApp};
 pub use config::LearnConfig;

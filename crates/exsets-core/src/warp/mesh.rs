@@ -6,11 +6,12 @@ use glam::DVec2;
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
 use super::WarpError;
+use super::check::check_points;
 use super::frame::CanonicalFrame;
 use super::polygon::{
     check_simple, contains, distance_to_boundary, mean_value_coordinates, signed_area2,
 };
-use super::raster::{Edges, Warper, check_points};
+use super::raster::{Edges, Warper};
 use super::sample::TRANSPARENT;
 use super::texture::BLEED_PX;
 

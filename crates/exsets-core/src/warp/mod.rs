@@ -13,6 +13,7 @@
 //! * [`BlendWarper`] / [`blend_warp`] blend textures with given weights and warp the blend to
 //!   a new shape — the per-frame fast path.
 
+mod check;
 mod error;
 mod frame;
 mod mesh;

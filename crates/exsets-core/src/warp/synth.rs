@@ -3,7 +3,8 @@
 use glam::{DVec2, Vec4};
 use pulp::{Arch, Simd, WithSimd};
 
-use super::raster::{Edges, check_points};
+use super::check::check_points;
+use super::raster::Edges;
 use super::sample::{Grid, store};
 use super::{CanonicalMesh, CanonicalTexture, PremulImage, WarpError, WarpStats, Warper};
 

@@ -3,7 +3,8 @@
 use glam::DVec2;
 use image::RgbaImage;
 
-use super::raster::{Edges, check_points};
+use super::check::check_points;
+use super::raster::Edges;
 use super::sample::{Grid, store, texel_u8};
 use super::{CanonicalMesh, PremulImage, WarpError, Warper};
 
