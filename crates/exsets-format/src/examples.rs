@@ -144,7 +144,7 @@ fn image_path(path: &Path, index: usize, rel: &str) -> Result<PathBuf> {
 
 /// Loads one image, checking its declared size before decoding: each side at most
 /// [`MAX_IMAGE_SIDE`], and `pixels` (the file's images so far) at most
-/// [`MAX_TOTAL_IMAGE_PIXELS`] with it.
+/// [`crate::MAX_TOTAL_IMAGE_PIXELS`] with it.
 fn load_image(
     path: &Path,
     index: usize,

@@ -35,7 +35,7 @@ pub struct ModelFile {
 /// Loads and validates a model file and rebuilds the query-time model.
 ///
 /// # Errors
-/// As [`load_examples`], plus a `learned` value that does not parse or does not match the
+/// As [`crate::load_examples`], plus a `learned` value that does not parse or does not match the
 /// examples, or a set network that cannot be fitted.
 pub fn load_model(path: &Path) -> Result<ModelFile> {
     load_model_with(path, Limits::default())
@@ -50,7 +50,7 @@ pub fn load_model_with(path: &Path, limits: Limits) -> Result<ModelFile> {
 }
 
 /// Parses and validates the text of a model file and rebuilds the query-time model; `path`
-/// as for [`examples_from_str`].
+/// as for [`crate::examples_from_str`].
 ///
 /// # Errors
 /// As [`load_model`], less the reading.
