@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Long, instrumented fuzz runs of the targets in fuzz/ (cargo-fuzz / libFuzzer on the stable
-# toolchain: `--sanitizer none` needs no nightly flag). The target bodies are in src/fuzz/;
-# tests/fuzz_replay.rs replays them uninstrumented, and that replay is what CI runs.
+# toolchain: `--sanitizer none` needs no nightly flag). The target bodies are in crates/exsets-fuzz-targets/src/fuzz/;
+# crates/exsets-fuzz-targets/tests/fuzz_replay.rs replays them uninstrumented, and that replay is what CI runs.
 #
 #   scripts/fuzz.sh                 every target, each until 1,000,000 runs or 30 minutes
 #   scripts/fuzz.sh 60 rbf hull     only these targets, at most 60 s each
 #
 # Each run prints libFuzzer's final stats; a summary line per target goes to
 # fuzz/logs/summary.txt. A crash leaves its input in fuzz/artifacts/<target>/: copy it to
-# fuzz/regressions/<target>/<what-it-was> and add a named test in tests/fuzz_replay.rs.
+# fuzz/regressions/<target>/<what-it-was> and add a named test in crates/exsets-fuzz-targets/tests/fuzz_replay.rs.
 # New corpus entries go to fuzz/corpus/<target>/ (ignored by git; delete it when done).
 set -euo pipefail
 cd "$(dirname "$0")/../fuzz"

@@ -1,4 +1,4 @@
-//! Fuzz target `hull`: see [`exsets_e2e::Target::Hull`].
+//! Fuzz target `hull`: see [`exsets_fuzz_targets::Target::Hull`].
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| exsets_e2e::Target::Hull.run(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| exsets_fuzz_targets::Target::Hull.run(data));

@@ -1,4 +1,4 @@
-//! Fuzz target `model_file`: see [`exsets_e2e::Target::ModelFile`].
+//! Fuzz target `model_file`: see [`exsets_fuzz_targets::Target::ModelFile`].
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| exsets_e2e::Target::ModelFile.run(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| exsets_fuzz_targets::Target::ModelFile.run(data));

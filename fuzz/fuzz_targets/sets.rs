@@ -1,4 +1,4 @@
-//! Fuzz target `sets`: see [`exsets_e2e::Target::Sets`].
+//! Fuzz target `sets`: see [`exsets_fuzz_targets::Target::Sets`].
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| exsets_e2e::Target::Sets.run(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| exsets_fuzz_targets::Target::Sets.run(data));

@@ -1,4 +1,4 @@
-//! Fuzz target `warp`: see [`exsets_e2e::Target::Warp`].
+//! Fuzz target `warp`: see [`exsets_fuzz_targets::Target::Warp`].
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| exsets_e2e::Target::Warp.run(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| exsets_fuzz_targets::Target::Warp.run(data));

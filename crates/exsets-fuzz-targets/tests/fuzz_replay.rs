@@ -8,12 +8,12 @@
 use std::path::{Path, PathBuf};
 
 use exsets_core::rng::SplitMix64;
-use exsets_e2e::Target;
+use exsets_fuzz_targets::Target;
 
 /// The committed inputs of `target`.
 fn regressions(target: Target) -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fuzz/regressions")
+        .join("../../fuzz/regressions")
         .join(target.name());
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .map(|d| d.map(|e| e.expect("dir entry").path()).collect())
@@ -25,7 +25,7 @@ fn regressions(target: Target) -> Vec<PathBuf> {
 /// Replays the committed input `name` of `target`.
 fn replay(target: Target, name: &str) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fuzz/regressions")
+        .join("../../fuzz/regressions")
         .join(target.name())
         .join(name);
     let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));

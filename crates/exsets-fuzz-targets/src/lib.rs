@@ -1,13 +1,14 @@
-//! Support for the end-to-end tests of exsets: the bodies of the fuzz targets.
+//! The bodies of exsets' fuzz targets.
 //!
 //! Each [`Target`] turns arbitrary bytes into calls on the library or on the command line's
 //! file formats and checks that nothing panics and that the invariants hold. The instrumented
-//! fuzzers under `fuzz/` (cargo-fuzz, see `scripts/fuzz.sh`) call [`Target::run`], and so does
-//! the ordinary, uninstrumented test `tests/fuzz_replay.rs`, which replays the committed
-//! regression inputs under `fuzz/regressions/` and a few thousand generated inputs.
+//! fuzzers under `fuzz/` at the repository root (cargo-fuzz, see `scripts/fuzz.sh`) call
+//! [`Target::run`], and so does this package's ordinary, uninstrumented test
+//! `tests/fuzz_replay.rs`, which replays the committed regression inputs under
+//! `fuzz/regressions/` and a few thousand generated inputs.
 //!
 //! ```
-//! use exsets_e2e::Target;
+//! use exsets_fuzz_targets::Target;
 //! for target in Target::ALL {
 //!     // Any input is fine; here an empty one and a few arbitrary bytes.
 //!     target.run(&[]);
