@@ -617,7 +617,7 @@ pub(crate) const CASES: &[Case] = &[
         name: "model_params_invalid",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["params"]["epsilon"] = json!(-1.0)),
-        lib: Some(Lib { call: core_model, variant: "Select(Params(Epsilon(-1.0)))", message: &["params: epsilon must be finite and > 0, got -1"] }),
+        lib: Some(Lib { call: core_model, variant: "Select(Params(Epsilon(-1.0)))", message: &["epsilon must be finite and > 0, got -1"] }),
         cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "epsilon must be finite and > 0, got -1"] }),
     },
     Case {

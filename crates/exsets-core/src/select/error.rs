@@ -99,11 +99,11 @@ pub enum SelectError {
         found: usize,
     },
     /// A network could not be fitted.
-    #[error("rbf: {0}")]
+    #[error(transparent)]
     Rbf(#[from] RbfError),
     /// The learning parameters stored with the sets are out of range.
-    #[error("params: {0}")]
-    Params(#[source] SetError),
+    #[error(transparent)]
+    Params(SetError),
 }
 
 /// Checks a query's dimension and finiteness.

@@ -40,10 +40,10 @@ pub enum SetError {
     #[error(transparent)]
     Data(#[from] DataError),
     /// An RBF network could not be fitted (the parameters given are invalid for it).
-    #[error("rbf: {0}")]
+    #[error(transparent)]
     Rbf(#[from] RbfError),
     /// A hull could not be built.
-    #[error("hull: {0}")]
+    #[error(transparent)]
     Hull(#[from] HullError),
     /// A new example does not match the learned examples.
     #[error("new example: parameter dimension {found}, expected {expected}")]

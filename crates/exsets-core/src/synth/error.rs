@@ -94,9 +94,9 @@ pub enum SynthError {
     #[error(transparent)]
     Select(#[from] SelectError),
     /// A network could not be fitted or evaluated.
-    #[error("rbf: {0}")]
+    #[error(transparent)]
     Rbf(#[from] RbfError),
     /// Warping failed (a synthesized shape out of the rasteriser's range, say).
-    #[error("warp: {0}")]
+    #[error(transparent)]
     Warp(#[from] WarpError),
 }
