@@ -10,11 +10,17 @@ use std::path::{Path, PathBuf};
 use exsets_core::rng::SplitMix64;
 use exsets_fuzz_targets::Target;
 
+/// Where the committed inputs of `target` are: `fuzz/regressions/<target>` at the repository
+/// root.
+fn regressions_dir(target: Target) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fuzz/regressions")
+        .join(target.name())
+}
+
 /// The committed inputs of `target`.
 fn regressions(target: Target) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fuzz/regressions")
-        .join(target.name());
+    let dir = regressions_dir(target);
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .map(|d| d.map(|e| e.expect("dir entry").path()).collect())
         .unwrap_or_default();
@@ -24,10 +30,7 @@ fn regressions(target: Target) -> Vec<PathBuf> {
 
 /// Replays the committed input `name` of `target`.
 fn replay(target: Target, name: &str) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fuzz/regressions")
-        .join(target.name())
-        .join(name);
+    let path = regressions_dir(target).join(name);
     let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     target.run(&data);
 }
