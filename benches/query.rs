@@ -8,7 +8,8 @@ use std::hint::black_box;
 use armsim::{GridSpec, Preset, WalkSpec};
 use criterion::{Criterion, criterion_group, criterion_main};
 use exsets_core::{
-    LearnParams, Seeds, Session, SetModel, Synthesis, Synthesizer, ValidityMode, learn_trajectory,
+    LearnParams, Session, SetModel, Synthesis, Synthesizer, ValidityMode, learn_trajectory,
+    sets::Seeds,
 };
 
 fn query(c: &mut Criterion) {

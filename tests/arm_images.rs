@@ -16,8 +16,11 @@
 
 use armsim::{ImageMode, Preset, Scene, WalkSpec};
 use exsets_core::{
-    BlendWarper, ExampleSeq, GlobalImageRbf, ImageModel, ImageOptions, ImageSynthesis, Kernel,
-    LearnParams, PremulImage, RbfParams, Tail, learn_trajectory,
+    ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnParams,
+    baseline::GlobalImageRbf,
+    learn_trajectory,
+    rbf::{Kernel, RbfParams, Tail},
+    warp::{BlendWarper, PremulImage, TextureBlend},
 };
 use std::f64::consts::PI;
 use std::sync::OnceLock;
@@ -248,10 +251,9 @@ fn no_fold_or_sliver_at_any_pose() {
                     .vertices_for(&contour[part.points()], &mut vertices)
                     .expect("vertices");
                 let stats = warper
-                    .synthesize_into(
+                    .warp_into(
                         part.mesh(),
-                        &[&part.textures()[0]],
-                        &[1.0],
+                        TextureBlend::chosen(part.textures(), &[0], &[1.0]),
                         &vertices,
                         layer,
                     )
@@ -325,10 +327,9 @@ fn the_round_trip_keeps_an_examples_image() {
                     .vertices_for(&ex.shape[part.points()], &mut vertices)
                     .expect("vertices");
                 warper
-                    .synthesize_into(
+                    .warp_into(
                         part.mesh(),
-                        &[&part.textures()[t]],
-                        &[1.0],
+                        TextureBlend::chosen(part.textures(), &[t], &[1.0]),
                         &vertices,
                         &mut layer,
                     )
@@ -344,7 +345,7 @@ fn the_round_trip_keeps_an_examples_image() {
     };
     let (coarse, default) = (
         round_trip(1),
-        round_trip(exsets_core::DEFAULT_TEXELS_PER_PX),
+        round_trip(exsets_core::synth::DEFAULT_TEXELS_PER_PX),
     );
     eprintln!("round trip: {coarse:.2} dB at 1 texel per pixel, {default:.2} dB by default");
     assert!(default > 30.0, "{default:.2} dB");

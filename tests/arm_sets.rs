@@ -3,8 +3,10 @@
 
 use armsim::{GridSpec, Preset, Scene, WalkSpec};
 use exsets_core::{
-    GlobalRbf, Kernel, LearnParams, RbfParams, Reason, Session, SetModel, Synthesizer, Tail,
-    ValidityMode, learn_trajectory,
+    LearnParams, Reason, Session, SetModel, Synthesizer, ValidityMode,
+    baseline::GlobalRbf,
+    learn_trajectory,
+    rbf::{Kernel, RbfParams, Tail},
 };
 
 fn walk(scene: &Scene, samples: usize) -> exsets_core::ExampleSeq {

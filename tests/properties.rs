@@ -12,8 +12,8 @@ use std::path::Path;
 
 use armsim::{Preset, WalkSpec};
 use exsets_core::{
-    Centres, ExampleSeq, LearnParams, LearnedSets, Session, SetModel, Synthesizer, ValidityMode,
-    learn_trajectory, learn_unordered,
+    ExampleSeq, LearnParams, LearnedSets, Session, SetModel, Synthesizer, ValidityMode,
+    learn_trajectory, learn_unordered, sets::Centres,
 };
 use exsets_format as format;
 use proptest::prelude::*;

@@ -7,8 +7,8 @@ use std::cell::Cell;
 
 use armsim::{GridSpec, Preset, Scene, WalkSpec};
 use exsets_core::{
-    ExampleSeq, LearnParams, LearnedSets, Seeds, SetModel, Synthesis, Synthesizer, ValidityMode,
-    learn_trajectory,
+    ExampleSeq, LearnParams, LearnedSets, SetModel, Synthesis, Synthesizer, ValidityMode,
+    learn_trajectory, sets::Seeds,
 };
 
 thread_local! {

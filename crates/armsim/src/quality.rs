@@ -6,7 +6,7 @@
 //! both measures are taken over the [`Window`] around the true and the synthesized contours:
 //! the background elsewhere is equal by construction and would only dilute the figures.
 
-use exsets_core::PremulImage;
+use exsets_core::warp::PremulImage;
 use glam::DVec2;
 use image::RgbaImage;
 

@@ -1,15 +1,17 @@
 //! The `gen`, `fit`, `synth` and `inspect` subcommands.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+use std::sync::Arc;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use armsim::{GridSpec, ImageMode, LissajousSpec, Scene, Trajectory, WalkSpec};
 use clap::ValueEnum as _;
 use exsets_core::{
-    Centres, ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, Kernel, LearnParams,
-    LearnedSets, RbfParams, Seeds, SetModel, Synthesis, Synthesizer, Tail, ValidityMode,
-    learn_trajectory, learn_unordered,
+    ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnParams, LearnedSets, SetModel,
+    Synthesis, Synthesizer, ValidityMode, learn_trajectory, learn_unordered,
+    rbf::{Kernel, RbfParams, Tail},
+    sets::{Centres, Seeds},
 };
 use glam::DVec2;
 use image::RgbaImage;
@@ -285,7 +287,14 @@ fn parse_at(values: &[String], dim: usize) -> Result<Vec<Vec<f64>>> {
             .map(|f| f.trim().parse::<f64>())
             .collect::<Result<_, _>>()
             .with_context(|| format!("--at {v:?} (query {i}): not comma-separated numbers"))?;
-        format::check_query(Path::new("--at"), &format!("query {i}"), &q, dim)?;
+        format::check_query(&q, dim).map_err(|kind| {
+            // A component's index follows the query's directly: `query 0[1] is not finite`.
+            let sep = match kind {
+                format::FormatErrorKind::NonFinite { .. } => "",
+                _ => " ",
+            };
+            anyhow!("--at: query {i}{sep}{kind}")
+        })?;
         out.push(q);
     }
     Ok(out)
@@ -310,27 +319,28 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     if let Some(path) = &a.out {
         format::check_output(path).context("--out")?;
     }
-    let model = format::load_model_with(&a.model, a.limits.limits())?;
+    let format::ModelFile {
+        seq,
+        learned,
+        model,
+    } = format::load_model_with(&a.model, a.limits.limits())?;
+    // One set model, shared with the image model when there is one.
+    let model = Arc::new(model);
     // With `--images`: the image model and the folder its images go to.
     let images = match &a.images {
-        Some(_) if model.seq.image_size().is_none() => bail!(
+        Some(_) if seq.image_size().is_none() => bail!(
             "{}: --images needs a model whose examples have images (fit an examples file \
              written with `exsets gen --images`, or one whose examples name their images)",
             a.model.display()
         ),
         Some(dir) => Some((
-            ImageModel::from_set_model(
-                model.model.clone(),
-                &model.seq,
-                &model.learned,
-                ImageOptions::new(),
-            )
-            .with_context(|| format!("{}: building the image model", a.model.display()))?,
+            ImageModel::from_set_model(Arc::clone(&model), &seq, &learned, ImageOptions::new())
+                .with_context(|| format!("{}: building the image model", a.model.display()))?,
             dir,
         )),
         None => None,
     };
-    let dim = model.seq.param_dim();
+    let dim = seq.param_dim();
     let mut queries = parse_at(&a.at, dim)?;
     if let Some(path) = &a.queries {
         let is_csv = path
@@ -345,7 +355,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     if queries.is_empty() {
         bail!("no query: give --at X,Y or --queries FILE");
     }
-    let mut out = Synthesis::with_sizes(model.model.shape_len(), dim);
+    let mut out = Synthesis::with_sizes(model.shape_len(), dim);
     let mut image_out = ImageSynthesis::new();
     let mut results = Vec::with_capacity(queries.len());
     // The PNGs this run writes, removed again if a later step fails: a failed `synth` leaves
@@ -380,7 +390,6 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
                 }
                 None => {
                     model
-                        .model
                         .synthesize_into(q, &mut out)
                         .with_context(|| format!("query {i}"))?;
                     (&out, Vec::new())
@@ -396,7 +405,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
                 textures,
             });
         }
-        write_pngs(a, &model.seq, &results, &mut pngs)?;
+        write_pngs(a, &seq, &results, &mut pngs)?;
         let doc = SynthOut {
             format: "exsets-synthesis",
             version: format::VERSION,
@@ -433,7 +442,7 @@ impl Outputs {
 }
 
 /// A synthesized image (premultiplied) as straight RGBA over `background`.
-fn over_background(frame: &exsets_core::PremulImage, background: Background) -> RgbaImage {
+fn over_background(frame: &exsets_core::warp::PremulImage, background: Background) -> RgbaImage {
     match background {
         Background::Transparent => frame.to_rgba(),
         Background::Colour([r, g, b]) => {
@@ -504,11 +513,11 @@ pub(crate) fn adjacency_degree(learned: &LearnedSets) -> (f64, usize) {
 
 #[derive(Debug, Serialize)]
 struct InspectOut {
-    report: exsets_core::LearnReport,
+    report: exsets_core::sets::LearnReport,
     params: LearnParams,
     adjacency_mean_degree: f64,
     adjacency_max_degree: usize,
-    diagnostics: exsets_core::LearnDiagnostics,
+    diagnostics: exsets_core::sets::LearnDiagnostics,
 }
 
 /// Largest `--area-samples`: a 4,096² grid of containment tests.
@@ -545,13 +554,11 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
     writeln!(stdout, "model: {}", a.model.display())?;
     writeln!(
         stdout,
-        "params: epsilon {}, seeds {:?}, kernel {}, tail {}, validity {:?}, centres {:?}",
+        "params: epsilon {}, seeds {:?}, kernel {}, tail {:?}, validity {:?}, centres {:?}",
         p.epsilon,
         p.seeds,
-        p.rbf.check().map_or("?", |r| r.kernel().name()),
-        p.rbf
-            .check()
-            .map_or_else(|_| "?".to_owned(), |r| format!("{:?}", r.tail())),
+        p.rbf.kernel().name(),
+        p.rbf.tail(),
         p.validity,
         p.centres
     )?;

@@ -5,7 +5,7 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use exsets_core::{Hull, SupportRegion};
+use exsets_core::region::{Hull, SupportRegion};
 
 /// Deterministic points in `[-1, 1]²` (fixed-seed LCG).
 fn points(seed: u64, n: usize) -> Vec<[f64; 2]> {

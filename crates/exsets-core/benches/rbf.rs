@@ -6,8 +6,8 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use exsets_core::rbf::{CardinalRbf, Kernel, Rbf, RbfParams, Tail};
 use exsets_core::rng::SplitMix64;
-use exsets_core::{CardinalRbf, Kernel, Rbf, RbfParams, Tail};
 
 /// `rows` × `cols` uniforms from splitmix64 (mirrored in the Python script, so both sides see
 /// the same numbers).

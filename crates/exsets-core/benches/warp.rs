@@ -12,7 +12,9 @@ mod warp_support;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use exsets_core::{BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage};
+use exsets_core::warp::{
+    BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, TextureBlend,
+};
 use glam::DVec2;
 use warp_support::{arm_contour, pattern, render};
 
@@ -100,11 +102,15 @@ fn export_frame(frame: &PremulImage) {
 fn bench(c: &mut Criterion) {
     let f = fixture();
     export(&f);
-    let refs: Vec<&CanonicalTexture> = f.textures.iter().collect();
     let mut synth = BlendWarper::new();
     let mut out = PremulImage::new(SIZE, SIZE).expect("non-empty");
     synth
-        .synthesize_into(&f.mesh, &refs, &f.weights, &f.dst, &mut out)
+        .warp_into(
+            &f.mesh,
+            TextureBlend::new(&f.textures, &f.weights),
+            &f.dst,
+            &mut out,
+        )
         .expect("valid input");
     export_frame(&out);
     let covered: f64 = out.pixels().iter().map(|p| f64::from(p[3]) / 255.0).sum();
@@ -118,14 +124,24 @@ fn bench(c: &mut Criterion) {
     c.bench_function("synthesize_512_16_textures", |b| {
         b.iter(|| {
             synth
-                .synthesize_into(&f.mesh, black_box(&refs), &f.weights, &f.dst, &mut out)
+                .warp_into(
+                    &f.mesh,
+                    TextureBlend::new(black_box(&f.textures), &f.weights),
+                    &f.dst,
+                    &mut out,
+                )
                 .expect("valid input")
         });
     });
     c.bench_function("synthesize_512_1_texture", |b| {
         b.iter(|| {
             synth
-                .synthesize_into(&f.mesh, black_box(&refs[..1]), &[1.0], &f.dst, &mut out)
+                .warp_into(
+                    &f.mesh,
+                    TextureBlend::new(black_box(&f.textures[..1]), &[1.0]),
+                    &f.dst,
+                    &mut out,
+                )
                 .expect("valid input")
         });
     });

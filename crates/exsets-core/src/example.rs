@@ -89,7 +89,7 @@ pub enum DataError {
         /// Sum of the parts' point counts.
         found: usize,
     },
-    /// A part has fewer than [`MIN_PART_POINTS`] points.
+    /// A part has fewer than [`ExampleSeq::MIN_PART_POINTS`] points.
     #[error("parts[{part}] has {found} points, a part needs at least {MIN_PART_POINTS}")]
     PartTooSmall {
         /// Index of the part at fault.
@@ -100,7 +100,7 @@ pub enum DataError {
 }
 
 /// The fewest points a part of a shape may have: a closed contour needs three.
-pub const MIN_PART_POINTS: usize = 3;
+const MIN_PART_POINTS: usize = 3;
 
 /// One example: where it is in parameter space, what it looks like.
 ///
@@ -192,6 +192,10 @@ pub(crate) fn median_step<'a>(params: impl Iterator<Item = &'a [f64]>) -> f64 {
 }
 
 impl ExampleSeq {
+    /// The fewest points a part of a shape may have ([`Self::with_parts`]): a closed contour
+    /// needs three.
+    pub const MIN_PART_POINTS: usize = MIN_PART_POINTS;
+
     /// Validates and wraps `examples`.
     ///
     /// # Errors
@@ -273,7 +277,7 @@ impl ExampleSeq {
     ///
     /// # Errors
     /// [`DataError::PartTotal`] when the counts do not add up to [`Self::shape_len`],
-    /// [`DataError::PartTooSmall`] for a part of fewer than [`MIN_PART_POINTS`] points.
+    /// [`DataError::PartTooSmall`] for a part of fewer than [`ExampleSeq::MIN_PART_POINTS`] points.
     pub fn with_parts(mut self, points_per_part: Vec<usize>) -> Result<Self, DataError> {
         if let Some((part, &found)) = points_per_part
             .iter()

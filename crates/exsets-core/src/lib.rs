@@ -7,35 +7,41 @@
 //! the examples into *example sets* that are each well interpolated from the examples on their
 //! convex hull, and answers every query from one set only.
 //!
-//! Learn example sets from a trajectory, then answer queries from one set at a time:
+//! From examples to an image: learn example sets from a trajectory, answer queries from one
+//! set at a time, and render the set's blend of its examples' textures warped to its shape:
 //!
 //! ```
-//! use exsets_core::{Example, ExampleSeq, LearnParams, SetModel, Synthesizer, learn_trajectory};
+//! use exsets_core::{Example, ExampleSeq, ImageModel, ImageOptions, LearnParams, SetModel};
+//! use exsets_core::{Synthesizer, learn_trajectory};
 //! use glam::DVec2;
+//! use image::{Rgba, RgbaImage};
 //!
-//! // A figure of 4 contour points whose appearance jumps (it mirrors) across x₀ = 5, sampled
-//! // along a serpentine trajectory over [0, 10] × [0, 4].
+//! // A figure of 4 contour points (pixels) whose appearance jumps across x₀ = 5: it mirrors,
+//! // and turns from red to blue. Its examples follow a serpentine trajectory over
+//! // [0, 10] × [0, 4], each with its picture.
 //! let figure = |x: f64, y: f64| -> Vec<DVec2> {
 //!     let flip = if x < 5.0 { 1.0 } else { -1.0 };
 //!     (0..4)
 //!         .map(|k| {
 //!             let a = f64::from(k) * std::f64::consts::FRAC_PI_2;
-//!             DVec2::new(x + flip * 2.0 * a.cos(), y + 2.0 * a.sin())
+//!             DVec2::new(10.0 + 10.0 * x + flip * 8.0 * a.cos(), 10.0 + 10.0 * y + 8.0 * a.sin())
 //!         })
 //!         .collect()
 //! };
+//! let colour = |x: f64| if x < 5.0 { [200, 0, 0, 255] } else { [0, 0, 200, 255] };
 //! let mut examples = Vec::new();
 //! for i in 0..=20 {
 //!     for j in 0..=8 {
 //!         let j = if i % 2 == 0 { j } else { 8 - j };
 //!         let (x, y) = (0.5 * f64::from(i) + 0.01, 0.5 * f64::from(j));
-//!         examples.push(Example::new(vec![x, y], figure(x, y)));
+//!         let picture = RgbaImage::from_pixel(128, 64, Rgba(colour(x)));
+//!         examples.push(Example::new(vec![x, y], figure(x, y)).with_image(picture));
 //!     }
 //! }
 //! let examples = ExampleSeq::new(examples)?;
 //!
-//! // ε is in contour units: the RMS distance between corresponding points.
-//! let learned = learn_trajectory(&examples, LearnParams::new(0.1))?;
+//! // ε is in contour units: the RMS distance between corresponding points, here pixels.
+//! let learned = learn_trajectory(&examples, LearnParams::new(1.0))?;
 //! assert!(learned.sets().len() >= 2);
 //! let model = SetModel::new(&examples, &learned)?;
 //!
@@ -46,41 +52,56 @@
 //! // Outside every set: clamped to the nearest valid parameter, never extrapolated.
 //! let out = model.synthesize(&[2.0, 9.0])?;
 //! assert!(out.clamped && (out.param_used[1] - 4.0).abs() < 1e-9);
+//!
+//! // Images: the same sets, each blending its examples' textures and warping the blend to the
+//! // shape it interpolates. The figure at (2.3, 1.7) is centred on pixel (33, 27).
+//! let images = ImageModel::from_set_model(model, &examples, &learned, ImageOptions::new())?;
+//! let out = images.synthesize(&[2.3, 1.7])?;
+//! assert_eq!(out.image().and_then(|i| i.get(33, 27)), Some(colour(2.3)));
+//!
+//! // Frame after frame, a session keeps its set while the query stays inside it.
+//! let mut session = images.session();
+//! for x in [2.3, 2.5, 2.7, 2.9] {
+//!     session.synthesize(&[x, 1.7])?;
+//! }
+//! assert_eq!(session.events().len(), 1); // the first frame's choice, and no change since
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! # Where things are
+//!
+//! The crate root holds the pipeline: examples ([`ExampleSeq`]), learning
+//! ([`learn_trajectory`], [`LearnParams`], [`LearnedSets`]), the model ([`SetModel`]), sessions
+//! ([`Session`]), the image model ([`ImageModel`], [`ImageSession`]) and their errors. The
+//! building blocks live in modules:
+//!
+//! * [`rbf`]: RBF networks, their kernels, tails and solvers;
+//! * [`region`]: convex hulls and the support and validated regions of sets;
+//! * [`warp`]: canonical meshes and textures, blending and warping;
+//! * [`baseline`]: one global network (shapes and images) and a local network, to compare
+//!   against;
+//! * [`sets`], [`select`] and [`synth`]: the details of learning (incremental learning, set
+//!   summaries, seeds), of selection and of image synthesis;
+//! * [`rng`]: the small deterministic generator the tests, benches and simulations share.
 //!
 //! Dependencies point one way: this crate knows nothing of the arm simulator, the viewer or files
 //! on disk beyond its own model format.
 
+pub mod baseline;
 mod example;
-mod hull;
-mod rbf;
+pub mod rbf;
+pub mod region;
 pub mod rng;
-mod select;
-mod sets;
-mod synth;
+pub mod select;
+pub mod sets;
+pub mod synth;
 #[cfg(test)]
 mod testutil;
-mod warp;
+pub mod warp;
 
-pub use example::{DataError, Example, ExampleSeq, MIN_PART_POINTS};
-pub use hull::{Hull, HullError, Region, SupportRegion, Tolerance};
-pub use rbf::{
-    CardinalRbf, Kernel, Rbf, RbfError, RbfParams, SolveMethod, Solver, Tail, ValidRbfParams,
-};
-pub use select::{
-    DEFAULT_PATIENCE, GlobalRbf, LocalRbf, Reason, SelectError, Session, SetModel, Synthesis,
-    Synthesizer, Transition,
-};
+pub use example::{DataError, Example, ExampleSeq};
+pub use select::{Reason, SelectError, Session, SetModel, Synthesis, Synthesizer, Transition};
 pub use sets::{
-    Centres, ExampleSet, LearnDiagnostics, LearnParams, LearnReport, LearnedSets, Learner, Pushed,
-    Seeds, SetError, SetSummary, ValidLearnParams, ValidityMode, learn_trajectory, learn_unordered,
+    LearnParams, LearnedSets, SetError, ValidityMode, learn_trajectory, learn_unordered,
 };
-pub use synth::{
-    DEFAULT_TEXELS_PER_PX, GlobalImageRbf, ImageModel, ImageOptions, ImagePart, ImageSynthesis,
-    SynthError,
-};
-pub use warp::{
-    BlendWarper, CanonicalFrame, CanonicalMesh, CanonicalTexture, MAX_TEXELS_PER_PX, MeshOptions,
-    PremulImage, WarpError, WarpStats, Warper, blend_warp, warp,
-};
+pub use synth::{ImageModel, ImageOptions, ImageSession, ImageSynthesis, SynthError};

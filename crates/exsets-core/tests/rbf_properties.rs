@@ -1,6 +1,6 @@
 //! Property tests of RBF networks and cardinal weights.
 
-use exsets_core::{CardinalRbf, Kernel, Rbf, RbfParams, Tail};
+use exsets_core::rbf::{CardinalRbf, Kernel, Rbf, RbfParams, Tail};
 use proptest::prelude::*;
 
 /// Centres in the unit square, pairwise at least `0.05` apart (so systems stay well posed).

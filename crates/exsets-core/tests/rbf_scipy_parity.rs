@@ -1,6 +1,6 @@
 //! Parity with `scipy.interpolate.RBFInterpolator` (fixtures from `scripts/rbf_fixtures.py`).
 
-use exsets_core::{Kernel, Rbf, RbfParams, SolveMethod, Tail};
+use exsets_core::rbf::{Kernel, Rbf, RbfParams, SolveMethod, Tail};
 use serde_json::Value;
 
 /// Maximum error relative to the case's largest expected magnitude (at least 1).

@@ -10,7 +10,9 @@ mod warp_support;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use exsets_core::{BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, Warper};
+use exsets_core::warp::{
+    BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, TextureBlend, Warper,
+};
 use glam::DVec2;
 use warp_support::{arm_contour, pattern, render};
 
@@ -80,7 +82,6 @@ fn warm_synthesis_and_warp_allocate_nothing() {
             CanonicalTexture::from_rgba(&mesh, &img, &c).unwrap()
         })
         .collect();
-    let refs: Vec<&CanonicalTexture> = textures.iter().collect();
     let weights = [0.4, 0.3, -0.1, 0.4];
     let mut out = PremulImage::new(size.0, size.1).unwrap();
 
@@ -91,22 +92,19 @@ fn warm_synthesis_and_warp_allocate_nothing() {
     let mut synth = BlendWarper::new();
     for dst in &shapes {
         synth
-            .synthesize_into(&mesh, &refs, &weights, dst, &mut out)
+            .warp_into(&mesh, TextureBlend::new(&textures, &weights), dst, &mut out)
             .unwrap();
     }
     let n = allocations(|| {
         for w in [weights, [0.0, 1.0, 0.0, 0.0], [1.5, 0.0, -0.5, 0.0]] {
             for dst in &shapes {
                 synth
-                    .synthesize_into(&mesh, &refs, &w, dst, &mut out)
+                    .warp_into(&mesh, TextureBlend::new(&textures, &w), dst, &mut out)
                     .unwrap();
             }
         }
     });
-    assert_eq!(
-        n, 0,
-        "BlendWarper::synthesize_into allocated {n} times when warm"
-    );
+    assert_eq!(n, 0, "BlendWarper::warp_into allocated {n} times when warm");
     let dst = &shapes[1];
 
     let mut warper = Warper::new();

@@ -4,9 +4,11 @@
 
 mod warp_support;
 
-use exsets_core::{
-    BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, WarpError, Warper,
-    blend_warp, warp,
+use std::slice;
+
+use exsets_core::warp::{
+    BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, TextureBlend,
+    WarpError, Warper, blend_warp, warp,
 };
 use glam::DVec2;
 use warp_support::{SIDE, arm_contour, boundary_distance, checker, inside, pattern, render};
@@ -189,7 +191,13 @@ fn example_round_trips_through_its_canonical_texture() {
 
     let mut vertices = Vec::new();
     mesh.vertices_for(&example, &mut vertices).unwrap();
-    let (back, stats) = blend_warp(&mesh, &[&texture], &[1.0], &vertices, size).unwrap();
+    let (back, stats) = blend_warp(
+        &mesh,
+        TextureBlend::new(slice::from_ref(&texture), &[1.0]),
+        &vertices,
+        size,
+    )
+    .unwrap();
     assert_eq!(stats.folded, 0);
     let original = PremulImage::from_rgba(&image).unwrap();
 
@@ -254,7 +262,13 @@ fn smooth_example_round_trips_within_a_few_levels() {
     let texture = CanonicalTexture::from_rgba(&mesh, &image, &example).unwrap();
     let mut vertices = Vec::new();
     mesh.vertices_for(&example, &mut vertices).unwrap();
-    let (back, _) = blend_warp(&mesh, &[&texture], &[1.0], &vertices, size).unwrap();
+    let (back, _) = blend_warp(
+        &mesh,
+        TextureBlend::new(slice::from_ref(&texture), &[1.0]),
+        &vertices,
+        size,
+    )
+    .unwrap();
     let original = PremulImage::from_rgba(&image).unwrap();
     let (mut worst, mut sum, mut count) = (0u8, 0.0, 0usize);
     for y in 0..size.1 {
@@ -304,13 +318,23 @@ fn blending_with_a_unit_weight_equals_the_single_texture() {
     let shape = arm_contour(DVec2::new(25.0, 30.0), 90.0, 80.0, 0.3, 0.5, 34.0);
     let mut vertices = Vec::new();
     mesh.vertices_for(&shape, &mut vertices).unwrap();
-    let refs: Vec<&CanonicalTexture> = textures.iter().collect();
     let mut synth = BlendWarper::new();
     let mut blended = PremulImage::new(size.0, size.1).unwrap();
     synth
-        .synthesize_into(&mesh, &refs, &[0.0, 1.0, 0.0], &vertices, &mut blended)
+        .warp_into(
+            &mesh,
+            TextureBlend::new(&textures, &[0.0, 1.0, 0.0]),
+            &vertices,
+            &mut blended,
+        )
         .unwrap();
-    let (single, _) = blend_warp(&mesh, &[&textures[1]], &[1.0], &vertices, size).unwrap();
+    let (single, _) = blend_warp(
+        &mesh,
+        TextureBlend::chosen(&textures, &[1], &[1.0]),
+        &vertices,
+        size,
+    )
+    .unwrap();
     assert_same(&blended, &single);
     // And the single-texture synthesis is the plain warp of that texture.
     let (warped, _) = warp(
@@ -324,10 +348,27 @@ fn blending_with_a_unit_weight_equals_the_single_texture() {
     assert_same(&single, &warped);
     // Weights (0.5, 0.5) give the mean of the two images within rounding.
     synth
-        .synthesize_into(&mesh, &refs, &[0.5, 0.0, 0.5], &vertices, &mut blended)
+        .warp_into(
+            &mesh,
+            TextureBlend::new(&textures, &[0.5, 0.0, 0.5]),
+            &vertices,
+            &mut blended,
+        )
         .unwrap();
-    let (a, _) = blend_warp(&mesh, &[refs[0]], &[1.0], &vertices, size).unwrap();
-    let (b, _) = blend_warp(&mesh, &[refs[2]], &[1.0], &vertices, size).unwrap();
+    let (a, _) = blend_warp(
+        &mesh,
+        TextureBlend::chosen(&textures, &[0], &[1.0]),
+        &vertices,
+        size,
+    )
+    .unwrap();
+    let (b, _) = blend_warp(
+        &mesh,
+        TextureBlend::chosen(&textures, &[2], &[1.0]),
+        &vertices,
+        size,
+    )
+    .unwrap();
     for ((m, p), q) in blended.pixels().iter().zip(a.pixels()).zip(b.pixels()) {
         for c in 0..4 {
             let mean = (f64::from(p[c]) + f64::from(q[c])) / 2.0;
@@ -339,7 +380,12 @@ fn blending_with_a_unit_weight_equals_the_single_texture() {
     }
     // Extrapolating weights are clamped to the valid premultiplied range.
     synth
-        .synthesize_into(&mesh, &refs, &[-1.0, 3.0, -1.0], &vertices, &mut blended)
+        .warp_into(
+            &mesh,
+            TextureBlend::new(&textures, &[-1.0, 3.0, -1.0]),
+            &vertices,
+            &mut blended,
+        )
         .unwrap();
     assert!(
         blended
@@ -367,24 +413,42 @@ fn bad_input_is_a_typed_error() {
         }
     );
     assert_eq!(
-        blend_warp(&mesh, &[], &[], &v, size).unwrap_err(),
+        blend_warp(&mesh, TextureBlend::new(&[], &[]), &v, size).unwrap_err(),
         WarpError::NoTextures
     );
     assert_eq!(
-        blend_warp(&mesh, &[&tex], &[0.5, 0.5], &v, size).unwrap_err(),
+        blend_warp(
+            &mesh,
+            TextureBlend::new(slice::from_ref(&tex), &[0.5, 0.5]),
+            &v,
+            size
+        )
+        .unwrap_err(),
         WarpError::WeightCount {
             textures: 1,
             weights: 2
         }
     );
     assert!(matches!(
-        blend_warp(&mesh, &[&tex], &[f64::NAN], &v, size).unwrap_err(),
+        blend_warp(
+            &mesh,
+            TextureBlend::new(slice::from_ref(&tex), &[f64::NAN]),
+            &v,
+            size
+        )
+        .unwrap_err(),
         WarpError::NonFiniteWeight { index: 0, .. }
     ));
     let mut bad = v.clone();
     bad[10].y = f64::INFINITY;
     assert!(matches!(
-        blend_warp(&mesh, &[&tex], &[1.0], &bad, size).unwrap_err(),
+        blend_warp(
+            &mesh,
+            TextureBlend::new(slice::from_ref(&tex), &[1.0]),
+            &bad,
+            size
+        )
+        .unwrap_err(),
         WarpError::NonFinite {
             field: "dst_vertices",
             index: 10,
@@ -392,19 +456,37 @@ fn bad_input_is_a_typed_error() {
         }
     ));
     assert!(matches!(
-        blend_warp(&mesh, &[&tex], &[1.0], &v[..10], size).unwrap_err(),
+        blend_warp(
+            &mesh,
+            TextureBlend::new(slice::from_ref(&tex), &[1.0]),
+            &v[..10],
+            size
+        )
+        .unwrap_err(),
         WarpError::PointCount {
             field: "dst_vertices",
             ..
         }
     ));
     assert!(matches!(
-        blend_warp(&mesh, &[&tex], &[1.0], &v, (0, 5)).unwrap_err(),
+        blend_warp(
+            &mesh,
+            TextureBlend::new(slice::from_ref(&tex), &[1.0]),
+            &v,
+            (0, 5)
+        )
+        .unwrap_err(),
         WarpError::EmptyImage { .. }
     ));
     let other = CanonicalMesh::new(&rect(0.0, 0.0, 10.0, 10.0), MeshOptions::default()).unwrap();
     assert_eq!(
-        blend_warp(&other, &[&tex], &[1.0], other.canonical_vertices(), size).unwrap_err(),
+        blend_warp(
+            &other,
+            TextureBlend::new(slice::from_ref(&tex), &[1.0]),
+            other.canonical_vertices(),
+            size
+        )
+        .unwrap_err(),
         WarpError::ForeignTexture { index: 0 }
     );
     let src = PremulImage::new(4, 4).unwrap();

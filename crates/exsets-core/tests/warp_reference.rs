@@ -11,7 +11,9 @@
 
 mod warp_support;
 
-use exsets_core::{BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage};
+use exsets_core::warp::{
+    BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, TextureBlend,
+};
 use glam::DVec2;
 use warp_support::{arm_contour, pattern, render};
 
@@ -236,7 +238,12 @@ fn fast_path_matches_the_f64_reference() {
         let refs: Vec<&CanonicalTexture> = textures.iter().collect();
         let mut out = PremulImage::new(size.0, size.1).unwrap();
         let stats = synth
-            .synthesize_into(&mesh, &refs, &weights, &dst, &mut out)
+            .warp_into(
+                &mesh,
+                TextureBlend::new(&textures, &weights),
+                &dst,
+                &mut out,
+            )
             .unwrap();
         assert_eq!(stats.folded, 0, "case {case}");
         let want = reference(

@@ -2,19 +2,21 @@
 
 use std::path::{Component, Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
 use exsets_core::{Example, ExampleSeq};
 use glam::DVec2;
 use image::RgbaImage;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use crate::error::{FormatError, FormatErrorKind as Kind, ImageProblem};
 use crate::read::{array_field, check_header, check_values, parse_json, read_text, regular_file};
 use crate::write::{json_to_vec, write_atomic};
 use crate::{
     EXAMPLES_FORMAT, Limits, MAX_IMAGE_SIDE, MAX_PARAM_DIM, MAX_SHAPE_POINTS, PARTS_VERSION,
     VERSION,
 };
+
+type Result<T, E = FormatError> = std::result::Result<T, E>;
 
 /// One example as stored: parameter, contour and maybe an image path relative to the file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -74,48 +76,59 @@ pub(crate) fn parse_records(path: &Path, value: &Value) -> Result<Vec<ExampleRec
     let arr = array_field(path, value, "examples")?;
     let mut records = Vec::with_capacity(arr.len());
     for (i, v) in arr.iter().enumerate() {
-        let rec: ExampleRecord = serde_json::from_value(v.clone())
-            .with_context(|| format!("{}: examples[{i}]", path.display()))?;
+        let at = |field, kind| FormatError::entry(path, field, i, kind);
+        let rec: ExampleRecord =
+            serde_json::from_value(v.clone()).map_err(|e| at("examples", Kind::Record(e)))?;
         if rec.param.is_empty() || rec.param.len() > MAX_PARAM_DIM {
-            bail!(
-                "{}: examples[{i}].param has {} components, expected 1..={MAX_PARAM_DIM}",
-                path.display(),
-                rec.param.len()
-            );
+            return Err(at(
+                "examples.param",
+                Kind::Components {
+                    found: rec.param.len(),
+                    max: MAX_PARAM_DIM,
+                },
+            ));
         }
         if rec.shape.is_empty() || rec.shape.len() > MAX_SHAPE_POINTS {
-            bail!(
-                "{}: examples[{i}].shape has {} points, expected 1..={MAX_SHAPE_POINTS}",
-                path.display(),
-                rec.shape.len()
-            );
+            return Err(at(
+                "examples.shape",
+                Kind::Count {
+                    what: "points",
+                    found: rec.shape.len(),
+                    max: MAX_SHAPE_POINTS,
+                },
+            ));
         }
-        check_values(path, &format!("examples[{i}].param"), &rec.param)?;
-        let flat: Vec<f64> = rec.shape.iter().flatten().copied().collect();
-        check_values(path, &format!("examples[{i}].shape (flattened)"), &flat)?;
+        check_values(&rec.param).map_err(|kind| at("examples.param", kind))?;
+        if let Some((point, &[x, y])) = rec
+            .shape
+            .iter()
+            .enumerate()
+            .find(|(_, p)| !p.iter().all(|c| c.is_finite()))
+        {
+            return Err(at("examples.shape", Kind::NonFinitePoint { point, x, y }));
+        }
         if let Some(first) = records.first() {
             let first: &ExampleRecord = first;
             if rec.param.len() != first.param.len() {
-                bail!(
-                    "{}: examples[{i}].param has dimension {}, examples[0] has {}",
-                    path.display(),
-                    rec.param.len(),
-                    first.param.len()
-                );
+                return Err(at(
+                    "examples.param",
+                    Kind::DimensionMismatch {
+                        found: rec.param.len(),
+                        first: first.param.len(),
+                    },
+                ));
             }
             if rec.shape.len() != first.shape.len() {
-                bail!(
-                    "{}: examples[{i}].shape has {} points, examples[0] has {}",
-                    path.display(),
-                    rec.shape.len(),
-                    first.shape.len()
-                );
+                return Err(at(
+                    "examples.shape",
+                    Kind::PointsMismatch {
+                        found: rec.shape.len(),
+                        first: first.shape.len(),
+                    },
+                ));
             }
             if rec.image.is_some() != first.image.is_some() {
-                bail!(
-                    "{}: examples[{i}].image: either every example names an image or none does",
-                    path.display()
-                );
+                return Err(at("examples.image", Kind::ImagesMixed));
             }
         }
         records.push(rec);
@@ -124,19 +137,13 @@ pub(crate) fn parse_records(path: &Path, value: &Value) -> Result<Vec<ExampleRec
 }
 
 /// Resolves an image path of a record relative to the file's directory.
-fn image_path(path: &Path, index: usize, rel: &str) -> Result<PathBuf> {
+fn image_path(path: &Path, rel: &str) -> Result<PathBuf, Kind> {
     let p = Path::new(rel);
     if p.is_absolute() || p.components().any(|c| matches!(c, Component::Prefix(_))) {
-        bail!(
-            "{}: examples[{index}].image {rel:?} must be a path relative to the file",
-            path.display()
-        );
+        return Err(Kind::ImageAbsolute(rel.to_owned()));
     }
     if p.components().any(|c| matches!(c, Component::ParentDir)) {
-        bail!(
-            "{}: examples[{index}].image {rel:?} must stay inside the file's directory (no `..`)",
-            path.display()
-        );
+        return Err(Kind::ImageEscapes(rel.to_owned()));
     }
     let dir = path.parent().unwrap_or_else(|| Path::new("."));
     Ok(dir.join(p))
@@ -145,44 +152,41 @@ fn image_path(path: &Path, index: usize, rel: &str) -> Result<PathBuf> {
 /// Loads one image, checking its declared size before decoding: each side at most
 /// [`MAX_IMAGE_SIDE`], and `pixels` (the file's images so far) at most
 /// [`crate::MAX_TOTAL_IMAGE_PIXELS`] with it.
-fn load_image(
-    path: &Path,
-    index: usize,
-    rel: &str,
-    pixels: &mut u64,
-    limit: u64,
-) -> Result<RgbaImage> {
-    let full = image_path(path, index, rel)?;
-    let ctx = || {
-        format!(
-            "{}: examples[{index}].image {}",
-            path.display(),
-            full.display()
-        )
+fn load_image(path: &Path, rel: &str, pixels: &mut u64, limit: u64) -> Result<RgbaImage, Kind> {
+    let full = image_path(path, rel)?;
+    let problem = |problem| Kind::Image {
+        file: full.clone(),
+        problem,
     };
-    regular_file(&full).with_context(ctx)?;
+    regular_file(&full).map_err(|kind| match kind {
+        Kind::NotAFile(what) => problem(ImageProblem::NotAFile(what)),
+        Kind::Open(e) => problem(ImageProblem::Open(e)),
+        other => other,
+    })?;
     let reader = image::ImageReader::open(&full)
-        .with_context(ctx)?
+        .map_err(|e| problem(ImageProblem::Open(e)))?
         .with_guessed_format()
-        .with_context(ctx)?;
-    let (w, h) = reader.into_dimensions().with_context(ctx)?;
-    if w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE {
-        bail!(
-            "{}: image is {w}×{h}, sides are limited to {MAX_IMAGE_SIDE}",
-            ctx()
-        );
+        .map_err(|e| problem(ImageProblem::Open(e)))?;
+    let (width, height) = reader
+        .into_dimensions()
+        .map_err(|e| problem(ImageProblem::Decode(e)))?;
+    if width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
+        return Err(problem(ImageProblem::TooLarge {
+            width,
+            height,
+            max: MAX_IMAGE_SIDE,
+        }));
     }
-    *pixels += u64::from(w) * u64::from(h);
+    *pixels += u64::from(width) * u64::from(height);
     if *pixels > limit {
-        bail!(
-            "{}: the file's images reach {} pixels with this one, more than the limit of \
-             {limit} (4 bytes each decoded): raise it with --max-image-pixels if the memory is \
-             there, or split the examples over several files, or use smaller images",
-            ctx(),
-            *pixels
-        );
+        return Err(problem(ImageProblem::Pixels {
+            total: *pixels,
+            limit,
+        }));
     }
-    Ok(image::open(&full).with_context(ctx)?.to_rgba8())
+    Ok(image::open(&full)
+        .map_err(|e| problem(ImageProblem::Decode(e)))?
+        .to_rgba8())
 }
 
 /// The `parts` field of a file of `version`: absent (one part), or in version
@@ -191,24 +195,21 @@ pub(crate) fn parse_parts(path: &Path, value: &Value, version: u64) -> Result<Op
     let Some(field) = value.get("parts") else {
         return Ok(None);
     };
+    let error = |kind| FormatError::field(path, "parts", kind);
     if version < PARTS_VERSION {
-        bail!(
-            "{}: field `parts` needs version {PARTS_VERSION}, the file says version {version}",
-            path.display()
-        );
+        return Err(error(Kind::PartsVersion {
+            needs: PARTS_VERSION,
+            version,
+        }));
     }
-    let parts: Vec<usize> = serde_json::from_value(field.clone()).with_context(|| {
-        format!(
-            "{}: field `parts` must be an array of point counts",
-            path.display()
-        )
-    })?;
+    let parts: Vec<usize> =
+        serde_json::from_value(field.clone()).map_err(|e| error(Kind::NotCounts(e)))?;
     if parts.is_empty() || parts.len() > MAX_SHAPE_POINTS {
-        bail!(
-            "{}: field `parts` has {} entries, expected 1..={MAX_SHAPE_POINTS}",
-            path.display(),
-            parts.len()
-        );
+        return Err(error(Kind::Count {
+            what: "entries",
+            found: parts.len(),
+            max: MAX_SHAPE_POINTS,
+        }));
     }
     Ok(Some(parts))
 }
@@ -227,15 +228,18 @@ pub(crate) fn to_seq(
         let shape = rec.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
         let mut ex = Example::new(rec.param.clone(), shape);
         if let Some(rel) = &rec.image {
-            ex = ex.with_image(load_image(path, i, rel, &mut pixels, limits.image_pixels)?);
+            let image = load_image(path, rel, &mut pixels, limits.image_pixels)
+                .map_err(|kind| FormatError::entry(path, "examples.image", i, kind))?;
+            ex = ex.with_image(image);
         }
         examples.push(ex);
     }
-    let seq = ExampleSeq::new(examples).with_context(|| format!("{}: examples", path.display()))?;
+    let seq = ExampleSeq::new(examples)
+        .map_err(|e| FormatError::field(path, "examples", Kind::Data(e)))?;
     match parts {
         Some(parts) => seq
             .with_parts(parts)
-            .with_context(|| format!("{}: field `parts`", path.display())),
+            .map_err(|e| FormatError::field(path, "parts", Kind::Data(e))),
         None => Ok(seq),
     }
 }
@@ -283,7 +287,10 @@ pub fn examples_from_str_with(path: &Path, text: &str, limits: Limits) -> Result
 ///
 /// # Errors
 /// A value JSON cannot represent (none is expected).
-pub fn examples_to_vec(records: &[ExampleRecord], parts: &[usize]) -> Result<Vec<u8>> {
+pub fn examples_to_vec(
+    records: &[ExampleRecord],
+    parts: &[usize],
+) -> Result<Vec<u8>, serde_json::Error> {
     let (version, parts) = parts_header(parts);
     json_to_vec(&ExamplesFileOut {
         format: EXAMPLES_FORMAT,
@@ -299,6 +306,7 @@ pub fn examples_to_vec(records: &[ExampleRecord], parts: &[usize]) -> Result<Vec
 /// # Errors
 /// As [`write_atomic`].
 pub fn save_examples(path: &Path, records: &[ExampleRecord], parts: &[usize]) -> Result<()> {
-    let bytes = examples_to_vec(records, parts)?;
-    write_atomic(path, |w| Ok(w.write_all(&bytes)?))
+    let bytes =
+        examples_to_vec(records, parts).map_err(|e| FormatError::file(path, Kind::Serialize(e)))?;
+    write_atomic(path, |w| w.write_all(&bytes))
 }

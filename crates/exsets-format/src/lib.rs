@@ -19,15 +19,17 @@
 //! let bytes = exsets_format::examples_to_vec(&file.records, file.seq.parts())?;
 //! let again = exsets_format::examples_from_str(Path::new("ex.json"), std::str::from_utf8(&bytes)?)?;
 //! assert_eq!(exsets_format::examples_to_vec(&again.records, again.seq.parts())?, bytes);
-//! # Ok::<(), anyhow::Error>(())
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod error;
 mod examples;
 mod model;
 mod queries;
 mod read;
 mod write;
 
+pub use error::{FormatError, FormatErrorKind, ImageProblem};
 pub use examples::{
     ExampleRecord, ExamplesFile, examples_from_str, examples_from_str_with, examples_to_vec,
     load_examples, load_examples_with, records_of, save_examples,

@@ -3,14 +3,16 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, anyhow};
 use exsets_core::{ExampleSeq, LearnedSets, SetModel};
 use serde::Serialize;
 
+use crate::error::{FormatError, FormatErrorKind as Kind};
 use crate::examples::{ExampleRecord, parse_parts, parse_records, parts_header, to_seq};
 use crate::read::{check_header, parse_json, read_text};
 use crate::write::{json_to_vec, write_atomic};
 use crate::{Limits, MODEL_FORMAT, PARTS_VERSION};
+
+type Result<T, E = FormatError> = std::result::Result<T, E>;
 
 #[derive(Serialize)]
 struct ModelFileOut<'a> {
@@ -67,15 +69,13 @@ pub fn model_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<Mo
     let version = check_header(path, &value, MODEL_FORMAT, PARTS_VERSION)?;
     let parts = parse_parts(path, &value, version)?;
     let records = parse_records(path, &value)?;
-    let learned_value = value
-        .get("learned")
-        .ok_or_else(|| anyhow!("{}: field `learned` missing", path.display()))?;
-    let learned: LearnedSets = serde_json::from_value(learned_value.clone())
-        .with_context(|| format!("{}: field `learned`", path.display()))?;
+    let error = |kind| FormatError::field(path, "learned", kind);
+    let learned_value = value.get("learned").ok_or_else(|| error(Kind::Missing))?;
+    let learned: LearnedSets =
+        serde_json::from_value(learned_value.clone()).map_err(|e| error(Kind::Learned(e)))?;
     let seq = to_seq(path, &records, parts, limits)?;
     // The core's one check of learned sets against their examples, then the networks.
-    let model = SetModel::new(&seq, &learned)
-        .with_context(|| format!("{}: field `learned`", path.display()))?;
+    let model = SetModel::new(&seq, &learned).map_err(|e| error(Kind::Select(e)))?;
     Ok(ModelFile {
         seq,
         learned,
@@ -91,7 +91,7 @@ pub fn model_to_vec(
     records: &[ExampleRecord],
     parts: &[usize],
     learned: &LearnedSets,
-) -> Result<Vec<u8>> {
+) -> Result<Vec<u8>, serde_json::Error> {
     let (version, parts) = parts_header(parts);
     json_to_vec(&ModelFileOut {
         format: MODEL_FORMAT,
@@ -112,6 +112,7 @@ pub fn save_model(
     parts: &[usize],
     learned: &LearnedSets,
 ) -> Result<()> {
-    let bytes = model_to_vec(records, parts, learned)?;
-    write_atomic(path, |w| Ok(w.write_all(&bytes)?))
+    let bytes = model_to_vec(records, parts, learned)
+        .map_err(|e| FormatError::file(path, Kind::Serialize(e)))?;
+    write_atomic(path, |w| w.write_all(&bytes))
 }

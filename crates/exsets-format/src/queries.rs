@@ -2,12 +2,14 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
 use serde::Serialize;
 
+use crate::error::{FormatError, FormatErrorKind as Kind};
 use crate::read::{array_field, check_header, check_values, parse_json, read_text};
 use crate::write::save_json;
 use crate::{MAX_EXAMPLES, QUERIES_FORMAT, VERSION};
+
+type Result<T, E = FormatError> = std::result::Result<T, E>;
 
 #[derive(Serialize)]
 struct QueriesFileOut<'a> {
@@ -35,9 +37,9 @@ pub fn queries_from_json_str(path: &Path, text: &str, dim: usize) -> Result<Vec<
     let arr = array_field(path, &value, "queries")?;
     let mut out = Vec::with_capacity(arr.len());
     for (i, v) in arr.iter().enumerate() {
-        let q: Vec<f64> = serde_json::from_value(v.clone())
-            .with_context(|| format!("{}: queries[{i}]", path.display()))?;
-        check_query(path, &format!("queries[{i}]"), &q, dim)?;
+        let at = |kind| FormatError::entry(path, "queries", i, kind);
+        let q: Vec<f64> = serde_json::from_value(v.clone()).map_err(|e| at(Kind::Record(e)))?;
+        check_query(&q, dim).map_err(at)?;
         out.push(q);
     }
     Ok(out)
@@ -59,6 +61,7 @@ pub fn load_queries_csv(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>> {
 pub fn queries_from_csv_str(path: &Path, text: &str, dim: usize) -> Result<Vec<Vec<f64>>> {
     let mut out = Vec::new();
     for (line_no, line) in text.lines().enumerate() {
+        let at = |kind| FormatError::entry(path, "line", line_no + 1, kind);
         let line = line.trim();
         if line.is_empty() {
             continue;
@@ -67,40 +70,44 @@ pub fn queries_from_csv_str(path: &Path, text: &str, dim: usize) -> Result<Vec<V
             line.split(',').map(|f| f.trim().parse::<f64>()).collect();
         match parsed {
             Ok(q) => {
-                check_query(path, &format!("line {}", line_no + 1), &q, dim)?;
+                check_query(&q, dim).map_err(at)?;
                 out.push(q);
             }
             // A header names its columns: a first line with a number in it is a mistyped
             // query, not a header.
             Err(e) if line_no == 0 && line.split(',').any(|f| f.trim().parse::<f64>().is_ok()) => {
-                bail!(
-                    "{}: line 1: {e} (a header line holds no number; this one does, so it is read as a query)",
-                    path.display()
-                )
+                return Err(at(Kind::BadFirstLine(e)));
             }
             Err(_) if line_no == 0 => {}
-            Err(e) => bail!("{}: line {}: {e}", path.display(), line_no + 1),
+            Err(e) => return Err(at(Kind::NotANumber(e))),
         }
         if out.len() > MAX_EXAMPLES {
-            bail!("{}: more than {MAX_EXAMPLES} queries", path.display());
+            return Err(FormatError::file(
+                path,
+                Kind::TooManyQueries {
+                    limit: MAX_EXAMPLES,
+                },
+            ));
         }
     }
     if out.is_empty() {
-        bail!("{}: no query", path.display());
+        return Err(FormatError::file(path, Kind::NoQuery));
     }
     Ok(out)
 }
 
-/// Checks one query's dimension and values.
-pub fn check_query(path: &Path, at: &str, q: &[f64], dim: usize) -> Result<()> {
+/// Checks one query's dimension (`dim`) and values.
+///
+/// # Errors
+/// [`Kind::QueryDimension`] or [`Kind::NonFinite`], for the caller to place.
+pub fn check_query(q: &[f64], dim: usize) -> Result<(), Kind> {
     if q.len() != dim {
-        bail!(
-            "{}: {at} has dimension {}, the model's parameters have {dim}",
-            path.display(),
-            q.len()
-        );
+        return Err(Kind::QueryDimension {
+            found: q.len(),
+            expected: dim,
+        });
     }
-    check_values(path, at, q)
+    check_values(q)
 }
 
 /// Saves a queries file.

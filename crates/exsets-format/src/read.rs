@@ -4,11 +4,13 @@
 use std::io::Read;
 use std::path::Path;
 
-use anyhow::{Context, Result, anyhow, bail};
 use serde::Deserialize;
 use serde_json::Value;
 
+use crate::error::{FormatError, FormatErrorKind as Kind};
 use crate::{MAX_EXAMPLES, MAX_FILE_BYTES, VERSION};
+
+type Result<T, E = FormatError> = std::result::Result<T, E>;
 
 /// Reads `path` as text after checking its size ([`MAX_FILE_BYTES`]), naming the file in
 /// every error. With the `*_from_str` functions, for callers that look at a file before
@@ -17,43 +19,36 @@ use crate::{MAX_EXAMPLES, MAX_FILE_BYTES, VERSION};
 /// # Errors
 /// A file that cannot be opened or read, is larger than the limit, or is not UTF-8.
 pub fn read_text(path: &Path) -> Result<String> {
-    let meta = regular_file(path)?;
+    let error = |kind| FormatError::file(path, kind);
+    let meta = regular_file(path).map_err(error)?;
     if meta.len() > MAX_FILE_BYTES {
-        bail!(
-            "{}: file is {} bytes, more than the limit of {MAX_FILE_BYTES}",
-            path.display(),
-            meta.len()
-        );
+        return Err(error(Kind::TooLarge {
+            bytes: meta.len(),
+            limit: MAX_FILE_BYTES,
+        }));
     }
     // The read is bounded too: a file that grows while it is read stops at the limit.
     let mut bytes = Vec::new();
     std::fs::File::open(path)
-        .with_context(|| format!("{}: cannot open", path.display()))?
+        .map_err(|e| error(Kind::Open(e)))?
         .take(MAX_FILE_BYTES + 1)
         .read_to_end(&mut bytes)
-        .with_context(|| format!("{}: cannot read", path.display()))?;
+        .map_err(|e| error(Kind::Read(e)))?;
     if bytes.len() as u64 > MAX_FILE_BYTES {
-        bail!(
-            "{}: file grew past the limit of {MAX_FILE_BYTES} bytes while it was read",
-            path.display()
-        );
+        return Err(error(Kind::Grew {
+            limit: MAX_FILE_BYTES,
+        }));
     }
-    String::from_utf8(bytes).map_err(|e| {
-        anyhow!(
-            "{}: cannot read: stream did not contain valid UTF-8 ({e})",
-            path.display()
-        )
-    })
+    String::from_utf8(bytes).map_err(|e| error(Kind::NotUtf8(e)))
 }
 
 /// The metadata of `path` when it is a regular file (after symbolic links). A device (such as
 /// `/dev/zero`), a FIFO (whose open would wait for a writer) or a directory is refused before
 /// it is opened.
-pub(crate) fn regular_file(path: &Path) -> Result<std::fs::Metadata> {
-    let meta =
-        std::fs::metadata(path).with_context(|| format!("{}: cannot open", path.display()))?;
+pub(crate) fn regular_file(path: &Path) -> Result<std::fs::Metadata, Kind> {
+    let meta = std::fs::metadata(path).map_err(Kind::Open)?;
     if !meta.is_file() {
-        bail!("{}: is {}; give a file", path.display(), not_a_file(&meta));
+        return Err(Kind::NotAFile(not_a_file(&meta)));
     }
     Ok(meta)
 }
@@ -72,7 +67,7 @@ pub(crate) fn not_a_file(meta: &std::fs::Metadata) -> &'static str {
 pub(crate) fn parse_json(path: &Path, text: &str) -> Result<Value> {
     serde_json::from_str::<Unique>(text)
         .map(|u| u.0)
-        .with_context(|| format!("{}: not valid JSON", path.display()))
+        .map_err(|e| FormatError::file(path, Kind::Json(e)))
 }
 
 /// A JSON value whose objects hold each key once.
@@ -151,32 +146,37 @@ impl<'de> serde::de::Visitor<'de> for UniqueVisitor {
 }
 
 /// Checks `format` and `version` of a parsed file (1 to `newest`) and returns the version.
-pub(crate) fn check_header(path: &Path, value: &Value, format: &str, newest: u64) -> Result<u64> {
+pub(crate) fn check_header(
+    path: &Path,
+    value: &Value,
+    format: &'static str,
+    newest: u64,
+) -> Result<u64> {
     let obj = value
         .as_object()
-        .ok_or_else(|| anyhow!("{}: top level must be a JSON object", path.display()))?;
+        .ok_or_else(|| FormatError::file(path, Kind::NotAnObject))?;
     match obj.get("format").and_then(Value::as_str) {
         Some(f) if f == format => {}
-        Some(f) => bail!(
-            "{}: field `format` is {f:?}, expected {format:?}",
-            path.display()
-        ),
-        None => bail!("{}: field `format` missing or not a string", path.display()),
+        Some(f) => {
+            return Err(FormatError::field(
+                path,
+                "format",
+                Kind::WrongFormat {
+                    found: f.to_owned(),
+                    expected: format,
+                },
+            ));
+        }
+        None => return Err(FormatError::field(path, "format", Kind::NotAString)),
     }
     match obj.get("version").and_then(Value::as_u64) {
         Some(v) if (VERSION..=newest).contains(&v) => Ok(v),
-        Some(v) if newest == VERSION => bail!(
-            "{}: field `version` is {v}, this program reads version {VERSION}",
-            path.display()
-        ),
-        Some(v) => bail!(
-            "{}: field `version` is {v}, this program reads versions {VERSION} to {newest}",
-            path.display()
-        ),
-        None => bail!(
-            "{}: field `version` missing or not a non-negative integer",
-            path.display()
-        ),
+        Some(found) => Err(FormatError::field(
+            path,
+            "version",
+            Kind::Version { found, newest },
+        )),
+        None => Err(FormatError::field(path, "version", Kind::NotAnInteger)),
     }
 }
 
@@ -184,31 +184,29 @@ pub(crate) fn check_header(path: &Path, value: &Value, format: &str, newest: u64
 pub(crate) fn array_field<'a>(
     path: &Path,
     value: &'a Value,
-    field: &str,
+    field: &'static str,
 ) -> Result<&'a Vec<Value>> {
-    let arr = value.get(field).and_then(Value::as_array).ok_or_else(|| {
-        anyhow!(
-            "{}: field `{field}` missing or not an array",
-            path.display()
-        )
-    })?;
+    let error = |kind| FormatError::field(path, field, kind);
+    let arr = value
+        .get(field)
+        .and_then(Value::as_array)
+        .ok_or_else(|| error(Kind::NotAnArray))?;
     if arr.is_empty() {
-        bail!("{}: field `{field}` is empty", path.display());
+        return Err(error(Kind::Empty));
     }
     if arr.len() > MAX_EXAMPLES {
-        bail!(
-            "{}: field `{field}` has {} entries, more than the limit of {MAX_EXAMPLES}",
-            path.display(),
-            arr.len()
-        );
+        return Err(error(Kind::TooMany {
+            len: arr.len(),
+            limit: MAX_EXAMPLES,
+        }));
     }
     Ok(arr)
 }
 
 /// Checks that every value is finite, naming the first that is not.
-pub(crate) fn check_values(path: &Path, at: &str, values: &[f64]) -> Result<()> {
-    if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        bail!("{}: {at}[{i}] is not finite ({v})", path.display());
+pub(crate) fn check_values(values: &[f64]) -> Result<(), Kind> {
+    match values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((component, &value)) => Err(Kind::NonFinite { component, value }),
+        None => Ok(()),
     }
-    Ok(())
 }

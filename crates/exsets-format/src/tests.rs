@@ -2,8 +2,6 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::bail;
-
 use image::RgbaImage;
 
 use super::*;
@@ -249,9 +247,14 @@ fn a_failed_write_leaves_no_file() {
     let p = dir.path().join("out.json");
     let r = write_atomic(&p, |w| {
         w.write_all(b"partial")?;
-        bail!("boom")
+        Err(std::io::Error::other("boom"))
     });
-    assert!(r.is_err());
+    let e = r.unwrap_err();
+    assert!(matches!(&*e.kind, FormatErrorKind::Write(io) if io.to_string() == "boom"));
+    assert_eq!(
+        e.to_string(),
+        format!("{}: cannot write: boom", p.display())
+    );
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
 
@@ -263,6 +266,17 @@ fn csv_queries_accept_a_header_and_check_dimensions() {
         load_queries_csv(&p, 2).unwrap(),
         vec![vec![1.0, 2.0], vec![3.0, 4.0]]
     );
-    let msg = format!("{:#}", load_queries_csv(&p, 3).unwrap_err());
-    assert!(msg.contains("line 2"), "{msg}");
+    let e = load_queries_csv(&p, 3).unwrap_err();
+    assert_eq!((e.field, e.index), (Some("line"), Some(2)));
+    assert!(matches!(
+        *e.kind,
+        FormatErrorKind::QueryDimension {
+            found: 2,
+            expected: 3
+        }
+    ));
+    assert_eq!(
+        e.reason(),
+        "line 2 has dimension 2, the model's parameters have 3"
+    );
 }

@@ -5,11 +5,13 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use anyhow::{Context, Result, bail};
 use image::RgbaImage;
 use serde::Serialize;
 
+use crate::error::{FormatError, FormatErrorKind as Kind};
 use crate::read::not_a_file;
+
+type Result<T, E = FormatError> = std::result::Result<T, E>;
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed and
 /// synced, then renamed over `path`. On error nothing is left at `path` (nor the temporary).
@@ -18,7 +20,10 @@ use crate::read::not_a_file;
 ///
 /// # Errors
 /// Any I/O failure, naming `path`.
-pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
     write_atomic_then(path, write, |_, _| {})
 }
 
@@ -27,13 +32,13 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()
 /// what `renamed` returns.
 fn write_atomic_then<T>(
     path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> Result<()>,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
     renamed: impl FnOnce(&mut Vec<PathBuf>, &Path) -> T,
 ) -> Result<T> {
     let target = output_target(path)?;
     let path = target.as_path();
     let dir = directory_of(path);
-    let ctx = || format!("{}: cannot write", path.display());
+    let ctx = |e| FormatError::file(path, Kind::Write(e));
     let mut builder = tempfile::Builder::new();
     builder.prefix(".exsets-").suffix(".tmp");
     // Ordinary permissions for an output file (tempfile's default is owner-only).
@@ -45,18 +50,18 @@ fn write_atomic_then<T>(
     // Created and registered as one step against an interrupt (see [`UNFINISHED`]).
     let (tmp, _unfinished) = {
         let mut list = unfinished_list();
-        let tmp = builder.tempfile_in(dir).with_context(ctx)?;
+        let tmp = builder.tempfile_in(dir).map_err(ctx)?;
         let guard = register(&mut list, tmp.path().to_path_buf());
         (tmp, guard)
     };
     {
         let mut w = BufWriter::new(tmp.as_file());
-        write(&mut w).with_context(ctx)?;
-        w.flush().with_context(ctx)?;
+        write(&mut w).map_err(ctx)?;
+        w.flush().map_err(ctx)?;
     }
-    tmp.as_file().sync_all().with_context(ctx)?;
+    tmp.as_file().sync_all().map_err(ctx)?;
     let mut list = unfinished_list();
-    tmp.persist(path).map_err(|e| e.error).with_context(ctx)?;
+    tmp.persist(path).map_err(|e| ctx(e.error))?;
     Ok(renamed(&mut list, path))
 }
 
@@ -131,11 +136,10 @@ pub fn check_output(path: &Path) -> Result<()> {
     let target = output_target(path)?;
     let dir = directory_of(&target);
     if !dir.is_dir() {
-        bail!(
-            "{}: cannot write: directory {} does not exist",
-            target.display(),
-            dir.display()
-        );
+        return Err(FormatError::file(
+            &target,
+            Kind::NoDirectory(dir.to_path_buf()),
+        ));
     }
     Ok(())
 }
@@ -149,11 +153,10 @@ fn output_target(path: &Path) -> Result<PathBuf> {
     if let Ok(meta) = std::fs::symlink_metadata(&target)
         && !meta.is_file()
     {
-        bail!(
-            "{}: is {}; refusing to replace it",
-            target.display(),
-            not_a_file(&meta)
-        );
+        return Err(FormatError::file(
+            &target,
+            Kind::NotReplaceable(not_a_file(&meta)),
+        ));
     }
     Ok(target)
 }
@@ -173,8 +176,8 @@ fn link_target(path: &Path) -> Result<PathBuf> {
     for _ in 0..40 {
         match std::fs::symlink_metadata(&at) {
             Ok(meta) if meta.file_type().is_symlink() => {
-                let next = std::fs::read_link(&at)
-                    .with_context(|| format!("{}: cannot read the link", at.display()))?;
+                let next =
+                    std::fs::read_link(&at).map_err(|e| FormatError::file(&at, Kind::Link(e)))?;
                 at = match at.parent() {
                     Some(dir) if next.is_relative() => dir.join(next),
                     _ => next,
@@ -183,11 +186,11 @@ fn link_target(path: &Path) -> Result<PathBuf> {
             _ => return Ok(at),
         }
     }
-    bail!("{}: too many levels of symbolic links", path.display())
+    Err(FormatError::file(path, Kind::LinkLoop))
 }
 
 /// `value` as the bytes of a file: compact JSON and a newline.
-pub(crate) fn json_to_vec<T: Serialize>(value: &T) -> Result<Vec<u8>> {
+pub(crate) fn json_to_vec<T: Serialize>(value: &T) -> serde_json::Result<Vec<u8>> {
     let mut bytes = serde_json::to_vec(value)?;
     bytes.push(b'\n');
     Ok(bytes)
@@ -195,8 +198,8 @@ pub(crate) fn json_to_vec<T: Serialize>(value: &T) -> Result<Vec<u8>> {
 
 /// Saves `value` as JSON, atomically.
 pub(crate) fn save_json<T: Serialize>(path: &Path, value: &T) -> Result<()> {
-    let bytes = json_to_vec(value)?;
-    write_atomic(path, |w| Ok(w.write_all(&bytes)?))
+    let bytes = json_to_vec(value).map_err(|e| FormatError::file(path, Kind::Serialize(e)))?;
+    write_atomic(path, |w| w.write_all(&bytes))
 }
 
 /// Saves any serializable value as JSON, atomically.
@@ -212,7 +215,8 @@ pub fn save_value<T: Serialize>(path: &Path, value: &T) -> Result<()> {
 /// # Errors
 /// As [`write_atomic`], or an encoding failure.
 pub fn save_png(path: &Path, image: &RgbaImage) -> Result<()> {
-    write_atomic(path, |w| write_png(w, image))
+    let bytes = png_bytes(path, image)?;
+    write_atomic(path, |w| w.write_all(&bytes))
 }
 
 /// [`save_png`] for one of several outputs of a command: the PNG stays registered as
@@ -222,16 +226,19 @@ pub fn save_png(path: &Path, image: &RgbaImage) -> Result<()> {
 /// # Errors
 /// As [`save_png`].
 pub fn save_png_unfinished(path: &Path, image: &RgbaImage) -> Result<Unfinished> {
+    let bytes = png_bytes(path, image)?;
     write_atomic_then(
         path,
-        |w| write_png(w, image),
+        |w| w.write_all(&bytes),
         |list, written| register(list, written.to_path_buf()),
     )
 }
 
-fn write_png(w: &mut dyn Write, image: &RgbaImage) -> Result<()> {
+/// `image` encoded as PNG; `path` names the output in the error.
+fn png_bytes(path: &Path, image: &RgbaImage) -> Result<Vec<u8>> {
     let mut buf = std::io::Cursor::new(Vec::new());
-    image.write_to(&mut buf, image::ImageFormat::Png)?;
-    w.write_all(buf.get_ref())?;
-    Ok(())
+    image
+        .write_to(&mut buf, image::ImageFormat::Png)
+        .map_err(|e| FormatError::file(path, Kind::Encode(e)))?;
+    Ok(buf.into_inner())
 }

@@ -1,7 +1,11 @@
 //! [`LearnConfig`]: what the viewer learns its model from, as the side panel edits it.
 
 use armsim::Preset;
-use exsets_core::{Kernel, LearnParams, Seeds, Tail, ValidityMode};
+use exsets_core::{
+    LearnParams, ValidityMode,
+    rbf::{Kernel, Tail},
+    sets::Seeds,
+};
 
 /// The built-in scene, walk and learning parameters a model is learned from.
 #[derive(Debug, Clone, PartialEq)]

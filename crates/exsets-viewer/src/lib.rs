@@ -43,4 +43,4 @@ pub use app::{LOG_SHOWN, ViewOptions, ViewerApp};
 pub use config::LearnConfig;
 pub use job::{LearnJob, Progress, Source, Stage};
 pub use playback::{PathKind, Playback};
-pub use state::{Frame, FrameTexture, LOG_CAPACITY, ViewerError, ViewerState};
+pub use state::{Frame, FrameTexture, LOG_CAPACITY, PartTexture, ViewerError, ViewerState};

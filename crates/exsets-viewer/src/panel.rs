@@ -2,7 +2,7 @@
 //! the transition log.
 
 use armsim::Preset;
-use exsets_core::{Reason, Seeds, Tail};
+use exsets_core::{Reason, rbf::Tail, sets::Seeds};
 
 use crate::app::{LOG_SHOWN, ViewerApp};
 use crate::config::{

@@ -6,9 +6,11 @@ use std::sync::Arc;
 
 use armsim::{ArmError, ArmPose, Preset, Scene, WalkSpec};
 use exsets_core::{
-    BlendWarper, CanonicalTexture, ExampleSeq, GlobalRbf, ImageModel, ImageOptions, ImageSynthesis,
-    LearnParams, LearnedSets, PremulImage, SelectError, Session, SetError, SetModel, SynthError,
-    Synthesis, Synthesizer, Transition, learn_trajectory,
+    ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnParams, LearnedSets, SelectError,
+    Session, SetError, SetModel, SynthError, Synthesis, Synthesizer, Transition,
+    baseline::GlobalRbf,
+    learn_trajectory,
+    warp::{BlendWarper, PremulImage, TextureBlend},
 };
 use glam::DVec2;
 use image::RgbaImage;
@@ -78,7 +80,7 @@ pub enum ViewerError {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PartTexture {
     /// The blend of the set's canonical textures of this part over its canonical frame
-    /// ([`exsets_core::ImagePart::mesh`]'s `frame()`), by [`BlendWarper::blend_into`].
+    /// ([`exsets_core::synth::ImagePart::mesh`]'s `frame()`), by [`BlendWarper::blend_into`].
     pub image: PremulImage,
     /// The part's canonical mesh vertices for the sets' contour, scene pixels.
     pub vertices: Vec<DVec2>,
@@ -239,10 +241,10 @@ impl ViewerState {
         progress: &Progress,
     ) -> Result<Self, ViewerError> {
         progress.enter(Stage::Examples)?;
-        // The loaders' messages start with the path, sometimes twice; it is said once here.
-        let file_error = |e: anyhow::Error| ViewerError::File {
-            path: path.to_owned(),
-            reason: reason_without_path(path, &e),
+        // The viewer's error names the file; the reason says where in it and what is wrong.
+        let file_error = |e: exsets_format::FormatError| ViewerError::File {
+            reason: e.reason(),
+            path: e.path,
         };
         let text = exsets_format::read_text(path).map_err(file_error)?;
         let (seq, learned) = match file_format(path, &text)?.as_str() {
@@ -305,13 +307,13 @@ impl ViewerState {
         };
         progress.enter(Stage::Networks)?;
         let global = GlobalRbf::new(&examples, &learned.params().rbf)?;
-        let model = SetModel::new(&examples, &learned)?;
+        let model = Arc::new(SetModel::new(&examples, &learned)?);
         let image_model = match pictures {
             Pictures::None => None,
             Pictures::Render(poses) => {
                 progress.enter(Stage::Textures)?;
                 Some(ImageModel::from_set_model_with_images(
-                    model.clone(),
+                    Arc::clone(&model),
                     &examples,
                     &learned,
                     ImageOptions::new(),
@@ -326,7 +328,7 @@ impl ViewerState {
             Pictures::Examples => {
                 progress.enter(Stage::Textures)?;
                 Some(ImageModel::from_set_model(
-                    model.clone(),
+                    Arc::clone(&model),
                     &examples,
                     &learned,
                     ImageOptions::new(),
@@ -349,7 +351,7 @@ impl ViewerState {
             scene,
             examples,
             learned,
-            session: Session::new(Arc::new(model)),
+            session: Session::new(model),
             global,
             images,
             frame: None,
@@ -541,27 +543,13 @@ fn textured_arm(
         t.vertices.resize(mesh.vertex_count(), DVec2::ZERO);
         mesh.vertices_for_into(&synthesis.shape[part.points()], &mut t.vertices)
             .map_err(SynthError::from)?;
-        let textures = part.textures();
-        let chosen: Vec<&CanonicalTexture> =
-            scratch.textures.iter().map(|&i| &textures[i]).collect();
+        let blend = TextureBlend::chosen(part.textures(), &scratch.textures, &scratch.weights);
         scratch
             .warper
-            .blend_into(mesh, &chosen, &scratch.weights, &mut t.image)
+            .blend_into(mesh, blend, &mut t.image)
             .map_err(SynthError::from)?;
     }
     Ok(())
-}
-
-/// A loader's or writer's message without the leading `path: ` (said once by the viewer's
-/// own error; the messages start with the path, sometimes twice).
-fn reason_without_path(path: &Path, e: &anyhow::Error) -> String {
-    let full = format!("{e:#}");
-    let prefix = format!("{}: ", path.display());
-    let mut reason = full.as_str();
-    while let Some(rest) = reason.strip_prefix(&prefix) {
-        reason = rest;
-    }
-    reason.to_owned()
 }
 
 /// Composites premultiplied `arm` over the straight-alpha `picture` of the same size.
@@ -587,8 +575,8 @@ fn over(picture: &mut RgbaImage, arm: &[[u8; 4]]) {
 /// Writes `picture` as PNG with the formats' atomic writer: complete or not at all.
 fn write_png_atomically(path: &Path, picture: &RgbaImage) -> Result<(), ViewerError> {
     exsets_format::save_png(path, picture).map_err(|e| ViewerError::Write {
-        path: path.to_owned(),
-        reason: reason_without_path(path, &e),
+        reason: e.reason(),
+        path: e.path,
     })
 }
 
@@ -700,11 +688,11 @@ mod tests {
             let contour = part.mesh().contour_len();
             assert_eq!(&t.vertices[..contour], &f.synthesis.shape[part.points()]);
             // The texture is the set's blend at the parameter used (the blend itself, single
-            // textures and clamped extrapolation, is tested in exsets-core's warp::synth).
-            let chosen: Vec<&CanonicalTexture> = idx.iter().map(|&i| &part.textures()[i]).collect();
+            // textures and clamped extrapolation, is tested in exsets-core's warp::blend).
             let mut want = PremulImage::new(1, 1).unwrap();
+            let blend = TextureBlend::chosen(part.textures(), &idx, &w);
             BlendWarper::new()
-                .blend_into(part.mesh(), &chosen, &w, &mut want)
+                .blend_into(part.mesh(), blend, &mut want)
                 .unwrap();
             assert_eq!(t.image, want);
         }

@@ -5,7 +5,7 @@
 
 use armsim::Obstacle;
 use egui::{Color32, Pos2, Sense, Shape, Stroke, Vec2};
-use exsets_core::{Region, SupportRegion};
+use exsets_core::region::{Region, SupportRegion};
 use glam::DVec2;
 
 use crate::app::ViewOptions;

@@ -8,7 +8,7 @@ use armsim::Preset;
 use egui::{Key, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use exsets_core::{DEFAULT_PATIENCE, LearnParams, Reason, Synthesizer};
+use exsets_core::{LearnParams, Reason, Synthesizer, select::DEFAULT_PATIENCE};
 use exsets_viewer::{LearnConfig, PathKind, Source, ViewerApp, ViewerState};
 use glam::DVec2;
 
@@ -182,7 +182,7 @@ fn a_dragged_loop_through_the_examples_is_answered_as_often_as_stateless_queries
             .iter()
             .map(|e| e.param.as_slice())
             .collect();
-        let hull = exsets_core::Hull::try_new(&params).expect("hull");
+        let hull = exsets_core::region::Hull::try_new(&params).expect("hull");
         let corners: Vec<DVec2> = hull
             .vertices()
             .iter()

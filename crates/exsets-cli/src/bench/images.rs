@@ -6,8 +6,8 @@
 use anyhow::{Context, Result};
 use armsim::{ArmPose, Elbow, Scene, Window};
 use exsets_core::{
-    ExampleSeq, GlobalImageRbf, ImageModel, ImageOptions, ImageSynthesis, LearnedSets, RbfParams,
-    SetModel, SynthError,
+    ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnedSets, SetModel, SynthError,
+    baseline::GlobalImageRbf, rbf::RbfParams,
 };
 use glam::DVec2;
 use image::RgbaImage;
@@ -221,7 +221,10 @@ fn crop(image: &RgbaImage, centre: DVec2) -> RgbaImage {
 mod tests {
     use super::*;
     use armsim::{Preset, WalkSpec};
-    use exsets_core::{Kernel, LearnParams, Tail, learn_trajectory};
+    use exsets_core::{
+        LearnParams, learn_trajectory,
+        rbf::{Kernel, Tail},
+    };
 
     #[test]
     fn a_scene_gets_eight_scored_queries_and_a_figure() {

@@ -10,8 +10,11 @@ use anyhow::{Context, Result, bail};
 use armsim::{Elbow, GridSpec, Preset, Scene};
 use clap::Args;
 use exsets_core::{
-    ExampleSeq, GlobalRbf, Hull, Kernel, LearnParams, LocalRbf, RbfParams, SetModel, Synthesizer,
-    Tail, ValidityMode, learn_trajectory,
+    ExampleSeq, LearnParams, SetModel, Synthesizer, ValidityMode,
+    baseline::{GlobalRbf, LocalRbf},
+    learn_trajectory,
+    rbf::{Kernel, RbfParams, Tail},
+    region::Hull,
 };
 use glam::DVec2;
 use serde::{Deserialize, Serialize};

@@ -7,7 +7,7 @@
 use anyhow::{Context, Result};
 use armsim::{Preset, Scene, SceneSpec};
 use exsets_core::rng::SplitMix64;
-use exsets_core::{Example, ExampleSeq, Hull};
+use exsets_core::{Example, ExampleSeq, region::Hull};
 use glam::DVec2;
 
 use super::score::{Judge, Queries, Verdict};

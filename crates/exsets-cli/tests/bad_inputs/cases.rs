@@ -15,18 +15,21 @@ use std::path::{Path, PathBuf};
 
 use armsim::{Preset, WalkSpec};
 use exsets_core::{
-    CanonicalMesh, DataError, Example, ExampleSeq, Hull, HullError, Kernel, LearnParams,
-    LearnedSets, MeshOptions, Rbf, RbfError, RbfParams, Seeds, SelectError, SetError, SetModel,
-    SupportRegion, Synthesizer, Tail, ValidityMode, WarpError, learn_trajectory,
+    DataError, Example, ExampleSeq, LearnParams, LearnedSets, SelectError, SetError, SetModel,
+    Synthesizer, ValidityMode, learn_trajectory,
+    rbf::{Kernel, Rbf, RbfError, RbfParams, Tail},
+    region::{Hull, HullError, SupportRegion},
+    sets::Seeds,
+    warp::{CanonicalMesh, MeshOptions, WarpError},
 };
 use exsets_format as format;
 use glam::DVec2;
 use image::RgbaImage;
 use serde_json::{Value, json};
 
-/// A library error, by crate domain; `File` is the command line's format code (`anyhow`),
-/// used only when no typed error of the core is behind it.
-#[derive(Debug)]
+/// A library error, by crate domain; `File` is the format crate's, used only when no typed
+/// error of the core is behind it. Its `Debug` form is `File(field, index, kind)`, so a row
+/// names the field, the index and the kind it expects.
 pub(crate) enum Typed {
     Data(DataError),
     Rbf(RbfError),
@@ -34,7 +37,21 @@ pub(crate) enum Typed {
     Set(SetError),
     Select(SelectError),
     Warp(WarpError),
-    File(anyhow::Error),
+    File(format::FormatError),
+}
+
+impl std::fmt::Debug for Typed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Data(e) => write!(f, "Data({e:?})"),
+            Self::Rbf(e) => write!(f, "Rbf({e:?})"),
+            Self::Hull(e) => write!(f, "Hull({e:?})"),
+            Self::Set(e) => write!(f, "Set({e:?})"),
+            Self::Select(e) => write!(f, "Select({e:?})"),
+            Self::Warp(e) => write!(f, "Warp({e:?})"),
+            Self::File(e) => write!(f, "File({:?}, {:?}, {:?})", e.field, e.index, e.kind),
+        }
+    }
 }
 
 impl std::fmt::Display for Typed {
@@ -46,7 +63,7 @@ impl std::fmt::Display for Typed {
             Self::Set(e) => e.fmt(f),
             Self::Select(e) => e.fmt(f),
             Self::Warp(e) => e.fmt(f),
-            Self::File(e) => write!(f, "{e:#}"),
+            Self::File(e) => e.fmt(f),
         }
     }
 }
@@ -69,21 +86,14 @@ typed_from!(
     Warp(WarpError)
 );
 
-impl From<anyhow::Error> for Typed {
-    /// The core's typed error behind the format code's context, if there is one.
-    fn from(e: anyhow::Error) -> Self {
-        for cause in e.chain() {
-            if let Some(t) = cause.downcast_ref::<SetError>() {
-                return Self::Set(t.clone());
-            }
-            if let Some(t) = cause.downcast_ref::<SelectError>() {
-                return Self::Select(t.clone());
-            }
-            if let Some(t) = cause.downcast_ref::<DataError>() {
-                return Self::Data(t.clone());
-            }
+impl From<format::FormatError> for Typed {
+    /// The core's typed error behind the format's, if there is one.
+    fn from(e: format::FormatError) -> Self {
+        match &*e.kind {
+            format::FormatErrorKind::Data(t) => Self::Data(t.clone()),
+            format::FormatErrorKind::Select(t) => Self::Select(t.clone()),
+            _ => Self::File(e),
         }
-        Self::File(e)
     }
 }
 
@@ -328,42 +338,42 @@ pub(crate) const CASES: &[Case] = &[
         name: "examples_truncated",
         file: "in.json",
         input: Input::ExamplesText(|t| t[..t.len() / 2].to_owned()),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["in.json: not valid JSON", "EOF while parsing"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(None, None, Json(", message: &["in.json: not valid JSON", "EOF while parsing"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: not valid JSON", "EOF while parsing"] }),
     },
     Case {
         name: "examples_not_utf8",
         file: "in.json",
         input: Input::Bytes(b"{\"format\": \"\xff\xfe\"}"),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["in.json: cannot read", "UTF-8"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(None, None, NotUtf8(", message: &["in.json: cannot read", "UTF-8"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: cannot read", "UTF-8"] }),
     },
     Case {
         name: "examples_top_level_array",
         file: "in.json",
         input: Input::Bytes(b"[1, 2]"),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["top level must be a JSON object"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(None, None, NotAnObject)", message: &["top level must be a JSON object"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: top level must be a JSON object"] }),
     },
     Case {
         name: "examples_wrong_format",
         file: "in.json",
         input: Input::Examples(|v| v["format"] = json!("exsets-model")),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["field `format` is \"exsets-model\", expected \"exsets-examples\""] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"format\"), None, WrongFormat { found: \"exsets-model\", expected: \"exsets-examples\" })", message: &["field `format` is \"exsets-model\", expected \"exsets-examples\""] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: field `format` is \"exsets-model\", expected \"exsets-examples\""] }),
     },
     Case {
         name: "examples_version_3",
         file: "in.json",
         input: Input::Examples(|v| v["version"] = json!(3)),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["field `version` is 3, this program reads versions 1 to 2"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"version\"), None, Version { found: 3, newest: 2 })", message: &["field `version` is 3, this program reads versions 1 to 2"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: field `version` is 3, this program reads versions 1 to 2"] }),
     },
     Case {
         name: "examples_parts_in_version_1",
         file: "in.json",
         input: Input::Examples(|v| v["version"] = json!(1)),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["field `parts` needs version 2, the file says version 1"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"parts\"), None, PartsVersion { needs: 2, version: 1 })", message: &["field `parts` needs version 2, the file says version 1"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: field `parts` needs version 2, the file says version 1"] }),
     },
     Case {
@@ -384,140 +394,140 @@ pub(crate) const CASES: &[Case] = &[
         name: "examples_version_missing",
         file: "in.json",
         input: Input::Examples(|v| drop(v.as_object_mut().expect("object").remove("version"))),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["field `version` missing"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"version\"), None, NotAnInteger)", message: &["field `version` missing"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: field `version` missing"] }),
     },
     Case {
         name: "examples_field_missing",
         file: "in.json",
         input: Input::Examples(|v| drop(v.as_object_mut().expect("object").remove("examples"))),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["field `examples` missing or not an array"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples\"), None, NotAnArray)", message: &["field `examples` missing or not an array"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: field `examples` missing or not an array"] }),
     },
     Case {
         name: "examples_empty",
         file: "in.json",
         input: Input::Examples(|v| v["examples"] = json!([])),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["field `examples` is empty"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples\"), None, Empty)", message: &["field `examples` is empty"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: field `examples` is empty"] }),
     },
     Case {
         name: "param_empty",
         file: "in.json",
         input: Input::Examples(|v| v["examples"][3]["param"] = json!([])),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[3].param has 0 components, expected 1..=1024"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples.param\"), Some(3), Components { found: 0, max: 1024 })", message: &["examples[3].param has 0 components, expected 1..=1024"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[3].param has 0 components"] }),
     },
     Case {
         name: "param_dimension_differs",
         file: "in.json",
         input: Input::Examples(|v| v["examples"][2]["param"] = json!([1.0, 2.0, 3.0])),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[2].param has dimension 3, examples[0] has 2"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples.param\"), Some(2), DimensionMismatch { found: 3, first: 2 })", message: &["examples[2].param has dimension 3, examples[0] has 2"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[2].param has dimension 3, examples[0] has 2"] }),
     },
     Case {
         name: "shape_empty",
         file: "in.json",
         input: Input::Examples(|v| v["examples"][0]["shape"] = json!([])),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[0].shape has 0 points"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples.shape\"), Some(0), Count { what: \"points\", found: 0,", message: &["examples[0].shape has 0 points"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[0].shape has 0 points"] }),
     },
     Case {
         name: "shape_point_count_differs",
         file: "in.json",
         input: Input::Examples(|v| { drop(v["examples"][4]["shape"] .as_array_mut() .expect("shape") .pop(),) }),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[4].shape has 63 points, examples[0] has 64"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples.shape\"), Some(4), PointsMismatch { found: 63, first: 64 })", message: &["examples[4].shape has 63 points, examples[0] has 64"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[4].shape has 63 points, examples[0] has 64"] }),
     },
     Case {
         name: "param_overflows",
         file: "in.json",
         input: Input::ExamplesText(|t| t.replacen("\"param\":[", "\"param\":[1e999,", 1)),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["not valid JSON", "number out of range at line 1"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(None, None, Json(", message: &["not valid JSON", "number out of range at line 1"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: not valid JSON", "number out of range"] }),
     },
     Case {
         name: "shape_point_of_three",
         file: "in.json",
         input: Input::Examples(|v| v["examples"][0]["shape"][0] = json!([1.0, 2.0, 3.0])),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[0]", "invalid length 3"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples\"), Some(0), Record(", message: &["examples[0]", "invalid length 3"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[0]", "invalid length 3"] }),
     },
     Case {
         name: "param_not_a_number",
         file: "in.json",
         input: Input::Examples(|v| v["examples"][5]["param"][0] = json!("a")),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[5]", "invalid type: string \"a\""] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples\"), Some(5), Record(", message: &["examples[5]", "invalid type: string \"a\""] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[5]", "invalid type: string \"a\""] }),
     },
     Case {
         name: "example_unknown_field",
         file: "in.json",
         input: Input::Examples(|v| v["examples"][0]["colour"] = json!("red")),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[0]", "unknown field `colour`"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples\"), Some(0), Record(", message: &["examples[0]", "unknown field `colour`"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[0]", "unknown field `colour`"] }),
     },
     Case {
         name: "image_on_one_example_only",
         file: "in.json",
         input: Input::Examples(|v| v["examples"][1]["image"] = json!("a.png")),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[1].image: either every example names an image or none does"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples.image\"), Some(1), ImagesMixed)", message: &["examples[1].image: either every example names an image or none does"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[1].image: either every example names an image or none does"] }),
     },
     Case {
         name: "image_missing",
         file: "in.json",
         input: Input::Examples(|v| images(v, "nope.png")),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[0].image", "nope.png", "No such file"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples.image\"), Some(0), Image {", message: &["examples[0].image", "nope.png", "No such file"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[0].image", "nope.png", "No such file"] }),
     },
     Case {
         name: "image_path_leaves_the_directory",
         file: "in.json",
         input: Input::Examples(|v| images(v, "../ex.json")),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[0].image \"../ex.json\" must stay inside the file's directory"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples.image\"), Some(0), ImageEscapes(\"../ex.json\"))", message: &["examples[0].image \"../ex.json\" must stay inside the file's directory"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[0].image \"../ex.json\" must stay inside the file's directory"] }),
     },
     Case {
         name: "examples_repeated_key",
         file: "in.json",
         input: Input::ExamplesText(|t| t.replacen("\"version\":2", "\"version\":2,\"version\":2", 1)),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["in.json: not valid JSON", "duplicate key \"version\""] }),
+        lib: Some(Lib { call: load_examples, variant: "File(None, None, Json(", message: &["in.json: not valid JSON", "duplicate key \"version\""] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: not valid JSON", "duplicate key \"version\""] }),
     },
     Case {
         name: "image_path_absolute",
         file: "in.json",
         input: Input::Examples(|v| images(v, "/etc/hostname")),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[0].image \"/etc/hostname\" must be a path relative to the file"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples.image\"), Some(0), ImageAbsolute(\"/etc/hostname\"))", message: &["examples[0].image \"/etc/hostname\" must be a path relative to the file"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[0].image \"/etc/hostname\" must be a path relative to the file"] }),
     },
     Case {
         name: "image_not_an_image",
         file: "in.json",
         input: Input::Examples(|v| images(v, "in.json")),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["examples[0].image", "in.json", "not recognized as an image format"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples.image\"), Some(0), Image {", message: &["examples[0].image", "in.json", "not recognized as an image format"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[0].image", "not recognized as an image format"] }),
     },
     Case {
         name: "examples_file_missing",
         file: "missing.json",
         input: Input::Missing,
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["missing.json: cannot open", "No such file"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(None, None, Open(", message: &["missing.json: cannot open", "No such file"] }),
         cli: Some(Cli { args: &["fit", "missing.json", "--out", "out.json"], code: 1, stderr: &["missing.json: cannot open", "No such file"] }),
     },
     Case {
         name: "examples_file_oversized",
         file: "in.json",
         input: Input::Sparse((1 << 30) + 1),
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["in.json: file is 1073741825 bytes, more than the limit of 1073741824"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(None, None, TooLarge { bytes: 1073741825, limit: 1073741824 })", message: &["in.json: file is 1073741825 bytes, more than the limit of 1073741824"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: file is 1073741825 bytes, more than the limit"] }),
     },
     Case {
         name: "examples_file_is_a_directory",
         file: "in.json",
         input: Input::Directory,
-        lib: Some(Lib { call: load_examples, variant: "File", message: &["in.json: is a directory; give a file"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(None, None, NotAFile(\"a directory\"))", message: &["in.json: is a directory; give a file"] }),
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: is a directory; give a file"] }),
     },
     // ---- learning (`exsets fit`; the library: `learn_trajectory`, `SetModel::new`) ----
@@ -589,28 +599,28 @@ pub(crate) const CASES: &[Case] = &[
         name: "model_is_an_examples_file",
         file: "in.json",
         input: Input::Examples(|_| {}),
-        lib: Some(Lib { call: load_model, variant: "File", message: &["field `format` is \"exsets-examples\", expected \"exsets-model\""] }),
+        lib: Some(Lib { call: load_model, variant: "File(Some(\"format\"), None, WrongFormat { found: \"exsets-examples\", expected: \"exsets-model\" })", message: &["field `format` is \"exsets-examples\", expected \"exsets-model\""] }),
         cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `format` is \"exsets-examples\", expected \"exsets-model\""] }),
     },
     Case {
         name: "model_version_0",
         file: "in.json",
         input: Input::Model(|v| v["version"] = json!(0)),
-        lib: Some(Lib { call: load_model, variant: "File", message: &["field `version` is 0"] }),
+        lib: Some(Lib { call: load_model, variant: "File(Some(\"version\"), None, Version { found: 0, newest: 2 })", message: &["field `version` is 0"] }),
         cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `version` is 0"] }),
     },
     Case {
         name: "model_learned_missing",
         file: "in.json",
         input: Input::Model(|v| drop(v.as_object_mut().expect("object").remove("learned"))),
-        lib: Some(Lib { call: load_model, variant: "File", message: &["field `learned` missing"] }),
+        lib: Some(Lib { call: load_model, variant: "File(Some(\"learned\"), None, Missing)", message: &["field `learned` missing"] }),
         cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned` missing"] }),
     },
     Case {
         name: "model_region_unknown",
         file: "in.json",
         input: Input::Model(|v| v["learned"]["sets"][0]["region"] = json!({"Nope": 1})),
-        lib: Some(Lib { call: load_model, variant: "File", message: &["field `learned`", "unknown variant `Nope`"] }),
+        lib: Some(Lib { call: load_model, variant: "File(Some(\"learned\"), None, Learned(", message: &["field `learned`", "unknown variant `Nope`"] }),
         cli: Some(Cli { args: SYNTH, code: 1, stderr: &["in.json: field `learned`", "unknown variant `Nope`"] }),
     },
     Case {

@@ -11,17 +11,17 @@ use super::params::{RbfParams, Solver};
 /// Fitted on centres only, it blends outputs too large to fit a coefficient matrix for
 /// (textures of 10⁵–10⁶ numbers): compute `b(x)` once per query, then blend the examples.
 /// It is the network fitted to the identity (value `i` is the `i`-th unit vector), so the
-/// weights are exactly what [`Rbf`] would interpolate, and with a [`crate::Tail::Constant`]
-/// or [`crate::Tail::Affine`] tail they sum to 1.
+/// weights are exactly what [`Rbf`] would interpolate, and with a [`crate::rbf::Tail::Constant`]
+/// or [`crate::rbf::Tail::Affine`] tail they sum to 1.
 ///
 /// ```
-/// use exsets_core::{CardinalRbf, Kernel, RbfParams, Tail};
+/// use exsets_core::rbf::{CardinalRbf, Kernel, RbfParams, Tail};
 /// let centres = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
 /// let card = CardinalRbf::fit(&RbfParams::new(Kernel::Linear).with_tail(Tail::Constant), &centres)?;
 /// let mut b = [0.0; 3];
 /// card.weights_into(&[0.2, 0.3], &mut b)?;
 /// assert!((b.iter().sum::<f64>() - 1.0).abs() < 1e-12);
-/// # Ok::<(), exsets_core::RbfError>(())
+/// # Ok::<(), exsets_core::rbf::RbfError>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct CardinalRbf {
@@ -35,7 +35,7 @@ impl CardinalRbf {
     ///
     /// As [`Rbf::fit`], without the value errors.
     pub fn fit<P: AsRef<[f64]>>(params: &RbfParams, centres: &[P]) -> Result<Self, RbfError> {
-        let params = params.check()?;
+        let params = params.validate()?;
         let basis = Basis::new(params.kernel(), params.tail(), centres)?;
         let n = basis.n();
         let mut rhs = vec![0.0; basis.size() * n];

@@ -22,4 +22,4 @@ pub use cardinal::CardinalRbf;
 pub use error::RbfError;
 pub use kernel::{Kernel, Tail};
 pub use network::Rbf;
-pub use params::{RbfParams, SolveMethod, Solver, ValidRbfParams};
+pub use params::{RbfParams, SolveMethod, Solver};

@@ -23,12 +23,12 @@ const PARALLEL_WORK: usize = 1 << 20;
 /// `v(x) = [f(|x − x_1|), …, f(|x − x_n|), 1, x…]`.
 ///
 /// ```
-/// use exsets_core::{Kernel, Rbf, RbfParams, Tail};
+/// use exsets_core::rbf::{Kernel, Rbf, RbfParams, Tail};
 /// let centres = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
 /// let values = [[0.0], [1.0], [2.0], [4.0]];
 /// let rbf = Rbf::fit(&RbfParams::new(Kernel::Linear).with_tail(Tail::Affine), &centres, &values)?;
 /// assert!((rbf.eval(&[1.0, 0.0])?[0] - 1.0).abs() < 1e-12);
-/// # Ok::<(), exsets_core::RbfError>(())
+/// # Ok::<(), exsets_core::rbf::RbfError>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct Rbf {
@@ -57,7 +57,7 @@ impl Rbf {
         P: AsRef<[f64]>,
         V: AsRef<[f64]>,
     {
-        let params = params.check()?;
+        let params = params.validate()?;
         let basis = Basis::new(params.kernel(), params.tail(), centres)?;
         if values.len() != centres.len() {
             return Err(RbfError::ValueCount {
@@ -224,7 +224,7 @@ impl Rbf {
 
     /// The cardinal weights `b(x)` at `x`: `ŷ(x) = Σ_i b_i(x) y_i` for this network's values
     /// `y_i` (one solve against the kept factorisation, O(n²)). For many queries against large
-    /// outputs prefer [`crate::CardinalRbf`], which precomputes them.
+    /// outputs prefer [`crate::rbf::CardinalRbf`], which precomputes them.
     ///
     /// # Errors
     ///
@@ -269,10 +269,10 @@ impl Rbf {
         self.basis.tail()
     }
 
-    /// The checked parameters this network was fitted with.
+    /// The parameters this network was fitted with.
     #[must_use]
-    pub fn params(&self) -> &ValidRbfParams {
-        &self.params
+    pub fn params(&self) -> RbfParams {
+        self.params.into()
     }
 
     /// The centres, row-major `n × d`.

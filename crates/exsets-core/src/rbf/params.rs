@@ -29,12 +29,13 @@ pub enum Solver {
     PseudoInverse,
 }
 
-/// Unchecked RBF parameters; [`RbfParams::check`] turns them into [`ValidRbfParams`].
+/// RBF parameters, as set; [`RbfParams::check`] validates them (every network checks them
+/// when it is fitted).
 ///
 /// The default is the paper's network: [`Kernel::Linear`], no tail, no smoothing.
 ///
 /// ```
-/// use exsets_core::{Kernel, RbfParams, Tail};
+/// use exsets_core::rbf::{Kernel, RbfParams, Tail};
 /// let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
 /// assert!(params.check().is_ok());
 /// ```
@@ -130,7 +131,12 @@ impl RbfParams {
     /// [`RbfError::InvalidShape`] for a shape parameter that is not positive and finite,
     /// [`RbfError::InvalidSmoothing`] for a negative or non-finite smoothing,
     /// [`RbfError::InvalidTolerance`] for a tolerance outside (0, 1).
-    pub fn check(&self) -> Result<ValidRbfParams, RbfError> {
+    pub fn check(&self) -> Result<(), RbfError> {
+        self.validate().map(drop)
+    }
+
+    /// [`Self::check`], keeping the proof: what the networks are built from.
+    pub(crate) fn validate(&self) -> Result<ValidRbfParams, RbfError> {
         self.kernel.check()?;
         if !(self.smoothing.is_finite() && self.smoothing >= 0.0) {
             return Err(RbfError::InvalidSmoothing {
@@ -146,38 +152,38 @@ impl RbfParams {
     }
 }
 
-/// Checked RBF parameters; made by [`RbfParams::check`].
+/// Checked RBF parameters; made by [`RbfParams::validate`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ValidRbfParams(RbfParams);
+pub(crate) struct ValidRbfParams(RbfParams);
 
 impl ValidRbfParams {
     /// The kernel.
     #[must_use]
-    pub fn kernel(&self) -> Kernel {
+    pub(crate) fn kernel(&self) -> Kernel {
         self.0.kernel
     }
 
     /// The polynomial tail.
     #[must_use]
-    pub fn tail(&self) -> Tail {
+    pub(crate) fn tail(&self) -> Tail {
         self.0.tail
     }
 
     /// The smoothing λ.
     #[must_use]
-    pub fn smoothing(&self) -> f64 {
+    pub(crate) fn smoothing(&self) -> f64 {
         self.0.smoothing
     }
 
     /// The pseudo-inverse's relative tolerance.
     #[must_use]
-    pub fn tolerance(&self) -> f64 {
+    pub(crate) fn tolerance(&self) -> f64 {
         self.0.tolerance
     }
 
     /// The solve method.
     #[must_use]
-    pub fn method(&self) -> SolveMethod {
+    pub(crate) fn method(&self) -> SolveMethod {
         self.0.method
     }
 }
@@ -194,7 +200,7 @@ mod tests {
 
     #[test]
     fn default_is_the_papers_network() {
-        let p = RbfParams::default().check().unwrap();
+        let p = RbfParams::default().validate().unwrap();
         assert_eq!(p.kernel(), Kernel::Linear);
         assert_eq!(p.tail(), Tail::None);
         assert_eq!(p.smoothing(), 0.0);
@@ -220,12 +226,12 @@ mod tests {
             .with_smoothing(0.5)
             .with_tolerance(1e-9)
             .with_method(SolveMethod::PseudoInverse)
-            .check()
+            .validate()
             .unwrap();
         assert_eq!(p.tail(), Tail::Affine);
         assert_eq!(p.smoothing(), 0.5);
         assert_eq!(p.tolerance(), 1e-9);
         assert_eq!(p.method(), SolveMethod::PseudoInverse);
-        assert_eq!(RbfParams::from(p).check(), Ok(p));
+        assert_eq!(RbfParams::from(p).validate(), Ok(p));
     }
 }

@@ -1,7 +1,7 @@
 //! Errors of query-time synthesis.
 
-use crate::hull::MAX_COORD;
 use crate::rbf::RbfError;
+use crate::region::MAX_COORD;
 use crate::sets::SetError;
 
 /// What can go wrong when building a model or answering a query.
@@ -78,7 +78,7 @@ pub enum SelectError {
         value: f64,
     },
     /// A query component beyond `±1e150`, where distances to regions and kernel values
-    /// overflow to infinity (the bound of [`crate::HullError::QueryTooLarge`]).
+    /// overflow to infinity (the bound of [`crate::region::HullError::QueryTooLarge`]).
     #[error("query[{component}] = {value:e} is beyond ±{limit:e}")]
     QueryTooLarge {
         /// Index of the component.

@@ -1,15 +1,16 @@
-//! Query-time synthesis (paper §4): one set per query, clamping instead of extrapolation,
-//! temporal consistency across frames, and the baselines the paper compares against.
+//! Query-time synthesis (paper §4): one set per query, clamping instead of extrapolation, and
+//! temporal consistency across frames. [`crate::SetModel`], [`crate::Session`] and their
+//! outputs are re-exported at the crate root; the baselines the paper compares against are in
+//! [`crate::baseline`].
 
-mod baseline;
 mod error;
 mod model;
 mod session;
 mod synthesis;
 
-pub use baseline::{GlobalRbf, LocalRbf};
 pub use error::SelectError;
 pub(crate) use error::check_query;
 pub use model::SetModel;
+pub(crate) use model::squared_distance;
 pub use session::{DEFAULT_PATIENCE, Reason, Session, Transition};
 pub use synthesis::{Synthesis, Synthesizer};

@@ -5,8 +5,8 @@ use rayon::prelude::*;
 use super::error::{SelectError, check_query};
 use super::synthesis::{Synthesis, Synthesizer};
 use crate::example::ExampleSeq;
-use crate::hull::{Region, SupportRegion, Tolerance, bbox_of, box_scale};
 use crate::rbf::Rbf;
+use crate::region::{Region, SupportRegion, Tolerance, bbox_of, box_scale};
 use crate::sets::LearnedSets;
 
 /// One set at query time: its region, median parameter and shape network.
@@ -30,8 +30,8 @@ impl Entry {
 /// Learned example sets that answer queries: each query is answered by one set only.
 ///
 /// Selection (paper §4): among the sets whose valid region contains the query (or its margin,
-/// [`crate::ExampleSet::margin`]: where the set's error bound is still below `ε`), the one
-/// whose median parameter ([`crate::ExampleSet::median_param`]) is closest to it (the lower
+/// [`crate::sets::ExampleSet::margin`]: where the set's error bound is still below `ε`), the one
+/// whose median parameter ([`crate::sets::ExampleSet::median_param`]) is closest to it (the lower
 /// index on a tie); if none contains it, the query is *clamped* to the nearest point of any
 /// set's region — not of a margin — and that set answers: never extrapolation beyond the
 /// bound. The set interpolates from its hull members or from all its members, as
@@ -132,7 +132,7 @@ impl SetModel {
         &self.entries[i].region
     }
 
-    /// The margin of set `i`'s region ([`crate::ExampleSet::margin`]), if it has one.
+    /// The margin of set `i`'s region ([`crate::sets::ExampleSet::margin`]), if it has one.
     ///
     /// # Panics
     /// If `i` is not a set index.

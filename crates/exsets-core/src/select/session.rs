@@ -54,7 +54,7 @@ pub struct Transition {
 /// ([`Reason::Jump`]): it never stays frozen on a set while a nearer answer exists.
 /// [`Session::reset`] forgets the active set; the next query is chosen among all sets.
 /// Every change of set is recorded as a [`Transition`]. Here a set's region includes its
-/// margin ([`crate::ExampleSet::margin`]) wherever containment is asked; clamping goes to
+/// margin ([`crate::sets::ExampleSet::margin`]) wherever containment is asked; clamping goes to
 /// the regions alone, as in [`SetModel`].
 ///
 /// `M` is how the session holds its model: `&SetModel` (`Session::new(&model)`) or an owning

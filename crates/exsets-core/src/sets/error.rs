@@ -1,8 +1,8 @@
 //! Errors of example-set learning.
 
 use crate::example::DataError;
-use crate::hull::HullError;
 use crate::rbf::RbfError;
+use crate::region::HullError;
 
 /// What can go wrong when learning example sets.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -7,7 +7,7 @@ use super::mesh::ExampleMesh;
 use super::params::{Centres, SUPPORT_STEP_MULTIPLE, ValidLearnParams, ValidityMode};
 use super::problem::{Candidate, Problem};
 use super::validated;
-use crate::hull::{Region, SupportRegion, Tolerance};
+use crate::region::{Region, SupportRegion, Tolerance};
 
 /// A learned example set: examples well interpolated from the examples on its convex hull
 /// in parameter space, and the region of parameter space where it answers queries.
@@ -62,7 +62,7 @@ impl ExampleSet {
             ValidityMode::ConvexHull => {
                 let hull_points: Vec<&[f64]> =
                     hull_members.iter().map(|&i| problem.param(i)).collect();
-                Region::ConvexHull(crate::hull::Hull::try_new(&hull_points)?)
+                Region::ConvexHull(crate::region::Hull::try_new(&hull_points)?)
             }
             ValidityMode::Support { max_edge } => {
                 Region::Support(SupportRegion::try_new(&points, max_edge)?)

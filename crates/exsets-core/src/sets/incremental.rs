@@ -53,7 +53,7 @@ impl Learner {
     /// Invalid parameters.
     pub fn new(params: LearnParams) -> Result<Self, SetError> {
         Ok(Self {
-            params: params.check()?,
+            params: params.validate()?,
             problem: None,
             points: 0,
             sets: Vec::new(),

@@ -10,7 +10,7 @@ use super::params::{LearnParams, ValidLearnParams};
 use super::problem::{Candidate, Problem};
 use super::{trajectory, unordered};
 use crate::example::ExampleSeq;
-use crate::hull::Hull;
+use crate::region::Hull;
 
 /// Example sets learned from one example sequence, with their adjacency graph.
 ///
@@ -79,7 +79,7 @@ fn learn_with(
     params: LearnParams,
     grow: impl Fn(&Problem, &ValidLearnParams, usize) -> Result<Option<Candidate>, SetError> + Sync,
 ) -> Result<LearnedSets, SetError> {
-    let params = params.check()?;
+    let params = params.validate()?;
     let full = prepare(examples, &params)?;
     let same = merge_duplicates(&full, params.params().epsilon);
     let problem = match &same {
@@ -99,7 +99,7 @@ fn learn_with(
 }
 
 /// Parameters within this fraction of the diagonal of the parameters' bounding box of each
-/// other are the same parameter (the relative tolerance [`crate::Tolerance`] uses by default).
+/// other are the same parameter (the relative tolerance [`crate::region::Tolerance`] uses by default).
 pub(crate) const SAME_PARAM_RELATIVE: f64 = 1e-9;
 
 /// Merges repeated parameters — a figure that pauses gives them — into the first example at
@@ -351,7 +351,7 @@ pub struct LearnReport {
     /// Examples given.
     pub examples: usize,
     /// Examples that belong to at least one set, or to a region grown over all examples
-    /// ([`crate::ExampleSet::region_examples`]).
+    /// ([`crate::sets::ExampleSet::region_examples`]).
     pub covered_examples: usize,
     /// Examples synthesis needs: the union of the sets' interpolation centres.
     pub used_examples: usize,

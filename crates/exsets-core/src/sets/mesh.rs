@@ -6,7 +6,7 @@ use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 use super::error::SetError;
 use super::problem::Problem;
-use crate::hull::HullError;
+use crate::region::HullError;
 
 /// Simplices (triangles or tetrahedra) of the examples' Delaunay triangulation, and the
 /// simplices around each example.
@@ -47,7 +47,7 @@ impl ExampleMesh {
                     [p[0], p[1], p[2]]
                 })
                 .collect();
-            let tets = crate::hull::tetrahedralize(&points);
+            let tets = crate::region::tetrahedralize(&points);
             return Ok(Self::from_simplices(problem.len(), 4, tets.concat()));
         }
         let n = problem.len();

@@ -29,4 +29,4 @@ pub use incremental::{Learner, Pushed};
 pub use learned::{
     LearnDiagnostics, LearnReport, LearnedSets, SetSummary, learn_trajectory, learn_unordered,
 };
-pub use params::{Centres, LearnParams, Seeds, ValidLearnParams, ValidityMode};
+pub use params::{Centres, LearnParams, Seeds, ValidityMode};

@@ -14,7 +14,7 @@ pub enum ValidityMode {
     /// The part of the hull the members support: the union of the members' Delaunay
     /// triangles whose edges are all at most `max_edge` long (parameter units), plus short
     /// edges and the members themselves. Follows a trajectory that bends around empty space
-    /// instead of spanning it. In dimensions other than 2 see [`crate::SupportRegion`].
+    /// instead of spanning it. In dimensions other than 2 see [`crate::region::SupportRegion`].
     Support {
         /// Longest Delaunay edge kept, in parameter units.
         max_edge: f64,
@@ -36,7 +36,7 @@ pub enum ValidityMode {
     /// straddles an appearance discontinuity is never kept.
     ///
     /// The set then interpolates from its hull members and the examples its region admitted.
-    /// Around the region lies its margin ([`crate::ExampleSet::margin`]): the parts of the
+    /// Around the region lies its margin ([`crate::sets::ExampleSet::margin`]): the parts of the
     /// triangles across the region's edge where the set's error, measured at their vertices
     /// and interpolated linearly between them, stays below `epsilon`. The set answers queries in its margin as in its region; clamping goes to the
     /// region alone. The default ([`ValidityMode::DEFAULT`]).
@@ -167,7 +167,12 @@ impl LearnParams {
     ///
     /// # Errors
     /// A [`SetError`] naming the setting at fault.
-    pub fn check(self) -> Result<ValidLearnParams, SetError> {
+    pub fn check(&self) -> Result<(), SetError> {
+        self.clone().validate().map(drop)
+    }
+
+    /// [`Self::check`], keeping the proof: what the learners take.
+    pub(crate) fn validate(self) -> Result<ValidLearnParams, SetError> {
         if !(self.epsilon.is_finite() && self.epsilon > 0.0) {
             return Err(SetError::Epsilon(self.epsilon));
         }
@@ -190,16 +195,16 @@ impl LearnParams {
     }
 }
 
-/// [`LearnParams`] that passed [`LearnParams::check`].
+/// [`LearnParams`] that passed [`LearnParams::validate`].
 #[derive(Debug, Clone)]
-pub struct ValidLearnParams {
+pub(crate) struct ValidLearnParams {
     params: LearnParams,
 }
 
 impl ValidLearnParams {
     /// The settings.
     #[must_use]
-    pub fn params(&self) -> &LearnParams {
+    pub(crate) fn params(&self) -> &LearnParams {
         &self.params
     }
 
@@ -251,13 +256,13 @@ mod tests {
     fn seeds_are_spread() {
         let p = LearnParams::new(1.0)
             .with_seeds(Seeds::Count(4))
-            .check()
+            .validate()
             .unwrap();
         assert_eq!(p.seed_indices(100), vec![12, 37, 62, 87]);
         assert_eq!(p.seed_indices(2), vec![0, 1]);
         let p = LearnParams::new(1.0)
             .with_seeds(Seeds::Every(10))
-            .check()
+            .validate()
             .unwrap();
         assert_eq!(p.seed_indices(35), vec![5, 15, 25]);
     }

@@ -3,8 +3,8 @@
 
 use super::error::SetError;
 use crate::example::ExampleSeq;
-use crate::hull::{Hull, HullError};
 use crate::rbf::{Rbf, RbfError, RbfParams};
+use crate::region::{Hull, HullError};
 
 /// Examples flattened for learning: row-major parameters (`n × d`) and appearances (`n × m`).
 ///

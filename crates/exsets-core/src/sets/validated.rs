@@ -7,7 +7,7 @@ use super::mesh::ExampleMesh;
 use super::problem::Problem;
 use crate::rbf::RbfParams;
 
-/// A set's validated region before it becomes a [`crate::SupportRegion`]: the examples it
+/// A set's validated region before it becomes a [`crate::region::SupportRegion`]: the examples it
 /// admitted (its network's centres) and its simplices over them.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Validated {
@@ -291,17 +291,18 @@ fn split_convex(points: &[Vec<f64>], corners: &[usize], dim: usize, out: &mut Ve
         .iter()
         .map(|&k| [points[k][0], points[k][1], points[k][2]])
         .collect();
-    for tet in crate::hull::tetrahedralize(&coords) {
+    for tet in crate::region::tetrahedralize(&coords) {
         out.extend(tet.map(|k| corners[k]));
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use crate::SetModel;
+    use crate::region::Region;
     use crate::select::Synthesizer;
     use crate::sets::{LearnParams, Seeds, ValidityMode, learn_trajectory};
     use crate::testutil::{toy_examples, toy_shape, two_blocks};
-    use crate::{Region, SetModel};
 
     /// Two passes of a serpentine a long way apart, three rows each.
     fn two_passes() -> Vec<[f64; 2]> {

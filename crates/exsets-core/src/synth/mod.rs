@@ -4,28 +4,29 @@
 //! blended with the cardinal RBF weights `b(x)` of the set that answers `x`, warped by the
 //! shape `s(x)` that set's shape network interpolates.
 //!
-//! * [`ImageModel`] answers queries from example sets: one [`crate::CanonicalMesh`] of the
-//!   canonical example's silhouette, canonical textures of only the examples some set
-//!   interpolates from, and per set a [`crate::CardinalRbf`] on its centres.
-//! * [`GlobalImageRbf`] is the single-network baseline: shape from [`crate::GlobalRbf`],
-//!   textures blended with the cardinal weights of one network over every example.
+//! * [`ImageModel`] answers queries from example sets: per part of the figure one
+//!   [`crate::warp::CanonicalMesh`] of the canonical example's silhouette ([`ImagePart`]),
+//!   canonical textures of only the examples some set interpolates from, and per set a
+//!   [`crate::rbf::CardinalRbf`] on its centres.
+//! * [`ImageSession`] answers frame after frame on one image model, with the temporal
+//!   consistency of [`crate::Session`].
 //! * [`ImageSynthesis`] holds the answer and the scratch that makes repeated queries
 //!   allocation-free.
+//!
+//! The single-network baseline for images is [`crate::baseline::GlobalImageRbf`].
 
-mod baseline;
-mod canonical;
+pub(crate) mod canonical;
 mod error;
-#[cfg(test)]
-mod fixture;
 mod model;
 mod occlusion;
 mod options;
 mod output;
 mod part;
+mod session;
 
-pub use baseline::GlobalImageRbf;
 pub use error::SynthError;
 pub use model::ImageModel;
 pub use options::{DEFAULT_TEXELS_PER_PX, ImageOptions};
 pub use output::ImageSynthesis;
 pub use part::ImagePart;
+pub use session::ImageSession;

@@ -1,12 +1,14 @@
 //! [`ImageModel`]: example sets that synthesize images, shape and texture coupled.
 
+use std::sync::Arc;
+
 use rayon::prelude::*;
 
 use super::canonical::{canonical_meshes, example_image, image_parts};
-use super::{ImageOptions, ImagePart, ImageSynthesis, SynthError};
+use super::{ImageOptions, ImagePart, ImageSession, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::CardinalRbf;
-use crate::select::{Session, SetModel, Synthesizer, check_query};
+use crate::select::{SetModel, Synthesizer, check_query};
 use crate::sets::LearnedSets;
 use crate::warp::PremulImage;
 
@@ -15,7 +17,7 @@ use crate::warp::PremulImage;
 /// The set that answers `x` is the [`SetModel`]'s choice (with its clamping). Its shape
 /// network gives the contour at the parameter used, the canonical mesh turns it into mesh
 /// vertices, and the set's [`CardinalRbf`] — fitted on the set's centres with the same
-/// [`crate::RbfParams`] as its shape network, so shape and texture are interpolated by the
+/// [`crate::rbf::RbfParams`] as its shape network, so shape and texture are interpolated by the
 /// same network — weighs the centres' canonical textures. The blend is warped once to the
 /// synthesized vertices.
 ///
@@ -30,9 +32,13 @@ use crate::warp::PremulImage;
 /// A part's texture is taken from the example's image inside that part's contour, so where
 /// a later part covered it in the example, it holds the later part's pixels: hidden at the
 /// example's own parameter, and blended with the other examples' views elsewhere.
+///
+/// The image model holds its set model (shared: [`Self::set_model`] hands out the same
+/// networks, never a copy), and answers frame after frame through its own sessions
+/// ([`Self::session`]), which can only run on it.
 #[derive(Debug, Clone)]
 pub struct ImageModel {
-    sets: SetModel,
+    sets: Arc<SetModel>,
     canonical: usize,
     /// Example index of each texture, ascending.
     textured: Vec<usize>,
@@ -59,7 +65,7 @@ impl ImageModel {
             return Err(SynthError::NoImages);
         }
         Self::from_set_model(
-            SetModel::new(examples, learned)?,
+            Arc::new(SetModel::new(examples, learned)?),
             examples,
             learned,
             options,
@@ -67,7 +73,8 @@ impl ImageModel {
     }
 
     /// Builds the image model on an existing set model, which must have been built from
-    /// `examples` and `learned`.
+    /// `examples` and `learned`; the image model shares it (pass an `Arc` to keep a handle,
+    /// or the model itself).
     ///
     /// # Errors
     /// [`SynthError::BadOption`]; [`SynthError::NoSets`]; [`SynthError::ExampleCount`] /
@@ -78,7 +85,7 @@ impl ImageModel {
     /// [`SynthError::Texture`] when an example's image cannot be warped;
     /// [`SynthError::Rbf`] when a set's cardinal network cannot be fitted.
     pub fn from_set_model(
-        sets: SetModel,
+        sets: impl Into<Arc<SetModel>>,
         examples: &ExampleSeq,
         learned: &LearnedSets,
         options: ImageOptions,
@@ -86,7 +93,7 @@ impl ImageModel {
         if examples.image_size().is_none() {
             return Err(SynthError::NoImages);
         }
-        Self::build(sets, examples, learned, options, |i| {
+        Self::build(sets.into(), examples, learned, options, |i| {
             example_image(examples, i)
         })
     }
@@ -101,7 +108,7 @@ impl ImageModel {
     /// As [`Self::from_set_model`]; an error `image_of` returns (use [`SynthError::NoImages`]
     /// for a missing one); [`SynthError::ImageSize`] when its images differ in size.
     pub fn from_set_model_with_images<F>(
-        sets: SetModel,
+        sets: impl Into<Arc<SetModel>>,
         examples: &ExampleSeq,
         learned: &LearnedSets,
         options: ImageOptions,
@@ -110,14 +117,14 @@ impl ImageModel {
     where
         F: Fn(usize) -> Result<image::RgbaImage, SynthError> + Sync,
     {
-        Self::build(sets, examples, learned, options, |index| {
+        Self::build(sets.into(), examples, learned, options, |index| {
             PremulImage::from_rgba(&image_of(index)?)
                 .map_err(|source| SynthError::Texture { index, source })
         })
     }
 
     fn build<F>(
-        sets: SetModel,
+        sets: Arc<SetModel>,
         examples: &ExampleSeq,
         learned: &LearnedSets,
         options: ImageOptions,
@@ -239,20 +246,12 @@ impl ImageModel {
         self.render(out)
     }
 
-    /// Answers the next query of a [`Session`] (temporal consistency, adjacency) and renders
-    /// the set it chose. The session must run on [`Self::set_model`].
-    ///
-    /// # Errors
-    /// As [`Session::synthesize_into`] and [`Self::synthesize_into`];
-    /// [`SynthError::SetIndex`] when the session belongs to another model with more sets.
-    pub fn synthesize_session_into<M: std::borrow::Borrow<SetModel>>(
-        &self,
-        session: &mut Session<M>,
-        x: &[f64],
-        out: &mut ImageSynthesis,
-    ) -> Result<(), SynthError> {
-        session.synthesize_into(x, &mut out.shape)?;
-        self.render(out)
+    /// A session on this model: frame after frame, with the temporal consistency and
+    /// adjacency of [`crate::Session`]. [`ImageSession::new`] makes one that owns its model
+    /// (`Arc<ImageModel>`).
+    #[must_use]
+    pub fn session(&self) -> ImageSession<&Self> {
+        ImageSession::new(self)
     }
 
     fn check_set(&self, set: usize) -> Result<(), SynthError> {
@@ -267,7 +266,7 @@ impl ImageModel {
     }
 
     /// Texture weights of `out`'s set at its parameter used, then the blend and warp.
-    fn render(&self, out: &mut ImageSynthesis) -> Result<(), SynthError> {
+    pub(super) fn render(&self, out: &mut ImageSynthesis) -> Result<(), SynthError> {
         let set = out.shape.set.unwrap_or(usize::MAX);
         self.check_set(set)?;
         let (card, slots) = &self.nets[set];
@@ -279,9 +278,9 @@ impl ImageModel {
         Ok(())
     }
 
-    /// The set model that selects sets and shapes.
+    /// The set model that selects sets and shapes, shared (clone the `Arc` to hold it).
     #[must_use]
-    pub fn set_model(&self) -> &SetModel {
+    pub fn set_model(&self) -> &Arc<SetModel> {
         &self.sets
     }
 
@@ -315,7 +314,7 @@ impl ImageModel {
     /// indices into every part's [`ImagePart::textures`] of the set's centres and `weights` their cardinal
     /// weights, as [`Self::synthesize_with_set_into`] would blend them (the same weights for
     /// every part). For callers that warp on their own (the viewer draws each part's blend as
-    /// a textured mesh on the GPU); together with [`crate::CanonicalMesh::vertices_for_into`]
+    /// a textured mesh on the GPU); together with [`crate::warp::CanonicalMesh::vertices_for_into`]
     /// of each part's points of the set's contour it is everything a render needs.
     ///
     /// # Errors
@@ -344,7 +343,7 @@ mod tests {
     use super::*;
     use crate::select::SelectError;
     use crate::sets::{LearnParams, learn_trajectory};
-    use crate::synth::fixture::{SIZE, examples, interior_error, learned};
+    use crate::testutil::image::{SIZE, examples, interior_error, learned};
 
     fn model() -> (ExampleSeq, ImageModel) {
         let ex = examples(200, true);
@@ -416,18 +415,25 @@ mod tests {
             .synthesize_with_set_into(set, &p, &mut by_set)
             .unwrap();
         assert_eq!(by_set.image(), by_model.image());
-        let mut session = Session::new(model.set_model());
-        let mut by_session = ImageSynthesis::new();
-        model
-            .synthesize_session_into(&mut session, &p, &mut by_session)
-            .unwrap();
+        let mut session = model.session();
+        let by_session = session.synthesize(&p).unwrap();
         assert_eq!(by_session.synthesis().set, Some(set));
         assert_eq!(by_session.image(), by_model.image());
+        assert_eq!(session.active(), Some(set));
+        assert_eq!(session.events().len(), 1);
+        // A session that owns its model answers the same, on the same shared set model.
+        let model = Arc::new(model);
+        let mut owning = ImageSession::new(Arc::clone(&model));
+        assert!(std::ptr::eq(
+            owning.shapes().model(),
+            Arc::as_ptr(model.set_model())
+        ));
+        assert_eq!(owning.synthesize(&p).unwrap().image(), by_model.image());
     }
 
     #[test]
     fn parts_are_drawn_in_order_each_with_its_own_mesh() {
-        use crate::synth::fixture::{BADGE, badge, parted_examples, rect, truth_at};
+        use crate::testutil::image::{BADGE, badge, parted_examples, rect, truth_at};
         let ex = parted_examples(200);
         // As one contour, two disjoint squares are no simple polygon: nothing to mesh.
         let single = ExampleSeq::new(ex.examples().to_vec()).unwrap();

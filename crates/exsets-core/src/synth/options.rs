@@ -2,7 +2,7 @@
 
 use super::SynthError;
 
-/// Options for [`crate::ImageModel`] and [`crate::GlobalImageRbf`].
+/// Options for [`crate::ImageModel`] and [`crate::baseline::GlobalImageRbf`].
 ///
 /// The canonical mesh gets interior vertices on a square grid of spacing
 /// [`Self::interior_spacing_px`]; by default `sqrt(A) / 8` for a canonical silhouette of
@@ -37,8 +37,8 @@ impl ImageOptions {
     }
 
     /// Canonical textures of `texels_per_px` texels per pixel along each axis (1 to
-    /// [`crate::MAX_TEXELS_PER_PX`]; default [`DEFAULT_TEXELS_PER_PX`]). See
-    /// [`crate::MeshOptions::with_texels_per_px`].
+    /// [`crate::warp::MAX_TEXELS_PER_PX`]; default [`DEFAULT_TEXELS_PER_PX`]). See
+    /// [`crate::warp::MeshOptions::with_texels_per_px`].
     #[must_use]
     pub fn with_texels_per_px(mut self, texels_per_px: u32) -> Self {
         self.texels_per_px = Some(texels_per_px);
@@ -52,7 +52,7 @@ impl ImageOptions {
     }
 
     /// Texture weights with `|b_i|` at most this are dropped and the rest renormalised to sum
-    /// 1 (in `[0, 1)`; 0 keeps every weight). Only [`crate::GlobalImageRbf`] prunes: a set
+    /// 1 (in `[0, 1)`; 0 keeps every weight). Only [`crate::baseline::GlobalImageRbf`] prunes: a set
     /// has few centres, the global network one weight per example.
     #[must_use]
     pub fn with_weight_threshold(mut self, threshold: f64) -> Self {

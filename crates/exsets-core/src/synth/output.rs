@@ -4,12 +4,12 @@ use glam::DVec2;
 
 use super::ImagePart;
 use crate::select::Synthesis;
-use crate::warp::{BlendWarper, CanonicalTexture, PremulImage, WarpStats};
+use crate::warp::{BlendWarper, PremulImage, TextureBlend, WarpStats};
 
 /// The answer to one image query, and the scratch that makes the next one allocation-free.
 ///
 /// Reuse one value across queries (and across [`crate::ImageModel`] and
-/// [`crate::GlobalImageRbf`] if you like): after the first query of a model, answering
+/// [`crate::baseline::GlobalImageRbf`] if you like): after the first query of a model, answering
 /// another allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub struct ImageSynthesis {
@@ -22,8 +22,6 @@ pub struct ImageSynthesis {
     pub(crate) weights: Vec<f64>,
     /// Indices into the model's textures of the weights kept.
     pub(crate) chosen: Vec<usize>,
-    /// Capacity for the texture references handed to the blend (always empty between calls).
-    refs: Vec<&'static CanonicalTexture>,
     warper: BlendWarper,
 }
 
@@ -89,21 +87,14 @@ impl ImageSynthesis {
             self.vertices.resize(part.mesh.vertex_count(), DVec2::ZERO);
             part.mesh
                 .vertices_for_into(&self.shape.shape[part.points.clone()], &mut self.vertices)?;
-            let mut refs = recycle(std::mem::take(&mut self.refs));
-            refs.extend(self.chosen.iter().map(|&i| &part.textures[i]));
             let target = match (k, layer.as_deref_mut()) {
                 (0, _) | (_, None) => &mut *image,
                 (_, Some(layer)) => layer,
             };
-            let result = self.warper.synthesize_into(
-                &part.mesh,
-                &refs,
-                &self.weights,
-                &self.vertices,
-                target,
-            );
-            self.refs = recycle(refs);
-            self.stats += result?;
+            let blend = TextureBlend::chosen(&part.textures, &self.chosen, &self.weights);
+            self.stats += self
+                .warper
+                .warp_into(&part.mesh, blend, &self.vertices, target)?;
             if k > 0
                 && let Some(layer) = layer.as_deref()
             {
@@ -127,31 +118,4 @@ fn pixel_bounds(vertices: &[DVec2]) -> ((u32, u32), (u32, u32)) {
         (at(lo.x.floor() - 1.0), at(lo.y.floor() - 1.0)),
         (at(hi.x.ceil() + 2.0), at(hi.y.ceil() + 2.0)),
     )
-}
-
-/// Empties a vector of references and hands its allocation back with another lifetime.
-///
-/// Collecting a `vec::IntoIter` into a `Vec` of an element type of the same size and
-/// alignment reuses the source allocation (std's in-place collect), so this allocates
-/// nothing; it keeps the buffer of texture references alive across calls without tying
-/// [`ImageSynthesis`] to a model's lifetime.
-fn recycle<'a, 'b>(mut v: Vec<&'a CanonicalTexture>) -> Vec<&'b CanonicalTexture> {
-    v.clear();
-    v.into_iter()
-        .map(|_| -> &'b CanonicalTexture { unreachable!("the vector is empty") })
-        .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn recycling_keeps_the_allocation() {
-        let mut v: Vec<&'static CanonicalTexture> = Vec::with_capacity(32);
-        let ptr = v.as_ptr();
-        v = recycle(recycle(v));
-        assert!(v.capacity() >= 32);
-        assert_eq!(v.as_ptr(), ptr);
-    }
 }

@@ -151,4 +151,14 @@ pub enum WarpError {
         /// Index of the texture at fault.
         index: usize,
     },
+    /// A blend names a texture that is not there.
+    #[error("blend term {term} names texture {texture}, but there are {count} textures")]
+    TextureIndex {
+        /// Position of the term at fault in the blend.
+        term: usize,
+        /// The texture index it names.
+        texture: usize,
+        /// Number of textures.
+        count: usize,
+    },
 }

@@ -6,7 +6,7 @@ use glam::DVec2;
 /// just large enough for the canonical silhouette plus a margin.
 ///
 /// A point at `p` in the canonical example's image pixels is at
-/// `(p - origin_px) · texels_per_px` in the frame. Textures ([`crate::CanonicalTexture`]) are
+/// `(p - origin_px) · texels_per_px` in the frame. Textures ([`crate::warp::CanonicalTexture`]) are
 /// images of exactly this size.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CanonicalFrame {
@@ -29,7 +29,7 @@ impl CanonicalFrame {
     }
 
     /// Texels per canonical-image pixel along each axis (1 unless the mesh was made with
-    /// [`crate::MeshOptions::with_texels_per_px`]).
+    /// [`crate::warp::MeshOptions::with_texels_per_px`]).
     #[must_use]
     pub fn texels_per_px(&self) -> u32 {
         self.texels_per_px

@@ -554,9 +554,9 @@ mod tests {
             MeshOptions::default().with_interior_spacing_px(7.0),
         )
         .unwrap();
-        let white = crate::PremulImage::from_pixels(90, 90, vec![[255; 4]; 90 * 90]).unwrap();
+        let white = crate::warp::PremulImage::from_pixels(90, 90, vec![[255; 4]; 90 * 90]).unwrap();
         let texture =
-            crate::CanonicalTexture::new(&mesh, &white, mesh.canonical_vertices()).unwrap();
+            crate::warp::CanonicalTexture::new(&mesh, &white, mesh.canonical_vertices()).unwrap();
         let mut in_runs = vec![false; texture.image().pixels().len()];
         for &(a, b) in mesh.texel_runs() {
             assert!(a < b);

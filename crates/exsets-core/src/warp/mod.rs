@@ -13,6 +13,7 @@
 //! * [`BlendWarper`] / [`blend_warp`] blend textures with given weights and warp the blend to
 //!   a new shape — the per-frame fast path.
 
+mod blend;
 mod check;
 mod error;
 mod frame;
@@ -22,10 +23,10 @@ mod premul;
 mod raster;
 mod sample;
 mod stats;
-mod synth;
 mod texture;
 mod triangle;
 
+pub use blend::{BlendWarper, TextureBlend, blend_warp};
 pub use error::WarpError;
 pub use frame::CanonicalFrame;
 pub use mesh::{CanonicalMesh, MAX_TEXELS_PER_PX, MeshOptions};
@@ -33,5 +34,4 @@ pub(crate) use mesh::{TEXELS_PER_PX_RULE, texels_per_px_ok};
 pub use premul::PremulImage;
 pub use raster::{Warper, warp};
 pub use stats::WarpStats;
-pub use synth::{BlendWarper, blend_warp};
 pub use texture::CanonicalTexture;

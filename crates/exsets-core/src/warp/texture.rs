@@ -14,8 +14,8 @@ pub(crate) const BLEED_PX: usize = 2;
 /// An example image warped back into the canonical frame: the texture `t_i` with
 /// `y_i = t_i ∘ d_i` (paper §2).
 ///
-/// The texture has the size of the mesh's [`crate::CanonicalFrame`] (the canonical contour's
-/// bounding box plus [`crate::CanonicalFrame::MARGIN_PX`]). Its colour is *not* attenuated at
+/// The texture has the size of the mesh's [`crate::warp::CanonicalFrame`] (the canonical contour's
+/// bounding box plus [`crate::warp::CanonicalFrame::MARGIN_PX`]). Its colour is *not* attenuated at
 /// the silhouette: boundary texels carry the colour of their covered part, and the colour bleeds
 /// 2 texels further out, so that bilinear sampling just inside the silhouette never mixes in
 /// transparent black (the output warp antialiases the silhouette once, itself). How much of each

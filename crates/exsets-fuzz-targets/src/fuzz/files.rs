@@ -5,8 +5,8 @@ use std::sync::OnceLock;
 
 use arbitrary::{Result, Unstructured};
 use exsets_core::{
-    Centres, Example, ExampleSeq, LearnParams, LearnedSets, RbfError, SelectError, SetModel,
-    Synthesizer, ValidityMode, learn_trajectory,
+    Example, ExampleSeq, LearnParams, LearnedSets, SelectError, SetModel, Synthesizer,
+    ValidityMode, learn_trajectory, rbf::RbfError, sets::Centres,
 };
 use exsets_format as format;
 use glam::DVec2;

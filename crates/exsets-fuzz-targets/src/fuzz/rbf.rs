@@ -1,7 +1,7 @@
 //! RBF networks and cardinal weights on arbitrary inputs.
 
 use arbitrary::{Result, Unstructured};
-use exsets_core::{CardinalRbf, Kernel, Rbf, RbfError, RbfParams, SolveMethod, Tail};
+use exsets_core::rbf::{CardinalRbf, Kernel, Rbf, RbfError, RbfParams, SolveMethod, Tail};
 
 use super::input::{number, points};
 

@@ -1,7 +1,7 @@
 //! Convex hulls and support regions on arbitrary points and queries.
 
 use arbitrary::{Result, Unstructured};
-use exsets_core::{Hull, Region, SupportRegion, Tolerance};
+use exsets_core::region::{Hull, Region, SupportRegion, Tolerance};
 
 use super::input::{number, points};
 

@@ -2,9 +2,10 @@
 
 use arbitrary::{Result, Unstructured};
 use exsets_core::{
-    Centres, Example, ExampleSeq, Kernel, LearnParams, Learner, RbfError, RbfParams, Seeds,
-    SelectError, Session, SetModel, Synthesizer, Tail, ValidityMode, learn_trajectory,
-    learn_unordered,
+    Example, ExampleSeq, LearnParams, SelectError, Session, SetModel, Synthesizer, ValidityMode,
+    learn_trajectory, learn_unordered,
+    rbf::{Kernel, RbfError, RbfParams, Tail},
+    sets::{Centres, Learner, Seeds},
 };
 use glam::DVec2;
 

@@ -1,7 +1,9 @@
 //! Meshes, textures and warps on arbitrary contours, triangles and images.
 
 use arbitrary::{Result, Unstructured};
-use exsets_core::{BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, Warper};
+use exsets_core::warp::{
+    BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, TextureBlend, Warper,
+};
 use glam::DVec2;
 
 use super::input::number;
@@ -115,8 +117,19 @@ pub(crate) fn warp(u: &mut Unstructured<'_>) -> Result<()> {
     let target = moved(u, &canonical)?;
     let mut dst = Vec::new();
     if mesh.vertices_for(&target, &mut dst).is_ok() {
-        let refs: Vec<&CanonicalTexture> = textures.iter().collect();
-        let _ = BlendWarper::new().synthesize_into(&mesh, &refs, &weights, &dst, &mut out);
+        let mut warper = BlendWarper::new();
+        let _ = warper.warp_into(
+            &mesh,
+            TextureBlend::new(&textures, &weights),
+            &dst,
+            &mut out,
+        );
+        // The same by index, some indices possibly naming no texture.
+        let indices = (0..weights.len())
+            .map(|_| u.int_in_range(0..=textures.len()))
+            .collect::<Result<Vec<_>>>()?;
+        let chosen = TextureBlend::chosen(&textures, &indices, &weights);
+        let _ = warper.warp_into(&mesh, chosen, &dst, &mut out);
     }
     Ok(())
 }

@@ -22,7 +22,7 @@ mod intervals;
 mod planar;
 mod points;
 mod polygon;
-mod region;
+mod set_region;
 mod solid;
 mod span;
 mod support;
@@ -31,7 +31,7 @@ mod wolfe;
 
 pub use convex::Hull;
 pub use error::HullError;
-pub use region::Region;
+pub use set_region::Region;
 pub use support::SupportRegion;
 pub use tolerance::Tolerance;
 

@@ -380,7 +380,7 @@ mod tests {
             }
         }
         // Inside the convex hull is inside some tetrahedron, and outside it in none.
-        let hull = crate::Hull::try_new(&pts).unwrap();
+        let hull = crate::region::Hull::try_new(&pts).unwrap();
         for _ in 0..500 {
             let q = [next(), next(), 0.3 * next()];
             let in_tets = tets.iter().any(|&t| {

@@ -1,11 +1,9 @@
-//! Baselines behind the [`Synthesizer`] interface: one global network, and a local network
-//! on the nearest examples.
+//! Shape baselines behind the [`Synthesizer`] interface: one global network, and a local
+//! network on the nearest examples.
 
-use super::error::{SelectError, check_query};
-use super::model::squared_distance;
-use super::synthesis::{Synthesis, Synthesizer};
 use crate::example::ExampleSeq;
 use crate::rbf::{Rbf, RbfParams};
+use crate::select::{SelectError, Synthesis, Synthesizer, check_query, squared_distance};
 
 /// The paper's "full network": one RBF over all examples. It blends incompatible examples
 /// (elbow up with elbow down) and extrapolates outside the examples.
@@ -78,7 +76,7 @@ impl LocalRbf {
     /// affine tail, 1 otherwise) or larger than the number of examples; [`SelectError::Rbf`]
     /// for invalid network parameters.
     pub fn new(examples: &ExampleSeq, rbf: &RbfParams, k: usize) -> Result<Self, SelectError> {
-        let checked = rbf.check()?;
+        let checked = rbf.validate()?;
         let min = checked.tail().terms(examples.param_dim()).max(1);
         if k < min || k > examples.len() {
             return Err(SelectError::Neighbours {

@@ -38,7 +38,7 @@ use super::{Hull, HullError, Tolerance};
 ///
 /// # Example
 /// ```
-/// use exsets_core::{Hull, SupportRegion};
+/// use exsets_core::region::{Hull, SupportRegion};
 ///
 /// // Examples along an L: the bottom row, then up the right-hand side.
 /// let mut params = Vec::new();
@@ -54,7 +54,7 @@ use super::{Hull, HullError, Tolerance};
 /// assert!(hull.contains(&[3.0, 1.0]));
 /// assert!(!support.contains(&[3.0, 1.0]));
 /// assert!(support.contains(&[4.0, 2.5]));
-/// # Ok::<(), exsets_core::HullError>(())
+/// # Ok::<(), exsets_core::region::HullError>(())
 /// ```
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "SupportData", into = "SupportData")]

@@ -1,8 +1,11 @@
-//! Synthetic worlds for unit tests: a smooth one and one with an appearance discontinuity.
+//! The unit tests' fixtures: synthetic worlds, a smooth one and one with an appearance
+//! discontinuity, and (in [`image`]) a textured figure for the image model's tests.
 
 use glam::DVec2;
 
 use crate::example::{Example, ExampleSeq};
+
+pub(crate) mod image;
 
 /// A smooth random walk with momentum inside `[0, 10]²`, steps of about `step`.
 pub(crate) fn walk(n: usize, step: f64, seed: u64) -> Vec<[f64; 2]> {

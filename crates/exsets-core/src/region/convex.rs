@@ -49,7 +49,7 @@ use super::{HullError, Tolerance};
 ///
 /// # Example
 /// ```
-/// use exsets_core::Hull;
+/// use exsets_core::region::Hull;
 ///
 /// // A unit square, the midpoint of its bottom edge, its centre and a copy of a corner.
 /// let params = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 0.0], [0.5, 0.5], [1.0, 1.0]];
@@ -62,7 +62,7 @@ use super::{HullError, Tolerance};
 /// let mut clamped = [0.0; 2];
 /// let dist = hull.nearest_point_into(&[2.0, 0.5], &mut clamped);
 /// assert_eq!((clamped, dist), ([1.0, 0.5], 1.0));
-/// # Ok::<(), exsets_core::HullError>(())
+/// # Ok::<(), exsets_core::region::HullError>(())
 /// ```
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "HullData", into = "HullData")]

@@ -1,4 +1,5 @@
-//! [`BlendWarper`]: blend canonical textures and warp them to a new shape in one call.
+//! [`BlendWarper`]: blend canonical textures ([`TextureBlend`]) and warp the blend to a new
+//! shape in one call.
 
 use glam::{DVec2, Vec4};
 use pulp::{Arch, Simd, WithSimd};
@@ -11,8 +12,62 @@ use super::{CanonicalMesh, CanonicalTexture, PremulImage, WarpError, WarpStats, 
 /// Channels blended per chunk: 16 texels, held in registers while every texture is added in.
 const CHUNK: usize = 64;
 
+/// Which canonical textures a blend adds up, and with what weights: `weights[k]` of
+/// `textures[indices[k]]` ([`Self::chosen`]), or of `textures[k]` ([`Self::new`]). The
+/// textures are addressed by index, so a caller that blends a few of many textures (a set's
+/// centres among all textured examples) passes its textures and its indices as they are.
+#[derive(Debug, Clone, Copy)]
+pub struct TextureBlend<'a> {
+    textures: &'a [CanonicalTexture],
+    indices: Option<&'a [usize]>,
+    weights: &'a [f64],
+}
+
+impl<'a> TextureBlend<'a> {
+    /// `weights[k]` of `textures[k]`, for every texture.
+    #[must_use]
+    pub fn new(textures: &'a [CanonicalTexture], weights: &'a [f64]) -> Self {
+        Self {
+            textures,
+            indices: None,
+            weights,
+        }
+    }
+
+    /// `weights[k]` of `textures[indices[k]]`.
+    #[must_use]
+    pub fn chosen(
+        textures: &'a [CanonicalTexture],
+        indices: &'a [usize],
+        weights: &'a [f64],
+    ) -> Self {
+        Self {
+            textures,
+            indices: Some(indices),
+            weights,
+        }
+    }
+
+    /// Number of terms: the indices given, or every texture.
+    fn len(&self) -> usize {
+        self.indices.map_or(self.textures.len(), <[usize]>::len)
+    }
+
+    /// The terms' textures, in order (indices out of range skipped: [`check_blend`] refuses
+    /// them first).
+    fn textures(&self) -> impl Iterator<Item = &'a CanonicalTexture> + use<'a> {
+        let (textures, indices) = (self.textures, self.indices);
+        let chosen = indices
+            .into_iter()
+            .flatten()
+            .filter_map(move |&i| textures.get(i));
+        let all = indices.is_none().then_some(textures).into_iter().flatten();
+        chosen.chain(all)
+    }
+}
+
 /// Reusable state for synthesis: the blend buffer and the warp scratch. After the first call
-/// for a given mesh and output size, [`Self::synthesize_into`] allocates nothing (unless a
+/// for a given mesh and output size, [`Self::warp_into`] allocates nothing (unless a
 /// shape's silhouette is longer than all before, as for [`Warper::warp_into`]).
 ///
 /// Synthesis renders `[Σ_i b_i t_i] ∘ s` (paper §2): the textures `t_i`, blended with weights
@@ -25,7 +80,9 @@ const CHUNK: usize = 64;
 /// sampling.
 ///
 /// ```
-/// use exsets_core::{CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, BlendWarper};
+/// use exsets_core::warp::{
+///     BlendWarper, CanonicalMesh, CanonicalTexture, MeshOptions, PremulImage, TextureBlend,
+/// };
 /// use glam::DVec2;
 ///
 /// // Two examples of a square: the canonical one, and one moved right by 10 px.
@@ -39,18 +96,19 @@ const CHUNK: usize = 64;
 /// let blue = PremulImage::from_pixels(64, 40, vec![[0, 0, 255, 255]; 64 * 40])?;
 /// let mut v = Vec::new();
 /// mesh.vertices_for(&square(0.0), &mut v)?;
-/// let t0 = CanonicalTexture::new(&mesh, &red, &v)?;
+/// let mut textures = vec![CanonicalTexture::new(&mesh, &red, &v)?];
 /// mesh.vertices_for(&square(10.0), &mut v)?;
-/// let t1 = CanonicalTexture::new(&mesh, &blue, &v)?;
+/// textures.push(CanonicalTexture::new(&mesh, &blue, &v)?);
 ///
 /// // Halfway: shape and texture both interpolated.
 /// mesh.vertices_for(&square(5.0), &mut v)?;
 /// let mut out = PremulImage::new(64, 40)?;
-/// let stats = BlendWarper::new().synthesize_into(&mesh, &[&t0, &t1], &[0.5, 0.5], &v, &mut out)?;
+/// let blend = TextureBlend::new(&textures, &[0.5, 0.5]);
+/// let stats = BlendWarper::new().warp_into(&mesh, blend, &v, &mut out)?;
 /// assert_eq!(stats.folded, 0);
 /// assert_eq!(out.get(20, 20), Some([128, 0, 128, 255]));
 /// assert_eq!(out.get(12, 20), Some([0, 0, 0, 0])); // left of the moved square
-/// # Ok::<(), exsets_core::WarpError>(())
+/// # Ok::<(), exsets_core::warp::WarpError>(())
 /// ```
 #[derive(Debug, Clone, Default)]
 pub struct BlendWarper {
@@ -67,8 +125,9 @@ impl BlendWarper {
         Self::default()
     }
 
-    /// Blends `textures` with `weights` (any real weights; cardinal RBF weights summing to 1,
-    /// possibly slightly negative, are the intended use) and warps the blend from the
+    /// Blends the textures of `blend` with its weights (any real weights; cardinal RBF
+    /// weights summing to 1, possibly slightly negative, are the intended use) and warps the
+    /// blend from the
     /// canonical frame to `dst_vertices` (the mesh's vertices for the synthesised shape, in
     /// `out`'s pixels). `out` is cleared to transparent first; the silhouette is antialiased
     /// as by [`Warper::warp_into`].
@@ -77,21 +136,20 @@ impl BlendWarper {
     /// holds outside the mesh's silhouette (plus bleed) are ignored.
     ///
     /// # Errors
-    /// [`WarpError::NoTextures`], [`WarpError::WeightCount`], [`WarpError::NonFiniteWeight`],
-    /// [`WarpError::ForeignTexture`] for a texture of another frame size or vertex count,
-    /// [`WarpError::PointCount`] / [`WarpError::NonFinite`] / [`WarpError::OutOfRange`] for bad
+    /// [`WarpError::NoTextures`], [`WarpError::WeightCount`], [`WarpError::TextureIndex`],
+    /// [`WarpError::NonFiniteWeight`], [`WarpError::ForeignTexture`] for a texture of another
+    /// frame size or vertex count, [`WarpError::PointCount`] / [`WarpError::NonFinite`] / [`WarpError::OutOfRange`] for bad
     /// destination vertices.
-    pub fn synthesize_into(
+    pub fn warp_into(
         &mut self,
         mesh: &CanonicalMesh,
-        textures: &[&CanonicalTexture],
-        weights: &[f64],
+        blend: TextureBlend<'_>,
         dst_vertices: &[DVec2],
         out: &mut PremulImage,
     ) -> Result<WarpStats, WarpError> {
-        check_blend(mesh, textures, weights)?;
+        check_blend(mesh, &blend)?;
         check_points("dst_vertices", dst_vertices, mesh.vertex_count())?;
-        self.blend(mesh, textures, weights);
+        self.blend(mesh, blend);
         let frame = mesh.frame();
 
         out.clear();
@@ -113,20 +171,18 @@ impl BlendWarper {
     /// The blend alone, clamped to valid premultiplied RGBA, into `out` (resized to the
     /// mesh's canonical frame): for callers that warp it themselves — the viewer draws it as a
     /// textured mesh on the GPU, with [`CanonicalMesh::frame_vertices`] as texture
-    /// coordinates. The same texels, weights and rounding as [`Self::synthesize_into`]'s blend.
+    /// coordinates. The same texels, weights and rounding as [`Self::warp_into`]'s blend.
     ///
     /// # Errors
-    /// [`WarpError::NoTextures`], [`WarpError::WeightCount`], [`WarpError::NonFiniteWeight`],
-    /// [`WarpError::ForeignTexture`], as [`Self::synthesize_into`].
+    /// As [`Self::warp_into`]'s for the blend.
     pub fn blend_into(
         &mut self,
         mesh: &CanonicalMesh,
-        textures: &[&CanonicalTexture],
-        weights: &[f64],
+        blend: TextureBlend<'_>,
         out: &mut PremulImage,
     ) -> Result<(), WarpError> {
-        check_blend(mesh, textures, weights)?;
-        self.blend(mesh, textures, weights);
+        check_blend(mesh, &blend)?;
+        self.blend(mesh, blend);
         let (w, h) = mesh.frame().dimensions();
         if out.dimensions() != (w, h) {
             *out = PremulImage::new(w, h)?;
@@ -138,7 +194,7 @@ impl BlendWarper {
     }
 
     /// Fills the blend buffer (inputs checked by [`check_blend`]).
-    fn blend(&mut self, mesh: &CanonicalMesh, textures: &[&CanonicalTexture], weights: &[f64]) {
+    fn blend(&mut self, mesh: &CanonicalMesh, blend: TextureBlend<'_>) {
         let (w, h) = mesh.frame().dimensions();
         let len = w as usize * h as usize;
         if self.blend.len() != len || self.mesh_id != mesh.id() {
@@ -146,46 +202,48 @@ impl BlendWarper {
             self.blend.resize(len, Vec4::ZERO);
             self.mesh_id = mesh.id();
         }
-        self.blend_spans(mesh, textures, weights);
+        self.blend_spans(mesh, blend);
     }
 
     /// `blend = Σ_k weights[k] · textures[k]` over the texels the mesh's textures can make
     /// non-zero (the rest of the buffer stays zero).
-    fn blend_spans(
-        &mut self,
-        mesh: &CanonicalMesh,
-        textures: &[&CanonicalTexture],
-        weights: &[f64],
-    ) {
+    fn blend_spans(&mut self, mesh: &CanonicalMesh, terms: TextureBlend<'_>) {
         Arch::new().dispatch(Blend {
             runs: mesh.texel_runs(),
-            textures,
-            weights,
+            terms,
             blend: bytemuck::cast_slice_mut(&mut self.blend),
         });
     }
 }
 
-/// The blend's inputs: at least one texture, one finite weight each, textures of `mesh`.
-fn check_blend(
-    mesh: &CanonicalMesh,
-    textures: &[&CanonicalTexture],
-    weights: &[f64],
-) -> Result<(), WarpError> {
-    if textures.is_empty() {
+/// The blend's inputs: at least one term, one finite weight each, indices that name a
+/// texture, textures of `mesh`.
+fn check_blend(mesh: &CanonicalMesh, blend: &TextureBlend<'_>) -> Result<(), WarpError> {
+    let terms = blend.len();
+    if terms == 0 {
         return Err(WarpError::NoTextures);
     }
-    if weights.len() != textures.len() {
+    if blend.weights.len() != terms {
         return Err(WarpError::WeightCount {
-            textures: textures.len(),
-            weights: weights.len(),
+            textures: terms,
+            weights: blend.weights.len(),
         });
     }
-    if let Some((index, &value)) = weights.iter().enumerate().find(|(_, w)| !w.is_finite()) {
+    let count = blend.textures.len();
+    let indices = blend.indices.unwrap_or_default().iter().enumerate();
+    if let Some((term, &texture)) = indices.into_iter().find(|&(_, &i)| i >= count) {
+        return Err(WarpError::TextureIndex {
+            term,
+            texture,
+            count,
+        });
+    }
+    let weights = blend.weights.iter().enumerate();
+    if let Some((index, &value)) = weights.into_iter().find(|(_, w)| !w.is_finite()) {
         return Err(WarpError::NonFiniteWeight { index, value });
     }
     let frame = mesh.frame();
-    for (index, t) in textures.iter().enumerate() {
+    for (index, t) in blend.textures().enumerate() {
         if t.dimensions() != frame.dimensions() || t.vertex_count() != mesh.vertex_count() {
             return Err(WarpError::ForeignTexture { index });
         }
@@ -203,8 +261,7 @@ const GROUP: usize = 16;
 /// one add elsewhere: the result depends only on the inputs and on whether the CPU fuses.
 struct Blend<'a> {
     runs: &'a [(usize, usize)],
-    textures: &'a [&'a CanonicalTexture],
-    weights: &'a [f64],
+    terms: TextureBlend<'a>,
     /// The blend buffer's channels.
     blend: &'a mut [f32],
 }
@@ -215,9 +272,9 @@ impl WithSimd for Blend<'_> {
     #[inline(always)]
     fn with_simd<S: Simd>(self, _simd: S) -> Self::Output {
         let mut used = self
-            .textures
-            .iter()
-            .zip(self.weights)
+            .terms
+            .textures()
+            .zip(self.terms.weights)
             .filter(|&(_, &w)| w != 0.0)
             .map(|(t, &w)| (t.image().pixels().as_flattened(), w as f32));
         let mut first = true;
@@ -301,21 +358,19 @@ fn mul_add<const FUSED: bool>(a: f32, b: f32, c: f32) -> f32 {
     if FUSED { a.mul_add(b, c) } else { a * b + c }
 }
 
-/// Allocating convenience for [`BlendWarper::synthesize_into`] into a new image of
+/// Allocating convenience for [`BlendWarper::warp_into`] into a new image of
 /// `size = (width, height)`.
 ///
 /// # Errors
-/// As [`BlendWarper::synthesize_into`], and [`WarpError::EmptyImage`] for a zero `size`.
+/// As [`BlendWarper::warp_into`], and [`WarpError::EmptyImage`] for a zero `size`.
 pub fn blend_warp(
     mesh: &CanonicalMesh,
-    textures: &[&CanonicalTexture],
-    weights: &[f64],
+    blend: TextureBlend<'_>,
     dst_vertices: &[DVec2],
     size: (u32, u32),
 ) -> Result<(PremulImage, WarpStats), WarpError> {
     let mut out = PremulImage::new(size.0, size.1)?;
-    let stats =
-        BlendWarper::new().synthesize_into(mesh, textures, weights, dst_vertices, &mut out)?;
+    let stats = BlendWarper::new().warp_into(mesh, blend, dst_vertices, &mut out)?;
     Ok((out, stats))
 }
 
@@ -340,21 +395,25 @@ mod tests {
         let blue = PremulImage::from_pixels(64, 40, vec![[0, 0, 255, 255]; 64 * 40]).unwrap();
         let mut v = Vec::new();
         mesh.vertices_for(&square(0.0), &mut v).unwrap();
-        let t0 = CanonicalTexture::new(&mesh, &red, &v).unwrap();
-        let t1 = CanonicalTexture::new(&mesh, &blue, &v).unwrap();
+        let textures = [
+            CanonicalTexture::new(&mesh, &red, &v).unwrap(),
+            CanonicalTexture::new(&mesh, &blue, &v).unwrap(),
+        ];
+        let both = |weights| TextureBlend::new(&textures, weights);
         let mut warper = BlendWarper::new();
         let mut out = PremulImage::new(1, 1).unwrap();
-        warper.blend_into(&mesh, &[&t0], &[1.0], &mut out).unwrap();
-        assert_eq!(out.pixels(), t0.image().pixels());
+        let first = TextureBlend::chosen(&textures, &[0], &[1.0]);
+        warper.blend_into(&mesh, first, &mut out).unwrap();
+        assert_eq!(out.pixels(), textures[0].image().pixels());
         warper
-            .blend_into(&mesh, &[&t0, &t1], &[0.5, 0.5], &mut out)
+            .blend_into(&mesh, both(&[0.5, 0.5]), &mut out)
             .unwrap();
         let (w, _) = mesh.frame().dimensions();
         let centre = (10 * w + 10) as usize;
         assert_eq!(out.pixels()[centre], [128, 0, 128, 255]);
         // Extrapolating weights are clamped into valid premultiplied RGBA.
         warper
-            .blend_into(&mesh, &[&t0, &t1], &[-3.0, 4.0], &mut out)
+            .blend_into(&mesh, both(&[-3.0, 4.0]), &mut out)
             .unwrap();
         assert_eq!(out.pixels()[centre], [0, 0, 255, 255]);
         assert!(
@@ -363,12 +422,35 @@ mod tests {
                 .all(|p| p[..3].iter().all(|&c| c <= p[3]))
         );
         assert!(matches!(
-            warper.blend_into(&mesh, &[&t0], &[f64::NAN], &mut out),
+            warper.blend_into(
+                &mesh,
+                TextureBlend::chosen(&textures, &[1], &[f64::NAN]),
+                &mut out
+            ),
             Err(WarpError::NonFiniteWeight { index: 0, .. })
         ));
         assert_eq!(
-            warper.blend_into(&mesh, &[], &[], &mut out),
+            warper.blend_into(&mesh, TextureBlend::new(&[], &[]), &mut out),
             Err(WarpError::NoTextures)
+        );
+        assert_eq!(
+            warper.blend_into(
+                &mesh,
+                TextureBlend::chosen(&textures, &[1, 2], &[0.5, 0.5]),
+                &mut out
+            ),
+            Err(WarpError::TextureIndex {
+                term: 1,
+                texture: 2,
+                count: 2
+            })
+        );
+        assert_eq!(
+            warper.blend_into(&mesh, both(&[1.0]), &mut out),
+            Err(WarpError::WeightCount {
+                textures: 2,
+                weights: 1
+            })
         );
     }
 

@@ -1,11 +1,11 @@
 //! [`GlobalImageRbf`]: the single-network image baseline.
 
-use super::canonical::{canonical_meshes, example_image, image_parts};
-use super::{ImageOptions, ImagePart, ImageSynthesis, SynthError};
+use super::GlobalRbf;
 use crate::example::ExampleSeq;
 use crate::rbf::{CardinalRbf, RbfParams};
-use crate::select::check_query;
-use crate::select::{GlobalRbf, Synthesizer};
+use crate::select::{Synthesizer, check_query};
+use crate::synth::canonical::{canonical_meshes, example_image, image_parts};
+use crate::synth::{ImageOptions, ImagePart, ImageSynthesis, SynthError};
 use crate::warp::PremulImage;
 
 /// The paper's "full network" for images: shape from one [`GlobalRbf`] over every example,
@@ -170,7 +170,7 @@ mod tests {
     use super::*;
     use crate::rbf::{Kernel, Tail};
     use crate::select::SelectError;
-    use crate::synth::fixture::{examples, interior_error};
+    use crate::testutil::image::{examples, interior_error};
 
     fn rbf() -> RbfParams {
         RbfParams::new(Kernel::Linear).with_tail(Tail::Affine)
