@@ -1,7 +1,8 @@
 //! The `gen`, `fit`, `synth` and `inspect` subcommands.
 
+use std::cell::RefCell;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, Result, anyhow, bail};
@@ -271,11 +272,41 @@ struct TextureWeight {
     weight: f64,
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Serialize)]
 struct SynthOut<'a> {
     format: &'a str,
     version: u64,
-    results: Vec<SynthRecord>,
+    results: Answers<'a>,
+}
+
+/// Makes the record of query `i`.
+type Answer<'a> = dyn FnMut(usize) -> Result<SynthRecord> + 'a;
+
+/// The results, each made when it is written: `answer(i)` for every query `i`. The first
+/// error stops the writing and is kept in `failure`.
+struct Answers<'a> {
+    count: usize,
+    answer: RefCell<&'a mut Answer<'a>>,
+    failure: &'a RefCell<Option<anyhow::Error>>,
+}
+
+impl Serialize for Answers<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::{Error as _, SerializeSeq as _};
+        let mut seq = s.serialize_seq(Some(self.count))?;
+        let mut answer = self.answer.borrow_mut();
+        for i in 0..self.count {
+            match answer(i) {
+                Ok(record) => seq.serialize_element(&record)?,
+                Err(e) => {
+                    let message = format!("{e:#}");
+                    *self.failure.borrow_mut() = Some(e);
+                    return Err(S::Error::custom(message));
+                }
+            }
+        }
+        seq.end()
+    }
 }
 
 /// Parses `--at` values.
@@ -357,16 +388,20 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     }
     let mut out = Synthesis::with_sizes(model.shape_len(), dim);
     let mut image_out = ImageSynthesis::new();
-    let mut results = Vec::with_capacity(queries.len());
     // The PNGs this run writes, removed again if a later step fails: a failed `synth` leaves
     // no outputs of its own behind. Images are written as they are made (one in memory).
     let mut pngs = Outputs::default();
+    let contours = a.png.as_ref().map(|dir| (dir, shape_bounds(&seq)));
     let written = (|| -> Result<()> {
-        if let Some((_, dir)) = &images {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("{}: cannot create", dir.display()))?;
+        for dir in [images.as_ref().map(|(_, dir)| *dir), a.png.as_ref()]
+            .into_iter()
+            .flatten()
+        {
+            pngs.create_dir(dir)?;
         }
-        for (i, q) in queries.iter().enumerate() {
+        // One query's record, and its pictures: run as the results are written.
+        let mut answer = |i: usize| -> Result<SynthRecord> {
+            let q = &queries[i];
             let (synthesis, textures) = match &images {
                 Some((im, dir)) => {
                     im.synthesize_into(q, &mut image_out)
@@ -395,7 +430,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
                     (&out, Vec::new())
                 }
             };
-            results.push(SynthRecord {
+            let record = SynthRecord {
                 query: q.clone(),
                 shape: synthesis.shape.iter().map(|p| [p.x, p.y]).collect(),
                 set: synthesis.set,
@@ -403,15 +438,30 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
                 clamped: synthesis.clamped,
                 clamp_distance: synthesis.clamp_distance,
                 textures,
-            });
-        }
-        write_pngs(a, &seq, &results, &mut pngs)?;
+            };
+            if let Some((dir, bounds)) = contours {
+                let path = dir.join(format!("query_{i:04}.png"));
+                let picture = contour_png(&seq, &record, bounds)?;
+                pngs.add(format::save_png_unfinished(&path, &picture)?, path);
+            }
+            Ok(record)
+        };
+        let failure = RefCell::new(None);
         let doc = SynthOut {
             format: "exsets-synthesis",
             version: format::VERSION,
-            results,
+            results: Answers {
+                count: queries.len(),
+                answer: RefCell::new(&mut answer),
+                failure: &failure,
+            },
         };
-        write_synthesis(a, &doc)
+        let written = write_synthesis(a, &doc);
+        // A query that failed stopped the writing: its error is the one to report.
+        match failure.into_inner() {
+            Some(e) => Err(e),
+            None => written,
+        }
     })();
     if written.is_err() {
         pngs.remove();
@@ -426,9 +476,21 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
 struct Outputs {
     paths: Vec<PathBuf>,
     guards: Vec<format::Unfinished>,
+    /// Folders this command created, removed too if they are empty then.
+    dirs: Vec<PathBuf>,
 }
 
 impl Outputs {
+    /// Creates `dir` (and its parents) unless it exists, noting it for [`Self::remove`].
+    fn create_dir(&mut self, dir: &Path) -> Result<()> {
+        if !dir.is_dir() {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("{}: cannot create", dir.display()))?;
+            self.dirs.push(dir.to_path_buf());
+        }
+        Ok(())
+    }
+
     fn add(&mut self, guard: format::Unfinished, path: PathBuf) {
         self.guards.push(guard);
         self.paths.push(path);
@@ -437,6 +499,10 @@ impl Outputs {
     fn remove(&self) {
         for p in &self.paths {
             let _ = std::fs::remove_file(p);
+        }
+        for d in self.dirs.iter().rev() {
+            // Only an empty folder goes: another process may have put files there.
+            let _ = std::fs::remove_dir(d);
         }
     }
 }
@@ -453,48 +519,33 @@ fn over_background(frame: &exsets_core::warp::PremulImage, background: Backgroun
     }
 }
 
-/// Draws each result into `a.png` (when given), adding every file written to `written`.
-fn write_pngs(
-    a: &SynthArgs,
-    seq: &ExampleSeq,
-    results: &[SynthRecord],
-    written: &mut Outputs,
-) -> Result<()> {
-    let Some(dir) = &a.png else {
-        return Ok(());
-    };
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
-    let (lo, hi) = shape_bounds(seq);
+/// The contour picture of one result (`--png`): its contour over the examples' `bounds`, and
+/// the query.
+fn contour_png(seq: &ExampleSeq, r: &SynthRecord, (lo, hi): (DVec2, DVec2)) -> Result<RgbaImage> {
     let size = (hi - lo).ceil().clamp(DVec2::ONE, DVec2::splat(4096.0));
-    for (i, r) in results.iter().enumerate() {
-        let mut pix = draw::canvas(size.x as u32, size.y as u32)?;
-        let shape: Vec<DVec2> = r.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
-        draw::contour(
-            &mut pix,
-            &shape,
-            seq.parts(),
-            -lo,
-            draw::theme::CONTOUR_FILL,
-        );
-        let q = DVec2::new(r.query[0], r.query.get(1).copied().unwrap_or(0.0)) - lo;
-        draw::dot(&mut pix, q, 2.5, draw::theme::QUERY);
-        let path = dir.join(format!("query_{i:04}.png"));
-        written.add(
-            format::save_png_unfinished(&path, &draw::to_image(&pix))?,
-            path,
-        );
-    }
-    Ok(())
+    let mut pix = draw::canvas(size.x as u32, size.y as u32)?;
+    let shape: Vec<DVec2> = r.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
+    draw::contour(
+        &mut pix,
+        &shape,
+        seq.parts(),
+        -lo,
+        draw::theme::CONTOUR_FILL,
+    );
+    let q = DVec2::new(r.query[0], r.query.get(1).copied().unwrap_or(0.0)) - lo;
+    draw::dot(&mut pix, q, 2.5, draw::theme::QUERY);
+    Ok(draw::to_image(&pix))
 }
 
-/// Writes the synthesis document to `a.out`, or to standard output.
+/// Writes the synthesis document to `a.out` as the results are made (atomically: a failure
+/// leaves no file), or to standard output once they all are (so a failure prints none).
 fn write_synthesis(a: &SynthArgs, doc: &SynthOut) -> Result<()> {
     match &a.out {
         Some(path) => format::save_value(path, doc)?,
         None => {
-            let mut stdout = std::io::stdout().lock();
-            serde_json::to_writer_pretty(&mut stdout, &doc)?;
-            writeln!(stdout)?;
+            let mut text = serde_json::to_vec_pretty(doc)?;
+            text.push(b'\n');
+            std::io::stdout().lock().write_all(&text)?;
         }
     }
     Ok(())

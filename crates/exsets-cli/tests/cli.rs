@@ -192,6 +192,58 @@ fn a_failed_synth_leaves_no_outputs() {
         d,
     );
     assert!(d.join("pngs/query_0000.png").is_file() && d.join("out.json").is_file());
+    // A query that fails after others were answered and written: the results so far, their
+    // pictures and the folder made for them all go.
+    let err = fails(
+        &[
+            "synth",
+            "model.json",
+            "--at",
+            "150,150",
+            "--at",
+            "1e200,1",
+            "--png",
+            "more",
+            "--out",
+            "more.json",
+        ],
+        d,
+    );
+    assert!(err.contains("query 1") && err.contains("1e200"), "{err}");
+    assert!(!d.join("more").exists() && !d.join("more.json").exists());
+}
+
+/// `-` reads the input from standard input, under the same checks and size cap.
+#[test]
+fn a_dash_reads_standard_input() {
+    let (dir, ex, _) = fitted();
+    let d = dir.path();
+    let fit = |input: std::fs::File| {
+        Command::new(env!("CARGO_BIN_EXE_exsets"))
+            .args(["fit", "-", "--epsilon", "1", "--out", "piped.json"])
+            .current_dir(d)
+            .stdin(input)
+            .output()
+            .expect("run exsets")
+    };
+    let out = fit(std::fs::File::open(&ex).expect("open"));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // The same model as from the file.
+    assert_eq!(
+        read_json(&d.join("piped.json")),
+        read_json(&d.join("model.json"))
+    );
+    std::fs::write(d.join("bad.json"), "{\"format\": 1}").expect("write");
+    let out = fit(std::fs::File::open(d.join("bad.json")).expect("open"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("-: field `format` missing or not a string"),
+        "{err}"
+    );
 }
 
 /// A missing `--score-external` file fails at once, before the bench writes anything.

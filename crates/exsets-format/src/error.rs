@@ -95,12 +95,10 @@ pub enum FormatErrorKind {
     /// An array that needs entries has none.
     #[error("is empty")]
     Empty,
-    /// An array has more entries than the limit.
-    #[error("has {len} entries, more than the limit of {limit}")]
+    /// An array has more entries than the limit (it is not read past the first one over).
+    #[error("has more entries than the limit of {limit}")]
     TooMany {
-        /// Its entries.
-        len: usize,
-        /// The limit.
+        /// The limit ([`crate::MAX_EXAMPLES`]).
         limit: usize,
     },
     /// An entry does not have the shape of a record (a wrong type, an unknown field).

@@ -6,10 +6,10 @@ use exsets_core::{Example, ExampleSeq};
 use glam::DVec2;
 use image::RgbaImage;
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 
+use crate::document::{self, Expect};
 use crate::error::{FormatError, FormatErrorKind as Kind, ImageProblem};
-use crate::read::{array_field, check_header, check_values, parse_json, read_text, regular_file};
+use crate::read::{check_values, read_text, regular_file};
 use crate::write::{json_to_vec, write_atomic};
 use crate::{
     EXAMPLES_FORMAT, Limits, MAX_IMAGE_SIDE, MAX_PARAM_DIM, MAX_SHAPE_POINTS, PARTS_VERSION,
@@ -25,10 +25,52 @@ pub struct ExampleRecord {
     /// The parameter vector.
     pub param: Vec<f64>,
     /// The contour, `[x, y]` points.
+    #[serde(deserialize_with = "points")]
     pub shape: Vec<[f64; 2]>,
     /// Image path relative to the file's directory.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub image: Option<String>,
+}
+
+/// `[x, y]` points, a point of another length refused by its length (serde's arrays, read
+/// from a stream, would call the rest of the point trailing characters).
+fn points<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<[f64; 2]>, D::Error> {
+    struct Point([f64; 2]);
+
+    impl<'de> Deserialize<'de> for Point {
+        fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_seq(PointVisitor)
+        }
+    }
+
+    struct PointVisitor;
+
+    impl<'de> serde::de::Visitor<'de> for PointVisitor {
+        type Value = Point;
+
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a point [x, y]")
+        }
+
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Point, A::Error> {
+            let mut xy = [0.0; 2];
+            let mut len = 0;
+            while let Some(v) = seq.next_element::<f64>()? {
+                if let Some(c) = xy.get_mut(len) {
+                    *c = v;
+                }
+                len += 1;
+            }
+            if len == 2 {
+                Ok(Point(xy))
+            } else {
+                Err(serde::de::Error::invalid_length(len, &self))
+            }
+        }
+    }
+
+    let points: Vec<Point> = Deserialize::deserialize(d)?;
+    Ok(points.into_iter().map(|p| p.0).collect())
 }
 
 #[derive(Serialize)]
@@ -71,69 +113,67 @@ pub fn records_of(seq: &ExampleSeq, image_paths: Option<&[String]>) -> Vec<Examp
         .collect()
 }
 
-/// Parses and checks the example records of `value` (sizes, finiteness, equal dimensions).
-pub(crate) fn parse_records(path: &Path, value: &Value) -> Result<Vec<ExampleRecord>> {
-    let arr = array_field(path, value, "examples")?;
-    let mut records = Vec::with_capacity(arr.len());
-    for (i, v) in arr.iter().enumerate() {
-        let at = |field, kind| FormatError::entry(path, field, i, kind);
-        let rec: ExampleRecord =
-            serde_json::from_value(v.clone()).map_err(|e| at("examples", Kind::Record(e)))?;
-        if rec.param.is_empty() || rec.param.len() > MAX_PARAM_DIM {
+/// Checks record `i` as read (sizes, finiteness, and against the first record `first`:
+/// equal dimensions, images on all or none).
+pub(crate) fn check_record(
+    path: &Path,
+    i: usize,
+    rec: &ExampleRecord,
+    first: Option<&ExampleRecord>,
+) -> Result<()> {
+    let at = |field, kind| FormatError::entry(path, field, i, kind);
+    if rec.param.is_empty() || rec.param.len() > MAX_PARAM_DIM {
+        return Err(at(
+            "examples.param",
+            Kind::Components {
+                found: rec.param.len(),
+                max: MAX_PARAM_DIM,
+            },
+        ));
+    }
+    if rec.shape.is_empty() || rec.shape.len() > MAX_SHAPE_POINTS {
+        return Err(at(
+            "examples.shape",
+            Kind::Count {
+                what: "points",
+                found: rec.shape.len(),
+                max: MAX_SHAPE_POINTS,
+            },
+        ));
+    }
+    check_values(&rec.param).map_err(|kind| at("examples.param", kind))?;
+    if let Some((point, &[x, y])) = rec
+        .shape
+        .iter()
+        .enumerate()
+        .find(|(_, p)| !p.iter().all(|c| c.is_finite()))
+    {
+        return Err(at("examples.shape", Kind::NonFinitePoint { point, x, y }));
+    }
+    if let Some(first) = first {
+        if rec.param.len() != first.param.len() {
             return Err(at(
                 "examples.param",
-                Kind::Components {
+                Kind::DimensionMismatch {
                     found: rec.param.len(),
-                    max: MAX_PARAM_DIM,
+                    first: first.param.len(),
                 },
             ));
         }
-        if rec.shape.is_empty() || rec.shape.len() > MAX_SHAPE_POINTS {
+        if rec.shape.len() != first.shape.len() {
             return Err(at(
                 "examples.shape",
-                Kind::Count {
-                    what: "points",
+                Kind::PointsMismatch {
                     found: rec.shape.len(),
-                    max: MAX_SHAPE_POINTS,
+                    first: first.shape.len(),
                 },
             ));
         }
-        check_values(&rec.param).map_err(|kind| at("examples.param", kind))?;
-        if let Some((point, &[x, y])) = rec
-            .shape
-            .iter()
-            .enumerate()
-            .find(|(_, p)| !p.iter().all(|c| c.is_finite()))
-        {
-            return Err(at("examples.shape", Kind::NonFinitePoint { point, x, y }));
+        if rec.image.is_some() != first.image.is_some() {
+            return Err(at("examples.image", Kind::ImagesMixed));
         }
-        if let Some(first) = records.first() {
-            let first: &ExampleRecord = first;
-            if rec.param.len() != first.param.len() {
-                return Err(at(
-                    "examples.param",
-                    Kind::DimensionMismatch {
-                        found: rec.param.len(),
-                        first: first.param.len(),
-                    },
-                ));
-            }
-            if rec.shape.len() != first.shape.len() {
-                return Err(at(
-                    "examples.shape",
-                    Kind::PointsMismatch {
-                        found: rec.shape.len(),
-                        first: first.shape.len(),
-                    },
-                ));
-            }
-            if rec.image.is_some() != first.image.is_some() {
-                return Err(at("examples.image", Kind::ImagesMixed));
-            }
-        }
-        records.push(rec);
     }
-    Ok(records)
+    Ok(())
 }
 
 /// Resolves an image path of a record relative to the file's directory.
@@ -189,29 +229,22 @@ fn load_image(path: &Path, rel: &str, pixels: &mut u64, limit: u64) -> Result<Rg
         .to_rgba8())
 }
 
-/// The `parts` field of a file of `version`: absent (one part), or in version
-/// [`PARTS_VERSION`] an array of point counts (checked against the shapes in [`to_seq`]).
-pub(crate) fn parse_parts(path: &Path, value: &Value, version: u64) -> Result<Option<Vec<usize>>> {
-    let Some(field) = value.get("parts") else {
-        return Ok(None);
-    };
-    let error = |kind| FormatError::field(path, "parts", kind);
-    if version < PARTS_VERSION {
-        return Err(error(Kind::PartsVersion {
-            needs: PARTS_VERSION,
-            version,
-        }));
+/// The `parts` a file of `version` gives: none, or in version [`PARTS_VERSION`] point counts
+/// (checked against the shapes in [`to_seq`]).
+pub(crate) fn check_parts(
+    path: &Path,
+    parts: Option<Vec<usize>>,
+    version: u64,
+) -> Result<Option<Vec<usize>>> {
+    if parts.is_some() && version < PARTS_VERSION {
+        let needs = PARTS_VERSION;
+        return Err(FormatError::field(
+            path,
+            "parts",
+            Kind::PartsVersion { needs, version },
+        ));
     }
-    let parts: Vec<usize> =
-        serde_json::from_value(field.clone()).map_err(|e| error(Kind::NotCounts(e)))?;
-    if parts.is_empty() || parts.len() > MAX_SHAPE_POINTS {
-        return Err(error(Kind::Count {
-            what: "entries",
-            found: parts.len(),
-            max: MAX_SHAPE_POINTS,
-        }));
-    }
-    Ok(Some(parts))
+    Ok(parts)
 }
 
 /// Builds the validated sequence from records, loading images within `limits`, with the
@@ -275,12 +308,13 @@ pub fn examples_from_str(path: &Path, text: &str) -> Result<ExamplesFile> {
 /// # Errors
 /// As [`examples_from_str`].
 pub fn examples_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<ExamplesFile> {
-    let value = parse_json(path, text)?;
-    let version = check_header(path, &value, EXAMPLES_FORMAT, PARTS_VERSION)?;
-    let parts = parse_parts(path, &value, version)?;
-    let records = parse_records(path, &value)?;
-    let seq = to_seq(path, &records, parts, limits)?;
-    Ok(ExamplesFile { records, seq })
+    let doc = document::parse(path, text, EXAMPLES_FORMAT, PARTS_VERSION, Expect::Examples)?;
+    let parts = check_parts(path, doc.parts, doc.version)?;
+    let seq = to_seq(path, &doc.records, parts, limits)?;
+    Ok(ExamplesFile {
+        records: doc.records,
+        seq,
+    })
 }
 
 /// The bytes [`save_examples`] writes.

@@ -22,6 +22,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod document;
 mod error;
 mod examples;
 mod model;
@@ -42,7 +43,7 @@ pub use queries::{
     check_query, load_queries_csv, load_queries_json, queries_from_csv_str, queries_from_json_str,
     save_queries,
 };
-pub use read::read_text;
+pub use read::{STDIN, read_text};
 pub use write::{
     Unfinished, check_output, directory_of, exit_removing_unfinished, save_png,
     save_png_unfinished, save_value, unfinished, write_atomic,

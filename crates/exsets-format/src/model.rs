@@ -6,9 +6,10 @@ use std::path::Path;
 use exsets_core::{ExampleSeq, LearnedSets, SetModel};
 use serde::Serialize;
 
+use crate::document::{self, Expect};
 use crate::error::{FormatError, FormatErrorKind as Kind};
-use crate::examples::{ExampleRecord, parse_parts, parse_records, parts_header, to_seq};
-use crate::read::{check_header, parse_json, read_text};
+use crate::examples::{ExampleRecord, check_parts, parts_header, to_seq};
+use crate::read::read_text;
 use crate::write::{json_to_vec, write_atomic};
 use crate::{Limits, MODEL_FORMAT, PARTS_VERSION};
 
@@ -65,15 +66,11 @@ pub fn model_from_str(path: &Path, text: &str) -> Result<ModelFile> {
 /// # Errors
 /// As [`model_from_str`].
 pub fn model_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<ModelFile> {
-    let value = parse_json(path, text)?;
-    let version = check_header(path, &value, MODEL_FORMAT, PARTS_VERSION)?;
-    let parts = parse_parts(path, &value, version)?;
-    let records = parse_records(path, &value)?;
+    let doc = document::parse(path, text, MODEL_FORMAT, PARTS_VERSION, Expect::Model)?;
+    let parts = check_parts(path, doc.parts, doc.version)?;
     let error = |kind| FormatError::field(path, "learned", kind);
-    let learned_value = value.get("learned").ok_or_else(|| error(Kind::Missing))?;
-    let learned: LearnedSets =
-        serde_json::from_value(learned_value.clone()).map_err(|e| error(Kind::Learned(e)))?;
-    let seq = to_seq(path, &records, parts, limits)?;
+    let learned = doc.learned.ok_or_else(|| error(Kind::Missing))?;
+    let seq = to_seq(path, &doc.records, parts, limits)?;
     // The core's one check of learned sets against their examples, then the networks.
     let model = SetModel::new(&seq, &learned).map_err(|e| error(Kind::Select(e)))?;
     Ok(ModelFile {

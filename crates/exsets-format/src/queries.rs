@@ -4,8 +4,9 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use crate::document::{self, Expect};
 use crate::error::{FormatError, FormatErrorKind as Kind};
-use crate::read::{array_field, check_header, check_values, parse_json, read_text};
+use crate::read::{check_values, read_text};
 use crate::write::save_json;
 use crate::{MAX_EXAMPLES, QUERIES_FORMAT, VERSION};
 
@@ -32,17 +33,8 @@ pub fn load_queries_json(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>> {
 /// # Errors
 /// As [`load_queries_json`], less the reading.
 pub fn queries_from_json_str(path: &Path, text: &str, dim: usize) -> Result<Vec<Vec<f64>>> {
-    let value = parse_json(path, text)?;
-    check_header(path, &value, QUERIES_FORMAT, VERSION)?;
-    let arr = array_field(path, &value, "queries")?;
-    let mut out = Vec::with_capacity(arr.len());
-    for (i, v) in arr.iter().enumerate() {
-        let at = |kind| FormatError::entry(path, "queries", i, kind);
-        let q: Vec<f64> = serde_json::from_value(v.clone()).map_err(|e| at(Kind::Record(e)))?;
-        check_query(&q, dim).map_err(at)?;
-        out.push(q);
-    }
-    Ok(out)
+    let doc = document::parse(path, text, QUERIES_FORMAT, VERSION, Expect::Queries(dim))?;
+    Ok(doc.queries)
 }
 
 /// Loads queries from CSV: one query per line, comma-separated numbers; an optional first line

@@ -23,11 +23,20 @@ fn a_repeated_key_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
     let top = GOOD.replacen(r#""version":1"#, r#""version":1,"version":1"#, 1);
     let inner = GOOD.replacen(r#""param":[0,0]"#, r#""param":[0,0],"param":[5,5]"#, 1);
-    for (name, text) in [("top.json", top), ("inner.json", inner)] {
+    // Above the records the JSON is refused; in a record, the record is, by its index.
+    for (name, text, needle) in [
+        ("top.json", top, "not valid JSON: duplicate key \"version\""),
+        ("inner.json", inner, "examples[0]: duplicate field `param`"),
+    ] {
         let p = write(dir.path(), name, &text);
-        let err = format!("{:#}", load_examples(&p).unwrap_err());
-        assert!(err.contains(name) && err.contains("duplicate key"), "{err}");
+        let err = load_examples(&p).unwrap_err().to_string();
+        assert!(err.contains(name) && err.contains(needle), "{err}");
     }
+    // In a field read past, too.
+    let ignored = GOOD.replacen(r#""version":1"#, r#""version":1,"x":{"a":1,"a":2}"#, 1);
+    let err = examples_from_str(Path::new("x.json"), &ignored).unwrap_err();
+    assert!(matches!(*err.kind, FormatErrorKind::Json(_)), "{err}");
+    assert!(err.to_string().contains("duplicate key \"a\""), "{err}");
     // Without repeats the same text loads.
     assert!(load_examples(&write(dir.path(), "good.json", GOOD)).is_ok());
 }
@@ -279,4 +288,45 @@ fn csv_queries_accept_a_header_and_check_dimensions() {
         e.reason(),
         "line 2 has dimension 2, the model's parameters have 3"
     );
+}
+
+/// An array over the limit is refused at the entry past it, whatever follows; exactly the
+/// limit is allowed.
+#[test]
+fn arrays_past_the_limit_are_refused_at_the_entry_past_it() {
+    let file = |n: usize, tail: &str| {
+        let mut text = String::from(r#"{"format":"exsets-queries","version":1,"queries":["#);
+        text.push_str(&vec!["[0]"; n].join(","));
+        text.push_str(tail);
+        text
+    };
+    let p = Path::new("q.json");
+    assert_eq!(
+        queries_from_json_str(p, &file(MAX_EXAMPLES, "]}"), 1)
+            .unwrap()
+            .len(),
+        MAX_EXAMPLES
+    );
+    // The entry past the limit is refused before the truncated rest is read.
+    let e = queries_from_json_str(p, &file(MAX_EXAMPLES + 1, ",[0"), 1).unwrap_err();
+    assert_eq!(e.field, Some("queries"));
+    assert!(matches!(
+        *e.kind,
+        FormatErrorKind::TooMany {
+            limit: MAX_EXAMPLES
+        }
+    ));
+}
+
+/// Fields a loader does not use are read past, not kept; what it needs is still checked.
+#[test]
+fn unknown_fields_are_read_past() {
+    let junk = format!(r#""junk":[{}],"#, vec!["{\"a\":[1,2]}"; 1000].join(","));
+    let text = GOOD.replacen(r#""examples""#, &format!(r#"{junk}"examples""#), 1);
+    let file = examples_from_str(Path::new("x.json"), &text).unwrap();
+    assert_eq!(file.seq.len(), 2);
+    let e =
+        examples_from_str(Path::new("x.json"), r#"[{"format":"exsets-examples"}]"#).unwrap_err();
+    assert!(matches!(*e.kind, FormatErrorKind::NotAnObject), "{e}");
+    assert_eq!(e.to_string(), "x.json: top level must be a JSON object");
 }

@@ -202,12 +202,16 @@ pub(crate) fn save_json<T: Serialize>(path: &Path, value: &T) -> Result<()> {
     write_atomic(path, |w| w.write_all(&bytes))
 }
 
-/// Saves any serializable value as JSON, atomically.
+/// Saves any serializable value as JSON, atomically, serialized straight into the file (no
+/// copy of the text in memory: a value that makes its parts as it is written stays small).
 ///
 /// # Errors
 /// As [`write_atomic`].
 pub fn save_value<T: Serialize>(path: &Path, value: &T) -> Result<()> {
-    save_json(path, value)
+    write_atomic(path, |w| {
+        serde_json::to_writer(&mut *w, value)?;
+        w.write_all(b"\n")
+    })
 }
 
 /// Saves a PNG atomically.

@@ -27,16 +27,16 @@ pub const LOG_CAPACITY: usize = 256;
 pub enum ViewerError {
     /// The arm world refused (a trajectory or a validity query).
     #[error("arm world: {0}")]
-    Arm(#[from] ArmError),
+    Arm(ArmError),
     /// Learning failed.
     #[error("learning: {0}")]
-    Learn(#[from] SetError),
+    Learn(SetError),
     /// The model could not be built or queried.
     #[error("model: {0}")]
-    Select(#[from] SelectError),
+    Select(SelectError),
     /// The image model could not be built or rendered.
     #[error("images: {0}")]
-    Images(#[from] SynthError),
+    Images(SynthError),
     /// A hand position that is not finite.
     #[error("hand position ({x}, {y}) is not finite")]
     NonFiniteHand {
@@ -74,6 +74,24 @@ pub enum ViewerError {
     #[error("the learning thread failed")]
     JobFailed,
 }
+
+// The wrapped errors' text is part of the message (the window shows `to_string()`), so they
+// are not also given as the `source`, which would print them twice in a chain.
+macro_rules! viewer_error_from {
+    ($($variant:ident($ty:ty)),*) => {$(
+        impl From<$ty> for ViewerError {
+            fn from(e: $ty) -> Self {
+                Self::$variant(e)
+            }
+        }
+    )*};
+}
+viewer_error_from!(
+    Arm(ArmError),
+    Learn(SetError),
+    Select(SelectError),
+    Images(SynthError)
+);
 
 /// One part of the textured arm of one frame: the set's texture blend and where the part's
 /// mesh lands.
@@ -588,6 +606,16 @@ mod tests {
 
     fn viewer() -> ViewerState {
         ViewerState::learn(Preset::Paper, LearnParams::new(1.0), 1500, 1).unwrap()
+    }
+
+    #[test]
+    fn a_wrapped_error_is_said_once() {
+        use std::error::Error as _;
+        let e = ViewerError::from(SetError::Epsilon(-1.0));
+        let inner = SetError::Epsilon(-1.0).to_string();
+        assert_eq!(e.to_string(), format!("learning: {inner}"));
+        // Not also the source: a printer of the chain would repeat it.
+        assert!(e.source().is_none());
     }
 
     #[test]

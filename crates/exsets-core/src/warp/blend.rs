@@ -138,8 +138,8 @@ impl BlendWarper {
     /// # Errors
     /// [`WarpError::NoTextures`], [`WarpError::WeightCount`], [`WarpError::TextureIndex`],
     /// [`WarpError::NonFiniteWeight`], [`WarpError::ForeignTexture`] for a texture of another
-    /// frame size or vertex count, [`WarpError::PointCount`] / [`WarpError::NonFinite`] / [`WarpError::OutOfRange`] for bad
-    /// destination vertices.
+    /// frame size or vertex count, [`WarpError::PointCount`] / [`WarpError::NonFinite`] /
+    /// [`WarpError::OutOfRange`] for bad destination vertices.
     pub fn warp_into(
         &mut self,
         mesh: &CanonicalMesh,

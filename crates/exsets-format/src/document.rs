@@ -1,0 +1,520 @@
+//! One streaming pass from a file's JSON text to its typed records: the header, the examples
+//! or queries and the learned sets are checked as they are read, so no JSON tree of the file
+//! is ever built, and a file is refused at its first fault (a record of the wrong shape, the
+//! entry past the limit) without reading on.
+//!
+//! Errors inside the pass are serde's, which carry no type of ours; the pass notes what it was
+//! reading when one happened (a [`Fault`]), and [`parse`] turns the two into a
+//! [`FormatError`] naming the field and index.
+
+use std::cell::RefCell;
+use std::collections::HashSet;
+use std::fmt;
+use std::path::Path;
+
+use exsets_core::LearnedSets;
+use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
+
+use crate::error::{FormatError, FormatErrorKind as Kind};
+use crate::examples::{ExampleRecord, check_record};
+use crate::queries::check_query;
+use crate::{MAX_EXAMPLES, MAX_SHAPE_POINTS, VERSION};
+
+type Result<T, E = FormatError> = std::result::Result<T, E>;
+
+/// What kind of file is read, and what it may hold.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Expect {
+    /// An examples file: `parts` and `examples`.
+    Examples,
+    /// A model file: an examples file plus `learned`.
+    Model,
+    /// A queries file of queries of this dimension.
+    Queries(usize),
+}
+
+/// A file's typed content.
+#[derive(Debug, Default)]
+pub(crate) struct Document {
+    /// Its `version`.
+    pub version: u64,
+    /// Its `parts`, when given.
+    pub parts: Option<Vec<usize>>,
+    /// Its `examples` (examples and model files).
+    pub records: Vec<ExampleRecord>,
+    /// Its `learned` (model files).
+    pub learned: Option<LearnedSets>,
+    /// Its `queries` (queries files).
+    pub queries: Vec<Vec<f64>>,
+}
+
+/// What the pass was reading when serde's error happened, or the error of ours it stopped on.
+#[derive(Debug, Default)]
+enum Fault {
+    /// Nothing noted: a syntax error, named by serde alone.
+    #[default]
+    None,
+    /// Our own check failed; serde's error only stopped the pass.
+    Ours(FormatError),
+    /// Serde's error happened in `field` (entry `index`), and means `kind`.
+    At {
+        field: Option<&'static str>,
+        index: Option<usize>,
+        kind: fn(serde_json::Error) -> Kind,
+    },
+}
+
+/// Parses `text` (the content of `path`) in one pass into the content `expect`s, checking
+/// `format` and `version` (1 to `newest`) and every entry as it goes.
+pub(crate) fn parse(
+    path: &Path,
+    text: &str,
+    format: &'static str,
+    newest: u64,
+    expect: Expect,
+) -> Result<Document> {
+    let fault = RefCell::new(Fault::None);
+    let seed = Top {
+        path,
+        format,
+        newest,
+        expect,
+        fault: &fault,
+    };
+    let mut de = serde_json::Deserializer::from_str(text);
+    let parsed = seed
+        .deserialize(&mut de)
+        .and_then(|doc| de.end().map(|()| doc));
+    let (doc, seen) = match parsed {
+        Ok(parsed) => parsed,
+        Err(e) => {
+            return Err(match fault.into_inner() {
+                // A syntax error is the text's, whatever was being read.
+                _ if e.is_syntax() || e.is_eof() || e.is_io() => {
+                    FormatError::file(path, Kind::Json(e))
+                }
+                Fault::Ours(error) => error,
+                Fault::At { field, index, kind } => FormatError {
+                    path: path.to_owned(),
+                    field,
+                    index,
+                    kind: Box::new(kind(e)),
+                },
+                Fault::None => FormatError::file(path, Kind::Json(e)),
+            });
+        }
+    };
+    let missing = |field, kind| Err(FormatError::field(path, field, kind));
+    if !seen.format {
+        return missing("format", Kind::NotAString);
+    }
+    if !seen.version {
+        return missing("version", Kind::NotAnInteger);
+    }
+    match expect {
+        Expect::Examples | Expect::Model if !seen.entries => {
+            return missing("examples", Kind::NotAnArray);
+        }
+        Expect::Queries(_) if !seen.entries => return missing("queries", Kind::NotAnArray),
+        Expect::Model if doc.learned.is_none() => return missing("learned", Kind::Missing),
+        _ => {}
+    }
+    Ok(doc)
+}
+
+/// Which top-level fields the file gave.
+#[derive(Debug, Default)]
+struct Seen {
+    format: bool,
+    version: bool,
+    entries: bool,
+}
+
+/// The top-level object.
+struct Top<'a> {
+    path: &'a Path,
+    format: &'static str,
+    newest: u64,
+    expect: Expect,
+    fault: &'a RefCell<Fault>,
+}
+
+impl Top<'_> {
+    /// Notes what a serde error from here on would mean.
+    fn at(
+        &self,
+        field: Option<&'static str>,
+        index: Option<usize>,
+        kind: fn(serde_json::Error) -> Kind,
+    ) {
+        *self.fault.borrow_mut() = Fault::At { field, index, kind };
+    }
+
+    /// Stops the pass on our own error.
+    fn stop<E: de::Error>(&self, error: FormatError) -> E {
+        let message = error.to_string();
+        *self.fault.borrow_mut() = Fault::Ours(error);
+        E::custom(message)
+    }
+}
+
+impl<'de> DeserializeSeed<'de> for Top<'_> {
+    type Value = (Document, Seen);
+
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        // Anything but an object fails in serde's visitor before `visit_map` runs.
+        self.at(None, None, |_| Kind::NotAnObject);
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Top<'_> {
+    type Value = (Document, Seen);
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a JSON object")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        *self.fault.borrow_mut() = Fault::None;
+        let path = self.path;
+        let mut doc = Document::default();
+        let mut seen = Seen::default();
+        let mut keys: HashSet<String> = HashSet::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if keys.contains(&key) {
+                self.at(None, None, Kind::Json);
+                return Err(de::Error::custom(format_args!("duplicate key {key:?}")));
+            }
+            match (key.as_str(), self.expect) {
+                ("format", _) => {
+                    seen.format = true;
+                    match map.next_value_seed(Scalar)? {
+                        Value::Str(found) if found == self.format => {}
+                        Value::Str(found) => {
+                            return Err(self.stop(FormatError::field(
+                                path,
+                                "format",
+                                Kind::WrongFormat {
+                                    found,
+                                    expected: self.format,
+                                },
+                            )));
+                        }
+                        _ => {
+                            return Err(self.stop(FormatError::field(
+                                path,
+                                "format",
+                                Kind::NotAString,
+                            )));
+                        }
+                    }
+                }
+                ("version", _) => {
+                    seen.version = true;
+                    doc.version = match map.next_value_seed(Scalar)? {
+                        Value::U64(v) if (VERSION..=self.newest).contains(&v) => v,
+                        Value::U64(found) => {
+                            let newest = self.newest;
+                            return Err(self.stop(FormatError::field(
+                                path,
+                                "version",
+                                Kind::Version { found, newest },
+                            )));
+                        }
+                        _ => {
+                            return Err(self.stop(FormatError::field(
+                                path,
+                                "version",
+                                Kind::NotAnInteger,
+                            )));
+                        }
+                    };
+                }
+                ("parts", Expect::Examples | Expect::Model) => {
+                    self.at(Some("parts"), None, Kind::NotCounts);
+                    doc.parts = Some(map.next_value_seed(Parts { top: &self })?);
+                }
+                ("examples", Expect::Examples | Expect::Model) => {
+                    seen.entries = true;
+                    self.at(Some("examples"), None, |_| Kind::NotAnArray);
+                    doc.records = map.next_value_seed(Records { top: &self })?;
+                }
+                ("learned", Expect::Model) => {
+                    self.at(Some("learned"), None, Kind::Learned);
+                    doc.learned = Some(map.next_value()?);
+                }
+                ("queries", Expect::Queries(dim)) => {
+                    seen.entries = true;
+                    self.at(Some("queries"), None, |_| Kind::NotAnArray);
+                    doc.queries = map.next_value_seed(Queries { top: &self, dim })?;
+                }
+                // Other fields are read past, without being kept (their objects are still
+                // checked for repeated keys).
+                _ => {
+                    *self.fault.borrow_mut() = Fault::None;
+                    map.next_value_seed(Skip)?;
+                }
+            }
+            *self.fault.borrow_mut() = Fault::None;
+            keys.insert(key);
+        }
+        Ok((doc, seen))
+    }
+}
+
+/// A header value: a string, a non-negative integer, or something else (read past).
+enum Value {
+    Str(String),
+    U64(u64),
+    Other,
+}
+
+/// Reads a header value without keeping anything but a string or an integer.
+struct Scalar;
+
+impl<'de> DeserializeSeed<'de> for Scalar {
+    type Value = Value;
+
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Scalar {
+    type Value = Value;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_str<E>(self, v: &str) -> Result<Value, E> {
+        Ok(Value::Str(v.to_owned()))
+    }
+
+    fn visit_u64<E>(self, v: u64) -> Result<Value, E> {
+        Ok(Value::U64(v))
+    }
+
+    fn visit_i64<E>(self, _: i64) -> Result<Value, E> {
+        Ok(Value::Other)
+    }
+
+    fn visit_f64<E>(self, _: f64) -> Result<Value, E> {
+        Ok(Value::Other)
+    }
+
+    fn visit_bool<E>(self, _: bool) -> Result<Value, E> {
+        Ok(Value::Other)
+    }
+
+    fn visit_unit<E>(self) -> Result<Value, E> {
+        Ok(Value::Other)
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Value, A::Error> {
+        Skip.visit_seq(seq).map(|()| Value::Other)
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Value, A::Error> {
+        Skip.visit_map(map).map(|()| Value::Other)
+    }
+}
+
+/// Reads past any value, keeping nothing, refusing an object that repeats a key.
+struct Skip;
+
+impl<'de> DeserializeSeed<'de> for Skip {
+    type Value = ();
+
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Skip {
+    type Value = ();
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, _: bool) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_i64<E>(self, _: i64) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_u64<E>(self, _: u64) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_f64<E>(self, _: f64) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_str<E>(self, _: &str) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_unit<E>(self) -> Result<(), E> {
+        Ok(())
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        while seq.next_element_seed(Skip)?.is_some() {}
+        Ok(())
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        let mut keys: HashSet<String> = HashSet::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if keys.contains(&key) {
+                return Err(de::Error::custom(format_args!("duplicate key {key:?}")));
+            }
+            map.next_value_seed(Skip)?;
+            keys.insert(key);
+        }
+        Ok(())
+    }
+}
+
+/// The `parts` array, at most [`MAX_SHAPE_POINTS`] entries.
+struct Parts<'a, 'b> {
+    top: &'a Top<'b>,
+}
+
+impl<'de> DeserializeSeed<'de> for Parts<'_, '_> {
+    type Value = Vec<usize>;
+
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Vec<usize>, D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Parts<'_, '_> {
+    type Value = Vec<usize>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an array of point counts")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<usize>, A::Error> {
+        let mut parts = Vec::new();
+        while let Some(n) = seq.next_element::<usize>()? {
+            parts.push(n);
+            if parts.len() > MAX_SHAPE_POINTS {
+                break;
+            }
+        }
+        if parts.is_empty() || parts.len() > MAX_SHAPE_POINTS {
+            let error = FormatError::field(
+                self.top.path,
+                "parts",
+                Kind::Count {
+                    what: "entries",
+                    found: parts.len(),
+                    max: MAX_SHAPE_POINTS,
+                },
+            );
+            return Err(self.top.stop(error));
+        }
+        Ok(parts)
+    }
+}
+
+/// The error for an array with more entries than [`MAX_EXAMPLES`], found on reading the one
+/// past the limit.
+fn too_many<E: de::Error>(top: &Top<'_>, field: &'static str) -> E {
+    let limit = MAX_EXAMPLES;
+    top.stop(FormatError::field(top.path, field, Kind::TooMany { limit }))
+}
+
+/// The `examples` array: each record checked as it is read.
+struct Records<'a, 'b> {
+    top: &'a Top<'b>,
+}
+
+impl<'de> DeserializeSeed<'de> for Records<'_, '_> {
+    type Value = Vec<ExampleRecord>;
+
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Records<'_, '_> {
+    type Value = Vec<ExampleRecord>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an array of examples")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+        let top = self.top;
+        let mut records: Vec<ExampleRecord> = Vec::new();
+        loop {
+            let i = records.len();
+            top.at(Some("examples"), Some(i), Kind::Record);
+            let Some(rec) = seq.next_element::<ExampleRecord>()? else {
+                break;
+            };
+            check_record(top.path, i, &rec, records.first()).map_err(|e| top.stop(e))?;
+            records.push(rec);
+            // Only a further entry is refused: exactly the limit is allowed.
+            if records.len() == MAX_EXAMPLES && seq.next_element_seed(Skip)?.is_some() {
+                return Err(too_many(top, "examples"));
+            }
+        }
+        if records.is_empty() {
+            return Err(top.stop(FormatError::field(top.path, "examples", Kind::Empty)));
+        }
+        Ok(records)
+    }
+}
+
+/// The `queries` array: each query checked as it is read.
+struct Queries<'a, 'b> {
+    top: &'a Top<'b>,
+    dim: usize,
+}
+
+impl<'de> DeserializeSeed<'de> for Queries<'_, '_> {
+    type Value = Vec<Vec<f64>>;
+
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Queries<'_, '_> {
+    type Value = Vec<Vec<f64>>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an array of queries")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+        let top = self.top;
+        let mut queries: Vec<Vec<f64>> = Vec::new();
+        loop {
+            let i = queries.len();
+            top.at(Some("queries"), Some(i), Kind::Record);
+            let Some(q) = seq.next_element::<Vec<f64>>()? else {
+                break;
+            };
+            check_query(&q, self.dim)
+                .map_err(|kind| top.stop(FormatError::entry(top.path, "queries", i, kind)))?;
+            queries.push(q);
+            if queries.len() == MAX_EXAMPLES && seq.next_element_seed(Skip)?.is_some() {
+                return Err(too_many(top, "queries"));
+            }
+        }
+        if queries.is_empty() {
+            return Err(top.stop(FormatError::field(top.path, "queries", Kind::Empty)));
+        }
+        Ok(queries)
+    }
+}
