@@ -6,6 +6,7 @@
 mod bench;
 mod commands;
 mod draw;
+mod synth;
 
 use exsets_format as format;
 
@@ -287,7 +288,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Gen(a) => commands::gen_examples(&a),
         Command::Fit(a) => commands::fit(&a),
-        Command::Synth(a) => commands::synth(&a),
+        Command::Synth(a) => synth::synth(&a),
         Command::Inspect(a) => commands::inspect(&a),
         Command::Bench(a) => bench::run(&a),
     };

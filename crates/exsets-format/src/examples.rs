@@ -194,16 +194,38 @@ fn image_path(path: &Path, rel: &str) -> Result<PathBuf, Kind> {
 /// [`crate::MAX_TOTAL_IMAGE_PIXELS`] with it.
 fn load_image(path: &Path, rel: &str, pixels: &mut u64, limit: u64) -> Result<RgbaImage, Kind> {
     let full = image_path(path, rel)?;
-    let problem = |problem| Kind::Image {
-        file: full.clone(),
+    let (width, height) = image_header(&full)?;
+    *pixels += u64::from(width) * u64::from(height);
+    if *pixels > limit {
+        return Err(image_problem(
+            &full,
+            ImageProblem::Pixels {
+                total: *pixels,
+                limit,
+            },
+        ));
+    }
+    decode_image(&full)
+}
+
+/// A [`Kind::Image`] for the image at `full`.
+fn image_problem(full: &Path, problem: ImageProblem) -> Kind {
+    Kind::Image {
+        file: full.to_path_buf(),
         problem,
-    };
-    regular_file(&full).map_err(|kind| match kind {
+    }
+}
+
+/// The size an image file declares, checked against [`MAX_IMAGE_SIDE`] (the file must be a
+/// regular file; only its header is read).
+fn image_header(full: &Path) -> Result<(u32, u32), Kind> {
+    let problem = |p| image_problem(full, p);
+    regular_file(full).map_err(|kind| match kind {
         Kind::NotAFile(what) => problem(ImageProblem::NotAFile(what)),
         Kind::Open(e) => problem(ImageProblem::Open(e)),
         other => other,
     })?;
-    let reader = image::ImageReader::open(&full)
+    let reader = image::ImageReader::open(full)
         .map_err(|e| problem(ImageProblem::Open(e)))?
         .with_guessed_format()
         .map_err(|e| problem(ImageProblem::Open(e)))?;
@@ -217,16 +239,87 @@ fn load_image(path: &Path, rel: &str, pixels: &mut u64, limit: u64) -> Result<Rg
             max: MAX_IMAGE_SIDE,
         }));
     }
-    *pixels += u64::from(width) * u64::from(height);
-    if *pixels > limit {
-        return Err(problem(ImageProblem::Pixels {
-            total: *pixels,
-            limit,
-        }));
-    }
-    Ok(image::open(&full)
-        .map_err(|e| problem(ImageProblem::Decode(e)))?
+    Ok((width, height))
+}
+
+/// Decodes the image at `full` (its header was checked).
+fn decode_image(full: &Path) -> Result<RgbaImage, Kind> {
+    Ok(image::open(full)
+        .map_err(|e| image_problem(full, ImageProblem::Decode(e)))?
         .to_rgba8())
+}
+
+/// The images an examples or model file names, decoded one at a time on demand
+/// ([`load_examples_deferring_images`], [`crate::load_model_deferring_images`]): for image
+/// synthesis, which needs only the images of the examples it takes textures from. Every
+/// image's path, file and declared size were checked at load; [`Self::load`] decodes one,
+/// within the file's pixel budget ([`Limits::image_pixels`]) over the images decoded so far.
+#[derive(Debug)]
+pub struct ImageFiles {
+    path: PathBuf,
+    /// Per example: its image file, and the size its header declares.
+    images: Vec<(PathBuf, (u32, u32))>,
+    limit: u64,
+    decoded: std::sync::atomic::AtomicU64,
+}
+
+impl ImageFiles {
+    /// Checks every record's image (path, file, declared size) without decoding any.
+    pub(crate) fn check(path: &Path, records: &[ExampleRecord], limits: Limits) -> Result<Self> {
+        let images = records
+            .iter()
+            .enumerate()
+            .filter_map(|(i, rec)| rec.image.as_ref().map(|rel| (i, rel)))
+            .map(|(i, rel)| {
+                let full = image_path(path, rel)
+                    .and_then(|full| Ok((image_header(&full)?, full)))
+                    .map_err(|kind| FormatError::entry(path, "examples.image", i, kind))?;
+                Ok((full.1, full.0))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Self {
+            path: path.to_owned(),
+            images,
+            limit: limits.image_pixels,
+            decoded: std::sync::atomic::AtomicU64::new(0),
+        })
+    }
+
+    /// Number of examples with an image (all of them, or none).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.images.len()
+    }
+
+    /// Whether the examples have no images.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.images.is_empty()
+    }
+
+    /// Decodes example `index`'s image. It may be called from several threads at once.
+    ///
+    /// # Errors
+    /// An example without an image ([`Kind::Missing`]), an image over the file's pixel budget
+    /// with those decoded before it, or one that cannot be decoded; the error names the file,
+    /// `examples.image` and the index.
+    pub fn load(&self, index: usize) -> Result<RgbaImage> {
+        let at = |kind| FormatError::entry(&self.path, "examples.image", index, kind);
+        let (full, (w, h)) = self.images.get(index).ok_or_else(|| at(Kind::Missing))?;
+        let pixels = u64::from(*w) * u64::from(*h);
+        let total = self
+            .decoded
+            .fetch_add(pixels, std::sync::atomic::Ordering::Relaxed)
+            .saturating_add(pixels);
+        if total > self.limit {
+            let limit = self.limit;
+            return Err(at(image_problem(
+                full,
+                ImageProblem::Pixels { total, limit },
+            )));
+        }
+        decode_image(full).map_err(at)
+    }
 }
 
 /// The `parts` a file of `version` gives: none, or in version [`PARTS_VERSION`] point counts
@@ -247,20 +340,20 @@ pub(crate) fn check_parts(
     Ok(parts)
 }
 
-/// Builds the validated sequence from records, loading images within `limits`, with the
-/// shapes split into `parts` when given.
+/// Builds the validated sequence from records, loading images within `limits` (none without
+/// them), with the shapes split into `parts` when given.
 pub(crate) fn to_seq(
     path: &Path,
     records: &[ExampleRecord],
     parts: Option<Vec<usize>>,
-    limits: Limits,
+    limits: Option<Limits>,
 ) -> Result<ExampleSeq> {
     let mut examples = Vec::with_capacity(records.len());
     let mut pixels = 0;
     for (i, rec) in records.iter().enumerate() {
         let shape = rec.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
         let mut ex = Example::new(rec.param.clone(), shape);
-        if let Some(rel) = &rec.image {
+        if let (Some(rel), Some(limits)) = (&rec.image, limits) {
             let image = load_image(path, rel, &mut pixels, limits.image_pixels)
                 .map_err(|kind| FormatError::entry(path, "examples.image", i, kind))?;
             ex = ex.with_image(image);
@@ -310,11 +403,35 @@ pub fn examples_from_str(path: &Path, text: &str) -> Result<ExamplesFile> {
 pub fn examples_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<ExamplesFile> {
     let doc = document::parse(path, text, EXAMPLES_FORMAT, PARTS_VERSION, Expect::Examples)?;
     let parts = check_parts(path, doc.parts, doc.version)?;
-    let seq = to_seq(path, &doc.records, parts, limits)?;
+    let seq = to_seq(path, &doc.records, parts, Some(limits))?;
     Ok(ExamplesFile {
         records: doc.records,
         seq,
     })
+}
+
+/// [`load_examples_with`], with the images checked but not decoded: the examples carry none,
+/// and [`ImageFiles::load`] decodes the ones asked for.
+///
+/// # Errors
+/// As [`load_examples`], less the decoding.
+pub fn load_examples_deferring_images(
+    path: &Path,
+    limits: Limits,
+) -> Result<(ExamplesFile, ImageFiles)> {
+    let text = read_text(path)?;
+    let doc = document::parse(
+        path,
+        &text,
+        EXAMPLES_FORMAT,
+        PARTS_VERSION,
+        Expect::Examples,
+    )?;
+    let parts = check_parts(path, doc.parts, doc.version)?;
+    let seq = to_seq(path, &doc.records, parts, None)?;
+    let images = ImageFiles::check(path, &doc.records, limits)?;
+    let records = doc.records;
+    Ok((ExamplesFile { records, seq }, images))
 }
 
 /// The bytes [`save_examples`] writes.

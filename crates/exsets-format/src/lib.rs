@@ -32,12 +32,13 @@ mod write;
 
 pub use error::{FormatError, FormatErrorKind, ImageProblem};
 pub use examples::{
-    ExampleRecord, ExamplesFile, examples_from_str, examples_from_str_with, examples_to_vec,
-    load_examples, load_examples_with, records_of, save_examples,
+    ExampleRecord, ExamplesFile, ImageFiles, examples_from_str, examples_from_str_with,
+    examples_to_vec, load_examples, load_examples_deferring_images, load_examples_with, records_of,
+    save_examples,
 };
 pub use model::{
-    ModelFile, load_model, load_model_with, model_from_str, model_from_str_with, model_to_vec,
-    save_model,
+    ModelFile, load_model, load_model_deferring_images, load_model_with, model_from_str,
+    model_from_str_with, model_to_vec, save_model,
 };
 pub use queries::{
     check_query, load_queries_csv, load_queries_json, queries_from_csv_str, queries_from_json_str,

@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::document::{self, Expect};
 use crate::error::{FormatError, FormatErrorKind as Kind};
-use crate::examples::{ExampleRecord, check_parts, parts_header, to_seq};
+use crate::examples::{ExampleRecord, ImageFiles, check_parts, parts_header, to_seq};
 use crate::read::read_text;
 use crate::write::{json_to_vec, write_atomic};
 use crate::{Limits, MODEL_FORMAT, PARTS_VERSION};
@@ -66,6 +66,28 @@ pub fn model_from_str(path: &Path, text: &str) -> Result<ModelFile> {
 /// # Errors
 /// As [`model_from_str`].
 pub fn model_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<ModelFile> {
+    model_from_text(path, text, Some(limits)).map(|(file, _)| file)
+}
+
+/// [`load_model_with`], with the images checked but not decoded: the examples carry none, and
+/// [`ImageFiles::load`] decodes the ones asked for (an image model's textured examples, with
+/// `exsets_core::ImageModel::from_set_model_with_images`).
+///
+/// # Errors
+/// As [`load_model`], less the decoding.
+pub fn load_model_deferring_images(path: &Path, limits: Limits) -> Result<(ModelFile, ImageFiles)> {
+    let (file, records) = model_from_text(path, &read_text(path)?, None)?;
+    let images = ImageFiles::check(path, &records, limits)?;
+    Ok((file, images))
+}
+
+/// The model of `text`, its images decoded within `limits` (none without them), and its
+/// records.
+fn model_from_text(
+    path: &Path,
+    text: &str,
+    limits: Option<Limits>,
+) -> Result<(ModelFile, Vec<ExampleRecord>)> {
     let doc = document::parse(path, text, MODEL_FORMAT, PARTS_VERSION, Expect::Model)?;
     let parts = check_parts(path, doc.parts, doc.version)?;
     let error = |kind| FormatError::field(path, "learned", kind);
@@ -73,11 +95,12 @@ pub fn model_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<Mo
     let seq = to_seq(path, &doc.records, parts, limits)?;
     // The core's one check of learned sets against their examples, then the networks.
     let model = SetModel::new(&seq, &learned).map_err(|e| error(Kind::Select(e)))?;
-    Ok(ModelFile {
+    let file = ModelFile {
         seq,
         learned,
         model,
-    })
+    };
+    Ok((file, doc.records))
 }
 
 /// The bytes [`save_model`] writes.

@@ -58,7 +58,7 @@ fn the_images_of_a_file_share_one_pixel_budget() {
         })
         .collect();
     let path = dir.path().join("ex.json");
-    let within = |image_pixels| to_seq(&path, &records, None, Limits { image_pixels });
+    let within = |image_pixels| to_seq(&path, &records, None, Some(Limits { image_pixels }));
     assert!(within(128).is_ok());
     let err = format!("{:#}", within(100).unwrap_err());
     assert!(
@@ -67,6 +67,45 @@ fn the_images_of_a_file_share_one_pixel_budget() {
             && err.contains("limit of 100"),
         "{err}"
     );
+}
+
+/// Deferred images are checked at load and decoded one at a time, within the same budget
+/// over the ones decoded.
+#[test]
+fn deferred_images_are_checked_at_load_and_decoded_on_demand() {
+    let dir = tempfile::tempdir().unwrap();
+    let image = RgbaImage::from_pixel(8, 8, image::Rgba([10, 20, 30, 255]));
+    for name in ["a.png", "b.png"] {
+        save_png(&dir.path().join(name), &image).unwrap();
+    }
+    let records: Vec<ExampleRecord> = ["a.png", "b.png"]
+        .iter()
+        .enumerate()
+        .map(|(i, name)| ExampleRecord {
+            param: vec![i as f64, 0.0],
+            shape: vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0]],
+            image: Some((*name).to_owned()),
+        })
+        .collect();
+    let path = dir.path().join("ex.json");
+    save_examples(&path, &records, &[3]).unwrap();
+    let (file, images) =
+        load_examples_deferring_images(&path, Limits { image_pixels: 100 }).unwrap();
+    assert!(file.seq.image_size().is_none());
+    assert_eq!(images.len(), 2);
+    assert_eq!(images.load(1).unwrap(), image);
+    // The budget counts what was decoded: a second image passes it.
+    let e = images.load(0).unwrap_err();
+    assert_eq!((e.field, e.index), (Some("examples.image"), Some(0)));
+    assert!(e.to_string().contains("128 pixels"), "{e}");
+    assert!(matches!(
+        *images.load(2).unwrap_err().kind,
+        FormatErrorKind::Missing
+    ));
+    // A missing image is refused at load, not when it is first asked for.
+    std::fs::remove_file(dir.path().join("a.png")).unwrap();
+    let e = load_examples_deferring_images(&path, Limits::default()).unwrap_err();
+    assert_eq!((e.field, e.index), (Some("examples.image"), Some(0)));
 }
 
 /// A device, a FIFO or a directory is refused before it is opened (a FIFO's open would

@@ -1,0 +1,362 @@
+//! `exsets synth`: answer queries from a model file, as contours or images, written as they
+//! are made.
+
+use std::cell::RefCell;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::{Context, Result, anyhow, bail};
+use exsets_core::{
+    ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnedSets, SetModel, SynthError,
+    Synthesis, Synthesizer,
+};
+use glam::DVec2;
+use image::RgbaImage;
+use serde::Serialize;
+
+use crate::format;
+use crate::{Background, SynthArgs, draw};
+
+/// One answered query in `synth`'s output.
+#[derive(Debug, Serialize)]
+struct SynthRecord {
+    query: Vec<f64>,
+    shape: Vec<[f64; 2]>,
+    set: Option<usize>,
+    param_used: Vec<f64>,
+    clamped: bool,
+    clamp_distance: f64,
+    /// With `--images`: the examples whose textures were blended, and their weights.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    textures: Vec<TextureWeight>,
+}
+
+/// One texture of a synthesized image: its example and its cardinal weight.
+#[derive(Debug, Serialize)]
+struct TextureWeight {
+    example: usize,
+    weight: f64,
+}
+
+#[derive(Serialize)]
+struct SynthOut<'a> {
+    format: &'a str,
+    version: u64,
+    results: Answers<'a>,
+}
+
+/// Makes the record of query `i`.
+type Answer<'a> = dyn FnMut(usize) -> Result<SynthRecord> + 'a;
+
+/// The results, each made when it is written: `answer(i)` for every query `i`. The first
+/// error stops the writing and is kept in `failure`.
+struct Answers<'a> {
+    count: usize,
+    answer: RefCell<&'a mut Answer<'a>>,
+    failure: &'a RefCell<Option<anyhow::Error>>,
+}
+
+impl Serialize for Answers<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::{Error as _, SerializeSeq as _};
+        let mut seq = s.serialize_seq(Some(self.count))?;
+        let mut answer = self.answer.borrow_mut();
+        for i in 0..self.count {
+            match answer(i) {
+                Ok(record) => seq.serialize_element(&record)?,
+                Err(e) => {
+                    let message = format!("{e:#}");
+                    *self.failure.borrow_mut() = Some(e);
+                    return Err(S::Error::custom(message));
+                }
+            }
+        }
+        seq.end()
+    }
+}
+
+/// Parses `--at` values.
+fn parse_at(values: &[String], dim: usize) -> Result<Vec<Vec<f64>>> {
+    let mut out = Vec::with_capacity(values.len());
+    for (i, v) in values.iter().enumerate() {
+        let q: Vec<f64> = v
+            .split(',')
+            .map(|f| f.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .with_context(|| format!("--at {v:?} (query {i}): not comma-separated numbers"))?;
+        format::check_query(&q, dim).map_err(|kind| {
+            // A component's index follows the query's directly: `query 0[1] is not finite`.
+            let sep = match kind {
+                format::FormatErrorKind::NonFinite { .. } => "",
+                _ => " ",
+            };
+            anyhow!("--at: query {i}{sep}{kind}")
+        })?;
+        out.push(q);
+    }
+    Ok(out)
+}
+
+/// The bounding box of every example contour, with a margin.
+fn shape_bounds(seq: &ExampleSeq) -> (DVec2, DVec2) {
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for p in seq.examples().iter().flat_map(|e| &e.shape) {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    (lo - 8.0, hi + 8.0)
+}
+
+/// The image model on `model`, decoding the images of its textured examples from `files`.
+fn image_model(
+    a: &SynthArgs,
+    model: &Arc<SetModel>,
+    seq: &ExampleSeq,
+    learned: &LearnedSets,
+    files: &format::ImageFiles,
+) -> Result<ImageModel> {
+    // An image that cannot be decoded is the file's error, said as such; the image model
+    // only hears that it is missing.
+    let unreadable = std::sync::Mutex::new(None);
+    let built = ImageModel::from_set_model_with_images(
+        Arc::clone(model),
+        seq,
+        learned,
+        ImageOptions::new(),
+        |i| {
+            files.load(i).map_err(|e| {
+                let mut first = unreadable
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                first.get_or_insert(e);
+                SynthError::NoImages
+            })
+        },
+    );
+    let unreadable = unreadable
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    match (built, unreadable) {
+        (Ok(model), _) => Ok(model),
+        (Err(_), Some(e)) => Err(e.into()),
+        (Err(e), None) => {
+            Err(e).with_context(|| format!("{}: building the image model", a.model.display()))
+        }
+    }
+}
+
+/// `exsets synth`.
+///
+/// # Errors
+/// A bad model or query, an unwritable output.
+pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
+    if let Some(path) = &a.out {
+        format::check_output(path).context("--out")?;
+    }
+    // With `--images`, the images are checked now and decoded when the image model asks for
+    // them: only its textured examples' (the sets' centres).
+    let (file, image_files) = match &a.images {
+        Some(_) => {
+            let (file, images) = format::load_model_deferring_images(&a.model, a.limits.limits())?;
+            (file, Some(images))
+        }
+        None => (format::load_model_with(&a.model, a.limits.limits())?, None),
+    };
+    let format::ModelFile {
+        seq,
+        learned,
+        model,
+    } = file;
+    // One set model, shared with the image model when there is one.
+    let model = Arc::new(model);
+    // With `--images`: the image model and the folder its images go to.
+    let images = match (&a.images, &image_files) {
+        (Some(_), Some(files)) if files.is_empty() => bail!(
+            "{}: --images needs a model whose examples have images (fit an examples file \
+             written with `exsets gen --images`, or one whose examples name their images)",
+            a.model.display()
+        ),
+        (Some(dir), Some(files)) => Some((image_model(a, &model, &seq, &learned, files)?, dir)),
+        _ => None,
+    };
+    let dim = seq.param_dim();
+    let mut queries = parse_at(&a.at, dim)?;
+    if let Some(path) = &a.queries {
+        let is_csv = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+        queries.extend(if is_csv {
+            format::load_queries_csv(path, dim)?
+        } else {
+            format::load_queries_json(path, dim)?
+        });
+    }
+    if queries.is_empty() {
+        bail!("no query: give --at X,Y or --queries FILE");
+    }
+    let mut out = Synthesis::with_sizes(model.shape_len(), dim);
+    let mut image_out = ImageSynthesis::new();
+    // The PNGs this run writes, removed again if a later step fails: a failed `synth` leaves
+    // no outputs of its own behind. Images are written as they are made (one in memory).
+    let mut pngs = Outputs::default();
+    let contours = a.png.as_ref().map(|dir| (dir, shape_bounds(&seq)));
+    let written = (|| -> Result<()> {
+        for dir in [images.as_ref().map(|(_, dir)| *dir), a.png.as_ref()]
+            .into_iter()
+            .flatten()
+        {
+            pngs.create_dir(dir)?;
+        }
+        // One query's record, and its pictures: run as the results are written.
+        let mut answer = |i: usize| -> Result<SynthRecord> {
+            let q = &queries[i];
+            let (synthesis, textures) = match &images {
+                Some((im, dir)) => {
+                    im.synthesize_into(q, &mut image_out)
+                        .with_context(|| format!("query {i}"))?;
+                    let textured = im.textured_examples();
+                    let textures = image_out
+                        .texture_indices()
+                        .iter()
+                        .zip(image_out.weights())
+                        .map(|(&t, &weight)| TextureWeight {
+                            example: textured[t],
+                            weight,
+                        })
+                        .collect();
+                    if let Some(frame) = image_out.image() {
+                        let path = dir.join(format!("image_{i:04}.png"));
+                        let image = over_background(frame, a.background);
+                        pngs.add(format::save_png_unfinished(&path, &image)?, path);
+                    }
+                    (image_out.synthesis(), textures)
+                }
+                None => {
+                    model
+                        .synthesize_into(q, &mut out)
+                        .with_context(|| format!("query {i}"))?;
+                    (&out, Vec::new())
+                }
+            };
+            let record = SynthRecord {
+                query: q.clone(),
+                shape: synthesis.shape.iter().map(|p| [p.x, p.y]).collect(),
+                set: synthesis.set,
+                param_used: synthesis.param_used.clone(),
+                clamped: synthesis.clamped,
+                clamp_distance: synthesis.clamp_distance,
+                textures,
+            };
+            if let Some((dir, bounds)) = contours {
+                let path = dir.join(format!("query_{i:04}.png"));
+                let picture = contour_png(&seq, &record, bounds)?;
+                pngs.add(format::save_png_unfinished(&path, &picture)?, path);
+            }
+            Ok(record)
+        };
+        let failure = RefCell::new(None);
+        let doc = SynthOut {
+            format: "exsets-synthesis",
+            version: format::VERSION,
+            results: Answers {
+                count: queries.len(),
+                answer: RefCell::new(&mut answer),
+                failure: &failure,
+            },
+        };
+        let written = write_synthesis(a, &doc);
+        // A query that failed stopped the writing: its error is the one to report.
+        match failure.into_inner() {
+            Some(e) => Err(e),
+            None => written,
+        }
+    })();
+    if written.is_err() {
+        pngs.remove();
+    }
+    written
+}
+
+/// The files a command wrote, unfinished (removed by an interrupt, see
+/// [`format::exit_removing_unfinished`]) until it drops them, and removed by [`Self::remove`] when a
+/// later step fails: a failed command leaves no outputs of its own behind.
+#[derive(Debug, Default)]
+struct Outputs {
+    paths: Vec<PathBuf>,
+    guards: Vec<format::Unfinished>,
+    /// Folders this command created, removed too if they are empty then.
+    dirs: Vec<PathBuf>,
+}
+
+impl Outputs {
+    /// Creates `dir` (and its parents) unless it exists, noting it for [`Self::remove`].
+    fn create_dir(&mut self, dir: &Path) -> Result<()> {
+        if !dir.is_dir() {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("{}: cannot create", dir.display()))?;
+            self.dirs.push(dir.to_path_buf());
+        }
+        Ok(())
+    }
+
+    fn add(&mut self, guard: format::Unfinished, path: PathBuf) {
+        self.guards.push(guard);
+        self.paths.push(path);
+    }
+
+    fn remove(&self) {
+        for p in &self.paths {
+            let _ = std::fs::remove_file(p);
+        }
+        for d in self.dirs.iter().rev() {
+            // Only an empty folder goes: another process may have put files there.
+            let _ = std::fs::remove_dir(d);
+        }
+    }
+}
+
+/// A synthesized image (premultiplied) as straight RGBA over `background`.
+fn over_background(frame: &exsets_core::warp::PremulImage, background: Background) -> RgbaImage {
+    match background {
+        Background::Transparent => frame.to_rgba(),
+        Background::Colour([r, g, b]) => {
+            let (w, h) = frame.dimensions();
+            let canvas = RgbaImage::from_pixel(w, h, image::Rgba([r, g, b, 255]));
+            armsim::composite(&canvas, frame).unwrap_or(canvas)
+        }
+    }
+}
+
+/// The contour picture of one result (`--png`): its contour over the examples' `bounds`, and
+/// the query.
+fn contour_png(seq: &ExampleSeq, r: &SynthRecord, (lo, hi): (DVec2, DVec2)) -> Result<RgbaImage> {
+    let size = (hi - lo).ceil().clamp(DVec2::ONE, DVec2::splat(4096.0));
+    let mut pix = draw::canvas(size.x as u32, size.y as u32)?;
+    let shape: Vec<DVec2> = r.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
+    draw::contour(
+        &mut pix,
+        &shape,
+        seq.parts(),
+        -lo,
+        draw::theme::CONTOUR_FILL,
+    );
+    let q = DVec2::new(r.query[0], r.query.get(1).copied().unwrap_or(0.0)) - lo;
+    draw::dot(&mut pix, q, 2.5, draw::theme::QUERY);
+    Ok(draw::to_image(&pix))
+}
+
+/// Writes the synthesis document to `a.out` as the results are made (atomically: a failure
+/// leaves no file), or to standard output once they all are (so a failure prints none).
+fn write_synthesis(a: &SynthArgs, doc: &SynthOut) -> Result<()> {
+    match &a.out {
+        Some(path) => format::save_value(path, doc)?,
+        None => {
+            let mut text = serde_json::to_vec_pretty(doc)?;
+            text.push(b'\n');
+            std::io::stdout().lock().write_all(&text)?;
+        }
+    }
+    Ok(())
+}
