@@ -9,10 +9,11 @@ use egui::Key;
 use glam::DVec2;
 
 use crate::config::LearnConfig;
+use crate::error::ViewerError;
 use crate::job::{LearnJob, Source};
 use crate::panel::side_panel_ui;
 use crate::playback::Playback;
-use crate::state::{ViewerError, ViewerState};
+use crate::state::ViewerState;
 use crate::view::arm_view_ui;
 
 /// Transitions listed in the side panel, newest first.

@@ -6,7 +6,8 @@ use std::sync::{Arc, mpsc};
 use std::time::{Duration, Instant};
 
 use crate::config::LearnConfig;
-use crate::state::{ViewerError, ViewerState};
+use crate::error::ViewerError;
+use crate::state::ViewerState;
 
 /// Where a learning job is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

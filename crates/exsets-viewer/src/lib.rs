@@ -31,6 +31,7 @@
 
 mod app;
 mod config;
+mod error;
 mod fill;
 mod job;
 mod panel;
@@ -41,6 +42,7 @@ mod view;
 
 pub use app::{LOG_SHOWN, ViewOptions, ViewerApp};
 pub use config::LearnConfig;
+pub use error::ViewerError;
 pub use job::{LearnJob, Progress, Source, Stage};
 pub use playback::{PathKind, Playback};
-pub use state::{Frame, FrameTexture, LOG_CAPACITY, PartTexture, ViewerError, ViewerState};
+pub use state::{Frame, FrameTexture, LOG_CAPACITY, PartTexture, ViewerState};

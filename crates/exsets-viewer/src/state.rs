@@ -1,13 +1,13 @@
 //! [`ViewerState`]: what the viewer shows, computed from the dragged hand position.
 
 use std::collections::VecDeque;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
-use armsim::{ArmError, ArmPose, Preset, Scene, WalkSpec};
+use armsim::{ArmPose, Preset, Scene, WalkSpec};
 use exsets_core::{
-    ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnParams, LearnedSets, SelectError,
-    Session, SetError, SetModel, SynthError, Synthesis, Synthesizer, Transition,
+    ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnParams, LearnedSets, Session,
+    SetModel, SynthError, Synthesis, Synthesizer, Transition,
     baseline::GlobalRbf,
     learn_trajectory,
     warp::{BlendWarper, PremulImage, TextureBlend},
@@ -16,82 +16,11 @@ use glam::DVec2;
 use image::RgbaImage;
 
 use crate::config::LearnConfig;
+use crate::error::ViewerError;
 use crate::job::{Progress, Stage};
 
 /// Transitions kept in the viewer's log (older ones are dropped).
 pub const LOG_CAPACITY: usize = 256;
-
-/// What can go wrong in the viewer's state.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum ViewerError {
-    /// The arm world refused (a trajectory or a validity query).
-    #[error("arm world: {0}")]
-    Arm(ArmError),
-    /// Learning failed.
-    #[error("learning: {0}")]
-    Learn(SetError),
-    /// The model could not be built or queried.
-    #[error("model: {0}")]
-    Select(SelectError),
-    /// The image model could not be built or rendered.
-    #[error("images: {0}")]
-    Images(SynthError),
-    /// A hand position that is not finite.
-    #[error("hand position ({x}, {y}) is not finite")]
-    NonFiniteHand {
-        /// x, pixels.
-        x: f64,
-        /// y, pixels.
-        y: f64,
-    },
-    /// PNG export needs the image model, which this state was learned without.
-    #[error("no images: learn with images on to export the synthesized frame")]
-    NoImages,
-    /// PNG export before any frame was shown.
-    #[error("nothing to export yet: drag the hand first")]
-    NoFrame,
-    /// Writing a file failed; nothing was written at `path`.
-    #[error("{}: {reason}", path.display())]
-    Write {
-        /// The file.
-        path: PathBuf,
-        /// What went wrong.
-        reason: String,
-    },
-    /// A file could not be opened as examples or a model; nothing changed.
-    #[error("{}: {reason}", path.display())]
-    File {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong with it.
-        reason: String,
-    },
-    /// A learning job was cancelled (a newer one replaced it).
-    #[error("learning was cancelled")]
-    Cancelled,
-    /// A learning job's thread ended without an answer (it panicked).
-    #[error("the learning thread failed")]
-    JobFailed,
-}
-
-// The wrapped errors' text is part of the message (the window shows `to_string()`), so they
-// are not also given as the `source`, which would print them twice in a chain.
-macro_rules! viewer_error_from {
-    ($($variant:ident($ty:ty)),*) => {$(
-        impl From<$ty> for ViewerError {
-            fn from(e: $ty) -> Self {
-                Self::$variant(e)
-            }
-        }
-    )*};
-}
-viewer_error_from!(
-    Arm(ArmError),
-    Learn(SetError),
-    Select(SelectError),
-    Images(SynthError)
-);
 
 /// One part of the textured arm of one frame: the set's texture blend and where the part's
 /// mesh lands.
@@ -600,22 +529,12 @@ fn write_png_atomically(path: &Path, picture: &RgbaImage) -> Result<(), ViewerEr
 
 #[cfg(test)]
 mod tests {
-    use exsets_core::Reason;
+    use exsets_core::{Reason, SetError};
 
     use super::*;
 
     fn viewer() -> ViewerState {
         ViewerState::learn(Preset::Paper, LearnParams::new(1.0), 1500, 1).unwrap()
-    }
-
-    #[test]
-    fn a_wrapped_error_is_said_once() {
-        use std::error::Error as _;
-        let e = ViewerError::from(SetError::Epsilon(-1.0));
-        let inner = SetError::Epsilon(-1.0).to_string();
-        assert_eq!(e.to_string(), format!("learning: {inner}"));
-        // Not also the source: a printer of the chain would repeat it.
-        assert!(e.source().is_none());
     }
 
     #[test]
