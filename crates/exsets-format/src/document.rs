@@ -238,7 +238,8 @@ impl<'de> Visitor<'de> for Top<'_> {
                 ("examples", Expect::Examples | Expect::Model) => {
                     seen.entries = true;
                     self.at(Some("examples"), None, |_| Kind::NotAnArray);
-                    doc.records = map.next_value_seed(Records { top: &self })?;
+                    let check = |i, rec: &_, first: Option<&_>| check_record(path, i, rec, first);
+                    doc.records = map.next_value_seed(Entries::new(&self, "examples", check))?;
                 }
                 ("learned", Expect::Model) => {
                     self.at(Some("learned"), None, Kind::Learned);
@@ -247,7 +248,11 @@ impl<'de> Visitor<'de> for Top<'_> {
                 ("queries", Expect::Queries(dim)) => {
                     seen.entries = true;
                     self.at(Some("queries"), None, |_| Kind::NotAnArray);
-                    doc.queries = map.next_value_seed(Queries { top: &self, dim })?;
+                    let check = |i, q: &Vec<f64>, _: Option<&_>| {
+                        check_query(q, dim)
+                            .map_err(|kind| FormatError::entry(path, "queries", i, kind))
+                    };
+                    doc.queries = map.next_value_seed(Entries::new(&self, "queries", check))?;
                 }
                 // Other fields are read past, without being kept (their objects are still
                 // checked for repeated keys).
@@ -425,96 +430,73 @@ impl<'de> Visitor<'de> for Parts<'_, '_> {
     }
 }
 
-/// The error for an array with more entries than [`MAX_EXAMPLES`], found on reading the one
-/// past the limit.
-fn too_many<E: de::Error>(top: &Top<'_>, field: &'static str) -> E {
-    let limit = MAX_EXAMPLES;
-    top.stop(FormatError::field(top.path, field, Kind::TooMany { limit }))
-}
-
-/// The `examples` array: each record checked as it is read.
-struct Records<'a, 'b> {
+/// A top-level array of entries (`examples`, `queries`), each checked as it is read by
+/// `check(index, entry, first entry)`, at most [`MAX_EXAMPLES`] of them and at least one.
+struct Entries<'a, 'b, T, C> {
     top: &'a Top<'b>,
+    field: &'static str,
+    check: C,
+    entry: std::marker::PhantomData<T>,
 }
 
-impl<'de> DeserializeSeed<'de> for Records<'_, '_> {
-    type Value = Vec<ExampleRecord>;
+impl<'a, 'b, T, C> Entries<'a, 'b, T, C>
+where
+    C: Fn(usize, &T, Option<&T>) -> Result<()>,
+{
+    fn new(top: &'a Top<'b>, field: &'static str, check: C) -> Self {
+        Self {
+            top,
+            field,
+            check,
+            entry: std::marker::PhantomData,
+        }
+    }
+}
 
-    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+impl<'de, T, C> DeserializeSeed<'de> for Entries<'_, '_, T, C>
+where
+    T: de::Deserialize<'de>,
+    C: Fn(usize, &T, Option<&T>) -> Result<()>,
+{
+    type Value = Vec<T>;
+
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Vec<T>, D::Error> {
         d.deserialize_seq(self)
     }
 }
 
-impl<'de> Visitor<'de> for Records<'_, '_> {
-    type Value = Vec<ExampleRecord>;
+impl<'de, T, C> Visitor<'de> for Entries<'_, '_, T, C>
+where
+    T: de::Deserialize<'de>,
+    C: Fn(usize, &T, Option<&T>) -> Result<()>,
+{
+    type Value = Vec<T>;
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("an array of examples")
+        write!(f, "an array of {}", self.field)
     }
 
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
-        let top = self.top;
-        let mut records: Vec<ExampleRecord> = Vec::new();
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec<T>, A::Error> {
+        let (top, field) = (self.top, self.field);
+        let mut entries: Vec<T> = Vec::new();
         loop {
-            let i = records.len();
-            top.at(Some("examples"), Some(i), Kind::Record);
-            let Some(rec) = seq.next_element::<ExampleRecord>()? else {
+            let i = entries.len();
+            top.at(Some(field), Some(i), Kind::Record);
+            let Some(entry) = seq.next_element::<T>()? else {
                 break;
             };
-            check_record(top.path, i, &rec, records.first()).map_err(|e| top.stop(e))?;
-            records.push(rec);
+            (self.check)(i, &entry, entries.first()).map_err(|e| top.stop(e))?;
+            entries.push(entry);
             // Only a further entry is refused: exactly the limit is allowed.
-            if records.len() == MAX_EXAMPLES && seq.next_element_seed(Skip)?.is_some() {
-                return Err(too_many(top, "examples"));
+            if entries.len() == MAX_EXAMPLES && seq.next_element_seed(Skip)?.is_some() {
+                let limit = MAX_EXAMPLES;
+                let error = FormatError::field(top.path, field, Kind::TooMany { limit });
+                return Err(top.stop(error));
             }
         }
-        if records.is_empty() {
-            return Err(top.stop(FormatError::field(top.path, "examples", Kind::Empty)));
+        if entries.is_empty() {
+            return Err(top.stop(FormatError::field(top.path, field, Kind::Empty)));
         }
-        Ok(records)
-    }
-}
-
-/// The `queries` array: each query checked as it is read.
-struct Queries<'a, 'b> {
-    top: &'a Top<'b>,
-    dim: usize,
-}
-
-impl<'de> DeserializeSeed<'de> for Queries<'_, '_> {
-    type Value = Vec<Vec<f64>>;
-
-    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
-        d.deserialize_seq(self)
-    }
-}
-
-impl<'de> Visitor<'de> for Queries<'_, '_> {
-    type Value = Vec<Vec<f64>>;
-
-    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("an array of queries")
-    }
-
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
-        let top = self.top;
-        let mut queries: Vec<Vec<f64>> = Vec::new();
-        loop {
-            let i = queries.len();
-            top.at(Some("queries"), Some(i), Kind::Record);
-            let Some(q) = seq.next_element::<Vec<f64>>()? else {
-                break;
-            };
-            check_query(&q, self.dim)
-                .map_err(|kind| top.stop(FormatError::entry(top.path, "queries", i, kind)))?;
-            queries.push(q);
-            if queries.len() == MAX_EXAMPLES && seq.next_element_seed(Skip)?.is_some() {
-                return Err(too_many(top, "queries"));
-            }
-        }
-        if queries.is_empty() {
-            return Err(top.stop(FormatError::field(top.path, "queries", Kind::Empty)));
-        }
-        Ok(queries)
+        Ok(entries)
     }
 }
