@@ -85,14 +85,8 @@ fn parse_at(values: &[String], dim: usize) -> Result<Vec<Vec<f64>>> {
             .map(|f| f.trim().parse::<f64>())
             .collect::<Result<_, _>>()
             .with_context(|| format!("--at {v:?} (query {i}): not comma-separated numbers"))?;
-        format::check_query(&q, dim).map_err(|kind| {
-            // A component's index follows the query's directly: `query 0[1] is not finite`.
-            let sep = match kind {
-                format::FormatErrorKind::NonFinite { .. } => "",
-                _ => " ",
-            };
-            anyhow!("--at: query {i}{sep}{kind}")
-        })?;
+        format::check_query(&q, dim)
+            .map_err(|kind| anyhow!("--at: query {i}{}{kind}", kind.separator()))?;
         out.push(q);
     }
     Ok(out)

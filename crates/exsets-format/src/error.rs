@@ -323,26 +323,33 @@ impl FormatError {
     }
 }
 
+impl FormatErrorKind {
+    /// What joins a location (`examples[3].param`, `line 2`) and this kind's text: nothing
+    /// before a component's index (`[1] is not finite`), a colon before another error's text
+    /// or a remark on a whole entry, a space before the rest of a sentence (`has dimension 3`).
+    #[must_use]
+    pub fn separator(&self) -> &'static str {
+        match self {
+            Self::NonFinite { .. } | Self::NonFinitePoint { .. } => "",
+            Self::Record(_)
+            | Self::Data(_)
+            | Self::Learned(_)
+            | Self::Select(_)
+            | Self::ImagesMixed
+            | Self::NotANumber(_)
+            | Self::BadFirstLine(_) => ": ",
+            _ => " ",
+        }
+    }
+}
+
 /// [`FormatError`]'s message after `path: `.
 struct Reason<'a>(&'a FormatError);
 
 impl fmt::Display for Reason<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        use FormatErrorKind as K;
         let e = self.0;
-        // Kinds that wrap another error's text, or say something of a whole entry, follow
-        // their location after a colon; the others continue it as a sentence.
-        let sep = match *e.kind {
-            K::NonFinite { .. } | K::NonFinitePoint { .. } => "",
-            K::Record(_)
-            | K::Data(_)
-            | K::Learned(_)
-            | K::Select(_)
-            | K::ImagesMixed
-            | K::NotANumber(_)
-            | K::BadFirstLine(_) => ": ",
-            _ => " ",
-        };
+        let sep = e.kind.separator();
         match (e.field, e.index) {
             (None, _) => {}
             (Some("line"), Some(n)) => write!(f, "line {n}{sep}")?,
