@@ -401,9 +401,14 @@ pub fn examples_from_str(path: &Path, text: &str) -> Result<ExamplesFile> {
 /// # Errors
 /// As [`examples_from_str`].
 pub fn examples_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<ExamplesFile> {
+    examples_from_text(path, text, Some(limits))
+}
+
+/// The examples of `text`, their images decoded within `limits` (none without them).
+fn examples_from_text(path: &Path, text: &str, limits: Option<Limits>) -> Result<ExamplesFile> {
     let doc = document::parse(path, text, EXAMPLES_FORMAT, PARTS_VERSION, Expect::Examples)?;
     let parts = check_parts(path, doc.parts, doc.version)?;
-    let seq = to_seq(path, &doc.records, parts, Some(limits))?;
+    let seq = to_seq(path, &doc.records, parts, limits)?;
     Ok(ExamplesFile {
         records: doc.records,
         seq,
@@ -419,19 +424,9 @@ pub fn load_examples_deferring_images(
     path: &Path,
     limits: Limits,
 ) -> Result<(ExamplesFile, ImageFiles)> {
-    let text = read_text(path)?;
-    let doc = document::parse(
-        path,
-        &text,
-        EXAMPLES_FORMAT,
-        PARTS_VERSION,
-        Expect::Examples,
-    )?;
-    let parts = check_parts(path, doc.parts, doc.version)?;
-    let seq = to_seq(path, &doc.records, parts, None)?;
-    let images = ImageFiles::check(path, &doc.records, limits)?;
-    let records = doc.records;
-    Ok((ExamplesFile { records, seq }, images))
+    let file = examples_from_text(path, &read_text(path)?, None)?;
+    let images = ImageFiles::check(path, &file.records, limits)?;
+    Ok((file, images))
 }
 
 /// The bytes [`save_examples`] writes.
