@@ -4,7 +4,7 @@ use super::GlobalRbf;
 use crate::example::ExampleSeq;
 use crate::rbf::{CardinalRbf, RbfParams};
 use crate::select::{Synthesizer, check_query};
-use crate::synth::canonical::{canonical_meshes, example_image, image_parts};
+use crate::synth::canonical::{canonical_meshes, example_image, image_parts, premultiplied};
 use crate::synth::{ImageOptions, ImagePart, ImageSynthesis, SynthError};
 use crate::warp::PremulImage;
 
@@ -64,8 +64,7 @@ impl GlobalImageRbf {
         F: Fn(usize) -> Result<image::RgbaImage, SynthError> + Sync,
     {
         Self::build(examples, rbf, options, |index| {
-            PremulImage::from_rgba(&image_of(index)?)
-                .map_err(|source| SynthError::Texture { index, source })
+            premultiplied(index, &image_of(index)?)
         })
     }
 

@@ -1,6 +1,7 @@
 //! Choosing the canonical example, meshing it and warping example images to its frame.
 
 use glam::DVec2;
+use image::RgbaImage;
 use rayon::prelude::*;
 
 use super::{ImageOptions, ImagePart, SynthError, occlusion};
@@ -173,6 +174,11 @@ pub(crate) fn example_image(
         .get(index)
         .and_then(|e| e.image.as_ref())
         .ok_or(SynthError::NoImages)?;
+    premultiplied(index, image)
+}
+
+/// Example `index`'s image, premultiplied for its textures.
+pub(crate) fn premultiplied(index: usize, image: &RgbaImage) -> Result<PremulImage, SynthError> {
     PremulImage::from_rgba(image).map_err(|source| SynthError::Texture { index, source })
 }
 

@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 
-use super::canonical::{canonical_meshes, example_image, image_parts};
+use super::canonical::{canonical_meshes, example_image, image_parts, premultiplied};
 use super::{ImageOptions, ImagePart, ImageSession, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::CardinalRbf;
@@ -118,8 +118,7 @@ impl ImageModel {
         F: Fn(usize) -> Result<image::RgbaImage, SynthError> + Sync,
     {
         Self::build(sets.into(), examples, learned, options, |index| {
-            PremulImage::from_rgba(&image_of(index)?)
-                .map_err(|source| SynthError::Texture { index, source })
+            premultiplied(index, &image_of(index)?)
         })
     }
 
