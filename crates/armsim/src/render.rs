@@ -190,6 +190,19 @@ impl Scene {
         self.render_poses(&[*pose], 1.0)
     }
 
+    /// The arm alone in `pose`, drawn as in [`Scene::render`] on a transparent canvas: its
+    /// alpha channel is the arm's silhouette, anti-aliased, as a segmentation would give it,
+    /// and its colours are the arm's. Straight RGBA.
+    #[must_use]
+    pub fn render_cut_out(&self, pose: &ArmPose) -> RgbaImage {
+        let (w, h) = self.size();
+        let Some(mut pixmap) = Pixmap::new(w, h) else {
+            unreachable!("scene canvases are validated to 1..={MAX_CANVAS_SIDE} px")
+        };
+        self.draw_arm(&mut pixmap, pose, 1.0);
+        to_image(pixmap)
+    }
+
     /// Like [`Scene::render`] with several arms drawn in order, each at `opacity` (0..=1).
     #[must_use]
     pub fn render_poses(&self, poses: &[ArmPose], opacity: f32) -> RgbaImage {
@@ -284,6 +297,28 @@ mod tests {
         // Anti-aliasing: some pixels are strictly between background and arm.
         let distinct: std::collections::BTreeSet<[u8; 4]> = a.pixels().map(|p| p.0).collect();
         assert!(distinct.len() > 200, "{}", distinct.len());
+    }
+
+    #[test]
+    fn a_cut_out_is_the_arm_of_the_render_over_nothing() {
+        let scene = Preset::Paper.scene();
+        let c = scene.configure(DVec2::new(170.0, 150.0)).unwrap();
+        let (cut, full) = (scene.render_cut_out(&c.pose), scene.render(&c.pose));
+        assert_eq!(cut.get_pixel(2, 2)[3], 0);
+        // Where the arm is opaque, the cut-out is the render's pixel.
+        let opaque: Vec<(u32, u32)> = cut
+            .enumerate_pixels()
+            .filter(|(_, _, p)| p[3] == 255)
+            .map(|(x, y, _)| (x, y))
+            .collect();
+        assert!(opaque.len() > 500, "{}", opaque.len());
+        assert!(
+            opaque
+                .iter()
+                .all(|&(x, y)| cut.get_pixel(x, y) == full.get_pixel(x, y))
+        );
+        // The obstacle is not drawn.
+        assert_eq!(cut.get_pixel(130, 92)[3], 0);
     }
 
     #[test]

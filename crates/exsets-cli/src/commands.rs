@@ -65,7 +65,15 @@ pub(crate) fn gen_examples(a: &GenArgs) -> Result<()> {
     }
     format::check_output(&a.out).context("--out")?;
     let scene = a.preset.preset().scene();
-    let mode = if a.images {
+    if let Some(dir) = &a.frames
+        && std::fs::symlink_metadata(dir).is_ok()
+    {
+        bail!(
+            "--frames {}: already exists; give a new folder",
+            dir.display()
+        );
+    }
+    let mode = if a.images || a.frames.is_some() {
         ImageMode::Render
     } else {
         ImageMode::None
@@ -76,6 +84,9 @@ pub(crate) fn gen_examples(a: &GenArgs) -> Result<()> {
     } else {
         None
     };
+    if let Some(dir) = &a.frames {
+        write_frames(dir, &scene, &t)?;
+    }
     let records = format::records_of(&t.seq, paths.as_deref());
     format::save_examples(&a.out, &records, t.seq.parts())?;
     eprintln!(
@@ -99,10 +110,6 @@ pub(crate) fn gen_examples(a: &GenArgs) -> Result<()> {
 /// complete, and a run that finds it already there (the same settings, so the same images)
 /// keeps it. Older folders are left alone.
 fn write_images(a: &GenArgs, seq: &ExampleSeq) -> Result<Vec<String>> {
-    let stem = a.out.file_stem().map_or_else(
-        || "examples".to_owned(),
-        |s| s.to_string_lossy().into_owned(),
-    );
     let settings = format!(
         "{} {:?} {:?} {} {}",
         env!("CARGO_PKG_VERSION"),
@@ -111,42 +118,156 @@ fn write_images(a: &GenArgs, seq: &ExampleSeq) -> Result<Vec<String>> {
         a.samples,
         a.seed
     );
-    let dir_name = format!("{stem}_images-{:016x}", fnv1a(settings.as_bytes()));
-    let parent = format::directory_of(&a.out);
-    let dir = parent.join(&dir_name);
+    let folder = ImageFolder::next_to(&a.out)?;
+    let dir_name = folder.name(fnv1a(settings.as_bytes()));
     let paths: Vec<String> = (0..seq.len())
-        .map(|i| format!("{dir_name}/{i:06}.png"))
+        .map(|i| format!("{dir_name}/{}", ImageFolder::file_name(i)))
         .collect();
-    if dir.is_dir() {
+    if folder.parent.join(&dir_name).is_dir() {
         return Ok(paths);
     }
-    let temp = tempfile::Builder::new()
-        .prefix(&format!(".{dir_name}."))
-        .tempdir_in(parent)
-        .with_context(|| format!("{}: cannot create a folder", parent.display()))?;
-    let _unfinished = format::unfinished(temp.path().to_path_buf());
+    let folder = folder.create()?;
     let bar = indicatif::ProgressBar::new(seq.len() as u64);
     for (i, ex) in seq.examples().iter().enumerate() {
         let Some(image) = &ex.image else {
             bail!("example {i} has no rendered image");
         };
-        format::save_png(&temp.path().join(format!("{i:06}.png")), image)?;
+        folder.save(i, image)?;
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let written = temp.keep();
-    if let Err(e) = std::fs::rename(&written, &dir) {
-        // Another run of the same settings got there first: its folder is complete.
-        let _ = std::fs::remove_dir_all(&written);
-        if !dir.is_dir() {
-            return Err(e).with_context(|| format!("{}: cannot create", dir.display()));
-        }
-    }
+    folder.finish(&dir_name)?;
     Ok(paths)
 }
 
+/// Writes `t` as frames, masks, parameters and keypoints into the new folder `dir` (built as a
+/// temporary folder beside it and renamed when complete).
+fn write_frames(dir: &std::path::Path, scene: &Scene, t: &Trajectory) -> Result<()> {
+    let parent = format::directory_of(dir);
+    let temp = tempfile::Builder::new()
+        .prefix(".frames.")
+        .tempdir_in(parent)
+        .with_context(|| format!("--frames: {}: cannot create a folder", parent.display()))?;
+    let _unfinished = format::unfinished(temp.path().to_path_buf());
+    for sub in ["frames", "masks"] {
+        std::fs::create_dir(temp.path().join(sub))
+            .with_context(|| format!("{}: cannot create", temp.path().join(sub).display()))?;
+    }
+    let mut params = String::from("x,y\n");
+    let mut keypoints = String::from("shoulder_x,shoulder_y,hand_x,hand_y\n");
+    let arm = scene.arm();
+    let bar = indicatif::ProgressBar::new(t.seq.len() as u64);
+    for (i, (ex, pose)) in t.seq.examples().iter().zip(&t.poses).enumerate() {
+        let name = ImageFolder::file_name(i);
+        let Some(frame) = &ex.image else {
+            bail!("example {i} has no rendered image");
+        };
+        format::save_png(&temp.path().join("frames").join(&name), frame)?;
+        let cut = scene.render_cut_out(pose);
+        let mask = image::RgbaImage::from_fn(cut.width(), cut.height(), |x, y| {
+            let a = cut.get_pixel(x, y)[3];
+            image::Rgba([a, a, a, 255])
+        });
+        format::save_png(&temp.path().join("masks").join(&name), &mask)?;
+        params.push_str(&format!("{},{}\n", ex.param[0], ex.param[1]));
+        // Landmarks on the silhouette, which keep their order along it in either elbow
+        // configuration: the back of the shoulder's cap and the tip of the hand's.
+        let j = arm.forward(pose);
+        let back =
+            j.shoulder - (j.elbow - j.shoulder).normalize_or_zero() * arm.upper_width() / 2.0;
+        let tip = j.hand + (j.hand - j.elbow).normalize_or_zero() * arm.fore_width() / 2.0;
+        keypoints.push_str(&format!("{},{},{},{}\n", back.x, back.y, tip.x, tip.y));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    for (name, text) in [("params.csv", &params), ("keypoints.csv", &keypoints)] {
+        format::write_atomic(&temp.path().join(name), |w| w.write_all(text.as_bytes()))?;
+    }
+    let written = temp.keep();
+    std::fs::rename(&written, dir).map_err(|e| {
+        let _ = std::fs::remove_dir_all(&written);
+        anyhow::Error::new(e).context(format!("--frames {}: cannot create", dir.display()))
+    })?;
+    Ok(())
+}
+
+/// The folder of an examples file's images, `<stem>_images-<digest>/` next to the file, written
+/// as a temporary folder and renamed when complete: a folder of that name is always complete,
+/// and one already there under the same digest (the same images) is kept.
+pub(crate) struct ImageFolder {
+    parent: std::path::PathBuf,
+    stem: String,
+}
+
+/// An [`ImageFolder`] being written.
+pub(crate) struct OpenImageFolder {
+    temp: tempfile::TempDir,
+    _unfinished: format::Unfinished,
+    parent: std::path::PathBuf,
+}
+
+impl ImageFolder {
+    /// The image folder of the examples file `out`.
+    pub(crate) fn next_to(out: &std::path::Path) -> Result<Self> {
+        let stem = out.file_stem().map_or_else(
+            || "examples".to_owned(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        Ok(Self {
+            parent: format::directory_of(out).to_path_buf(),
+            stem,
+        })
+    }
+
+    /// The folder's name for `digest`.
+    pub(crate) fn name(&self, digest: u64) -> String {
+        format!("{}_images-{digest:016x}", self.stem)
+    }
+
+    /// The file name of image `i`.
+    pub(crate) fn file_name(i: usize) -> String {
+        format!("{i:06}.png")
+    }
+
+    /// Starts writing: a temporary folder next to the examples file, removed on an interrupt
+    /// or an error.
+    pub(crate) fn create(self) -> Result<OpenImageFolder> {
+        let temp = tempfile::Builder::new()
+            .prefix(&format!(".{}_images.", self.stem))
+            .tempdir_in(&self.parent)
+            .with_context(|| format!("{}: cannot create a folder", self.parent.display()))?;
+        Ok(OpenImageFolder {
+            _unfinished: format::unfinished(temp.path().to_path_buf()),
+            temp,
+            parent: self.parent,
+        })
+    }
+}
+
+impl OpenImageFolder {
+    /// Writes image `i`.
+    pub(crate) fn save(&self, i: usize, image: &image::RgbaImage) -> Result<()> {
+        format::save_png(&self.temp.path().join(ImageFolder::file_name(i)), image)?;
+        Ok(())
+    }
+
+    /// Renames the complete folder to `dir_name`, or keeps the folder of that name that is
+    /// already there (another run of the same images got there first).
+    pub(crate) fn finish(self, dir_name: &str) -> Result<()> {
+        let dir = self.parent.join(dir_name);
+        let written = self.temp.keep();
+        if let Err(e) = std::fs::rename(&written, &dir) {
+            let _ = std::fs::remove_dir_all(&written);
+            if !dir.is_dir() {
+                return Err(e).with_context(|| format!("{}: cannot create", dir.display()));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// 64-bit FNV-1a: a digest that stays the same across Rust releases (unlike std's hasher).
-fn fnv1a(bytes: &[u8]) -> u64 {
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
     })

@@ -6,6 +6,7 @@
 mod bench;
 mod commands;
 mod draw;
+mod import;
 mod synth;
 
 use exsets_format as format;
@@ -27,6 +28,8 @@ struct Cli {
 enum Command {
     /// Generate an examples file from an armsim scene.
     Gen(GenArgs),
+    /// Turn frames and their masks into an examples file: contours traced from the masks.
+    Import(ImportArgs),
     /// Learn example sets from an examples file and save a model file.
     Fit(FitArgs),
     /// Synthesize contours from a model at query parameters.
@@ -87,9 +90,74 @@ pub(crate) struct GenArgs {
     /// a digest of the settings, so runs of other settings never share the folder).
     #[arg(long)]
     pub(crate) images: bool,
+    /// Also write the examples as a camera and a segmentation tool would give them, to try
+    /// `exsets import` on: `DIR/frames/` (the renders), `DIR/masks/` (each arm's silhouette,
+    /// grey), `DIR/params.csv` (the hands) and `DIR/keypoints.csv` (the back of the shoulder and
+    /// the tip of the hand, on the silhouette). `DIR` must not exist yet.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) frames: Option<PathBuf>,
     /// The examples file to write.
     #[arg(long, short)]
     pub(crate) out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct ImportArgs {
+    /// The frames: a folder (its PNG files, in file-name order) or PNG files in order.
+    #[arg(required = true)]
+    pub(crate) frames: Vec<PathBuf>,
+    /// A folder with each frame's mask under the frame's file name: binary or grey (white is
+    /// the figure), or an alpha matte. Without it, each frame's alpha channel is its mask.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) masks: Option<PathBuf>,
+    /// A CSV of the frames' parameters: one row of numbers per frame, in the frames' order,
+    /// after an optional header line.
+    #[arg(long, value_name = "CSV")]
+    pub(crate) params: PathBuf,
+    /// A CSV of named 2-D keypoints per frame, in pixels (a header `<name>_x,<name>_y,...`,
+    /// then one row per frame): contours start at the first and keep each stretch between
+    /// consecutive keypoints in correspondence.
+    #[arg(long, value_name = "CSV")]
+    pub(crate) keypoints: Option<PathBuf>,
+    /// Without keypoints, where every contour starts: its point nearest X,Y (pixels). By
+    /// default the centre of the pixels every mask covers: the part of the figure that stays
+    /// put (for an arm, the shoulder).
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_hyphen_values = true)]
+    pub(crate) start: Option<glam::DVec2>,
+    /// Points per contour.
+    #[arg(long, default_value_t = 64)]
+    pub(crate) points: usize,
+    /// Regions and holes of a mask smaller than this many square pixels are ignored (specks of
+    /// a segmentation); 0 refuses any.
+    #[arg(long, value_name = "PX2", default_value_t = 0.0)]
+    pub(crate) min_area: f64,
+    /// Trace the outer boundary of a silhouette with holes (background enclosed where a limb
+    /// crosses the body; the cut-out frame keeps the hole transparent) instead of refusing it.
+    #[arg(long)]
+    pub(crate) fill_holes: bool,
+    /// Skip frames whose mask is empty, split into several regions or holed, with a warning,
+    /// instead of stopping at the first.
+    #[arg(long)]
+    pub(crate) skip_bad: bool,
+    /// The examples file to write; the frames, cut out by their masks, go to
+    /// `<out stem>_images-<digest>/` next to it.
+    #[arg(long, short)]
+    pub(crate) out: PathBuf,
+}
+
+/// Parses `X,Y`: two finite numbers.
+fn parse_point(text: &str) -> Result<glam::DVec2, String> {
+    let values: Vec<Option<f64>> = text
+        .split(',')
+        .map(|f| f.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect();
+    match values[..] {
+        [Some(x), Some(y)] => Ok(glam::DVec2::new(x, y)),
+        _ => Err(format!(
+            "{}: expected two finite numbers, X,Y",
+            printable(text)
+        )),
+    }
 }
 
 /// Validity modes of `fit`.
@@ -230,6 +298,10 @@ pub(crate) struct SynthArgs {
     /// `transparent` (the figure alone, straight alpha).
     #[arg(long, value_name = "RRGGBB", default_value = "transparent", value_parser = parse_background)]
     pub(crate) background: Background,
+    /// The size of `--images`' images, `WxH` pixels (default: the examples' image size): the
+    /// figure scaled by the largest factor that fits the examples' frame in it, and centred.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub(crate) size: Option<(u32, u32)>,
     #[command(flatten)]
     pub(crate) limits: LimitArgs,
 }
@@ -241,6 +313,25 @@ pub(crate) enum Background {
     Transparent,
     /// An opaque colour.
     Colour([u8; 3]),
+}
+
+/// Parses `--size`: `WxH`, each side 1 to [`format::MAX_IMAGE_SIDE`].
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let side = |t: &str| {
+        t.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|s| (1..=format::MAX_IMAGE_SIDE).contains(s))
+    };
+    text.split_once(['x', 'X', '×'])
+        .and_then(|(w, h)| Some((side(w)?, side(h)?)))
+        .ok_or_else(|| {
+            format!(
+                "{}: expected WxH, two whole numbers of pixels from 1 to {}",
+                printable(text),
+                format::MAX_IMAGE_SIDE
+            )
+        })
 }
 
 /// Parses `--background`: `transparent` or six hex digits (an optional leading `#`).
@@ -287,6 +378,7 @@ fn main() -> ExitCode {
     }
     let result = match cli.command {
         Command::Gen(a) => commands::gen_examples(&a),
+        Command::Import(a) => import::import(&a),
         Command::Fit(a) => commands::fit(&a),
         Command::Synth(a) => synth::synth(&a),
         Command::Inspect(a) => commands::inspect(&a),

@@ -146,6 +146,9 @@ fn image_model(
 /// # Errors
 /// A bad model or query, an unwritable output.
 pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
+    if a.size.is_some() && a.images.is_none() {
+        bail!("--size sets the size of --images' images; give --images DIR too");
+    }
     if let Some(path) = &a.out {
         format::check_output(path).context("--out")?;
     }
@@ -191,7 +194,10 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
         bail!("no query: give --at X,Y or --queries FILE");
     }
     let mut out = Synthesis::with_sizes(model.shape_len(), dim);
-    let mut image_out = ImageSynthesis::new();
+    let mut image_out = match a.size {
+        Some((w, h)) => ImageSynthesis::with_size(w, h).context("--size")?,
+        None => ImageSynthesis::new(),
+    };
     // The PNGs this run writes, removed again if a later step fails: a failed `synth` leaves
     // no outputs of its own behind. Images are written as they are made (one in memory).
     let mut pngs = Outputs::default();

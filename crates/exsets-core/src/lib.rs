@@ -78,6 +78,8 @@
 //! * [`rbf`]: RBF networks, their kernels, tails and solvers;
 //! * [`region`]: convex hulls and the support and validated regions of sets;
 //! * [`warp`]: canonical meshes and textures, blending and warping;
+//! * [`outline`]: contours from silhouettes: a mask's outer boundary, and many frames'
+//!   boundaries resampled in correspondence;
 //! * [`baseline`]: one global network (shapes and images) and a local network, to compare
 //!   against;
 //! * [`sets`], [`select`] and [`synth`]: the details of learning (incremental learning, set
@@ -89,6 +91,7 @@
 
 pub mod baseline;
 mod example;
+pub mod outline;
 pub mod rbf;
 pub mod region;
 pub mod rng;

@@ -249,6 +249,22 @@ fn decode_image(full: &Path) -> Result<RgbaImage, Kind> {
         .to_rgba8())
 }
 
+/// Reads one image file as it is stored (grey, RGB or RGBA), with the checks an examples
+/// file's images get: a regular file, at most [`MAX_IMAGE_SIDE`] px on a side by its header
+/// before any pixel is decoded, decodable.
+///
+/// # Errors
+/// What is wrong with the file, for the caller to name it.
+pub fn read_image(path: &Path) -> Result<image::DynamicImage, ImageProblem> {
+    let problem = |kind| match kind {
+        Kind::Image { problem, .. } => problem,
+        // The header check reports nothing but images' problems.
+        other => ImageProblem::Open(std::io::Error::other(other.to_string())),
+    };
+    image_header(path).map_err(problem)?;
+    image::open(path).map_err(ImageProblem::Decode)
+}
+
 /// The images an examples or model file names, decoded one at a time on demand
 /// ([`load_examples_deferring_images`], [`crate::load_model_deferring_images`]): for image
 /// synthesis, which needs only the images of the examples it takes textures from. Every

@@ -383,6 +383,37 @@ mod tests {
     }
 
     #[test]
+    fn images_of_another_size_draw_the_figure_scaled_to_fit() {
+        let (_, model) = model();
+        let p = [4.4, 4.6];
+        let same = model.synthesize(&p).unwrap();
+        let coverage = |img: &PremulImage| -> f64 {
+            img.pixels().iter().map(|px| f64::from(px[3]) / 255.0).sum()
+        };
+        let base = coverage(same.image().unwrap());
+        // Twice as wide and three times as tall: scaled by 2, centred vertically.
+        let (w, h) = (SIZE.0 * 2, SIZE.1 * 3);
+        let mut big = ImageSynthesis::with_size(w, h).unwrap();
+        assert_eq!(big.size(), Some((w, h)));
+        model.synthesize_into(&p, &mut big).unwrap();
+        let img = big.image().unwrap();
+        assert_eq!(img.dimensions(), (w, h));
+        // Four times the area, within the edges' antialiasing.
+        let ratio = coverage(img) / base;
+        assert!((ratio - 4.0).abs() < 0.1, "{ratio}");
+        // The shape answer stays in the examples' pixels.
+        assert_eq!(big.synthesis().shape, same.synthesis().shape);
+        // Nothing is drawn in the bands above and below the scaled frame.
+        let band = (h - SIZE.1 * 2) / 2;
+        let rows = |r: std::ops::Range<u32>| {
+            r.flat_map(|y| (0..w).map(move |x| (x, y)))
+                .all(|(x, y)| img.get(x, y).is_some_and(|px| px[3] == 0))
+        };
+        assert!(rows(0..band) && rows(h - band..h));
+        assert!(ImageSynthesis::with_size(0, 4).is_err());
+    }
+
+    #[test]
     fn only_the_centres_are_textured() {
         let (ex, model) = model();
         let sets = model.set_model();

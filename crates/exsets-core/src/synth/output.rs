@@ -22,6 +22,8 @@ pub struct ImageSynthesis {
     pub(crate) weights: Vec<f64>,
     /// Indices into the model's textures of the weights kept.
     pub(crate) chosen: Vec<usize>,
+    /// The size of the images made, when not the examples' own.
+    size: Option<(u32, u32)>,
     warper: BlendWarper,
 }
 
@@ -30,6 +32,30 @@ impl ImageSynthesis {
     #[must_use]
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Buffers for images of `width × height` pixels instead of the examples' size: the
+    /// figure is drawn scaled from the examples' frame by the largest factor that fits it
+    /// (the same on both axes) and centred, so the examples' frame fills the new one across
+    /// its width or its height. The shape answer ([`Self::synthesis`]) stays in the examples'
+    /// pixels. Textures are sampled at the new size directly, not the image resized: with the
+    /// default 2 texels per pixel, twice the examples' size keeps their detail.
+    ///
+    /// # Errors
+    /// [`WarpError::EmptyImage`](crate::warp::WarpError::EmptyImage) for a zero side.
+    pub fn with_size(width: u32, height: u32) -> Result<Self, crate::warp::WarpError> {
+        crate::warp::check_size("image", width, height)?;
+        Ok(Self {
+            size: Some((width, height)),
+            ..Self::default()
+        })
+    }
+
+    /// The size of the images made: the one given to [`Self::with_size`], or `None` for the
+    /// examples' own.
+    #[must_use]
+    pub fn size(&self) -> Option<(u32, u32)> {
+        self.size
     }
 
     /// The synthesized image, premultiplied RGBA, transparent outside the figure (`None`
@@ -71,8 +97,10 @@ impl ImageSynthesis {
     pub(crate) fn render(
         &mut self,
         parts: &[ImagePart],
-        size: (u32, u32),
+        frame: (u32, u32),
     ) -> Result<(), crate::warp::WarpError> {
+        let size = self.size.unwrap_or(frame);
+        let (scale, offset) = fit(frame, size);
         if self.image.as_ref().map(PremulImage::dimensions) != Some(size) {
             self.image = Some(PremulImage::new(size.0, size.1)?);
         }
@@ -87,6 +115,11 @@ impl ImageSynthesis {
             self.vertices.resize(part.mesh.vertex_count(), DVec2::ZERO);
             part.mesh
                 .vertices_for_into(&self.shape.shape[part.points.clone()], &mut self.vertices)?;
+            if size != frame {
+                for v in &mut self.vertices {
+                    *v = *v * scale + offset;
+                }
+            }
             let target = match (k, layer.as_deref_mut()) {
                 (0, _) | (_, None) => &mut *image,
                 (_, Some(layer)) => layer,
@@ -104,6 +137,18 @@ impl ImageSynthesis {
         }
         Ok(())
     }
+}
+
+/// The scale and offset that fit a `frame` into `size`: the largest scale that keeps the whole
+/// frame inside, the same on both axes, and the frame centred.
+fn fit(frame: (u32, u32), size: (u32, u32)) -> (f64, DVec2) {
+    let (fw, fh) = (f64::from(frame.0), f64::from(frame.1));
+    let (w, h) = (f64::from(size.0), f64::from(size.1));
+    let scale = (w / fw).min(h / fh);
+    (
+        scale,
+        DVec2::new((w - fw * scale) / 2.0, (h - fh * scale) / 2.0),
+    )
 }
 
 /// The pixels `lo.0..hi.0 × lo.1..hi.1` that a mesh with these vertices can touch (its

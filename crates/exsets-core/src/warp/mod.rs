@@ -32,6 +32,7 @@ pub use frame::CanonicalFrame;
 pub use mesh::{CanonicalMesh, MAX_TEXELS_PER_PX, MeshOptions};
 pub(crate) use mesh::{TEXELS_PER_PX_RULE, texels_per_px_ok};
 pub use premul::PremulImage;
+pub(crate) use premul::check_size;
 pub use raster::{Warper, warp};
 pub use stats::WarpStats;
 pub use texture::CanonicalTexture;

@@ -1,0 +1,425 @@
+//! `exsets import`: frames and their masks (and per-frame parameters, and optionally named
+//! keypoints) to an examples file whose contours are the masks' outer boundaries, resampled in
+//! correspondence, and whose images are the frames cut out by their masks.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use exsets_core::outline::{self, Mask, Outline, OutlineError, TraceOptions};
+use exsets_core::{Example, ExampleSeq};
+use glam::DVec2;
+
+use crate::ImportArgs;
+use crate::commands::{ImageFolder, fnv1a};
+use crate::format;
+
+/// `exsets import`.
+///
+/// # Errors
+/// An unreadable or undecodable frame or mask, a mask of another size than its frame, frames
+/// of different sizes, CSV rows that are not one per frame or not numbers, a keypoint outside
+/// its frame, a mask that is empty, split or holed (unless `--skip-bad`), an unwritable output.
+pub(crate) fn import(a: &ImportArgs) -> Result<()> {
+    format::check_output(&a.out).context("--out")?;
+    if a.points < ExampleSeq::MIN_PART_POINTS {
+        bail!(
+            "--points must be at least {}, got {}",
+            ExampleSeq::MIN_PART_POINTS,
+            a.points
+        );
+    }
+    if !(a.min_area.is_finite() && a.min_area >= 0.0) {
+        bail!("--min-area must be a number ≥ 0, got {}", a.min_area);
+    }
+    let frames = frame_paths(&a.frames)?;
+    let params = numeric_csv(&a.params, "--params")?;
+    if params.rows.len() != frames.len() {
+        bail!(
+            "{}: {} parameter rows for {} frames (--params needs one row per frame, in the frames' order{})",
+            a.params.display(),
+            params.rows.len(),
+            frames.len(),
+            if a.frames.len() == 1 && a.frames[0].is_dir() {
+                ": their file names' order"
+            } else {
+                ""
+            }
+        );
+    }
+    let keypoints = a
+        .keypoints
+        .as_deref()
+        .map(|path| Keypoints::load(path, frames.len()))
+        .transpose()?;
+    if keypoints.is_some() && a.start.is_some() {
+        bail!("--start and --keypoints both say where contours start: give one");
+    }
+
+    let folder = ImageFolder::next_to(&a.out)?.create()?;
+    let mut digest = Vec::new();
+    let mut kept: Vec<Kept> = Vec::new();
+    let mut skipped: Vec<(PathBuf, OutlineError)> = Vec::new();
+    let mut size = None;
+    // Per pixel: how many masks cover it, and their summed coverage; for the default start.
+    let mut covered: Vec<u32> = Vec::new();
+    let mut coverage: Vec<f64> = Vec::new();
+    let bar = indicatif::ProgressBar::new(frames.len() as u64);
+    for (i, frame_path) in frames.iter().enumerate() {
+        let frame = read_image(frame_path)?;
+        let (width, height) = (frame.width(), frame.height());
+        match size {
+            None => {
+                size = Some((width, height));
+                covered = vec![0; width as usize * height as usize];
+                coverage = vec![0.0; covered.len()];
+            }
+            Some((w, h)) if (w, h) != (width, height) => bail!(
+                "{}: the frame is {width}×{height}, the first frame {w}×{h}; all frames must have one size",
+                frame_path.display()
+            ),
+            Some(_) => {}
+        }
+        if let Some(k) = &keypoints {
+            k.check_inside(i, frame_path, (width, height))?;
+        }
+        let mask = match &a.masks {
+            Some(dir) => {
+                let mask_path = dir.join(frame_path.file_name().unwrap_or_default());
+                if !mask_path.exists() {
+                    bail!(
+                        "{}: no mask for the frame {} (--masks holds one per frame, of the frame's file name)",
+                        mask_path.display(),
+                        frame_path.display()
+                    );
+                }
+                let image = read_image(&mask_path)?;
+                if (image.width(), image.height()) != (width, height) {
+                    bail!(
+                        "{}: the mask is {}×{}, its frame {} is {width}×{height}",
+                        mask_path.display(),
+                        image.width(),
+                        image.height(),
+                        frame_path.display()
+                    );
+                }
+                Mask::from_image(&image)
+            }
+            None => {
+                if !frame.color().has_alpha() {
+                    bail!(
+                        "{}: the frame has no alpha channel to take its mask from; give --masks",
+                        frame_path.display()
+                    );
+                }
+                Mask::from_image(&frame)
+            }
+        };
+        let options = TraceOptions {
+            min_area: a.min_area,
+            fill_holes: a.fill_holes,
+        };
+        let traced = match outline::trace(&mask, options) {
+            Ok(t) => t,
+            Err(e) if a.skip_bad => {
+                skipped.push((frame_path.clone(), e));
+                bar.inc(1);
+                continue;
+            }
+            Err(e) => bail!(
+                "{}: {e} (--skip-bad skips such frames{})",
+                frame_path.display(),
+                match e {
+                    OutlineError::Holes { .. } =>
+                        "; --fill-holes traces the outer boundary, --min-area ignores specks",
+                    OutlineError::Components { .. } => "; --min-area ignores specks",
+                    _ => "",
+                }
+            ),
+        };
+        for (k, &c) in mask.coverage().iter().enumerate() {
+            covered[k] += u32::from(c >= outline::LEVEL);
+            coverage[k] += c;
+        }
+        let mut cut_out = frame.to_rgba8();
+        for (p, &c) in cut_out.pixels_mut().zip(mask.coverage()) {
+            p[3] = (f64::from(p[3]) * c).round() as u8;
+        }
+        digest.extend_from_slice(&fnv1a(cut_out.as_raw()).to_le_bytes());
+        folder.save(kept.len(), &cut_out)?;
+        kept.push(Kept {
+            frame: i,
+            outline: traced,
+        });
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    for (path, e) in &skipped {
+        eprintln!("warning: skipped {}: {e}", path.display());
+    }
+    if kept.is_empty() {
+        bail!("no frame has a usable mask ({} skipped)", skipped.len());
+    }
+    let (width, _) = size.unwrap_or((1, 1));
+    let anchors: Vec<Vec<DVec2>> = match (&keypoints, a.start) {
+        (Some(k), _) => kept.iter().map(|f| k.points[f.frame].1.clone()).collect(),
+        (None, Some(start)) => vec![vec![start]; kept.len()],
+        (None, None) => {
+            let start = fixed_part_centre(&covered, &coverage, kept.len(), width);
+            vec![vec![start]; kept.len()]
+        }
+    };
+    let outlines: Vec<Outline> = kept.iter().map(|f| f.outline.clone()).collect();
+    let shapes = outline::correspond(&outlines, &anchors, a.points).map_err(|e| {
+        // Name frames by file, not by their index among the kept ones.
+        let frame = |f: usize| frames[kept[f].frame].display().to_string();
+        match &e {
+            OutlineError::AnchorOrder { frame: f, .. }
+            | OutlineError::AnchorsCoincide { frame: f, .. } => {
+                anyhow::anyhow!("{}: {e} (frame {f} of those kept)", frame(*f))
+            }
+            _ => anyhow::anyhow!("{e}"),
+        }
+    })?;
+    let examples: Vec<Example> = kept
+        .iter()
+        .zip(shapes)
+        .map(|(f, shape)| Example::new(params.rows[f.frame].1.clone(), shape))
+        .collect();
+    let seq = ExampleSeq::new(examples).context("the imported examples")?;
+    let dir_name = ImageFolder::next_to(&a.out)?.name(fnv1a(&digest));
+    folder.finish(&dir_name)?;
+    let paths: Vec<String> = (0..seq.len())
+        .map(|i| format!("{dir_name}/{}", ImageFolder::file_name(i)))
+        .collect();
+    let records = format::records_of(&seq, Some(&paths));
+    format::save_examples(&a.out, &records, seq.parts())?;
+    eprintln!(
+        "wrote {} examples ({} points each) to {}, kept {} of {} frames{}",
+        seq.len(),
+        a.points,
+        a.out.display(),
+        kept.len(),
+        frames.len(),
+        if skipped.is_empty() {
+            String::new()
+        } else {
+            format!(" ({} skipped)", skipped.len())
+        }
+    );
+    Ok(())
+}
+
+/// A frame whose mask was traced.
+struct Kept {
+    /// Its index among all frames.
+    frame: usize,
+    outline: Outline,
+}
+
+/// Reads an image, naming the file in the error.
+fn read_image(path: &Path) -> Result<image::DynamicImage> {
+    format::read_image(path).with_context(|| path.display().to_string())
+}
+
+/// The frames: the PNG files of one folder in file-name order, or the files given.
+fn frame_paths(given: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    if let [dir] = given
+        && dir.is_dir()
+    {
+        let mut frames: Vec<PathBuf> = std::fs::read_dir(dir)
+            .with_context(|| format!("{}: cannot list", dir.display()))?
+            .filter_map(|entry| entry.ok().map(|e| e.path()))
+            .filter(|p| p.is_file() && p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")))
+            .collect();
+        frames.sort();
+        if frames.is_empty() {
+            bail!("{}: no PNG frames in the folder", dir.display());
+        }
+        return Ok(frames);
+    }
+    if let Some(dir) = given.iter().find(|p| p.is_dir()) {
+        bail!(
+            "{}: a folder among several frames; give one folder, or image files",
+            dir.display()
+        );
+    }
+    Ok(given.to_vec())
+}
+
+/// The centre of the pixels every mask covers (the figure's fixed part, where it is attached),
+/// or, where no pixel is in every mask, the centre of the masks' mean coverage.
+fn fixed_part_centre(covered: &[u32], coverage: &[f64], frames: usize, width: u32) -> DVec2 {
+    let centre = |weight: &dyn Fn(usize) -> f64| {
+        let mut sum = DVec2::ZERO;
+        let mut total = 0.0;
+        for k in 0..covered.len() {
+            let w = weight(k);
+            if w > 0.0 {
+                let (x, y) = (k % width as usize, k / width as usize);
+                sum += w * DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+                total += w;
+            }
+        }
+        (total > 0.0).then(|| sum / total)
+    };
+    centre(&|k| f64::from(u8::from(covered[k] as usize == frames)))
+        .or_else(|| centre(&|k| coverage[k]))
+        .unwrap_or(DVec2::ZERO)
+}
+
+/// A CSV of numbers: each row's line number and values.
+struct NumericCsv {
+    header: Option<Vec<String>>,
+    rows: Vec<(usize, Vec<f64>)>,
+}
+
+/// Reads a CSV of numbers (`flag` names it in messages): comma-separated, blank lines skipped,
+/// an optional first line with no number in it a header; every row as many values as the first
+/// and every value finite.
+fn numeric_csv(path: &Path, flag: &str) -> Result<NumericCsv> {
+    let text = format::read_text(path).with_context(|| flag.to_owned())?;
+    let mut header = None;
+    let mut rows: Vec<(usize, Vec<f64>)> = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line_no = i + 1;
+        let line = line.trim();
+        if line.is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let values: Vec<Option<f64>> = fields.iter().map(|f| f.parse().ok()).collect();
+        if rows.is_empty() && header.is_none() && values.iter().all(Option::is_none) {
+            header = Some(fields.iter().map(|&f| f.to_owned()).collect());
+            continue;
+        }
+        let mut row = Vec::with_capacity(fields.len());
+        for (k, (field, value)) in fields.iter().zip(&values).enumerate() {
+            match value {
+                Some(v) if v.is_finite() => row.push(*v),
+                _ => bail!(
+                    "{} line {line_no}: field {} ({}) is not a finite number",
+                    path.display(),
+                    k + 1,
+                    crate::printable(field)
+                ),
+            }
+        }
+        if let Some((first_line, first)) = rows.first()
+            && first.len() != row.len()
+        {
+            bail!(
+                "{} line {line_no}: {} fields, line {first_line} has {}",
+                path.display(),
+                row.len(),
+                first.len()
+            );
+        }
+        if rows.len() >= format::MAX_EXAMPLES {
+            bail!(
+                "{}: more than {} rows",
+                path.display(),
+                format::MAX_EXAMPLES
+            );
+        }
+        rows.push((line_no, row));
+    }
+    if rows.is_empty() {
+        bail!("{} ({flag}): no row of numbers", path.display());
+    }
+    Ok(NumericCsv { header, rows })
+}
+
+/// Named 2-D keypoints per frame: the correspondence anchors.
+struct Keypoints {
+    path: PathBuf,
+    /// The keypoints' names, from the header.
+    names: Vec<String>,
+    /// Per frame, its line in the file and its points in the header's order.
+    points: Vec<(usize, Vec<DVec2>)>,
+}
+
+impl Keypoints {
+    /// Reads `path`: a header `name_x,name_y,...` naming each keypoint's two columns, then one
+    /// row per frame.
+    fn load(path: &Path, frames: usize) -> Result<Self> {
+        let csv = numeric_csv(path, "--keypoints")?;
+        let Some(header) = &csv.header else {
+            bail!(
+                "{}: the first line must name the columns, `<name>_x,<name>_y` for each keypoint",
+                path.display()
+            );
+        };
+        let pairs = header.len() / 2;
+        let names: Vec<&str> = (0..pairs)
+            .map(|k| {
+                let (x, y) = (&header[2 * k], &header[2 * k + 1]);
+                match (x.strip_suffix("_x"), y.strip_suffix("_y")) {
+                    (Some(a), Some(b)) if a == b && !a.is_empty() => Ok(a),
+                    _ => bail!(
+                        "{} line 1: columns {} and {} ({}, {}) are not `<name>_x,<name>_y`",
+                        path.display(),
+                        2 * k + 1,
+                        2 * k + 2,
+                        crate::printable(x),
+                        crate::printable(y)
+                    ),
+                }
+            })
+            .collect::<Result<_>>()?;
+        if header.len() % 2 != 0 || names.is_empty() {
+            bail!(
+                "{} line 1: {} columns; keypoints take two each, `<name>_x,<name>_y`",
+                path.display(),
+                header.len()
+            );
+        }
+        if csv.rows.len() != frames {
+            bail!(
+                "{}: {} keypoint rows for {frames} frames (one row per frame, in the frames' order)",
+                path.display(),
+                csv.rows.len()
+            );
+        }
+        let mut points = Vec::with_capacity(frames);
+        for (line_no, row) in &csv.rows {
+            if row.len() != header.len() {
+                bail!(
+                    "{} line {line_no}: {} fields, the header names {}",
+                    path.display(),
+                    row.len(),
+                    header.len()
+                );
+            }
+            points.push((
+                *line_no,
+                row.chunks_exact(2)
+                    .map(|xy| DVec2::new(xy[0], xy[1]))
+                    .collect(),
+            ));
+        }
+        Ok(Self {
+            path: path.to_path_buf(),
+            names: names.iter().map(|&n| n.to_owned()).collect(),
+            points,
+        })
+    }
+
+    /// Checks that frame `i`'s keypoints lie inside its `width × height` image.
+    fn check_inside(&self, i: usize, frame: &Path, (width, height): (u32, u32)) -> Result<()> {
+        let (line_no, points) = &self.points[i];
+        let inside = |p: &DVec2| {
+            (0.0..=f64::from(width)).contains(&p.x) && (0.0..=f64::from(height)).contains(&p.y)
+        };
+        if let Some(k) = points.iter().position(|p| !inside(p)) {
+            bail!(
+                "{} line {line_no}: keypoint `{}` at ({}, {}) is outside its frame {} ({width}×{height})",
+                self.path.display(),
+                crate::printable(&self.names[k]),
+                points[k].x,
+                points[k].y,
+                frame.display()
+            );
+        }
+        Ok(())
+    }
+}
