@@ -102,7 +102,7 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
                         frame_path.display()
                     );
                 }
-                Mask::from_image(&image)
+                Mask::from_image(&image).with_context(|| mask_path.display().to_string())?
             }
             None => {
                 if !frame.color().has_alpha() {
@@ -111,7 +111,7 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
                         frame_path.display()
                     );
                 }
-                Mask::from_image(&frame)
+                Mask::from_image(&frame).with_context(|| frame_path.display().to_string())?
             }
         };
         let options = TraceOptions {

@@ -185,8 +185,10 @@ impl Mask {
     /// The mask an image encodes: its alpha channel where some pixel is not opaque, else its
     /// grey level (white is the figure). Binary masks, greyscale mattes and cut-outs with
     /// transparency all read as a user expects.
-    #[must_use]
-    pub fn from_image(image: &image::DynamicImage) -> Self {
+    ///
+    /// # Errors
+    /// [`OutlineError::MaskSize`] for an image with no pixel.
+    pub fn from_image(image: &image::DynamicImage) -> Result<Self, OutlineError> {
         let rgba = image.to_rgba8();
         let translucent = image.color().has_alpha() && rgba.pixels().any(|p| p[3] < u8::MAX);
         let coverage = if translucent {
@@ -198,15 +200,7 @@ impl Mask {
                 .map(|p| f64::from(p[0]) / 255.0)
                 .collect()
         };
-        Self {
-            width: rgba.width().max(1),
-            height: rgba.height().max(1),
-            coverage: if rgba.width() == 0 || rgba.height() == 0 {
-                vec![0.0]
-            } else {
-                coverage
-            },
-        }
+        Self::new(rgba.width(), rgba.height(), coverage)
     }
 
     /// Width in pixels.
@@ -690,11 +684,15 @@ mod tests {
     fn an_image_reads_as_its_alpha_or_else_its_grey_level() {
         let mut cut_out = image::RgbaImage::new(3, 1);
         cut_out.put_pixel(1, 0, image::Rgba([0, 0, 0, 255]));
-        let mask = Mask::from_image(&image::DynamicImage::ImageRgba8(cut_out));
+        let mask = Mask::from_image(&image::DynamicImage::ImageRgba8(cut_out)).unwrap();
         assert_eq!(mask.coverage(), &[0.0, 1.0, 0.0]);
         let mut grey = image::GrayImage::new(3, 1);
         grey.put_pixel(2, 0, image::Luma([255]));
-        let mask = Mask::from_image(&image::DynamicImage::ImageLuma8(grey));
+        let mask = Mask::from_image(&image::DynamicImage::ImageLuma8(grey)).unwrap();
+        assert!(matches!(
+            Mask::from_image(&image::DynamicImage::new_luma8(0, 3)),
+            Err(OutlineError::MaskSize { .. })
+        ));
         assert_eq!(mask.coverage(), &[0.0, 0.0, 1.0]);
     }
 
