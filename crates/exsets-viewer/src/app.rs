@@ -47,6 +47,17 @@ impl Default for ViewOptions {
     }
 }
 
+/// A part's blended texture as egui uploads it (premultiplied RGBA, as blended), for
+/// [`crate::figure_meshes`].
+#[must_use]
+pub fn texture_image(part: &crate::PartTexture) -> egui::ColorImage {
+    let (w, h) = part.image.dimensions();
+    egui::ColorImage::from_rgba_premultiplied(
+        [w as usize, h as usize],
+        part.image.pixels().as_flattened(),
+    )
+}
+
 /// The viewer window: the state (once learned), a learning job, the panel's draft settings,
 /// playback, the last error and the frame timing.
 pub struct ViewerApp {
@@ -279,11 +290,7 @@ impl ViewerApp {
             _ => Vec::new(),
         };
         for (k, part) in texture.parts.iter().enumerate() {
-            let (w, h) = part.image.dimensions();
-            let image = egui::ColorImage::from_rgba_premultiplied(
-                [w as usize, h as usize],
-                part.image.pixels().as_flattened(),
-            );
+            let image = texture_image(part);
             match handles.get_mut(k) {
                 Some(handle) => handle.set(image, options),
                 None => handles.push(ctx.load_texture(

@@ -40,9 +40,10 @@ mod state;
 mod theme;
 mod view;
 
-pub use app::{LOG_SHOWN, ViewOptions, ViewerApp};
+pub use app::{LOG_SHOWN, ViewOptions, ViewerApp, texture_image};
 pub use config::LearnConfig;
 pub use error::ViewerError;
 pub use job::{LearnJob, Progress, Source, Stage};
 pub use playback::{PathKind, Playback};
 pub use state::{Frame, FrameTexture, LOG_CAPACITY, PartTexture, ViewerState};
+pub use view::figure_meshes;

@@ -224,14 +224,22 @@ fn adjacency_ui(painter: &egui::Painter, state: &ViewerState, map: Mapping) {
     }
 }
 
-/// The sets' arm as textured meshes, one per part in draw order: each part's canonical mesh
-/// triangles with the synthesized vertex positions and the canonical positions as texture
-/// coordinates, so the GPU does the piecewise-affine warp of the part's blended texture.
-fn textured_arm_meshes(
+/// The sets' figure of the current frame as textured meshes, one per part in draw order, as
+/// the arm view draws it: each part's canonical mesh triangles with the synthesized vertex
+/// positions and the canonical positions as texture coordinates, so the GPU does the
+/// piecewise-affine warp of the part's blended texture. `textures` holds one texture per part,
+/// uploaded from the frame's [`crate::FrameTexture`] by [`crate::texture_image`]; scene pixel
+/// `p` lands at `origin + scale · p` on the screen.
+///
+/// `None` without a textured frame, or when `textures` is not one per part.
+#[must_use]
+pub fn figure_meshes(
     state: &ViewerState,
     textures: &[egui::TextureId],
-    map: Mapping,
+    origin: Pos2,
+    scale: f32,
 ) -> Option<Vec<egui::Mesh>> {
+    let map = Mapping { origin, scale };
     let frame = state.frame()?;
     let arm = frame.texture.as_ref()?;
     let parts = state.images()?.parts();
@@ -288,7 +296,7 @@ fn arms_ui(
         }
     };
     let shape = &frame.synthesis.shape;
-    if let Some(meshes) = textures.and_then(|t| textured_arm_meshes(state, t, map)) {
+    if let Some(meshes) = textures.and_then(|t| figure_meshes(state, t, map.origin, map.scale)) {
         for mesh in meshes {
             painter.add(Shape::mesh(mesh));
         }

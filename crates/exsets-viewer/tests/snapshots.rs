@@ -83,14 +83,9 @@ fn press_at(h: &mut Harness<'_, ViewerApp>, p: DVec2) {
     h.run();
 }
 
-#[test]
-fn textured_arm_inside_a_set() {
-    if !wgpu_available() {
-        return;
-    }
-    let state = state();
-    // The example nearest the middle whose surroundings lie inside a set's region (the press
-    // lands within a screen point of it).
+/// The example nearest the middle whose surroundings lie inside a set's region (a press lands
+/// within a screen point of it).
+fn inside_hand(state: &ViewerState) -> DVec2 {
     let mut hands: Vec<DVec2> = state.hands().collect();
     hands.sort_by(|a, b| {
         let d = |p: &DVec2| p.distance(DVec2::new(150.0, 150.0));
@@ -110,10 +105,19 @@ fn textured_arm_inside_a_set() {
             !state.model().synthesize(&q).expect("query").clamped
         })
     };
-    let hand = hands
+    hands
         .into_iter()
         .find(|&p| inside(p))
-        .expect("an inside hand");
+        .expect("an inside hand")
+}
+
+#[test]
+fn textured_arm_inside_a_set() {
+    if !wgpu_available() {
+        return;
+    }
+    let state = state();
+    let hand = inside_hand(&state);
     let mut h = harness(state);
     press_at(&mut h, hand);
     let f = frame(&h);
@@ -133,4 +137,116 @@ fn clamped_flat_arm_with_adjacency() {
     let f = frame(&h);
     assert!(f.synthesis.clamped);
     h.snapshot("clamped_flat_arm_with_adjacency");
+}
+
+/// The figure as the viewer draws it on the GPU (one textured mesh per part, in order) and as
+/// `ImageModel` draws it on the CPU (the reference), at one scene pixel per screen pixel:
+/// they agree inside the figure, away from its outlines, where the GPU's unantialiased mesh
+/// edges and the CPU's 4 × 4 supersampled ones differ by design.
+#[test]
+fn the_gpu_draws_the_figure_the_cpu_draws() {
+    if !wgpu_available() {
+        return;
+    }
+    struct Gpu {
+        state: ViewerState,
+        handles: Vec<egui::TextureHandle>,
+    }
+    let mut state = state();
+    let hand = inside_hand(&state);
+    state.drag_to(hand).expect("drag");
+    let f = state.frame().expect("a frame").clone();
+    let set = f.synthesis.set.expect("a set");
+    let mut cpu = exsets_core::ImageSynthesis::new();
+    state
+        .images()
+        .expect("images")
+        .synthesize_with_set_into(set, &f.synthesis.param_used, &mut cpu)
+        .expect("cpu render");
+    let cpu = cpu.image().expect("an image").clone();
+    let (w, h) = cpu.dimensions();
+    let mut harness = Harness::builder()
+        .with_size([w as f32, h as f32])
+        .with_pixels_per_point(1.0)
+        .renderer(WgpuTestRenderer::new())
+        .build_ui_state(
+            |ui, g: &mut Gpu| {
+                let Some(texture) = g.state.frame().and_then(|f| f.texture.as_ref()) else {
+                    return;
+                };
+                if g.handles.is_empty() {
+                    g.handles = texture
+                        .parts
+                        .iter()
+                        .enumerate()
+                        .map(|(k, p)| {
+                            ui.ctx().load_texture(
+                                format!("part-{k}"),
+                                exsets_viewer::texture_image(p),
+                                egui::TextureOptions::LINEAR,
+                            )
+                        })
+                        .collect();
+                }
+                let ids: Vec<egui::TextureId> = g.handles.iter().map(|t| t.id()).collect();
+                let painter = ui.ctx().layer_painter(egui::LayerId::background());
+                painter.rect_filled(ui.ctx().content_rect(), 0.0, egui::Color32::BLACK);
+                for mesh in exsets_viewer::figure_meshes(&g.state, &ids, egui::Pos2::ZERO, 1.0)
+                    .expect("meshes")
+                {
+                    painter.add(egui::Shape::mesh(mesh));
+                }
+            },
+            Gpu {
+                state,
+                handles: Vec::new(),
+            },
+        );
+    harness.run();
+    let gpu = harness.render().expect("gpu render");
+    assert_eq!(gpu.dimensions(), (w, h));
+    // Pixels farther than 1.5 px from every part's outline, opaque on the CPU.
+    let shape = &f.synthesis.shape;
+    let parts: Vec<std::ops::Range<usize>> =
+        harness.state().state.examples().part_ranges().collect();
+    let near_outline = |p: DVec2| {
+        parts.iter().any(|r| {
+            let c = &shape[r.clone()];
+            (0..c.len()).any(|i| {
+                let (a, b) = (c[i], c[(i + 1) % c.len()]);
+                let ab = b - a;
+                let t = ((p - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
+                p.distance(a + t * ab) < 1.5
+            })
+        })
+    };
+    let (mut compared, mut within_one, mut sum, mut worst) = (0usize, 0usize, 0u64, 0u8);
+    for y in 0..h {
+        for x in 0..w {
+            let c = cpu.get(x, y).expect("cpu pixel");
+            if c[3] != 255 || near_outline(DVec2::new(f64::from(x) + 0.5, f64::from(y) + 0.5)) {
+                continue;
+            }
+            let g = gpu.get_pixel(x, y).0;
+            for k in 0..3 {
+                let d = c[k].abs_diff(g[k]);
+                compared += 1;
+                within_one += usize::from(d <= 1);
+                sum += u64::from(d);
+                worst = worst.max(d);
+            }
+        }
+    }
+    let share = within_one as f64 / compared as f64;
+    let mean = sum as f64 / compared as f64;
+    println!(
+        "GPU against CPU over {} interior pixels: {:.2} % of channels within 1 level, mean {mean:.3} levels, worst {worst}",
+        compared / 3,
+        100.0 * share
+    );
+    assert!(compared > 3 * 1500, "{} interior pixels", compared / 3);
+    assert!(
+        worst <= 1 && mean < 0.5,
+        "{share} within 1 level, mean {mean}, worst {worst}"
+    );
 }
