@@ -21,10 +21,11 @@ use crate::format;
 /// its frame, a mask that is empty, split or holed (unless `--skip-bad`), an unwritable output.
 pub(crate) fn import(a: &ImportArgs) -> Result<()> {
     format::check_output(&a.out).context("--out")?;
-    if a.points < ExampleSeq::MIN_PART_POINTS {
+    if !(ExampleSeq::MIN_PART_POINTS..=format::MAX_SHAPE_POINTS).contains(&a.points) {
         bail!(
-            "--points must be at least {}, got {}",
+            "--points must be in {}..={}, got {}",
             ExampleSeq::MIN_PART_POINTS,
+            format::MAX_SHAPE_POINTS,
             a.points
         );
     }

@@ -224,6 +224,21 @@ impl ViewerState {
             });
         }
         let scene = config.preset.scene().with_contour_points(seq.shape_len())?;
+        // The view scores and draws the figure as armsim's arm: a contour of other parts (an
+        // imported silhouette, another figure) would be scored as an arm it is not.
+        if seq.parts() != scene.layout().parts() {
+            return Err(ViewerError::File {
+                path: path.to_owned(),
+                reason: format!(
+                    "the figure's contour has parts {:?}, armsim's arm of {} points has {:?}; \
+                     the viewer shows armsim's arm only (use `exsets synth` and `exsets inspect` \
+                     for other figures)",
+                    seq.parts(),
+                    seq.shape_len(),
+                    scene.layout().parts()
+                ),
+            });
+        }
         let images = if config.images && seq.image_size().is_some() {
             Pictures::Examples
         } else {
@@ -702,6 +717,17 @@ mod tests {
                         {"param": [1, 0, 0], "shape": [[0, 0], [2, 0], [1, 1]]}]}"#,
                 ),
                 "3-dimensional",
+            ),
+            (
+                write(
+                    "silhouette.json",
+                    r#"{"format": "exsets-examples", "version": 1, "examples": [
+                        {"param": [100, 100], "shape": [[0, 0], [1, 0], [1, 1], [0, 1],
+                            [0, 2], [1, 2], [2, 2], [2, 3], [1, 3], [0, 3], [0, 4], [1, 4]]},
+                        {"param": [101, 100], "shape": [[0, 0], [1, 0], [1, 1], [0, 1],
+                            [0, 2], [1, 2], [2, 2], [2, 3], [1, 3], [0, 3], [0, 4], [1, 5]]}]}"#,
+                ),
+                "armsim's arm only",
             ),
             (
                 write(
