@@ -541,6 +541,8 @@ fn apportion(share: &[f64], total: usize) -> Vec<usize> {
 
 #[cfg(test)]
 mod tests {
+    use proptest::prelude::*;
+
     use super::*;
 
     fn opts(min_area: f64) -> TraceOptions {
@@ -781,6 +783,85 @@ mod tests {
             correspond(&outlines, &[vec![a, b, c], vec![a, c, b]], 8),
             Err(OutlineError::AnchorOrder { frame: 1, .. })
         ));
+    }
+
+    /// The distance from `p` to the closed polyline `outline`.
+    fn distance_to(outline: &Outline, p: DVec2) -> f64 {
+        outline.at(outline.locate(p)).distance(p)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(128))]
+
+        /// Any mask traces to a closed outline inside the image, or is refused; anchors
+        /// anywhere give points on the outline, or a refusal.
+        #[test]
+        fn any_mask_traces_or_is_refused_and_samples_lie_on_the_outline(
+            (width, height, coverage) in (1u32..14, 1u32..12).prop_flat_map(|(w, h)| {
+                (
+                    Just(w),
+                    Just(h),
+                    prop::collection::vec(
+                        prop_oneof![
+                            Just(0.0),
+                            Just(1.0),
+                            0.0..=1.0f64,
+                        ],
+                        (w * h) as usize,
+                    ),
+                )
+            }),
+            anchors in prop::collection::vec(prop::array::uniform2(-2.0..16.0f64), 1..4),
+            points in 3usize..40,
+        ) {
+            let mask = Mask::new(width, height, coverage).unwrap();
+            let filled = TraceOptions { fill_holes: true, ..TraceOptions::default() };
+            let strict = trace(&mask, TraceOptions::default());
+            let outline = match (strict, trace(&mask, filled)) {
+                (Ok(a), Ok(b)) => {
+                    prop_assert_eq!(&a, &b);
+                    a
+                }
+                (Err(OutlineError::Holes { .. }), Ok(b)) => b,
+                (Err(e), Err(f)) => {
+                    prop_assert_eq!(&e, &f);
+                    prop_assert!(
+                        matches!(e, OutlineError::Empty | OutlineError::Components { .. }),
+                        "{:?}",
+                        e
+                    );
+                    return Ok(());
+                }
+                (a, b) => {
+                    prop_assert!(false, "{a:?} strict, {b:?} filled");
+                    unreachable!()
+                }
+            };
+            prop_assert!(outline.area() > 0.0 && outline.length() > 0.0);
+            for p in outline.points() {
+                prop_assert!(p.is_finite());
+                prop_assert!((0.0..=f64::from(width)).contains(&p.x));
+                prop_assert!((0.0..=f64::from(height)).contains(&p.y));
+            }
+            let anchors: Vec<DVec2> = anchors.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
+            let outlines = [outline.clone(), outline.clone()];
+            match correspond(&outlines, &[anchors.clone(), anchors.clone()], points) {
+                Ok(shapes) => {
+                    for shape in &shapes {
+                        prop_assert_eq!(shape.len(), points);
+                        for &p in shape {
+                            prop_assert!(distance_to(&outline, p) < 1e-9);
+                        }
+                    }
+                    prop_assert_eq!(&shapes[0], &shapes[1]);
+                    prop_assert!(shapes[0][0].distance(outline.at(outline.locate(anchors[0]))) < 1e-9);
+                }
+                Err(e) => prop_assert!(
+                    matches!(e, OutlineError::AnchorsCoincide { .. } | OutlineError::TooFewPoints { .. }),
+                    "{e:?}"
+                ),
+            }
+        }
     }
 
     #[test]
