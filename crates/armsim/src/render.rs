@@ -126,7 +126,8 @@ impl Scene {
         }
     }
 
-    fn draw_arm(&self, pixmap: &mut Pixmap, pose: &ArmPose, opacity: f32) {
+    /// Draws the arm's links (`only`: that link alone, 0 the upper arm, 1 the forearm).
+    fn draw_arm(&self, pixmap: &mut Pixmap, pose: &ArmPose, opacity: f32, only: Option<usize>) {
         let arm = self.arm();
         let joints = arm.forward(pose);
         let links = [
@@ -150,7 +151,10 @@ impl Scene {
             width: 1.0,
             ..Stroke::default()
         };
-        for (joint, angle, len, width) in links {
+        for (k, (joint, angle, len, width)) in links.into_iter().enumerate() {
+            if only.is_some_and(|only| only != k) {
+                continue;
+            }
             let r = width / 2.0;
             let Some(path) = capsule(len as f32, r as f32) else {
                 continue;
@@ -199,8 +203,23 @@ impl Scene {
         let Some(mut pixmap) = Pixmap::new(w, h) else {
             unreachable!("scene canvases are validated to 1..={MAX_CANVAS_SIDE} px")
         };
-        self.draw_arm(&mut pixmap, pose, 1.0);
+        self.draw_arm(&mut pixmap, pose, 1.0, None);
         to_image(pixmap)
+    }
+
+    /// Each link of the arm in `pose` drawn alone, as in [`Scene::render_cut_out`]: the upper
+    /// arm, then the forearm, each whole where the other would cover it (the amodal masks of
+    /// the arm's two parts, in draw order).
+    #[must_use]
+    pub fn render_link_cut_outs(&self, pose: &ArmPose) -> [RgbaImage; 2] {
+        [0, 1].map(|link| {
+            let (w, h) = self.size();
+            let Some(mut pixmap) = Pixmap::new(w, h) else {
+                unreachable!("scene canvases are validated to 1..={MAX_CANVAS_SIDE} px")
+            };
+            self.draw_arm(&mut pixmap, pose, 1.0, Some(link));
+            to_image(pixmap)
+        })
     }
 
     /// Like [`Scene::render`] with several arms drawn in order, each at `opacity` (0..=1).
@@ -209,7 +228,7 @@ impl Scene {
         let mut pixmap = self.canvas();
         self.draw_obstacles(&mut pixmap);
         for pose in poses {
-            self.draw_arm(&mut pixmap, pose, opacity);
+            self.draw_arm(&mut pixmap, pose, opacity, None);
         }
         to_image(pixmap)
     }
@@ -258,7 +277,7 @@ impl Scene {
             );
         }
         for pose in poses {
-            self.draw_arm(&mut pixmap, pose, 0.8);
+            self.draw_arm(&mut pixmap, pose, 0.8, None);
         }
         to_image(pixmap)
     }
@@ -319,6 +338,20 @@ mod tests {
         );
         // The obstacle is not drawn.
         assert_eq!(cut.get_pixel(130, 92)[3], 0);
+        // Each link alone: the links' pixels together are the arm's.
+        let [upper, fore] = scene.render_link_cut_outs(&c.pose);
+        let j = scene.arm().forward(&c.pose);
+        let at = |img: &RgbaImage, p: DVec2| img.get_pixel(p.x as u32, p.y as u32)[3];
+        let (mid_upper, mid_fore) = ((j.shoulder + j.elbow) / 2.0, (j.elbow + j.hand) / 2.0);
+        assert_eq!((at(&upper, mid_upper), at(&upper, mid_fore)), (255, 0));
+        assert_eq!((at(&fore, mid_upper), at(&fore, mid_fore)), (0, 255));
+        for (x, y, p) in cut.enumerate_pixels() {
+            let covered = p[3] > 0;
+            assert_eq!(
+                covered,
+                upper.get_pixel(x, y)[3] > 0 || fore.get_pixel(x, y)[3] > 0
+            );
+        }
     }
 
     #[test]

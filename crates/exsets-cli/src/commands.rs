@@ -149,7 +149,7 @@ fn write_frames(dir: &std::path::Path, scene: &Scene, t: &Trajectory) -> Result<
         .tempdir_in(parent)
         .with_context(|| format!("--frames: {}: cannot create a folder", parent.display()))?;
     let _unfinished = format::unfinished(temp.path().to_path_buf());
-    for sub in ["frames", "masks"] {
+    for sub in ["frames", "masks", "masks-upper", "masks-fore"] {
         std::fs::create_dir(temp.path().join(sub))
             .with_context(|| format!("{}: cannot create", temp.path().join(sub).display()))?;
     }
@@ -163,12 +163,20 @@ fn write_frames(dir: &std::path::Path, scene: &Scene, t: &Trajectory) -> Result<
             bail!("example {i} has no rendered image");
         };
         format::save_png(&temp.path().join("frames").join(&name), frame)?;
-        let cut = scene.render_cut_out(pose);
-        let mask = image::RgbaImage::from_fn(cut.width(), cut.height(), |x, y| {
-            let a = cut.get_pixel(x, y)[3];
-            image::Rgba([a, a, a, 255])
-        });
-        format::save_png(&temp.path().join("masks").join(&name), &mask)?;
+        // The whole silhouette, then each link's (amodal: whole where the other covers it).
+        let [upper, fore] = scene.render_link_cut_outs(pose);
+        for (sub, cut) in [
+            ("masks", scene.render_cut_out(pose)),
+            ("masks-upper", upper),
+            ("masks-fore", fore),
+        ] {
+            let mask = image::GrayImage::from_fn(cut.width(), cut.height(), |x, y| {
+                image::Luma([cut.get_pixel(x, y)[3]])
+            });
+            let path = temp.path().join(sub).join(&name);
+            mask.save(&path)
+                .with_context(|| format!("{}: cannot write", path.display()))?;
+        }
         params.push_str(&format!("{},{}\n", ex.param[0], ex.param[1]));
         // Landmarks on the silhouette, which keep their order along it in either elbow
         // configuration: the back of the shoulder's cap and the tip of the hand's.

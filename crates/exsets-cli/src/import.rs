@@ -56,14 +56,30 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
         bail!("--start and --keypoints both say where contours start: give one");
     }
 
+    let parts = a.masks.len().max(1);
+    if parts > 1 && a.start.is_some() {
+        bail!("--start places one part's start; with several --masks, give --keypoints");
+    }
+    if !(a.level > 0.0 && a.level < 1.0) {
+        bail!(
+            "--level must be a number strictly between 0 and 1, got {}",
+            a.level
+        );
+    }
+    let options = TraceOptions {
+        level: a.level,
+        min_area: a.min_area,
+        fill_holes: a.fill_holes,
+    };
     let folder = ImageFolder::next_to(&a.out)?.create()?;
     let mut digest = Vec::new();
     let mut kept: Vec<Kept> = Vec::new();
-    let mut skipped: Vec<(PathBuf, OutlineError)> = Vec::new();
+    let mut skipped: Vec<(PathBuf, String)> = Vec::new();
     let mut size = None;
-    // Per pixel: how many masks cover it, and their summed coverage; for the default start.
-    let mut covered: Vec<u32> = Vec::new();
-    let mut coverage: Vec<f64> = Vec::new();
+    // Per part and pixel: how many masks cover it, and their summed coverage; for the default
+    // starts.
+    let mut covered: Vec<Vec<u32>> = Vec::new();
+    let mut coverage: Vec<Vec<f64>> = Vec::new();
     let bar = indicatif::ProgressBar::new(frames.len() as u64);
     for (i, frame_path) in frames.iter().enumerate() {
         let frame = read_image(frame_path)?;
@@ -71,8 +87,8 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
         match size {
             None => {
                 size = Some((width, height));
-                covered = vec![0; width as usize * height as usize];
-                coverage = vec![0.0; covered.len()];
+                covered = vec![vec![0; width as usize * height as usize]; parts];
+                coverage = vec![vec![0.0; width as usize * height as usize]; parts];
             }
             Some((w, h)) if (w, h) != (width, height) => bail!(
                 "{}: the frame is {width}×{height}, the first frame {w}×{h}; all frames must have one size",
@@ -83,74 +99,67 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
         if let Some(k) = &keypoints {
             k.check_inside(i, frame_path, (width, height))?;
         }
-        let mask = match &a.masks {
-            Some(dir) => {
-                let mask_path = dir.join(frame_path.file_name().unwrap_or_default());
-                if !mask_path.exists() {
-                    bail!(
-                        "{}: no mask for the frame {} (--masks holds one per frame, of the frame's file name)",
-                        mask_path.display(),
-                        frame_path.display()
-                    );
-                }
-                let image = read_image(&mask_path)?;
-                if (image.width(), image.height()) != (width, height) {
-                    bail!(
-                        "{}: the mask is {}×{}, its frame {} is {width}×{height}",
-                        mask_path.display(),
-                        image.width(),
-                        image.height(),
-                        frame_path.display()
-                    );
-                }
-                Mask::from_image(&image).with_context(|| mask_path.display().to_string())?
+        let masks: Vec<Mask> = if a.masks.is_empty() {
+            if !frame.color().has_alpha() {
+                bail!(
+                    "{}: the frame has no alpha channel to take its mask from; give --masks",
+                    frame_path.display()
+                );
             }
-            None => {
-                if !frame.color().has_alpha() {
-                    bail!(
-                        "{}: the frame has no alpha channel to take its mask from; give --masks",
-                        frame_path.display()
-                    );
-                }
-                Mask::from_image(&frame).with_context(|| frame_path.display().to_string())?
-            }
+            vec![Mask::from_image(&frame).with_context(|| frame_path.display().to_string())?]
+        } else {
+            a.masks
+                .iter()
+                .map(|dir| read_mask(dir, frame_path, (width, height)))
+                .collect::<Result<_>>()?
         };
-        let options = TraceOptions {
-            min_area: a.min_area,
-            fill_holes: a.fill_holes,
-        };
-        let traced = match outline::trace(&mask, options) {
+        let traced: Result<Vec<Outline>, (usize, OutlineError)> = masks
+            .iter()
+            .enumerate()
+            .map(|(k, m)| outline::trace(m, options).map_err(|e| (k, e)))
+            .collect();
+        let outlines = match traced {
             Ok(t) => t,
-            Err(e) if a.skip_bad => {
-                skipped.push((frame_path.clone(), e));
-                bar.inc(1);
-                continue;
-            }
-            Err(e) => bail!(
-                "{}: {e} (--skip-bad skips such frames{})",
-                frame_path.display(),
-                match e {
-                    OutlineError::Holes { .. } =>
-                        "; --fill-holes traces the outer boundary, --min-area ignores specks",
-                    OutlineError::Components { .. } => "; --min-area ignores specks",
-                    _ => "",
+            Err((k, e)) => {
+                let which = if parts > 1 {
+                    format!("the mask in {}: ", a.masks[k].display())
+                } else {
+                    String::new()
+                };
+                if a.skip_bad {
+                    skipped.push((frame_path.clone(), format!("{which}{e}")));
+                    bar.inc(1);
+                    continue;
                 }
-            ),
+                bail!(
+                    "{}: {which}{e} (--skip-bad skips such frames{})",
+                    frame_path.display(),
+                    match e {
+                        OutlineError::Holes { .. } =>
+                            "; --fill-holes traces the outer boundary, --min-area ignores specks",
+                        OutlineError::Components { .. } => "; --min-area ignores specks",
+                        _ => "",
+                    }
+                );
+            }
         };
-        for (k, &c) in mask.coverage().iter().enumerate() {
-            covered[k] += u32::from(c >= outline::LEVEL);
-            coverage[k] += c;
+        for (k, mask) in masks.iter().enumerate() {
+            for (px, &c) in mask.coverage().iter().enumerate() {
+                covered[k][px] += u32::from(c >= a.level);
+                coverage[k][px] += c;
+            }
         }
+        // The figure is what any part covers; with --uncut, the frame as it is.
         let mut cut_out = frame.to_rgba8();
-        for (p, &c) in cut_out.pixels_mut().zip(mask.coverage()) {
-            p[3] = (f64::from(p[3]) * c).round() as u8;
+        if !a.uncut {
+            for (px, p) in cut_out.pixels_mut().enumerate() {
+                let c = masks.iter().map(|m| m.coverage()[px]).fold(0.0, f64::max);
+                p[3] = (f64::from(p[3]) * c).round() as u8;
+            }
         }
         digest.extend_from_slice(&fnv1a(cut_out.as_raw()).to_le_bytes());
         folder.save(kept.len(), &cut_out)?;
-        kept.push(Kept {
-            frame: i,
-            outline: traced,
-        });
+        kept.push(Kept { frame: i, outlines });
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -161,32 +170,66 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
         bail!("no frame has a usable mask ({} skipped)", skipped.len());
     }
     let (width, _) = size.unwrap_or((1, 1));
-    let anchors: Vec<Vec<DVec2>> = match (&keypoints, a.start) {
-        (Some(k), _) => kept.iter().map(|f| k.points[f.frame].1.clone()).collect(),
-        (None, Some(start)) => vec![vec![start]; kept.len()],
-        (None, None) => {
-            let start = fixed_part_centre(&covered, &coverage, kept.len(), width);
-            vec![vec![start]; kept.len()]
-        }
-    };
-    let outlines: Vec<Outline> = kept.iter().map(|f| f.outline.clone()).collect();
-    let shapes = outline::correspond(&outlines, &anchors, a.points).map_err(|e| {
-        // Name frames by file, not by their index among the kept ones.
-        let frame = |f: usize| frames[kept[f].frame].display().to_string();
-        match &e {
-            OutlineError::AnchorOrder { frame: f, .. }
-            | OutlineError::AnchorsCoincide { frame: f, .. } => {
-                anyhow::anyhow!("{}: {e} (frame {f} of those kept)", frame(*f))
+    // Each keypoint anchors the part whose outline is nearest it in the first frame kept; a
+    // part without one starts nearest its own fixed part (or at --start).
+    let owner: Vec<usize> = keypoints.as_ref().map_or_else(Vec::new, |k| {
+        k.points[kept[0].frame]
+            .1
+            .iter()
+            .map(|&p| {
+                let distance = |o: &Outline| o.at(o.locate(p)).distance(p);
+                (0..parts)
+                    .min_by(|&x, &y| {
+                        distance(&kept[0].outlines[x]).total_cmp(&distance(&kept[0].outlines[y]))
+                    })
+                    .unwrap_or(0)
+            })
+            .collect()
+    });
+    let mut shapes: Vec<Vec<DVec2>> = vec![Vec::with_capacity(parts * a.points); kept.len()];
+    for part in 0..parts {
+        let mine: Vec<usize> = (0..owner.len()).filter(|&j| owner[j] == part).collect();
+        let anchors: Vec<Vec<DVec2>> = match (&keypoints, a.start) {
+            (Some(k), _) if !mine.is_empty() => kept
+                .iter()
+                .map(|f| mine.iter().map(|&j| k.points[f.frame].1[j]).collect())
+                .collect(),
+            (_, Some(start)) => vec![vec![start]; kept.len()],
+            _ => {
+                let start = fixed_part_centre(&covered[part], &coverage[part], kept.len(), width);
+                vec![vec![start]; kept.len()]
             }
-            _ => anyhow::anyhow!("{e}"),
+        };
+        let outlines: Vec<Outline> = kept.iter().map(|f| f.outlines[part].clone()).collect();
+        let resampled = outline::correspond(&outlines, &anchors, a.points).map_err(|e| {
+            // Name frames by file, not by their index among the kept ones.
+            let frame = |f: usize| frames[kept[f].frame].display().to_string();
+            match &e {
+                OutlineError::AnchorOrder { frame: f, .. }
+                | OutlineError::AnchorsCoincide { frame: f, .. } => {
+                    anyhow::anyhow!("{}: {e} (frame {f} of those kept)", frame(*f))
+                }
+                _ => anyhow::anyhow!("{e}"),
+            }
+        })?;
+        for (shape, part_shape) in shapes.iter_mut().zip(resampled) {
+            shape.extend(part_shape);
         }
-    })?;
+    }
     let examples: Vec<Example> = kept
         .iter()
         .zip(shapes)
         .map(|(f, shape)| Example::new(params.rows[f.frame].1.clone(), shape))
         .collect();
-    let seq = ExampleSeq::new(examples).context("the imported examples")?;
+    let seq = ExampleSeq::new(examples)
+        .and_then(|seq| {
+            if parts > 1 {
+                seq.with_parts(vec![a.points; parts])
+            } else {
+                Ok(seq)
+            }
+        })
+        .context("the imported examples")?;
     let dir_name = ImageFolder::next_to(&a.out)?.name(fnv1a(&digest));
     folder.finish(&dir_name)?;
     let paths: Vec<String> = (0..seq.len())
@@ -195,9 +238,14 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
     let records = format::records_of(&seq, Some(&paths));
     format::save_examples(&a.out, &records, seq.parts())?;
     eprintln!(
-        "wrote {} examples ({} points each) to {}, kept {} of {} frames{}",
+        "wrote {} examples ({} points{}) to {}, kept {} of {} frames{}",
         seq.len(),
         a.points,
+        if parts > 1 {
+            format!(" in each of {parts} parts")
+        } else {
+            " each".to_owned()
+        },
         a.out.display(),
         kept.len(),
         frames.len(),
@@ -210,11 +258,35 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
     Ok(())
 }
 
-/// A frame whose mask was traced.
+/// A frame whose masks were traced.
 struct Kept {
     /// Its index among all frames.
     frame: usize,
-    outline: Outline,
+    /// One outline per part.
+    outlines: Vec<Outline>,
+}
+
+/// The mask of `frame` in the folder `dir` (of the frame's file name and size).
+fn read_mask(dir: &Path, frame: &Path, (width, height): (u32, u32)) -> Result<Mask> {
+    let mask_path = dir.join(frame.file_name().unwrap_or_default());
+    if !mask_path.exists() {
+        bail!(
+            "{}: no mask for the frame {} (--masks holds one per frame, of the frame's file name)",
+            mask_path.display(),
+            frame.display()
+        );
+    }
+    let image = read_image(&mask_path)?;
+    if (image.width(), image.height()) != (width, height) {
+        bail!(
+            "{}: the mask is {}×{}, its frame {} is {width}×{height}",
+            mask_path.display(),
+            image.width(),
+            image.height(),
+            frame.display()
+        );
+    }
+    Mask::from_image(&image).with_context(|| mask_path.display().to_string())
 }
 
 /// Reads an image, naming the file in the error.

@@ -108,8 +108,10 @@ pub(crate) struct ImportArgs {
     pub(crate) frames: Vec<PathBuf>,
     /// A folder with each frame's mask under the frame's file name: binary or grey (white is
     /// the figure), or an alpha matte. Without it, each frame's alpha channel is its mask.
+    /// Given several times, one folder per part of the figure, in draw order (each part's whole
+    /// mask, where later parts cover it too): the contour then has one closed part per folder.
     #[arg(long, value_name = "DIR")]
-    pub(crate) masks: Option<PathBuf>,
+    pub(crate) masks: Vec<PathBuf>,
     /// A CSV of the frames' parameters: one row of numbers per frame, in the frames' order,
     /// after an optional header line.
     #[arg(long, value_name = "CSV")]
@@ -124,9 +126,19 @@ pub(crate) struct ImportArgs {
     /// put (for an arm, the shoulder).
     #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_hyphen_values = true)]
     pub(crate) start: Option<glam::DVec2>,
-    /// Points per contour.
+    /// Points per contour (per part, with several --masks).
     #[arg(long, default_value_t = 64)]
     pub(crate) points: usize,
+    /// The mask coverage at which contours are traced, strictly between 0 and 1: ½ is a
+    /// binary mask's pixel edge; a low level (0.05) encloses an antialiased matte's soft edge,
+    /// which ½ cuts through.
+    #[arg(long, default_value_t = 0.5)]
+    pub(crate) level: f64,
+    /// Keep each frame as it is for the examples' images, instead of cut out by its mask
+    /// (alpha = the mask's coverage): the contour alone then bounds the figure, and the
+    /// frame's own pixels around the figure's edge stay in its textures.
+    #[arg(long)]
+    pub(crate) uncut: bool,
     /// Regions and holes of a mask smaller than this many square pixels are ignored (specks of
     /// a segmentation); 0 refuses any.
     #[arg(long, value_name = "PX2", default_value_t = 0.0)]

@@ -932,6 +932,51 @@ fn imported_frames_and_masks_give_contours_and_images_close_to_the_truth() {
     // Images at every 8th example's hand, from both models, against the arm drawn alone.
     ok(&["fit", "truth.json", "--out", "truth-model.json"], d);
     ok(&["fit", "mine.json", "--out", "mine-model.json"], d);
+    // The same frames with each link's own mask: a figure of two parts, as armsim's.
+    let out = ok(
+        &[
+            "import",
+            "af/frames",
+            "--masks",
+            "af/masks-upper",
+            "--masks",
+            "af/masks-fore",
+            "--params",
+            "af/params.csv",
+            "--keypoints",
+            "af/keypoints.csv",
+            "--out",
+            "parts.json",
+        ],
+        d,
+    );
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(said.contains("64 points in each of 2 parts"), "{said}");
+    let parted = exsets_format::load_examples(&d.join("parts.json")).expect("parts");
+    assert_eq!(parted.seq.parts(), &[64, 64]);
+    ok(&["fit", "parts.json", "--out", "parts-model.json"], d);
+    // Traced around the masks' antialiased edge, with the frames' own pixels as textures, as
+    // armsim's examples are.
+    ok(
+        &[
+            "import",
+            "af/frames",
+            "--masks",
+            "af/masks",
+            "--params",
+            "af/params.csv",
+            "--keypoints",
+            "af/keypoints.csv",
+            "--fill-holes",
+            "--level",
+            "0.05",
+            "--uncut",
+            "--out",
+            "soft.json",
+        ],
+        d,
+    );
+    ok(&["fit", "soft.json", "--out", "soft-model.json"], d);
     let bg = scene.spec().background;
     let background = format!("{:02x}{:02x}{:02x}", bg[0], bg[1], bg[2]);
     let picked: Vec<usize> = (0..mine.seq.len()).step_by(8).collect();
@@ -942,7 +987,7 @@ fn imported_frames_and_masks_give_contours_and_images_close_to_the_truth() {
     }
     args.extend(["--background".to_owned(), background]);
     let mut mean = Vec::new();
-    for which in ["truth", "mine"] {
+    for which in ["truth", "mine", "parts", "soft"] {
         args[1] = format!("{which}-model.json");
         let mut run = args.clone();
         run.extend([
@@ -977,15 +1022,20 @@ fn imported_frames_and_masks_give_contours_and_images_close_to_the_truth() {
         mean.push(total / picked.len() as f64);
     }
     println!(
-        "PSNR at {} examples' hands: {:.2} dB from the true contours, {:.2} dB from the imported",
+        "PSNR at {} examples' hands: {:.2} dB from the true contours; from the imported \
+         silhouettes {:.2} dB, the imported links {:.2} dB, the silhouettes traced at level \
+         0.05 with uncut frames {:.2} dB",
         picked.len(),
         mean[0],
-        mean[1]
+        mean[1],
+        mean[2],
+        mean[3]
     );
-    // The issue's bar is 1 dB; measured 2.5 dB (25.2 against 22.7). One silhouette cannot
-    // layer the forearm over the upper arm where they cross, as the true contours' two parts
-    // do, and arc length is all that keeps its points in correspondence.
-    assert!(mean[1] >= mean[0] - 3.0 && mean[1] > 20.0, "{mean:?}");
+    // At level ½ the contour cuts through the masks' antialiased edge, and the cut-out frames'
+    // soft alpha is resampled again at the mesh's edge: the figure's rim is lost. Traced
+    // around the edge, with the frames as they are, the imported figure is within 1 dB.
+    assert!(mean[3] >= mean[0] - 1.0, "{mean:?}");
+    assert!(mean[1] > 20.0 && mean[2] > 20.0, "{mean:?}");
 }
 
 /// `import` names the file and the row of what it refuses, and leaves nothing behind.

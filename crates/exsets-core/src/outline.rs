@@ -39,7 +39,8 @@
 use glam::DVec2;
 use thiserror::Error;
 
-/// The coverage level the boundary is traced at.
+/// The coverage level the boundary is traced at by default: halfway, which is exactly the
+/// edge of a binary mask's pixels.
 pub const LEVEL: f64 = 0.5;
 
 /// Why a mask or a set of outlines was refused.
@@ -67,7 +68,7 @@ pub enum OutlineError {
         value: f64,
     },
     /// No pixel reaches the level: nothing to trace.
-    #[error("the mask is empty (no pixel has coverage ≥ {LEVEL})")]
+    #[error("the mask is empty (no pixel reaches the level traced)")]
     Empty,
     /// The mask has several separate regions.
     #[error("the mask has {count} separate regions; a figure's silhouette is one")]
@@ -84,6 +85,9 @@ pub enum OutlineError {
     /// The minimum area is not a finite number ≥ 0.
     #[error("the minimum area must be a finite number ≥ 0, got {0}")]
     MinArea(f64),
+    /// The level is not a number strictly between 0 and 1.
+    #[error("the level must be a number strictly between 0 and 1, got {0}")]
+    Level(f64),
     /// Fewer points were asked for than there are anchors, or fewer than 3.
     #[error("{points} points cannot hold {anchors} anchor(s): ask for at least {}", (*anchors).max(3))]
     TooFewPoints {
@@ -331,9 +335,14 @@ fn signed_area(points: &[DVec2]) -> f64 {
         / 2.0
 }
 
-/// What [`trace`] tolerates.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// Where [`trace`] traces, and what it tolerates.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TraceOptions {
+    /// The coverage at which the boundary is traced, strictly between 0 and 1; [`LEVEL`] (½)
+    /// by default. A binary mask gives the same outline at any level up to the interpolation
+    /// (½ is its pixels' edge); for an antialiased matte, a low level (0.05, say) encloses its
+    /// soft edge, where ½ cuts through it.
+    pub level: f64,
     /// Regions and holes smaller than this many square pixels (specks a segmentation left)
     /// are ignored; 0 (the default) keeps every one.
     pub min_area: f64,
@@ -342,26 +351,41 @@ pub struct TraceOptions {
     pub fill_holes: bool,
 }
 
-/// The outer boundary of `mask` where its coverage crosses [`LEVEL`], with sub-pixel
-/// accuracy.
+impl Default for TraceOptions {
+    /// Level ½, every region and hole counted, holes refused.
+    fn default() -> Self {
+        Self {
+            level: LEVEL,
+            min_area: 0.0,
+            fill_holes: false,
+        }
+    }
+}
+
+/// The outer boundary of `mask` where its coverage crosses [`TraceOptions::level`], with
+/// sub-pixel accuracy.
 ///
 /// # Errors
 /// [`OutlineError::Empty`], [`OutlineError::Components`] for several regions,
 /// [`OutlineError::Holes`] for a silhouette with holes (unless
-/// [`TraceOptions::fill_holes`]), [`OutlineError::MinArea`].
+/// [`TraceOptions::fill_holes`]), [`OutlineError::MinArea`], [`OutlineError::Level`].
 pub fn trace(mask: &Mask, options: TraceOptions) -> Result<Outline, OutlineError> {
     let TraceOptions {
+        level,
         min_area,
         fill_holes,
     } = options;
     if !(min_area.is_finite() && min_area >= 0.0) {
         return Err(OutlineError::MinArea(min_area));
     }
+    if !(level > 0.0 && level < 1.0) {
+        return Err(OutlineError::Level(level));
+    }
     let builder = contour::ContourBuilder::new(mask.width as usize, mask.height as usize, true);
     // The builder's only errors are a grid of the wrong size, which `Mask` rules out, and
     // a ring it could not close; both leave nothing traced.
     let traced = builder
-        .contours(&mask.coverage, &[LEVEL])
+        .contours(&mask.coverage, &[level])
         .map_err(|_| OutlineError::Empty)?;
     let mut outer: Vec<Outline> = Vec::new();
     let mut holes = 0;
@@ -613,6 +637,17 @@ mod tests {
         // column; the typical point is far closer.
         let rms = (sum / outline.points().len() as f64).sqrt();
         assert!(rms < 0.1, "{rms} px RMS");
+        // A low level encloses the antialiased edge: about half a pixel farther out.
+        let low = TraceOptions {
+            level: 0.05,
+            ..TraceOptions::default()
+        };
+        let outer = trace(&disc(40, 36, centre, 11.4), low).unwrap();
+        let mean = |o: &Outline| {
+            o.points().iter().map(|p| p.distance(centre)).sum::<f64>() / o.points().len() as f64
+        };
+        let grown = mean(&outer) - mean(&outline);
+        assert!((0.3..0.8).contains(&grown), "{grown} px");
     }
 
     #[test]
@@ -660,6 +695,13 @@ mod tests {
             trace(&ring, opts(f64::NAN)),
             Err(OutlineError::MinArea(_))
         ));
+        for level in [0.0, 1.0, f64::NAN] {
+            let bad = TraceOptions {
+                level,
+                ..TraceOptions::default()
+            };
+            assert!(matches!(trace(&ring, bad), Err(OutlineError::Level(_))));
+        }
     }
 
     #[test]
