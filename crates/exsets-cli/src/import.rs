@@ -32,6 +32,19 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
     if !(a.min_area.is_finite() && a.min_area >= 0.0) {
         bail!("--min-area must be a number ≥ 0, got {}", a.min_area);
     }
+    if !(a.level > 0.0 && a.level < 1.0) {
+        bail!(
+            "--level must be a number strictly between 0 and 1, got {}",
+            a.level
+        );
+    }
+    let parts = a.masks.len().max(1);
+    if parts > 1 && a.start.is_some() {
+        bail!("--start places one part's start; with several --masks, give --keypoints");
+    }
+    if a.keypoints.is_some() && a.start.is_some() {
+        bail!("--start and --keypoints both say where contours start: give one");
+    }
     let frames = frame_paths(&a.frames)?;
     let params = numeric_csv(&a.params, "--params")?;
     if params.rows.len() != frames.len() {
@@ -52,20 +65,7 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
         .as_deref()
         .map(|path| Keypoints::load(path, frames.len()))
         .transpose()?;
-    if keypoints.is_some() && a.start.is_some() {
-        bail!("--start and --keypoints both say where contours start: give one");
-    }
 
-    let parts = a.masks.len().max(1);
-    if parts > 1 && a.start.is_some() {
-        bail!("--start places one part's start; with several --masks, give --keypoints");
-    }
-    if !(a.level > 0.0 && a.level < 1.0) {
-        bail!(
-            "--level must be a number strictly between 0 and 1, got {}",
-            a.level
-        );
-    }
     let options = TraceOptions {
         level: a.level,
         min_area: a.min_area,
