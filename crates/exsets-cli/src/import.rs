@@ -13,6 +13,10 @@ use crate::ImportArgs;
 use crate::commands::{ImageFolder, fnv1a};
 use crate::format;
 
+/// The most parts (`--masks` folders) a figure may have: each holds two per-pixel sums while
+/// the frames are read.
+const MAX_PARTS: usize = 64;
+
 /// `exsets import`.
 ///
 /// # Errors
@@ -39,6 +43,9 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
         );
     }
     let parts = a.masks.len().max(1);
+    if parts > MAX_PARTS {
+        bail!("--masks given {parts} times; a figure of at most {MAX_PARTS} parts is imported");
+    }
     if parts > 1 && a.start.is_some() {
         bail!("--start places one part's start; with several --masks, give --keypoints");
     }
