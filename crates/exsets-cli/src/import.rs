@@ -10,7 +10,7 @@ use exsets_core::{Example, ExampleSeq};
 use glam::DVec2;
 
 use crate::ImportArgs;
-use crate::commands::{ImageFolder, fnv1a};
+use crate::commands::{ImageFolder, OpenImageFolder, fnv1a};
 use crate::format;
 
 /// The most parts (`--masks` folders) a figure may have: each holds two per-pixel sums while
@@ -24,6 +24,85 @@ const MAX_PARTS: usize = 64;
 /// of different sizes, CSV rows that are not one per frame or not numbers, a keypoint outside
 /// its frame, a mask that is empty, split or holed (unless `--skip-bad`), an unwritable output.
 pub(crate) fn import(a: &ImportArgs) -> Result<()> {
+    let parts = check_flags(a)?;
+    let frames = frame_paths(&a.frames)?;
+    let params = numeric_csv(&a.params, "--params")?;
+    if params.rows.len() != frames.len() {
+        bail!(
+            "{}: {} parameter rows for {} frames (--params needs one row per frame, in the frames' order{})",
+            a.params.display(),
+            params.rows.len(),
+            frames.len(),
+            if a.frames.len() == 1 && a.frames[0].is_dir() {
+                ": their file names' order"
+            } else {
+                ""
+            }
+        );
+    }
+    let keypoints = a
+        .keypoints
+        .as_deref()
+        .map(|path| Keypoints::load(path, frames.len()))
+        .transpose()?;
+
+    let folder = ImageFolder::next_to(&a.out)?.create()?;
+    let traced = trace_frames(a, &frames, keypoints.as_ref(), parts, &folder)?;
+    for (path, e) in &traced.skipped {
+        eprintln!("warning: skipped {}: {e}", path.display());
+    }
+    if traced.kept.is_empty() {
+        bail!(
+            "no frame has a usable mask ({} skipped)",
+            traced.skipped.len()
+        );
+    }
+    let shapes = resample(a, &frames, &traced, keypoints.as_ref(), parts)?;
+    let kept = &traced.kept;
+    let examples: Vec<Example> = kept
+        .iter()
+        .zip(shapes)
+        .map(|(f, shape)| Example::new(params.rows[f.frame].1.clone(), shape))
+        .collect();
+    let seq = ExampleSeq::new(examples)
+        .and_then(|seq| {
+            if parts > 1 {
+                seq.with_parts(vec![a.points; parts])
+            } else {
+                Ok(seq)
+            }
+        })
+        .context("the imported examples")?;
+    let dir_name = ImageFolder::next_to(&a.out)?.name(fnv1a(&traced.digest));
+    folder.finish(&dir_name)?;
+    let paths: Vec<String> = (0..seq.len())
+        .map(|i| format!("{dir_name}/{}", ImageFolder::file_name(i)))
+        .collect();
+    let records = format::records_of(&seq, Some(&paths));
+    format::save_examples(&a.out, &records, seq.parts())?;
+    eprintln!(
+        "wrote {} examples ({} points{}) to {}, kept {} of {} frames{}",
+        seq.len(),
+        a.points,
+        if parts > 1 {
+            format!(" in each of {parts} parts")
+        } else {
+            " each".to_owned()
+        },
+        a.out.display(),
+        kept.len(),
+        frames.len(),
+        if traced.skipped.is_empty() {
+            String::new()
+        } else {
+            format!(" ({} skipped)", traced.skipped.len())
+        }
+    );
+    Ok(())
+}
+
+/// Checks the flags before any file is read; returns the figure's part count.
+fn check_flags(a: &ImportArgs) -> Result<usize> {
     format::check_output(&a.out).context("--out")?;
     if !(ExampleSeq::MIN_PART_POINTS..=format::MAX_SHAPE_POINTS).contains(&a.points) {
         bail!(
@@ -52,33 +131,38 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
     if a.keypoints.is_some() && a.start.is_some() {
         bail!("--start and --keypoints both say where contours start: give one");
     }
-    let frames = frame_paths(&a.frames)?;
-    let params = numeric_csv(&a.params, "--params")?;
-    if params.rows.len() != frames.len() {
-        bail!(
-            "{}: {} parameter rows for {} frames (--params needs one row per frame, in the frames' order{})",
-            a.params.display(),
-            params.rows.len(),
-            frames.len(),
-            if a.frames.len() == 1 && a.frames[0].is_dir() {
-                ": their file names' order"
-            } else {
-                ""
-            }
-        );
-    }
-    let keypoints = a
-        .keypoints
-        .as_deref()
-        .map(|path| Keypoints::load(path, frames.len()))
-        .transpose()?;
+    Ok(parts)
+}
 
+/// The frames' masks traced, their cut-outs written to `folder`, and what the default starts
+/// need.
+struct Traced {
+    kept: Vec<Kept>,
+    /// The frames skipped (`--skip-bad`), and why.
+    skipped: Vec<(PathBuf, String)>,
+    /// The frames' width.
+    width: u32,
+    /// Per part and pixel: how many masks cover it, and their summed coverage.
+    covered: Vec<Vec<u32>>,
+    coverage: Vec<Vec<f64>>,
+    /// A digest of every cut-out, naming their folder.
+    digest: Vec<u8>,
+}
+
+/// Reads every frame and its masks, traces each part's outline and writes the frame's cut-out
+/// to `folder`.
+fn trace_frames(
+    a: &ImportArgs,
+    frames: &[PathBuf],
+    keypoints: Option<&Keypoints>,
+    parts: usize,
+    folder: &OpenImageFolder,
+) -> Result<Traced> {
     let options = TraceOptions {
         level: a.level,
         min_area: a.min_area,
         fill_holes: a.fill_holes,
     };
-    let folder = ImageFolder::next_to(&a.out)?.create()?;
     let mut digest = Vec::new();
     let mut kept: Vec<Kept> = Vec::new();
     let mut skipped: Vec<(PathBuf, String)> = Vec::new();
@@ -103,7 +187,7 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
             ),
             Some(_) => {}
         }
-        if let Some(k) = &keypoints {
+        if let Some(k) = keypoints {
             k.check_inside(i, frame_path, (width, height))?;
         }
         let masks: Vec<Mask> = if a.masks.is_empty() {
@@ -170,16 +254,29 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
         bar.inc(1);
     }
     bar.finish_and_clear();
-    for (path, e) in &skipped {
-        eprintln!("warning: skipped {}: {e}", path.display());
-    }
-    if kept.is_empty() {
-        bail!("no frame has a usable mask ({} skipped)", skipped.len());
-    }
-    let (width, _) = size.unwrap_or((1, 1));
+    Ok(Traced {
+        kept,
+        skipped,
+        width: size.map_or(1, |(w, _)| w),
+        covered,
+        coverage,
+        digest,
+    })
+}
+
+/// Each kept frame's contour: every part's outline resampled in correspondence, concatenated
+/// in draw order.
+fn resample(
+    a: &ImportArgs,
+    frames: &[PathBuf],
+    traced: &Traced,
+    keypoints: Option<&Keypoints>,
+    parts: usize,
+) -> Result<Vec<Vec<DVec2>>> {
+    let kept = &traced.kept;
     // Each keypoint anchors the part whose outline is nearest it in the first frame kept; a
     // part without one starts nearest its own fixed part (or at --start).
-    let owner: Vec<usize> = keypoints.as_ref().map_or_else(Vec::new, |k| {
+    let owner: Vec<usize> = keypoints.map_or_else(Vec::new, |k| {
         k.points[kept[0].frame]
             .1
             .iter()
@@ -196,14 +293,19 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
     let mut shapes: Vec<Vec<DVec2>> = vec![Vec::with_capacity(parts * a.points); kept.len()];
     for part in 0..parts {
         let mine: Vec<usize> = (0..owner.len()).filter(|&j| owner[j] == part).collect();
-        let anchors: Vec<Vec<DVec2>> = match (&keypoints, a.start) {
+        let anchors: Vec<Vec<DVec2>> = match (keypoints, a.start) {
             (Some(k), _) if !mine.is_empty() => kept
                 .iter()
                 .map(|f| mine.iter().map(|&j| k.points[f.frame].1[j]).collect())
                 .collect(),
             (_, Some(start)) => vec![vec![start]; kept.len()],
             _ => {
-                let start = fixed_part_centre(&covered[part], &coverage[part], kept.len(), width);
+                let start = fixed_part_centre(
+                    &traced.covered[part],
+                    &traced.coverage[part],
+                    kept.len(),
+                    traced.width,
+                );
                 vec![vec![start]; kept.len()]
             }
         };
@@ -223,46 +325,7 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
             shape.extend(part_shape);
         }
     }
-    let examples: Vec<Example> = kept
-        .iter()
-        .zip(shapes)
-        .map(|(f, shape)| Example::new(params.rows[f.frame].1.clone(), shape))
-        .collect();
-    let seq = ExampleSeq::new(examples)
-        .and_then(|seq| {
-            if parts > 1 {
-                seq.with_parts(vec![a.points; parts])
-            } else {
-                Ok(seq)
-            }
-        })
-        .context("the imported examples")?;
-    let dir_name = ImageFolder::next_to(&a.out)?.name(fnv1a(&digest));
-    folder.finish(&dir_name)?;
-    let paths: Vec<String> = (0..seq.len())
-        .map(|i| format!("{dir_name}/{}", ImageFolder::file_name(i)))
-        .collect();
-    let records = format::records_of(&seq, Some(&paths));
-    format::save_examples(&a.out, &records, seq.parts())?;
-    eprintln!(
-        "wrote {} examples ({} points{}) to {}, kept {} of {} frames{}",
-        seq.len(),
-        a.points,
-        if parts > 1 {
-            format!(" in each of {parts} parts")
-        } else {
-            " each".to_owned()
-        },
-        a.out.display(),
-        kept.len(),
-        frames.len(),
-        if skipped.is_empty() {
-            String::new()
-        } else {
-            format!(" ({} skipped)", skipped.len())
-        }
-    );
-    Ok(())
+    Ok(shapes)
 }
 
 /// A frame whose masks were traced.
