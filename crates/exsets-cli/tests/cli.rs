@@ -884,23 +884,18 @@ fn imported_frames_and_masks_give_contours_and_images_close_to_the_truth() {
         ],
         d,
     );
-    let out = ok(
-        &[
-            "import",
-            "af/frames",
-            "--masks",
-            "af/masks",
-            "--params",
-            "af/params.csv",
-            "--keypoints",
-            "af/keypoints.csv",
-            "--fill-holes",
-            "--out",
-            "mine.json",
-        ],
-        d,
-    );
-    let said = String::from_utf8_lossy(&out.stderr);
+    // Imports af/ with `flags` into `name`.json and fits it; returns what import said.
+    let import = |flags: &[&str], name: &str| {
+        let out_file = format!("{name}.json");
+        let mut args = vec!["import", "af/frames", "--params", "af/params.csv"];
+        args.extend(["--keypoints", "af/keypoints.csv", "--out", &out_file]);
+        args.extend(flags);
+        let said = String::from_utf8_lossy(&ok(&args, d).stderr).into_owned();
+        let model = format!("{name}-model.json");
+        ok(&["fit", &out_file, "--out", &model], d);
+        said
+    };
+    let said = import(&["--masks", "af/masks", "--fill-holes"], "mine");
     let truth = exsets_format::load_examples(&d.join("truth.json")).expect("truth");
     let mine = exsets_format::load_examples(&d.join("mine.json")).expect("imported");
     assert!(
@@ -931,52 +926,25 @@ fn imported_frames_and_masks_give_contours_and_images_close_to_the_truth() {
 
     // Images at every 8th example's hand, from both models, against the arm drawn alone.
     ok(&["fit", "truth.json", "--out", "truth-model.json"], d);
-    ok(&["fit", "mine.json", "--out", "mine-model.json"], d);
     // The same frames with each link's own mask: a figure of two parts, as armsim's.
-    let out = ok(
-        &[
-            "import",
-            "af/frames",
-            "--masks",
-            "af/masks-upper",
-            "--masks",
-            "af/masks-fore",
-            "--params",
-            "af/params.csv",
-            "--keypoints",
-            "af/keypoints.csv",
-            "--out",
-            "parts.json",
-        ],
-        d,
+    let said = import(
+        &["--masks", "af/masks-upper", "--masks", "af/masks-fore"],
+        "parts",
     );
-    let said = String::from_utf8_lossy(&out.stderr);
     assert!(said.contains("64 points in each of 2 parts"), "{said}");
     let parted = exsets_format::load_examples(&d.join("parts.json")).expect("parts");
     assert_eq!(parted.seq.parts(), &[64, 64]);
-    ok(&["fit", "parts.json", "--out", "parts-model.json"], d);
     // Traced around the masks' antialiased edge, with the frames' own pixels as textures, as
     // armsim's examples are.
-    ok(
-        &[
-            "import",
-            "af/frames",
-            "--masks",
-            "af/masks",
-            "--params",
-            "af/params.csv",
-            "--keypoints",
-            "af/keypoints.csv",
-            "--fill-holes",
-            "--level",
-            "0.05",
-            "--uncut",
-            "--out",
-            "soft.json",
-        ],
-        d,
-    );
-    ok(&["fit", "soft.json", "--out", "soft-model.json"], d);
+    let soft = [
+        "--masks",
+        "af/masks",
+        "--fill-holes",
+        "--level",
+        "0.05",
+        "--uncut",
+    ];
+    import(&soft, "soft");
     let bg = scene.spec().background;
     let background = format!("{:02x}{:02x}{:02x}", bg[0], bg[1], bg[2]);
     let picked: Vec<usize> = (0..mine.seq.len()).step_by(8).collect();
