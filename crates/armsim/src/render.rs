@@ -81,12 +81,17 @@ fn link_transform(joint: DVec2, angle_rad: f64) -> Transform {
 }
 
 impl Scene {
-    fn canvas(&self) -> Pixmap {
+    /// A transparent pixmap of the scene's size.
+    fn blank(&self) -> Pixmap {
         let (w, h) = self.size();
-        let mut pixmap = match Pixmap::new(w, h) {
+        match Pixmap::new(w, h) {
             Some(p) => p,
             None => unreachable!("scene canvases are validated to 1..={MAX_CANVAS_SIDE} px"),
-        };
+        }
+    }
+
+    fn canvas(&self) -> Pixmap {
+        let mut pixmap = self.blank();
         pixmap.fill(color(self.spec().background));
         pixmap
     }
@@ -199,10 +204,7 @@ impl Scene {
     /// and its colours are the arm's. Straight RGBA.
     #[must_use]
     pub fn render_cut_out(&self, pose: &ArmPose) -> RgbaImage {
-        let (w, h) = self.size();
-        let Some(mut pixmap) = Pixmap::new(w, h) else {
-            unreachable!("scene canvases are validated to 1..={MAX_CANVAS_SIDE} px")
-        };
+        let mut pixmap = self.blank();
         self.draw_arm(&mut pixmap, pose, 1.0, None);
         to_image(pixmap)
     }
@@ -213,10 +215,7 @@ impl Scene {
     #[must_use]
     pub fn render_link_cut_outs(&self, pose: &ArmPose) -> [RgbaImage; 2] {
         [0, 1].map(|link| {
-            let (w, h) = self.size();
-            let Some(mut pixmap) = Pixmap::new(w, h) else {
-                unreachable!("scene canvases are validated to 1..={MAX_CANVAS_SIDE} px")
-            };
+            let mut pixmap = self.blank();
             self.draw_arm(&mut pixmap, pose, 1.0, Some(link));
             to_image(pixmap)
         })

@@ -328,11 +328,13 @@ impl Outline {
 
 /// The shoelace area, positive for an outline clockwise on screen (`y` down).
 fn signed_area(points: &[DVec2]) -> f64 {
-    let n = points.len();
-    (0..n)
-        .map(|i| points[i].perp_dot(points[(i + 1) % n]))
-        .sum::<f64>()
-        / 2.0
+    crate::warp::signed_area2(points) / 2.0
+}
+
+/// The outline of one of the traced rings.
+fn ring_outline(ring: &[contour::Pt]) -> Option<Outline> {
+    let points: Vec<DVec2> = ring.iter().map(|c| DVec2::new(c.x, c.y)).collect();
+    Outline::new(&points)
 }
 
 /// Where [`trace`] traces, and what it tolerates.
@@ -390,13 +392,7 @@ pub fn trace(mask: &Mask, options: TraceOptions) -> Result<Outline, OutlineError
     let mut outer: Vec<Outline> = Vec::new();
     let mut holes = 0;
     for polygon in traced.iter().flat_map(|c| c.geometry().0.iter()) {
-        let exterior: Vec<DVec2> = polygon
-            .exterior()
-            .0
-            .iter()
-            .map(|c| DVec2::new(c.x, c.y))
-            .collect();
-        let Some(exterior) = Outline::new(&exterior) else {
+        let Some(exterior) = ring_outline(&polygon.exterior().0) else {
             continue;
         };
         if exterior.area() < min_area {
@@ -405,15 +401,7 @@ pub fn trace(mask: &Mask, options: TraceOptions) -> Result<Outline, OutlineError
         holes += polygon
             .interiors()
             .iter()
-            .filter_map(|hole| {
-                Outline::new(
-                    &hole
-                        .0
-                        .iter()
-                        .map(|c| DVec2::new(c.x, c.y))
-                        .collect::<Vec<_>>(),
-                )
-            })
+            .filter_map(|hole| ring_outline(&hole.0))
             .filter(|h| h.area() >= min_area)
             .count();
         outer.push(exterior);

@@ -31,6 +31,7 @@ pub use error::WarpError;
 pub use frame::CanonicalFrame;
 pub use mesh::{CanonicalMesh, MAX_TEXELS_PER_PX, MeshOptions};
 pub(crate) use mesh::{TEXELS_PER_PX_RULE, texels_per_px_ok};
+pub(crate) use polygon::signed_area2;
 pub use premul::PremulImage;
 pub(crate) use premul::check_size;
 pub use raster::{Warper, warp};
