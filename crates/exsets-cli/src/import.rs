@@ -62,7 +62,7 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
     let examples: Vec<Example> = kept
         .iter()
         .zip(shapes)
-        .map(|(f, shape)| Example::new(params.rows[f.frame].1.clone(), shape))
+        .map(|(&f, shape)| Example::new(params.rows[f].1.clone(), shape))
         .collect();
     let seq = ExampleSeq::new(examples)
         .and_then(|seq| {
@@ -137,7 +137,10 @@ fn check_flags(a: &ImportArgs) -> Result<usize> {
 /// The frames' masks traced, their cut-outs written to `folder`, and what the default starts
 /// need.
 struct Traced {
-    kept: Vec<Kept>,
+    /// The frames kept, by index among all frames.
+    kept: Vec<usize>,
+    /// Per part, the kept frames' outlines.
+    outlines: Vec<Vec<Outline>>,
     /// The frames skipped (`--skip-bad`), and why.
     skipped: Vec<(PathBuf, String)>,
     /// The frames' width.
@@ -164,7 +167,8 @@ fn trace_frames(
         fill_holes: a.fill_holes,
     };
     let mut digest = Vec::new();
-    let mut kept: Vec<Kept> = Vec::new();
+    let mut kept: Vec<usize> = Vec::new();
+    let mut outlines: Vec<Vec<Outline>> = vec![Vec::new(); parts];
     let mut skipped: Vec<(PathBuf, String)> = Vec::new();
     let mut size = None;
     // Per part and pixel: how many masks cover it, and their summed coverage; for the default
@@ -209,7 +213,7 @@ fn trace_frames(
             .enumerate()
             .map(|(k, m)| outline::trace(m, options).map_err(|e| (k, e)))
             .collect();
-        let outlines = match traced {
+        let traced = match traced {
             Ok(t) => t,
             Err((k, e)) => {
                 let which = if parts > 1 {
@@ -250,12 +254,16 @@ fn trace_frames(
         }
         digest.extend_from_slice(&fnv1a(cut_out.as_raw()).to_le_bytes());
         folder.save(kept.len(), &cut_out)?;
-        kept.push(Kept { frame: i, outlines });
+        kept.push(i);
+        for (all, outline) in outlines.iter_mut().zip(traced) {
+            all.push(outline);
+        }
         bar.inc(1);
     }
     bar.finish_and_clear();
     Ok(Traced {
         kept,
+        outlines,
         skipped,
         width: size.map_or(1, |(w, _)| w),
         covered,
@@ -277,15 +285,16 @@ fn resample(
     // Each keypoint anchors the part whose outline is nearest it in the first frame kept; a
     // part without one starts nearest its own fixed part (or at --start).
     let owner: Vec<usize> = keypoints.map_or_else(Vec::new, |k| {
-        k.points[kept[0].frame]
+        k.points[kept[0]]
             .1
             .iter()
             .map(|&p| {
-                let distance = |o: &Outline| o.at(o.locate(p)).distance(p);
+                let distance = |part: usize| {
+                    let o = &traced.outlines[part][0];
+                    o.at(o.locate(p)).distance(p)
+                };
                 (0..parts)
-                    .min_by(|&x, &y| {
-                        distance(&kept[0].outlines[x]).total_cmp(&distance(&kept[0].outlines[y]))
-                    })
+                    .min_by(|&x, &y| distance(x).total_cmp(&distance(y)))
                     .unwrap_or(0)
             })
             .collect()
@@ -296,7 +305,7 @@ fn resample(
         let anchors: Vec<Vec<DVec2>> = match (keypoints, a.start) {
             (Some(k), _) if !mine.is_empty() => kept
                 .iter()
-                .map(|f| mine.iter().map(|&j| k.points[f.frame].1[j]).collect())
+                .map(|&f| mine.iter().map(|&j| k.points[f].1[j]).collect())
                 .collect(),
             (_, Some(start)) => vec![vec![start]; kept.len()],
             _ => {
@@ -309,10 +318,10 @@ fn resample(
                 vec![vec![start]; kept.len()]
             }
         };
-        let outlines: Vec<Outline> = kept.iter().map(|f| f.outlines[part].clone()).collect();
-        let resampled = outline::correspond(&outlines, &anchors, a.points).map_err(|e| {
+        let resampled = outline::correspond(&traced.outlines[part], &anchors, a.points);
+        let resampled = resampled.map_err(|e| {
             // Name frames by file, not by their index among the kept ones.
-            let frame = |f: usize| frames[kept[f].frame].display().to_string();
+            let frame = |f: usize| frames[kept[f]].display().to_string();
             match &e {
                 OutlineError::AnchorOrder { frame: f, .. }
                 | OutlineError::AnchorsCoincide { frame: f, .. } => {
@@ -326,14 +335,6 @@ fn resample(
         }
     }
     Ok(shapes)
-}
-
-/// A frame whose masks were traced.
-struct Kept {
-    /// Its index among all frames.
-    frame: usize,
-    /// One outline per part.
-    outlines: Vec<Outline>,
 }
 
 /// The mask of `frame` in the folder `dir` (of the frame's file name and size).
