@@ -100,7 +100,8 @@ impl ImageSynthesis {
         frame: (u32, u32),
     ) -> Result<(), crate::warp::WarpError> {
         let size = self.size.unwrap_or(frame);
-        let (scale, offset) = fit(frame, size);
+        // Only images of another size than the examples' move the vertices.
+        let fitted = (size != frame).then(|| fit(frame, size));
         if self.image.as_ref().map(PremulImage::dimensions) != Some(size) {
             self.image = Some(PremulImage::new(size.0, size.1)?);
         }
@@ -115,7 +116,7 @@ impl ImageSynthesis {
             self.vertices.resize(part.mesh.vertex_count(), DVec2::ZERO);
             part.mesh
                 .vertices_for_into(&self.shape.shape[part.points.clone()], &mut self.vertices)?;
-            if size != frame {
+            if let Some((scale, offset)) = fitted {
                 for v in &mut self.vertices {
                     *v = *v * scale + offset;
                 }
