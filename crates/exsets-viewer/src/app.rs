@@ -14,7 +14,7 @@ use crate::job::{LearnJob, Source};
 use crate::panel::side_panel_ui;
 use crate::playback::Playback;
 use crate::state::ViewerState;
-use crate::view::arm_view_ui;
+use crate::view::{arm_view_ui, figure_pane_ui, plane_view_ui};
 
 /// Transitions listed in the side panel, newest first.
 pub const LOG_SHOWN: usize = 20;
@@ -22,12 +22,12 @@ pub const LOG_SHOWN: usize = 20;
 /// What the arm view draws besides the sets' arm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ViewOptions {
-    /// Draw the sets' arm textured (the blended example images warped on the GPU) when the
+    /// Draw the sets' figure textured (the blended example images warped on the GPU) when the
     /// model has images; otherwise filled flat.
     pub show_texture: bool,
     /// Outline the single global RBF network's arm.
     pub show_global: bool,
-    /// Outline the true arm at the dragged hand position.
+    /// Outline the true arm at the dragged hand position (armsim's arm only).
     pub show_truth: bool,
     /// Draw lines between adjacent sets' median parameters.
     pub show_adjacency: bool,
@@ -190,7 +190,28 @@ impl ViewerApp {
             None
         };
         egui::CentralPanel::default().show(ui, |ui| match &self.state {
-            Some(state) => request = arm_view_ui(ui, state, self.options, textures.as_deref()),
+            Some(state) => {
+                let textures = textures.as_deref();
+                request = match state.scene() {
+                    Some(scene) => arm_view_ui(ui, state, scene, self.options, textures),
+                    None => {
+                        // The plane and, beside it, the figure: the plane takes three
+                        // fifths of the width, the figure the rest, both square.
+                        let room =
+                            ui.available_size() - egui::vec2(ui.spacing().item_spacing.x, 0.0);
+                        let plane = (room.x * 0.6).min(room.y).max(64.0);
+                        let figure = (room.x - plane).min(room.y).max(64.0);
+                        ui.horizontal_top(|ui| {
+                            let request =
+                                plane_view_ui(ui, state, self.options, egui::Vec2::splat(plane));
+                            let size = egui::Vec2::splat(figure);
+                            figure_pane_ui(ui, state, self.options, textures, size);
+                            request
+                        })
+                        .inner
+                    }
+                };
+            }
             None => learning_placeholder_ui(ui, self.job.as_ref()),
         });
         let moved = self.update_state(ui, request);
@@ -217,12 +238,23 @@ impl ViewerApp {
         let elapsed = self.job.take().map(|j| j.elapsed()).unwrap_or_default();
         match result {
             Ok(mut state) => {
-                // Keep the hand where it was, answered by the new model; the first model
-                // starts at its first example.
-                let hand = self.state.as_ref().and_then(|s| s.frame()).map(|f| f.hand);
-                let hand = hand.or_else(|| state.hands().next());
-                if let Some(hand) = hand {
-                    self.last_error = state.drag_to(hand).err().map(|e| e.to_string());
+                // Keep the query where it was, answered by the new model, when it means the
+                // same there (the same kind of figure and dimension, inside the new plane);
+                // otherwise start at the first example.
+                let kept = self
+                    .state
+                    .as_ref()
+                    .and_then(|old| Some((old.frame()?.query.clone(), old.scene().is_some())))
+                    .filter(|(q, arm)| {
+                        *arm == state.scene().is_some()
+                            && q.len() == state.plane().dim()
+                            && (*arm || state.plane().shows(DVec2::new(q[0], q[1])))
+                    })
+                    .map(|(q, _)| q);
+                let start =
+                    kept.or_else(|| state.examples().examples().first().map(|e| e.param.clone()));
+                if let Some(query) = start {
+                    self.last_error = state.go_to(&query).err().map(|e| e.to_string());
                 }
                 self.last_status = Some(format!(
                     "learned {} sets from {} examples in {:.2} s",
@@ -262,7 +294,8 @@ impl ViewerApp {
             None
         };
         let result = match (request, played) {
-            (Some(hand), _) | (None, Some(hand)) => Some(state.drag_to(hand)),
+            (Some(hand), _) => Some(state.drag_to(hand)),
+            (None, Some(param)) => Some(state.go_to(&param)),
             (None, None) => (nudge != DVec2::ZERO).then(|| state.nudge(nudge)),
         };
         let moved = result.is_some();

@@ -29,6 +29,34 @@ pub enum ViewerError {
         /// y, pixels.
         y: f64,
     },
+    /// A parameter of another dimension than the examples'.
+    #[error("the examples' parameters are {expected}-dimensional, not {got}-dimensional")]
+    QueryDimension {
+        /// The examples' parameter dimension.
+        expected: usize,
+        /// The dimension given.
+        got: usize,
+    },
+    /// A coordinate the slice does not fix: the plane's two (0 and 1), or one past the
+    /// parameter's dimension.
+    #[error(
+        "coordinate {index} is not a slice coordinate of a {dim}-dimensional parameter \
+         (the slice fixes coordinates 2 and up)"
+    )]
+    NotSliceCoordinate {
+        /// The coordinate asked for.
+        index: usize,
+        /// The parameter's dimension.
+        dim: usize,
+    },
+    /// A parameter coordinate that is not finite.
+    #[error("parameter coordinate {index} is {value}, not a finite number")]
+    NonFiniteQuery {
+        /// The coordinate.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
     /// PNG export needs the image model, which this state was learned without.
     #[error("no images: learn with images on to export the synthesized frame")]
     NoImages,

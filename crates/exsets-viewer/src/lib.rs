@@ -1,6 +1,7 @@
-//! The exsets viewer's state, as plain data: the arm scene, the learned model, the session
-//! that answers the dragged hand frame after frame, the baseline and the ground truth at the
-//! same query, the textured arm, and the log of set transitions. The window (egui/eframe on
+//! The exsets viewer's state, as plain data: the arm scene (or a figure's parameter plane),
+//! the learned model, the session that answers the dragged hand frame after frame, the
+//! baseline and the ground truth at the same query, the textured figure, and the log of set
+//! transitions. The window (egui/eframe on
 //! wgpu) draws this state and feeds it pointer and keyboard input; everything it shows is
 //! computed here, so it is tested without a window.
 //!
@@ -22,10 +23,15 @@
 //! * [`LearnConfig`] and [`LearnJob`] — what a model is learned from, and learning it on a
 //!   background thread with its [`Stage`] readable from the UI thread.
 //! * [`Playback`] — the hand moved along a [`PathKind`] path, a few points per frame.
+//! * [`ParamPlane`] — the parameter space of a figure of its own (any file that is not
+//!   armsim's arm in armsim's pixels): the examples' bounds, shown as a plane of the first two
+//!   parameters, a slice through the others ([`ViewerState::set_slice`]) and each set's region
+//!   cut by it ([`SetSection`]).
 //! * [`ViewerApp`] — the window (eframe on wgpu): the arm view (obstacles, examples, the sets'
 //!   valid regions, the synthesized arm as a textured mesh warped on the GPU, the true arm and
-//!   the single global RBF network outlined) and a side panel (learning settings, view
-//!   toggles, playback, export, readouts, transition log). The `exsets-viewer` binary opens it.
+//!   the single global RBF network outlined), or for a figure of its own the parameter plane
+//!   beside the figure pane, and a side panel (learning settings, view toggles, the slice,
+//!   playback, export, readouts, transition log). The `exsets-viewer` binary opens it.
 //!
 //! Depends on `exsets-core`, `armsim`, `egui` and `eframe`; nothing depends on it.
 
@@ -35,6 +41,7 @@ mod error;
 mod fill;
 mod job;
 mod panel;
+mod plane;
 mod playback;
 mod state;
 mod theme;
@@ -44,6 +51,9 @@ pub use app::{LOG_SHOWN, ViewOptions, ViewerApp, texture_image};
 pub use config::LearnConfig;
 pub use error::ViewerError;
 pub use job::{LearnJob, Progress, Source, Stage};
+pub use plane::ParamPlane;
 pub use playback::{PathKind, Playback};
-pub use state::{Frame, FrameTexture, LOG_CAPACITY, PartTexture, ViewerState};
-pub use view::figure_meshes;
+pub use state::{
+    ArmScore, Frame, FrameTexture, LOG_CAPACITY, PartTexture, SetSection, ViewerState,
+};
+pub use view::{FIGURE_LABEL, PLANE_LABEL, figure_meshes};

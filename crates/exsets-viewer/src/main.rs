@@ -29,8 +29,9 @@ struct Args {
     /// Learn without images (no textured arm, no PNG export; faster start).
     #[arg(long)]
     no_images: bool,
-    /// Open this examples or model file (`exsets gen` / `exsets fit`) instead of walking the
-    /// scene; the preset gives the obstacles and the ground truth.
+    /// Open this examples or model file (`exsets gen`, `exsets import` / `exsets fit`)
+    /// instead of walking the scene. armsim's arm is shown over the preset's scene (its
+    /// obstacles and ground truth); any other figure on its parameter plane.
     #[arg(long, value_name = "FILE")]
     open: Option<std::path::PathBuf>,
     /// Play the held-out walk as soon as the model is learned.

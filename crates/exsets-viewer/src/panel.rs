@@ -22,7 +22,7 @@ pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
     match &app.state {
         Some(s) => ui.label(format!(
             "{}: {} examples, {} sets{}",
-            s.config().preset.name(),
+            s.name(),
             s.examples().len(),
             s.learned().sets().len(),
             if s.images().is_some() { ", images" } else { "" }
@@ -35,9 +35,11 @@ pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
     egui::CollapsingHeader::new("view")
         .default_open(true)
         .show(ui, |ui| {
-            ui.checkbox(&mut app.options.show_texture, "textured arm");
+            ui.checkbox(&mut app.options.show_texture, "textured figure");
             ui.checkbox(&mut app.options.show_global, "show global RBF");
-            ui.checkbox(&mut app.options.show_truth, "show true arm");
+            if app.state.as_ref().is_none_or(|s| s.scene().is_some()) {
+                ui.checkbox(&mut app.options.show_truth, "show true arm");
+            }
             ui.checkbox(&mut app.options.show_adjacency, "show adjacency");
             ui.checkbox(&mut app.options.show_regions, "show all regions");
             if ui.button("reset session").clicked()
@@ -46,6 +48,17 @@ pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
                 s.reset_session();
             }
         });
+    if let Some(state) = app.state.as_mut()
+        && !state.slice().is_empty()
+    {
+        egui::CollapsingHeader::new("slice")
+            .default_open(true)
+            .show(ui, |ui| {
+                if let Err(e) = slice_ui(ui, state) {
+                    app.last_error = Some(e.to_string());
+                }
+            });
+    }
     egui::CollapsingHeader::new("playback")
         .default_open(true)
         .show(ui, |ui| playback_ui(ui, app));
@@ -210,12 +223,38 @@ fn learning_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
     }
 }
 
+/// A slider for each parameter coordinate the plane's slice fixes, over the examples' range
+/// of it.
+fn slice_ui(ui: &mut egui::Ui, state: &mut ViewerState) -> Result<(), crate::ViewerError> {
+    ui.label("the plane shows parameters 0 and 1 where the others are:");
+    for k in 2..state.plane().dim() {
+        let Some([lo, hi]) = state.plane().bounds(k) else {
+            continue;
+        };
+        let mut value = state.slice()[k - 2];
+        if ui
+            .add(egui::Slider::new(&mut value, lo..=hi).text(format!("parameter {k}")))
+            .changed()
+        {
+            state.set_slice(k, value)?;
+        }
+    }
+    Ok(())
+}
+
 fn playback_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
     let p = &mut app.playback;
+    let kinds = app
+        .state
+        .as_ref()
+        .map_or(&PathKind::ALL[..], PathKind::available);
+    if !kinds.contains(&p.kind) {
+        p.kind = kinds[0];
+    }
     egui::ComboBox::from_label("path")
         .selected_text(p.kind.name())
         .show_ui(ui, |ui| {
-            for k in PathKind::ALL {
+            for &k in kinds {
                 ui.selectable_value(&mut p.kind, k, k.name());
             }
         });
@@ -238,19 +277,44 @@ fn playback_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
 
 fn frame_info_ui(ui: &mut egui::Ui, state: &ViewerState) {
     let Some(f) = state.frame() else {
-        ui.label("drag the hand on the canvas (or use the arrow keys)");
+        ui.label("drag on the canvas (or use the arrow keys)");
         return;
     };
-    ui.label(format!("hand: ({:.1}, {:.1}) px", f.hand.x, f.hand.y));
+    let coordinates = |p: &[f64]| {
+        p.iter()
+            .map(|v| format!("{v:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if state.scene().is_some() {
+        ui.label(format!("hand: ({:.1}, {:.1}) px", f.hand.x, f.hand.y));
+    } else {
+        ui.label(format!("query: ({})", coordinates(&f.query)));
+    }
     ui.label(match f.synthesis.set {
         Some(s) => format!("set: {s}"),
         None => "set: none".to_owned(),
     });
-    ui.label(if f.synthesis.clamped {
-        format!("clamped by {:.2} px", f.synthesis.clamp_distance)
+    let units = if state.scene().is_some() {
+        " px"
     } else {
-        "not clamped".to_owned()
-    });
+        " (parameter units)"
+    };
+    if f.synthesis.clamped {
+        ui.label(format!(
+            "clamped by {:.2}{units}",
+            f.synthesis.clamp_distance
+        ));
+        if state.scene().is_none() {
+            ui.label(format!("to ({})", coordinates(&f.synthesis.param_used)));
+        }
+    } else {
+        ui.label("not clamped");
+    }
+    let Some(score) = f.score else {
+        ui.label("a figure of its own: no ground truth to judge it by");
+        return;
+    };
     let err = |valid: bool| {
         if valid {
             egui::Color32::GRAY
@@ -259,12 +323,12 @@ fn frame_info_ui(ui: &mut egui::Ui, state: &ViewerState) {
         }
     };
     ui.colored_label(
-        err(f.valid),
-        format!("sets' arm error: {:.4} upper-arm", f.validity_error),
+        err(score.valid),
+        format!("sets' arm error: {:.4} upper-arm", score.error),
     );
     ui.colored_label(
-        err(f.global_validity_error <= f.validity_error.max(0.02)),
-        format!("global RBF error: {:.4} upper-arm", f.global_validity_error),
+        err(score.global_error <= score.error.max(0.02)),
+        format!("global RBF error: {:.4} upper-arm", score.global_error),
     );
     if f.truth.is_none() {
         ui.label("hand out of reach: no true arm");

@@ -1,9 +1,8 @@
 //! [`Playback`]: moving the hand along a path, a few points per frame.
 
 use armsim::{LissajousSpec, WalkSpec};
-use glam::DVec2;
 
-use crate::state::{ViewerState, hand_of};
+use crate::state::ViewerState;
 
 /// Which path playback follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -20,6 +19,17 @@ pub enum PathKind {
 impl PathKind {
     /// Every path, in the order the panel lists them.
     pub const ALL: [Self; 3] = [Self::HeldOut, Self::Training, Self::Lissajous];
+
+    /// The paths `state` can play: every path over armsim's arm, the examples' own for a
+    /// figure of its own (the others walk armsim's scene).
+    #[must_use]
+    pub fn available(state: &ViewerState) -> &'static [Self] {
+        if state.scene().is_some() {
+            &Self::ALL
+        } else {
+            &[Self::Training]
+        }
+    }
 
     /// The path's name in the panel.
     #[must_use]
@@ -48,15 +58,15 @@ pub struct Playback {
     pub speed: usize,
     /// Index of the next point.
     pub position: usize,
-    /// The path's points (scene pixels), made when first played.
-    points: Vec<DVec2>,
+    /// The path's parameters, made when first played.
+    points: Vec<Vec<f64>>,
     points_kind: Option<PathKind>,
 }
 
 impl Playback {
-    /// The next hand position, advancing by [`Self::speed`] points (wrapping at the end);
-    /// `None` when the path is empty.
-    pub fn advance(&mut self, state: &ViewerState) -> Option<DVec2> {
+    /// The next parameter, advancing by [`Self::speed`] points (wrapping at the end); `None`
+    /// when the path is empty (or not one `state` can play).
+    pub fn advance(&mut self, state: &ViewerState) -> Option<Vec<f64>> {
         if self.points_kind != Some(self.kind) {
             self.points = path_points(self.kind, state);
             self.points_kind = Some(self.kind);
@@ -66,7 +76,7 @@ impl Playback {
         if n == 0 {
             return None;
         }
-        let p = self.points[self.position % n];
+        let p = self.points[self.position % n].clone();
         self.position = (self.position % n + self.speed.max(1)) % n;
         Some(p)
     }
@@ -90,33 +100,38 @@ impl Playback {
     }
 }
 
-/// The hand positions of `kind` in `state`'s scene; empty if the scene refuses the path.
-fn path_points(kind: PathKind, state: &ViewerState) -> Vec<DVec2> {
-    let hands = |t: armsim::Trajectory| -> Vec<DVec2> {
-        t.seq
+/// The parameters of `kind` in `state` (hand positions in armsim's scene); empty if the scene
+/// refuses the path, or for a path over armsim's scene and a figure of its own.
+fn path_points(kind: PathKind, state: &ViewerState) -> Vec<Vec<f64>> {
+    let params = |t: armsim::Trajectory| -> Vec<Vec<f64>> {
+        t.seq.examples().iter().map(|e| e.param.clone()).collect()
+    };
+    let training = || {
+        state
+            .examples()
             .examples()
             .iter()
-            .filter_map(|e| hand_of(&e.param))
+            .map(|e| e.param.clone())
             .collect()
     };
-    let scene = state.scene();
-    match kind {
-        PathKind::Training => state.hands().collect(),
-        PathKind::HeldOut => scene
+    match (kind, state.scene()) {
+        (PathKind::Training, _) => training(),
+        (PathKind::HeldOut, Some(scene)) => scene
             .random_walk(&WalkSpec {
                 samples: PATH_POINTS,
                 seed: state.config().seed.wrapping_add(HELD_OUT_SEED),
                 ..WalkSpec::default()
             })
-            .map(hands)
+            .map(params)
             .unwrap_or_default(),
-        PathKind::Lissajous => scene
+        (PathKind::Lissajous, Some(scene)) => scene
             .lissajous(&LissajousSpec {
                 samples: PATH_POINTS,
                 ..LissajousSpec::default()
             })
-            .map(hands)
+            .map(params)
             .unwrap_or_default(),
+        (_, None) => Vec::new(),
     }
 }
 
@@ -136,12 +151,10 @@ mod tests {
             ..Playback::default()
         };
         let first = p.advance(&state).unwrap();
-        let ex = &state.examples().examples()[0].param;
-        assert_eq!(first, DVec2::new(ex[0], ex[1]));
+        assert_eq!(first, state.examples().examples()[0].param);
         assert_eq!(p.len(), state.examples().len());
         let second = p.advance(&state).unwrap();
-        let ex = &state.examples().examples()[7].param;
-        assert_eq!(second, DVec2::new(ex[0], ex[1]));
+        assert_eq!(second, state.examples().examples()[7].param);
         for _ in 0..p.len() {
             assert!(p.position < p.len());
             p.advance(&state).unwrap();

@@ -18,9 +18,15 @@ use image::RgbaImage;
 use crate::config::LearnConfig;
 use crate::error::ViewerError;
 use crate::job::{Progress, Stage};
+use crate::plane::{ParamPlane, section, support_section};
 
 /// Transitions kept in the viewer's log (older ones are dropped).
 pub const LOG_CAPACITY: usize = 256;
+
+/// How far, in pixels, an opened file's examples may lie from armsim's arm (the contour from
+/// the nearest valid arm, the hand from the parameter) for the file to be shown as that arm:
+/// the reach metric's tolerance.
+const ARM_TOLERANCE_PX: f64 = 1.5;
 
 /// One part of the textured arm of one frame: the set's texture blend and where the part's
 /// mesh lands.
@@ -41,24 +47,34 @@ pub struct FrameTexture {
     pub parts: Vec<PartTexture>,
 }
 
+/// How armsim judges the arms of one frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmScore {
+    /// Validity error of the sets' contour, in upper-arm lengths.
+    pub error: f64,
+    /// Whether the sets' contour is a physically valid arm.
+    pub valid: bool,
+    /// Validity error of the global network's contour, in upper-arm lengths.
+    pub global_error: f64,
+}
+
 /// Everything shown for one query.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
     /// Counts the frames of this state, from 1: a new value means new content.
     pub serial: u64,
-    /// The dragged hand position, pixels.
+    /// The dragged point: the hand position for armsim's arm (pixels), the first two
+    /// parameters for a figure of its own.
     pub hand: DVec2,
+    /// The whole parameter asked: the dragged point, then the slice's coordinates.
+    pub query: Vec<f64>,
     /// The example sets' answer (set, parameter used, clamping, contour).
     pub synthesis: Synthesis,
-    /// Validity error of the sets' contour, in upper-arm lengths.
-    pub validity_error: f64,
-    /// Whether the sets' contour is a physically valid arm.
-    pub valid: bool,
     /// The single global network's contour at the same query.
     pub global_shape: Vec<DVec2>,
-    /// Validity error of the global network's contour, in upper-arm lengths.
-    pub global_validity_error: f64,
-    /// The true arm's contour, when the hand position is reachable.
+    /// armsim's verdict on both arms; `None` for a figure of its own, which has no judge.
+    pub score: Option<ArmScore>,
+    /// The true arm's contour, when the figure is armsim's arm and the hand is reachable.
     pub truth: Option<Vec<DVec2>>,
     /// The textured arm, when the model has images.
     pub texture: Option<FrameTexture>,
@@ -112,11 +128,30 @@ struct BlendScratch {
     warper: BlendWarper,
 }
 
+/// A set's region and margin cut by the slice of a parameter above 2-D, as triangles in plane
+/// coordinates: a 3-D region of tetrahedra cut exactly, any other sampled on a grid.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SetSection {
+    /// The section of the set's region.
+    pub region: Vec<[DVec2; 3]>,
+    /// The section of its margin (empty without one).
+    pub margin: Vec<[DVec2; 3]>,
+}
+
 /// The viewer's state: scene, examples, model, session, baseline, current frame and log.
 #[derive(Debug)]
 pub struct ViewerState {
     config: LearnConfig,
-    scene: Scene,
+    name: String,
+    /// armsim's scene when the figure is its arm; `None` for a figure of its own.
+    scene: Option<Scene>,
+    plane: ParamPlane,
+    /// The parameters after the first two, fixed while dragging.
+    slice: Vec<f64>,
+    /// Per set, its section by the slice (only above 2-D).
+    sections: Vec<SetSection>,
+    /// The figure's pixels the figure pane shows: the images, or the contours' bounds.
+    figure_frame: (DVec2, DVec2),
     examples: ExampleSeq,
     learned: LearnedSets,
     session: Session<Arc<SetModel>>,
@@ -170,18 +205,24 @@ impl ViewerState {
         } else {
             Pictures::None
         };
-        Self::assemble(config, scene, walk.seq, None, images, progress)
+        let name = config.preset.name().to_owned();
+        Self::assemble(config, name, Some(scene), walk.seq, None, images, progress)
     }
 
     /// Opens an examples file (learned with `config`'s parameters) or a model file (its sets
-    /// as saved), in the command line's formats (`exsets gen` / `exsets fit`), over
-    /// `config`'s scene. The file's images, if any, make the textured arm when
-    /// `config.images` is on.
+    /// as saved), in the command line's formats (`exsets gen`, `exsets import` / `exsets fit`).
+    /// The file's images, if any, make the textured figure when `config.images` is on.
+    ///
+    /// A file of armsim's arm (2-D hand positions, armsim's contour layout, and examples that
+    /// are the arm at their hand positions, within 1.5 px) is shown over `config`'s scene, with
+    /// the true arm and validity. Any other figure — other units, other contours, parameters
+    /// of any dimension ≥ 2 — is shown on its [`ParamPlane`], beside the synthesized figure;
+    /// above 2-D the plane is a slice through the other coordinates.
     ///
     /// # Errors
     /// [`ViewerError::File`] for a file that cannot be read or is not a valid examples or
-    /// model file (the message names the field at fault), or whose parameters are not 2-D
-    /// hand positions; then as [`Self::build`].
+    /// model file (the message names the field at fault), or whose parameters are 1-D; then
+    /// as [`Self::build`].
     pub fn open(
         path: &Path,
         config: &LearnConfig,
@@ -214,31 +255,25 @@ impl ViewerState {
                 });
             }
         };
-        if seq.param_dim() != 2 {
+        if seq.param_dim() < 2 {
             return Err(ViewerError::File {
                 path: path.to_owned(),
                 reason: format!(
-                    "parameters are {}-dimensional; the viewer shows 2-D hand positions",
+                    "parameters are {}-dimensional; the viewer shows a plane of two \
+                     parameters (and slices of more)",
                     seq.param_dim()
                 ),
             });
         }
-        let scene = config.preset.scene().with_contour_points(seq.shape_len())?;
-        // The view scores and draws the figure as armsim's arm: a contour of other parts (an
-        // imported silhouette, another figure) would be scored as an arm it is not.
-        if seq.parts() != scene.layout().parts() {
-            return Err(ViewerError::File {
-                path: path.to_owned(),
-                reason: format!(
-                    "the figure's contour has parts {:?}, armsim's arm of {} points has {:?}; \
-                     the viewer shows armsim's arm only (use `exsets synth` and `exsets inspect` \
-                     for other figures)",
-                    seq.parts(),
-                    seq.shape_len(),
-                    scene.layout().parts()
-                ),
-            });
-        }
+        let scene = arm_scene(config.preset, &seq);
+        let file_name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let name = match &scene {
+            Some(_) => format!("{file_name} ({})", config.preset.name()),
+            None => file_name,
+        };
         let images = if config.images && seq.image_size().is_some() {
             Pictures::Examples
         } else {
@@ -249,14 +284,15 @@ impl ViewerState {
         if let Some(l) = &learned {
             config.params = l.params().clone();
         }
-        Self::assemble(&config, scene, seq, learned, images, progress)
+        Self::assemble(&config, name, scene, seq, learned, images, progress)
     }
 
     /// The model over `examples`: `learned` as given or learned now, the networks, and the
-    /// image model from `pictures`.
+    /// image model from `pictures` (rendered ones need the scene).
     fn assemble(
         config: &LearnConfig,
-        scene: Scene,
+        name: String,
+        scene: Option<Scene>,
         examples: ExampleSeq,
         learned: Option<LearnedSets>,
         pictures: Pictures<'_>,
@@ -274,6 +310,7 @@ impl ViewerState {
             Pictures::None => None,
             Pictures::Render(poses) => {
                 progress.enter(Stage::Textures)?;
+                let scene = scene.as_ref().ok_or(SynthError::NoImages)?;
                 Some(ImageModel::from_set_model_with_images(
                     Arc::clone(&model),
                     &examples,
@@ -298,19 +335,37 @@ impl ViewerState {
             }
         };
         let images = image_model.map(|model| {
-            let background = scene.render_poses(&[], 1.0);
-            // Images of another size than the scene get a blank backdrop of their size.
-            let background = if background.dimensions() == model.image_size() {
-                background
-            } else {
-                let (w, h) = model.image_size();
-                RgbaImage::from_pixel(w, h, image::Rgba([255, 255, 255, 255]))
-            };
+            let (w, h) = model.image_size();
+            // Images of another size than the scene (or without one) get a blank backdrop.
+            let background = scene
+                .as_ref()
+                .map(|s| s.render_poses(&[], 1.0))
+                .filter(|b| b.dimensions() == (w, h))
+                .unwrap_or_else(|| RgbaImage::from_pixel(w, h, image::Rgba([255, 255, 255, 255])));
             Images { model, background }
         });
+        let plane = ParamPlane::of(&examples);
+        let slice = examples
+            .examples()
+            .first()
+            .map(|e| e.param[2.min(e.param.len())..].to_vec())
+            .unwrap_or_default();
+        let sections = sections_of(&learned, &plane, &slice);
+        let figure_frame = match &images {
+            Some(i) => {
+                let (w, h) = i.model.image_size();
+                (DVec2::ZERO, DVec2::new(f64::from(w), f64::from(h)))
+            }
+            None => contour_bounds(&examples),
+        };
         Ok(Self {
             config: config.clone(),
+            name,
             scene,
+            plane,
+            slice,
+            sections,
+            figure_frame,
             examples,
             learned,
             session: Session::new(model),
@@ -323,7 +378,8 @@ impl ViewerState {
         })
     }
 
-    /// Moves the hand to `hand` and recomputes the frame (the session decides the set).
+    /// Moves the dragged point to `hand` (the slice's coordinates kept) and recomputes the
+    /// frame (the session decides the set).
     ///
     /// # Errors
     /// A non-finite position; the state is then unchanged.
@@ -339,7 +395,10 @@ impl ViewerState {
             .take()
             .map(|f| (f.synthesis, f.texture))
             .unwrap_or_default();
-        let q = [hand.x, hand.y];
+        let q: Vec<f64> = [hand.x, hand.y]
+            .into_iter()
+            .chain(self.slice.iter().copied())
+            .collect();
         self.session.synthesize_into(&q, &mut synthesis)?;
         for t in self.session.take_events() {
             if self.log.len() == LOG_CAPACITY {
@@ -355,26 +414,103 @@ impl ViewerState {
             }
             None => None,
         };
-        let validity = self.scene.validity(&synthesis.shape)?;
         let global = self.global.synthesize(&q)?;
-        let global_validity = self.scene.validity(&global.shape)?;
+        let score = match &self.scene {
+            Some(scene) => {
+                let sets = scene.validity(&synthesis.shape)?;
+                Some(ArmScore {
+                    error: sets.rms_upper_arm,
+                    valid: sets.is_valid,
+                    global_error: scene.validity(&global.shape)?.rms_upper_arm,
+                })
+            }
+            None => None,
+        };
         self.serial += 1;
         self.frame = Some(Frame {
             serial: self.serial,
             hand,
-            validity_error: validity.rms_upper_arm,
-            valid: validity.is_valid,
+            query: q,
             synthesis,
             global_shape: global.shape,
-            global_validity_error: global_validity.rms_upper_arm,
-            truth: self.scene.truth(hand).ok().map(|t| t.contour),
+            score,
+            truth: self
+                .scene
+                .as_ref()
+                .and_then(|s| s.truth(hand).ok())
+                .map(|t| t.contour),
             texture,
         });
         Ok(())
     }
 
-    /// Moves the hand by `delta` pixels from where it is (keyboard control); from the first
-    /// example's position when nothing was dragged yet.
+    /// Moves to the whole parameter `param`: the dragged point to its first two coordinates,
+    /// the slice to the others.
+    ///
+    /// # Errors
+    /// [`ViewerError::QueryDimension`] for a parameter of another dimension than the
+    /// examples', [`ViewerError::NonFiniteQuery`] for a non-finite coordinate; the state is
+    /// then unchanged.
+    pub fn go_to(&mut self, param: &[f64]) -> Result<(), ViewerError> {
+        let dim = self.plane.dim();
+        if param.len() != dim {
+            return Err(ViewerError::QueryDimension {
+                expected: dim,
+                got: param.len(),
+            });
+        }
+        if let Some(index) = param.iter().position(|v| !v.is_finite()) {
+            return Err(ViewerError::NonFiniteQuery {
+                index,
+                value: param[index],
+            });
+        }
+        if self.slice[..] == param[2..] {
+            return self.drag_to(DVec2::new(param[0], param[1]));
+        }
+        let slice = std::mem::replace(&mut self.slice, param[2..].to_vec());
+        let sections = std::mem::replace(
+            &mut self.sections,
+            sections_of(&self.learned, &self.plane, &param[2..]),
+        );
+        let moved = self.drag_to(DVec2::new(param[0], param[1]));
+        if moved.is_err() {
+            self.slice = slice;
+            self.sections = sections;
+        }
+        moved
+    }
+
+    /// Sets coordinate `index` (≥ 2) of the slice to `value` and recomputes the frame at the
+    /// same dragged point.
+    ///
+    /// # Errors
+    /// [`ViewerError::NotSliceCoordinate`] for an index that is not a slice coordinate,
+    /// [`ViewerError::NonFiniteQuery`] for a non-finite value; the state is then unchanged.
+    pub fn set_slice(&mut self, index: usize, value: f64) -> Result<(), ViewerError> {
+        let mut param: Vec<f64> = match &self.frame {
+            Some(f) => f.query.clone(),
+            None => self
+                .examples
+                .examples()
+                .first()
+                .map(|e| e.param.clone())
+                .unwrap_or_default(),
+        };
+        if index < 2 || index >= param.len() {
+            return Err(ViewerError::NotSliceCoordinate {
+                index,
+                dim: self.plane.dim(),
+            });
+        }
+        param[index] = value;
+        self.go_to(&param)
+    }
+
+    /// Moves the dragged point by `delta` steps from where it is (keyboard control): pixels
+    /// for armsim's arm, hundredths of the plane's shown range otherwise (down the screen is
+    /// +y for the arm, −y on the plane, whose y axis points up). From the first example's
+    /// position when nothing was dragged yet.
     ///
     /// # Errors
     /// As [`ViewerState::drag_to`].
@@ -383,7 +519,11 @@ impl ViewerState {
             .frame
             .as_ref()
             .map_or_else(|| self.hands().next().unwrap_or_default(), |f| f.hand);
-        self.drag_to(from + delta)
+        let step = match (&self.scene, self.plane.shown(0), self.plane.shown(1)) {
+            (None, Some([x0, x1]), Some([y0, y1])) => DVec2::new(x1 - x0, y0 - y1) / 100.0,
+            _ => DVec2::ONE,
+        };
+        self.drag_to(from + delta * step)
     }
 
     /// Forgets the active set: the next position is answered as a first query.
@@ -408,10 +548,43 @@ impl ViewerState {
         self.session.active()
     }
 
-    /// The scene.
+    /// armsim's scene, when the figure is its arm; `None` for a figure of its own.
     #[must_use]
-    pub fn scene(&self) -> &Scene {
-        &self.scene
+    pub fn scene(&self) -> Option<&Scene> {
+        self.scene.as_ref()
+    }
+
+    /// What the model was made from: the scene's name, or the file's.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The parameter space: the examples' bounds per coordinate.
+    #[must_use]
+    pub fn plane(&self) -> &ParamPlane {
+        &self.plane
+    }
+
+    /// The parameter's coordinates after the first two, where the plane cuts them (empty for
+    /// a 2-D parameter).
+    #[must_use]
+    pub fn slice(&self) -> &[f64] {
+        &self.slice
+    }
+
+    /// The figure's pixels the figure pane shows, as its top-left and bottom-right corners:
+    /// the examples' images, or without them the bounds of every example's contour with a
+    /// margin of 5 % each side.
+    #[must_use]
+    pub fn figure_frame(&self) -> (DVec2, DVec2) {
+        self.figure_frame
+    }
+
+    /// Set `set`'s region and margin cut by the slice, for a parameter above 2-D.
+    #[must_use]
+    pub fn section(&self, set: usize) -> Option<&SetSection> {
+        self.sections.get(set)
     }
 
     /// The examples the model was learned from.
@@ -473,6 +646,64 @@ impl ViewerState {
     pub fn model(&self) -> &SetModel {
         self.session.model()
     }
+}
+
+/// armsim's scene of `preset` when `seq` is its arm: 2-D hand positions, the arm's contour
+/// layout, and the first, middle and last examples within [`ARM_TOLERANCE_PX`] of the nearest
+/// valid arm, whose hand is within as much of the example's parameter.
+fn arm_scene(preset: Preset, seq: &ExampleSeq) -> Option<Scene> {
+    if seq.param_dim() != 2 {
+        return None;
+    }
+    let scene = preset.scene().with_contour_points(seq.shape_len()).ok()?;
+    if seq.parts() != scene.layout().parts() {
+        return None;
+    }
+    let examples = seq.examples();
+    let is_arm = [0, examples.len() / 2, examples.len().saturating_sub(1)]
+        .iter()
+        .all(|&i| {
+            let Some(e) = examples.get(i) else {
+                return false;
+            };
+            scene.validity(&e.shape).is_ok_and(|v| {
+                let hand = scene.arm().forward(&v.fitted).hand;
+                v.rms_px <= ARM_TOLERANCE_PX
+                    && hand_of(&e.param).is_some_and(|p| p.distance(hand) <= ARM_TOLERANCE_PX)
+            })
+        });
+    is_arm.then_some(scene)
+}
+
+/// The bounds of every example's contour, with a margin of 5 % of the larger side each side.
+fn contour_bounds(examples: &ExampleSeq) -> (DVec2, DVec2) {
+    let (min, max) = examples
+        .examples()
+        .iter()
+        .flat_map(|e| &e.shape)
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &p| {
+            (lo.min(p), hi.max(p))
+        });
+    let pad = DVec2::splat((max - min).max_element().max(1.0) * 0.05);
+    (min - pad, max + pad)
+}
+
+/// Each set's region and margin cut by `slice` (none for a 2-D parameter, drawn whole).
+fn sections_of(learned: &LearnedSets, plane: &ParamPlane, slice: &[f64]) -> Vec<SetSection> {
+    if slice.is_empty() {
+        return Vec::new();
+    }
+    learned
+        .sets()
+        .iter()
+        .map(|set| SetSection {
+            region: section(set.region(), plane, slice),
+            margin: set
+                .margin()
+                .map(|m| support_section(m, plane, slice))
+                .unwrap_or_default(),
+        })
+        .collect()
 }
 
 /// The sets' textured arm for `synthesis`: blend weights of its set at the parameter used,
@@ -561,9 +792,11 @@ mod tests {
         for &hand in &path {
             v.drag_to(hand).unwrap();
             let f = v.frame().unwrap();
-            invalid += usize::from(!f.valid);
-            global_invalid += usize::from(f.global_validity_error > 0.02);
-            elbows.insert(format!("{:?}", v.scene().truth(hand).unwrap().elbow));
+            let score = f.score.unwrap();
+            invalid += usize::from(!score.valid);
+            global_invalid += usize::from(score.global_error > 0.02);
+            let truth = v.scene().unwrap().truth(hand).unwrap();
+            elbows.insert(format!("{:?}", truth.elbow));
         }
         assert_eq!(elbows.len(), 2, "the path crosses the elbow boundary");
         assert!(
@@ -711,23 +944,12 @@ mod tests {
             ),
             (
                 write(
-                    "three.json",
+                    "one.json",
                     r#"{"format": "exsets-examples", "version": 1, "examples": [
-                        {"param": [0, 0, 0], "shape": [[0, 0], [1, 0], [1, 1]]},
-                        {"param": [1, 0, 0], "shape": [[0, 0], [2, 0], [1, 1]]}]}"#,
+                        {"param": [0], "shape": [[0, 0], [1, 0], [1, 1]]},
+                        {"param": [1], "shape": [[0, 0], [2, 0], [1, 1]]}]}"#,
                 ),
-                "3-dimensional",
-            ),
-            (
-                write(
-                    "silhouette.json",
-                    r#"{"format": "exsets-examples", "version": 1, "examples": [
-                        {"param": [100, 100], "shape": [[0, 0], [1, 0], [1, 1], [0, 1],
-                            [0, 2], [1, 2], [2, 2], [2, 3], [1, 3], [0, 3], [0, 4], [1, 4]]},
-                        {"param": [101, 100], "shape": [[0, 0], [1, 0], [1, 1], [0, 1],
-                            [0, 2], [1, 2], [2, 2], [2, 3], [1, 3], [0, 3], [0, 4], [1, 5]]}]}"#,
-                ),
-                "armsim's arm only",
+                "1-dimensional",
             ),
             (
                 write(
@@ -747,6 +969,43 @@ mod tests {
             assert!(msg.starts_with(&name), "{msg}");
             assert_eq!(msg.matches(&name).count(), 1, "the path said once: {msg}");
         }
+    }
+
+    #[test]
+    fn an_arm_file_in_other_units_is_a_figure_of_its_own() {
+        // armsim's arm, its hand positions in centimetres (0.5 cm per pixel, y up): the arm's
+        // contours, but parameters that are not its hand in pixels.
+        let config = LearnConfig {
+            samples: 300,
+            images: false,
+            ..LearnConfig::default()
+        };
+        let built = ViewerState::build(&config, &Progress::default()).unwrap();
+        let cm: Vec<exsets_core::Example> = built
+            .examples()
+            .examples()
+            .iter()
+            .map(|e| {
+                let param = vec![e.param[0] * 0.5, (256.0 - e.param[1]) * 0.5];
+                exsets_core::Example::new(param, e.shape.clone())
+            })
+            .collect();
+        let cm = ExampleSeq::new(cm)
+            .and_then(|s| s.with_parts(built.examples().parts().to_vec()))
+            .unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let save = |name: &str, seq: &ExampleSeq| {
+            let path = dir.path().join(name);
+            let records = exsets_format::records_of(seq, None);
+            exsets_format::save_examples(&path, &records, seq.parts()).unwrap();
+            ViewerState::open(&path, &config, &Progress::default()).unwrap()
+        };
+        let px = save("px.json", built.examples());
+        assert!(px.scene().is_some());
+        assert_eq!(px.name(), "px.json (paper)");
+        let cm = save("cm.json", &cm);
+        assert!(cm.scene().is_none());
+        assert_eq!(cm.learned().sets().len(), px.learned().sets().len());
     }
 
     #[test]

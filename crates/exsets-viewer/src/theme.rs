@@ -31,6 +31,13 @@ pub(crate) const CLAMPED: Color32 = Color32::from_rgb(255, 80, 80);
 /// An invalid (colliding or broken) arm in the side panel.
 pub(crate) const INVALID_TEXT: Color32 = Color32::from_rgb(255, 110, 110);
 
+/// The parameter plane's frame and ticks.
+pub(crate) const AXIS: Color32 = Color32::from_rgb(110, 114, 126);
+/// The parameter plane's tick values and axis names.
+pub(crate) const AXIS_TEXT: Color32 = Color32::from_rgb(170, 174, 186);
+/// The figure pane's frame: the examples' images, or the bounds of their contours.
+pub(crate) const FIGURE_FRAME: Color32 = Color32::from_rgb(40, 43, 50);
+
 /// Outline width, points.
 pub(crate) const OUTLINE_WIDTH: f32 = 1.5;
 /// Example dot radius, points.

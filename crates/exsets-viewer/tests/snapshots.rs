@@ -6,6 +6,8 @@
 //! a missing adapter a failure. `UPDATE_SNAPSHOTS=1` rewrites the stored images after a
 //! deliberate change of the look (check the new PNGs before committing them).
 
+mod common;
+
 use std::sync::OnceLock;
 
 use armsim::Preset;
@@ -72,7 +74,14 @@ fn frame<'a>(h: &'a Harness<'_, ViewerApp>) -> &'a exsets_viewer::Frame {
 
 fn press_at(h: &mut Harness<'_, ViewerApp>, p: DVec2) {
     let rect = h.get_by_label(CANVAS).rect();
-    let (w, _) = h.state().state.as_ref().expect("state").scene().size();
+    let (w, _) = h
+        .state()
+        .state
+        .as_ref()
+        .expect("state")
+        .scene()
+        .expect("arm")
+        .size();
     let p = rect.min + egui::vec2(p.x as f32, p.y as f32) * (rect.width() / w as f32);
     h.hover_at(p);
     h.drag_at(p);
@@ -249,4 +258,67 @@ fn the_gpu_draws_the_figure_the_cpu_draws() {
         worst <= 1 && mean < 0.5,
         "{share} within 1 level, mean {mean}, worst {worst}"
     );
+}
+
+/// A figure of its own — the arm imported from cut-out renders as one silhouette, in
+/// centimetres — on its parameter plane beside the textured figure, in the binary's window
+/// size (the side panel scrolls where it is taller).
+#[test]
+fn a_figure_of_its_own_on_its_plane() {
+    if !wgpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = common::imported_figure(dir.path(), 300, true);
+    let state =
+        ViewerState::open(&path, &LearnConfig::default(), &Progress::default()).expect("open");
+    assert!(state.scene().is_none() && state.images().is_some());
+    let mut app = ViewerApp::new(state);
+    app.show_ui_time = false;
+    let mut h = Harness::builder()
+        .with_size([1120.0, 800.0])
+        .renderer(WgpuTestRenderer::new())
+        .build_ui_state(|ui, app: &mut ViewerApp| app.show(ui), app);
+    // An example's parameter, answered inside a set's region.
+    let at = {
+        let v = h.state().state.as_ref().expect("state");
+        v.examples()
+            .examples()
+            .iter()
+            .map(|e| e.param.clone())
+            .find(|p| !v.model().synthesize(p).expect("query").clamped)
+            .expect("an example inside a region")
+    };
+    h.state_mut()
+        .state
+        .as_mut()
+        .expect("state")
+        .go_to(&at)
+        .expect("go to");
+    h.run();
+    let f = frame(&h);
+    assert!(!f.synthesis.clamped && f.texture.is_some());
+    assert!(h.query_by_label(exsets_viewer::PLANE_LABEL).is_some());
+    h.snapshot("a_figure_of_its_own_on_its_plane");
+}
+
+/// A 3-D parameter on its plane: the slice's slider, and the sets' regions cut between two
+/// of the examples' turns.
+#[test]
+fn a_slice_of_a_three_dimensional_parameter() {
+    if !wgpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = common::ellipses_file(dir.path(), 3);
+    let config = LearnConfig {
+        images: false,
+        ..LearnConfig::default()
+    };
+    let mut state = ViewerState::open(&path, &config, &Progress::default()).expect("open");
+    state.go_to(&[8.0, 4.0, 0.3]).expect("go to");
+    assert!(!state.frame().expect("a frame").synthesis.clamped);
+    let mut h = harness(state);
+    h.run();
+    h.snapshot("a_slice_of_a_three_dimensional_parameter");
 }

@@ -2,6 +2,8 @@
 //! arrow keys, the side panel's controls (learning in the background, playback, export), and
 //! the accessibility check (every widget labelled).
 
+mod common;
+
 use std::time::Duration;
 
 use armsim::Preset;
@@ -9,7 +11,9 @@ use egui::{Key, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use exsets_core::{LearnParams, Reason, Synthesizer, select::DEFAULT_PATIENCE};
-use exsets_viewer::{LearnConfig, PathKind, Source, ViewerApp, ViewerState};
+use exsets_viewer::{
+    FIGURE_LABEL, LearnConfig, PLANE_LABEL, PathKind, Source, ViewerApp, ViewerState,
+};
 use glam::DVec2;
 
 const CANVAS: &str = "arm view: drag the hand";
@@ -59,7 +63,7 @@ fn until_done(h: &mut Harness<'_, ViewerApp>) {
 /// Scene pixels → screen points on the harness's canvas.
 fn to_screen(h: &Harness<'_, ViewerApp>, p: DVec2) -> Pos2 {
     let rect = h.get_by_label(CANVAS).rect();
-    let (w, _) = viewer(h).scene().size();
+    let (w, _) = viewer(h).scene().expect("arm").size();
     let s = rect.width() / w as f32;
     rect.min + egui::vec2(p.x as f32, p.y as f32) * s
 }
@@ -93,10 +97,15 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
         h.step();
         let v = viewer(&h);
         seen.extend(v.active_set());
-        let truth = v.scene().truth(hand).expect("examples are reachable");
+        let truth = v
+            .scene()
+            .expect("arm")
+            .truth(hand)
+            .expect("examples are reachable");
         let f = v.frame().expect("a frame");
         let last = v.transitions().last().copied();
-        steps.push((truth, f.synthesis.set, f.valid, f.synthesis.clamped, last));
+        let valid = f.score.expect("an arm is judged").valid;
+        steps.push((truth, f.synthesis.set, valid, f.synthesis.clamped, last));
     }
     // Where the obstacle flips the arm between elbow-up and elbow-down its appearance jumps
     // (near full reach the two poses meet and the switch is smooth). No set spans the jump and
@@ -159,6 +168,37 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
     assert!(h.state().last_error.is_none());
 }
 
+/// The examples' hull (of their first two parameters) shrunk to 80 % about its centroid,
+/// walked `step` a frame.
+fn hull_loop(v: &ViewerState, step: f64) -> Vec<DVec2> {
+    let params: Vec<[f64; 2]> = v.hands().map(|h| [h.x, h.y]).collect();
+    let hull = exsets_core::region::Hull::try_new(&params).expect("hull");
+    let corners: Vec<DVec2> = hull
+        .vertices()
+        .iter()
+        .map(|&i| DVec2::from(params[i]))
+        .collect();
+    let centroid = corners.iter().copied().sum::<DVec2>() / corners.len() as f64;
+    let corners: Vec<DVec2> = corners
+        .iter()
+        .map(|&c| centroid + 0.8 * (c - centroid))
+        .collect();
+    let mut path = Vec::new();
+    for (k, &a) in corners.iter().enumerate() {
+        let b = corners[(k + 1) % corners.len()];
+        let n = (a.distance(b) / step).ceil().max(1.0) as usize;
+        path.extend((0..n).map(|j| a.lerp(b, j as f64 / n as f64)));
+    }
+    path.push(corners[0]);
+    for p in &path {
+        assert!(
+            hull.contains(&[p.x, p.y]),
+            "{p:?} is outside the examples' hull"
+        );
+    }
+    path
+}
+
 /// Whether `shape` is answered at `hand`: a valid arm whose hand (of the nearest valid arm)
 /// lies within 1.5 px of it — the benchmark's reach metric.
 fn answered(scene: &armsim::Scene, shape: &[DVec2], hand: DVec2) -> bool {
@@ -174,41 +214,11 @@ fn a_dragged_loop_through_the_examples_is_answered_as_often_as_stateless_queries
     // left every region stayed clamped to its set for ever).
     let mut h = harness();
     // The examples' hull shrunk to 80 % about its centroid, walked 1 px a frame.
-    let path: Vec<DVec2> = {
-        let v = viewer(&h);
-        let params: Vec<&[f64]> = v
-            .examples()
-            .examples()
-            .iter()
-            .map(|e| e.param.as_slice())
-            .collect();
-        let hull = exsets_core::region::Hull::try_new(&params).expect("hull");
-        let corners: Vec<DVec2> = hull
-            .vertices()
-            .iter()
-            .map(|&i| DVec2::new(params[i][0], params[i][1]))
-            .collect();
-        let centroid = corners.iter().copied().sum::<DVec2>() / corners.len() as f64;
-        let corners: Vec<DVec2> = corners
-            .iter()
-            .map(|&c| centroid + 0.8 * (c - centroid))
-            .collect();
-        let mut path = Vec::new();
-        for (k, &a) in corners.iter().enumerate() {
-            let b = corners[(k + 1) % corners.len()];
-            let n = a.distance(b).ceil().max(1.0) as usize;
-            path.extend((0..n).map(|j| a.lerp(b, j as f64 / n as f64)));
-        }
-        path.push(corners[0]);
-        for p in &path {
-            assert!(
-                hull.contains(&[p.x, p.y]),
-                "{p:?} is outside the examples' hull"
-            );
-            assert!(v.scene().arm().can_reach(*p), "{p:?} is out of reach");
-        }
-        path
-    };
+    let path = hull_loop(viewer(&h), 1.0);
+    let arm = viewer(&h).scene().expect("arm").arm();
+    for p in &path {
+        assert!(arm.can_reach(*p), "{p:?} is out of reach");
+    }
     let screen: Vec<Pos2> = path.iter().map(|&p| to_screen(&h, p)).collect();
     h.hover_at(screen[0]);
     h.drag_at(screen[0]);
@@ -220,9 +230,13 @@ fn a_dragged_loop_through_the_examples_is_answered_as_often_as_stateless_queries
         let v = viewer(&h);
         let f = v.frame().expect("a frame");
         let q = [f.hand.x, f.hand.y];
-        session += usize::from(answered(v.scene(), &f.synthesis.shape, f.hand));
+        session += usize::from(answered(
+            v.scene().expect("arm"),
+            &f.synthesis.shape,
+            f.hand,
+        ));
         let fresh = v.model().synthesize(&q).expect("query");
-        stateless += usize::from(answered(v.scene(), &fresh.shape, f.hand));
+        stateless += usize::from(answered(v.scene().expect("arm"), &fresh.shape, f.hand));
     }
     h.drop_at(*screen.last().unwrap());
     h.run();
@@ -377,7 +391,7 @@ fn export_writes_a_png_or_says_why_not() {
     h.run();
     assert_eq!(h.state().last_error, None);
     let png = image::open(&good).unwrap().to_rgba8();
-    assert_eq!(png.dimensions(), viewer(&h).scene().size());
+    assert_eq!(png.dimensions(), viewer(&h).scene().expect("arm").size());
 
     let bad = dir.path().join("no such dir").join("frame.png");
     h.state_mut().export_path = bad.display().to_string();
@@ -429,4 +443,166 @@ fn opening_files_from_the_panel_shows_errors_and_keeps_the_model() {
     assert_eq!(h.state().last_error, None);
     assert_eq!(viewer(&h).learned().sets().len(), sets);
     assert!(h.query_by_label_contains("learned").is_some());
+}
+
+/// Opens `path` in a new window and waits for it to be learned.
+fn opened(path: &std::path::Path) -> Harness<'static, ViewerApp> {
+    let config = LearnConfig {
+        images: false,
+        ..LearnConfig::default()
+    };
+    let mut h = harness_for(ViewerApp::learning(Source::File(path.to_owned(), config)));
+    until_learned(&mut h);
+    h.run();
+    h
+}
+
+/// Presses the primary button at `p` on the screen and lets go.
+fn press(h: &mut Harness<'_, ViewerApp>, p: Pos2) {
+    h.hover_at(p);
+    h.drag_at(p);
+    h.step();
+    h.drop_at(p);
+    h.run();
+}
+
+/// The plane's mapping, found by pressing at two points of it: plane point → screen.
+fn plane_to_screen(h: &mut Harness<'_, ViewerApp>) -> impl Fn(DVec2) -> Pos2 + use<> {
+    let rect = h.get_by_label(PLANE_LABEL).rect();
+    let a = rect.center();
+    let b = a + egui::vec2(60.0, -40.0);
+    press(h, a);
+    let pa = viewer(h).frame().expect("a frame").hand;
+    press(h, b);
+    let pb = viewer(h).frame().expect("a frame").hand;
+    // Right is +x and up is +y on the plane.
+    assert!(pb.x > pa.x && pb.y > pa.y, "{pa} then {pb}");
+    let scale = DVec2::new(60.0 / (pb.x - pa.x), -40.0 / (pb.y - pa.y));
+    move |p: DVec2| {
+        let d = (p - pa) * scale;
+        a + egui::vec2(d.x as f32, d.y as f32)
+    }
+}
+
+#[test]
+fn a_figure_of_its_own_is_dragged_on_its_parameter_plane() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = common::imported_figure(dir.path(), 600, false);
+    let mut h = opened(&path);
+    assert!(viewer(&h).scene().is_none());
+    assert!(h.query_by_label(CANVAS).is_none());
+    assert!(h.query_by_label(FIGURE_LABEL).is_some());
+    assert!(h.query_by_label("show true arm").is_none());
+    assert!(h.query_by_label_contains("a figure of its own").is_some());
+    assert!(h.query_by_label_contains("query: (").is_some());
+    let to_screen = plane_to_screen(&mut h);
+    // As for the arm: the examples' hull shrunk to 80 % about its centroid, walked a hundredth
+    // of the plane's width a frame. The figure follows the pointer, the sets hand over, and the
+    // session leaves about as many frames unclamped as answering each afresh does.
+    let path = hull_loop(
+        viewer(&h),
+        viewer(&h)
+            .plane()
+            .shown(0)
+            .map_or(1.0, |[a, b]| (b - a) / 100.0),
+    );
+    let screen: Vec<Pos2> = path.iter().map(|&p| to_screen(p)).collect();
+    h.hover_at(screen[0]);
+    h.drag_at(screen[0]);
+    h.step();
+    let (mut session, mut stateless) = (0_usize, 0_usize);
+    for (&p, &want) in screen[1..].iter().zip(&path[1..]) {
+        h.hover_at(p);
+        h.step();
+        let v = viewer(&h);
+        let f = v.frame().expect("a frame");
+        assert!(f.hand.distance(want) < 1e-3, "{} for {want}", f.hand);
+        assert!(f.score.is_none() && f.truth.is_none());
+        session += usize::from(!f.synthesis.clamped);
+        let fresh = v.model().synthesize(&f.query).expect("query");
+        stateless += usize::from(!fresh.clamped);
+    }
+    h.drop_at(*screen.last().unwrap());
+    h.run();
+    let n = (screen.len() - 1) as f64;
+    let (a, b) = (session as f64 / n, stateless as f64 / n);
+    eprintln!("unclamped along the loop: session {a:.3}, stateless {b:.3} of {n} frames");
+    // Traced and resampled contours are interpolated less well than armsim's own, so at
+    // ε = 1 px their regions cover less of the loop than the arm's do.
+    assert!(
+        b > 0.15,
+        "stateless leaves only {b:.3} of the loop unclamped"
+    );
+    assert!(
+        (a - b).abs() <= 0.05,
+        "session {a:.3} against stateless {b:.3}"
+    );
+    let v = viewer(&h);
+    assert!(
+        v.transitions().len() > 1,
+        "the loop hands over between sets"
+    );
+    for t in v.transitions().skip(1) {
+        assert!(
+            t.reason == Reason::Jump || v.model().adjacent(t.from.unwrap()).contains(&t.to),
+            "{t:?}"
+        );
+    }
+    // The arrow keys step a hundredth of the plane (up is up).
+    let before = viewer(&h).frame().unwrap().hand;
+    h.key_press(Key::ArrowUp);
+    h.run();
+    assert!(viewer(&h).frame().unwrap().hand.y > before.y);
+    assert!(h.state().last_error.is_none(), "{:?}", h.state().last_error);
+}
+
+#[test]
+fn a_three_dimensional_parameter_is_explored_in_slices() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = common::ellipses_file(dir.path(), 3);
+    let mut h = opened(&path);
+    assert_eq!(viewer(&h).plane().dim(), 3);
+    assert!(
+        h.query_all_by_label("parameter 2").next().is_some(),
+        "a slider for the third"
+    );
+    // The window starts at the first example, the slice through it.
+    let first = viewer(&h).examples().examples()[0].param.clone();
+    assert_eq!(viewer(&h).frame().unwrap().query, first);
+    assert_eq!(viewer(&h).slice(), &first[2..]);
+    // Between two turns of the examples the sets' regions are cut by the slice, and dragging
+    // keeps the slice where it is.
+    h.state_mut()
+        .state
+        .as_mut()
+        .unwrap()
+        .set_slice(2, 0.3)
+        .unwrap();
+    h.run();
+    let to_screen = plane_to_screen(&mut h);
+    press(&mut h, to_screen(DVec2::new(8.0, 4.0)));
+    let f = viewer(&h).frame().unwrap();
+    assert!(f.hand.distance(DVec2::new(8.0, 4.0)) < 1e-3, "{}", f.hand);
+    assert_eq!(f.query[2], 0.3);
+    assert!(!f.synthesis.clamped);
+    let section = viewer(&h).section(f.synthesis.set.unwrap()).unwrap();
+    assert!(
+        !section.region.is_empty(),
+        "the active set's region is cut by the slice"
+    );
+    // Playback of the examples' own walk moves the slice too.
+    h.state_mut().playback.kind = PathKind::Training;
+    h.get_by_label("play").click();
+    h.step();
+    h.step();
+    let q = viewer(&h).frame().unwrap().query.clone();
+    assert!(
+        viewer(&h)
+            .examples()
+            .examples()
+            .iter()
+            .any(|e| e.param == q)
+    );
+    assert_eq!(viewer(&h).slice(), &q[2..]);
+    assert!(h.state().last_error.is_none(), "{:?}", h.state().last_error);
 }
