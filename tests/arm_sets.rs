@@ -89,7 +89,10 @@ fn dragging_across_the_elbow_boundary_logs_transitions_between_adjacent_sets() {
     let params = LearnParams::new(1.0).with_validity(ValidityMode::Support { max_edge: 12.0 });
     let learned = learn_trajectory(&examples, params).expect("learn");
     let model = SetModel::new(&examples, &learned).expect("model");
-    let mut session = Session::new(&model).with_patience(u32::MAX);
+    // The paper's session: no jump, however long or far the answer is clamped.
+    let mut session = Session::new(&model)
+        .with_patience(u32::MAX)
+        .with_lag(f64::INFINITY);
     // Replay the trajectory itself as the drag path: every query lies in some set's region.
     for ex in examples.examples().iter().take(800) {
         let out = session.synthesize(&ex.param).expect("query");
@@ -147,4 +150,57 @@ fn every_generator_seed_learns_its_walk() {
     for seed in [630, 689, 984, 1393, 1508] {
         assert!(repeating.contains(&seed), "seed {seed}: {repeating:?}");
     }
+}
+
+#[test]
+fn a_session_stepped_along_the_walk_keeps_up_with_stateless_queries() {
+    // One example a frame along the examples' own walk is a fast drag (about one example
+    // spacing a frame). The patience alone let the answer trail the hand, clamped, for up to
+    // 30 frames at each handover the adjacency graph does not offer; the lag bound hands over
+    // once the answer is more than a spacing behind.
+    let scene = Preset::Paper.scene();
+    let walk = scene
+        .random_walk(&WalkSpec {
+            samples: 400,
+            seed: 5,
+            ..WalkSpec::default()
+        })
+        .expect("walk");
+    let examples = &walk.seq;
+    let learned = learn_trajectory(examples, LearnParams::new(1.0)).expect("learn");
+    let model = SetModel::new(examples, &learned).expect("model");
+    let clamped_share = |mut session: Session<&SetModel>| {
+        let (mut clamped, mut flips, mut last) = (0_usize, 0_usize, None);
+        for e in examples.examples() {
+            let s = session.synthesize(&e.param).expect("query");
+            clamped += usize::from(s.clamped);
+            let elbow = scene.validity(&s.shape).expect("validity").fitted_elbow;
+            flips += usize::from(last.is_some_and(|l| l != elbow));
+            last = Some(elbow);
+        }
+        (clamped as f64 / examples.len() as f64, flips)
+    };
+    let stateless = examples
+        .examples()
+        .iter()
+        .filter(|e| model.synthesize(&e.param).expect("query").clamped)
+        .count() as f64
+        / examples.len() as f64;
+    let (bounded, flips) = clamped_share(Session::new(&model));
+    let (patient, patient_flips) = clamped_share(Session::new(&model).with_lag(f64::INFINITY));
+    let truth_flips = walk.elbows.windows(2).filter(|w| w[0] != w[1]).count();
+    println!(
+        "clamped along the walk: session {:.1} % (elbow flips {flips}), patience alone {:.1} % \
+         ({patient_flips}), stateless {:.1} %; the true arm flips {truth_flips} times",
+        100.0 * bounded,
+        100.0 * patient,
+        100.0 * stateless
+    );
+    assert!(bounded <= stateless + 0.01, "{bounded} against {stateless}");
+    assert!(patient > bounded + 0.2, "the patience alone: {patient}");
+    // Handing over sooner does not flip the arm more often than the walk itself does.
+    assert!(
+        flips <= truth_flips,
+        "{flips} flips, {truth_flips} in the walk"
+    );
 }

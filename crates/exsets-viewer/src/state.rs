@@ -808,7 +808,7 @@ mod tests {
         let log: Vec<Transition> = v.transitions().copied().collect();
         assert!(log.len() > 2);
         assert_eq!(log[0].reason, Reason::Initial);
-        // Only a jump (after the patience ran out) may leave the adjacency graph.
+        // Only a jump (after the patience or the lag bound) may leave the adjacency graph.
         for t in log[1..].iter().filter(|t| t.reason != Reason::Jump) {
             assert!(v.model().adjacent(t.from.unwrap()).contains(&t.to), "{t:?}");
         }

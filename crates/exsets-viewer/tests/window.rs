@@ -89,8 +89,8 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
     let first = viewer(&h).active_set();
     assert!(first.is_some(), "the press alone answers the hand");
     let mut seen = std::collections::BTreeSet::new();
-    // Per step: the true arm at the hand, the frame's set, validity and clamping, and the
-    // last logged transition.
+    // Per step: the true arm at the hand, the frame's set, validity, whether the answer lies
+    // in the set's region, and the last logged transition.
     let mut steps = Vec::new();
     for (&p, &hand) in screen[1..].iter().zip(&path[1..]) {
         h.hover_at(p);
@@ -105,13 +105,18 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
         let f = v.frame().expect("a frame");
         let last = v.transitions().last().copied();
         let valid = f.score.expect("an arm is judged").valid;
-        steps.push((truth, f.synthesis.set, valid, f.synthesis.clamped, last));
+        let set = f.synthesis.set.expect("a set");
+        let within = v.model().covers(set, &f.synthesis.param_used);
+        steps.push((truth, f.synthesis.set, valid, within, last));
     }
     // Where the obstacle flips the arm between elbow-up and elbow-down its appearance jumps
     // (near full reach the two poses meet and the switch is smooth). No set spans the jump and
     // sets on its two sides are not adjacent (paper §4: adjacency needs close appearance), so
-    // the session keeps its set, clamped — a valid arm, never a blend of the two — until a
-    // logged transition hands over: to an adjacent set, or a jump once the patience ran out.
+    // the session keeps its set, clamped into its region — a valid arm, never a blend of the
+    // two — until a logged transition hands over: to an adjacent set, or a jump once the
+    // patience ran out or the answer lagged more than an example spacing behind. (Where both
+    // configurations are valid the session may already be on the other side's set, which
+    // then answers inside its region.)
     let rms = |a: &[DVec2], b: &[DVec2]| {
         (a.iter()
             .zip(b)
@@ -140,10 +145,7 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
             });
         for (k, step) in steps.iter().enumerate().take(handover).skip(i) {
             assert!(step.2, "step {k}: an invalid arm after the jump");
-            assert!(
-                step.3,
-                "step {k}: set {before} answers beyond its region unclamped"
-            );
+            assert!(step.3, "step {k}: set {before} answers beyond its region");
         }
         let t = steps[handover].4.expect("a logged transition");
         assert_eq!((t.from, Some(t.to)), (Some(before), steps[handover].1));

@@ -46,6 +46,8 @@ pub struct SetModel {
     /// rejects queries and bounds clamping distances without touching the region.
     bboxes: Vec<[f64; 2]>,
     adjacency: Vec<Vec<usize>>,
+    /// The examples' spacing, [`SetModel::spacing`].
+    spacing: f64,
 }
 
 impl SetModel {
@@ -114,6 +116,7 @@ impl SetModel {
             adjacency: (0..learned.sets().len())
                 .map(|i| learned.adjacent(i).to_vec())
                 .collect(),
+            spacing: spacing(examples),
         })
     }
 
@@ -282,6 +285,15 @@ impl SetModel {
                 .nearest_point_outside(x, param_used, f64::INFINITY);
         }
         (set, distance)
+    }
+
+    /// The examples' spacing in parameter space: the median distance between the parameters of
+    /// consecutive examples, pauses (steps of zero) left out — a trajectory's typical step.
+    /// Infinite when every example has the same parameter. [`crate::Session`] bounds its lag
+    /// behind the query in this unit.
+    #[must_use]
+    pub fn spacing(&self) -> f64 {
+        self.spacing
     }
 
     /// Evaluates set `set`'s network at `out.param_used` into `out.shape`.
@@ -537,6 +549,21 @@ impl Synthesizer for SetModel {
         out.clamp_distance = distance;
         self.eval_set(set, out)
     }
+}
+
+/// [`SetModel::spacing`] of `examples`.
+fn spacing(examples: &ExampleSeq) -> f64 {
+    let mut steps: Vec<f64> = examples
+        .examples()
+        .windows(2)
+        .map(|w| squared_distance(&w[0].param, &w[1].param).sqrt())
+        .filter(|&d| d > 0.0)
+        .collect();
+    if steps.is_empty() {
+        return f64::INFINITY;
+    }
+    let mid = steps.len() / 2;
+    *steps.select_nth_unstable_by(mid, f64::total_cmp).1
 }
 
 pub(crate) fn squared_distance(a: &[f64], b: &[f64]) -> f64 {

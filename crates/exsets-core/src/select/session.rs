@@ -21,11 +21,12 @@ pub enum Reason {
     /// adjacent set whose region is nearest takes over with the query clamped into it. Over
     /// the following frames the session keeps walking the adjacency graph this way.
     Clamped,
-    /// The query stayed clamped for [`Session::patience`] consecutive frames while a set that
-    /// is not adjacent contains it, or — when no set contains it — while another set's region
-    /// lies nearer to it: the adjacency graph offers no way there, so the session re-chooses
-    /// among all sets by the model's own rule (beyond the paper, which would stay clamped,
-    /// and so frozen, for ever).
+    /// The query stayed clamped for [`Session::patience`] consecutive frames, or was clamped
+    /// farther than [`Session::lag`] example spacings, while a set that is not adjacent
+    /// contains it, or — when no set contains it — while another set's region lies nearer to
+    /// it: the adjacency graph offers no way there, so the session re-chooses among all sets
+    /// by the model's own rule (beyond the paper, which would stay clamped, and so frozen,
+    /// for ever).
     Jump,
 }
 
@@ -49,9 +50,11 @@ pub struct Transition {
 /// contain the query compete by the median rule; if none does, the query is clamped into the
 /// nearest of their regions (staying put when the active set's own region is nearest) — so a
 /// query that jumps far walks the adjacency graph one set per frame instead of teleporting.
-/// If the query stays clamped for [`Session::patience`] consecutive frames although some
-/// other set's region contains it or lies nearer, the session re-chooses among all sets
-/// ([`Reason::Jump`]): it never stays frozen on a set while a nearer answer exists.
+/// If the query stays clamped for [`Session::patience`] consecutive frames, or is clamped
+/// farther than [`Session::lag`] times the examples' spacing ([`SetModel::spacing`]), although
+/// some other set's region contains it or lies nearer, the session re-chooses among all sets
+/// ([`Reason::Jump`]): it never stays frozen on a set while a nearer answer exists, and a
+/// fast drag does not leave the figure behind for the whole patience.
 /// [`Session::reset`] forgets the active set; the next query is chosen among all sets.
 /// Every change of set is recorded as a [`Transition`]. Here a set's region includes its
 /// margin ([`crate::sets::ExampleSet::margin`]) wherever containment is asked; clamping goes to
@@ -66,8 +69,15 @@ pub struct Session<M> {
     frame: u64,
     clamped_frames: u32,
     patience: u32,
+    lag: f64,
     events: Vec<Transition>,
 }
+
+/// Default [`Session::lag`]: one example spacing. Along the examples' own walk, one example a
+/// frame, this keeps a session's unclamped frames within a few tenths of a point of stateless
+/// queries (paper scene, 400 and 1,500 examples), where the patience alone left 5–37 points
+/// fewer.
+pub const DEFAULT_LAG: f64 = 1.0;
 
 /// Default [`Session::patience`]: half a second at 60 frames per second.
 pub const DEFAULT_PATIENCE: u32 = 30;
@@ -82,8 +92,29 @@ impl<M: Borrow<SetModel>> Session<M> {
             frame: 0,
             clamped_frames: 0,
             patience: DEFAULT_PATIENCE,
+            lag: DEFAULT_LAG,
             events: Vec::new(),
         }
+    }
+
+    /// Sets how far, in example spacings ([`SetModel::spacing`]), the answer may lag behind a
+    /// clamped query before the session leaves the adjacency graph for a set that contains the
+    /// query or lies nearer, whatever the patience. `f64::INFINITY` (or NaN) leaves the
+    /// patience alone in charge, as the paper's session; 0 leaves at the first clamped frame.
+    #[must_use]
+    pub fn with_lag(mut self, spacings: f64) -> Self {
+        self.lag = if spacings.is_nan() {
+            f64::INFINITY
+        } else {
+            spacings.max(0.0)
+        };
+        self
+    }
+
+    /// The lag bound, in example spacings.
+    #[must_use]
+    pub fn lag(&self) -> f64 {
+        self.lag
     }
 
     /// Sets how many consecutive clamped frames the session waits before leaving the
@@ -149,7 +180,8 @@ impl<M: Borrow<SetModel>> Session<M> {
             Some(a) => {
                 let neighbours = std::iter::once(a).chain(model.adjacent(a).iter().copied());
                 let (s, d) = model.choose(x, neighbours, &mut out.param_used);
-                if d > 0.0 && self.clamped_frames >= self.patience {
+                let lagging = d > self.lag * model.spacing();
+                if d > 0.0 && (self.clamped_frames >= self.patience || lagging) {
                     let (g, gd) = model.choose(x, 0..model.set_count(), &mut out.param_used);
                     if gd < d {
                         (g, gd, Reason::Jump)
@@ -235,7 +267,9 @@ mod tests {
     #[test]
     fn leaving_the_region_without_adjacent_sets_clamps_then_jumps() {
         let model = model();
-        let mut session = Session::new(&model).with_patience(3);
+        let mut session = Session::new(&model)
+            .with_patience(3)
+            .with_lag(f64::INFINITY);
         let a = session.synthesize(&[2.0, 5.0]).unwrap().set.unwrap();
         // Only B contains x₀ = 8, but B is not adjacent to A: clamp into A.
         for frame in 0..3 {
@@ -257,7 +291,9 @@ mod tests {
         // The regression: with the hand outside every region, the session stayed clamped to
         // its set for ever, however much nearer another set's region was.
         let model = model();
-        let mut session = Session::new(&model).with_patience(3);
+        let mut session = Session::new(&model)
+            .with_patience(3)
+            .with_lag(f64::INFINITY);
         let a = session.synthesize(&[2.0, 5.0]).unwrap().set.unwrap();
         // Above B and far from A (y ∈ [1, 9] for both): no region contains it, and B's
         // nearest point (9.25, 9) is much nearer than A's (6, 9).
@@ -278,6 +314,33 @@ mod tests {
         // And it stays there: the nearest set is kept, no further transition.
         session.synthesize(&q).unwrap();
         assert_eq!(session.events().last().copied(), Some(last));
+    }
+
+    #[test]
+    fn an_answer_lagging_farther_than_the_lag_bound_jumps_at_once() {
+        let model = model();
+        let spacing = model.spacing();
+        assert!(spacing > 0.0 && spacing < 2.0, "{spacing}");
+        // The patience alone would keep A for ever; clamped into A by 2 (x₀ = 8 → 6), far
+        // more than a spacing, the session leaves at once for B, which contains the query.
+        let mut session = Session::new(&model).with_patience(u32::MAX);
+        assert_eq!(session.lag(), DEFAULT_LAG);
+        let a = session.synthesize(&[2.0, 5.0]).unwrap().set.unwrap();
+        let s = session.synthesize(&[8.0, 5.0]).unwrap();
+        assert_ne!(s.set, Some(a));
+        assert!(!s.clamped);
+        assert_eq!(session.events().last().unwrap().reason, Reason::Jump);
+        // With a bound above the lag, A keeps it, clamped.
+        let mut patient = Session::new(&model)
+            .with_patience(u32::MAX)
+            .with_lag(3.0 / spacing);
+        patient.synthesize(&[2.0, 5.0]).unwrap();
+        let s = patient.synthesize(&[8.0, 5.0]).unwrap();
+        assert_eq!(s.set, Some(a));
+        assert!(s.clamped && (s.clamp_distance - 2.0).abs() < 1e-9);
+        // NaN and negative bounds are the two ends.
+        assert_eq!(Session::new(&model).with_lag(f64::NAN).lag(), f64::INFINITY);
+        assert_eq!(Session::new(&model).with_lag(-1.0).lag(), 0.0);
     }
 
     #[test]

@@ -34,6 +34,13 @@ impl<M: Borrow<ImageModel>> ImageSession<M> {
         self
     }
 
+    /// Sets the lag bound of the set session ([`Session::with_lag`]).
+    #[must_use]
+    pub fn with_lag(mut self, spacings: f64) -> Self {
+        self.shapes = self.shapes.with_lag(spacings);
+        self
+    }
+
     /// The image model the session answers from.
     #[must_use]
     pub fn model(&self) -> &ImageModel {
