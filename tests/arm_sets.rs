@@ -152,55 +152,99 @@ fn every_generator_seed_learns_its_walk() {
     }
 }
 
+/// Share of the frames clamped, and the elbow flips of the answers, of `session` stepped
+/// along `walk` one example a frame.
+fn stepped(
+    scene: &Scene,
+    walk: &armsim::Trajectory,
+    mut session: Session<&SetModel>,
+) -> (f64, usize) {
+    let (mut clamped, mut flips, mut last) = (0_usize, 0_usize, None);
+    for e in walk.seq.examples() {
+        let s = session.synthesize(&e.param).expect("query");
+        clamped += usize::from(s.clamped);
+        let elbow = scene.validity(&s.shape).expect("validity").fitted_elbow;
+        flips += usize::from(last.is_some_and(|l| l != elbow));
+        last = Some(elbow);
+    }
+    (clamped as f64 / walk.seq.len() as f64, flips)
+}
+
 #[test]
 fn a_session_stepped_along_the_walk_keeps_up_with_stateless_queries() {
     // One example a frame along the examples' own walk is a fast drag (about one example
     // spacing a frame). The patience alone let the answer trail the hand, clamped, for up to
     // 30 frames at each handover the adjacency graph does not offer; the lag bound hands over
-    // once the answer is more than a spacing behind.
-    let scene = Preset::Paper.scene();
-    let walk = scene
-        .random_walk(&WalkSpec {
-            samples: 400,
-            seed: 5,
-            ..WalkSpec::default()
-        })
-        .expect("walk");
-    let examples = &walk.seq;
-    let learned = learn_trajectory(examples, LearnParams::new(1.0)).expect("learn");
-    let model = SetModel::new(examples, &learned).expect("model");
-    let clamped_share = |mut session: Session<&SetModel>| {
-        let (mut clamped, mut flips, mut last) = (0_usize, 0_usize, None);
-        for e in examples.examples() {
-            let s = session.synthesize(&e.param).expect("query");
-            clamped += usize::from(s.clamped);
-            let elbow = scene.validity(&s.shape).expect("validity").fitted_elbow;
-            flips += usize::from(last.is_some_and(|l| l != elbow));
-            last = Some(elbow);
-        }
-        (clamped as f64 / examples.len() as f64, flips)
+    // once the answer is more than a spacing behind. Its default was chosen on the paper walk;
+    // the long forearm and the sparse walk are the benchmark's held-out scenes.
+    let long_forearm = {
+        let mut spec = Preset::Paper.spec();
+        spec.arm = armsim::ArmSpec {
+            base: glam::DVec2::new(96.0, 120.0),
+            upper_len: 56.0,
+            fore_len: 70.0,
+            upper_width: 15.0,
+            fore_width: 12.0,
+        };
+        spec.obstacles = vec![armsim::Obstacle::Rect {
+            center: glam::DVec2::new(120.0, 196.0),
+            half_size: glam::DVec2::new(22.0, 10.0),
+            angle_rad: 0.25,
+        }];
+        spec.check().expect("scene")
     };
-    let stateless = examples
-        .examples()
-        .iter()
-        .filter(|e| model.synthesize(&e.param).expect("query").clamped)
-        .count() as f64
-        / examples.len() as f64;
-    let (bounded, flips) = clamped_share(Session::new(&model));
-    let (patient, patient_flips) = clamped_share(Session::new(&model).with_lag(f64::INFINITY));
-    let truth_flips = walk.elbows.windows(2).filter(|w| w[0] != w[1]).count();
-    println!(
-        "clamped along the walk: session {:.1} % (elbow flips {flips}), patience alone {:.1} % \
-         ({patient_flips}), stateless {:.1} %; the true arm flips {truth_flips} times",
-        100.0 * bounded,
-        100.0 * patient,
-        100.0 * stateless
-    );
-    assert!(bounded <= stateless + 0.01, "{bounded} against {stateless}");
-    assert!(patient > bounded + 0.2, "the patience alone: {patient}");
-    // Handing over sooner does not flip the arm more often than the walk itself does.
-    assert!(
-        flips <= truth_flips,
-        "{flips} flips, {truth_flips} in the walk"
-    );
+    let cases = [
+        ("paper walk", Preset::Paper.scene(), 400, 5, 3.0),
+        ("long forearm walk", long_forearm, 1200, 3, 4.0),
+        (
+            "cluttered sparse walk",
+            Preset::Cluttered.scene(),
+            240,
+            5,
+            8.0,
+        ),
+    ];
+    for (name, scene, samples, seed, step_px) in cases {
+        let walk = scene
+            .random_walk(&WalkSpec {
+                samples,
+                seed,
+                step_px,
+                ..WalkSpec::default()
+            })
+            .expect("walk");
+        let examples = &walk.seq;
+        let learned = learn_trajectory(examples, LearnParams::new(1.0)).expect("learn");
+        let model = SetModel::new(examples, &learned).expect("model");
+        let stateless = examples
+            .examples()
+            .iter()
+            .filter(|e| model.synthesize(&e.param).expect("query").clamped)
+            .count() as f64
+            / examples.len() as f64;
+        let (bounded, flips) = stepped(&scene, &walk, Session::new(&model));
+        let patient = Session::new(&model).with_lag(f64::INFINITY);
+        let (patient, patient_flips) = stepped(&scene, &walk, patient);
+        let truth_flips = walk.elbows.windows(2).filter(|w| w[0] != w[1]).count();
+        println!(
+            "{name}: clamped {:.1} % (elbow flips {flips}), patience alone {:.1} % \
+             ({patient_flips}), stateless {:.1} %; the true arm flips {truth_flips} times",
+            100.0 * bounded,
+            100.0 * patient,
+            100.0 * stateless
+        );
+        assert!(
+            bounded <= stateless + 0.02,
+            "{name}: {bounded} against {stateless}"
+        );
+        assert!(
+            patient > bounded + 0.2,
+            "{name}: the patience alone {patient}"
+        );
+        // Handing over sooner does not flip the arm more often than the walk itself does.
+        assert!(
+            flips <= truth_flips,
+            "{name}: {flips} flips, {truth_flips} in the walk"
+        );
+    }
 }
