@@ -235,18 +235,6 @@ impl ExampleSet {
             &self.region_examples
         }
     }
-
-    /// Whether `self`'s members are a subset of (or equal to) `other`'s.
-    pub(crate) fn is_subset_of(&self, other: &Self) -> bool {
-        if self.members.len() > other.members.len() {
-            return false;
-        }
-        let mut theirs = other.members.iter().peekable();
-        self.members.iter().all(|m| {
-            while theirs.next_if(|&&t| t < *m).is_some() {}
-            theirs.next_if_eq(&m).is_some()
-        })
-    }
 }
 
 /// Flat simplices of `K` vertices as arrays.

@@ -178,13 +178,20 @@ impl LearnedSets {
             median_step: problem.median_step(),
             mesh: mesh.as_ref(),
         };
-        let all: Vec<ExampleSet> = grown
+        let mut all: Vec<Candidate> = grown.into_iter().flatten().collect();
+        for c in &mut all {
+            c.members.sort_unstable();
+        }
+        let before = all.len();
+        // Subsets are dropped before their regions are built: a region depends only on its own
+        // set, and growing one (validated regions) costs far more than the test.
+        let keep = subset_free(&all);
+        let sets: Vec<ExampleSet> = all
             .into_par_iter()
-            .flatten()
+            .zip(keep)
+            .filter_map(|(c, k)| k.then_some(c))
             .map(|c| ExampleSet::from_candidate(problem, c, &build))
             .collect::<Result<_, _>>()?;
-        let before = all.len();
-        let sets = remove_subsets(all);
         let adjacency = adjacency(problem, &sets, params.params().epsilon);
         Ok(Self {
             params: params.params().clone(),
@@ -362,32 +369,39 @@ pub struct LearnReport {
     pub area_fraction: Option<f64>,
 }
 
-/// Deletes every set that is a proper subset of another, and every repeat of an equal set
-/// (the first is kept). Order is preserved.
-fn remove_subsets(sets: Vec<ExampleSet>) -> Vec<ExampleSet> {
+/// Which sets to keep (members ascending in each): not those that are a proper subset of
+/// another, nor repeats of an equal set (the first is kept).
+fn subset_free(sets: &[Candidate]) -> Vec<bool> {
     // A set can only be a subset of a set that holds its first member: look only there.
-    let holding = sets_holding(&sets, ExampleSet::members);
-    let keep: Vec<bool> = (0..sets.len())
+    let holding = sets_holding(sets, |c: &Candidate| c.members.as_slice());
+    (0..sets.len())
         .map(|i| {
-            let Some(&first) = sets[i].members().first() else {
+            let mine = &sets[i].members;
+            let Some(&first) = mine.first() else {
                 return true;
             };
             !holding[first].iter().any(|&j| {
-                let other = &sets[j];
-                j != i
-                    && sets[i].is_subset_of(other)
-                    && (other.members().len() > sets[i].members().len() || j < i)
+                let other = &sets[j].members;
+                j != i && is_subset(mine, other) && (other.len() > mine.len() || j < i)
             })
         })
-        .collect();
-    sets.into_iter()
-        .zip(keep)
-        .filter_map(|(s, k)| k.then_some(s))
         .collect()
 }
 
+/// Whether the ascending `a` is a subset of (or equal to) the ascending `b`.
+fn is_subset(a: &[usize], b: &[usize]) -> bool {
+    if a.len() > b.len() {
+        return false;
+    }
+    let mut theirs = b.iter().peekable();
+    a.iter().all(|m| {
+        while theirs.next_if(|&&t| t < *m).is_some() {}
+        theirs.next_if_eq(&m).is_some()
+    })
+}
+
 /// Per example, the sets whose `list` holds it, ascending.
-fn sets_holding(sets: &[ExampleSet], list: fn(&ExampleSet) -> &[usize]) -> Vec<Vec<usize>> {
+fn sets_holding<T>(sets: &[T], list: impl Fn(&T) -> &[usize]) -> Vec<Vec<usize>> {
     let n = sets
         .iter()
         .flat_map(|s| list(s).iter().copied())
