@@ -51,6 +51,9 @@ impl ExampleSet {
         let mut members = candidate.members;
         members.sort_unstable();
         let mut hull_members = candidate.hull_members;
+        // The candidate's network was fitted on its hull members in hull order: it is the
+        // network of the sorted hull members only when that order is ascending already.
+        let sorted_net = hull_members.is_sorted().then_some(candidate.net);
         hull_members.sort_unstable();
         let points: Vec<&[f64]> = members.iter().map(|&i| problem.param(i)).collect();
         let support = |step_multiple: f64| -> Result<Region, SetError> {
@@ -78,6 +81,7 @@ impl ExampleSet {
                         validated::Seed {
                             members: &members,
                             hull_members: &hull_members,
+                            net: sorted_net,
                         },
                         params.epsilon,
                         mode == ValidityMode::Validated,

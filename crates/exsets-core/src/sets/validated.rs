@@ -5,7 +5,7 @@
 use super::error::SetError;
 use super::mesh::ExampleMesh;
 use super::problem::Problem;
-use crate::rbf::RbfParams;
+use crate::rbf::{Rbf, RbfParams};
 
 /// A set's validated region before it becomes a [`crate::region::SupportRegion`]: the examples it
 /// admitted (its network's centres) and its simplices over them.
@@ -28,12 +28,14 @@ pub(crate) struct Validated {
 }
 
 /// The set a region grows from.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(crate) struct Seed<'a> {
     /// The set's members, ascending.
     pub(crate) members: &'a [usize],
     /// Its hull members, ascending.
     pub(crate) hull_members: &'a [usize],
+    /// The network fitted on `hull_members` in that order, when there is one already.
+    pub(crate) net: Option<Rbf>,
 }
 
 /// Most examples a validated region admits beyond the set's members: bounds each set's
@@ -68,41 +70,50 @@ pub(crate) fn grow(
     let Seed {
         members,
         hull_members,
+        net: seed_net,
     } = seed;
-    let n = problem.len();
-    let mut inside = vec![false; n];
-    for &m in members {
-        inside[m] = true;
-    }
+    // Everything here is local to the set: no array over all examples, so a set costs the
+    // same however many examples there are.
+    let mut inside = Inside::new(members);
     let fit = |centres: &[usize]| problem.fit(rbf, centres);
     let mut centres: Vec<usize> = hull_members.to_vec();
-    let mut net = fit(&centres)?;
+    let mut net = match seed_net {
+        Some(net) => net,
+        None => fit(&centres)?,
+    };
     let mut scratch = vec![0.0; problem.width()];
     let mut fresh: Vec<usize> = members.to_vec();
-    let mut proposed = vec![usize::MAX; n];
+    // The errors of the last round's frontier, and whether `net` is still the network that
+    // predicted them.
+    let mut last: Vec<(usize, f64)> = Vec::new();
+    let mut last_is_current = false;
     let mut admitted = 0;
-    let mut round = 0;
+    let mut frontier = Vec::new();
     while !fresh.is_empty() && admitted < MAX_ADMITTED {
-        let mut frontier = Vec::new();
+        frontier.clear();
         for &m in &fresh {
             for &t in mesh.incident(m) {
-                for &v in mesh.simplex(t) {
-                    if !inside[v] && proposed[v] != round {
-                        proposed[v] = round;
-                        frontier.push(v);
-                    }
-                }
+                frontier.extend(
+                    mesh.simplex(t)
+                        .iter()
+                        .copied()
+                        .filter(|&v| !inside.contains(v)),
+                );
             }
         }
         frontier.sort_unstable();
+        frontier.dedup();
+        last.clear();
         let mut passed = Vec::new();
-        for v in frontier {
+        for &v in &frontier {
             net.eval_into(problem.param(v), &mut scratch)?;
             let e = problem.distance(&scratch, problem.appearance(v));
+            last.push((v, e));
             if e < epsilon {
                 passed.push((e, v));
             }
         }
+        last_is_current = true;
         passed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         passed.truncate(MAX_ADMITTED - admitted);
         fresh = passed.iter().map(|&(_, v)| v).collect();
@@ -112,28 +123,29 @@ pub(crate) fn grow(
         let before = centres.len();
         centres.extend_from_slice(&fresh);
         match fit(&centres) {
-            Ok(refit) => net = refit,
+            Ok(refit) => {
+                net = refit;
+                last_is_current = false;
+            }
             Err(_) => {
                 // The new centres do not determine a network: keep the last one and its region.
                 centres.truncate(before);
                 break;
             }
         }
-        for &v in &fresh {
-            inside[v] = true;
-        }
+        inside.insert(&fresh);
         admitted += fresh.len();
-        round += 1;
     }
     let centres = {
         centres.sort_unstable();
         centres
     };
-    let within: Vec<usize> = (0..n).filter(|&i| inside[i]).collect();
+    let within = inside.sorted;
+    let inside = |v: usize| within.binary_search(&v).is_ok();
     let mut candidates: Vec<usize> = within
         .iter()
         .flat_map(|&m| mesh.incident(m).iter().copied())
-        .filter(|&t| mesh.simplex(t).iter().all(|&v| inside[v]))
+        .filter(|&t| mesh.simplex(t).iter().all(|&v| inside(v)))
         .collect();
     candidates.sort_unstable();
     candidates.dedup();
@@ -159,28 +171,49 @@ pub(crate) fn grow(
             kept.push(t);
         }
     }
-    let examples = within;
-    let mut local = vec![usize::MAX; n];
-    for (k, &i) in examples.iter().enumerate() {
-        local[i] = k;
-    }
+    let local = |i: usize| within.binary_search(&i).unwrap_or(usize::MAX);
     let simplices = kept
         .iter()
-        .flat_map(|&t| mesh.simplex(t).iter().map(|&i| local[i]))
+        .flat_map(|&t| mesh.simplex(t).iter().map(|&i| local(i)))
         .collect();
     let (margin_points, margin_simplices) = if with_margin {
-        margin(problem, mesh, &net, &inside, epsilon)?
+        let known = if last_is_current { &last[..] } else { &[] };
+        margin(problem, mesh, &net, &within, known, epsilon)?
     } else {
         (Vec::new(), Vec::new())
     };
     Ok(Validated {
-        examples,
+        examples: within,
         arity: mesh.arity(),
         simplices,
         centres,
         margin_points,
         margin_simplices,
     })
+}
+
+/// The examples a growing region holds, ascending.
+struct Inside {
+    sorted: Vec<usize>,
+}
+
+impl Inside {
+    fn new(members: &[usize]) -> Self {
+        let mut sorted = members.to_vec();
+        sorted.sort_unstable();
+        sorted.dedup();
+        Self { sorted }
+    }
+
+    fn contains(&self, v: usize) -> bool {
+        self.sorted.binary_search(&v).is_ok()
+    }
+
+    fn insert(&mut self, more: &[usize]) {
+        self.sorted.extend_from_slice(more);
+        self.sorted.sort_unstable();
+        self.sorted.dedup();
+    }
 }
 
 /// The margin of a grown region: the part of every simplex with vertices on both sides of the
@@ -195,6 +228,9 @@ pub(crate) fn grow(
 /// network predicts badly (another pass, the other configuration of the arm, a fold) pulls the
 /// cut close to the admitted side; one it nearly predicts leaves most of the simplex.
 ///
+/// `within` is the region's examples, ascending; `known` holds errors `net` already gave at
+/// some examples (the last round of growth), ascending by example.
+///
 /// Returns the margin's points and its simplices (triangles in 2-D, tetrahedra in 3-D) over
 /// them, flat. Simplices whose vertices are all admitted belong to the region or were refused
 /// by its centroid check, and get no margin.
@@ -204,21 +240,40 @@ pub(crate) fn grow(
 fn margin(
     problem: &Problem,
     mesh: &ExampleMesh,
-    net: &crate::rbf::Rbf,
-    inside: &[bool],
+    net: &Rbf,
+    within: &[usize],
+    known: &[(usize, f64)],
     epsilon: f64,
 ) -> Result<(Vec<Vec<f64>>, Vec<usize>), SetError> {
-    let n = problem.len();
     let dim = problem.dim();
-    let mut border: Vec<usize> = (0..n)
-        .filter(|&i| inside[i])
-        .flat_map(|i| mesh.incident(i).iter().copied())
-        .filter(|&t| !mesh.simplex(t).iter().all(|&v| inside[v]))
+    let inside = |v: usize| within.binary_search(&v).is_ok();
+    let mut border: Vec<usize> = within
+        .iter()
+        .flat_map(|&i| mesh.incident(i).iter().copied())
+        .filter(|&t| !mesh.simplex(t).iter().all(|&v| inside(v)))
         .collect();
     border.sort_unstable();
     border.dedup();
-    let mut error: Vec<f64> = vec![f64::NAN; n];
+    // The border's vertices, ascending, and the error at each.
+    let mut vertices: Vec<usize> = border
+        .iter()
+        .flat_map(|&t| mesh.simplex(t).iter().copied())
+        .collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    let mut errors: Vec<f64> = Vec::with_capacity(vertices.len());
     let mut scratch = vec![0.0; problem.width()];
+    for &i in &vertices {
+        let e = match known.binary_search_by_key(&i, |&(v, _)| v) {
+            Ok(k) => known[k].1,
+            Err(_) => {
+                net.eval_into(problem.param(i), &mut scratch)?;
+                problem.distance(&scratch, problem.appearance(i))
+            }
+        };
+        errors.push(if e.is_nan() { f64::INFINITY } else { e });
+    }
+    let error = |i: usize| errors[vertices.binary_search(&i).unwrap_or_default()];
     let mut points: Vec<Vec<f64>> = Vec::new();
     // Shared points: an example's parameter, or the cut on an edge (lower, higher example).
     let mut at_example: std::collections::HashMap<usize, usize> = Default::default();
@@ -227,16 +282,9 @@ fn margin(
     let mut corners: Vec<usize> = Vec::new();
     for t in border {
         let v = mesh.simplex(t);
-        for &i in v {
-            if error[i].is_nan() {
-                net.eval_into(problem.param(i), &mut scratch)?;
-                let e = problem.distance(&scratch, problem.appearance(i));
-                error[i] = if e.is_nan() { f64::INFINITY } else { e };
-            }
-        }
         corners.clear();
         for (a, &i) in v.iter().enumerate() {
-            if error[i] < epsilon {
+            if error(i) < epsilon {
                 let k = *at_example.entry(i).or_insert_with(|| {
                     points.push(problem.param(i).to_vec());
                     points.len() - 1
@@ -245,11 +293,11 @@ fn margin(
                 continue;
             }
             for &j in v.iter().take(a).chain(v.iter().skip(a + 1)) {
-                if error[j] >= epsilon {
+                if error(j) >= epsilon {
                     continue;
                 }
                 // From j (below ε) towards i (at or above): the error reaches ε at `s`.
-                let s = (epsilon - error[j]) / (error[i] - error[j]);
+                let s = (epsilon - error(j)) / (error(i) - error(j));
                 let key = (i.min(j), i.max(j));
                 let k = *at_cut.entry(key).or_insert_with(|| {
                     let (pj, pi) = (problem.param(j), problem.param(i));
