@@ -448,20 +448,45 @@ fn adjacency(problem: &Problem, sets: &[ExampleSet], epsilon: f64) -> Vec<Vec<us
             .unwrap_or(0);
         let key = |m: usize| problem.appearance(m)[axis];
         hull.sort_by(|a, b| key(a.0).total_cmp(&key(b.0)).then(a.cmp(b)));
+        // The sets of each example, in that order: an example's distances are computed once,
+        // not once per set holding it.
+        let mut groups: Vec<(usize, &[(usize, usize)])> = Vec::new();
+        for run in hull.chunk_by(|a, b| a.0 == b.0) {
+            groups.push((run[0].0, run));
+        }
         // distance = ‖a − b‖₂ · norm_scale ≥ |a_axis − b_axis| · norm_scale.
         let window = epsilon / problem.distance(&[1.0], &[0.0]).max(f64::MIN_POSITIVE);
-        for (x, &(a, i)) in hull.iter().enumerate() {
-            for &(b, j) in &hull[x + 1..] {
+        let close = |a: usize, b: usize| {
+            problem.is_within(problem.appearance(a), problem.appearance(b), epsilon)
+        };
+        let cross = |x: usize| {
+            let (a, sets_a) = groups[x];
+            let mut found = Vec::new();
+            let mut both = |sets_b: &[(usize, usize)]| {
+                for &(_, i) in sets_a {
+                    for &(_, j) in sets_b {
+                        if i != j {
+                            found.push((i.min(j), i.max(j)));
+                        }
+                    }
+                }
+            };
+            if close(a, a) {
+                both(sets_a);
+            }
+            for &(b, sets_b) in &groups[x + 1..] {
                 if key(b) - key(a) >= window {
                     break;
                 }
-                if i != j
-                    && problem.distance(problem.appearance(a), problem.appearance(b)) < epsilon
-                {
-                    pairs.push((i.min(j), i.max(j)));
+                if close(a, b) {
+                    both(sets_b);
                 }
             }
-        }
+            found
+        };
+        let found: Vec<Vec<(usize, usize)>> =
+            (0..groups.len()).into_par_iter().map(cross).collect();
+        pairs.extend(found.into_iter().flatten());
     }
     pairs.sort_unstable();
     pairs.dedup();

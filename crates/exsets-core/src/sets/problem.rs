@@ -82,6 +82,23 @@ impl Problem {
         sq.sqrt() * self.norm_scale
     }
 
+    /// Whether `distance(a, b) < limit`, exactly as that comparison decides it, but stopping
+    /// as soon as the partial sum of squares alone reaches `limit` (it only grows, and so does
+    /// its root).
+    pub(crate) fn is_within(&self, a: &[f64], b: &[f64], limit: f64) -> bool {
+        const CHUNK: usize = 16;
+        let mut sq = 0.0;
+        for (ca, cb) in a.chunks(CHUNK).zip(b.chunks(CHUNK)) {
+            for (x, y) in ca.iter().zip(cb) {
+                sq += (x - y) * (x - y);
+            }
+            if sq.sqrt() * self.norm_scale >= limit {
+                return false;
+            }
+        }
+        sq.sqrt() * self.norm_scale < limit
+    }
+
     /// Appends `param`/`shape_flat` as a new example.
     pub(crate) fn push(&mut self, param: &[f64], appearance: &[f64]) {
         self.params.extend_from_slice(param);
@@ -356,5 +373,22 @@ mod tests {
         b[0] = 3.0;
         b[1] = 4.0; // one of 8 points moved by 5
         assert!((p.distance(&a, &b) - 5.0 / 8f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn is_within_decides_as_the_distance_does() {
+        let p = Problem::new(&toy_examples(&grid(1.0, 3.0), 5.0));
+        let a: Vec<f64> = (0..40).map(|k| f64::from(k) * 0.1).collect();
+        for k in 0..40 {
+            let mut b = a.clone();
+            b[k] += 0.7;
+            b[39 - k] -= 0.05 * f64::from(k as u32);
+            let d = p.distance(&a, &b);
+            for limit in [d, d.next_up(), d.next_down(), 0.5 * d, 2.0 * d, 0.0] {
+                assert_eq!(p.is_within(&a, &b, limit), d < limit, "k={k} limit={limit}");
+            }
+        }
+        let nan = vec![f64::NAN; 40];
+        assert!(!p.is_within(&a, &nan, 1.0));
     }
 }
