@@ -231,6 +231,9 @@ impl Basis {
             Tail::Affine => {}
         }
         let mut row = vec![0.0; q];
+        if self.tail_rank_is_clearly_full(&mut row) {
+            return Ok(q);
+        }
         let mut p = faer::Mat::<f64>::zeros(n, q);
         for i in 0..n {
             self.poly_into(self.centre(i), &mut row);
@@ -244,6 +247,61 @@ impl Basis {
         let max = sv.iter().copied().fold(0.0_f64, f64::max);
         let tol = max * n.max(q) as f64 * f64::EPSILON;
         Ok(sv.iter().filter(|&&s| s > tol).count())
+    }
+}
+
+impl Basis {
+    /// Whether the `n × q` polynomial matrix `P` has full column rank by so wide a margin that
+    /// its SVD (in [`Basis::tail_rank`]) cannot find otherwise: its smallest singular value is
+    /// at least 10⁻⁴ of its largest, where the SVD's tolerance is about `n · 2⁻⁵²` of it.
+    /// `false` leaves the question to the SVD.
+    ///
+    /// With `G = PᵀP` (q ≤ 4), `λ_min(G) ≥ det G / λ_max^(q−1) ≥ det G / (tr G)^(q−1)`; the test
+    /// asks that bound, from a Cholesky factorisation of `G`, to be at least `10⁻⁸ tr G`
+    /// (`≥ 10⁻⁸ σ_max²`). Rounding in forming and factoring `G` moves its eigenvalues by about
+    /// `n q 2⁻⁵² tr G`, far below that margin.
+    fn tail_rank_is_clearly_full(&self, row: &mut [f64]) -> bool {
+        const MAX_Q: usize = 4;
+        let q = row.len();
+        if q > MAX_Q {
+            return false;
+        }
+        let mut g = [[0.0_f64; MAX_Q]; MAX_Q];
+        for i in 0..self.n() {
+            self.poly_into(self.centre(i), row);
+            for a in 0..q {
+                for b in 0..=a {
+                    g[a][b] += row[a] * row[b];
+                }
+            }
+        }
+        let trace: f64 = (0..q).map(|a| g[a][a]).sum();
+        if !(trace.is_finite() && trace > 0.0) {
+            return false;
+        }
+        // Cholesky in place (lower triangle); det G is the product of the squared pivots.
+        let mut det = 1.0;
+        for k in 0..q {
+            let mut d = g[k][k];
+            for j in 0..k {
+                d -= g[k][j] * g[k][j];
+            }
+            if !(d > 0.0) {
+                return false;
+            }
+            det *= d;
+            let root = d.sqrt();
+            g[k][k] = root;
+            for i in k + 1..q {
+                let mut v = g[i][k];
+                for j in 0..k {
+                    v -= g[i][j] * g[k][j];
+                }
+                g[i][k] = v / root;
+            }
+        }
+        let lower = det / trace.powi(q as i32 - 1);
+        lower >= 1e-8 * trace
     }
 }
 
@@ -283,5 +341,28 @@ impl WithSimd for CombineQuery<'_> {
             basis.poly_into(x, w);
             combine_rows_with(simd, w, &coeffs[n * m..(n + q) * m], out, true);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn basis(centres: &[[f64; 2]]) -> Basis {
+        Basis::new(Kernel::Linear, Tail::Affine, centres).unwrap()
+    }
+
+    #[test]
+    fn the_quick_rank_test_passes_only_where_the_svd_finds_full_rank() {
+        let spread = basis(&[[0.0, 0.0], [3.0, 0.5], [1.0, 2.0], [2.5, 2.5]]);
+        assert!(spread.tail_rank_is_clearly_full(&mut [0.0; 3]));
+        assert_eq!(spread.tail_rank().unwrap(), 3);
+        // Collinear, and all but collinear: left to the SVD.
+        for off in [0.0, 1e-9] {
+            let thin = basis(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0 + off], [3.0, 3.0]]);
+            assert!(!thin.tail_rank_is_clearly_full(&mut [0.0; 3]), "{off}");
+        }
+        let line = basis(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [3.0, 3.0]]);
+        assert_eq!(line.tail_rank().unwrap(), 2);
     }
 }
