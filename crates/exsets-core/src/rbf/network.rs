@@ -531,6 +531,40 @@ mod tests {
     }
 
     #[test]
+    fn a_large_fit_is_the_same_on_one_thread_or_two_and_falls_back_on_a_repeated_centre() {
+        // 196 centres + an affine tail: the large path (LBLᵀ, the solve in two halves).
+        let c = grid(14);
+        let p = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+        for m in [1, 2, 7] {
+            let v = values(&c, m);
+            let fit = |threads| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap()
+                    .install(|| Rbf::fit(&p, &c, &v).unwrap())
+            };
+            let (one, two) = (fit(1), fit(2));
+            assert_eq!(one.solver(), Solver::Lblt);
+            assert_eq!(one.coeffs, two.coeffs, "m = {m}");
+            assert_eq!(one.condition_estimate(), two.condition_estimate());
+            for (ci, vi) in c.iter().zip(&v) {
+                let y = one.eval(ci).unwrap();
+                assert!(
+                    y.iter().zip(vi).all(|(a, b)| (a - b).abs() < 1e-9),
+                    "m = {m}"
+                );
+            }
+        }
+        let mut repeated = c.clone();
+        repeated.push(c[7]);
+        let mut v = values(&c, 3);
+        v.push(vec![5.0; 3]);
+        let rbf = Rbf::fit(&p, &repeated, &v).unwrap();
+        assert_eq!(rbf.solver(), Solver::PseudoInverse);
+    }
+
+    #[test]
     fn batch_matches_single_and_ignores_thread_count() {
         let c = grid(8);
         let v = values(&c, 40);

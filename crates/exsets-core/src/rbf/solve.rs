@@ -84,35 +84,129 @@ pub(crate) fn solve(
     m: usize,
 ) -> Result<Solution, RbfError> {
     let size = basis.size();
+    if params.method() == SolveMethod::Auto && size > SMALL {
+        if let Some(solution) = solve_large(basis, params, &rhs, m)? {
+            return Ok(solution);
+        }
+        return pseudo_inverse(
+            &system_matrix(basis, params.smoothing()),
+            size,
+            params.tolerance(),
+            &rhs,
+            m,
+        );
+    }
     let a = system_matrix(basis, params.smoothing());
     // Kernel values that overflow (a huge shape parameter) leave nothing to factor.
     if !a.iter().all(|v| v.is_finite()) {
         return Err(RbfError::NonFiniteFit);
     }
-    if params.method() == SolveMethod::Auto {
-        let max_condition = 0.1 / params.tolerance();
-        let norm = norm1(&a, size);
-        let lu = if size <= SMALL {
-            small_lu(a.clone(), size)
-        } else {
-            faer_lblt(&a, size)
-        };
-        if let Some(factor) = lu {
-            let condition = norm * inverse_norm1_estimate(&factor, size);
-            if condition.is_finite() && condition <= max_condition {
-                let mut coeffs = rhs.clone();
-                factor.solve_rows(&mut coeffs, size, m);
-                if coeffs.iter().all(|v| v.is_finite()) {
-                    return Ok(Solution {
-                        coeffs,
-                        factor,
-                        condition,
-                    });
-                }
+    if params.method() != SolveMethod::Auto {
+        return pseudo_inverse(&a, size, params.tolerance(), &rhs, m);
+    }
+    let max_condition = 0.1 / params.tolerance();
+    let norm = norm1(&a, size);
+    if let Some(factor) = small_lu(a, size) {
+        let condition = norm * inverse_norm1_estimate(&factor, size);
+        if condition.is_finite() && condition <= max_condition {
+            let coeffs = factor.solve_rows_to_vec(&rhs, size, m);
+            if coeffs.iter().all(|v| v.is_finite()) {
+                return Ok(Solution {
+                    coeffs,
+                    factor,
+                    condition,
+                });
             }
         }
     }
-    pseudo_inverse(&a, size, params.tolerance(), &rhs, m)
+    // The LU factored the matrix in place: the pseudo-inverse gets it built again (the same
+    // numbers), which costs less than a copy kept on every fit for the few that need it.
+    pseudo_inverse(
+        &system_matrix(basis, params.smoothing()),
+        size,
+        params.tolerance(),
+        &rhs,
+        m,
+    )
+}
+
+/// The fast path of a system larger than [`SMALL`]: the lower triangle built in faer's
+/// column-major order on every rayon thread (no row-major copy: the pseudo-inverse builds its
+/// own if it is needed), LBLᵀ, then the condition estimate and the solve at once, the solve in
+/// two halves of the right-hand side. `None` when the system is singular or too ill-conditioned
+/// for it; `Err` when the kernel values are not finite.
+fn solve_large(
+    basis: &Basis,
+    params: &ValidRbfParams,
+    rhs: &[f64],
+    m: usize,
+) -> Result<Option<Solution>, RbfError> {
+    let size = basis.size();
+    let l = lower_system(basis, params.smoothing());
+    // The 1-norm (largest column sum) of the symmetric matrix from its lower triangle.
+    let mut sums = vec![0.0; size];
+    let mut finite = true;
+    for j in 0..size {
+        for i in j..size {
+            let v = l[(i, j)];
+            finite &= v.is_finite();
+            sums[j] += v.abs();
+            if i != j {
+                sums[i] += v.abs();
+            }
+        }
+    }
+    if !finite {
+        return Err(RbfError::NonFiniteFit);
+    }
+    let norm = sums.into_iter().fold(0.0, f64::max);
+    let Some(factor) = lblt_in_place(l, size) else {
+        return Ok(None);
+    };
+    let max_condition = 0.1 / params.tolerance();
+    let (condition, coeffs) = rayon::join(
+        || norm * inverse_norm1_estimate(&factor, size),
+        || {
+            let mut coeffs = rhs.to_vec();
+            factor.solve_rows_split(&mut coeffs, size, m);
+            coeffs
+        },
+    );
+    let ok =
+        condition.is_finite() && condition <= max_condition && coeffs.iter().all(|v| v.is_finite());
+    Ok(ok.then_some(Solution {
+        coeffs,
+        factor,
+        condition,
+    }))
+}
+
+/// The lower triangle (diagonal included) of the system matrix, column-major; the strict
+/// upper triangle is zero. Each entry is computed as [`system_matrix`] computes it.
+fn lower_system(basis: &Basis, smoothing: f64) -> Mat<f64> {
+    use rayon::prelude::*;
+    let (n, q, size) = (basis.n(), basis.q(), basis.size());
+    let kernel = basis.kernel();
+    let mut l = Mat::<f64>::zeros(size, size);
+    l.as_mut()
+        .par_col_iter_mut()
+        .enumerate()
+        .take(n)
+        .for_each(|(j, mut column)| {
+            let xj = basis.centre(j);
+            column[j] = kernel.phi_sq(0.0) + smoothing;
+            for i in j + 1..n {
+                let xi = basis.centre(i);
+                let r2: f64 = xi.iter().zip(xj).map(|(a, b)| (a - b) * (a - b)).sum();
+                column[i] = kernel.phi_sq(r2);
+            }
+            let mut poly = vec![0.0; q];
+            basis.poly_into(xj, &mut poly);
+            for (k, &p) in poly.iter().enumerate() {
+                column[n + k] = p;
+            }
+        });
+    l
 }
 
 /// In-place LU with partial pivoting; `None` on a zero or non-finite pivot.
@@ -162,9 +256,15 @@ const PAR: Par = Par::Seq;
 /// The LBLᵀ factorisation (Bunch–Kaufman) of the symmetric row-major `a`, in faer's column
 /// major order (the same numbers, `a` being symmetric). A singular system is left for the
 /// condition estimate and the solve's finiteness check to refuse.
+#[cfg(test)]
 fn faer_lblt(a: &[f64], size: usize) -> Option<Factor> {
     let mut l = Mat::<f64>::zeros(size, size);
     l.copy_from_triangular_lower(MatRef::from_column_major_slice(a, size, size));
+    lblt_in_place(l, size)
+}
+
+/// [`faer_lblt`] of the symmetric matrix whose lower triangle `l` holds, overwriting it.
+fn lblt_in_place(mut l: Mat<f64>, size: usize) -> Option<Factor> {
     let mut subdiag = Diag::<f64>::zeros(size);
     let mut forward = vec![0usize; size];
     let mut inverse = vec![0usize; size];
@@ -219,32 +319,23 @@ impl Factor {
         }
     }
 
+    /// `A⁻¹ B` for `B` row-major `size × m`, into a new buffer.
+    pub(crate) fn solve_rows_to_vec(&self, b: &[f64], size: usize, m: usize) -> Vec<f64> {
+        match self {
+            Self::SmallLu { lu, perm } => small_lu_solve(lu, perm, b, size, m),
+            Self::Lblt { .. } | Self::Pinv { .. } => {
+                let mut x = b.to_vec();
+                self.solve_rows(&mut x, size, m);
+                x
+            }
+        }
+    }
+
     /// Solves `A X = B` in place, `B` row-major `size × m`.
     pub(crate) fn solve_rows(&self, b: &mut [f64], size: usize, m: usize) {
         match self {
             Self::SmallLu { lu, perm } => {
-                let mut x = vec![0.0; size * m];
-                for (row, &p) in x.chunks_exact_mut(m).zip(perm) {
-                    row.copy_from_slice(&b[p * m..(p + 1) * m]);
-                }
-                let mut w = Vec::with_capacity(size);
-                for i in 1..size {
-                    w.clear();
-                    w.extend(lu[i * size..i * size + i].iter().map(|v| -v));
-                    let (done, rest) = x.split_at_mut(i * m);
-                    combine_rows(&w, done, &mut rest[..m], true);
-                }
-                for i in (0..size).rev() {
-                    w.clear();
-                    w.extend(lu[i * size + i + 1..(i + 1) * size].iter().map(|v| -v));
-                    let (head, tail) = x.split_at_mut((i + 1) * m);
-                    let row = &mut head[i * m..];
-                    combine_rows(&w, tail, row, true);
-                    let d = lu[i * size + i];
-                    for v in row.iter_mut() {
-                        *v /= d;
-                    }
-                }
+                let x = small_lu_solve(lu, perm, b, size, m);
                 b.copy_from_slice(&x);
             }
             Self::Lblt {
@@ -280,6 +371,46 @@ impl Factor {
         }
     }
 
+    /// [`Factor::solve_rows`] in two halves of the columns of `b`, on two rayon threads when
+    /// there are. The halves are fixed, so the result does not depend on the thread count.
+    pub(crate) fn solve_rows_split(&self, b: &mut [f64], size: usize, m: usize) {
+        let Self::Lblt {
+            l,
+            diag,
+            subdiag,
+            perm,
+        } = self
+        else {
+            self.solve_rows(b, size, m);
+            return;
+        };
+        let mut x = Mat::from_fn(size, m, |i, j| b[i * m + j]);
+        let solve = |x: MatMut<'_, f64>| {
+            let mut mem = MemBuffer::new(lblt::solve::solve_in_place_scratch::<usize, f64>(
+                size,
+                x.ncols(),
+                PAR,
+            ));
+            lblt::solve::solve_in_place_with_conj(
+                l.as_ref(),
+                diag.as_ref(),
+                subdiag.as_ref(),
+                Conj::No,
+                perm.as_ref(),
+                x,
+                PAR,
+                MemStack::new(&mut mem),
+            );
+        };
+        let (left, right) = x.as_mut().split_at_col_mut(m / 2);
+        rayon::join(|| solve(left), || solve(right));
+        for i in 0..size {
+            for j in 0..m {
+                b[i * m + j] = x[(i, j)];
+            }
+        }
+    }
+
     /// Solves `A x = b` for one vector in place.
     pub(crate) fn solve_vec(&self, b: &mut [f64]) {
         let size = b.len();
@@ -307,6 +438,34 @@ impl Factor {
             Self::Lblt { .. } | Self::Pinv { .. } => self.solve_rows(b, size, 1),
         }
     }
+}
+
+/// Forward and back substitution with the packed LU of [`Factor::SmallLu`]: `A⁻¹ B`, `B`
+/// row-major `size × m`.
+fn small_lu_solve(lu: &[f64], perm: &[usize], b: &[f64], size: usize, m: usize) -> Vec<f64> {
+    let mut x = vec![0.0; size * m];
+    for (row, &p) in x.chunks_exact_mut(m).zip(perm) {
+        row.copy_from_slice(&b[p * m..(p + 1) * m]);
+    }
+    let mut w = Vec::with_capacity(size);
+    for i in 1..size {
+        w.clear();
+        w.extend(lu[i * size..i * size + i].iter().map(|v| -v));
+        let (done, rest) = x.split_at_mut(i * m);
+        combine_rows(&w, done, &mut rest[..m], true);
+    }
+    for i in (0..size).rev() {
+        w.clear();
+        w.extend(lu[i * size + i + 1..(i + 1) * size].iter().map(|v| -v));
+        let (head, tail) = x.split_at_mut((i + 1) * m);
+        let row = &mut head[i * m..];
+        combine_rows(&w, tail, row, true);
+        let d = lu[i * size + i];
+        for v in row.iter_mut() {
+            *v /= d;
+        }
+    }
+    x
 }
 
 /// `out = a · b`, all row-major: `a` is `r × k`, `b` is `k × c`.
