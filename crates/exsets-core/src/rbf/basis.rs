@@ -282,22 +282,16 @@ impl Basis {
         // Cholesky in place (lower triangle); det G is the product of the squared pivots.
         let mut det = 1.0;
         for k in 0..q {
-            let mut d = g[k][k];
-            for j in 0..k {
-                d -= g[k][j] * g[k][j];
-            }
-            if !(d > 0.0) {
+            let d = g[k][k] - g[k][..k].iter().map(|v| v * v).sum::<f64>();
+            if d.is_nan() || d <= 0.0 {
                 return false;
             }
             det *= d;
             let root = d.sqrt();
             g[k][k] = root;
             for i in k + 1..q {
-                let mut v = g[i][k];
-                for j in 0..k {
-                    v -= g[i][j] * g[k][j];
-                }
-                g[i][k] = v / root;
+                let dot: f64 = g[i][..k].iter().zip(&g[k][..k]).map(|(a, b)| a * b).sum();
+                g[i][k] = (g[i][k] - dot) / root;
             }
         }
         let lower = det / trace.powi(q as i32 - 1);
