@@ -309,6 +309,41 @@ fn lblt_in_place(mut l: Mat<f64>, size: usize) -> Option<Factor> {
     })
 }
 
+/// Solves `A X = B` in place for the columns of `x`, `A` given by its LBLᵀ factors.
+fn lblt_solve_in_place(
+    l: &Mat<f64>,
+    diag: &Diag<f64>,
+    subdiag: &Diag<f64>,
+    perm: &Perm<usize>,
+    x: MatMut<'_, f64>,
+) {
+    let mut mem = MemBuffer::new(lblt::solve::solve_in_place_scratch::<usize, f64>(
+        l.nrows(),
+        x.ncols(),
+        PAR,
+    ));
+    lblt::solve::solve_in_place_with_conj(
+        l.as_ref(),
+        diag.as_ref(),
+        subdiag.as_ref(),
+        Conj::No,
+        perm.as_ref(),
+        x,
+        PAR,
+        MemStack::new(&mut mem),
+    );
+}
+
+/// Copies `x` into the row-major `b` of its shape.
+fn copy_to_rows(x: &Mat<f64>, b: &mut [f64]) {
+    let m = x.ncols();
+    for i in 0..x.nrows() {
+        for j in 0..m {
+            b[i * m + j] = x[(i, j)];
+        }
+    }
+}
+
 impl Factor {
     /// The solver this factorisation stands for.
     pub(crate) fn solver(&self) -> Solver {
@@ -345,24 +380,8 @@ impl Factor {
                 perm,
             } => {
                 let mut x = Mat::from_fn(size, m, |i, j| b[i * m + j]);
-                let mut mem = MemBuffer::new(lblt::solve::solve_in_place_scratch::<usize, f64>(
-                    size, m, PAR,
-                ));
-                lblt::solve::solve_in_place_with_conj(
-                    l.as_ref(),
-                    diag.as_ref(),
-                    subdiag.as_ref(),
-                    Conj::No,
-                    perm.as_ref(),
-                    x.as_mut(),
-                    PAR,
-                    MemStack::new(&mut mem),
-                );
-                for i in 0..size {
-                    for j in 0..m {
-                        b[i * m + j] = x[(i, j)];
-                    }
-                }
+                lblt_solve_in_place(l, diag, subdiag, perm, x.as_mut());
+                copy_to_rows(&x, b);
             }
             Self::Pinv { inv } => {
                 let x = b.to_vec();
@@ -385,30 +404,10 @@ impl Factor {
             return;
         };
         let mut x = Mat::from_fn(size, m, |i, j| b[i * m + j]);
-        let solve = |x: MatMut<'_, f64>| {
-            let mut mem = MemBuffer::new(lblt::solve::solve_in_place_scratch::<usize, f64>(
-                size,
-                x.ncols(),
-                PAR,
-            ));
-            lblt::solve::solve_in_place_with_conj(
-                l.as_ref(),
-                diag.as_ref(),
-                subdiag.as_ref(),
-                Conj::No,
-                perm.as_ref(),
-                x,
-                PAR,
-                MemStack::new(&mut mem),
-            );
-        };
+        let solve = |x: MatMut<'_, f64>| lblt_solve_in_place(l, diag, subdiag, perm, x);
         let (left, right) = x.as_mut().split_at_col_mut(m / 2);
         rayon::join(|| solve(left), || solve(right));
-        for i in 0..size {
-            for j in 0..m {
-                b[i * m + j] = x[(i, j)];
-            }
-        }
+        copy_to_rows(&x, b);
     }
 
     /// Solves `A x = b` for one vector in place.
