@@ -166,9 +166,8 @@ pub struct ExampleSeq {
     parts: Vec<usize>,
 }
 
-/// Median distance between consecutive points of `params` (1 for fewer than two points, or
-/// when every step is zero); see [`ExampleSeq::median_step`].
-pub(crate) fn median_step<'a>(params: impl Iterator<Item = &'a [f64]>) -> f64 {
+/// Distances between consecutive points of `params`, in order.
+pub(crate) fn steps<'a>(params: impl Iterator<Item = &'a [f64]>) -> Vec<f64> {
     let mut previous: Option<&[f64]> = None;
     let mut steps = Vec::new();
     for p in params {
@@ -183,6 +182,13 @@ pub(crate) fn median_step<'a>(params: impl Iterator<Item = &'a [f64]>) -> f64 {
         }
         previous = Some(p);
     }
+    steps
+}
+
+/// Median distance between consecutive points of `params` (1 for fewer than two points, or
+/// when every step is zero); see [`ExampleSeq::median_step`].
+pub(crate) fn median_step<'a>(params: impl Iterator<Item = &'a [f64]>) -> f64 {
+    let mut steps = steps(params);
     if steps.is_empty() {
         return 1.0;
     }

@@ -553,12 +553,8 @@ impl Synthesizer for SetModel {
 
 /// [`SetModel::spacing`] of `examples`.
 fn spacing(examples: &ExampleSeq) -> f64 {
-    let mut steps: Vec<f64> = examples
-        .examples()
-        .windows(2)
-        .map(|w| squared_distance(&w[0].param, &w[1].param).sqrt())
-        .filter(|&d| d > 0.0)
-        .collect();
+    let mut steps = crate::example::steps(examples.examples().iter().map(|e| e.param.as_slice()));
+    steps.retain(|&d| d > 0.0);
     if steps.is_empty() {
         return f64::INFINITY;
     }
