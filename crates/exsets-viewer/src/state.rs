@@ -390,15 +390,14 @@ impl ViewerState {
                 y: hand.y,
             });
         }
-        let (mut synthesis, mut texture) = self
+        // The last frame's buffers are reused.
+        let (mut synthesis, mut texture, mut q) = self
             .frame
             .take()
-            .map(|f| (f.synthesis, f.texture))
+            .map(|f| (f.synthesis, f.texture, f.query))
             .unwrap_or_default();
-        let q: Vec<f64> = [hand.x, hand.y]
-            .into_iter()
-            .chain(self.slice.iter().copied())
-            .collect();
+        q.clear();
+        q.extend([hand.x, hand.y].iter().chain(&self.slice));
         self.session.synthesize_into(&q, &mut synthesis)?;
         for t in self.session.take_events() {
             if self.log.len() == LOG_CAPACITY {

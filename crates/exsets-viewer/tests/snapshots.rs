@@ -53,11 +53,15 @@ fn state() -> ViewerState {
 }
 
 fn harness(state: ViewerState) -> Harness<'static, ViewerApp> {
+    harness_sized(state, [1000.0, 760.0])
+}
+
+fn harness_sized(state: ViewerState, size: [f32; 2]) -> Harness<'static, ViewerApp> {
     let mut app = ViewerApp::new(state);
     // The UI time differs on every run.
     app.show_ui_time = false;
     let mut h = Harness::builder()
-        .with_size([1000.0, 760.0])
+        .with_size(size)
         .renderer(WgpuTestRenderer::new())
         .build_ui_state(|ui, app: &mut ViewerApp| app.show(ui), app);
     h.run();
@@ -273,12 +277,7 @@ fn a_figure_of_its_own_on_its_plane() {
     let state =
         ViewerState::open(&path, &LearnConfig::default(), &Progress::default()).expect("open");
     assert!(state.scene().is_none() && state.images().is_some());
-    let mut app = ViewerApp::new(state);
-    app.show_ui_time = false;
-    let mut h = Harness::builder()
-        .with_size([1120.0, 800.0])
-        .renderer(WgpuTestRenderer::new())
-        .build_ui_state(|ui, app: &mut ViewerApp| app.show(ui), app);
+    let mut h = harness_sized(state, [1120.0, 800.0]);
     // An example's parameter, answered inside a set's region.
     let at = {
         let v = h.state().state.as_ref().expect("state");

@@ -70,11 +70,7 @@ fn to_screen(h: &Harness<'_, ViewerApp>, p: DVec2) -> Pos2 {
 
 fn click_canvas(h: &mut Harness<'_, ViewerApp>, p: DVec2) {
     let p = to_screen(h, p);
-    h.hover_at(p);
-    h.drag_at(p);
-    h.step();
-    h.drop_at(p);
-    h.run();
+    press(h, p);
 }
 
 #[test]
