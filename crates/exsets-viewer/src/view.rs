@@ -132,11 +132,7 @@ pub(crate) fn plane_view_ui(
     let plane = state.plane();
     let map = plane_mapping(plane, plot)?;
     axes_ui(&painter, plane, map);
-    if state.slice().is_empty() {
-        regions_ui(&painter, state, options, map);
-    } else {
-        sections_ui(&painter, state, options, map);
-    }
+    regions_ui(&painter, state, options, map);
     examples_ui(&painter, state, map);
     if options.show_adjacency {
         adjacency_ui(&painter, state, map);
@@ -221,27 +217,6 @@ fn axes_ui(painter: &egui::Painter, plane: &ParamPlane, map: Mapping) {
     );
 }
 
-/// Every set's section by the slice (the active one bright), with its margin fainter.
-fn sections_ui(painter: &egui::Painter, state: &ViewerState, options: ViewOptions, map: Mapping) {
-    let active = state.active_set();
-    for i in 0..state.learned().sets().len() {
-        let is_active = active == Some(i);
-        if !options.show_regions && !is_active {
-            continue;
-        }
-        let Some(section) = state.section(i) else {
-            continue;
-        };
-        let fill = if is_active {
-            theme::ACTIVE_REGION
-        } else {
-            theme::REGION
-        };
-        triangles_ui(painter, &section.region, fill, map);
-        triangles_ui(painter, &section.margin, fill.gamma_multiply(0.5), map);
-    }
-}
-
 /// `triangles` filled as one mesh (no seams between them).
 fn triangles_ui(painter: &egui::Painter, triangles: &[[DVec2; 3]], fill: Color32, map: Mapping) {
     if triangles.is_empty() {
@@ -323,6 +298,8 @@ fn obstacles_ui(painter: &egui::Painter, scene: &Scene, map: Mapping) {
     }
 }
 
+/// Every set's region (the active one bright and outlined) with its margin fainter; above 2-D,
+/// their sections by the slice.
 fn regions_ui(painter: &egui::Painter, state: &ViewerState, options: ViewOptions, map: Mapping) {
     let active = state.active_set();
     for (i, set) in state.learned().sets().iter().enumerate() {
@@ -338,10 +315,17 @@ fn regions_ui(painter: &egui::Painter, state: &ViewerState, options: ViewOptions
         } else {
             (theme::REGION, Stroke::NONE)
         };
+        // The margin is where the set still answers, by its error bound: fainter, without an
+        // outline.
+        let faint = fill.gamma_multiply(0.5);
+        if let Some(section) = state.section(i) {
+            triangles_ui(painter, &section.region, fill, map);
+            triangles_ui(painter, &section.margin, faint, map);
+            continue;
+        }
         region_ui(painter, set.region(), fill, stroke, map);
         if let Some(margin) = set.margin() {
-            // Where the set still answers, by its error bound: fainter, without an outline.
-            support_ui(painter, margin, fill.gamma_multiply(0.5), Stroke::NONE, map);
+            support_ui(painter, margin, faint, Stroke::NONE, map);
         }
     }
 }
