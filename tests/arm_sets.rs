@@ -152,22 +152,34 @@ fn every_generator_seed_learns_its_walk() {
     }
 }
 
-/// Share of the frames clamped, and the elbow flips of the answers, of `session` stepped
-/// along `walk` one example a frame.
+/// How `answer` fared along `walk`, one example a frame: the shares of frames clamped,
+/// answered (a valid arm whose hand is within 1.5 px of the query) and invalid, and the elbow
+/// flips of the answers.
 fn stepped(
     scene: &Scene,
     walk: &armsim::Trajectory,
-    mut session: Session<&SetModel>,
-) -> (f64, usize) {
-    let (mut clamped, mut flips, mut last) = (0_usize, 0_usize, None);
+    mut answer: impl FnMut(&[f64]) -> exsets_core::Synthesis,
+) -> (f64, f64, f64, usize) {
+    let (mut clamped, mut answered, mut invalid) = (0_usize, 0_usize, 0_usize);
+    let (mut flips, mut last) = (0_usize, None);
     for e in walk.seq.examples() {
-        let s = session.synthesize(&e.param).expect("query");
+        let s = answer(&e.param);
         clamped += usize::from(s.clamped);
-        let elbow = scene.validity(&s.shape).expect("validity").fitted_elbow;
-        flips += usize::from(last.is_some_and(|l| l != elbow));
-        last = Some(elbow);
+        let v = scene.validity(&s.shape).expect("validity");
+        let hand = glam::DVec2::new(e.param[0], e.param[1]);
+        let reached = scene.arm().forward(&v.fitted).hand.distance(hand) <= 1.5;
+        answered += usize::from(v.is_valid && reached);
+        invalid += usize::from(!v.is_valid);
+        flips += usize::from(last.is_some_and(|l| l != v.fitted_elbow));
+        last = Some(v.fitted_elbow);
     }
-    (clamped as f64 / walk.seq.len() as f64, flips)
+    let n = walk.seq.len() as f64;
+    (
+        clamped as f64 / n,
+        answered as f64 / n,
+        invalid as f64 / n,
+        flips,
+    )
 }
 
 #[test]
@@ -216,22 +228,29 @@ fn a_session_stepped_along_the_walk_keeps_up_with_stateless_queries() {
         let examples = &walk.seq;
         let learned = learn_trajectory(examples, LearnParams::new(1.0)).expect("learn");
         let model = SetModel::new(examples, &learned).expect("model");
-        let stateless = examples
-            .examples()
-            .iter()
-            .filter(|e| model.synthesize(&e.param).expect("query").clamped)
-            .count() as f64
-            / examples.len() as f64;
-        let (bounded, flips) = stepped(&scene, &walk, Session::new(&model));
-        let patient = Session::new(&model).with_lag(f64::INFINITY);
-        let (patient, patient_flips) = stepped(&scene, &walk, patient);
+        let (stateless, stateless_answered, stateless_invalid, _) =
+            stepped(&scene, &walk, |q| model.synthesize(q).expect("query"));
+        let mut session = Session::new(&model);
+        let (bounded, answered, invalid, flips) =
+            stepped(&scene, &walk, |q| session.synthesize(q).expect("query"));
+        let mut patient = Session::new(&model).with_lag(f64::INFINITY);
+        let (patient, patient_answered, patient_invalid, patient_flips) =
+            stepped(&scene, &walk, |q| patient.synthesize(q).expect("query"));
         let truth_flips = walk.elbows.windows(2).filter(|w| w[0] != w[1]).count();
+        let pc = |v: f64| 100.0 * v;
         println!(
-            "{name}: clamped {:.1} % (elbow flips {flips}), patience alone {:.1} % \
-             ({patient_flips}), stateless {:.1} %; the true arm flips {truth_flips} times",
-            100.0 * bounded,
-            100.0 * patient,
-            100.0 * stateless
+            "{name}: clamped / answered / invalid: session {:.1} / {:.1} / {:.1} % (elbow flips \
+             {flips}), patience alone {:.1} / {:.1} / {:.1} % ({patient_flips}), stateless \
+             {:.1} / {:.1} / {:.1} %; the true arm flips {truth_flips} times",
+            pc(bounded),
+            pc(answered),
+            pc(invalid),
+            pc(patient),
+            pc(patient_answered),
+            pc(patient_invalid),
+            pc(stateless),
+            pc(stateless_answered),
+            pc(stateless_invalid)
         );
         assert!(
             bounded <= stateless + 0.02,
