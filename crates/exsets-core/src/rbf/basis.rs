@@ -189,6 +189,18 @@ impl Basis {
         }
     }
 
+    /// `φ(|x_j − x_i|)` for every centre `i` after `j` into `out` (centre `j + 1 + k` into
+    /// `out[k]`): the kernel matrix's column `j` below its diagonal, compiled for the detected
+    /// CPU.
+    pub(crate) fn radial_below_into(&self, j: usize, out: &mut [f64]) {
+        Arch::new().dispatch(RadialColumn {
+            basis: self,
+            x: self.centre(j),
+            centres: &self.centres[(j + 1) * self.dim..],
+            out,
+        });
+    }
+
     /// The tail's monomials at `x` (`q` entries: 1, then the normalised coordinates).
     #[inline(always)]
     pub(crate) fn poly_into(&self, x: &[f64], out: &mut [f64]) {
@@ -296,6 +308,23 @@ impl Basis {
         }
         let lower = det / trace.powi(q as i32 - 1);
         lower >= 1e-8 * trace
+    }
+}
+
+/// A column of the kernel matrix as a SIMD-dispatched operation.
+struct RadialColumn<'a> {
+    basis: &'a Basis,
+    x: &'a [f64],
+    centres: &'a [f64],
+    out: &'a mut [f64],
+}
+
+impl WithSimd for RadialColumn<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _simd: S) -> Self::Output {
+        self.basis.radial_into(self.x, self.centres, self.out);
     }
 }
 

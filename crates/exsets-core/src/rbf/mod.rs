@@ -15,6 +15,7 @@ mod error;
 mod kernel;
 mod network;
 mod params;
+mod projected;
 mod simd;
 mod solve;
 

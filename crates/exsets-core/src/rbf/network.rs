@@ -503,20 +503,38 @@ mod tests {
 
     #[test]
     fn lu_and_pseudo_inverse_agree_small_and_large() {
-        for (k, direct) in [(4, Solver::Lu), (14, Solver::Lblt)] {
-            // k = 14: 196 centres + constant tail, above the small-LU threshold (faer's LBLᵀ).
+        // k = 14: 196 centres, above the small-LU threshold: the projected Cholesky where the
+        // kernel has its minimum tail (or is positive definite), LBLᵀ where it lacks it.
+        let gaussian = Kernel::Gaussian { epsilon: 15.0 };
+        for (k, kernel, tail, direct) in [
+            (4, Kernel::Linear, Tail::Constant, Solver::Lu),
+            (
+                14,
+                Kernel::Linear,
+                Tail::Constant,
+                Solver::ProjectedCholesky,
+            ),
+            (
+                14,
+                Kernel::ThinPlate,
+                Tail::Affine,
+                Solver::ProjectedCholesky,
+            ),
+            (14, gaussian, Tail::None, Solver::ProjectedCholesky),
+            (14, Kernel::Linear, Tail::None, Solver::Lblt),
+        ] {
             let c = grid(k);
             let v = values(&c, 5);
-            let p = RbfParams::new(Kernel::Linear).with_tail(Tail::Constant);
+            let p = RbfParams::new(kernel).with_tail(tail);
             let lu = Rbf::fit(&p, &c, &v).unwrap();
             let pinv = Rbf::fit(&p.with_method(SolveMethod::PseudoInverse), &c, &v).unwrap();
-            assert_eq!(lu.solver(), direct);
+            assert_eq!(lu.solver(), direct, "{kernel:?}, {tail:?}");
             assert_eq!(pinv.solver(), Solver::PseudoInverse);
             assert!(lu.condition_estimate().is_finite() && lu.condition_estimate() >= 1.0);
             for x in [[0.33, 0.71], [0.05, 0.9], [1.2, -0.1]] {
                 let (a, b) = (lu.eval(&x).unwrap(), pinv.eval(&x).unwrap());
                 for (p, q) in a.iter().zip(&b) {
-                    assert!((p - q).abs() < 1e-8, "k={k}: {p} vs {q}");
+                    assert!((p - q).abs() < 1e-8, "{kernel:?}: {p} vs {q}");
                 }
                 let (wa, wb) = (lu.weights(&x).unwrap(), pinv.weights(&x).unwrap());
                 for (p, q) in wa.iter().zip(&wb) {
@@ -532,7 +550,8 @@ mod tests {
 
     #[test]
     fn a_large_fit_is_the_same_on_one_thread_or_two_and_falls_back_on_a_repeated_centre() {
-        // 196 centres + an affine tail: the large path (LBLᵀ, the solve in two halves).
+        // 196 centres + an affine tail: the large path (the projected Cholesky, the solve in two
+        // halves).
         let c = grid(14);
         let p = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
         for m in [1, 2, 7] {
@@ -545,7 +564,7 @@ mod tests {
                     .install(|| Rbf::fit(&p, &c, &v).unwrap())
             };
             let (one, two) = (fit(1), fit(2));
-            assert_eq!(one.solver(), Solver::Lblt);
+            assert_eq!(one.solver(), Solver::ProjectedCholesky);
             assert_eq!(one.coeffs, two.coeffs, "m = {m}");
             assert_eq!(one.condition_estimate(), two.condition_estimate());
             for (ci, vi) in c.iter().zip(&v) {

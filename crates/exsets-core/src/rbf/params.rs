@@ -23,8 +23,13 @@ pub enum Solver {
     /// LU with partial pivoting (the fast path for systems up to 160 unknowns).
     Lu,
     /// LBLᵀ with Bunch–Kaufman pivoting (the fast path for larger systems, which are
-    /// symmetric: half the work of an LU).
+    /// symmetric: half the work of an LU) where the kernel lacks its minimum tail, or the
+    /// projected Cholesky factorisation met a non-positive pivot.
     Lblt,
+    /// Cholesky factorisation of the system on the tail's null space (the fast path for
+    /// larger systems whose kernel has at least its minimum tail: a third of the work of an
+    /// LU, without pivoting).
+    ProjectedCholesky,
     /// Pseudo-inverse: eigenvalues below `tolerance · max |λ|` in magnitude are discarded.
     PseudoInverse,
 }

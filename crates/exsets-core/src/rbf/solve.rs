@@ -1,6 +1,7 @@
 //! The augmented system `[[Φ + λI, P], [Pᵀ, 0]] [C; A] = [D; 0]`: a direct fast path (LU for
-//! small systems, faer's LBLᵀ for large ones: the system is symmetric) with a condition
-//! estimate, pseudo-inverse fallback.
+//! small systems; for large ones a Cholesky factorisation on the tail's null space where the
+//! kernel makes the system definite there, faer's LBLᵀ otherwise: the system is symmetric)
+//! with a condition estimate, pseudo-inverse fallback.
 
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -10,11 +11,13 @@ use faer::{Conj, Mat, MatMut, MatRef, Par, Side};
 
 use super::basis::Basis;
 use super::error::RbfError;
+use super::kernel::{Kernel, Tail};
 use super::params::{SolveMethod, Solver, ValidRbfParams};
+use super::projected::Projected;
 use super::simd::combine_rows;
 
 /// Systems up to this size use the allocation-light, single-threaded LU below; larger ones
-/// faer's blocked LBLᵀ.
+/// the projected Cholesky factorisation or faer's blocked LBLᵀ.
 const SMALL: usize = 160;
 
 /// A factorisation of the system matrix, kept for solves against new right-hand sides.
@@ -31,6 +34,8 @@ pub(crate) enum Factor {
         subdiag: Diag<f64>,
         perm: Perm<usize>,
     },
+    /// Cholesky factorisation on the tail's null space (see [`Projected`]).
+    Projected(Box<Projected>),
     /// Row-major symmetric pseudo-inverse.
     Pinv { inv: Vec<f64> },
 }
@@ -143,24 +148,20 @@ fn solve_large(
 ) -> Result<Option<Solution>, RbfError> {
     let size = basis.size();
     let l = lower_system(basis, params.smoothing());
-    // The 1-norm (largest column sum) of the symmetric matrix from its lower triangle.
-    let mut sums = vec![0.0; size];
-    let mut finite = true;
-    for j in 0..size {
-        for i in j..size {
-            let v = l[(i, j)];
-            finite &= v.is_finite();
-            sums[j] += v.abs();
-            if i != j {
-                sums[i] += v.abs();
-            }
-        }
-    }
-    if !finite {
+    let norm = lower_norm1(&l);
+    if !norm.is_finite() {
         return Err(RbfError::NonFiniteFit);
     }
-    let norm = sums.into_iter().fold(0.0, f64::max);
-    let Some(factor) = lblt_in_place(l, size) else {
+    let factor = if definite_on_tail(basis.kernel(), basis.tail()) {
+        match Projected::factor(l, basis.n(), basis.q()) {
+            Some(projected) => Some(Factor::Projected(Box::new(projected))),
+            // A non-positive pivot (repeated centres) leaves the system to LBLᵀ, built again.
+            None => lblt_in_place(lower_system(basis, params.smoothing()), size),
+        }
+    } else {
+        lblt_in_place(l, size)
+    };
+    let Some(factor) = factor else {
         return Ok(None);
     };
     let max_condition = 0.1 / params.tolerance();
@@ -181,6 +182,51 @@ fn solve_large(
     }))
 }
 
+/// The 1-norm (largest column sum) of the symmetric matrix whose lower triangle `l` holds; not
+/// finite when an entry is not. Column `j` adds its entries below the diagonal to the sums of
+/// their rows' columns, and their sum to its own, in eight lanes so that both loops vectorise.
+fn lower_norm1(l: &Mat<f64>) -> f64 {
+    let size = l.nrows();
+    let mut sums = vec![0.0; size];
+    for j in 0..size {
+        let column = l.col(j);
+        let column = &column
+            .try_as_col_major()
+            .expect("a column of a Mat")
+            .as_slice()[j..];
+        let (diagonal, below) = column.split_first().expect("row j is in the column");
+        let mut lanes = [0.0; 8];
+        let mut rest = below.chunks_exact(8);
+        let mut targets = sums[j + 1..].chunks_exact_mut(8);
+        for (chunk, target) in (&mut rest).zip(&mut targets) {
+            for ((lane, t), v) in lanes.iter_mut().zip(target).zip(chunk) {
+                *lane += v.abs();
+                *t += v.abs();
+            }
+        }
+        let mut own = diagonal.abs() + lanes.iter().sum::<f64>();
+        for (t, v) in targets.into_remainder().iter_mut().zip(rest.remainder()) {
+            own += v.abs();
+            *t += v.abs();
+        }
+        sums[j] += own;
+    }
+    sums.iter()
+        .try_fold(0.0_f64, |max, &s| s.is_finite().then(|| max.max(s)))
+        .unwrap_or(f64::INFINITY)
+}
+
+/// Whether `kernel` is conditionally positive definite of an order that `tail` covers (its
+/// minimum tail or more), so that the system is definite on the tail's null space.
+fn definite_on_tail(kernel: Kernel, tail: Tail) -> bool {
+    let degree = |t: Tail| match t {
+        Tail::None => 0,
+        Tail::Constant => 1,
+        Tail::Affine => 2,
+    };
+    degree(tail) >= degree(kernel.minimum_tail())
+}
+
 /// The lower triangle (diagonal included) of the system matrix, column-major; the strict
 /// upper triangle is zero. Each entry is computed as [`system_matrix`] computes it.
 fn lower_system(basis: &Basis, smoothing: f64) -> Mat<f64> {
@@ -192,19 +238,14 @@ fn lower_system(basis: &Basis, smoothing: f64) -> Mat<f64> {
         .par_col_iter_mut()
         .enumerate()
         .take(n)
-        .for_each(|(j, mut column)| {
-            let xj = basis.centre(j);
+        .for_each(|(j, column)| {
+            let column = column
+                .try_as_col_major_mut()
+                .expect("a column of a Mat")
+                .as_slice_mut();
             column[j] = kernel.phi_sq(0.0) + smoothing;
-            for i in j + 1..n {
-                let xi = basis.centre(i);
-                let r2: f64 = xi.iter().zip(xj).map(|(a, b)| (a - b) * (a - b)).sum();
-                column[i] = kernel.phi_sq(r2);
-            }
-            let mut poly = vec![0.0; q];
-            basis.poly_into(xj, &mut poly);
-            for (k, &p) in poly.iter().enumerate() {
-                column[n + k] = p;
-            }
+            basis.radial_below_into(j, &mut column[j + 1..n]);
+            basis.poly_into(basis.centre(j), &mut column[n..n + q]);
         });
     l
 }
@@ -350,6 +391,7 @@ impl Factor {
         match self {
             Self::SmallLu { .. } => Solver::Lu,
             Self::Lblt { .. } => Solver::Lblt,
+            Self::Projected(_) => Solver::ProjectedCholesky,
             Self::Pinv { .. } => Solver::PseudoInverse,
         }
     }
@@ -358,7 +400,7 @@ impl Factor {
     pub(crate) fn solve_rows_to_vec(&self, b: &[f64], size: usize, m: usize) -> Vec<f64> {
         match self {
             Self::SmallLu { lu, perm } => small_lu_solve(lu, perm, b, size, m),
-            Self::Lblt { .. } | Self::Pinv { .. } => {
+            Self::Lblt { .. } | Self::Projected(_) | Self::Pinv { .. } => {
                 let mut x = b.to_vec();
                 self.solve_rows(&mut x, size, m);
                 x
@@ -373,14 +415,9 @@ impl Factor {
                 let x = small_lu_solve(lu, perm, b, size, m);
                 b.copy_from_slice(&x);
             }
-            Self::Lblt {
-                l,
-                diag,
-                subdiag,
-                perm,
-            } => {
+            Self::Lblt { .. } | Self::Projected(_) => {
                 let mut x = Mat::from_fn(size, m, |i, j| b[i * m + j]);
-                lblt_solve_in_place(l, diag, subdiag, perm, x.as_mut());
+                self.solve_columns(x.as_mut());
                 copy_to_rows(&x, b);
             }
             Self::Pinv { inv } => {
@@ -390,23 +427,36 @@ impl Factor {
         }
     }
 
+    /// Solves `A X = B` in place for the columns of `x`, with faer's factorisations; the
+    /// others through their row-major solve.
+    fn solve_columns(&self, mut x: MatMut<'_, f64>) {
+        match self {
+            Self::Lblt {
+                l,
+                diag,
+                subdiag,
+                perm,
+            } => lblt_solve_in_place(l, diag, subdiag, perm, x),
+            Self::Projected(projected) => projected.solve_in_place(x),
+            Self::SmallLu { .. } | Self::Pinv { .. } => {
+                let (size, m) = (x.nrows(), x.ncols());
+                let mut b: Vec<f64> = (0..size * m).map(|k| x[(k / m, k % m)]).collect();
+                self.solve_rows(&mut b, size, m);
+                x.copy_from(MatRef::from_row_major_slice(&b, size, m));
+            }
+        }
+    }
+
     /// [`Factor::solve_rows`] in two halves of the columns of `b`, on two rayon threads when
     /// there are. The halves are fixed, so the result does not depend on the thread count.
     pub(crate) fn solve_rows_split(&self, b: &mut [f64], size: usize, m: usize) {
-        let Self::Lblt {
-            l,
-            diag,
-            subdiag,
-            perm,
-        } = self
-        else {
+        if matches!(self, Self::SmallLu { .. } | Self::Pinv { .. }) {
             self.solve_rows(b, size, m);
             return;
-        };
+        }
         let mut x = Mat::from_fn(size, m, |i, j| b[i * m + j]);
-        let solve = |x: MatMut<'_, f64>| lblt_solve_in_place(l, diag, subdiag, perm, x);
         let (left, right) = x.as_mut().split_at_col_mut(m / 2);
-        rayon::join(|| solve(left), || solve(right));
+        rayon::join(|| self.solve_columns(left), || self.solve_columns(right));
         copy_to_rows(&x, b);
     }
 
@@ -434,7 +484,9 @@ impl Factor {
                 }
                 b.copy_from_slice(&x);
             }
-            Self::Lblt { .. } | Self::Pinv { .. } => self.solve_rows(b, size, 1),
+            Self::Lblt { .. } | Self::Projected(_) | Self::Pinv { .. } => {
+                self.solve_rows(b, size, 1);
+            }
         }
     }
 }
