@@ -79,7 +79,7 @@ def main() -> None:
     interp = fit(c, v)
     show("c_eval_one_n33_m128", median_time(lambda: interp(q), 15, 2000))
 
-    for n in (4, 20, 60):
+    for n in (4, 20, 60, 120):
         c, v, _ = problem(n, 128, 0)
         show(f"d_fit_small_n{n}_m128", median_time(lambda: fit(c, v), 15, 200))
 

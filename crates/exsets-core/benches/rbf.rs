@@ -91,7 +91,7 @@ fn benches(c: &mut Criterion) {
         });
     });
 
-    for n in [4, 20, 60] {
+    for n in [4, 20, 60, 120] {
         let (centres, values, _) = problem(n, 128, 0);
         c.bench_function(&format!("d_fit_small_n{n}_m128"), |b| {
             b.iter(|| {

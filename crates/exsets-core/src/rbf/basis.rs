@@ -4,7 +4,7 @@ use super::error::RbfError;
 use super::kernel::{Kernel, Tail};
 use pulp::{Arch, Simd, WithSimd};
 
-use super::simd::combine_rows_with;
+use super::simd::{combine_rows_with, combine4_rows_with};
 
 /// Centres processed per stack-buffered chunk during evaluation.
 const CHUNK: usize = 64;
@@ -234,6 +234,17 @@ impl Basis {
         });
     }
 
+    /// [`Basis::combine`] at four queries at once, `out` row-major `4 × m`: each output bit for
+    /// bit what `combine` gives it, with every coefficient loaded once for all four.
+    pub(crate) fn combine4(&self, xs: [&[f64]; 4], coeffs: &[f64], out: &mut [f64]) {
+        Arch::new().dispatch(CombineQueries {
+            basis: self,
+            xs,
+            coeffs,
+            out,
+        });
+    }
+
     /// The `n × q` polynomial matrix's numerical rank (numpy's `matrix_rank` tolerance).
     pub(crate) fn tail_rank(&self) -> Result<usize, RbfError> {
         let (n, q) = (self.n(), self.q());
@@ -363,6 +374,62 @@ impl WithSimd for CombineQuery<'_> {
             let w = &mut buf[..q];
             basis.poly_into(x, w);
             combine_rows_with(simd, w, &coeffs[n * m..(n + q) * m], out, true);
+        }
+    }
+}
+
+struct CombineQueries<'a> {
+    basis: &'a Basis,
+    xs: [&'a [f64]; 4],
+    coeffs: &'a [f64],
+    out: &'a mut [f64],
+}
+
+impl WithSimd for CombineQueries<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+        let Self {
+            basis,
+            xs,
+            coeffs,
+            out,
+        } = self;
+        let m = out.len() / 4;
+        let (o0, rest) = out.split_at_mut(m);
+        let (o1, rest) = rest.split_at_mut(m);
+        let (o2, o3) = rest.split_at_mut(m);
+        let n = basis.n();
+        let mut buf = [[0.0_f64; CHUNK]; 4];
+        for (block, centres) in basis.centres.chunks(CHUNK * basis.dim).enumerate() {
+            let len = centres.len() / basis.dim;
+            for (w, x) in buf.iter_mut().zip(xs) {
+                basis.radial_into(x, centres, &mut w[..len]);
+            }
+            let [w0, w1, w2, w3] = &buf;
+            let start = block * CHUNK * m;
+            combine4_rows_with(
+                simd,
+                [&w0[..len], &w1[..len], &w2[..len], &w3[..len]],
+                &coeffs[start..start + len * m],
+                [&mut *o0, &mut *o1, &mut *o2, &mut *o3],
+                block > 0,
+            );
+        }
+        let q = basis.q();
+        if q > 0 {
+            for (w, x) in buf.iter_mut().zip(xs) {
+                basis.poly_into(x, &mut w[..q]);
+            }
+            let [w0, w1, w2, w3] = &buf;
+            combine4_rows_with(
+                simd,
+                [&w0[..q], &w1[..q], &w2[..q], &w3[..q]],
+                &coeffs[n * m..(n + q) * m],
+                [o0, o1, o2, o3],
+                true,
+            );
         }
     }
 }

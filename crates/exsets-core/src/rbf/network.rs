@@ -6,6 +6,7 @@ use super::basis::{Basis, check_rows};
 use super::error::RbfError;
 use super::kernel::{Kernel, Tail};
 use super::params::{RbfParams, Solver, ValidRbfParams};
+use super::simd::all_finite;
 use super::solve::{Factor, solve};
 
 /// Queries per block in batch evaluation. Fixed, so a batch's result does not depend on the
@@ -92,7 +93,7 @@ impl Rbf {
             }
         }
         let sol = solve(&basis, &params, rhs, m)?;
-        if !sol.coeffs.iter().all(|c| c.is_finite()) {
+        if !all_finite(&sol.coeffs) {
             return Err(RbfError::NonFiniteFit);
         }
         Ok(Self {
@@ -122,7 +123,33 @@ impl Rbf {
             });
         }
         self.basis.combine(x, &self.coeffs, out);
-        if out.iter().all(|v| v.is_finite()) {
+        if all_finite(out) {
+            Ok(())
+        } else {
+            Err(RbfError::NonFiniteOutput)
+        }
+    }
+
+    /// [`Rbf::eval_into`] at four queries at once, `out` row-major `4 × m`: each output bit for
+    /// bit what `eval_into` gives it, with the coefficients read once for all four.
+    ///
+    /// # Errors
+    ///
+    /// As [`Rbf::eval_into`]; [`RbfError::QueryDimension`] and [`RbfError::NonFinite`] name
+    /// the first bad query.
+    pub(crate) fn eval4_into(&self, xs: [&[f64]; 4], out: &mut [f64]) -> Result<(), RbfError> {
+        for (index, x) in xs.iter().enumerate() {
+            self.basis.check_query(x, index)?;
+        }
+        if out.len() != 4 * self.m {
+            return Err(RbfError::OutputLength {
+                buffer: "out",
+                expected: 4 * self.m,
+                found: out.len(),
+            });
+        }
+        self.basis.combine4(xs, &self.coeffs, out);
+        if all_finite(out) {
             Ok(())
         } else {
             Err(RbfError::NonFiniteOutput)
@@ -191,7 +218,7 @@ impl Rbf {
                 .zip(out.chunks_mut(BATCH_BLOCK * self.m))
                 .for_each(block);
         }
-        if out.iter().all(|v| v.is_finite()) {
+        if all_finite(out) {
             Ok(())
         } else {
             Err(RbfError::NonFiniteOutput)
@@ -610,6 +637,46 @@ mod tests {
             for (a, b) in single.iter().zip(row) {
                 assert!((a - b).abs() <= 1e-12 * (1.0 + a.abs()));
             }
+        }
+    }
+
+    #[test]
+    fn four_queries_at_once_are_four_single_queries_bit_for_bit() {
+        // More centres than one feature chunk, outputs that are not a whole number of vectors.
+        let c = grid(9);
+        for (kernel, tail, m) in [
+            (Kernel::Linear, Tail::Constant, 128),
+            (Kernel::ThinPlate, Tail::Affine, 37),
+            (Kernel::Gaussian { epsilon: 2.0 }, Tail::None, 3),
+        ] {
+            let v = values(&c, m);
+            let p = RbfParams::new(kernel).with_tail(tail);
+            let rbf = Rbf::fit(&p, &c, &v).unwrap();
+            let qs = [[0.1, 0.9], [0.5, 0.5], [0.33, 0.02], [1.2, -0.3]];
+            let mut four = vec![0.0; 4 * m];
+            rbf.eval4_into([&qs[0][..], &qs[1][..], &qs[2][..], &qs[3][..]], &mut four)
+                .unwrap();
+            for (q, row) in qs.iter().zip(four.chunks_exact(m)) {
+                let single = rbf.eval(q).unwrap();
+                assert!(
+                    single
+                        .iter()
+                        .zip(row)
+                        .all(|(a, b)| a.to_bits() == b.to_bits())
+                );
+            }
+            let bad = [&qs[0][..], &qs[1][..], &[f64::NAN, 0.0][..], &qs[3][..]];
+            assert!(matches!(
+                rbf.eval4_into(bad, &mut four),
+                Err(RbfError::NonFinite { index: 2, .. })
+            ));
+            assert!(matches!(
+                rbf.eval4_into(
+                    [&qs[0][..], &qs[1][..], &qs[2][..], &qs[3][..]],
+                    &mut four[..m]
+                ),
+                Err(RbfError::OutputLength { .. })
+            ));
         }
     }
 

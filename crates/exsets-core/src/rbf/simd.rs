@@ -1,14 +1,11 @@
-//! The one hot loop of RBF evaluation and of the small solves: `out (+)= Σ_k w_k · row_k`
-//! over contiguous rows, register-blocked and vectorised with `pulp`'s runtime dispatch.
+//! The hot loops of RBF evaluation and of the small solves, vectorised with `pulp`'s runtime
+//! dispatch: `out (+)= Σ_k w_k · row_k` over contiguous rows, register-blocked; the
+//! substitutions of a small LU solve built on it; a dot product and a finiteness check.
 
 use pulp::{Arch, Simd, WithSimd};
 
-/// `out = Σ_k w[k] · rows[k]` (or `out += …` when `accumulate`), where row `k` is
-/// `rows[k * m .. (k + 1) * m]` and `m = out.len()`.
-///
-/// The summation order over `k` is fixed (ascending), whatever the caller or the CPU's vector
-/// width, so a result depends only on its inputs and on whether the CPU fuses multiply-adds.
-#[inline]
+/// [`combine_rows_with`] under its own dispatch.
+#[cfg(test)]
 pub(crate) fn combine_rows(w: &[f64], rows: &[f64], out: &mut [f64], accumulate: bool) {
     assert_eq!(
         rows.len(),
@@ -23,6 +20,7 @@ pub(crate) fn combine_rows(w: &[f64], rows: &[f64], out: &mut [f64], accumulate:
     });
 }
 
+#[cfg(test)]
 struct Combine<'a> {
     w: &'a [f64],
     rows: &'a [f64],
@@ -30,6 +28,7 @@ struct Combine<'a> {
     accumulate: bool,
 }
 
+#[cfg(test)]
 impl WithSimd for Combine<'_> {
     type Output = ();
 
@@ -42,7 +41,12 @@ impl WithSimd for Combine<'_> {
 /// Accumulators per block: 8 vectors (32 doubles with AVX2) keep 8 independent FMA chains.
 const BLOCK: usize = 8;
 
-/// [`combine_rows`] inside an already dispatched SIMD context.
+/// `out = Σ_k w[k] · rows[k]` (or `out += …` when `accumulate`), where row `k` is
+/// `rows[k * m .. (k + 1) * m]` and `m = out.len()`, inside an already dispatched SIMD
+/// context.
+///
+/// The summation order over `k` is fixed (ascending), whatever the caller or the CPU's vector
+/// width, so a result depends only on its inputs and on whether the CPU fuses multiply-adds.
 #[inline(always)]
 pub(crate) fn combine_rows_with<S: Simd>(
     simd: S,
@@ -98,6 +102,194 @@ pub(crate) fn combine_rows_with<S: Simd>(
     }
 }
 
+/// Whether every value is finite: one pass without a branch per value, so it vectorises
+/// (`iter().all(..)` stops at the first failure and so runs one value at a time).
+#[inline]
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    // `|x| ≤ MAX` is false exactly for infinities and NaN: a float comparison, which the
+    // baseline x86-64 vector instructions have (a 64-bit integer one they lack).
+    v.iter().fold(true, |ok, x| ok & (x.abs() <= f64::MAX))
+}
+
+/// `Σ a_k b_k` over equal-length slices, in four vector accumulators (so in an order that
+/// depends on the CPU's vector width).
+#[inline(always)]
+pub(crate) fn dot_with<S: Simd>(simd: S, a: &[f64], b: &[f64]) -> f64 {
+    debug_assert_eq!(a.len(), b.len());
+    let (a_head, a_tail) = S::as_simd_f64s(a);
+    let (b_head, b_tail) = S::as_simd_f64s(b);
+    let mut acc = [simd.splat_f64s(0.0); 4];
+    let mut blocks_a = a_head.chunks_exact(4);
+    let mut blocks_b = b_head.chunks_exact(4);
+    for (x, y) in blocks_a.by_ref().zip(blocks_b.by_ref()) {
+        for k in 0..4 {
+            acc[k] = simd.mul_add_e_f64s(x[k], y[k], acc[k]);
+        }
+    }
+    for (&x, &y) in blocks_a.remainder().iter().zip(blocks_b.remainder()) {
+        acc[0] = simd.mul_add_e_f64s(x, y, acc[0]);
+    }
+    let sum = simd.add_f64s(simd.add_f64s(acc[0], acc[1]), simd.add_f64s(acc[2], acc[3]));
+    simd.reduce_sum_f64s(sum) + a_tail.iter().zip(b_tail).map(|(x, y)| x * y).sum::<f64>()
+}
+
+/// `A⁻¹ X` in place, for the packed row-major LU `lu` of the `size × size` matrix `A` (unit
+/// lower triangle below the diagonal, `U` on and above) and the row-major `size × m` block `x`
+/// already in the LU's row order: forward substitution, `x_i -= Σ_{k<i} l_ik · x_k` for `i`
+/// ascending, then back substitution, `x_i = (x_i - Σ_{k>i} u_ik · x_k) / u_ii` for `i`
+/// descending.
+///
+/// Bit for bit what [`combine_rows_with`] gives row by row (each output sums over `k` ascending,
+/// fused alike), but the forward substitution takes four rows at a time: each row of `x`
+/// loaded serves four outputs, so it is no longer bound by loads.
+pub(crate) fn lu_solve_rows(lu: &[f64], x: &mut [f64], size: usize, m: usize) {
+    assert_eq!(lu.len(), size * size, "lu_solve_rows: factor size");
+    assert_eq!(x.len(), size * m, "lu_solve_rows: block size");
+    Arch::new().dispatch(LuSolve { lu, x, size, m });
+}
+
+struct LuSolve<'a> {
+    lu: &'a [f64],
+    x: &'a mut [f64],
+    size: usize,
+    m: usize,
+}
+
+impl WithSimd for LuSolve<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+        let Self { lu, x, size, m } = self;
+        let negated = |i: usize, ks: std::ops::Range<usize>, w: &mut Vec<f64>| {
+            w.clear();
+            w.extend(
+                lu[i * size + ks.start..i * size + ks.end]
+                    .iter()
+                    .map(|v| -v),
+            );
+        };
+        let mut w: [Vec<f64>; 4] = Default::default();
+        let mut i = 1;
+        while i + 4 <= size {
+            let (done, rest) = x.split_at_mut(i * m);
+            let (r0, rest) = rest.split_at_mut(m);
+            let (r1, rest) = rest.split_at_mut(m);
+            let (r2, rest) = rest.split_at_mut(m);
+            let r3 = &mut rest[..m];
+            for (r, w) in w.iter_mut().enumerate() {
+                negated(i + r, 0..i, w);
+            }
+            combine4_rows_with(
+                simd,
+                [&w[0], &w[1], &w[2], &w[3]],
+                done,
+                [r0, r1, r2, r3],
+                true,
+            );
+            // Within the block, each row then takes the rows above it, just solved.
+            let block = &mut x[i * m..(i + 4) * m];
+            for r in 1..4 {
+                negated(i + r, i..i + r, &mut w[0]);
+                let (above, row) = block.split_at_mut(r * m);
+                combine_rows_with(simd, &w[0], above, &mut row[..m], true);
+            }
+            i += 4;
+        }
+        for i in i..size {
+            negated(i, 0..i, &mut w[0]);
+            let (done, rest) = x.split_at_mut(i * m);
+            combine_rows_with(simd, &w[0], done, &mut rest[..m], true);
+        }
+        for i in (0..size).rev() {
+            negated(i, i + 1..size, &mut w[0]);
+            let (head, tail) = x.split_at_mut((i + 1) * m);
+            let row = &mut head[i * m..];
+            combine_rows_with(simd, &w[0], tail, row, true);
+            let d = lu[i * size + i];
+            for v in row.iter_mut() {
+                *v /= d;
+            }
+        }
+    }
+}
+
+/// [`combine_rows_with`] for four outputs at once, each with its own weights over the same
+/// rows: `out[r] (+)= Σ_k w[r][k] · rows[k]`. Every vector of a row loaded serves all four,
+/// and each output is bit for bit what `combine_rows_with` gives it.
+#[inline(always)]
+pub(crate) fn combine4_rows_with<S: Simd>(
+    simd: S,
+    w: [&[f64]; 4],
+    rows: &[f64],
+    out: [&mut [f64]; 4],
+    accumulate: bool,
+) {
+    let m = out[0].len();
+    for (w, o) in w.iter().zip(&out) {
+        assert!(
+            w.len() * m == rows.len() && o.len() == m,
+            "combine4_rows_with: block sizes"
+        );
+    }
+    let lanes = size_of::<S::f64s>() / size_of::<f64>();
+    let mut out = out;
+    // The columns as `combine_rows_with` splits them: vectors (two at a time, then one), then
+    // scalars fused like its remainder.
+    let mut j0 = 0;
+    while j0 + 2 * lanes <= m {
+        combine4_vectors::<S, 2>(simd, w, rows, &mut out, j0, accumulate);
+        j0 += 2 * lanes;
+    }
+    while j0 + lanes <= m {
+        combine4_vectors::<S, 1>(simd, w, rows, &mut out, j0, accumulate);
+        j0 += lanes;
+    }
+    for (w, o) in w.iter().zip(out) {
+        for j in j0..m {
+            let mut acc = if accumulate { o[j] } else { 0.0 };
+            for (row, &wk) in rows.chunks_exact(m).zip(*w) {
+                acc = wk.mul_add(row[j], acc);
+            }
+            o[j] = acc;
+        }
+    }
+}
+
+/// The `N` vectors of columns from `j0` of [`combine4_rows_with`].
+#[inline(always)]
+fn combine4_vectors<S: Simd, const N: usize>(
+    simd: S,
+    w: [&[f64]; 4],
+    rows: &[f64],
+    out: &mut [&mut [f64]; 4],
+    j0: usize,
+    accumulate: bool,
+) {
+    let m = out[0].len();
+    let width = N * (size_of::<S::f64s>() / size_of::<f64>());
+    let mut acc = [[simd.splat_f64s(0.0); N]; 4];
+    if accumulate {
+        for (a, o) in acc.iter_mut().zip(out.iter()) {
+            a.copy_from_slice(S::as_simd_f64s(&o[j0..j0 + width]).0);
+        }
+    }
+    for (k, row) in rows.chunks_exact(m).enumerate() {
+        let (v, _) = S::as_simd_f64s(&row[j0..j0 + width]);
+        for (a, w) in acc.iter_mut().zip(w) {
+            let ws = simd.splat_f64s(w[k]);
+            for (a, &v) in a.iter_mut().zip(v) {
+                *a = simd.mul_add_e_f64s(ws, v, *a);
+            }
+        }
+    }
+    for (a, o) in acc.iter().zip(out.iter_mut()) {
+        S::as_mut_simd_f64s(&mut o[j0..j0 + width])
+            .0
+            .copy_from_slice(a);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -130,5 +322,89 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The substitutions row by row, each output through `combine_rows`.
+    fn lu_solve_row_by_row(lu: &[f64], x: &mut [f64], size: usize, m: usize) {
+        for i in 1..size {
+            let w: Vec<f64> = lu[i * size..i * size + i].iter().map(|v| -v).collect();
+            let (done, rest) = x.split_at_mut(i * m);
+            combine_rows(&w, done, &mut rest[..m], true);
+        }
+        for i in (0..size).rev() {
+            let w: Vec<f64> = lu[i * size + i + 1..(i + 1) * size]
+                .iter()
+                .map(|v| -v)
+                .collect();
+            let (head, tail) = x.split_at_mut((i + 1) * m);
+            let row = &mut head[i * m..];
+            combine_rows(&w, tail, row, true);
+            for v in row.iter_mut() {
+                *v /= lu[i * size + i];
+            }
+        }
+    }
+
+    #[test]
+    fn the_blocked_substitutions_equal_row_by_row_bit_for_bit() {
+        for size in [1, 2, 3, 4, 5, 7, 8, 9, 13, 40] {
+            // Any packed triangle will do: the substitutions do not pivot. Diagonal entries
+            // stay away from zero.
+            let lu: Vec<f64> = (0..size * size)
+                .map(|k| {
+                    let (i, j) = (k / size, k % size);
+                    let v = ((k * 7919) % 211) as f64 / 97.0 - 1.0;
+                    if i == j { 2.0 + v } else { v / size as f64 }
+                })
+                .collect();
+            for m in [1, 3, 4, 5, 8, 9, 31, 128, 130] {
+                let b: Vec<f64> = (0..size * m)
+                    .map(|k| ((k * 104_729) % 389) as f64 / 55.0 - 3.0)
+                    .collect();
+                let mut blocked = b.clone();
+                lu_solve_rows(&lu, &mut blocked, size, m);
+                let mut reference = b.clone();
+                lu_solve_row_by_row(&lu, &mut reference, size, m);
+                let same = blocked
+                    .iter()
+                    .zip(&reference)
+                    .all(|(a, r)| a.to_bits() == r.to_bits());
+                assert!(same, "size {size}, m {m}");
+            }
+        }
+    }
+
+    struct Dot<'a>(&'a [f64], &'a [f64]);
+
+    impl WithSimd for Dot<'_> {
+        type Output = f64;
+
+        #[inline(always)]
+        fn with_simd<S: Simd>(self, simd: S) -> f64 {
+            dot_with(simd, self.0, self.1)
+        }
+    }
+
+    #[test]
+    fn dot_and_finiteness_checks_match_the_plain_loops() {
+        for len in [0_usize, 1, 3, 4, 5, 15, 16, 17, 33, 100] {
+            let a: Vec<f64> = (0..len).map(|i| (i as f64 * 0.37).sin()).collect();
+            let b: Vec<f64> = (0..len).map(|i| (i as f64 * 0.11).cos()).collect();
+            let naive: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+            let dot = Arch::new().dispatch(Dot(&a, &b));
+            assert!((dot - naive).abs() <= 1e-12, "len {len}");
+            assert!(all_finite(&a), "len {len}");
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for at in [0, len / 2, len.saturating_sub(1)]
+                    .into_iter()
+                    .filter(|&k| k < len)
+                {
+                    let mut c = a.clone();
+                    c[at] = bad;
+                    assert!(!all_finite(&c), "len {len}, {bad} at {at}");
+                }
+            }
+        }
+        assert!(all_finite(&[f64::MAX, f64::MIN_POSITIVE, -0.0, 5e-324]));
     }
 }

@@ -8,13 +8,14 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::lblt;
 use faer::perm::Perm;
 use faer::{Conj, Mat, MatMut, MatRef, Par, Side};
+use pulp::{Arch, Simd, WithSimd};
 
 use super::basis::Basis;
 use super::error::RbfError;
 use super::kernel::{Kernel, Tail};
 use super::params::{SolveMethod, Solver, ValidRbfParams};
 use super::projected::Projected;
-use super::simd::combine_rows;
+use super::simd::{all_finite, dot_with, lu_solve_rows};
 
 /// Systems up to this size use the allocation-light, single-threaded LU below; larger ones
 /// the projected Cholesky factorisation or faer's blocked LBLᵀ.
@@ -74,11 +75,30 @@ fn system_matrix(basis: &Basis, smoothing: f64) -> Vec<f64> {
     a
 }
 
-/// Largest absolute row sum (= column sum: the matrix is symmetric).
+/// Largest absolute row sum (= column sum: the matrix is symmetric). Four rows are summed
+/// at once, in four independent chains (each row in its own order, as one at a time would).
 fn norm1(a: &[f64], size: usize) -> f64 {
-    a.chunks_exact(size)
-        .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max)
+    let row_sum = |r: &[f64]| r.iter().map(|v| v.abs()).sum::<f64>();
+    let mut quads = a.chunks_exact(4 * size);
+    let mut best = 0.0_f64;
+    for quad in quads.by_ref() {
+        let (r0, rest) = quad.split_at(size);
+        let (r1, rest) = rest.split_at(size);
+        let (r2, r3) = rest.split_at(size);
+        let mut sums = [0.0_f64; 4];
+        for (((&v0, &v1), &v2), &v3) in r0.iter().zip(r1).zip(r2).zip(r3) {
+            sums[0] += v0.abs();
+            sums[1] += v1.abs();
+            sums[2] += v2.abs();
+            sums[3] += v3.abs();
+        }
+        best = sums.into_iter().fold(best, f64::max);
+    }
+    quads
+        .remainder()
+        .chunks_exact(size)
+        .map(row_sum)
+        .fold(best, f64::max)
 }
 
 /// Solves the system for right-hand side `rhs` (row-major `(n + q) × m`, tail rows zero).
@@ -103,7 +123,7 @@ pub(crate) fn solve(
     }
     let a = system_matrix(basis, params.smoothing());
     // Kernel values that overflow (a huge shape parameter) leave nothing to factor.
-    if !a.iter().all(|v| v.is_finite()) {
+    if !all_finite(&a) {
         return Err(RbfError::NonFiniteFit);
     }
     if params.method() != SolveMethod::Auto {
@@ -115,7 +135,7 @@ pub(crate) fn solve(
         let condition = norm * inverse_norm1_estimate(&factor, size);
         if condition.is_finite() && condition <= max_condition {
             let coeffs = factor.solve_rows_to_vec(&rhs, size, m);
-            if coeffs.iter().all(|v| v.is_finite()) {
+            if all_finite(&coeffs) {
                 return Ok(Solution {
                     coeffs,
                     factor,
@@ -173,8 +193,7 @@ fn solve_large(
             coeffs
         },
     );
-    let ok =
-        condition.is_finite() && condition <= max_condition && coeffs.iter().all(|v| v.is_finite());
+    let ok = condition.is_finite() && condition <= max_condition && all_finite(&coeffs);
     Ok(ok.then_some(Solution {
         coeffs,
         factor,
@@ -253,39 +272,124 @@ fn lower_system(basis: &Basis, smoothing: f64) -> Mat<f64> {
 /// In-place LU with partial pivoting; `None` on a zero or non-finite pivot.
 fn small_lu(mut a: Vec<f64>, size: usize) -> Option<Factor> {
     let mut perm: Vec<usize> = (0..size).collect();
-    for k in 0..size {
-        let mut p = k;
-        let mut best = a[k * size + k].abs();
-        for i in k + 1..size {
-            let v = a[i * size + k].abs();
-            if v > best {
-                best = v;
-                p = i;
+    // Compiled for the CPU's widest vectors: the row updates (most of the work) vectorise.
+    // They stay a multiply and a subtraction, so the factors do not depend on the CPU.
+    let factored = Arch::new().dispatch(SmallLu {
+        a: &mut a,
+        perm: &mut perm,
+        size,
+    });
+    factored.then_some(Factor::SmallLu { lu: a, perm })
+}
+
+/// [`small_lu`]'s elimination, for `pulp`'s dispatch: `false` on a zero or non-finite pivot.
+struct SmallLu<'a> {
+    a: &'a mut [f64],
+    perm: &'a mut [usize],
+    size: usize,
+}
+
+impl WithSimd for SmallLu<'_> {
+    type Output = bool;
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, _simd: S) -> bool {
+        let Self { a, perm, size } = self;
+        lu_in_place(a, perm, size)
+    }
+}
+
+/// Columns eliminated together by [`lu_in_place`].
+const PANEL: usize = 4;
+
+/// Right-looking LU with partial pivoting, [`PANEL`] columns at a time: the panel is
+/// eliminated, then the rows of `U` beside it, then the trailing rows take the panel's four
+/// updates in one pass (a quarter of the loads and stores of one column at a time). Every
+/// element takes the same updates in the same order as column-at-a-time elimination, each a
+/// multiply and a subtraction, so the factors are the same, bit for bit.
+#[inline(always)]
+fn lu_in_place(a: &mut [f64], perm: &mut [usize], size: usize) -> bool {
+    let mut k0 = 0;
+    while k0 < size {
+        let end = (k0 + PANEL).min(size);
+        for k in k0..end {
+            let mut p = k;
+            let mut best = a[k * size + k].abs();
+            for i in k + 1..size {
+                let v = a[i * size + k].abs();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
             }
-        }
-        if !(best > 0.0 && best.is_finite()) {
-            return None;
-        }
-        if p != k {
-            for j in 0..size {
-                a.swap(k * size + j, p * size + j);
+            if !(best > 0.0 && best.is_finite()) {
+                return false;
             }
-            perm.swap(k, p);
-        }
-        let (top, bottom) = a.split_at_mut((k + 1) * size);
-        let row_k = &top[k * size..];
-        let pivot = row_k[k];
-        for row in bottom.chunks_exact_mut(size) {
-            let l = row[k] / pivot;
-            row[k] = l;
-            if l != 0.0 {
-                for (x, &u) in row[k + 1..].iter_mut().zip(&row_k[k + 1..]) {
-                    *x -= l * u;
+            if p != k {
+                for j in 0..size {
+                    a.swap(k * size + j, p * size + j);
+                }
+                perm.swap(k, p);
+            }
+            let (top, bottom) = a.split_at_mut((k + 1) * size);
+            let row_k = &top[k * size..];
+            let pivot = row_k[k];
+            for row in bottom.chunks_exact_mut(size) {
+                let l = row[k] / pivot;
+                row[k] = l;
+                if l != 0.0 {
+                    for (x, &u) in row[k + 1..end].iter_mut().zip(&row_k[k + 1..end]) {
+                        *x -= l * u;
+                    }
                 }
             }
         }
+        if end == size {
+            break;
+        }
+        // The panel's rows of U, right of the panel.
+        for r in k0 + 1..end {
+            let (top, rest) = a.split_at_mut(r * size);
+            let row = &mut rest[..size];
+            for k in k0..r {
+                let l = row[k];
+                if l != 0.0 {
+                    for (x, &u) in row[end..]
+                        .iter_mut()
+                        .zip(&top[k * size + end..(k + 1) * size])
+                    {
+                        *x -= l * u;
+                    }
+                }
+            }
+        }
+        // The trailing rows, written out for a whole panel (`end < size` means
+        // `end = k0 + PANEL`, and `PANEL` is 4).
+        let (top, bottom) = a.split_at_mut(end * size);
+        let u = |k: usize| &top[k * size + end..(k + 1) * size];
+        let (u0, u1, u2, u3) = (u(k0), u(k0 + 1), u(k0 + 2), u(k0 + 3));
+        for row in bottom.chunks_exact_mut(size) {
+            let l = [row[k0], row[k0 + 1], row[k0 + 2], row[k0 + 3]];
+            let trailing = &mut row[end..];
+            if l.iter().all(|&v| v != 0.0) {
+                for ((((x, &a0), &a1), &a2), &a3) in
+                    trailing.iter_mut().zip(u0).zip(u1).zip(u2).zip(u3)
+                {
+                    *x = *x - l[0] * a0 - l[1] * a1 - l[2] * a2 - l[3] * a3;
+                }
+            } else {
+                for (&lk, uk) in l.iter().zip([u0, u1, u2, u3]) {
+                    if lk != 0.0 {
+                        for (x, &v) in trailing.iter_mut().zip(uk) {
+                            *x -= lk * v;
+                        }
+                    }
+                }
+            }
+        }
+        k0 = end;
     }
-    Some(Factor::SmallLu { lu: a, perm })
+    true
 }
 
 /// The factorisation and its solves run on one thread. Measured on 2 cores
@@ -464,30 +568,38 @@ impl Factor {
     pub(crate) fn solve_vec(&self, b: &mut [f64]) {
         let size = b.len();
         match self {
-            Self::SmallLu { lu, perm } => {
-                let mut x: Vec<f64> = perm.iter().map(|&p| b[p]).collect();
-                for i in 0..size {
-                    let s: f64 = lu[i * size..i * size + i]
-                        .iter()
-                        .zip(&x[..i])
-                        .map(|(l, v)| l * v)
-                        .sum();
-                    x[i] -= s;
-                }
-                for i in (0..size).rev() {
-                    let s: f64 = lu[i * size + i + 1..(i + 1) * size]
-                        .iter()
-                        .zip(&x[i + 1..])
-                        .map(|(u, v)| u * v)
-                        .sum();
-                    x[i] = (x[i] - s) / lu[i * size + i];
-                }
-                b.copy_from_slice(&x);
-            }
+            Self::SmallLu { lu, perm } => Arch::new().dispatch(LuSolveVec { lu, perm, b }),
             Self::Lblt { .. } | Self::Projected(_) | Self::Pinv { .. } => {
                 self.solve_rows(b, size, 1);
             }
         }
+    }
+}
+
+/// [`Factor::solve_vec`] with the packed LU of [`Factor::SmallLu`], for `pulp`'s dispatch.
+struct LuSolveVec<'a> {
+    lu: &'a [f64],
+    perm: &'a [usize],
+    b: &'a mut [f64],
+}
+
+impl WithSimd for LuSolveVec<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let Self { lu, perm, b } = self;
+        let size = b.len();
+        let mut x: Vec<f64> = perm.iter().map(|&p| b[p]).collect();
+        for i in 0..size {
+            let s = dot_with(simd, &lu[i * size..i * size + i], &x[..i]);
+            x[i] -= s;
+        }
+        for i in (0..size).rev() {
+            let s = dot_with(simd, &lu[i * size + i + 1..(i + 1) * size], &x[i + 1..]);
+            x[i] = (x[i] - s) / lu[i * size + i];
+        }
+        b.copy_from_slice(&x);
     }
 }
 
@@ -498,24 +610,7 @@ fn small_lu_solve(lu: &[f64], perm: &[usize], b: &[f64], size: usize, m: usize) 
     for (row, &p) in x.chunks_exact_mut(m).zip(perm) {
         row.copy_from_slice(&b[p * m..(p + 1) * m]);
     }
-    let mut w = Vec::with_capacity(size);
-    for i in 1..size {
-        w.clear();
-        w.extend(lu[i * size..i * size + i].iter().map(|v| -v));
-        let (done, rest) = x.split_at_mut(i * m);
-        combine_rows(&w, done, &mut rest[..m], true);
-    }
-    for i in (0..size).rev() {
-        w.clear();
-        w.extend(lu[i * size + i + 1..(i + 1) * size].iter().map(|v| -v));
-        let (head, tail) = x.split_at_mut((i + 1) * m);
-        let row = &mut head[i * m..];
-        combine_rows(&w, tail, row, true);
-        let d = lu[i * size + i];
-        for v in row.iter_mut() {
-            *v /= d;
-        }
-    }
+    lu_solve_rows(lu, &mut x, size, m);
     x
 }
 
@@ -668,6 +763,74 @@ fn pseudo_inverse(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Column-at-a-time elimination, the reference for the panel-blocked [`lu_in_place`].
+    fn lu_one_column_at_a_time(a: &mut [f64], perm: &mut [usize], size: usize) -> bool {
+        for k in 0..size {
+            let mut p = k;
+            for i in k + 1..size {
+                if a[i * size + k].abs() > a[p * size + k].abs() {
+                    p = i;
+                }
+            }
+            let best = a[p * size + k].abs();
+            if !(best > 0.0 && best.is_finite()) {
+                return false;
+            }
+            if p != k {
+                for j in 0..size {
+                    a.swap(k * size + j, p * size + j);
+                }
+                perm.swap(k, p);
+            }
+            for i in k + 1..size {
+                let l = a[i * size + k] / a[k * size + k];
+                a[i * size + k] = l;
+                if l != 0.0 {
+                    for j in k + 1..size {
+                        a[i * size + j] -= l * a[k * size + j];
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    #[test]
+    fn the_panel_blocked_lu_equals_column_at_a_time_bit_for_bit() {
+        let sparse = |size: usize| {
+            // Zeros below the diagonal leave some multipliers zero (the skipped updates).
+            let mut a = matrix(size);
+            for i in 0..size {
+                for j in 0..size {
+                    if (i + 2 * j) % 3 == 0 && i != j {
+                        a[i * size + j] = 0.0;
+                    }
+                }
+            }
+            a
+        };
+        for size in [1, 2, 3, 4, 5, 6, 7, 8, 9, 12, 17, 63] {
+            let (aug, aug_size) = augmented(size);
+            for (a, size) in [(matrix(size), size), (sparse(size), size), (aug, aug_size)] {
+                let (mut reference, mut reference_perm): (_, Vec<usize>) =
+                    (a.clone(), (0..size).collect());
+                let factored = lu_one_column_at_a_time(&mut reference, &mut reference_perm, size);
+                let Some(Factor::SmallLu { lu, perm }) = small_lu(a, size) else {
+                    // A singular system (the augmented one with too few centres) fails both.
+                    assert!(!factored, "size {size}: not factored");
+                    continue;
+                };
+                assert!(factored, "size {size}");
+                assert_eq!(perm, reference_perm, "size {size}");
+                let same = lu
+                    .iter()
+                    .zip(&reference)
+                    .all(|(x, r)| x.to_bits() == r.to_bits());
+                assert!(same, "size {size}");
+            }
+        }
+    }
 
     /// A well-conditioned symmetric test matrix.
     fn matrix(size: usize) -> Vec<f64> {

@@ -1,6 +1,8 @@
 //! The learning problem: parameters and appearance vectors of the examples, and the
 //! paper's criterion `E(s, p) = max(E_I(s ∪ {p}), E_E(s, p))` over them.
 
+use std::ops::ControlFlow;
+
 use super::error::SetError;
 use crate::example::ExampleSeq;
 use crate::rbf::{Rbf, RbfError, RbfParams};
@@ -183,6 +185,47 @@ impl Problem {
         Ok(self.distance(scratch, self.appearance(i)))
     }
 
+    /// The errors of `net`'s predictions at `count` points, `at(k)` giving point `k`'s
+    /// parameter and the appearance to compare with, passed to `each` in order until it
+    /// breaks. Evaluated four at a time ([`Rbf::eval4_into`]), but each error is what one
+    /// evaluation gives, and an evaluation error is returned only where one at a time would
+    /// have reached it.
+    pub(crate) fn for_each_error<'a>(
+        &self,
+        net: &Rbf,
+        count: usize,
+        at: impl Fn(usize) -> (&'a [f64], &'a [f64]),
+        mut each: impl FnMut(usize, f64) -> ControlFlow<()>,
+    ) -> Result<(), SetError> {
+        let w = self.width;
+        let mut out = vec![0.0; 4 * w];
+        let mut k = 0;
+        while k < count {
+            if k + 4 <= count {
+                let points = [at(k), at(k + 1), at(k + 2), at(k + 3)];
+                let xs = points.map(|(x, _)| x);
+                if net.eval4_into(xs, &mut out).is_ok() {
+                    for (r, (_, target)) in points.iter().enumerate() {
+                        let e = self.distance(&out[r * w..(r + 1) * w], target);
+                        if each(k + r, e).is_break() {
+                            return Ok(());
+                        }
+                    }
+                    k += 4;
+                    continue;
+                }
+            }
+            // The last few, or a group with a failed evaluation: one at a time.
+            let (x, target) = at(k);
+            net.eval_into(x, &mut out[..w])?;
+            if each(k, self.distance(&out[..w], target)).is_break() {
+                return Ok(());
+            }
+            k += 1;
+        }
+        Ok(())
+    }
+
     /// Evaluates the set `members` (global indices): its hull, the network on the hull
     /// members, and `E_I`. Returns `None` when the set cannot be used: empty interior, or hull
     /// members that do not determine the network (too few, or affinely dependent for the tail).
@@ -209,14 +252,23 @@ impl Problem {
             }
             Err(e) => return Err(e.into()),
         };
-        let mut scratch = vec![0.0; self.width];
+        let interior = hull.interior();
         let mut interior_error = 0.0_f64;
-        for &local in hull.interior() {
-            let e = self.error_at(&net, members[local], &mut scratch)?;
-            if e >= epsilon {
-                return Ok(None);
+        let mut rejected = false;
+        let at = |k: usize| {
+            let i = members[interior[k]];
+            (self.param(i), self.appearance(i))
+        };
+        self.for_each_error(&net, interior.len(), at, |_, e| {
+            rejected = e >= epsilon;
+            if rejected {
+                return ControlFlow::Break(());
             }
             interior_error = interior_error.max(e);
+            ControlFlow::Continue(())
+        })?;
+        if rejected {
+            return Ok(None);
         }
         Ok(Some(Candidate {
             members,
@@ -348,6 +400,42 @@ mod tests {
             .unwrap();
         assert_eq!(c.hull_members, vec![0, 4, 20, 24]);
         assert!(c.interior_error < 0.05, "{}", c.interior_error);
+    }
+
+    #[test]
+    fn errors_four_at_a_time_are_the_errors_one_at_a_time() {
+        let rbf = crate::sets::LearnParams::new(1.0).rbf;
+        let p = Problem::new(&toy_examples(&grid(1.0, 3.0), 5.0));
+        let net = p.fit(&rbf, &[0, 4, 20, 24, 12]).unwrap();
+        let mut scratch = vec![0.0; p.width()];
+        let one_at_a_time: Vec<f64> = (0..25)
+            .map(|i| p.error_at(&net, i, &mut scratch).unwrap())
+            .collect();
+        for count in [0, 1, 3, 4, 5, 9, 25] {
+            let mut errors = Vec::new();
+            let at = |k: usize| (p.param(k), p.appearance(k));
+            p.for_each_error(&net, count, at, |k, e| {
+                errors.push((k, e));
+                ControlFlow::Continue(())
+            })
+            .unwrap();
+            let expected: Vec<(usize, f64)> =
+                one_at_a_time[..count].iter().copied().enumerate().collect();
+            assert_eq!(errors, expected, "count {count}");
+        }
+        // A break stops the errors, inside a group of four too.
+        let mut seen = Vec::new();
+        let at = |k: usize| (p.param(k), p.appearance(k));
+        p.for_each_error(&net, 25, at, |k, _| {
+            seen.push(k);
+            if k == 5 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        })
+        .unwrap();
+        assert_eq!(seen, (0..=5).collect::<Vec<_>>());
     }
 
     #[test]

@@ -2,6 +2,8 @@
 //! simplices (triangles in 2-D, tetrahedra in 3-D) of all examples on which a set's network
 //! holds.
 
+use std::ops::ControlFlow;
+
 use super::error::SetError;
 use super::mesh::ExampleMesh;
 use super::problem::Problem;
@@ -81,7 +83,6 @@ pub(crate) fn grow(
         Some(net) => net,
         None => fit(&centres)?,
     };
-    let mut scratch = vec![0.0; problem.width()];
     let mut fresh: Vec<usize> = members.to_vec();
     // The errors of the last round's frontier, and whether `net` is still the network that
     // predicted them.
@@ -105,14 +106,15 @@ pub(crate) fn grow(
         frontier.dedup();
         last.clear();
         let mut passed = Vec::new();
-        for &v in &frontier {
-            net.eval_into(problem.param(v), &mut scratch)?;
-            let e = problem.distance(&scratch, problem.appearance(v));
+        let at = |k: usize| (problem.param(frontier[k]), problem.appearance(frontier[k]));
+        problem.for_each_error(&net, frontier.len(), at, |k, e| {
+            let v = frontier[k];
             last.push((v, e));
             if e < epsilon {
                 passed.push((e, v));
             }
-        }
+            ControlFlow::Continue(())
+        })?;
         last_is_current = true;
         passed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         passed.truncate(MAX_ADMITTED - admitted);
@@ -154,10 +156,14 @@ pub(crate) fn grow(
     // appearance is near-linear over it. A simplex spanning a gap over which appearance bends
     // (a far pass, a fold of the figure) is dropped; a small one between near examples always
     // passes.
-    let mut kept = Vec::with_capacity(candidates.len());
-    let mut centroid = vec![0.0; problem.dim()];
-    let mut blend = vec![0.0; problem.width()];
-    for t in candidates {
+    let (dim, width) = (problem.dim(), problem.width());
+    let mut centroids = vec![0.0; candidates.len() * dim];
+    let mut blends = vec![0.0; candidates.len() * width];
+    for ((&t, centroid), blend) in candidates
+        .iter()
+        .zip(centroids.chunks_exact_mut(dim))
+        .zip(blends.chunks_exact_mut(width))
+    {
         let v = mesh.simplex(t);
         let share = 1.0 / v.len() as f64;
         for (k, c) in centroid.iter_mut().enumerate() {
@@ -166,11 +172,20 @@ pub(crate) fn grow(
         for (k, b) in blend.iter_mut().enumerate() {
             *b = v.iter().map(|&i| problem.appearance(i)[k]).sum::<f64>() * share;
         }
-        net.eval_into(&centroid, &mut scratch)?;
-        if problem.distance(&scratch, &blend) < epsilon {
-            kept.push(t);
-        }
     }
+    let mut kept = Vec::with_capacity(candidates.len());
+    let at = |k: usize| {
+        (
+            &centroids[k * dim..(k + 1) * dim],
+            &blends[k * width..(k + 1) * width],
+        )
+    };
+    problem.for_each_error(&net, candidates.len(), at, |k, e| {
+        if e < epsilon {
+            kept.push(candidates[k]);
+        }
+        ControlFlow::Continue(())
+    })?;
     let local = |i: usize| within.binary_search(&i).unwrap_or(usize::MAX);
     let simplices = kept
         .iter()
@@ -261,17 +276,32 @@ fn margin(
         .collect();
     vertices.sort_unstable();
     vertices.dedup();
-    let mut errors: Vec<f64> = Vec::with_capacity(vertices.len());
-    let mut scratch = vec![0.0; problem.width()];
-    for &i in &vertices {
-        let e = match known.binary_search_by_key(&i, |&(v, _)| v) {
+    let mut errors: Vec<f64> = vertices
+        .iter()
+        .map(|&i| match known.binary_search_by_key(&i, |&(v, _)| v) {
             Ok(k) => known[k].1,
-            Err(_) => {
-                net.eval_into(problem.param(i), &mut scratch)?;
-                problem.distance(&scratch, problem.appearance(i))
-            }
-        };
-        errors.push(if e.is_nan() { f64::INFINITY } else { e });
+            Err(_) => f64::NAN,
+        })
+        .collect();
+    let unknown: Vec<usize> = (0..vertices.len())
+        .filter(|&k| {
+            known
+                .binary_search_by_key(&vertices[k], |&(v, _)| v)
+                .is_err()
+        })
+        .collect();
+    let at = |k: usize| {
+        let i = vertices[unknown[k]];
+        (problem.param(i), problem.appearance(i))
+    };
+    problem.for_each_error(net, unknown.len(), at, |k, e| {
+        errors[unknown[k]] = e;
+        ControlFlow::Continue(())
+    })?;
+    for e in &mut errors {
+        if e.is_nan() {
+            *e = f64::INFINITY;
+        }
     }
     let error = |i: usize| errors[vertices.binary_search(&i).unwrap_or_default()];
     let mut points: Vec<Vec<f64>> = Vec::new();
