@@ -276,20 +276,18 @@ fn margin(
         .collect();
     vertices.sort_unstable();
     vertices.dedup();
-    let mut errors: Vec<f64> = vertices
-        .iter()
-        .map(|&i| match known.binary_search_by_key(&i, |&(v, _)| v) {
-            Ok(k) => known[k].1,
-            Err(_) => f64::NAN,
-        })
-        .collect();
-    let unknown: Vec<usize> = (0..vertices.len())
-        .filter(|&k| {
-            known
-                .binary_search_by_key(&vertices[k], |&(v, _)| v)
-                .is_err()
-        })
-        .collect();
+    // The errors `known` holds, and the vertices still to predict (`NaN` until then).
+    let mut errors: Vec<f64> = Vec::with_capacity(vertices.len());
+    let mut unknown: Vec<usize> = Vec::new();
+    for (k, &i) in vertices.iter().enumerate() {
+        match known.binary_search_by_key(&i, |&(v, _)| v) {
+            Ok(j) => errors.push(known[j].1),
+            Err(_) => {
+                unknown.push(k);
+                errors.push(f64::NAN);
+            }
+        }
+    }
     let at = |k: usize| {
         let i = vertices[unknown[k]];
         (problem.param(i), problem.appearance(i))
