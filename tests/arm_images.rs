@@ -6,13 +6,15 @@
 //! the bench's measure.
 //!
 //! Measured (paper preset, 256 × 256, 500-example rendered walk, ε = 1, two parts, canonical
-//! textures of 2 texels per pixel): 28.8 dB mean (worst 20.6) at the textured examples' own
-//! parameters — 31.0 dB where the set that answers interpolates from that example, 25.2 dB
-//! where another set answers and the example's shape comes back within ε only; 25.6 dB mean
-//! (worst 19.0) at held-out hands inside regions; 12.9 dB at the elbow switch, where the sets
-//! clamp to the nearest region (2–3 px away, in the other configuration) and the global
-//! network blends both configurations (10.5 dB). The floors below sit about 1 dB under the
-//! measured values.
+//! textures of 2 texels per pixel): 30.9 dB mean (worst 22.1) at the textured examples' own
+//! parameters; 26.7 dB mean (worst 22.4) at held-out hands inside regions and 24.1 dB in
+//! margins; 12.9 dB at the elbow switch, where the sets clamp to the nearest region (2–3 px
+//! away, in the other configuration) and the global network blends both configurations
+//! (10.5 dB). When validated sets interpolated from their hull members only (not every
+//! member), the same queries gave 28.8 dB at the examples — 31.0 dB where the answering set
+//! interpolated from that example, 25.2 dB where it did not — and 25.6 dB held out. The
+//! floors below are issue #17's bars at the examples and held out (30 and 26 dB), about 1 dB
+//! under the measured values elsewhere.
 
 use armsim::{ImageMode, Preset, Scene, WalkSpec};
 use exsets_core::{
@@ -138,11 +140,11 @@ fn set_images_match_the_true_render_inside_set_regions() {
         "{} held-out queries in regions",
         region.len()
     );
-    assert!(mean > 24.5, "mean PSNR {mean:.2} dB");
-    assert!(worst > 18.0, "worst PSNR {worst:.2} dB");
+    assert!(mean > 26.0, "mean PSNR {mean:.2} dB");
+    assert!(worst > 21.0, "worst PSNR {worst:.2} dB");
     assert!(!margin.is_empty(), "no held-out query in a margin");
     assert!(
-        margin_mean > 20.0,
+        margin_mean > 23.0,
         "mean PSNR in margins {margin_mean:.2} dB"
     );
 }
@@ -171,8 +173,8 @@ fn at_an_examples_own_parameter_its_image_comes_back() {
         "examples' own parameters: {} examples, PSNR mean {mean:.2} dB, worst {worst:.2} dB",
         values.len()
     );
-    assert!(mean > 27.5, "mean PSNR {mean:.2} dB");
-    assert!(worst > 19.5, "worst PSNR {worst:.2} dB");
+    assert!(mean > 30.0, "mean PSNR {mean:.2} dB");
+    assert!(worst > 21.0, "worst PSNR {worst:.2} dB");
 }
 
 #[test]

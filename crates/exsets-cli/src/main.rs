@@ -256,7 +256,8 @@ pub(crate) struct FitArgs {
     /// the median step between consecutive examples).
     #[arg(long)]
     pub(crate) max_edge: Option<f64>,
-    /// Which members a set interpolates from.
+    /// Which members a set interpolates from (convex-hull and support validity; a validated set
+    /// interpolates from all its members and the examples its region admitted).
     #[arg(long, value_enum, default_value = "hull")]
     pub(crate) centres: CentresArg,
     /// How sets grow.

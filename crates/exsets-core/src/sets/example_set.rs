@@ -158,8 +158,9 @@ impl ExampleSet {
     }
 
     /// The examples the set interpolates from under `centres`; for a region grown over all
-    /// examples ([`ValidityMode::Validated`]), always its hull members and the examples its
-    /// region admitted, one cross-validation at a time ([`region_examples`](Self::region_examples)).
+    /// examples ([`ValidityMode::Validated`]), always its members (one per parameter, at most 96
+    /// inside its hull) and the examples its region admitted, one cross-validation at a time
+    /// ([`region_examples`](Self::region_examples)).
     #[must_use]
     pub fn centres(&self, centres: Centres) -> &[usize] {
         if !self.region_centres.is_empty() {
@@ -171,7 +172,7 @@ impl ExampleSet {
         }
     }
 
-    /// The centres of a set with a validated region (its hull members and admitted examples,
+    /// The centres of a set with a validated region (its members and admitted examples,
     /// ascending); empty for the other modes.
     pub(crate) fn region_centres(&self) -> &[usize] {
         &self.region_centres

@@ -35,7 +35,9 @@ pub enum ValidityMode {
     /// interpolation holds, and stops at the first example it fails on, so a triangle that
     /// straddles an appearance discontinuity is never kept.
     ///
-    /// The set then interpolates from its hull members and the examples its region admitted.
+    /// The set then interpolates from its members (not only those on its hull: each passed the
+    /// interior test, and as a centre it comes back exactly at its own parameter) and the
+    /// examples its region admitted.
     /// Around the region lies its margin ([`crate::sets::ExampleSet::margin`]): the parts of the
     /// triangles across the region's edge where the set's error, measured at their vertices
     /// and interpolated linearly between them, stays below `epsilon`. The set answers queries in its margin as in its region; clamping goes to the
@@ -115,7 +117,8 @@ pub struct LearnParams {
     pub rbf: RbfParams,
     /// Where each set is valid.
     pub validity: ValidityMode,
-    /// Which members a set interpolates from at query time.
+    /// Which members a set interpolates from at query time, for convex-hull and support regions;
+    /// a validated set interpolates from all its members and the examples its region admitted.
     pub centres: Centres,
     /// Longest trajectory interval tried when looking for a seed's first set.
     pub max_seed_len: usize,

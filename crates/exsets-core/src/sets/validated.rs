@@ -20,8 +20,8 @@ pub(crate) struct Validated {
     pub(crate) arity: usize,
     /// Kept simplices, flat (`arity` indices into `examples` each).
     pub(crate) simplices: Vec<usize>,
-    /// The examples the set interpolates from, ascending: its hull members and the admitted
-    /// examples.
+    /// The examples the set interpolates from, ascending: its members (one per parameter, see
+    /// [`member_centres`]) and the admitted examples.
     pub(crate) centres: Vec<usize>,
     /// The region's margin: its points (not examples' parameters)...
     pub(crate) margin_points: Vec<Vec<f64>>,
@@ -40,20 +40,20 @@ pub(crate) struct Seed<'a> {
     pub(crate) net: Option<Rbf>,
 }
 
-/// Most examples a validated region admits beyond the set's members: bounds each set's
-/// network (its centres: the set's hull members and the admitted examples) and so the cost of
-/// fitting it and of a query.
+/// Most examples a validated region admits beyond the set's members: with
+/// [`MAX_INTERIOR_CENTRES`], bounds each set's network (its centres: the set's members and the
+/// admitted examples) and so the cost of fitting it and of a query.
 pub(crate) const MAX_ADMITTED: usize = 96;
 
 /// Grows the region of a set across the examples' triangulation by online cross-validation —
 /// the paper's `E_E(s, p) < ε` test, on examples of any set and any pass of the trajectory.
 /// In rounds: every example sharing a simplex with a newly admitted one (at first, with a
 /// member) is predicted by the set's network, and joins when the prediction is within
-/// `epsilon` of its appearance; then the network is refitted on the set's hull members and all
-/// examples admitted so far. Growth stops when a round admits nothing or [`MAX_ADMITTED`] are
-/// in (the best predicted first). The region is the simplices whose vertices are all members
-/// or admitted, plus the members; the set then interpolates from its hull members and the
-/// admitted examples.
+/// `epsilon` of its appearance; then the network is refitted on the set's members
+/// ([`member_centres`]) and all examples admitted so far. Growth stops when a round admits
+/// nothing or [`MAX_ADMITTED`] are in (the best predicted first). The region is the simplices
+/// whose vertices are all members or admitted, plus the members; the set then interpolates from
+/// its members and the admitted examples, so at each of them it returns that example.
 ///
 /// An example on the other side of an appearance discontinuity is predicted far off and never
 /// joins, so no kept simplex straddles the discontinuity. With `with_margin`, the region's
@@ -78,10 +78,10 @@ pub(crate) fn grow(
     // same however many examples there are.
     let mut inside = Inside::new(members);
     let fit = |centres: &[usize]| problem.fit(rbf, centres);
-    let mut centres: Vec<usize> = hull_members.to_vec();
+    let mut centres = member_centres(problem, members, hull_members);
     let mut net = match seed_net {
-        Some(net) => net,
-        None => fit(&centres)?,
+        Some(net) if centres == hull_members => net,
+        _ => fit(&centres)?,
     };
     let mut fresh: Vec<usize> = members.to_vec();
     // The errors of the last round's frontier, and whether `net` is still the network that
@@ -205,6 +205,49 @@ pub(crate) fn grow(
         margin_points,
         margin_simplices,
     })
+}
+
+/// Most members inside a set's hull that its network interpolates from (beyond its hull
+/// members): bounds the network of a set whose trajectory lingered, as [`MAX_ADMITTED`] bounds
+/// what the region adds.
+pub(crate) const MAX_INTERIOR_CENTRES: usize = 96;
+
+/// The members a validated set interpolates from, ascending: its hull members and the members
+/// inside its hull, one per parameter (a hull member's where it has one; where the figure
+/// paused, the same parameter recurs and would make the network singular). Beyond
+/// [`MAX_INTERIOR_CENTRES`] interior members, evenly spaced ones along the trajectory.
+///
+/// Every member passed the set's interior test (`E_I < ε`), so each is predicted within ε
+/// already; interpolating from it makes the set return that example at its own parameter.
+fn member_centres(problem: &Problem, members: &[usize], hull_members: &[usize]) -> Vec<usize> {
+    let is_hull = |i: usize| hull_members.binary_search(&i).is_ok();
+    // By parameter (finite, so `partial_cmp` orders them, with 0 and -0 equal as `==` has
+    // them), then hull members first, then by index: the first of each run of one parameter
+    // stays.
+    let mut by_param: Vec<usize> = members.to_vec();
+    by_param.sort_by(|&a, &b| {
+        let (pa, pb) = (problem.param(a), problem.param(b));
+        pa.iter()
+            .zip(pb)
+            .map(|(x, y)| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(is_hull(b).cmp(&is_hull(a)))
+            .then(a.cmp(&b))
+    });
+    by_param.dedup_by(|later, first| problem.param(*later) == problem.param(*first));
+    let mut interior: Vec<usize> = by_param.into_iter().filter(|&i| !is_hull(i)).collect();
+    interior.sort_unstable();
+    if interior.len() > MAX_INTERIOR_CENTRES {
+        let n = interior.len();
+        interior = (0..MAX_INTERIOR_CENTRES)
+            .map(|k| interior[k * n / MAX_INTERIOR_CENTRES])
+            .collect();
+    }
+    let mut centres = hull_members.to_vec();
+    centres.extend(interior);
+    centres.sort_unstable();
+    centres
 }
 
 /// The examples a growing region holds, ascending.
@@ -379,6 +422,74 @@ mod tests {
     use crate::select::Synthesizer;
     use crate::sets::{LearnParams, Seeds, ValidityMode, learn_trajectory};
     use crate::testutil::{toy_examples, toy_shape, two_blocks};
+
+    #[test]
+    fn a_set_interpolates_from_its_members_once_per_parameter() {
+        use super::{MAX_INTERIOR_CENTRES, member_centres};
+        use crate::sets::problem::Problem;
+        // A square's corners (the hull), its centre four times over (a pause), and one more
+        // inside point that repeats a corner's parameter.
+        let params = [
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [0.5, 0.5],
+            [0.5, 0.5],
+            [1.0, 1.0],
+            [0.5, 0.5],
+            [0.0, 1.0],
+            [0.5, 0.5],
+            [1.0, 0.0],
+            [0.25, 0.5],
+        ];
+        let problem = Problem::new(&toy_examples(&params, 100.0));
+        let members: Vec<usize> = (0..params.len()).collect();
+        let hull = [0, 4, 6, 8];
+        // The corner at (1, 0) is both 1 and 8: the hull member's index stays.
+        assert_eq!(
+            member_centres(&problem, &members, &hull),
+            [0, 2, 4, 6, 8, 9]
+        );
+        // A trajectory that lingered inside its hull: evenly spaced interior members.
+        let mut params = vec![[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]];
+        params.extend((0..300).map(|k| [1.0 + 0.02 * f64::from(k), 5.0]));
+        let problem = Problem::new(&toy_examples(&params, 100.0));
+        let members: Vec<usize> = (0..params.len()).collect();
+        let centres = member_centres(&problem, &members, &[0, 1, 2, 3]);
+        assert_eq!(centres.len(), 4 + MAX_INTERIOR_CENTRES);
+        assert_eq!(&centres[..5], [0, 1, 2, 3, 4]);
+        assert!(
+            centres
+                .windows(2)
+                .skip(4)
+                .all(|w| (3..=4).contains(&(w[1] - w[0])))
+        );
+    }
+
+    #[test]
+    fn at_a_members_own_parameter_a_validated_set_returns_that_example() {
+        let params = two_passes();
+        let examples = toy_examples(&params, 4.2);
+        let learned = learn_trajectory(&examples, LearnParams::new(0.3)).unwrap();
+        let model = SetModel::new(&examples, &learned).unwrap();
+        let mut interior = 0;
+        for (s, set) in learned.sets().iter().enumerate() {
+            for &m in set.members() {
+                interior += usize::from(set.hull_members().binary_search(&m).is_err());
+                let ex = &examples.examples()[m];
+                let mut out = crate::Synthesis::with_sizes(model.shape_len(), 2);
+                out.param_used.copy_from_slice(&ex.param);
+                model.eval_set(s, &mut out).unwrap();
+                let worst = out
+                    .shape
+                    .iter()
+                    .zip(&ex.shape)
+                    .map(|(a, b)| a.distance(*b))
+                    .fold(0.0, f64::max);
+                assert!(worst < 1e-6, "set {s}, member {m}: {worst}");
+            }
+        }
+        assert!(interior > 0, "no member inside its set's hull");
+    }
 
     /// Two passes of a serpentine a long way apart, three rows each.
     fn two_passes() -> Vec<[f64; 2]> {

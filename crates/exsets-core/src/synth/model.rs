@@ -22,7 +22,9 @@ use crate::warp::PremulImage;
 /// synthesized vertices.
 ///
 /// Only the examples some set interpolates from ([`SetModel::centres`]) get a canonical
-/// texture: the paper's compression — the other examples' images are never stored.
+/// texture: with the paper's sets (their hull members) that is its compression — the other
+/// examples' images are never stored; validated sets interpolate from every example of
+/// their regions, so nearly every example is textured.
 /// The canonical example is the one whose contour is closest to the mean contour (see
 /// [`ImageOptions`] for the mesh's interior spacing).
 ///
@@ -341,7 +343,7 @@ impl ImageModel {
 mod tests {
     use super::*;
     use crate::select::SelectError;
-    use crate::sets::{LearnParams, learn_trajectory};
+    use crate::sets::{LearnParams, ValidityMode, learn_trajectory};
     use crate::testutil::image::{SIZE, examples, interior_error, learned};
 
     fn model() -> (ExampleSeq, ImageModel) {
@@ -415,23 +417,27 @@ mod tests {
 
     #[test]
     fn only_the_centres_are_textured() {
-        let (ex, model) = model();
-        let sets = model.set_model();
-        let mut centres: Vec<usize> = (0..sets.set_count())
-            .flat_map(|s| sets.centres(s).to_vec())
-            .collect();
-        centres.sort_unstable();
-        centres.dedup();
-        assert_eq!(model.textured_examples(), centres.as_slice());
-        assert_eq!(model.parts().len(), 1);
-        assert_eq!(model.parts()[0].textures().len(), centres.len());
-        assert!(
-            centres.len() < ex.len() / 2,
-            "{} of {}",
-            centres.len(),
-            ex.len()
-        );
-        assert!(model.canonical_example() < ex.len());
+        let ex = examples(200, true);
+        // Validated sets interpolate from every example of their regions; the paper's sets
+        // from their hull members only, so most examples' images are never stored.
+        let hulls = LearnParams::new(0.5).with_validity(ValidityMode::ConvexHull);
+        let paper = learn_trajectory(&ex, hulls).unwrap();
+        for learned in [&learned(&ex), &paper] {
+            let model = ImageModel::new(&ex, learned, ImageOptions::new()).unwrap();
+            let sets = model.set_model();
+            let mut centres: Vec<usize> = (0..sets.set_count())
+                .flat_map(|s| sets.centres(s).to_vec())
+                .collect();
+            centres.sort_unstable();
+            centres.dedup();
+            assert_eq!(model.textured_examples(), centres.as_slice());
+            assert_eq!(model.parts().len(), 1);
+            assert_eq!(model.parts()[0].textures().len(), centres.len());
+            assert!(model.canonical_example() < ex.len());
+        }
+        let model = ImageModel::new(&ex, &paper, ImageOptions::new()).unwrap();
+        let textured = model.textured_examples().len();
+        assert!(textured < ex.len() / 2, "{textured} of {}", ex.len());
     }
 
     #[test]
