@@ -9,12 +9,12 @@
 //! textures of 2 texels per pixel): 30.9 dB mean (worst 22.1) at the textured examples' own
 //! parameters; 26.7 dB mean (worst 22.4) at held-out hands inside regions and 24.1 dB in
 //! margins; 12.9 dB at the elbow switch, where the sets clamp to the nearest region (2–3 px
-//! away, in the other configuration) and the global network blends both configurations
-//! (10.5 dB). When validated sets interpolated from their hull members only (not every
-//! member), the same queries gave 28.8 dB at the examples — 31.0 dB where the answering set
-//! interpolated from that example, 25.2 dB where it did not — and 25.6 dB held out. The
-//! floors below are issue #17's bars at the examples and held out (30 and 26 dB), about 1 dB
-//! under the measured values elsewhere.
+//! away; for two of the three queries, in the other configuration) and the global network
+//! blends both configurations (10.5 dB). When validated sets interpolated from their hull
+//! members only (not every member), the same queries gave 28.6 dB at the examples — 31.0 dB
+//! where the answering set interpolated from that example, 25.2 dB where it did not — and
+//! 25.7 dB held out. The floors below are issue #17's bars at the examples and held out (30
+//! and 26 dB), about 1 dB under the measured values elsewhere.
 
 use armsim::{ImageMode, Preset, Scene, WalkSpec};
 use exsets_core::{
