@@ -299,6 +299,32 @@ impl WithSimd for SmallLu<'_> {
     }
 }
 
+/// Partial pivoting at column `k`: swaps the row with the largest `|a[i][k]|`, `i ≥ k` (the
+/// first of equals), into row `k` and records it in `perm`. False when that pivot is 0 or not
+/// finite.
+#[inline(always)]
+fn pivot_in(a: &mut [f64], perm: &mut [usize], size: usize, k: usize) -> bool {
+    let mut p = k;
+    let mut best = a[k * size + k].abs();
+    for i in k + 1..size {
+        let v = a[i * size + k].abs();
+        if v > best {
+            best = v;
+            p = i;
+        }
+    }
+    if !(best > 0.0 && best.is_finite()) {
+        return false;
+    }
+    if p != k {
+        for j in 0..size {
+            a.swap(k * size + j, p * size + j);
+        }
+        perm.swap(k, p);
+    }
+    true
+}
+
 /// Columns eliminated together by [`lu_in_place`].
 const PANEL: usize = 4;
 
@@ -313,23 +339,8 @@ fn lu_in_place(a: &mut [f64], perm: &mut [usize], size: usize) -> bool {
     while k0 < size {
         let end = (k0 + PANEL).min(size);
         for k in k0..end {
-            let mut p = k;
-            let mut best = a[k * size + k].abs();
-            for i in k + 1..size {
-                let v = a[i * size + k].abs();
-                if v > best {
-                    best = v;
-                    p = i;
-                }
-            }
-            if !(best > 0.0 && best.is_finite()) {
+            if !pivot_in(a, perm, size, k) {
                 return false;
-            }
-            if p != k {
-                for j in 0..size {
-                    a.swap(k * size + j, p * size + j);
-                }
-                perm.swap(k, p);
             }
             let (top, bottom) = a.split_at_mut((k + 1) * size);
             let row_k = &top[k * size..];
@@ -764,24 +775,12 @@ fn pseudo_inverse(
 mod tests {
     use super::*;
 
-    /// Column-at-a-time elimination, the reference for the panel-blocked [`lu_in_place`].
+    /// Column-at-a-time elimination (the same pivoting), the reference for the panel-blocked
+    /// [`lu_in_place`].
     fn lu_one_column_at_a_time(a: &mut [f64], perm: &mut [usize], size: usize) -> bool {
         for k in 0..size {
-            let mut p = k;
-            for i in k + 1..size {
-                if a[i * size + k].abs() > a[p * size + k].abs() {
-                    p = i;
-                }
-            }
-            let best = a[p * size + k].abs();
-            if !(best > 0.0 && best.is_finite()) {
+            if !pivot_in(a, perm, size, k) {
                 return false;
-            }
-            if p != k {
-                for j in 0..size {
-                    a.swap(k * size + j, p * size + j);
-                }
-                perm.swap(k, p);
             }
             for i in k + 1..size {
                 let l = a[i * size + k] / a[k * size + k];

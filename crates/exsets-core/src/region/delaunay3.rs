@@ -14,6 +14,8 @@ use std::collections::HashMap;
 
 use robust::{Coord3D, insphere, orient3d};
 
+use super::points::lexicographic;
+
 /// No neighbour across a face.
 const NONE: u32 = u32::MAX;
 
@@ -24,15 +26,7 @@ const NONE: u32 = u32::MAX;
 /// tetrahedron); fewer than four distinct points, or coplanar ones, give no tetrahedron.
 pub(crate) fn tetrahedralize(points: &[[f64; 3]]) -> Vec<[usize; 4]> {
     let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by(|&a, &b| {
-        points[a]
-            .iter()
-            .zip(&points[b])
-            .map(|(x, y)| x.total_cmp(y))
-            .find(|o| o.is_ne())
-            .unwrap_or(std::cmp::Ordering::Equal)
-            .then(a.cmp(&b))
-    });
+    order.sort_by(|&a, &b| lexicographic(&points[a], &points[b]).then(a.cmp(&b)));
     order.dedup_by(|b, a| points[*a] == points[*b]);
     if order.len() < 4 {
         return Vec::new();

@@ -36,4 +36,4 @@ pub use support::SupportRegion;
 pub use tolerance::Tolerance;
 
 pub(crate) use delaunay3::tetrahedralize;
-pub(crate) use points::{MAX_COORD, bbox_of, box_scale};
+pub(crate) use points::{MAX_COORD, bbox_of, box_scale, lexicographic};

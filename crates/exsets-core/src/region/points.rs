@@ -118,6 +118,16 @@ pub(crate) fn box_scale(lo: &[f64], hi: &[f64]) -> (f64, f64) {
     (diag, max_abs)
 }
 
+/// Lexicographic order of two finite points, with 0 and -0 equal as `==` has them: sorting by
+/// it puts equal points next to each other, so `dedup_by` with `==` leaves one of each.
+pub(crate) fn lexicographic(a: &[f64], b: &[f64]) -> std::cmp::Ordering {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal))
+        .find(|o| o.is_ne())
+        .unwrap_or(std::cmp::Ordering::Equal)
+}
+
 /// Squared Euclidean distance.
 pub(crate) fn dist2(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()

@@ -8,6 +8,7 @@ use super::error::SetError;
 use super::mesh::ExampleMesh;
 use super::problem::Problem;
 use crate::rbf::{Rbf, RbfParams};
+use crate::region::lexicographic;
 
 /// A set's validated region before it becomes a [`crate::region::SupportRegion`]: the examples it
 /// admitted (its network's centres) and its simplices over them.
@@ -213,25 +214,21 @@ pub(crate) fn grow(
 pub(crate) const MAX_INTERIOR_CENTRES: usize = 96;
 
 /// The members a validated set interpolates from, ascending: its hull members and the members
-/// inside its hull, one per parameter (a hull member's where it has one; where the figure
-/// paused, the same parameter recurs and would make the network singular). Beyond
-/// [`MAX_INTERIOR_CENTRES`] interior members, evenly spaced ones along the trajectory.
+/// inside its hull, one per parameter (a hull member's where it has one). Repeats of a
+/// parameter with the same appearance were merged before learning, but two appearances ε to
+/// 2ε apart at one parameter can both be members, and as two centres they would make the
+/// network singular; the example mesh keeps one of them too. Beyond [`MAX_INTERIOR_CENTRES`]
+/// interior members, evenly spaced ones along the trajectory.
 ///
 /// Every member passed the set's interior test (`E_I < ε`), so each is predicted within ε
 /// already; interpolating from it makes the set return that example at its own parameter.
 fn member_centres(problem: &Problem, members: &[usize], hull_members: &[usize]) -> Vec<usize> {
     let is_hull = |i: usize| hull_members.binary_search(&i).is_ok();
-    // By parameter (finite, so `partial_cmp` orders them, with 0 and -0 equal as `==` has
-    // them), then hull members first, then by index: the first of each run of one parameter
-    // stays.
+    // By parameter, then hull members first, then by index: the first of each run of one
+    // parameter stays.
     let mut by_param: Vec<usize> = members.to_vec();
     by_param.sort_by(|&a, &b| {
-        let (pa, pb) = (problem.param(a), problem.param(b));
-        pa.iter()
-            .zip(pb)
-            .map(|(x, y)| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal))
-            .find(|o| o.is_ne())
-            .unwrap_or(std::cmp::Ordering::Equal)
+        lexicographic(problem.param(a), problem.param(b))
             .then(is_hull(b).cmp(&is_hull(a)))
             .then(a.cmp(&b))
     });
@@ -427,8 +424,8 @@ mod tests {
     fn a_set_interpolates_from_its_members_once_per_parameter() {
         use super::{MAX_INTERIOR_CENTRES, member_centres};
         use crate::sets::problem::Problem;
-        // A square's corners (the hull), its centre four times over (a pause), and one more
-        // inside point that repeats a corner's parameter.
+        // A square's corners (the hull), its centre four times over, and one more inside point
+        // that repeats a corner's parameter.
         let params = [
             [0.0, 0.0],
             [1.0, 0.0],
