@@ -1,5 +1,6 @@
 //! Files written before figures had parts (format version 1, one contour per example) load
-//! and give the answers they gave: the fixtures in `tests/fixtures/v1/` were written by
+//! and give the answers they gave (within the f32 rounding of the sets' coefficients): the
+//! fixtures in `tests/fixtures/v1/` were written by
 //! `exsets gen --samples 50 --seed 3`, `exsets fit` and `exsets synth --queries queries.csv`
 //! of the last version-1 program (commit ec69ce3).
 
@@ -34,6 +35,9 @@ fn a_version_1_model_gives_the_answers_it_gave() {
     let saved: serde_json::Value = serde_json::from_str(&text).expect("json");
     let results = saved["results"].as_array().expect("results");
     assert_eq!(results.len(), queries.len());
+    // The same answers but for the rounding of each set's coefficients to f32, which moves
+    // no coordinate by more than ε / 1000 (ε = 1 px here).
+    let tolerance = 1e-3 * model.learned.params().epsilon;
     for (q, r) in queries.iter().zip(results) {
         let out = model.model.synthesize(q).expect("query");
         assert_eq!(Some(out.set), r["set"].as_u64().map(|s| Some(s as usize)));
@@ -43,7 +47,7 @@ fn a_version_1_model_gives_the_answers_it_gave() {
         for (p, s) in out.shape.iter().zip(shape) {
             let (x, y) = (s[0].as_f64().expect("x"), s[1].as_f64().expect("y"));
             assert!(
-                (p.x - x).abs() < 1e-9 && (p.y - y).abs() < 1e-9,
+                (p.x - x).abs() <= tolerance && (p.y - y).abs() <= tolerance,
                 "{q:?}: {p} vs ({x}, {y})"
             );
         }

@@ -137,6 +137,7 @@ fn selection_equals_the_brute_force_search_over_every_set() {
     let scene = Preset::Paper.scene();
     let qs = queries(&scene);
     for validity in [
+        ValidityMode::Validated,
         ValidityMode::Support { max_edge: 12.0 },
         ValidityMode::ConvexHull,
     ] {
@@ -161,6 +162,7 @@ fn a_steady_state_query_allocates_nothing() {
     let scene = Preset::Paper.scene();
     let qs = queries(&scene);
     for validity in [
+        ValidityMode::Validated,
         ValidityMode::Support { max_edge: 12.0 },
         ValidityMode::ConvexHull,
     ] {

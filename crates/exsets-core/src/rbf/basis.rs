@@ -4,7 +4,7 @@ use super::error::RbfError;
 use super::kernel::{Kernel, Tail};
 use pulp::{Arch, Simd, WithSimd};
 
-use super::simd::{combine_rows_with, combine4_rows_with};
+use super::simd::{Coefficient, combine4_rows_with};
 
 /// Centres processed per stack-buffered chunk during evaluation.
 const CHUNK: usize = 64;
@@ -183,9 +183,31 @@ impl Basis {
     /// `φ(|x − x_i|)` for the centres in `centres` (a row-major block) into `out`.
     #[inline(always)]
     fn radial_into(&self, x: &[f64], centres: &[f64], out: &mut [f64]) {
-        let kernel = self.kernel;
-        for (o, c) in out.iter_mut().zip(centres.chunks_exact(self.dim)) {
-            *o = kernel.phi_sq(Self::dist_sq(x, c));
+        // One loop per kernel, so that the loop has no branch and vectorises.
+        #[inline(always)]
+        fn fill(dim: usize, x: &[f64], centres: &[f64], out: &mut [f64], phi: impl Fn(f64) -> f64) {
+            for (o, c) in out.iter_mut().zip(centres.chunks_exact(dim)) {
+                *o = phi(Basis::dist_sq(x, c));
+            }
+        }
+        let dim = self.dim;
+        match self.kernel {
+            Kernel::Linear => fill(dim, x, centres, out, |r2| Kernel::Linear.phi_sq(r2)),
+            Kernel::ThinPlate => fill(dim, x, centres, out, |r2| Kernel::ThinPlate.phi_sq(r2)),
+            Kernel::Cubic => fill(dim, x, centres, out, |r2| Kernel::Cubic.phi_sq(r2)),
+            Kernel::Gaussian { epsilon } => fill(dim, x, centres, out, |r2| {
+                Kernel::Gaussian { epsilon }.phi_sq(r2)
+            }),
+            Kernel::Multiquadric { epsilon } => {
+                fill(dim, x, centres, out, |r2| {
+                    Kernel::Multiquadric { epsilon }.phi_sq(r2)
+                });
+            }
+            Kernel::InverseMultiquadric { epsilon } => {
+                fill(dim, x, centres, out, |r2| {
+                    Kernel::InverseMultiquadric { epsilon }.phi_sq(r2)
+                });
+            }
         }
     }
 
@@ -223,9 +245,34 @@ impl Basis {
         self.poly_into(x, poly);
     }
 
-    /// `out = Σ_k v_k(x) · coeffs[k]`, `coeffs` row-major `(n + q) × out.len()`. No allocation:
-    /// features are produced in stack chunks of [`CHUNK`] centres. One SIMD dispatch per query.
-    pub(crate) fn combine(&self, x: &[f64], coeffs: &[f64], out: &mut [f64]) {
+    /// The largest `|v_k(x)|` of each feature `k` (`n + q` of them) over the box `lo ..= hi`
+    /// (per dimension): how much each coefficient row can weigh at a query in it.
+    pub(crate) fn feature_bounds(&self, lo: &[f64], hi: &[f64]) -> Vec<f64> {
+        let mut bounds = Vec::with_capacity(self.size());
+        for c in self.centres.chunks_exact(self.dim) {
+            // The box's farthest corner from the centre.
+            let r2 = c
+                .iter()
+                .zip(lo.iter().zip(hi))
+                .map(|(&ck, (&l, &h))| (ck - l).abs().max((h - ck).abs()).powi(2))
+                .sum();
+            bounds.push(self.kernel.max_abs_phi_sq(r2));
+        }
+        if self.q() > 0 {
+            bounds.push(1.0);
+        }
+        if self.tail == Tail::Affine {
+            for ((&l, &h), (&s, &sc)) in lo.iter().zip(hi).zip(self.shift.iter().zip(&self.scale)) {
+                bounds.push((l - s).abs().max((h - s).abs()) / sc);
+            }
+        }
+        bounds
+    }
+
+    /// `out = Σ_k v_k(x) · coeffs[k]`, `coeffs` row-major `(n + q) × out.len()`, stored in
+    /// double or single precision. No allocation: features are produced in stack chunks of
+    /// [`CHUNK`] centres. One SIMD dispatch per query.
+    pub(crate) fn combine<C: Coefficient>(&self, x: &[f64], coeffs: &[C], out: &mut [f64]) {
         Arch::new().dispatch(CombineQuery {
             basis: self,
             x,
@@ -341,14 +388,14 @@ impl WithSimd for RadialColumn<'_> {
 
 /// One query's evaluation as a SIMD-dispatched operation (so the distance and kernel loops are
 /// compiled for the detected CPU too).
-struct CombineQuery<'a> {
+struct CombineQuery<'a, C> {
     basis: &'a Basis,
     x: &'a [f64],
-    coeffs: &'a [f64],
+    coeffs: &'a [C],
     out: &'a mut [f64],
 }
 
-impl WithSimd for CombineQuery<'_> {
+impl<C: Coefficient> WithSimd for CombineQuery<'_, C> {
     type Output = ();
 
     #[inline(always)]
@@ -367,13 +414,13 @@ impl WithSimd for CombineQuery<'_> {
             let w = &mut buf[..len];
             basis.radial_into(x, centres, w);
             let start = block * CHUNK * m;
-            combine_rows_with(simd, w, &coeffs[start..start + len * m], out, block > 0);
+            C::combine_rows(simd, w, &coeffs[start..start + len * m], out, block > 0);
         }
         let q = basis.q();
         if q > 0 {
             let w = &mut buf[..q];
             basis.poly_into(x, w);
-            combine_rows_with(simd, w, &coeffs[n * m..(n + q) * m], out, true);
+            C::combine_rows(simd, w, &coeffs[n * m..(n + q) * m], out, true);
         }
     }
 }

@@ -115,6 +115,20 @@ impl Kernel {
             Self::InverseMultiquadric { epsilon } => 1.0 / (1.0 + epsilon * epsilon * r2).sqrt(),
         }
     }
+
+    /// The largest `|φ|` over the squared distances `0 ..= r2_max` (+∞ for a non-finite
+    /// `r2_max`). Every kernel's `|φ|` is monotone in the distance but the thin-plate spline's,
+    /// which dips to `−1/(2e)` at `r = e^(−1/2)` between its zeros at 0 and 1.
+    pub(crate) fn max_abs_phi_sq(self, r2_max: f64) -> f64 {
+        if !r2_max.is_finite() {
+            return f64::INFINITY;
+        }
+        let ends = self.phi_sq(0.0).abs().max(self.phi_sq(r2_max).abs());
+        match self {
+            Self::ThinPlate if r2_max > (-1.0_f64).exp() => ends.max(0.5 / std::f64::consts::E),
+            _ => ends,
+        }
+    }
 }
 
 /// The polynomial tail added to the radial part: `ŷ(x) = Σ c_i f(|x − x_i|) + p(x)`, with the
@@ -172,6 +186,32 @@ mod tests {
             1.0 / (1.0 + (e * r).powi(2)).sqrt(),
         );
         assert_eq!(Kernel::ThinPlate.phi_sq(0.0), 0.0);
+    }
+
+    #[test]
+    fn the_largest_kernel_value_bounds_every_distance_up_to_the_limit() {
+        let kernels = [
+            Kernel::Linear,
+            Kernel::ThinPlate,
+            Kernel::Cubic,
+            Kernel::Gaussian { epsilon: 1.3 },
+            Kernel::Multiquadric { epsilon: 0.7 },
+            Kernel::InverseMultiquadric { epsilon: 2.0 },
+        ];
+        for kernel in kernels {
+            for r_max in [0.0, 0.3, 0.6, 1.0, 2.5, 40.0] {
+                let bound = kernel.max_abs_phi_sq(r_max * r_max);
+                let sampled = (0..=1000)
+                    .map(|i| kernel.phi_sq((r_max * f64::from(i) / 1000.0).powi(2)).abs())
+                    .fold(0.0, f64::max);
+                assert!(sampled <= bound, "{kernel:?} {r_max}: {sampled} > {bound}");
+                assert!(
+                    bound <= sampled * (1.0 + 1e-4) + 1e-12,
+                    "{kernel:?} {r_max}: loose"
+                );
+            }
+            assert_eq!(kernel.max_abs_phi_sq(f64::NAN), f64::INFINITY);
+        }
     }
 
     #[test]

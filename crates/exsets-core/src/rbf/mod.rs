@@ -16,6 +16,7 @@ mod kernel;
 mod network;
 mod params;
 mod projected;
+pub(crate) mod query;
 mod simd;
 mod solve;
 

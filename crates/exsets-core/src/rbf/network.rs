@@ -6,7 +6,7 @@ use super::basis::{Basis, check_rows};
 use super::error::RbfError;
 use super::kernel::{Kernel, Tail};
 use super::params::{RbfParams, Solver, ValidRbfParams};
-use super::simd::all_finite;
+use super::simd::{Coefficient, all_finite};
 use super::solve::{Factor, solve};
 
 /// Queries per block in batch evaluation. Fixed, so a batch's result does not depend on the
@@ -114,6 +114,18 @@ impl Rbf {
     /// [`RbfError::OutputLength`] when `out` has the wrong length, [`RbfError::NonFiniteOutput`]
     /// when the output overflows (`out` then holds it as computed).
     pub fn eval_into(&self, x: &[f64], out: &mut [f64]) -> Result<(), RbfError> {
+        self.eval_with(&self.coeffs, x, out)
+    }
+
+    /// [`Rbf::eval_into`] with `coeffs` in place of the network's own (laid out alike, in
+    /// double or single precision).
+    pub(crate) fn eval_with<C: Coefficient>(
+        &self,
+        coeffs: &[C],
+        x: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), RbfError> {
+        debug_assert_eq!(coeffs.len(), self.coeffs.len());
         self.basis.check_query(x, 0)?;
         if out.len() != self.m {
             return Err(RbfError::OutputLength {
@@ -122,7 +134,7 @@ impl Rbf {
                 found: out.len(),
             });
         }
-        self.basis.combine(x, &self.coeffs, out);
+        self.basis.combine(x, coeffs, out);
         if all_finite(out) {
             Ok(())
         } else {
@@ -264,6 +276,11 @@ impl Rbf {
         self.factor.solve_vec(&mut v);
         v.truncate(self.basis.n());
         Ok(v)
+    }
+
+    /// The centres, kernel and tail.
+    pub(crate) fn basis(&self) -> &Basis {
+        &self.basis
     }
 
     /// Number of centres `n`.

@@ -102,6 +102,142 @@ pub(crate) fn combine_rows_with<S: Simd>(
     }
 }
 
+/// How a network's coefficients are stored: double precision as fitted, or rounded to single
+/// precision for queries ([`crate::rbf::query`]). Either way the sums are in double precision.
+pub(crate) trait Coefficient: Copy {
+    /// `out = Σ_k w[k] · rows[k]` (or `out += …` when `accumulate`), row `k` being
+    /// `rows[k * m .. (k + 1) * m]` with `m = out.len()`, inside a dispatched SIMD context.
+    fn combine_rows<S: Simd>(simd: S, w: &[f64], rows: &[Self], out: &mut [f64], accumulate: bool);
+}
+
+impl Coefficient for f64 {
+    #[inline(always)]
+    fn combine_rows<S: Simd>(simd: S, w: &[f64], rows: &[f64], out: &mut [f64], accumulate: bool) {
+        combine_rows_with(simd, w, rows, out, accumulate);
+    }
+}
+
+impl Coefficient for f32 {
+    #[inline(always)]
+    fn combine_rows<S: Simd>(_simd: S, w: &[f64], rows: &[f32], out: &mut [f64], accumulate: bool) {
+        // `pulp`'s portable vectors cannot widen f32 to f64, so the x86-64 path names AVX2.
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            combine_single_rows_v3(simd, w, rows, out, accumulate);
+            return;
+        }
+        combine_single_rows(w, rows, out, accumulate);
+    }
+}
+
+/// Rows summed in single precision before each partial sum is added, widened, to the
+/// double-precision total: single-precision arithmetic reads and multiplies twice the values an
+/// instruction does, and widening only partial sums keeps conversions few. The rounding bound
+/// grows with the run ([`crate::rbf::query`]).
+pub(crate) const SINGLE_RUN: usize = 8;
+
+/// `out (+)= Σ_k w[k] · rows[k]` over rows stored in single precision, with AVX2 and FMA: runs
+/// of [`SINGLE_RUN`] rows (over `k` ascending) summed in f32 with `w[k]` rounded to f32, each
+/// run's sum widened and added to the f64 total. Register blocks of 32 outputs, then of 8, then
+/// single columns.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn combine_single_rows_v3(
+    simd: pulp::x86::V3,
+    w: &[f64],
+    rows: &[f32],
+    out: &mut [f64],
+    accumulate: bool,
+) {
+    let m = out.len();
+    let mut j0 = 0;
+    while j0 + 32 <= m {
+        single_block_v3::<4>(simd, w, rows, &mut out[j0..j0 + 32], j0, m, accumulate);
+        j0 += 32;
+    }
+    while j0 + 8 <= m {
+        single_block_v3::<1>(simd, w, rows, &mut out[j0..j0 + 8], j0, m, accumulate);
+        j0 += 8;
+    }
+    combine_single_columns(w, rows, &mut out[j0..], m, j0, accumulate);
+}
+
+/// Columns `first .. first + 8V` of [`combine_single_rows_v3`], `V` vectors of eight partial
+/// sums kept in registers (a length known at compile time, so the loops unroll).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn single_block_v3<const V: usize>(
+    simd: pulp::x86::V3,
+    w: &[f64],
+    rows: &[f32],
+    out: &mut [f64],
+    first: usize,
+    m: usize,
+    accumulate: bool,
+) {
+    use pulp::x86::V3;
+    use pulp::{f32x4, f32x8};
+    let zero = simd.splat_f64s(0.0);
+    let mut total = [[zero; 2]; V];
+    if accumulate {
+        for (t, o) in total
+            .iter_mut()
+            .zip(V3::as_simd_f64s(out).0.chunks_exact(2))
+        {
+            *t = [o[0], o[1]];
+        }
+    }
+    for (run, run_w) in rows.chunks(SINGLE_RUN * m).zip(w.chunks(SINGLE_RUN)) {
+        let mut part = [simd.splat_f32s(0.0); V];
+        for (row, &wk) in run.chunks_exact(m).zip(run_w) {
+            let ws = simd.splat_f32s(wk as f32);
+            let (values, _) = V3::as_simd_f32s(&row[first..first + 8 * V]);
+            for (p, &v) in part.iter_mut().zip(values) {
+                *p = simd.mul_add_f32s(ws, v, *p);
+            }
+        }
+        for (t, &f32x8(a, b, c, d, e, f, g, h)) in total.iter_mut().zip(&part) {
+            t[0] = simd.add_f64s(t[0], simd.convert_f32x4_to_f64x4(f32x4(a, b, c, d)));
+            t[1] = simd.add_f64s(t[1], simd.convert_f32x4_to_f64x4(f32x4(e, f, g, h)));
+        }
+    }
+    for (o, t) in V3::as_mut_simd_f64s(out).0.chunks_exact_mut(2).zip(&total) {
+        o.copy_from_slice(t);
+    }
+}
+
+/// [`combine_single_rows_v3`]'s sums on CPUs without a path of their own (multiply-adds not
+/// fused): the same runs of [`SINGLE_RUN`] rows in f32, each widened into the f64 total.
+#[inline(always)]
+fn combine_single_rows(w: &[f64], rows: &[f32], out: &mut [f64], accumulate: bool) {
+    let m = out.len();
+    combine_single_columns(w, rows, out, m, 0, accumulate);
+}
+
+/// Columns `first .. first + out.len()` of rows of width `m`, as [`combine_single_rows`].
+#[inline(always)]
+fn combine_single_columns(
+    w: &[f64],
+    rows: &[f32],
+    out: &mut [f64],
+    m: usize,
+    first: usize,
+    accumulate: bool,
+) {
+    if !accumulate {
+        out.fill(0.0);
+    }
+    for (j, o) in (first..).zip(out.iter_mut()) {
+        for (run, run_w) in rows.chunks(SINGLE_RUN * m).zip(w.chunks(SINGLE_RUN)) {
+            let part = run
+                .chunks_exact(m)
+                .zip(run_w)
+                .fold(0.0_f32, |p, (row, &wk)| p + wk as f32 * row[j]);
+            *o += f64::from(part);
+        }
+    }
+}
+
 /// Whether every value is finite: one pass without a branch per value, so it vectorises
 /// (`iter().all(..)` stops at the first failure and so runs one value at a time).
 #[inline]

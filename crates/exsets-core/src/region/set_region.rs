@@ -126,6 +126,16 @@ impl Region {
         }
     }
 
+    /// [`nearest_point_into`](Self::nearest_point_into) when the region lies within `limit`
+    /// of `q`; when it lies farther, may return +∞ sooner with `out` unspecified.
+    #[inline]
+    pub(crate) fn nearest_point_within(&self, q: &[f64], out: &mut [f64], limit: f64) -> f64 {
+        match self {
+            Self::ConvexHull(h) => h.nearest_point_into(q, out),
+            Self::Support(s) => s.nearest_point_within(q, out, limit, false),
+        }
+    }
+
     /// Checked [`nearest_point_into`](Self::nearest_point_into).
     ///
     /// # Errors

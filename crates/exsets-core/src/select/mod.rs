@@ -3,6 +3,7 @@
 //! outputs are re-exported at the crate root; the baselines the paper compares against are in
 //! [`crate::baseline`].
 
+mod cells;
 mod error;
 mod model;
 mod session;

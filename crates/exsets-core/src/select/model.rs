@@ -2,10 +2,12 @@
 
 use rayon::prelude::*;
 
+use super::cells::Cells;
 use super::error::{SelectError, check_query};
 use super::synthesis::{Synthesis, Synthesizer};
 use crate::example::ExampleSeq;
 use crate::rbf::Rbf;
+use crate::rbf::query::QueryRbf;
 use crate::region::{Region, SupportRegion, Tolerance, bbox_of, box_scale};
 use crate::sets::LearnedSets;
 
@@ -16,7 +18,7 @@ struct Entry {
     /// The region's margin, where the set answers too but no query is clamped to.
     margin: Option<Region>,
     median: Vec<f64>,
-    net: Rbf,
+    net: QueryRbf,
     centres: Vec<usize>,
 }
 
@@ -48,6 +50,10 @@ pub struct SetModel {
     adjacency: Vec<Vec<usize>>,
     /// The examples' spacing, [`SetModel::spacing`].
     spacing: f64,
+    /// For planar parameters, the sets that may answer a query, per cell of a grid.
+    cells: Option<Cells>,
+    /// Every set's index, ascending: the candidates outside the cells.
+    every: Vec<usize>,
 }
 
 impl SetModel {
@@ -97,27 +103,40 @@ impl SetModel {
                         *b = [b[0].min(lo - tol), b[1].max(hi + tol)];
                     }
                 }
+                let (lo, hi): (Vec<f64>, Vec<f64>) = bbox.iter().map(|&[l, h]| (l, h)).unzip();
+                let net = Rbf::fit(rbf, &params, &values)?;
                 let entry = Entry {
                     region: set.region().clone(),
                     margin,
                     median: set.median_param().to_vec(),
-                    net: Rbf::fit(rbf, &params, &values)?,
+                    net: QueryRbf::new(
+                        net,
+                        &lo,
+                        &hi,
+                        learned.params().epsilon * ROUNDING_OF_EPSILON,
+                    ),
                     centres,
                 };
                 Ok((entry, bbox))
             })
             .collect::<Result<Vec<_>, SelectError>>()?;
         let (entries, bboxes): (Vec<Entry>, Vec<Vec<[f64; 2]>>) = entries.into_iter().unzip();
-        Ok(Self {
+        let mut model = Self {
             dim: examples.param_dim(),
             points: examples.shape_len(),
+            every: (0..entries.len()).collect(),
             entries,
             bboxes: bboxes.concat(),
             adjacency: (0..learned.sets().len())
                 .map(|i| learned.adjacent(i).to_vec())
                 .collect(),
             spacing: spacing(examples),
-        })
+            cells: None,
+        };
+        if model.dim == 2 {
+            model.cells = Cells::new(&model, &model.bboxes);
+        }
+        Ok(model)
     }
 
     /// Number of sets.
@@ -171,7 +190,7 @@ impl SetModel {
     }
 
     /// Squared distance from `x` to set `i`'s bounding box (0 inside).
-    fn bbox_distance_sq(&self, i: usize, x: &[f64]) -> f64 {
+    pub(super) fn bbox_distance_sq(&self, i: usize, x: &[f64]) -> f64 {
         let gap2 = |[lo, hi]: [f64; 2], v: f64| {
             let d = (lo - v).max(v - hi).max(0.0);
             d * d
@@ -182,6 +201,31 @@ impl SetModel {
             return gap2(bx, x0) + gap2(by, x1);
         }
         bbox.iter().zip(x).map(|(&b, &v)| gap2(b, v)).sum()
+    }
+
+    /// [`SetModel::choose`] among every set: among the sets of `x`'s cell, where the model
+    /// has cells ([`Cells`]), which give the same answer.
+    #[inline]
+    pub(crate) fn choose_any(&self, x: &[f64], param_used: &mut [f64]) -> (usize, f64) {
+        let candidates = self
+            .cells
+            .as_ref()
+            .and_then(|c| c.get(x))
+            .unwrap_or(&self.every);
+        self.choose(x, candidates.iter().copied(), param_used)
+    }
+
+    /// How far set `i`'s outputs may lie from its network's as fitted (0 when the fitted
+    /// coefficients answer; [`QueryRbf`]).
+    #[cfg(test)]
+    pub(crate) fn rounding_bound(&self, i: usize) -> f64 {
+        self.entries[i].net.rounding_bound()
+    }
+
+    /// The cells of a planar model.
+    #[cfg(test)]
+    pub(super) fn cells(&self) -> Option<&Cells> {
+        self.cells.as_ref()
     }
 
     /// Picks the set for `x` among `candidates` by the paper's rule and writes the parameter
@@ -320,6 +364,11 @@ impl SetModel {
             .collect()
     }
 }
+
+/// A set's network answers from single-precision coefficients where rounding them moves no
+/// output in the set's box by more than this fraction of the learning's error bound `ε`
+/// ([`QueryRbf`]).
+const ROUNDING_OF_EPSILON: f64 = 1e-3;
 
 /// Checks that every set of `learned` names only examples of `examples`, has their dimension,
 /// and is adjacent only to sets that exist.
@@ -543,7 +592,7 @@ impl Synthesizer for SetModel {
     fn synthesize_into(&self, x: &[f64], out: &mut Synthesis) -> Result<(), SelectError> {
         check_query(x, self.dim)?;
         out.prepare(self.points, self.dim);
-        let (set, distance) = self.choose(x, 0..self.entries.len(), &mut out.param_used);
+        let (set, distance) = self.choose_any(x, &mut out.param_used);
         out.set = Some(set);
         out.clamped = distance > 0.0;
         out.clamp_distance = distance;
@@ -757,6 +806,19 @@ pub(crate) mod tests {
             ),
             "{err:?}"
         );
+    }
+
+    #[test]
+    fn sets_answer_from_rounded_coefficients_within_a_thousandth_of_epsilon() {
+        let (_, model) = block_model();
+        for i in 0..model.set_count() {
+            let bound = model.rounding_bound(i);
+            // 0 would mean the set answers from its coefficients as fitted.
+            assert!(
+                bound > 0.0 && bound <= 0.5 * ROUNDING_OF_EPSILON,
+                "set {i}: {bound}"
+            );
+        }
     }
 
     #[test]

@@ -170,7 +170,7 @@ impl<M: Borrow<SetModel>> Session<M> {
         out.prepare(model.shape_len(), model.param_dim());
         let (set, distance, reason) = match self.active {
             None => {
-                let (s, d) = model.choose(x, 0..model.set_count(), &mut out.param_used);
+                let (s, d) = model.choose_any(x, &mut out.param_used);
                 (s, d, Reason::Initial)
             }
             Some(a) if model.covers(a, x) => {
@@ -182,7 +182,7 @@ impl<M: Borrow<SetModel>> Session<M> {
                 let (s, d) = model.choose(x, neighbours, &mut out.param_used);
                 let lagging = d > self.lag * model.spacing();
                 if d > 0.0 && (self.clamped_frames >= self.patience || lagging) {
-                    let (g, gd) = model.choose(x, 0..model.set_count(), &mut out.param_used);
+                    let (g, gd) = model.choose_any(x, &mut out.param_used);
                     if gd < d {
                         (g, gd, Reason::Jump)
                     } else {

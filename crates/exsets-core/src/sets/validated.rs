@@ -482,7 +482,9 @@ mod tests {
                     .zip(&ex.shape)
                     .map(|(a, b)| a.distance(*b))
                     .fold(0.0, f64::max);
-                assert!(worst < 1e-6, "set {s}, member {m}: {worst}");
+                // Exact but for the rounding of the coefficients to f32 (at most ε / 1000).
+                let bound = 1e-9 + model.rounding_bound(s);
+                assert!(worst <= bound, "set {s}, member {m}: {worst} > {bound}");
             }
         }
         assert!(interior > 0, "no member inside its set's hull");
