@@ -50,14 +50,20 @@ impl QueryRbf {
     /// `net`, answering queries in the box `lo ..= hi` (per dimension) from single-precision
     /// coefficients when [`rounding_bound`] there is at most `tolerance`.
     pub(crate) fn new(net: Rbf, lo: &[f64], hi: &[f64], tolerance: f64) -> Self {
-        let coeffs: Vec<f32> = net.coefficients().iter().map(|&c| c as f32).collect();
-        let bound = rounding_bound(&net, lo, hi);
         // NaN-proof: a NaN bound or tolerance keeps the fitted coefficients.
-        let single = (coeffs.iter().all(|c| c.is_finite()) && bound <= tolerance).then(|| Single {
-            coeffs,
-            lo: lo.to_vec(),
-            hi: hi.to_vec(),
-        });
+        let single = (rounding_bound(&net, lo, hi) <= tolerance)
+            .then(|| {
+                net.coefficients()
+                    .iter()
+                    .map(|&c| c as f32)
+                    .collect::<Vec<f32>>()
+            })
+            .filter(|coeffs| coeffs.iter().all(|c| c.is_finite()))
+            .map(|coeffs| Single {
+                coeffs,
+                lo: lo.to_vec(),
+                hi: hi.to_vec(),
+            });
         Self { net, single }
     }
 

@@ -126,7 +126,7 @@ impl Coefficient for f32 {
             combine_single_rows_v3(simd, w, rows, out, accumulate);
             return;
         }
-        combine_single_rows(w, rows, out, accumulate);
+        combine_single_columns(w, rows, out, out.len(), 0, accumulate);
     }
 }
 
@@ -206,15 +206,10 @@ fn single_block_v3<const V: usize>(
     }
 }
 
-/// [`combine_single_rows_v3`]'s sums on CPUs without a path of their own (multiply-adds not
-/// fused): the same runs of [`SINGLE_RUN`] rows in f32, each widened into the f64 total.
-#[inline(always)]
-fn combine_single_rows(w: &[f64], rows: &[f32], out: &mut [f64], accumulate: bool) {
-    let m = out.len();
-    combine_single_columns(w, rows, out, m, 0, accumulate);
-}
-
-/// Columns `first .. first + out.len()` of rows of width `m`, as [`combine_single_rows`].
+/// Columns `first .. first + out.len()` of rows of width `m`, summed as
+/// [`combine_single_rows_v3`] sums them (multiply-adds not fused): the same runs of
+/// [`SINGLE_RUN`] rows in f32, each widened into the f64 total. The whole sum on CPUs without
+/// a path of their own, and the columns left over by the register blocks.
 #[inline(always)]
 fn combine_single_columns(
     w: &[f64],

@@ -152,11 +152,11 @@ impl SetModel {
         let Some(&(_, first)) = order.iter().min_by(|a, b| a.0.total_cmp(&b.0)) else {
             return Vec::new();
         };
-        let bound = self.region(first).nearest_point_into(&centre, &mut point);
-        order.retain(|&(lower, _)| lower <= bound + 2.0 * half + margin);
+        let first_distance = self.region(first).nearest_point_into(&centre, &mut point);
+        order.retain(|&(lower, _)| lower <= first_distance + 2.0 * half + margin);
         order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let reach = half + margin;
-        let mut best = f64::INFINITY;
+        let mut best = first_distance;
         let mut measured = Vec::new();
         for &(lower, s) in order.iter() {
             // Nothing from here on can be the nearest (its box is too far), nor contain a
@@ -164,10 +164,14 @@ impl SetModel {
             if lower > best + 2.0 * half + margin {
                 break;
             }
-            // A region farther than this can be neither (+∞ then).
-            let region = self.region(s);
-            let limit = (best + 2.0 * half + margin).max(reach + region.tolerance());
-            let d = region.nearest_point_within(&centre, &mut point, limit);
+            let d = if s == first {
+                first_distance
+            } else {
+                // A region farther than this can be neither (+∞ then).
+                let region = self.region(s);
+                let limit = (best + 2.0 * half + margin).max(reach + region.tolerance());
+                region.nearest_point_within(&centre, &mut point, limit)
+            };
             best = best.min(d);
             measured.push((s, d, lower));
         }

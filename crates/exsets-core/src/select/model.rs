@@ -52,8 +52,6 @@ pub struct SetModel {
     spacing: f64,
     /// For planar parameters, the sets that may answer a query, per cell of a grid.
     cells: Option<Cells>,
-    /// Every set's index, ascending: the candidates outside the cells.
-    every: Vec<usize>,
 }
 
 impl SetModel {
@@ -124,7 +122,6 @@ impl SetModel {
         let mut model = Self {
             dim: examples.param_dim(),
             points: examples.shape_len(),
-            every: (0..entries.len()).collect(),
             entries,
             bboxes: bboxes.concat(),
             adjacency: (0..learned.sets().len())
@@ -207,12 +204,10 @@ impl SetModel {
     /// has cells ([`Cells`]), which give the same answer.
     #[inline]
     pub(crate) fn choose_any(&self, x: &[f64], param_used: &mut [f64]) -> (usize, f64) {
-        let candidates = self
-            .cells
-            .as_ref()
-            .and_then(|c| c.get(x))
-            .unwrap_or(&self.every);
-        self.choose(x, candidates.iter().copied(), param_used)
+        match self.cells.as_ref().and_then(|c| c.get(x)) {
+            Some(candidates) => self.choose(x, candidates.iter().copied(), param_used),
+            None => self.choose(x, 0..self.entries.len(), param_used),
+        }
     }
 
     /// How far set `i`'s outputs may lie from its network's as fitted (0 when the fitted
