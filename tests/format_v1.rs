@@ -40,6 +40,9 @@ fn a_version_1_model_gives_the_answers_it_gave() {
     let tolerance = 1e-3 * model.learned.params().epsilon;
     for (q, r) in queries.iter().zip(results) {
         let out = model.model.synthesize(q).expect("query");
+        // The file predates error bounds: they are computed on load, one with every answer.
+        let bound = out.bound.expect("a bound");
+        assert!(bound.is_finite() && bound >= 0.0, "{q:?}: {bound}");
         assert_eq!(Some(out.set), r["set"].as_u64().map(|s| Some(s as usize)));
         assert_eq!(Some(out.clamped), r["clamped"].as_bool());
         let shape = r["shape"].as_array().expect("shape");

@@ -52,6 +52,7 @@ impl Synthesizer for GlobalRbf {
         out.set = None;
         out.clamped = false;
         out.clamp_distance = 0.0;
+        out.bound = None;
         self.net.eval_into(x, out.shape_flat_mut())?;
         Ok(())
     }
@@ -131,6 +132,7 @@ impl Synthesizer for LocalRbf {
         out.set = None;
         out.clamped = false;
         out.clamp_distance = 0.0;
+        out.bound = None;
         net.eval_into(x, out.shape_flat_mut())?;
         Ok(())
     }

@@ -13,6 +13,67 @@ use super::solve::{Factor, solve};
 /// number of threads.
 const BATCH_BLOCK: usize = 128;
 
+/// The Gram matrix `PᵀP` of a basis's polynomial tail, to tell whether the tail is still
+/// determined with one centre left out.
+struct TailGram<'a> {
+    basis: &'a Basis,
+    gram: Vec<f64>,
+    trace: f64,
+}
+
+impl<'a> TailGram<'a> {
+    fn new(basis: &'a Basis) -> Self {
+        let q = basis.q();
+        let mut gram = vec![0.0; q * q];
+        let mut row = vec![0.0; q];
+        for i in 0..basis.n() {
+            basis.poly_into(basis.centre(i), &mut row);
+            for a in 0..q {
+                for b in 0..q {
+                    gram[a * q + b] += row[a] * row[b];
+                }
+            }
+        }
+        let trace = (0..q).map(|a| gram[a * q + a]).sum();
+        Self { basis, gram, trace }
+    }
+
+    /// Whether the tail's `P` keeps full column rank without centre `k`: every pivot of the
+    /// Cholesky factorisation of `PᵀP − p_k p_kᵀ` above `10⁻⁸ tr(PᵀP)`.
+    fn determined_without(&self, k: usize) -> bool {
+        let q = self.basis.q();
+        if q == 0 {
+            return true;
+        }
+        let mut row = vec![0.0; q];
+        self.basis.poly_into(self.basis.centre(k), &mut row);
+        let mut g = self.gram.clone();
+        for a in 0..q {
+            for b in 0..q {
+                g[a * q + b] -= row[a] * row[b];
+            }
+        }
+        // In-place Cholesky, lower triangle.
+        for j in 0..q {
+            let pivot = g[j * q + j] - (0..j).map(|l| g[j * q + l] * g[j * q + l]).sum::<f64>();
+            // NaN fails too.
+            if pivot.partial_cmp(&(1e-8 * self.trace)) != Some(std::cmp::Ordering::Greater) {
+                return false;
+            }
+            let root = pivot.sqrt();
+            g[j * q + j] = root;
+            for i in j + 1..q {
+                let v = g[i * q + j] - (0..j).map(|l| g[i * q + l] * g[j * q + l]).sum::<f64>();
+                g[i * q + j] = v / root;
+            }
+        }
+        true
+    }
+}
+
+/// Columns of `M⁻¹` computed at once by [`Rbf::leave_one_out_residuals`].
+const LOO_BLOCK: usize = 64;
+
 /// Batches with at least this many multiply-adds are spread over rayon's threads.
 const PARALLEL_WORK: usize = 1 << 20;
 
@@ -259,6 +320,54 @@ impl Rbf {
             1.0,
             faer::Par::Seq,
         );
+    }
+
+    /// The leave-one-out residuals of the fit, one per centre: the Euclidean norm, over the
+    /// outputs, of `y_k − ŷ₋ₖ(x_k)`, where `ŷ₋ₖ` is the network fitted on every centre but
+    /// `k` (with the same kernel, tail and smoothing). Rippa's identity gives all of them from
+    /// the kept factorisation of the augmented system `M`: `y_k − ŷ₋ₖ(x_k) = c_k / (M⁻¹)_kk`,
+    /// with `c_k` the coefficients' row `k` — one solve against the identity's first `n`
+    /// columns, `O(n² (n + q))`.
+    ///
+    /// `None` for a centre whose residual the system does not determine (a diagonal entry of
+    /// `M⁻¹` that is zero, not finite or below rounding, as when leaving the centre out would
+    /// leave the tail undetermined), and for every centre when the fit has a single centre.
+    #[must_use]
+    pub fn leave_one_out_residuals(&self) -> Vec<Option<f64>> {
+        let (n, size, m) = (self.basis.n(), self.basis.size(), self.m);
+        if n < 2 {
+            return vec![None; n];
+        }
+        // diag(M⁻¹), from M X = I over the first n columns, a block of columns at a time so
+        // that the scratch stays `size × LOO_BLOCK` however many centres there are.
+        let mut diagonal = vec![0.0; n];
+        let mut block = Vec::new();
+        for start in (0..n).step_by(LOO_BLOCK) {
+            let width = LOO_BLOCK.min(n - start);
+            block.clear();
+            block.resize(size * width, 0.0);
+            for j in 0..width {
+                block[(start + j) * width + j] = 1.0;
+            }
+            self.factor.solve_rows(&mut block, size, width);
+            for j in 0..width {
+                diagonal[start + j] = block[(start + j) * width + j];
+            }
+        }
+        // The scale below which a diagonal entry of M⁻¹ is rounding: compare with the largest.
+        let largest = diagonal.iter().map(|u| u.abs()).fold(0.0_f64, f64::max);
+        let tail = TailGram::new(&self.basis);
+        (0..n)
+            .map(|k| {
+                let u = diagonal[k];
+                if !u.is_finite() || u.abs() <= largest * 1e-12 || !tail.determined_without(k) {
+                    return None;
+                }
+                let row = &self.coeffs[k * m..(k + 1) * m];
+                let norm = row.iter().map(|c| c * c).sum::<f64>().sqrt() / u.abs();
+                norm.is_finite().then_some(norm)
+            })
+            .collect()
     }
 
     /// The cardinal weights `b(x)` at `x`: `ŷ(x) = Σ_i b_i(x) y_i` for this network's values

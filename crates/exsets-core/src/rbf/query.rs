@@ -36,6 +36,8 @@ const BOUND_SLACK: f64 = 1.0 + 1e-6;
 pub(crate) struct QueryRbf {
     net: Rbf,
     single: Option<Single>,
+    /// [`rounding_bound`] over the box where `single` answers; 0 without it.
+    rounding: f64,
 }
 
 /// The rounded coefficients and where they may answer.
@@ -51,7 +53,8 @@ impl QueryRbf {
     /// coefficients when [`rounding_bound`] there is at most `tolerance`.
     pub(crate) fn new(net: Rbf, lo: &[f64], hi: &[f64], tolerance: f64) -> Self {
         // NaN-proof: a NaN bound or tolerance keeps the fitted coefficients.
-        let single = (rounding_bound(&net, lo, hi) <= tolerance)
+        let rounding = rounding_bound(&net, lo, hi);
+        let single = (rounding <= tolerance)
             .then(|| {
                 net.coefficients()
                     .iter()
@@ -64,7 +67,17 @@ impl QueryRbf {
                 lo: lo.to_vec(),
                 hi: hi.to_vec(),
             });
-        Self { net, single }
+        let rounding = if single.is_some() { rounding } else { 0.0 };
+        Self {
+            net,
+            single,
+            rounding,
+        }
+    }
+
+    /// The network as fitted.
+    pub(crate) fn fitted(&self) -> &Rbf {
+        &self.net
     }
 
     /// Evaluates at `x` into `out`, as [`Rbf::eval_into`] within the rounding bound
@@ -81,11 +94,8 @@ impl QueryRbf {
 
     /// How far an output in the box may lie from the fitted network's: 0 when the fitted
     /// coefficients answer.
-    #[cfg(test)]
     pub(crate) fn rounding_bound(&self) -> f64 {
-        self.single
-            .as_ref()
-            .map_or(0.0, |s| rounding_bound(&self.net, &s.lo, &s.hi))
+        self.rounding
     }
 }
 

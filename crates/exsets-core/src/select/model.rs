@@ -9,7 +9,7 @@ use crate::example::ExampleSeq;
 use crate::rbf::Rbf;
 use crate::rbf::query::QueryRbf;
 use crate::region::{Region, SupportRegion, Tolerance, bbox_of, box_scale};
-use crate::sets::LearnedSets;
+use crate::sets::{ErrorBound, LearnedSets, appearance_diameter};
 
 /// One set at query time: its region, median parameter and shape network.
 #[derive(Debug, Clone)]
@@ -20,6 +20,8 @@ struct Entry {
     median: Vec<f64>,
     net: QueryRbf,
     centres: Vec<usize>,
+    /// How far the network may be off, by the distance to its nearest centre.
+    bound: ErrorBound,
 }
 
 impl Entry {
@@ -84,6 +86,12 @@ impl SetModel {
         check_sets(examples, learned)?;
         let rbf = &learned.params().rbf;
         let epsilon = learned.params().epsilon;
+        let ceiling = appearance_diameter(
+            examples
+                .examples()
+                .iter()
+                .map(|e| bytemuck::cast_slice::<_, f64>(e.shape.as_slice())),
+        );
         let entries = learned
             .sets()
             .par_iter()
@@ -106,13 +114,26 @@ impl SetModel {
                 let (lo, hi): (Vec<f64>, Vec<f64>) = bbox.iter().map(|&[l, h]| (l, h)).unzip();
                 let net = Rbf::fit(rbf, &params, &values)?;
                 let net = QueryRbf::new(net, &lo, &hi, epsilon * ROUNDING_OF_EPSILON);
-                check_reproduces(&net, &params, &values, epsilon, s)?;
+                let misfit = check_reproduces(&net, &params, &values, epsilon, s)?;
+                let witnessed = witnesses(net.fitted(), examples, set.members(), &centres)?;
+                let witnesses: Vec<(&[f64], f64)> = witnessed
+                    .iter()
+                    .map(|&(i, e)| (ex[i].param.as_slice(), e))
+                    .collect();
+                let bound = ErrorBound::estimate(
+                    net.fitted(),
+                    &values,
+                    &witnesses,
+                    misfit + std::f64::consts::SQRT_2 * net.rounding_bound(),
+                    ceiling,
+                );
                 let entry = Entry {
                     region: set.region().clone(),
                     margin,
                     median: set.median_param().to_vec(),
                     net,
                     centres,
+                    bound,
                 };
                 Ok((entry, bbox))
             })
@@ -177,6 +198,28 @@ impl SetModel {
     #[must_use]
     pub fn centres(&self, i: usize) -> &[usize] {
         &self.entries[i].centres
+    }
+
+    /// How far set `i`'s answers may be off ([`ErrorBound`]).
+    ///
+    /// # Panics
+    /// If `i` is not a set index.
+    #[must_use]
+    pub fn bound(&self, i: usize) -> &ErrorBound {
+        &self.entries[i].bound
+    }
+
+    /// Set `i`'s [`ErrorBound`] at `x`: how far its network's contour at `x` may be off the
+    /// figure there, in the contour's units (RMS over points). Unchecked, like
+    /// [`SetModel::covers`].
+    ///
+    /// # Panics
+    /// If `i` is not a set index.
+    #[must_use]
+    #[inline]
+    pub fn bound_at(&self, i: usize, x: &[f64]) -> f64 {
+        let entry = &self.entries[i];
+        entry.bound.at(entry.net.fitted().centres(), x)
     }
 
     /// The sets adjacent to set `i` (empty for an index out of range).
@@ -339,6 +382,7 @@ impl SetModel {
         let entry = &self.entries[set];
         let param = std::mem::take(&mut out.param_used);
         let result = entry.net.eval_into(&param, out.shape_flat_mut());
+        out.bound = Some(entry.bound.at(entry.net.fitted().centres(), &param));
         out.param_used = param;
         result.map_err(SelectError::from)
     }
@@ -368,14 +412,15 @@ const ROUNDING_OF_EPSILON: f64 = 1e-3;
 /// appearances are `values`; at most [`REPRODUCED_CENTRES`] of them, spread over the list),
 /// as the method promises of a set: one that misses a centre by more was fitted with other
 /// learning parameters than its sets were learned with (a file's `smoothing` of 1e300 turns
-/// every contour into a point).
+/// every contour into a point). Returns the largest miss.
 fn check_reproduces(
     net: &QueryRbf,
     params: &[&[f64]],
     values: &[Vec<f64>],
     epsilon: f64,
     s: usize,
-) -> Result<(), SelectError> {
+) -> Result<f64, SelectError> {
+    let mut worst = 0.0_f64;
     let mut out = vec![0.0; values.first().map_or(0, Vec::len)];
     let step = params.len().div_ceil(REPRODUCED_CENTRES).max(1);
     for (x, want) in params.iter().zip(values).step_by(step) {
@@ -392,9 +437,45 @@ fn check_reproduces(
                           examples: the sets were learned with other parameters",
             });
         }
+        worst = worst.max(rms);
     }
-    Ok(())
+    Ok(worst)
 }
+
+/// The members of a set that its network does not interpolate (not among `centres`, both
+/// ascending or not), at most [`WITNESSES`] of them spread over the list, each with the
+/// network's RMS error at it: evidence for [`ErrorBound::estimate`] beyond the leave-outs.
+fn witnesses(
+    net: &Rbf,
+    examples: &ExampleSeq,
+    members: &[usize],
+    centres: &[usize],
+) -> Result<Vec<(usize, f64)>, SelectError> {
+    let mut sorted = centres.to_vec();
+    sorted.sort_unstable();
+    let others: Vec<usize> = members
+        .iter()
+        .copied()
+        .filter(|m| sorted.binary_search(m).is_err())
+        .collect();
+    let step = others.len().div_ceil(WITNESSES).max(1);
+    let mut out = vec![0.0; 2 * examples.shape_len()];
+    let mut witnesses = Vec::with_capacity(others.len().min(WITNESSES));
+    for &m in others.iter().step_by(step) {
+        let ex = &examples.examples()[m];
+        net.eval_into(&ex.param, &mut out)?;
+        let squares: f64 = out
+            .chunks_exact(2)
+            .zip(&ex.shape)
+            .map(|(a, b)| (a[0] - b.x).powi(2) + (a[1] - b.y).powi(2))
+            .sum();
+        witnesses.push((m, (squares / ex.shape.len().max(1) as f64).sqrt()));
+    }
+    Ok(witnesses)
+}
+
+/// Most members beyond its centres at which [`witnesses`] measures a set's network.
+const WITNESSES: usize = 64;
 
 /// How many of a set's centres [`check_reproduces`] evaluates: learning parameters that do
 /// not match the sets miss them all.
@@ -892,6 +973,45 @@ pub(crate) mod tests {
                 "set {i}: {bound}"
             );
         }
+    }
+
+    #[test]
+    fn every_answer_carries_a_bound_that_covers_the_truth_and_grows_away_from_examples() {
+        let (examples, model) = block_model();
+        let mut grew = false;
+        for i in 0..80 {
+            let q = [f64::from(i) * 0.15 - 1.0, 4.0 + f64::from(i % 7) * 0.3];
+            let s = model.synthesize(&q).unwrap();
+            let set = s.set.unwrap();
+            let bound = s.bound.expect("a set's answer has a bound");
+            assert!(
+                bound.is_finite() && bound >= model.bound(set).floor(),
+                "{q:?}: {bound}"
+            );
+            assert_eq!(bound, model.bound_at(set, &s.param_used));
+            // The truth at the parameter used: block B's figure is mirrored.
+            let split = [100.0, -100.0][block_of(&examples, &model, set)];
+            let truth = crate::testutil::toy_shape([s.param_used[0], s.param_used[1]], split);
+            let squares: f64 = s
+                .shape
+                .iter()
+                .zip(&truth)
+                .map(|(a, b)| a.distance_squared(*b))
+                .sum();
+            let error = (squares / truth.len() as f64).sqrt();
+            assert!(
+                error <= bound,
+                "{q:?}: error {error} above its bound {bound}"
+            );
+            grew |= bound > 10.0 * model.bound(set).floor();
+        }
+        assert!(grew, "the bound never left its floor");
+        // At an example the set interpolates from, the bound is its floor.
+        let centre = model.centres(0)[0];
+        let at = model
+            .synthesize(&examples.examples()[centre].param)
+            .unwrap();
+        assert_eq!(at.bound, Some(model.bound(at.set.unwrap()).floor()));
     }
 
     #[test]

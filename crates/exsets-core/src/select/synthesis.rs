@@ -18,6 +18,10 @@ pub struct Synthesis {
     pub clamped: bool,
     /// Distance from the query to [`Synthesis::param_used`] (0 when not clamped).
     pub clamp_distance: f64,
+    /// How far [`Synthesis::shape`] may be off the figure at [`Synthesis::param_used`], in
+    /// the contour's units (RMS over points, as `ε`): the answering set's
+    /// [`crate::sets::ErrorBound`]. `None` for the baselines, which estimate none.
+    pub bound: Option<f64>,
 }
 
 impl Synthesis {

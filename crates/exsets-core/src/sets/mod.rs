@@ -7,11 +7,17 @@
 //! fitted on the hull members `H_x(s)` only, and `E_E(s, p)` the error of that network at `p`.
 //! `p` joins when `E < ε`.
 //!
+//! # The error bound
+//! Each set's [`ErrorBound`] says how far its network may be off at a parameter, from
+//! leave-one-out residuals of its own examples; validated regions keep only the simplices the
+//! examples vouch for by it, and every answer carries it ([`crate::Synthesis::bound`]).
+//!
 //! # The appearance norm
 //! Errors are RMS distances between corresponding contour points, `‖y − ŷ‖₂ / √P` for `P`
 //! points: `ε` is in the shape's units (pixels for image contours). Textures are not part of
 //! the criterion (the paper learns on contours).
 
+mod bound;
 mod error;
 mod example_set;
 mod incremental;
@@ -23,6 +29,8 @@ mod trajectory;
 mod unordered;
 mod validated;
 
+pub(crate) use bound::appearance_diameter;
+pub use bound::{BOUND_SAFETY, BoundSource, ErrorBound, FLOOR_OF_CEILING, bound_power};
 pub use error::SetError;
 pub use example_set::ExampleSet;
 pub use incremental::{Learner, Pushed};

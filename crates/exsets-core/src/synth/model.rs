@@ -451,9 +451,14 @@ mod tests {
             .synthesize_with_set_into(set, &p, &mut by_set)
             .unwrap();
         assert_eq!(by_set.image(), by_model.image());
+        // Each carries the set's error bound at the parameter, the shape answer's.
+        let bound = model.set_model().bound_at(set, &p);
+        assert_eq!(by_model.bound(), Some(bound));
+        assert_eq!(by_set.bound(), Some(bound));
         let mut session = model.session();
         let by_session = session.synthesize(&p).unwrap();
         assert_eq!(by_session.synthesis().set, Some(set));
+        assert_eq!(by_session.bound(), Some(bound));
         assert_eq!(by_session.image(), by_model.image());
         assert_eq!(session.active(), Some(set));
         assert_eq!(session.events().len(), 1);

@@ -65,10 +65,17 @@ impl ImageSynthesis {
         self.image.as_ref()
     }
 
-    /// The shape answer: contour, set, parameter used, clamping.
+    /// The shape answer: contour, set, parameter used, clamping, error bound.
     #[must_use]
     pub fn synthesis(&self) -> &Synthesis {
         &self.shape
+    }
+
+    /// How far the figure's contour may be off the true one at the parameter used
+    /// ([`Synthesis::bound`]): the image is warped to that contour.
+    #[must_use]
+    pub fn bound(&self) -> Option<f64> {
+        self.shape.bound
     }
 
     /// Counts from the last warp (folded triangles, …).

@@ -1,0 +1,435 @@
+//! [`ErrorBound`]: how far a set's network may be off at a parameter, from its own examples.
+//!
+//! A set's network returns each of its centres exactly. Between them it interpolates, and
+//! nothing but the examples says how well. The bound reads it off the examples the way
+//! cross-validation does: leave centre `k` out, and the refitted network misses `y_k` by
+//! `r_k` at a distance `d_k` from the nearest remaining centre. The set's *rate* is
+//! [`BOUND_SAFETY`] times the largest `r_k / d_k^p` over its centres, and at a parameter `x`
+//! whose nearest centre lies `d(x)` away the bound is
+//!
+//! ```text
+//! bound(x) = min(ceiling, floor + rate · d(x)^p)
+//! ```
+//!
+//! — the error of the worst left-out centre, scaled to the hole `x` sits in. `floor` is how
+//! far the network misses its own centres (rounding), `ceiling` the largest distance two of
+//! the examples' appearances can have. The power `p` ([`bound_power`]) is the rate at which
+//! the kernel's interpolation error grows with the fill distance for the roughest functions
+//! its native space holds: ½ for the linear kernel, 1 for thin-plate splines, 3/2 for the
+//! cubic, 1 for the smooth kernels.
+//!
+//! Measured before choosing (`docs/measurements.md`): the rate of the nearest centres alone
+//! (a local rate) let a third of the answers exceed their bound; the set's largest rate did
+//! not, and the power mattered less than the rate.
+//!
+//! What it promises, and where it can fail: it is an estimate from the examples, not a
+//! theorem. It holds where the figure changes between examples no faster than it does
+//! where examples were left out; a fold or a contact that no example shows is not seen (an
+//! arm at full stretch bends between two straight examples, and no leave-out sees it).
+
+use crate::rbf::{Kernel, Rbf};
+
+/// The power `p` of the distance in a network's bound ([module](self)): the native-space rate
+/// of its kernel.
+#[must_use]
+pub fn bound_power(kernel: Kernel) -> f64 {
+    match kernel {
+        Kernel::Linear => 0.5,
+        Kernel::Cubic => 1.5,
+        Kernel::ThinPlate
+        | Kernel::Gaussian { .. }
+        | Kernel::Multiquadric { .. }
+        | Kernel::InverseMultiquadric { .. } => 1.0,
+    }
+}
+
+/// The bound's rate is this multiple of the steepest leave-out rate: a leave-out opens one
+/// example's hole at a time, and a query may sit in a hole no leave-out opened.
+pub const BOUND_SAFETY: f64 = 2.0;
+
+/// The floor of every bound with a finite ceiling, as a fraction of it: below it, a difference
+/// of appearances is their rounding.
+pub const FLOOR_OF_CEILING: f64 = 1e-9;
+
+/// How a set's [`ErrorBound`] was estimated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoundSource {
+    /// From leave-one-out residuals of every centre.
+    LeaveOneOut,
+    /// The set has too few centres, or centres whose leave-out residual its system does not
+    /// determine (a tail that leaving one out would leave undetermined): the rate is the
+    /// steepest change of appearance between any two of its centres (or, for a single
+    /// centre, the ceiling away from it), which is larger than any leave-out estimate.
+    Cautious,
+}
+
+/// How far a set's network may be off at a parameter: see the [module](self).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ErrorBound {
+    floor: f64,
+    /// `None` when no rate could be estimated (a single centre): the ceiling away from it.
+    rate: Option<f64>,
+    power: f64,
+    ceiling: f64,
+    source: BoundSource,
+}
+
+impl ErrorBound {
+    /// The bound of `net`, fitted on `values` (its centres' appearances, in the network's
+    /// centre order, two values per point), in the unit of `ε`: RMS over points. `witnesses`
+    /// are examples the network does not interpolate but was measured at (a set's members
+    /// that are not its centres): each one's parameter and the network's error there, which
+    /// count as leave-outs too. `floor` is the most the network misses its centres by,
+    /// `ceiling` the largest distance between two appearances of the examples
+    /// ([`appearance_diameter`]). The floor is at least [`FLOOR_OF_CEILING`] of a finite
+    /// ceiling: the appearances' own rounding.
+    #[must_use]
+    pub(crate) fn estimate<V: AsRef<[f64]>>(
+        net: &Rbf,
+        values: &[V],
+        witnesses: &[(&[f64], f64)],
+        floor: f64,
+        ceiling: f64,
+    ) -> Self {
+        let dim = net.dim();
+        let n = net.n_centres();
+        let rms = ((values.first().map_or(2, |v| v.as_ref().len()) / 2).max(1) as f64).sqrt();
+        let centres = net.centres();
+        let centre = |k: usize| &centres[k * dim..(k + 1) * dim];
+        let power = bound_power(net.kernel());
+        let rounding = if ceiling.is_finite() {
+            FLOOR_OF_CEILING * ceiling
+        } else {
+            0.0
+        };
+        let floor = floor.max(rounding).max(0.0);
+        let ceiling = ceiling.max(floor);
+        let nearest_other = |k: usize| {
+            (0..n)
+                .filter(|&j| j != k)
+                .map(|j| squared(centre(k), centre(j)))
+                .fold(f64::INFINITY, f64::min)
+                .sqrt()
+        };
+        let mut rate = 0.0_f64;
+        let mut complete = n >= 2;
+        for (k, r) in net.leave_one_out_residuals().iter().enumerate() {
+            let d = nearest_other(k);
+            match r {
+                Some(r) if d > 0.0 && d.is_finite() => {
+                    rate = rate.max(r / rms / d.powf(power));
+                }
+                _ => complete = false,
+            }
+        }
+        for &(x, error) in witnesses {
+            let d = nearest_distance(centres, x);
+            if d > 0.0 && d.is_finite() && error.is_finite() {
+                rate = rate.max(error / d.powf(power));
+            }
+        }
+        let bound = |rate: Option<f64>, source| Self {
+            floor,
+            rate: rate.map(|r| BOUND_SAFETY * r),
+            power,
+            ceiling,
+            source,
+        };
+        if complete && rate.is_finite() {
+            return bound(Some(rate), BoundSource::LeaveOneOut);
+        }
+        // Cautious: the steepest change between two centres, never below what the leave-outs
+        // that could be computed gave.
+        let mut steepest = if rate.is_finite() { rate } else { 0.0 };
+        let mut pairs = false;
+        for i in 0..n {
+            for j in 0..i {
+                let d = squared(centre(i), centre(j)).sqrt();
+                if d > 0.0 {
+                    let change = squared(values[i].as_ref(), values[j].as_ref()).sqrt() / rms;
+                    steepest = steepest.max(change / d.powf(power));
+                    pairs = true;
+                }
+            }
+        }
+        let rate = (pairs && steepest.is_finite()).then_some(steepest);
+        bound(rate, BoundSource::Cautious)
+    }
+
+    /// The bound at `x`, for the network's `centres` (row-major, `x.len()` coordinates each).
+    #[must_use]
+    #[inline]
+    pub fn at(&self, centres: &[f64], x: &[f64]) -> f64 {
+        self.at_distance(nearest_distance(centres, x))
+    }
+
+    /// The bound at a parameter whose nearest centre lies `distance` away.
+    #[must_use]
+    #[inline]
+    pub fn at_distance(&self, distance: f64) -> f64 {
+        if distance <= 0.0 {
+            return self.floor;
+        }
+        match self.rate {
+            Some(rate) => {
+                let grown = rate
+                    * match self.power {
+                        0.5 => distance.sqrt(),
+                        1.0 => distance,
+                        p => distance.powf(p),
+                    };
+                // Also maps an overflow (or NaN from ∞ · 0) to the ceiling.
+                let b = self.floor + grown;
+                if b < self.ceiling { b } else { self.ceiling }
+            }
+            None => self.ceiling,
+        }
+    }
+
+    /// The bound at the centres themselves: how far the network misses them.
+    #[must_use]
+    pub fn floor(&self) -> f64 {
+        self.floor
+    }
+
+    /// The rate: the bound grows by `rate · d^p` at a distance `d` from the nearest centre
+    /// (`p` = [`ErrorBound::power`]); `None` for a set of one centre, whose bound away from it
+    /// is the ceiling.
+    #[must_use]
+    pub fn rate(&self) -> Option<f64> {
+        self.rate
+    }
+
+    /// The power `p` of the distance ([`bound_power`] of the network's kernel).
+    #[must_use]
+    pub fn power(&self) -> f64 {
+        self.power
+    }
+
+    /// The most the bound can be: the largest distance between two of the examples'
+    /// appearances.
+    #[must_use]
+    pub fn ceiling(&self) -> f64 {
+        self.ceiling
+    }
+
+    /// How the rate was estimated.
+    #[must_use]
+    pub fn source(&self) -> BoundSource {
+        self.source
+    }
+
+    /// The distance from the nearest centre at which the bound reaches `limit` (infinite when
+    /// it never does, 0 when the floor is already above it).
+    #[must_use]
+    pub fn reach(&self, limit: f64) -> f64 {
+        if self.floor >= limit {
+            return 0.0;
+        }
+        if self.ceiling < limit {
+            return f64::INFINITY;
+        }
+        match self.rate {
+            Some(rate) if rate > 0.0 => ((limit - self.floor) / rate).powf(1.0 / self.power),
+            Some(_) => f64::INFINITY,
+            None => 0.0,
+        }
+    }
+}
+
+/// Distance from `x` to the nearest of `centres` (row-major, `x.len()` coordinates each;
+/// infinite for none). Four centres at a time in independent lanes, so the loop vectorises.
+#[must_use]
+#[inline]
+pub(crate) fn nearest_distance(centres: &[f64], x: &[f64]) -> f64 {
+    let dim = x.len();
+    let mut best = [f64::INFINITY; 4];
+    if let &[x0, x1] = x {
+        let mut quads = centres.chunks_exact(8);
+        for q in quads.by_ref() {
+            for (lane, b) in best.iter_mut().enumerate() {
+                let (dx, dy) = (q[2 * lane] - x0, q[2 * lane + 1] - x1);
+                let d = dx * dx + dy * dy;
+                *b = if d < *b { d } else { *b };
+            }
+        }
+        for c in quads.remainder().chunks_exact(2) {
+            let (dx, dy) = (c[0] - x0, c[1] - x1);
+            best[0] = best[0].min(dx * dx + dy * dy);
+        }
+    } else if dim > 0 {
+        for c in centres.chunks_exact(dim) {
+            best[0] = best[0].min(squared(c, x));
+        }
+    }
+    best.into_iter().fold(f64::INFINITY, f64::min).sqrt()
+}
+
+/// An upper bound on the largest RMS distance between two of `appearances` (each of `width`
+/// values, two per point): twice the largest distance from their mean, by the triangle
+/// inequality.
+#[must_use]
+pub(crate) fn appearance_diameter<'a>(appearances: impl Iterator<Item = &'a [f64]> + Clone) -> f64 {
+    let mut mean: Vec<f64> = Vec::new();
+    let mut count = 0_usize;
+    for a in appearances.clone() {
+        if mean.is_empty() {
+            mean = vec![0.0; a.len()];
+        }
+        for (m, v) in mean.iter_mut().zip(a) {
+            *m += v;
+        }
+        count += 1;
+    }
+    if count == 0 {
+        return 0.0;
+    }
+    for m in &mut mean {
+        *m /= count as f64;
+    }
+    let points = (mean.len() / 2).max(1) as f64;
+    let farthest = appearances
+        .map(|a| squared(a, &mean))
+        .fold(0.0_f64, f64::max);
+    2.0 * (farthest / points).sqrt()
+}
+
+fn squared(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rbf::{Kernel, RbfParams, Tail};
+
+    /// A smooth field on a grid of spacing `h`, two outputs (one point).
+    fn grid_fit(h: f64) -> (Rbf, Vec<[f64; 2]>) {
+        let mut centres = Vec::new();
+        let mut values = Vec::new();
+        for i in 0..6 {
+            for j in 0..6 {
+                let (x, y) = (f64::from(i) * h, f64::from(j) * h);
+                centres.push([x, y]);
+                values.push([(x * 0.3).sin() * 10.0, (y * 0.2).cos() * 10.0 + x]);
+            }
+        }
+        let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+        (Rbf::fit(&params, &centres, &values).unwrap(), values)
+    }
+
+    #[test]
+    fn leave_one_out_residuals_match_refits() {
+        let (net, values) = grid_fit(1.0);
+        let residuals = net.leave_one_out_residuals();
+        let centres: Vec<[f64; 2]> = net.centres().chunks(2).map(|c| [c[0], c[1]]).collect();
+        for k in [0, 7, 20, 35] {
+            let keep: Vec<usize> = (0..centres.len()).filter(|&j| j != k).collect();
+            let c: Vec<[f64; 2]> = keep.iter().map(|&j| centres[j]).collect();
+            let v: Vec<[f64; 2]> = keep.iter().map(|&j| values[j]).collect();
+            let refit = Rbf::fit(&net.params(), &c, &v).unwrap();
+            let got = refit.eval(&centres[k]).unwrap();
+            let want = ((got[0] - values[k][0]).powi(2) + (got[1] - values[k][1]).powi(2)).sqrt();
+            let r = residuals[k].unwrap();
+            assert!(
+                (r - want).abs() <= 1e-9 * want.max(1.0),
+                "{k}: {r} against {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_bound_grows_from_the_floor_to_the_ceiling() {
+        let (net, values) = grid_fit(1.0);
+        let b = ErrorBound::estimate(&net, &values, &[], 1e-6, 50.0);
+        assert_eq!(b.source(), BoundSource::LeaveOneOut);
+        assert_eq!(b.at_distance(0.0), 1e-6);
+        // The floor is at least the appearances' rounding.
+        assert_eq!(
+            ErrorBound::estimate(&net, &values, &[], 0.0, 50.0).floor(),
+            50.0 * FLOOR_OF_CEILING
+        );
+        let rate = b.rate().unwrap();
+        assert!(rate > 0.0);
+        assert!(b.at_distance(0.5) < b.at_distance(1.0));
+        assert_eq!(b.at_distance(1e6), 50.0);
+        assert_eq!(b.at_distance(f64::INFINITY), 50.0);
+        let reach = b.reach(0.1);
+        assert!((b.at_distance(reach) - 0.1).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_left_out_centre_is_missed_by_no_more_than_the_bound() {
+        // The bound at a left-out centre's own gap covers the refitted network's miss there,
+        // with the safety factor to spare.
+        let (net, values) = grid_fit(1.0);
+        let b = ErrorBound::estimate(&net, &values, &[], 0.0, f64::INFINITY);
+        let mut tightest = f64::INFINITY;
+        // One point: the RMS is the norm. Every centre's nearest neighbour is 1 away.
+        for r in net.leave_one_out_residuals() {
+            tightest = tightest.min(b.at_distance(1.0) / r.unwrap());
+        }
+        assert!((tightest - BOUND_SAFETY).abs() < 1e-9, "{tightest}");
+        // A quarter of the gap: half the bound (the linear kernel's square root).
+        assert!((b.at_distance(0.25) - b.at_distance(1.0) / 2.0).abs() < 1e-12);
+        assert_eq!(b.at(net.centres(), &[0.25, 0.0]), b.at_distance(0.25));
+    }
+
+    #[test]
+    fn too_few_centres_give_the_cautious_bound() {
+        let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+        let centres = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        let values = [[0.0, 0.0], [1.0, 0.0], [0.0, 3.0]];
+        let net = Rbf::fit(&params, &centres, &values).unwrap();
+        let b = ErrorBound::estimate(&net, &values, &[], 0.0, f64::INFINITY);
+        assert_eq!(b.source(), BoundSource::Cautious);
+        // The steepest change: 3 over a distance of 1, one point.
+        assert!(
+            (b.rate().unwrap() - 3.0 * BOUND_SAFETY).abs() < 1e-12,
+            "{b:?}"
+        );
+
+        let single = Rbf::fit(
+            &RbfParams::new(Kernel::Linear),
+            &[[0.0, 0.0]],
+            &[[1.0, 2.0]],
+        )
+        .unwrap();
+        let b = ErrorBound::estimate(&single, &[[1.0, 2.0]], &[], 0.0, 7.0);
+        assert_eq!((b.source(), b.rate()), (BoundSource::Cautious, None));
+        assert_eq!(b.at_distance(0.0), 7.0 * FLOOR_OF_CEILING);
+        assert_eq!(b.at_distance(1e-3), 7.0);
+        assert_eq!(b.at(&[0.0, 0.0], &[0.0, 0.5]), 7.0);
+    }
+
+    #[test]
+    fn nearest_distance_matches_a_scan() {
+        let centres: Vec<f64> = (0..23)
+            .flat_map(|i| [f64::from(i) * 0.7, f64::from(i % 5)])
+            .collect();
+        for x in [[3.1, 2.2], [-4.0, 0.0], [100.0, -3.0]] {
+            let want = centres
+                .chunks(2)
+                .map(|c| squared(c, &x))
+                .fold(f64::INFINITY, f64::min)
+                .sqrt();
+            assert_eq!(nearest_distance(&centres, &x), want);
+        }
+        let three: Vec<f64> = vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0];
+        assert_eq!(nearest_distance(&three, &[1.0, 1.0, 2.0]), 1.0);
+        assert_eq!(nearest_distance(&[], &[1.0, 1.0]), f64::INFINITY);
+    }
+
+    #[test]
+    fn the_diameter_bounds_every_pair() {
+        let a: Vec<Vec<f64>> = (0..9)
+            .map(|i| vec![f64::from(i), f64::from(i * i % 7), -f64::from(i), 2.0])
+            .collect();
+        let diameter = appearance_diameter(a.iter().map(Vec::as_slice));
+        for x in &a {
+            for y in &a {
+                assert!((squared(x, y) / 2.0).sqrt() <= diameter);
+            }
+        }
+    }
+}
