@@ -85,6 +85,7 @@ impl ExampleSet {
                         },
                         params.epsilon,
                         mode == ValidityMode::Validated,
+                        build.median_step,
                     )?;
                     let coords: Vec<&[f64]> =
                         grown.examples.iter().map(|&i| problem.param(i)).collect();

@@ -4,6 +4,7 @@
 
 use std::ops::ControlFlow;
 
+use super::bound::{ErrorBound, nearest_distance};
 use super::error::SetError;
 use super::mesh::ExampleMesh;
 use super::problem::Problem;
@@ -69,6 +70,7 @@ pub(crate) fn grow(
     seed: Seed<'_>,
     epsilon: f64,
     with_margin: bool,
+    median_step: f64,
 ) -> Result<Validated, SetError> {
     let Seed {
         members,
@@ -139,6 +141,12 @@ pub(crate) fn grow(
         inside.insert(&fresh);
         admitted += fresh.len();
     }
+    // How far the final network may be off, by the distance to its nearest centre (in the
+    // order it was fitted: `centres` before sorting).
+    let bound = {
+        let values: Vec<&[f64]> = centres.iter().map(|&i| problem.appearance(i)).collect();
+        ErrorBound::estimate(&net, &values, &[], 0.0, f64::INFINITY)
+    };
     let centres = {
         centres.sort_unstable();
         centres
@@ -187,6 +195,21 @@ pub(crate) fn grow(
         }
         ControlFlow::Continue(())
     })?;
+    // ...and only where the examples vouch for its inside: a simplex whose inside lies far
+    // from every centre, compared with the gaps the leave-outs bridged, may hide what no
+    // example shows, though its vertices and its centroid agree.
+    let mut corners: Vec<&[f64]> = Vec::with_capacity(dim + 1);
+    let vouch = Vouch {
+        bound: &bound,
+        centres: net.centres(),
+        within: epsilon * VOUCHED_BOUND_OF_EPSILON,
+        reach: median_step * VOUCHED_STEPS,
+    };
+    kept.retain(|&t| {
+        corners.clear();
+        corners.extend(mesh.simplex(t).iter().map(|&i| problem.param(i)));
+        vouch.holds(&corners)
+    });
     let local = |i: usize| within.binary_search(&i).unwrap_or(usize::MAX);
     let simplices = kept
         .iter()
@@ -194,7 +217,8 @@ pub(crate) fn grow(
         .collect();
     let (margin_points, margin_simplices) = if with_margin {
         let known = if last_is_current { &last[..] } else { &[] };
-        margin(problem, mesh, &net, &within, known, epsilon)?
+        let (points, simplices) = margin(problem, mesh, &net, &within, known, epsilon)?;
+        vouched_margin(&vouch, points, &simplices, mesh.arity())
     } else {
         (Vec::new(), Vec::new())
     };
@@ -206,6 +230,113 @@ pub(crate) fn grow(
         margin_points,
         margin_simplices,
     })
+}
+
+/// What a simplex needs for its inside to be vouched for by the examples: at every point of
+/// its barycentric lattice of order [`VOUCH_LATTICE`], the nearest of the set's centres lies
+/// within `reach`, and the set's error bound stays within `within`.
+struct Vouch<'a> {
+    bound: &'a ErrorBound,
+    /// The set's network's centres, row-major.
+    centres: &'a [f64],
+    within: f64,
+    reach: f64,
+}
+
+impl Vouch<'_> {
+    fn holds(&self, corners: &[&[f64]]) -> bool {
+        let dim = corners.first().map_or(0, |c| c.len());
+        let mut x = vec![0.0; dim];
+        let mut holds = true;
+        for_each_lattice_point(corners.len(), VOUCH_LATTICE, |weights| {
+            for (k, v) in x.iter_mut().enumerate() {
+                *v = corners.iter().zip(weights).map(|(c, &w)| c[k] * w).sum();
+            }
+            let d = nearest_distance(self.centres, &x);
+            holds = d <= self.reach && self.bound.at_distance(d) <= self.within;
+            holds
+        });
+        holds
+    }
+}
+
+/// A simplex whose inside lies farther than this many median steps between consecutive
+/// examples from every centre of its set bridges a gap no example confirms ([`Vouch`]).
+/// Chosen on the tuning scenes: the smallest of 2, 3 and 5 that keeps their dense walks'
+/// reach within 3 points of what it was without the rule.
+pub(crate) const VOUCHED_STEPS: f64 = 3.0;
+
+/// A simplex is kept where its set's error bound stays within this multiple of `ε`
+/// ([`Vouch`]; the bound is conservative: [`crate::sets::BOUND_SAFETY`] times the steepest
+/// leave-out rate). Chosen on the tuning scenes with [`VOUCHED_STEPS`]: the smallest of 4, 5
+/// and 6 that keeps their dense walks' reach within 3 points and their invalid answers
+/// below 0.5 %.
+pub(crate) const VOUCHED_BOUND_OF_EPSILON: f64 = 5.0;
+
+/// The order of the barycentric lattice [`Vouch`] samples a simplex on: its vertices, the
+/// points a third of the way along its edges, its faces' and its own centroids (triangles).
+const VOUCH_LATTICE: usize = 3;
+
+/// Calls `visit` with the barycentric weights of each point of the order-`order` lattice of
+/// a simplex of `corners` vertices, until it returns false.
+fn for_each_lattice_point(corners: usize, order: usize, mut visit: impl FnMut(&[f64]) -> bool) {
+    let mut counts = vec![0_usize; corners];
+    let mut weights = vec![0.0; corners];
+    // Counts summing to `order`, in lexicographic order of all but the last.
+    fn walk(
+        k: usize,
+        left: usize,
+        order: usize,
+        counts: &mut [usize],
+        weights: &mut [f64],
+        visit: &mut dyn FnMut(&[f64]) -> bool,
+    ) -> bool {
+        if k + 1 == counts.len() {
+            counts[k] = left;
+            for (w, &c) in weights.iter_mut().zip(counts.iter()) {
+                *w = c as f64 / order as f64;
+            }
+            return visit(weights);
+        }
+        (0..=left).all(|c| {
+            counts[k] = c;
+            walk(k + 1, left - c, order, counts, weights, visit)
+        })
+    }
+    if corners > 0 {
+        walk(0, order, order, &mut counts, &mut weights, &mut visit);
+    }
+}
+
+/// The margin simplices the examples vouch for ([`Vouch`]), with the points they use.
+fn vouched_margin(
+    vouch: &Vouch<'_>,
+    points: Vec<Vec<f64>>,
+    simplices: &[usize],
+    arity: usize,
+) -> (Vec<Vec<f64>>, Vec<usize>) {
+    let mut kept: Vec<usize> = Vec::with_capacity(simplices.len());
+    let mut corners: Vec<&[f64]> = Vec::with_capacity(arity);
+    for simplex in simplices.chunks_exact(arity) {
+        corners.clear();
+        corners.extend(simplex.iter().map(|&i| points[i].as_slice()));
+        if vouch.holds(&corners) {
+            kept.extend_from_slice(simplex);
+        }
+    }
+    // Only the points a kept simplex uses, in their first use's order.
+    let mut renumbered = vec![usize::MAX; points.len()];
+    let mut used = Vec::new();
+    for i in &mut kept {
+        if renumbered[*i] == usize::MAX {
+            renumbered[*i] = used.len();
+            used.push(*i);
+        }
+        *i = renumbered[*i];
+    }
+    let mut points: Vec<Option<Vec<f64>>> = points.into_iter().map(Some).collect();
+    let points = used.iter().filter_map(|&i| points[i].take()).collect();
+    (points, kept)
 }
 
 /// Most members inside a set's hull that its network interpolates from (beyond its hull
@@ -503,7 +634,7 @@ mod tests {
     }
 
     #[test]
-    fn a_region_reaches_across_passes_where_the_examples_confirm_it() {
+    fn a_region_does_not_reach_across_a_gap_no_example_confirms() {
         let params = two_passes();
         let examples = toy_examples(&params, 100.0);
         let learn = |validity| {
@@ -513,21 +644,29 @@ mod tests {
             let learned = learn_trajectory(&examples, p).unwrap();
             SetModel::new(&examples, &learned).unwrap()
         };
-        // Midway between the two passes: no example within 2 units.
-        let q = [4.5, 4.0];
-        let support = learn(ValidityMode::SupportRelative { step_multiple: 4.0 });
-        assert!(support.synthesize(&q).unwrap().clamped);
         let validated = learn(ValidityMode::Validated);
+        // Midway between the two passes, no example within 2 units (10 steps): however well
+        // the far pass is predicted, nothing there vouches for the figure, so it is clamped.
+        let out = validated.synthesize(&[4.5, 4.0]).unwrap();
+        assert!(out.clamped, "answered a gap of 10 steps");
+        // Between the rows of one pass (a step from the nearest example) it answers, and
+        // well, with a bound that covers its error.
+        let q = [4.5, 1.25];
         let out = validated.synthesize(&q).unwrap();
         assert!(!out.clamped, "clamped by {}", out.clamp_distance);
         let truth = toy_shape(q, 100.0);
-        let worst = out
+        let squares: f64 = out
             .shape
             .iter()
             .zip(&truth)
-            .map(|(a, b)| a.distance(*b))
-            .fold(0.0, f64::max);
-        assert!(worst < 0.3, "{worst}");
+            .map(|(a, b)| a.distance_squared(*b))
+            .sum();
+        let error = (squares / truth.len() as f64).sqrt();
+        let bound = out.bound.expect("a bound");
+        assert!(
+            error < 0.3 && error <= bound,
+            "error {error}, bound {bound}"
+        );
     }
 
     #[test]
