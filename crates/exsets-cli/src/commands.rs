@@ -450,6 +450,42 @@ struct InspectOut {
     adjacency_mean_degree: f64,
     adjacency_max_degree: usize,
     diagnostics: exsets_core::sets::LearnDiagnostics,
+    /// Per set, its error bound.
+    bounds: Vec<BoundOut>,
+}
+
+/// One set's [`exsets_core::sets::ErrorBound`] in `inspect --json`.
+#[derive(Debug, Serialize)]
+struct BoundOut {
+    /// At the set's own examples.
+    floor: f64,
+    /// Growth `rate · d^power` at a distance `d` from the nearest example the set
+    /// interpolates from; `null` for a set of one example.
+    rate: Option<f64>,
+    power: f64,
+    /// The most the bound can be.
+    ceiling: f64,
+    /// The distance from the nearest example at which the bound reaches ε (`null`: never).
+    reach_of_epsilon: Option<f64>,
+    /// `leave_one_out`, or `cautious` where the leave-outs could not all be computed.
+    estimate: &'static str,
+}
+
+impl BoundOut {
+    fn of(b: &exsets_core::sets::ErrorBound, epsilon: f64) -> Self {
+        let reach = b.reach(epsilon);
+        Self {
+            floor: b.floor(),
+            rate: b.rate(),
+            power: b.power(),
+            ceiling: b.ceiling(),
+            reach_of_epsilon: reach.is_finite().then_some(reach),
+            estimate: match b.source() {
+                exsets_core::sets::BoundSource::LeaveOneOut => "leave_one_out",
+                exsets_core::sets::BoundSource::Cautious => "cautious",
+            },
+        }
+    }
 }
 
 /// Largest `--area-samples`: a 4,096² grid of containment tests.
@@ -470,6 +506,13 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
     let (model, _images) = format::load_model_deferring_images(&a.model, a.limits.limits())?;
     let report = model.learned.report(&model.seq, a.area_samples);
     let (mean_deg, max_deg) = adjacency_degree(&model.learned);
+    // The bounds come from the sets' networks, fitted as `synth` fits them.
+    let sets = SetModel::new(&model.seq, &model.learned)
+        .with_context(|| format!("{}: the sets do not fit the examples", a.model.display()))?;
+    let epsilon = model.learned.params().epsilon;
+    let bounds: Vec<BoundOut> = (0..sets.set_count())
+        .map(|i| BoundOut::of(sets.bound(i), epsilon))
+        .collect();
     let mut stdout = std::io::stdout().lock();
     if a.json {
         let doc = InspectOut {
@@ -478,6 +521,7 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
             adjacency_mean_degree: mean_deg,
             adjacency_max_degree: max_deg,
             diagnostics: model.learned.diagnostics().clone(),
+            bounds,
         };
         serde_json::to_writer_pretty(&mut stdout, &doc)?;
         writeln!(stdout)?;
@@ -515,16 +559,32 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
         stdout,
         "adjacency degree: mean {mean_deg:.2}, max {max_deg}"
     )?;
+    let cautious = bounds.iter().filter(|b| b.estimate == "cautious").count();
     writeln!(
         stdout,
-        "{:>5} {:>8} {:>6} {:>10}",
-        "set", "members", "hull", "E_I (px)"
+        "error bound: floor + rate · d^{} at a distance d from the nearest example a set \
+         interpolates from, estimated by leaving each out; {cautious} of {} sets cautious \
+         (too few examples to leave one out: the steepest change between two of them)",
+        exsets_core::sets::bound_power(p.rbf.kernel()),
+        bounds.len()
     )?;
-    for (i, s) in report.sets.iter().enumerate() {
+    writeln!(
+        stdout,
+        "{:>5} {:>8} {:>6} {:>10} {:>11} {:>10} {:>9}",
+        "set", "members", "hull", "E_I", "bound rate", "ε reach", "estimate"
+    )?;
+    for ((i, s), b) in report.sets.iter().enumerate().zip(&bounds) {
         writeln!(
             stdout,
-            "{i:>5} {:>8} {:>6} {:>10.4}",
-            s.members, s.hull_members, s.interior_error
+            "{i:>5} {:>8} {:>6} {:>10.4} {:>11} {:>10} {:>9}",
+            s.members,
+            s.hull_members,
+            s.interior_error,
+            b.rate
+                .map_or_else(|| "–".to_owned(), |r| format!("{r:.3e}")),
+            b.reach_of_epsilon
+                .map_or_else(|| "never".to_owned(), |r| format!("{r:.3}")),
+            b.estimate
         )?;
     }
     Ok(())

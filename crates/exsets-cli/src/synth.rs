@@ -27,6 +27,8 @@ struct SynthRecord {
     param_used: Vec<f64>,
     clamped: bool,
     clamp_distance: f64,
+    /// How far `shape` may be off the figure at `param_used`, in the contour's units.
+    bound: Option<f64>,
     /// With `--images`: the examples whose textures were blended, and their weights.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     textures: Vec<TextureWeight>,
@@ -268,6 +270,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
             param_used: synthesis.param_used.clone(),
             clamped: synthesis.clamped,
             clamp_distance: synthesis.clamp_distance,
+            bound: synthesis.bound,
             textures,
         };
         if let Some((dir, bounds)) = contours {
