@@ -152,15 +152,19 @@ fn gen_fit_synth_inspect_round_trip() {
         .sqrt()
         / 8.0;
     assert!(rms < 1.0, "rms {rms} px at a training example");
+    // At a training example the answer's error bound is its set's floor: tiny.
+    let bound = |r: &Value| r["bound"].as_f64().expect("every answer has a bound");
+    assert!((0.0..1e-3).contains(&bound(r0)), "{r0}");
     // (200, 40) is far off the walk: clamped, with its distance reported.
     assert_eq!(results[1]["clamped"], true);
     assert!(results[1]["clamp_distance"].as_f64().expect("distance") > 0.0);
+    assert!(bound(&results[1]).is_finite() && bound(&results[1]) >= 0.0);
     assert!(d.join("png/query_0000.png").is_file() && d.join("png/query_0001.png").is_file());
 
     let text = ok(&["inspect", "model.json"], d);
     let text = String::from_utf8_lossy(&text.stdout);
     assert!(
-        text.contains("sets:") && text.contains("compression"),
+        text.contains("sets:") && text.contains("compression") && text.contains("error bound:"),
         "{text}"
     );
     let json = ok(
@@ -175,10 +179,22 @@ fn gen_fit_synth_inspect_round_trip() {
             .expect("compression")
             < 1.0
     );
+    let sets = m["learned"]["sets"].as_array().expect("sets").len();
     assert_eq!(
         report["report"]["sets"].as_array().expect("sets").len(),
-        m["learned"]["sets"].as_array().expect("sets").len()
+        sets
     );
+    // One bound per set, each estimated one way or the other.
+    let bounds = report["bounds"].as_array().expect("bounds");
+    assert_eq!(bounds.len(), sets);
+    for b in bounds {
+        assert!(
+            b["estimate"] == "leave_one_out" || b["estimate"] == "cautious",
+            "{b}"
+        );
+        assert!(b["floor"].as_f64().expect("floor") >= 0.0, "{b}");
+        assert_eq!(b["power"].as_f64(), Some(0.5), "{b}");
+    }
 }
 
 #[test]
@@ -389,16 +405,18 @@ fn quick_bench_writes_every_output() {
         "long_arm_walk",
         "rail_walk_3d",
     ] {
-        let f = format!("frontier_{name}.png");
-        assert!(d.join("b").join(&f).is_file(), "{f} missing");
+        for kind in ["frontier", "calibration"] {
+            let f = format!("{kind}_{name}.png");
+            assert!(d.join("b").join(&f).is_file(), "{f} missing");
+        }
     }
     // The 3-D scene has no hand-plane panels or maps.
     assert!(!d.join("b/fig1_rail_walk_3d.png").exists());
     let report = read_json(&d.join("b/report.json"));
     let scenes = report["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 8);
+    assert_eq!(scenes.len(), 10);
     let held_out = scenes.iter().filter(|s| s["role"] == "held_out").count();
-    assert_eq!(held_out, 5);
+    assert_eq!(held_out, 7);
     let rail = scenes
         .iter()
         .find(|s| s["name"] == "rail_walk_3d")
@@ -428,6 +446,18 @@ fn quick_bench_writes_every_output() {
         field("sets, validated", "invalid_fraction") < field("global RBF", "invalid_fraction"),
         "{methods:?}"
     );
+    // The sets' answers carry bounds, scored against the truth; the baselines' carry none.
+    let exceeded = field("sets, validated", "bound_exceeded_fraction");
+    assert!((0.0..=0.05).contains(&exceeded), "{methods:?}");
+    assert!(
+        field("sets, validated", "bound_median_px") > 0.0,
+        "{methods:?}"
+    );
+    let global = methods
+        .iter()
+        .find(|m| m["method"] == "global RBF")
+        .expect("global");
+    assert!(global["bound_exceeded_fraction"].is_null(), "{global:?}");
     let reach = |name: &str| field(name, "answered_in_hull_fraction");
     assert!(
         reach("sets, validated, no margin") > reach("sets, support"),

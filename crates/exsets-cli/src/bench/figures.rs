@@ -170,3 +170,61 @@ pub(crate) fn frontier(points: &[&MethodScore]) -> Result<image::RgbaImage> {
     }
     Ok(draw::to_image(&pix))
 }
+
+/// The calibration figure of one method: each answer's error bound (across) against its true
+/// error (up), both in pixels on logarithmic axes from 10⁻³ to 10² (values outside drawn at
+/// the edge), with the diagonal where the true error equals the bound. Answers above it
+/// exceeded their bound (drawn in the invalid colour), below it they kept to it (the valid
+/// colour).
+pub(crate) fn calibration(points: &[(f64, f64)]) -> Result<image::RgbaImage> {
+    let (w, h) = (320_u32, 320_u32);
+    let (left, right, top, bottom) = (40.0_f32, 14.0_f32, 12.0_f32, 26.0_f32);
+    let (pw, ph) = (w as f32 - left - right, h as f32 - top - bottom);
+    let (lo, hi) = (-3.0_f64, 2.0_f64);
+    let frac = |v: f64| ((v.max(1e-300).log10() - lo) / (hi - lo)).clamp(0.0, 1.0);
+    let at = |bound: f64, error: f64| {
+        DVec2::new(
+            f64::from(left) + frac(bound) * f64::from(pw),
+            f64::from(top) + (1.0 - frac(error)) * f64::from(ph),
+        )
+    };
+    let mut pix = draw::canvas(w, h)?;
+    let (grid, label) = (draw::theme::GRID, draw::theme::LABEL);
+    let decades = (hi - lo) as i32;
+    for k in 0..=decades {
+        let t = k as f32 / decades as f32;
+        let (x, y) = (left + pw * t, top + ph * (1.0 - t));
+        draw::cell(&mut pix, x, top, 1.0, ph, grid);
+        draw::cell(&mut pix, left, y, pw, 1.0, grid);
+        let exponent = lo as i32 + k;
+        let text = if exponent < 0 {
+            format!(
+                "{:.*}",
+                exponent.unsigned_abs() as usize,
+                10f64.powi(exponent)
+            )
+        } else {
+            format!("{}", 10_i64.pow(exponent.unsigned_abs()))
+        };
+        let tw = draw::text_width(&text, 2.0);
+        draw::text(&mut pix, x - tw / 2.0, top + ph + 6.0, &text, 2.0, label);
+        draw::text(&mut pix, left - tw - 4.0, y - 5.0, &text, 2.0, label);
+    }
+    // The diagonal: true error = bound.
+    for k in 0..(pw as u32) {
+        let t = f64::from(k) / f64::from(pw);
+        let v = 10f64.powf(lo + t * (hi - lo));
+        let p = at(v, v);
+        draw::cell(&mut pix, p.x as f32, p.y as f32, 1.5, 1.5, label);
+    }
+    for &(bound, error) in points {
+        let [r, g, b] = if error > bound {
+            draw::theme::INVALID
+        } else {
+            draw::theme::VALID
+        };
+        let colour = [r, g, b, 150];
+        draw::dot(&mut pix, at(bound, error), 1.8, colour);
+    }
+    Ok(draw::to_image(&pix))
+}

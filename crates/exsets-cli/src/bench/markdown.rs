@@ -37,12 +37,12 @@ fn colour_of(sc: &SceneReport, name: &str) -> String {
 fn methods_table(s: &mut String, sc: &SceneReport) {
     let _ = writeln!(
         s,
-        "| method | answered in hull | invalid in hull | answered | valid, off | invalid | val. err mean | p95 | endpoint mean (px) | p95 | unclamped | fit (ms) | query (µs) | sets |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "| method | answered in hull | invalid in hull | answered | valid, off | invalid | val. err mean | p95 | endpoint mean (px) | p95 | unclamped | bound exceeded | bound median (px) | fit (ms) | query (µs) | sets |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for m in &sc.methods {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {:.4} | {:.4} | {:.2} | {:.2} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {:.4} | {:.4} | {:.2} | {:.2} | {} | {} | {} | {} | {} | {} |",
             cell(&m.method),
             pct(m.answered_in_hull_fraction),
             pct(m.invalid_in_hull_fraction),
@@ -54,6 +54,9 @@ fn methods_table(s: &mut String, sc: &SceneReport) {
             m.endpoint_error_mean_px,
             m.endpoint_error_p95_px,
             pct(m.coverage),
+            m.bound_exceeded_fraction
+                .map_or_else(|| "–".to_owned(), pct),
+            opt(m.bound_median_px, 3),
             opt(m.fit_time_s.map(|t| t * 1e3), 1),
             opt(m.median_query_us, 1),
             m.sets.map_or_else(|| "–".to_owned(), |n| n.to_string()),
@@ -136,7 +139,8 @@ pub(super) fn markdown(r: &Report) -> String {
          from the synthesized contour to the nearest valid arm, in upper-arm lengths (invalid \
          above {} or when it penetrates an obstacle). Endpoint error: distance from the query to \
          the hand of that nearest arm. Unclamped: queries answered without clamping (the RBF \
-         baselines never clamp). Sets use ε = 1 px, a linear kernel with an affine tail; the \
+         baselines never clamp). Bound exceeded: of the answers with an error bound, those whose \
+         true error (RMS distance to the true arm at the parameter used) is above it. Sets use ε = 1 px, a linear kernel with an affine tail; the \
          support mode's max edge is 4 × the median step between consecutive examples.\n\n\
          Defaults were chosen on the *tuning* scenes only; the *held-out* scenes were scored \
          with those defaults and chose nothing.\n",
@@ -156,6 +160,14 @@ pub(super) fn markdown(r: &Report) -> String {
             );
             methods_table(&mut s, sc);
             let _ = writeln!(s);
+            let _ = writeln!(
+                s,
+                "Calibration (`calibration_{}.png`, sets, validated: each answer's error bound \
+                 across, its true error up — the RMS distance to the true arm at the parameter \
+                 used —, both in px on log axes from 0.001 to 100; red above the diagonal: the \
+                 answers whose true error exceeds their bound).\n",
+                sc.name
+            );
             frontier_table(&mut s, sc);
             let _ = writeln!(s);
             if sc.images.is_some() {

@@ -344,6 +344,12 @@ fn run_case(
         &out_dir.join(format!("frontier_{}.png", case.name)),
         &figures::frontier(&frontier)?,
     )?;
+    if let Some(score) = scores.iter().find(|s| s.method == DEFAULT_METHOD) {
+        outputs.save_png(
+            &out_dir.join(format!("calibration_{}.png", case.name)),
+            &figures::calibration(&score.calibration)?,
+        )?;
+    }
     let queries_in_hull = queries.in_hull_count();
     let export = match (&case.world, exports) {
         (World::Arm(scene), Exports::Write) => {
@@ -517,7 +523,8 @@ pub(crate) fn run(a: &BenchArgs) -> Result<()> {
     // Every file the report will hold, checked before the work (a link or a folder in the
     // way, an input of the run).
     let figures = cases.iter().flat_map(|c| {
-        ["fig1", "validity", "frontier", "images"].map(|kind| format!("{kind}_{}.png", c.name))
+        ["fig1", "validity", "frontier", "images", "calibration"]
+            .map(|kind| format!("{kind}_{}.png", c.name))
     });
     for name in ["report.json", "report.md", "examples.json", "queries.json"]
         .map(String::from)

@@ -202,6 +202,18 @@ impl Judge for Rail {
             ..v
         })
     }
+
+    fn true_error_px(&self, p: &[f64], shape: &[DVec2]) -> Result<Option<f64>> {
+        if !(self.shoulder[0]..=self.shoulder[1]).contains(&p[2]) {
+            return Ok(None);
+        }
+        let scene = self.scene_at(p[2])?;
+        Ok(super::score::arm_true_error_px(
+            &scene,
+            DVec2::new(p[0], p[1]),
+            shape,
+        ))
+    }
 }
 
 #[cfg(test)]

@@ -99,6 +99,32 @@ fn long_forearm() -> Result<Scene> {
     Ok(spec.check()?)
 }
 
+/// `t`'s examples with those whose parameter lies in any of `holes` (centre, radius in
+/// pixels) left out: the walk still passes through the holes, but no example confirms them,
+/// as where a recording has gaps or a person's reach visits separate areas.
+fn with_holes(t: Result<Trajectory>, holes: &[(DVec2, f64)]) -> Result<Trajectory> {
+    let mut t = t?;
+    let parts = t.seq.parts().to_vec();
+    let keep: Vec<bool> = t
+        .seq
+        .examples()
+        .iter()
+        .map(|e| {
+            let p = DVec2::new(e.param[0], e.param[1]);
+            holes.iter().all(|&(c, r)| p.distance(c) > r)
+        })
+        .collect();
+    let kept = |i: &usize| keep[*i];
+    let examples = t.seq.into_examples().into_iter().enumerate();
+    let examples: Vec<_> = examples.filter(|(i, _)| kept(i)).map(|(_, e)| e).collect();
+    t.seq = ExampleSeq::new(examples)?.with_parts(parts)?;
+    let mut flags = keep.iter();
+    t.elbows.retain(|_| flags.next() == Some(&true));
+    let mut flags = keep.iter();
+    t.poses.retain(|_| flags.next() == Some(&true));
+    Ok(t)
+}
+
 /// Every scene, tuning scenes first. `quick` shortens the trajectories.
 pub(crate) fn cases(quick: bool) -> Result<Vec<Case>> {
     let walk_len = if quick { 600 } else { 2000 };
@@ -172,6 +198,32 @@ pub(crate) fn cases(quick: bool) -> Result<Vec<Case>> {
             Role::HeldOut,
             cluttered.clone(),
             walk(&cluttered, 240, 5, 8.0),
+        )?,
+        case(
+            "paper_walk_with_holes",
+            Role::HeldOut,
+            paper.clone(),
+            with_holes(
+                walk(&paper, walk_len, 13, 3.0),
+                &[
+                    (DVec2::new(92.0, 96.0), 24.0),
+                    (DVec2::new(170.0, 170.0), 28.0),
+                    (DVec2::new(60.0, 190.0), 20.0),
+                ],
+            ),
+        )?,
+        case(
+            "long_arm_sparse_lissajous_3_4",
+            Role::HeldOut,
+            long_arm.clone(),
+            lissajous(
+                &long_arm,
+                200,
+                [3, 4],
+                DVec2::new(140.0, 136.0),
+                DVec2::new(50.0, 60.0),
+                0.5,
+            ),
         )?,
         {
             let rail = Rail::new();

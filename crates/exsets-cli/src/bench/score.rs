@@ -45,6 +45,33 @@ pub(crate) trait Judge {
     /// # Errors
     /// A contour that cannot be scored (wrong length, non-finite).
     fn judge(&self, q: &[f64], shape: &[DVec2]) -> Result<Verdict>;
+
+    /// The true error of `shape` as the figure at parameter `p`: the RMS distance, over
+    /// corresponding points, to the nearest of the true figures at `p` (for the arm, either
+    /// elbow where it does not hit an obstacle), in pixels. `None` where no figure has that
+    /// parameter (out of reach, blocked).
+    ///
+    /// # Errors
+    /// A figure the world cannot build.
+    fn true_error_px(&self, p: &[f64], shape: &[DVec2]) -> Result<Option<f64>>;
+}
+
+/// [`Judge::true_error_px`] of `scene`'s arm with its hand at `hand`.
+pub(crate) fn arm_true_error_px(scene: &Scene, hand: DVec2, shape: &[DVec2]) -> Option<f64> {
+    [armsim::Elbow::Up, armsim::Elbow::Down]
+        .into_iter()
+        .filter_map(|elbow| scene.arm().inverse(hand, elbow).ok())
+        .filter(|pose| !scene.collides(pose, armsim::PENETRATION_TOLERANCE_PX))
+        .map(|pose| {
+            let truth = scene.contour(&pose);
+            let squares: f64 = truth
+                .iter()
+                .zip(shape)
+                .map(|(a, b)| a.distance_squared(*b))
+                .sum();
+            (squares / truth.len().max(1) as f64).sqrt()
+        })
+        .reduce(f64::min)
 }
 
 impl Judge for Scene {
@@ -59,6 +86,10 @@ impl Judge for Scene {
             rms_upper_arm: v.rms_upper_arm,
             off_px: hand.distance(DVec2::new(q[0], q[1])),
         })
+    }
+
+    fn true_error_px(&self, p: &[f64], shape: &[DVec2]) -> Result<Option<f64>> {
+        Ok(arm_true_error_px(self, DVec2::new(p[0], p[1]), shape))
     }
 }
 
@@ -100,9 +131,20 @@ pub(crate) struct MethodScore {
     pub(crate) fit_time_s: Option<f64>,
     pub(crate) median_query_us: Option<f64>,
     pub(crate) sets: Option<usize>,
+    /// Of the answers that carry an error bound, the fraction whose true error (the RMS
+    /// distance to the true figure at the parameter used, [`Judge::true_error_px`]) exceeds
+    /// it; `None` for the methods that give no bound.
+    pub(crate) bound_exceeded_fraction: Option<f64>,
+    /// The median and the 95th percentile of the answers' bounds, pixels.
+    pub(crate) bound_median_px: Option<f64>,
+    pub(crate) bound_p95_px: Option<f64>,
     /// Per query, for the maps.
     #[serde(skip)]
     pub(crate) outcomes: Vec<Outcome>,
+    /// Per answer with a bound and a true figure: (bound, true error), pixels, for the
+    /// calibration figure.
+    #[serde(skip)]
+    pub(crate) calibration: Vec<(f64, f64)>,
 }
 
 pub(crate) fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -189,8 +231,39 @@ pub(crate) fn score_shapes(
         fit_time_s: None,
         median_query_us: None,
         sets: None,
+        bound_exceeded_fraction: None,
+        bound_median_px: None,
+        bound_p95_px: None,
         outcomes,
+        calibration: Vec::new(),
     })
+}
+
+/// Fills `score`'s bound fields from each answer's bound and the true error at the
+/// parameter it used.
+fn score_bounds(
+    judge: &dyn Judge,
+    score: &mut MethodScore,
+    answers: &[(Vec<f64>, Option<f64>)],
+    shapes: &[Vec<DVec2>],
+) -> Result<()> {
+    let mut bounds = Vec::new();
+    for ((param, bound), shape) in answers.iter().zip(shapes) {
+        let Some(bound) = *bound else { continue };
+        bounds.push(bound);
+        if let Some(error) = judge.true_error_px(param, shape)? {
+            score.calibration.push((bound, error));
+        }
+    }
+    if bounds.is_empty() {
+        return Ok(());
+    }
+    bounds.sort_by(f64::total_cmp);
+    let exceeded = score.calibration.iter().filter(|(b, e)| e > b).count();
+    score.bound_exceeded_fraction = Some(fraction(exceeded, score.calibration.len()));
+    score.bound_median_px = Some(percentile(&bounds, 0.5));
+    score.bound_p95_px = Some(percentile(&bounds, 0.95));
+    Ok(())
 }
 
 /// Synthesizes every query (timing each, after a warm-up pass) and scores the results.
@@ -213,15 +286,18 @@ pub(crate) fn evaluate(
     let mut times = Vec::with_capacity(n);
     let mut shapes = Vec::with_capacity(n);
     let mut clamped = Vec::with_capacity(n);
+    let mut answers = Vec::with_capacity(n);
     for q in &queries.params {
         let t = Instant::now();
         s.synthesize_into(q, &mut out)?;
         times.push(t.elapsed().as_secs_f64() * 1e6);
         shapes.push(out.shape.clone());
         clamped.push(out.clamped);
+        answers.push((out.param_used.clone(), out.bound));
     }
     times.sort_by(f64::total_cmp);
     let mut score = score_shapes(judge, name.to_owned(), queries, &shapes, &clamped)?;
+    score_bounds(judge, &mut score, &answers, &shapes)?;
     score.fit_time_s = Some(fit_time_s);
     score.median_query_us = Some(percentile(&times, 0.5));
     score.sets = sets;
