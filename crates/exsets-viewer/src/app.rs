@@ -33,6 +33,8 @@ pub struct ViewOptions {
     pub show_adjacency: bool,
     /// Draw every set's valid region faintly (the active one is always drawn).
     pub show_regions: bool,
+    /// Colour the plane by the sets' error bound ([`crate::BoundMap`]).
+    pub show_bound: bool,
 }
 
 impl Default for ViewOptions {
@@ -43,6 +45,7 @@ impl Default for ViewOptions {
             show_truth: true,
             show_adjacency: false,
             show_regions: true,
+            show_bound: false,
         }
     }
 }

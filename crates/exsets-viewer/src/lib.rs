@@ -36,6 +36,7 @@
 //! Depends on `exsets-core`, `armsim`, `egui` and `eframe`; nothing depends on it.
 
 mod app;
+mod bounds;
 mod config;
 mod error;
 mod fill;
@@ -48,6 +49,7 @@ mod theme;
 mod view;
 
 pub use app::{LOG_SHOWN, ViewOptions, ViewerApp, texture_image};
+pub use bounds::{BOUND_MAP_SIDE, BoundMap};
 pub use config::LearnConfig;
 pub use error::ViewerError;
 pub use job::{LearnJob, Progress, Source, Stage};

@@ -41,7 +41,14 @@ pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
                 ui.checkbox(&mut app.options.show_truth, "show true arm");
             }
             ui.checkbox(&mut app.options.show_adjacency, "show adjacency");
-            ui.checkbox(&mut app.options.show_regions, "show all regions");
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut app.options.show_regions, "show all regions");
+                ui.checkbox(&mut app.options.show_bound, "error bound")
+                    .on_hover_text(
+                        "colour where a set answers by its error bound: green below ε / 4, \
+                         yellow at ε, red from 4 ε",
+                    );
+            });
             if ui.button("reset session").clicked()
                 && let Some(s) = app.state.as_mut()
             {
@@ -300,16 +307,24 @@ fn frame_info_ui(ui: &mut egui::Ui, state: &ViewerState) {
     } else {
         " (parameter units)"
     };
-    if f.synthesis.clamped {
-        ui.label(format!(
-            "clamped by {:.2}{units}",
-            f.synthesis.clamp_distance
-        ));
-        if state.scene().is_none() {
-            ui.label(format!("to ({})", coordinates(&f.synthesis.param_used)));
-        }
+    // The answer's error bound, on the clamping line: in the contour's units (pixels for
+    // armsim's arm and for contours traced from images).
+    let bound = f
+        .synthesis
+        .bound
+        .map_or_else(String::new, |b| format!("; error bound: {}", bound_text(b)));
+    let clamping = if f.synthesis.clamped {
+        format!("clamped by {:.2}{units}{bound}", f.synthesis.clamp_distance)
     } else {
-        ui.label("not clamped");
+        format!("not clamped{bound}")
+    };
+    ui.label(clamping).on_hover_text(
+        "the error bound: how far the figure may be off the true one at the parameter \
+         used (RMS over the contour's points), estimated from the set's own examples by \
+         leaving each out",
+    );
+    if f.synthesis.clamped && state.scene().is_none() {
+        ui.label(format!("to ({})", coordinates(&f.synthesis.param_used)));
     }
     let Some(score) = f.score else {
         ui.label("a figure of its own: no ground truth to judge it by");
@@ -358,5 +373,15 @@ fn transition_log_ui(ui: &mut egui::Ui, state: &ViewerState) {
             t.to,
             reason_name(t.reason)
         ));
+    }
+}
+
+/// An error bound for the panel: three decimals, or "< 0.001" below them (an answer at an
+/// example).
+fn bound_text(bound: f64) -> String {
+    if bound < 0.001 {
+        "< 0.001".to_owned()
+    } else {
+        format!("{bound:.3}")
     }
 }

@@ -15,6 +15,7 @@ use exsets_core::{
 use glam::DVec2;
 use image::RgbaImage;
 
+use crate::bounds::BoundMap;
 use crate::config::LearnConfig;
 use crate::error::ViewerError;
 use crate::job::{Progress, Stage};
@@ -161,6 +162,8 @@ pub struct ViewerState {
     serial: u64,
     log: VecDeque<Transition>,
     scratch: BlendScratch,
+    /// The bound over the view, computed when first asked for (at this slice).
+    bound_map: std::sync::OnceLock<BoundMap>,
 }
 
 impl ViewerState {
@@ -375,6 +378,7 @@ impl ViewerState {
             serial: 0,
             log: VecDeque::with_capacity(LOG_CAPACITY),
             scratch: BlendScratch::default(),
+            bound_map: std::sync::OnceLock::new(),
         })
     }
 
@@ -476,6 +480,8 @@ impl ViewerState {
         if moved.is_err() {
             self.slice = slice;
             self.sections = sections;
+        } else {
+            self.bound_map = std::sync::OnceLock::new();
         }
         moved
     }
@@ -638,6 +644,13 @@ impl ViewerState {
             over(&mut picture, arm.pixels());
         }
         write_png_atomically(path, &picture)
+    }
+
+    /// The error bound over the view ([`BoundMap`]), computed on first use and again after
+    /// the slice changes.
+    #[must_use]
+    pub fn bound_map(&self) -> &BoundMap {
+        self.bound_map.get_or_init(|| BoundMap::of(self))
     }
 
     /// The model answering queries.

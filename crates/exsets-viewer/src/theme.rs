@@ -44,3 +44,26 @@ pub(crate) const OUTLINE_WIDTH: f32 = 1.5;
 pub(crate) const EXAMPLE_RADIUS: f32 = 1.2;
 /// Dot radius for a region without area (segments or points), points.
 pub(crate) const DEGENERATE_RADIUS: f32 = 2.0;
+
+/// The bound layer's colour for a bound of `ratio` times ε: green at ε / 4 and below, through
+/// yellow at ε, to red from 4 ε (the ramp is linear in the logarithm), translucent.
+pub(crate) fn bound_colour(ratio: f64) -> Color32 {
+    // 0 at ε / 4, ½ at ε, 1 at 4 ε.
+    let t = if ratio > 0.0 {
+        ((ratio.log2() + 2.0) / 4.0).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (green, yellow, red) = (
+        [60.0, 190.0, 90.0],
+        [235.0, 205.0, 60.0],
+        [225.0, 60.0, 50.0],
+    );
+    let (from, to, s) = if t < 0.5 {
+        (green, yellow, 2.0 * t)
+    } else {
+        (yellow, red, 2.0 * t - 1.0)
+    };
+    let c = |k: usize| (from[k] + (to[k] - from[k]) * s).round() as u8;
+    Color32::from_rgba_unmultiplied(c(0), c(1), c(2), 110)
+}

@@ -84,6 +84,9 @@ pub(crate) fn arm_view_ui(
     });
     let map = Mapping::uniform(response.rect.min, side / w.max(h).max(1) as f32);
     painter.rect_filled(response.rect, 0.0, theme::BACKGROUND);
+    if options.show_bound {
+        bound_layer_ui(&painter, state, map);
+    }
     obstacles_ui(&painter, scene, map);
     regions_ui(&painter, state, options, map);
     examples_ui(&painter, state, map);
@@ -99,6 +102,18 @@ pub(crate) fn arm_view_ui(
     }
     query_ui(&painter, state, map);
     requested(&response, map)
+}
+
+/// The bound layer: each cell of the state's [`crate::BoundMap`] where a set answers, coloured
+/// by its bound against ε ([`theme::bound_colour`]).
+fn bound_layer_ui(painter: &egui::Painter, state: &ViewerState, map: Mapping) {
+    let bounds = state.bound_map();
+    let epsilon = bounds.epsilon();
+    for (centre, size, bound) in bounds.cells() {
+        let (lo, hi) = (centre - size / 2.0, centre + size / 2.0);
+        let rect = Rect::from_two_pos(map.to_screen(lo), map.to_screen(hi));
+        painter.rect_filled(rect, 0.0, theme::bound_colour(bound / epsilon));
+    }
 }
 
 /// The point the primary button held on `response` asks for, mapped back by `map`.
@@ -132,6 +147,9 @@ pub(crate) fn plane_view_ui(
     let plane = state.plane();
     let map = plane_mapping(plane, plot)?;
     axes_ui(&painter, plane, map);
+    if options.show_bound {
+        bound_layer_ui(&painter, state, map);
+    }
     regions_ui(&painter, state, options, map);
     examples_ui(&painter, state, map);
     if options.show_adjacency {

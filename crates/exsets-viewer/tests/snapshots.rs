@@ -152,6 +152,23 @@ fn clamped_flat_arm_with_adjacency() {
     h.snapshot("clamped_flat_arm_with_adjacency");
 }
 
+/// The bound layer: where a set answers, its error bound against ε, green to red.
+#[test]
+fn the_error_bound_over_the_arm_scene() {
+    if !wgpu_available() {
+        return;
+    }
+    let state = state();
+    let hand = inside_hand(&state);
+    let mut h = harness(state);
+    h.state_mut().options.show_bound = true;
+    h.state_mut().options.show_regions = false;
+    press_at(&mut h, hand);
+    let f = frame(&h);
+    assert!(f.synthesis.bound.is_some());
+    h.snapshot("the_error_bound_over_the_arm_scene");
+}
+
 /// The figure as the viewer draws it on the GPU (one textured mesh per part, in order) and as
 /// `ImageModel` draws it on the CPU (the reference), at one scene pixel per screen pixel:
 /// they agree inside the figure, away from its outlines, where the GPU's unantialiased mesh

@@ -272,6 +272,25 @@ fn a_far_drag_is_clamped_and_the_panel_controls_work() {
     let f = viewer(&h).frame().unwrap();
     assert!(f.synthesis.clamped && f.synthesis.clamp_distance > 0.0);
     assert!(h.query_by_label_contains("clamped by").is_some());
+    // The answer's error bound is shown, with the value the session gave.
+    let bound = f.synthesis.bound.expect("the sets' answer carries a bound");
+    let label = if bound < 0.001 {
+        "error bound: < 0.001".to_owned()
+    } else {
+        format!("error bound: {bound:.3}")
+    };
+    assert!(h.query_by_label_contains(&label).is_some(), "{label}");
+
+    // The bound layer: off by default, on with its box, over the cells where a set answers.
+    assert!(!h.state().options.show_bound);
+    h.get_by_label("error bound").click();
+    h.run();
+    assert!(h.state().options.show_bound);
+    let map = viewer(&h).bound_map();
+    let cells = map.cells().count();
+    let side = exsets_viewer::BOUND_MAP_SIDE;
+    assert!(cells > 0 && cells < side * side, "{cells} cells");
+    assert!(map.cells().all(|(_, _, b)| b.is_finite() && b >= 0.0));
 
     assert!(!h.state().options.show_adjacency);
     h.get_by_label("show adjacency").click();
