@@ -22,6 +22,8 @@ pub(crate) mod theme {
     pub(crate) const INVALID: [u8; 3] = [215, 48, 39];
     /// A valid cell whose hand is off the query.
     pub(crate) const OFF: [u8; 3] = [240, 170, 40];
+    /// A refused query in an outcome map.
+    pub(crate) const REFUSED: [u8; 3] = [150, 150, 150];
     /// The invalid colour as a line.
     pub(crate) const INVALID_A: [u8; 4] = [215, 48, 39, 255];
     /// Plot grid lines.

@@ -431,7 +431,7 @@ fn quick_bench_writes_every_output() {
         .count();
     assert_eq!(rails, 2);
     let methods = scenes[0]["methods"].as_array().expect("methods");
-    assert_eq!(methods.len(), 6);
+    assert_eq!(methods.len(), 7);
     let field = |name: &str, f: &str| {
         methods
             .iter()
@@ -458,6 +458,15 @@ fn quick_bench_writes_every_output() {
         .find(|m| m["method"] == "global RBF")
         .expect("global");
     assert!(global["bound_exceeded_fraction"].is_null(), "{global:?}");
+    // The global network that refuses far queries refuses some, and draws fewer impossible
+    // arms than the one that answers all.
+    let refusing = "global RBF, refusing beyond 5 steps";
+    assert!(field(refusing, "refused_fraction") > 0.0, "{methods:?}");
+    assert_eq!(field("global RBF", "refused_fraction"), 0.0);
+    assert!(
+        field(refusing, "invalid_fraction") < field("global RBF", "invalid_fraction"),
+        "{methods:?}"
+    );
     let reach = |name: &str| field(name, "answered_in_hull_fraction");
     assert!(
         reach("sets, validated, no margin") > reach("sets, support"),

@@ -63,7 +63,7 @@ pub(crate) fn panel(
 }
 
 /// The outcome map of one method: a cell per query, green when answered, amber when valid but
-/// off, red when invalid.
+/// off, red when invalid, grey when refused.
 ///
 /// # Errors
 /// A canvas that cannot be made.
@@ -79,6 +79,7 @@ pub(crate) fn outcome_map(
             Outcome::Answered => draw::theme::VALID,
             Outcome::ValidOff => draw::theme::OFF,
             Outcome::Invalid => draw::theme::INVALID,
+            Outcome::Refused => draw::theme::REFUSED,
         };
         let half = cell / 2.0;
         draw::cell(

@@ -37,18 +37,19 @@ fn colour_of(sc: &SceneReport, name: &str) -> String {
 fn methods_table(s: &mut String, sc: &SceneReport) {
     let _ = writeln!(
         s,
-        "| method | answered in hull | invalid in hull | answered | valid, off | invalid | val. err mean | p95 | endpoint mean (px) | p95 | unclamped | bound exceeded | bound median (px) | fit (ms) | query (µs) | sets |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "| method | answered in hull | invalid in hull | answered | valid, off | invalid | refused | val. err mean | p95 | endpoint mean (px) | p95 | unclamped | bound exceeded | bound median (px) | fit (ms) | query (µs) | sets |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for m in &sc.methods {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {:.4} | {:.4} | {:.2} | {:.2} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {:.4} | {:.4} | {:.2} | {:.2} | {} | {} | {} | {} | {} | {} |",
             cell(&m.method),
             pct(m.answered_in_hull_fraction),
             pct(m.invalid_in_hull_fraction),
             pct(m.answered_fraction),
             pct(m.valid_off_fraction),
             pct(m.invalid_fraction),
+            pct(m.refused_fraction),
             m.validity_error_mean,
             m.validity_error_p95,
             m.endpoint_error_mean_px,
@@ -134,12 +135,14 @@ pub(super) fn markdown(r: &Report) -> String {
         s,
         "A query is *answered* when the synthesized figure is valid and the hand of the nearest \
          valid arm lies within {ANSWERED_HAND_PX} px of it; *valid, off* when the figure is valid \
-         but its hand is farther (clamped, or interpolated off); *invalid* otherwise. \"In hull\" \
+         but its hand is farther (clamped, or interpolated off); *invalid* otherwise; *refused* \
+         when the method gives no figure (the global RBF that refuses queries farther than 5 \
+         median steps between consecutive examples from every example). \"In hull\" \
          counts only the queries inside the examples' convex hull. Validity error: RMS distance \
          from the synthesized contour to the nearest valid arm, in upper-arm lengths (invalid \
          above {} or when it penetrates an obstacle). Endpoint error: distance from the query to \
-         the hand of that nearest arm. Unclamped: queries answered without clamping (the RBF \
-         baselines never clamp). Bound exceeded: of the answers with an error bound, those whose \
+         the hand of that nearest arm. Unclamped: queries answered without clamping or refusal \
+         (the RBF baselines never clamp). Bound exceeded: of the answers with an error bound, those whose \
          true error (RMS distance to the true arm at the parameter used) is above it. Sets use ε = 1 px, a linear kernel with an affine tail; the \
          support mode's max edge is 4 × the median step between consecutive examples.\n\n\
          Defaults were chosen on the *tuning* scenes only; the *held-out* scenes were scored \

@@ -27,7 +27,7 @@ mod scenes;
 mod score;
 
 use scenes::{Case, Role, World};
-use score::{Judge, MethodScore, Queries, evaluate, score_shapes};
+use score::{Judge, MethodScore, Queries, evaluate, evaluate_refusing, score_shapes};
 
 use crate::commands::trajectory;
 use crate::{TrajectoryKind, draw, format};
@@ -153,6 +153,13 @@ impl Fitted {
     }
 }
 
+/// The global RBF that refuses every query farther than [`REFUSE_STEPS`] median steps
+/// between consecutive examples from every example.
+const REFUSING_METHOD: &str = "global RBF, refusing beyond 5 steps";
+
+/// How far from the nearest example [`REFUSING_METHOD`] still answers, in median steps.
+const REFUSE_STEPS: f64 = 5.0;
+
 fn rbf() -> RbfParams {
     RbfParams::new(Kernel::Linear).with_tail(Tail::Affine)
 }
@@ -270,6 +277,14 @@ fn run_case(
             learned: None,
         },
         Fitted {
+            name: REFUSING_METHOD,
+            epsilon: None,
+            answerer: Answerer::Baseline(Box::new(GlobalRbf::new(seq, &rbf())?)),
+            fit_time_s: global_fit,
+            sets: None,
+            learned: None,
+        },
+        Fitted {
             name: "local RBF (k = 12)",
             epsilon: None,
             answerer: Answerer::Baseline(Box::new(local)),
@@ -290,14 +305,38 @@ fn run_case(
     let mut panels = Vec::new();
     let mut maps = Vec::new();
     let cell = 240.0 / (side.max(2) - 1) as f32;
+    // The plain rule that refuses what no example is near: one global RBF that answers only
+    // within REFUSE_STEPS median steps of an example.
+    let reach = REFUSE_STEPS * seq.median_step();
+    let far = |q: &[f64]| {
+        seq.examples().iter().all(|e| {
+            let d2: f64 = e.param.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum();
+            d2 > reach * reach
+        })
+    };
     for f in &fitted {
         bar.set_message(format!("{}: scoring {}", case.name, f.name));
-        let mut score = evaluate(judge, f.synth(), f.name, &queries, f.fit_time_s, f.sets)?;
+        let mut score = if f.name == REFUSING_METHOD {
+            evaluate_refusing(
+                judge,
+                f.synth(),
+                f.name,
+                &queries,
+                f.fit_time_s,
+                f.sets,
+                &far,
+            )?
+        } else {
+            evaluate(judge, f.synth(), f.name, &queries, f.fit_time_s, f.sets)?
+        };
         score.epsilon = f.epsilon;
         // The panels and maps draw the 2-D hand plane of an arm scene.
         if let World::Arm(scene) = &case.world {
-            let picks = boundary_queries(scene, &queries.params, 6);
-            panels.push(figures::panel(scene, seq, f.model(), f.synth(), &picks)?);
+            // The refusing network's arms are the global one's: no panel of its own.
+            if f.name != REFUSING_METHOD {
+                let picks = boundary_queries(scene, &queries.params, 6);
+                panels.push(figures::panel(scene, seq, f.model(), f.synth(), &picks)?);
+            }
             maps.push(figures::outcome_map(scene, &queries, &score, cell)?);
         }
         scores.push(score);
@@ -447,12 +486,26 @@ fn read_external(path: &Path) -> Result<ExternalFile> {
 /// Scores an external file against the exported queries.
 fn score_external(path: &Path, file: &ExternalFile, export: &Export) -> Result<Vec<MethodScore>> {
     let queries = export.queries.params.len();
+    let points = export.scene.contour_points();
     for (m, method) in file.methods.iter().enumerate() {
         if method.shapes.len() != queries {
             bail!(
                 "{}: methods[{m}] has {} shapes, there are {queries} queries",
                 path.display(),
                 method.shapes.len(),
+            );
+        }
+        // An empty contour would read as a refusal.
+        if let Some((k, shape)) = method
+            .shapes
+            .iter()
+            .enumerate()
+            .find(|(_, s)| s.len() != points)
+        {
+            bail!(
+                "{}: methods[{m}].shapes[{k}] has {} points, the scene's contour has {points}",
+                path.display(),
+                shape.len(),
             );
         }
     }

@@ -23,6 +23,8 @@ pub(crate) enum Outcome {
     ValidOff,
     /// An impossible figure.
     Invalid,
+    /// No figure: the method refused the query.
+    Refused,
 }
 
 /// What a figure's judge says of one synthesized contour.
@@ -121,6 +123,8 @@ pub(crate) struct MethodScore {
     pub(crate) invalid_fraction: f64,
     /// Invalid over the queries inside the examples' convex hull.
     pub(crate) invalid_in_hull_fraction: f64,
+    /// Refused (no figure) over all queries: 0 but for a method that refuses.
+    pub(crate) refused_fraction: f64,
     pub(crate) validity_error_mean: f64,
     pub(crate) validity_error_p95: f64,
     pub(crate) validity_error_max: f64,
@@ -173,7 +177,8 @@ fn fraction(part: usize, whole: usize) -> f64 {
 }
 
 /// Scores synthesized contours: validity error, endpoint error (hand of the fitted pose to the
-/// query), and each query's outcome.
+/// query), and each query's outcome. An empty contour is a refused query: no figure, neither
+/// answered nor invalid, and left out of the error statistics.
 ///
 /// # Errors
 /// A contour armsim cannot score (wrong length, non-finite).
@@ -189,6 +194,10 @@ pub(crate) fn score_shapes(
     let mut endpoint = Vec::with_capacity(n);
     let mut outcomes = Vec::with_capacity(n);
     for (q, shape) in queries.params.iter().zip(shapes) {
+        if shape.is_empty() {
+            outcomes.push(Outcome::Refused);
+            continue;
+        }
         let v = judge.judge(q, shape)?;
         let off = v.off_px;
         endpoint.push(off);
@@ -222,6 +231,7 @@ pub(crate) fn score_shapes(
         valid_off_fraction: fraction(count(Outcome::ValidOff, false), n),
         invalid_fraction: fraction(count(Outcome::Invalid, false), n),
         invalid_in_hull_fraction: fraction(count(Outcome::Invalid, true), in_hull),
+        refused_fraction: fraction(count(Outcome::Refused, false), n),
         validity_error_mean: mean(&errors),
         validity_error_p95: percentile(&sorted, 0.95),
         validity_error_max: sorted.last().copied().unwrap_or(0.0),
@@ -250,6 +260,9 @@ fn score_bounds(
     let mut bounds = Vec::new();
     for ((param, bound), shape) in answers.iter().zip(shapes) {
         let Some(bound) = *bound else { continue };
+        if shape.is_empty() {
+            continue;
+        }
         bounds.push(bound);
         if let Some(error) = judge.true_error_px(param, shape)? {
             score.calibration.push((bound, error));
@@ -278,6 +291,23 @@ pub(crate) fn evaluate(
     fit_time_s: f64,
     sets: Option<usize>,
 ) -> Result<MethodScore> {
+    evaluate_refusing(judge, s, name, queries, fit_time_s, sets, &|_| false)
+}
+
+/// [`evaluate`] for a method that refuses the queries `refuses` says it does: those get no
+/// figure ([`Outcome::Refused`]).
+///
+/// # Errors
+/// As [`evaluate`].
+pub(crate) fn evaluate_refusing(
+    judge: &dyn Judge,
+    s: &dyn Synthesizer,
+    name: &str,
+    queries: &Queries,
+    fit_time_s: f64,
+    sets: Option<usize>,
+    refuses: &dyn Fn(&[f64]) -> bool,
+) -> Result<MethodScore> {
     let mut out = Synthesis::with_sizes(s.shape_len(), s.param_dim());
     for q in queries.params.iter().take(64) {
         s.synthesize_into(q, &mut out)?;
@@ -288,6 +318,13 @@ pub(crate) fn evaluate(
     let mut clamped = Vec::with_capacity(n);
     let mut answers = Vec::with_capacity(n);
     for q in &queries.params {
+        if refuses(q) {
+            shapes.push(Vec::new());
+            // Not answered unclamped: refused queries count against the coverage.
+            clamped.push(true);
+            answers.push((q.clone(), None));
+            continue;
+        }
         let t = Instant::now();
         s.synthesize_into(q, &mut out)?;
         times.push(t.elapsed().as_secs_f64() * 1e6);
