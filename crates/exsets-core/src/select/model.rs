@@ -992,13 +992,7 @@ pub(crate) mod tests {
             // The truth at the parameter used: block B's figure is mirrored.
             let split = [100.0, -100.0][block_of(&examples, &model, set)];
             let truth = crate::testutil::toy_shape([s.param_used[0], s.param_used[1]], split);
-            let squares: f64 = s
-                .shape
-                .iter()
-                .zip(&truth)
-                .map(|(a, b)| a.distance_squared(*b))
-                .sum();
-            let error = (squares / truth.len() as f64).sqrt();
+            let error = crate::testutil::rms_distance(&s.shape, &truth);
             assert!(
                 error <= bound,
                 "{q:?}: error {error} above its bound {bound}"

@@ -655,13 +655,7 @@ mod tests {
         let out = validated.synthesize(&q).unwrap();
         assert!(!out.clamped, "clamped by {}", out.clamp_distance);
         let truth = toy_shape(q, 100.0);
-        let squares: f64 = out
-            .shape
-            .iter()
-            .zip(&truth)
-            .map(|(a, b)| a.distance_squared(*b))
-            .sum();
-        let error = (squares / truth.len() as f64).sqrt();
+        let error = crate::testutil::rms_distance(&out.shape, &truth);
         let bound = out.bound.expect("a bound");
         assert!(
             error < 0.3 && error <= bound,

@@ -42,6 +42,12 @@ pub(crate) fn toy_shape(x: [f64; 2], split: f64) -> Vec<DVec2> {
         .collect()
 }
 
+/// The RMS distance between corresponding points of two contours (the unit of `ε`).
+pub(crate) fn rms_distance(a: &[DVec2], b: &[DVec2]) -> f64 {
+    let squares: f64 = a.iter().zip(b).map(|(p, q)| p.distance_squared(*q)).sum();
+    (squares / a.len().max(1) as f64).sqrt()
+}
+
 /// Examples along `params` of the toy figure.
 pub(crate) fn toy_examples(params: &[[f64; 2]], split: f64) -> ExampleSeq {
     let examples = params
