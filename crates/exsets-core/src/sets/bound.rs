@@ -18,9 +18,9 @@
 //! its native space holds: ½ for the linear kernel, 1 for thin-plate splines, 3/2 for the
 //! cubic, 1 for the smooth kernels.
 //!
-//! Measured before choosing (`docs/measurements.md`): the rate of the nearest centres alone
-//! (a local rate) let a third of the answers exceed their bound; the set's largest rate did
-//! not, and the power mattered less than the rate.
+//! A set's members that its network does not interpolate are measured too, and count as
+//! leave-outs. The candidates this was chosen from (a rate local to the query, other powers)
+//! and how each fared are in `docs/measurements.md`.
 //!
 //! What it promises, and where it can fail: it is an estimate from the examples, not a
 //! theorem. It holds where the figure changes between examples no faster than it does
