@@ -198,16 +198,17 @@ pub(crate) fn steps<'a>(params: impl Iterator<Item = &'a [f64]>) -> Vec<f64> {
     steps
 }
 
-/// Median distance between consecutive points of `params` (1 for fewer than two points, or
-/// when every step is zero); see [`ExampleSeq::median_step`].
+/// Median distance between consecutive points of `params`, pauses (steps of zero) left out
+/// (1 for fewer than two points, or when every step is zero); see
+/// [`ExampleSeq::median_step`].
 pub(crate) fn median_step<'a>(params: impl Iterator<Item = &'a [f64]>) -> f64 {
     let mut steps = steps(params);
+    steps.retain(|&d| d > 0.0);
     if steps.is_empty() {
         return 1.0;
     }
     steps.sort_unstable_by(f64::total_cmp);
-    let m = steps[steps.len() / 2];
-    if m > 0.0 { m } else { 1.0 }
+    steps[steps.len() / 2]
 }
 
 impl ExampleSeq {
@@ -368,9 +369,11 @@ impl ExampleSeq {
         self.examples.is_empty()
     }
 
-    /// Median parameter distance between consecutive examples: the trajectory's typical step,
-    /// the unit of [`crate::ValidityMode::SupportRelative`]. 1 when there is only one example
-    /// or every step is zero, so that a multiple of it is always a usable length.
+    /// Median parameter distance between consecutive examples, pauses (steps of zero) left
+    /// out: the trajectory's typical step, the unit of
+    /// [`crate::ValidityMode::SupportRelative`] and of the validated regions' reach. 1 when
+    /// there is only one example or every step is zero, so that a multiple of it is always a
+    /// usable length.
     #[must_use]
     pub fn median_step(&self) -> f64 {
         median_step(self.examples.iter().map(|e| e.param.as_slice()))
@@ -440,6 +443,10 @@ mod tests {
             seq(&[[2.0, 2.0], [2.0, 2.0], [2.0, 2.0]]).median_step(),
             1.0
         );
+        // A recording that pauses more often than it moves: the pauses are left out, so the
+        // step is the motion's, not 0 (nor the fallback unit).
+        let paused = [0.0, 0.0, 2.0, 2.0, 2.0, 4.0, 4.0, 6.0].map(|x| [x, 0.0]);
+        assert_eq!(seq(&paused).median_step(), 2.0);
     }
 
     #[test]
