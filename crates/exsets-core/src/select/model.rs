@@ -115,11 +115,7 @@ impl SetModel {
                 let net = Rbf::fit(rbf, &params, &values)?;
                 let net = QueryRbf::new(net, &lo, &hi, epsilon * ROUNDING_OF_EPSILON);
                 let misfit = check_reproduces(&net, &params, &values, epsilon, s)?;
-                let witnessed = witnesses(net.fitted(), examples, set.members(), &centres)?;
-                let witnesses: Vec<(&[f64], f64)> = witnessed
-                    .iter()
-                    .map(|&(i, e)| (ex[i].param.as_slice(), e))
-                    .collect();
+                let witnesses = witnesses(net.fitted(), examples, set.members(), &centres)?;
                 let bound = ErrorBound::estimate(
                     net.fitted(),
                     &values,
@@ -382,7 +378,7 @@ impl SetModel {
         let entry = &self.entries[set];
         let param = std::mem::take(&mut out.param_used);
         let result = entry.net.eval_into(&param, out.shape_flat_mut());
-        out.bound = Some(entry.bound.at(entry.net.fitted().centres(), &param));
+        out.bound = Some(self.bound_at(set, &param));
         out.param_used = param;
         result.map_err(SelectError::from)
     }
@@ -425,9 +421,7 @@ fn check_reproduces(
     let step = params.len().div_ceil(REPRODUCED_CENTRES).max(1);
     for (x, want) in params.iter().zip(values).step_by(step) {
         net.eval_into(x, &mut out)?;
-        let squares: f64 = out.iter().zip(want).map(|(a, b)| (a - b) * (a - b)).sum();
-        // RMS over the contour's points, two coordinates each.
-        let rms = (squares / (out.len() / 2).max(1) as f64).sqrt();
+        let rms = rms_over_points(&out, want);
         // NaN fails too.
         if rms.is_nan() || rms > epsilon {
             return Err(SelectError::SetInconsistent {
@@ -442,15 +436,15 @@ fn check_reproduces(
     Ok(worst)
 }
 
-/// The members of a set that its network does not interpolate (not among `centres`, both
-/// ascending or not), at most [`WITNESSES`] of them spread over the list, each with the
-/// network's RMS error at it: evidence for [`ErrorBound::estimate`] beyond the leave-outs.
-fn witnesses(
+/// The members of a set that its network does not interpolate (not among `centres`, in any
+/// order), at most [`WITNESSES`] of them spread over the list, each with its parameter and
+/// the network's RMS error there: evidence for [`ErrorBound::estimate`] beyond the leave-outs.
+fn witnesses<'a>(
     net: &Rbf,
-    examples: &ExampleSeq,
+    examples: &'a ExampleSeq,
     members: &[usize],
     centres: &[usize],
-) -> Result<Vec<(usize, f64)>, SelectError> {
+) -> Result<Vec<(&'a [f64], f64)>, SelectError> {
     let mut sorted = centres.to_vec();
     sorted.sort_unstable();
     let others: Vec<usize> = members
@@ -464,14 +458,17 @@ fn witnesses(
     for &m in others.iter().step_by(step) {
         let ex = &examples.examples()[m];
         net.eval_into(&ex.param, &mut out)?;
-        let squares: f64 = out
-            .chunks_exact(2)
-            .zip(&ex.shape)
-            .map(|(a, b)| (a[0] - b.x).powi(2) + (a[1] - b.y).powi(2))
-            .sum();
-        witnesses.push((m, (squares / ex.shape.len().max(1) as f64).sqrt()));
+        let want: &[f64] = bytemuck::cast_slice(ex.shape.as_slice());
+        witnesses.push((ex.param.as_slice(), rms_over_points(&out, want)));
     }
     Ok(witnesses)
+}
+
+/// The RMS distance between two flat contours (`[x0, y0, x1, y1, …]`) over their points: the
+/// unit of `ε`.
+fn rms_over_points(a: &[f64], b: &[f64]) -> f64 {
+    let squares: f64 = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum();
+    (squares / (a.len() / 2).max(1) as f64).sqrt()
 }
 
 /// Most members beyond its centres at which [`witnesses`] measures a set's network.

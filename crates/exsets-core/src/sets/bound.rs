@@ -28,6 +28,7 @@
 //! arm at full stretch bends between two straight examples, and no leave-out sees it).
 
 use crate::rbf::{Kernel, Rbf};
+use crate::select::squared_distance;
 
 /// The power `p` of the distance in a network's bound ([module](self)): the native-space rate
 /// of its kernel.
@@ -107,7 +108,7 @@ impl ErrorBound {
         let nearest_other = |k: usize| {
             (0..n)
                 .filter(|&j| j != k)
-                .map(|j| squared(centre(k), centre(j)))
+                .map(|j| squared_distance(centre(k), centre(j)))
                 .fold(f64::INFINITY, f64::min)
                 .sqrt()
         };
@@ -144,9 +145,10 @@ impl ErrorBound {
         let mut pairs = false;
         for i in 0..n {
             for j in 0..i {
-                let d = squared(centre(i), centre(j)).sqrt();
+                let d = squared_distance(centre(i), centre(j)).sqrt();
                 if d > 0.0 {
-                    let change = squared(values[i].as_ref(), values[j].as_ref()).sqrt() / rms;
+                    let change =
+                        squared_distance(values[i].as_ref(), values[j].as_ref()).sqrt() / rms;
                     steepest = steepest.max(change / d.powf(power));
                     pairs = true;
                 }
@@ -259,7 +261,7 @@ pub(crate) fn nearest_distance(centres: &[f64], x: &[f64]) -> f64 {
         }
     } else if dim > 0 {
         for c in centres.chunks_exact(dim) {
-            best[0] = best[0].min(squared(c, x));
+            best[0] = best[0].min(squared_distance(c, x));
         }
     }
     best.into_iter().fold(f64::INFINITY, f64::min).sqrt()
@@ -289,13 +291,9 @@ pub(crate) fn appearance_diameter<'a>(appearances: impl Iterator<Item = &'a [f64
     }
     let points = (mean.len() / 2).max(1) as f64;
     let farthest = appearances
-        .map(|a| squared(a, &mean))
+        .map(|a| squared_distance(a, &mean))
         .fold(0.0_f64, f64::max);
     2.0 * (farthest / points).sqrt()
-}
-
-fn squared(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
 #[cfg(test)]
@@ -410,7 +408,7 @@ mod tests {
         for x in [[3.1, 2.2], [-4.0, 0.0], [100.0, -3.0]] {
             let want = centres
                 .chunks(2)
-                .map(|c| squared(c, &x))
+                .map(|c| squared_distance(c, &x))
                 .fold(f64::INFINITY, f64::min)
                 .sqrt();
             assert_eq!(nearest_distance(&centres, &x), want);
@@ -428,7 +426,7 @@ mod tests {
         let diameter = appearance_diameter(a.iter().map(Vec::as_slice));
         for x in &a {
             for y in &a {
-                assert!((squared(x, y) / 2.0).sqrt() <= diameter);
+                assert!((squared_distance(x, y) / 2.0).sqrt() <= diameter);
             }
         }
     }
