@@ -311,7 +311,7 @@ fn for_each_lattice_point(corners: usize, order: usize, mut visit: impl FnMut(&[
 /// The margin simplices the examples vouch for ([`Vouch`]), with the points they use.
 fn vouched_margin(
     vouch: &Vouch<'_>,
-    points: Vec<Vec<f64>>,
+    mut points: Vec<Vec<f64>>,
     simplices: &[usize],
     arity: usize,
 ) -> (Vec<Vec<f64>>, Vec<usize>) {
@@ -334,8 +334,10 @@ fn vouched_margin(
         }
         *i = renumbered[*i];
     }
-    let mut points: Vec<Option<Vec<f64>>> = points.into_iter().map(Some).collect();
-    let points = used.iter().filter_map(|&i| points[i].take()).collect();
+    let points = used
+        .iter()
+        .map(|&i| std::mem::take(&mut points[i]))
+        .collect();
     (points, kept)
 }
 
@@ -644,10 +646,15 @@ mod tests {
             let learned = learn_trajectory(&examples, p).unwrap();
             SetModel::new(&examples, &learned).unwrap()
         };
+        // Midway between the two passes, no example within 2 units (10 steps): support
+        // regions, which follow one pass, clamp it...
+        let gap = [4.5, 4.0];
+        let support = learn(ValidityMode::SupportRelative { step_multiple: 4.0 });
+        assert!(support.synthesize(&gap).unwrap().clamped);
         let validated = learn(ValidityMode::Validated);
-        // Midway between the two passes, no example within 2 units (10 steps): however well
+        // ...and so do the validated regions now: however well
         // the far pass is predicted, nothing there vouches for the figure, so it is clamped.
-        let out = validated.synthesize(&[4.5, 4.0]).unwrap();
+        let out = validated.synthesize(&gap).unwrap();
         assert!(out.clamped, "answered a gap of 10 steps");
         // Between the rows of one pass (a step from the nearest example) it answers, and
         // well, with a bound that covers its error.
