@@ -27,7 +27,7 @@ mod scenes;
 mod score;
 
 use scenes::{Case, Role, World};
-use score::{Judge, MethodScore, Queries, evaluate, evaluate_refusing, score_shapes};
+use score::{Judge, MethodScore, Queries, evaluate, score_shapes};
 
 use crate::commands::trajectory;
 use crate::{TrajectoryKind, draw, format};
@@ -316,19 +316,20 @@ fn run_case(
     };
     for f in &fitted {
         bar.set_message(format!("{}: scoring {}", case.name, f.name));
-        let mut score = if f.name == REFUSING_METHOD {
-            evaluate_refusing(
-                judge,
-                f.synth(),
-                f.name,
-                &queries,
-                f.fit_time_s,
-                f.sets,
-                &far,
-            )?
+        let refuses: &dyn Fn(&[f64]) -> bool = if f.name == REFUSING_METHOD {
+            &far
         } else {
-            evaluate(judge, f.synth(), f.name, &queries, f.fit_time_s, f.sets)?
+            &|_| false
         };
+        let mut score = evaluate(
+            judge,
+            f.synth(),
+            f.name,
+            &queries,
+            f.fit_time_s,
+            f.sets,
+            refuses,
+        )?;
         score.epsilon = f.epsilon;
         // The panels and maps draw the 2-D hand plane of an arm scene.
         if let World::Arm(scene) = &case.world {
@@ -363,7 +364,9 @@ fn run_case(
         for (name, mode) in set_methods(max_edge) {
             bar.set_message(format!("{}: {name}, ε = {epsilon}", case.name));
             let f = fit_sets(seq, name, LearnParams::new(epsilon).with_validity(mode))?;
-            let mut score = evaluate(judge, f.synth(), f.name, &queries, f.fit_time_s, f.sets)?;
+            let never = |_: &[f64]| false;
+            let (fit, sets) = (f.fit_time_s, f.sets);
+            let mut score = evaluate(judge, f.synth(), f.name, &queries, fit, sets, &never)?;
             score.epsilon = f.epsilon;
             sweep.push(score);
         }

@@ -259,10 +259,8 @@ fn score_bounds(
 ) -> Result<()> {
     let mut bounds = Vec::new();
     for ((param, bound), shape) in answers.iter().zip(shapes) {
+        // Refused queries carry no bound.
         let Some(bound) = *bound else { continue };
-        if shape.is_empty() {
-            continue;
-        }
         bounds.push(bound);
         if let Some(error) = judge.true_error_px(param, shape)? {
             score.calibration.push((bound, error));
@@ -279,27 +277,12 @@ fn score_bounds(
     Ok(())
 }
 
-/// Synthesizes every query (timing each, after a warm-up pass) and scores the results.
+/// Synthesizes every query (timing each, after a warm-up pass) and scores the results. The
+/// queries `refuses` says the method refuses get no figure ([`Outcome::Refused`]).
 ///
 /// # Errors
 /// A failed synthesis or an unscorable contour.
 pub(crate) fn evaluate(
-    judge: &dyn Judge,
-    s: &dyn Synthesizer,
-    name: &str,
-    queries: &Queries,
-    fit_time_s: f64,
-    sets: Option<usize>,
-) -> Result<MethodScore> {
-    evaluate_refusing(judge, s, name, queries, fit_time_s, sets, &|_| false)
-}
-
-/// [`evaluate`] for a method that refuses the queries `refuses` says it does: those get no
-/// figure ([`Outcome::Refused`]).
-///
-/// # Errors
-/// As [`evaluate`].
-pub(crate) fn evaluate_refusing(
     judge: &dyn Judge,
     s: &dyn Synthesizer,
     name: &str,
