@@ -52,6 +52,9 @@ pub struct SetModel {
     adjacency: Vec<Vec<usize>>,
     /// The examples' spacing, [`SetModel::spacing`].
     spacing: f64,
+    /// The learning's `ε`: a clamped answer moves to where its set's bound is at most this
+    /// ([`SetModel::vouch_clamp`]).
+    epsilon: f64,
     /// For planar parameters, the sets that may answer a query, per cell of a grid.
     cells: Option<Cells>,
 }
@@ -144,6 +147,7 @@ impl SetModel {
                 .map(|i| learned.adjacent(i).to_vec())
                 .collect(),
             spacing: spacing(examples),
+            epsilon,
             cells: None,
         };
         if model.dim == 2 {
@@ -374,6 +378,74 @@ impl SetModel {
     }
 
     /// Evaluates set `set`'s network at `out.param_used` into `out.shape`.
+    /// Moves a clamped answer's parameter `param_used`, a point of set `set`'s region that
+    /// answers query `x`, to one the set vouches for within `ε`: where the set's bound at
+    /// `param_used` exceeds `ε`, the point moves along the line to the set's nearest centre
+    /// until the bound there is `ε`, or to the centre itself when the bound never is, as long
+    /// as the point stays in the set's region (else it stays where it was). Returns the new
+    /// clamping distance.
+    ///
+    /// The nearest point of a region can lie far from every centre, where the bound, and the
+    /// network's error, grow: a clamped answer is one the query did not get, and should at
+    /// least be one the examples confirm.
+    pub(crate) fn vouch_clamp(&self, set: usize, x: &[f64], param_used: &mut [f64]) -> f64 {
+        let entry = &self.entries[set];
+        let bound = &entry.bound;
+        let centres = entry.net.fitted().centres();
+        let dim = x.len();
+        let distance = |p: &[f64]| squared_distance(x, p).sqrt();
+        let Some((c, d)) = centres
+            .chunks_exact(dim)
+            .map(|c| (c, squared_distance(c, param_used)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(c, d2)| (c, d2.sqrt()))
+        else {
+            return distance(param_used);
+        };
+        let eps = self.epsilon;
+        if bound.at_distance(d) <= eps {
+            return distance(param_used);
+        }
+        // The distance from a centre at which the bound reaches ε: every point nearer the
+        // centre than that is within ε of it, whatever centre is nearest.
+        let reach = match bound.rate() {
+            Some(rate) if eps > bound.floor() && rate > 0.0 => {
+                ((eps - bound.floor()) / rate).powf(1.0 / bound.power())
+            }
+            _ => 0.0,
+        };
+        let mut moved = [0.0; 8];
+        if dim > moved.len() {
+            return distance(param_used);
+        }
+        let moved = &mut moved[..dim];
+        let point = |t: f64, moved: &mut [f64]| {
+            for ((m, &p), &c) in moved.iter_mut().zip(param_used.iter()).zip(c) {
+                *m = c + t * (p - c);
+            }
+        };
+        // Within `reach` of `c` the bound is at most ε; farther along, another centre may
+        // still be near enough: bisect for the last point of the line that one is.
+        let (mut lo, mut hi) = ((reach / d).clamp(0.0, 1.0), 1.0);
+        for _ in 0..VOUCH_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            point(mid, moved);
+            if bound.at(centres, moved) <= eps {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        for t in [lo, 0.0] {
+            point(t, moved);
+            if entry.region.contains(moved) {
+                param_used.copy_from_slice(moved);
+                break;
+            }
+        }
+        distance(param_used)
+    }
+
     pub(crate) fn eval_set(&self, set: usize, out: &mut Synthesis) -> Result<(), SelectError> {
         let entry = &self.entries[set];
         let param = std::mem::take(&mut out.param_used);
@@ -398,6 +470,9 @@ impl SetModel {
             .collect()
     }
 }
+
+/// Bisection steps of [`SetModel::vouch_clamp`]'s search along the line to the centre.
+const VOUCH_BISECTIONS: usize = 8;
 
 /// A set's network answers from single-precision coefficients where rounding them moves no
 /// output in the set's box by more than this fraction of the learning's error bound `ε`
@@ -708,7 +783,10 @@ impl Synthesizer for SetModel {
     fn synthesize_into(&self, x: &[f64], out: &mut Synthesis) -> Result<(), SelectError> {
         check_query(x, self.dim)?;
         out.prepare(self.points, self.dim);
-        let (set, distance) = self.choose_any(x, &mut out.param_used);
+        let (set, mut distance) = self.choose_any(x, &mut out.param_used);
+        if distance > 0.0 {
+            distance = self.vouch_clamp(set, x, &mut out.param_used);
+        }
         out.set = Some(set);
         out.clamped = distance > 0.0;
         out.clamp_distance = distance;

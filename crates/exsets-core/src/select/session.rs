@@ -217,6 +217,11 @@ impl<M: Borrow<SetModel>> Session<M> {
             self.active = Some(set);
         }
         self.frame += 1;
+        let distance = if distance > 0.0 {
+            model.vouch_clamp(set, x, &mut out.param_used)
+        } else {
+            0.0
+        };
         out.set = Some(set);
         out.clamped = distance > 0.0;
         out.clamp_distance = distance;
