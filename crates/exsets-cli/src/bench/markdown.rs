@@ -69,7 +69,7 @@ fn frontier_table(s: &mut String, sc: &SceneReport) {
     let _ = writeln!(
         s,
         "Frontier (`frontier_{}.png`: invalid up, answered in hull right; colour by method, \
-         marker size by ε):\n\n| method | colour | ε (px) | answered in hull | invalid | sets | fit (ms) |\n|---|---|---|---|---|---|---|",
+         marker size by ε):\n\n| method | colour | ε | answered in hull | invalid | sets | fit (ms) |\n|---|---|---|---|---|---|---|",
         sc.name
     );
     let mut rows: Vec<&MethodScore> = sc.methods.iter().chain(&sc.sweep).collect();
@@ -143,11 +143,20 @@ pub(super) fn markdown(r: &Report) -> String {
          above {} or when it penetrates an obstacle). Endpoint error: distance from the query to \
          the hand of that nearest arm. Unclamped: queries answered without clamping or refusal \
          (the RBF baselines never clamp). Bound exceeded: of the answers with an error bound, those whose \
-         true error (RMS distance to the true arm at the parameter used) is above it. Sets use ε = 1 px, a linear kernel with an affine tail; the \
+         true error (RMS distance to the true arm at the parameter used) is above it. Sets use ε = 1 px on the arm scenes, a linear kernel with an affine tail; the \
          support mode's max edge is 4 × the median step between consecutive examples.\n\n\
+         The *recorded_arm* scenes are an arm of a motion-capture recording (CMU subject 141, \
+         trial 16; `assets/mocap/`) drawn as its two bones' outlines in a front and a side \
+         view, asked by the wrist's position in centimetres: there a figure is invalid when a \
+         bone rebuilt from the two views is more than {}% off its recorded length, answered \
+         when valid with its wrist within 1 cm, the validity error is the larger relative \
+         length error, ε is {} cm (the contour's RMS change when a bone is that much longer is about 0.21 cm), and no bound calibration is reported (no truth is known \
+         between the recorded frames).\n\n\
          Defaults were chosen on the *tuning* scenes only; the *held-out* scenes were scored \
          with those defaults and chose nothing.\n",
-        armsim::VALIDITY_THRESHOLD_UPPER_ARM
+        armsim::VALIDITY_THRESHOLD_UPPER_ARM,
+        100.0 * super::mocap::LENGTH_TOLERANCE,
+        super::mocap::EPSILON_CM
     );
     for role in [Role::Tuning, Role::HeldOut] {
         let title = match role {
@@ -163,14 +172,21 @@ pub(super) fn markdown(r: &Report) -> String {
             );
             methods_table(&mut s, sc);
             let _ = writeln!(s);
-            let _ = writeln!(
-                s,
-                "Calibration (`calibration_{}.png`, sets, validated: each answer's error bound \
+            // The calibration figure is drawn only where a true figure is known.
+            if sc
+                .methods
+                .iter()
+                .any(|m| m.bound_exceeded_fraction.is_some())
+            {
+                let _ = writeln!(
+                    s,
+                    "Calibration (`calibration_{}.png`, sets, validated: each answer's error bound \
                  across, its true error up — the RMS distance to the true arm at the parameter \
                  used —, both in px on log axes from 0.001 to 100; red above the diagonal: the \
                  answers whose true error exceeds their bound).\n",
-                sc.name
-            );
+                    sc.name
+                );
+            }
             frontier_table(&mut s, sc);
             let _ = writeln!(s);
             if sc.images.is_some() {

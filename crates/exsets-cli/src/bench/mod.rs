@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 mod figures;
 mod images;
 mod markdown;
+mod mocap;
 mod rail;
 mod scenes;
 mod score;
@@ -258,6 +259,7 @@ fn run_case(
             rail.queries(seq, side / 2, if quick { 3 } else { 5 })?,
             rail,
         ),
+        World::Recorded(arm) => (arm.queries(seq, side)?, arm),
     };
     let max_edge = 4.0 * seq.median_step();
     bar.set_message(format!("{}: RBF baselines", case.name));
@@ -298,7 +300,7 @@ fn run_case(
         fitted.push(fit_sets(
             seq,
             name,
-            LearnParams::new(1.0).with_validity(mode),
+            LearnParams::new(case.epsilon).with_validity(mode),
         )?);
     }
     let mut scores = Vec::new();
@@ -358,9 +360,10 @@ fn run_case(
         _ => None,
     };
     bar.inc(1);
+    // The sweep: half and twice the scene's ε.
     let epsilons: &[f64] = if quick { &[] } else { &[0.5, 2.0] };
     let mut sweep = Vec::new();
-    for &epsilon in epsilons {
+    for epsilon in epsilons.iter().map(|f| f * case.epsilon) {
         for (name, mode) in set_methods(max_edge) {
             bar.set_message(format!("{}: {name}, ε = {epsilon}", case.name));
             let f = fit_sets(seq, name, LearnParams::new(epsilon).with_validity(mode))?;
@@ -386,7 +389,9 @@ fn run_case(
         &out_dir.join(format!("frontier_{}.png", case.name)),
         &figures::frontier(&frontier)?,
     )?;
-    if let Some(score) = scores.iter().find(|s| s.method == DEFAULT_METHOD) {
+    // A scene with no known truth between its examples has no calibration to draw.
+    let default_score = scores.iter().find(|s| s.method == DEFAULT_METHOD);
+    if let Some(score) = default_score.filter(|s| !s.calibration.is_empty()) {
         outputs.save_png(
             &out_dir.join(format!("calibration_{}.png", case.name)),
             &figures::calibration(&score.calibration)?,

@@ -8,6 +8,7 @@ use armsim::{
 use exsets_core::ExampleSeq;
 use glam::DVec2;
 
+use super::mocap::Recorded;
 use super::rail::Rail;
 
 /// Who may look at a scene's results when defaults are chosen.
@@ -26,6 +27,8 @@ pub(crate) enum World {
     Arm(Scene),
     /// The arm with its shoulder on a rail: a 3-D parameter.
     Rail(Rail),
+    /// An arm of a motion-capture recording: the parameter is its wrist's position.
+    Recorded(Recorded),
 }
 
 /// One scene and its example trajectory.
@@ -34,7 +37,13 @@ pub(crate) struct Case {
     pub(crate) role: Role,
     pub(crate) world: World,
     pub(crate) examples: ExampleSeq,
+    /// The sets' ε: just below the scene's validity threshold, in its contour's units.
+    pub(crate) epsilon: f64,
 }
+
+/// ε of the arm scenes, pixels: just below the validity threshold of the paper's arm (0.02
+/// upper-arm lengths, RMS).
+const ARM_EPSILON: f64 = 1.0;
 
 fn walk(scene: &Scene, samples: usize, seed: u64, step_px: f64) -> Result<Trajectory> {
     Ok(scene.random_walk(&WalkSpec {
@@ -53,6 +62,7 @@ fn case(name: &'static str, role: Role, scene: Scene, t: Result<Trajectory>) -> 
         role,
         world: World::Arm(scene),
         examples: t.seq,
+        epsilon: ARM_EPSILON,
     })
 }
 
@@ -123,6 +133,19 @@ fn with_holes(t: Result<Trajectory>, holes: &[(DVec2, f64)]) -> Result<Trajector
     let mut flags = keep.iter();
     t.poses.retain(|_| flags.next() == Some(&true));
     Ok(t)
+}
+
+/// A held-out scene of the recorded arm, asked in `dims` coordinates: every recorded frame
+/// is an example, whatever `quick` says (the recording is short).
+fn recorded(name: &'static str, dims: usize) -> Result<Case> {
+    let arm = Recorded::new(dims).with_context(|| format!("scene {name}"))?;
+    Ok(Case {
+        name,
+        role: Role::HeldOut,
+        examples: arm.examples().with_context(|| format!("scene {name}"))?,
+        epsilon: super::mocap::EPSILON_CM,
+        world: World::Recorded(arm),
+    })
 }
 
 /// Every scene, tuning scenes first. `quick` shortens the trajectories.
@@ -225,6 +248,8 @@ pub(crate) fn cases(quick: bool) -> Result<Vec<Case>> {
                 0.5,
             ),
         )?,
+        recorded("recorded_arm", 2)?,
+        recorded("recorded_arm_3d", 3)?,
         {
             let rail = Rail::new();
             let examples = rail
@@ -235,6 +260,7 @@ pub(crate) fn cases(quick: bool) -> Result<Vec<Case>> {
                 role: Role::HeldOut,
                 world: World::Rail(rail),
                 examples,
+                epsilon: ARM_EPSILON,
             }
         },
     ])

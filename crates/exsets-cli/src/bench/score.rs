@@ -48,6 +48,12 @@ pub(crate) trait Judge {
     /// A contour that cannot be scored (wrong length, non-finite).
     fn judge(&self, q: &[f64], shape: &[DVec2]) -> Result<Verdict>;
 
+    /// A valid figure is answered when its parameter read back lies within this distance of
+    /// the query ([`Verdict::off_px`]'s units).
+    fn answered_within(&self) -> f64 {
+        ANSWERED_HAND_PX
+    }
+
     /// The true error of `shape` as the figure at parameter `p`: the RMS distance, over
     /// corresponding points, to the nearest of the true figures at `p` (for the arm, either
     /// elbow where it does not hit an obstacle), in pixels. `None` where no figure has that
@@ -193,6 +199,7 @@ pub(crate) fn score_shapes(
     let mut errors = Vec::with_capacity(n);
     let mut endpoint = Vec::with_capacity(n);
     let mut outcomes = Vec::with_capacity(n);
+    let within = judge.answered_within();
     for (q, shape) in queries.params.iter().zip(shapes) {
         if shape.is_empty() {
             outcomes.push(Outcome::Refused);
@@ -204,7 +211,7 @@ pub(crate) fn score_shapes(
         errors.push(v.rms_upper_arm);
         outcomes.push(if !v.valid {
             Outcome::Invalid
-        } else if off <= ANSWERED_HAND_PX {
+        } else if off <= within {
             Outcome::Answered
         } else {
             Outcome::ValidOff
@@ -271,7 +278,9 @@ fn score_bounds(
     }
     bounds.sort_by(f64::total_cmp);
     let exceeded = score.calibration.iter().filter(|(b, e)| e > b).count();
-    score.bound_exceeded_fraction = Some(fraction(exceeded, score.calibration.len()));
+    // Where no true figure is known (a recording), nothing is calibrated.
+    score.bound_exceeded_fraction =
+        (!score.calibration.is_empty()).then(|| fraction(exceeded, score.calibration.len()));
     score.bound_median_px = Some(percentile(&bounds, 0.5));
     score.bound_p95_px = Some(percentile(&bounds, 0.95));
     Ok(())
