@@ -442,15 +442,21 @@ impl Rbf {
         &self.coeffs
     }
 
-    /// Which solver the fit used.
+    /// Which solver the fit used: the direct factorisation unless it failed or its residual
+    /// was too large for the values (see [`crate::rbf::SolveMethod::Auto`]).
     #[must_use]
     pub fn solver(&self) -> Solver {
         self.factor.solver()
     }
 
     /// Condition estimate of the system matrix: the 1-norm estimate `‖A‖₁ · est(‖A⁻¹‖₁)`
-    /// (Hager–Higham) after an LU, or the exact 2-norm condition `max |λ| / min |λ|` after the
-    /// pseudo-inverse (infinite for a singular system).
+    /// (Hager–Higham) after a direct factorisation, or the exact 2-norm condition
+    /// `max |λ| / min |λ|` after the pseudo-inverse (infinite for a singular system).
+    ///
+    /// A large estimate with a direct [`Rbf::solver`] is not an inaccurate fit: the
+    /// factorisation was kept because its residual showed the solve backward stable (see
+    /// [`crate::rbf::SolveMethod::Auto`]); it is the coefficients, not the interpolant, that
+    /// are then sensitive to rounding.
     #[must_use]
     pub fn condition_estimate(&self) -> f64 {
         self.condition
@@ -652,6 +658,71 @@ mod tests {
         // Least squares averages the duplicate's two values.
         assert!((rbf.eval(&[1.0, 0.0]).unwrap()[0] - 2.0).abs() < 1e-9);
         assert!((rbf.eval(&[0.0, 1.0]).unwrap()[0] - 2.0).abs() < 1e-9);
+    }
+
+    /// Issue #36: the solve's residual, not the condition estimate, sends a fit to the
+    /// pseudo-inverse. A centre 1e-13 from another makes the estimate huge; with the same value
+    /// the LU is backward stable and kept, with another value no solve fits both and the
+    /// pseudo-inverse averages them.
+    #[test]
+    fn nearly_repeated_centres_keep_the_lu_unless_their_values_differ() {
+        let mut c = grid(5);
+        c.push([c[7][0] + 1e-13, c[7][1]]);
+        let mut v = values(&c[..25], 2);
+        v.push(v[7].clone());
+        let p = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+        let rbf = Rbf::fit(&p, &c, &v).unwrap();
+        assert_eq!(rbf.solver(), Solver::Lu);
+        assert!(
+            rbf.condition_estimate() > 1e11,
+            "{}",
+            rbf.condition_estimate()
+        );
+        for (ci, vi) in c.iter().zip(&v) {
+            let y = rbf.eval(ci).unwrap();
+            assert!(y.iter().zip(vi).all(|(a, b)| (a - b).abs() < 1e-12));
+        }
+        v[25][0] += 1.0;
+        let rbf = Rbf::fit(&p, &c, &v).unwrap();
+        assert_eq!(rbf.solver(), Solver::PseudoInverse);
+        let y = rbf.eval(&c[7]).unwrap();
+        assert!(
+            (y[0] - (v[7][0] + 0.5)).abs() < 1e-6,
+            "{} vs {}",
+            y[0],
+            v[7][0] + 0.5
+        );
+        assert!((y[1] - v[7][1]).abs() < 1e-6);
+    }
+
+    /// Issue #36: huge smoothing gives the least-squares polynomial (here affine data, so the
+    /// plane itself) through the direct factorisation, small and large, although its condition
+    /// estimate is far beyond the pseudo-inverse's cut, which had lost the plane.
+    #[test]
+    fn huge_smoothing_keeps_the_direct_solve_and_gives_the_plane() {
+        let plane = |x: &[f64; 2]| 1.0 + 2.0 * x[0] - x[1];
+        for (k, direct) in [(5, Solver::Lu), (14, Solver::ProjectedCholesky)] {
+            let c = grid(k);
+            let v: Vec<[f64; 1]> = c.iter().map(|x| [plane(x)]).collect();
+            let p = RbfParams::new(Kernel::ThinPlate)
+                .with_tail(Tail::Affine)
+                .with_smoothing(1e12);
+            let rbf = Rbf::fit(&p, &c, &v).unwrap();
+            assert_eq!(rbf.solver(), direct);
+            assert!(
+                rbf.condition_estimate() > 1e11,
+                "{}",
+                rbf.condition_estimate()
+            );
+            for x in [[0.33, 0.71], [0.05, 0.9], [1.2, -0.1]] {
+                let y = rbf.eval(&x).unwrap()[0];
+                assert!(
+                    (y - plane(&x)).abs() < 1e-9,
+                    "k = {k}: {y} vs {}",
+                    plane(&x)
+                );
+            }
+        }
     }
 
     #[test]

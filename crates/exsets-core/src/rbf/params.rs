@@ -7,9 +7,20 @@ use super::kernel::{Kernel, Tail};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub enum SolveMethod {
-    /// LU with partial pivoting when the system is well conditioned (condition estimate below
-    /// `0.1 / tolerance`, where the pseudo-inverse would discard nothing), the pseudo-inverse
-    /// otherwise. The default.
+    /// The direct factorisation ([`Solver::Lu`] up to 160 unknowns, [`Solver::ProjectedCholesky`]
+    /// or [`Solver::Lblt`] above) wherever it is backward stable for the data, the
+    /// pseudo-inverse elsewhere. The default.
+    ///
+    /// The factorisation is kept outright when its condition estimate is at most
+    /// `0.1 / tolerance` (the pseudo-inverse would discard nothing there, and would give the
+    /// same answer to rounding). Above that estimate its residual is measured and iteratively
+    /// refined, and the factorisation is kept when the residual of the equations at the centres
+    /// ends within a millionth of the largest value: smoothed, badly scaled and flat-kernel
+    /// systems have huge condition numbers and yet interpolants that a backward-stable solve
+    /// (scipy's LU) finds accurately, where a truncated pseudo-inverse would not. The
+    /// pseudo-inverse runs where the factorisation meets a zero or non-finite pivot or leaves
+    /// a larger residual: a system singular for its values, as repeated centres with
+    /// different values make it.
     #[default]
     Auto,
     /// Always the pseudo-inverse (symmetric eigendecomposition), the paper's `C = D R⁺`.
@@ -31,6 +42,8 @@ pub enum Solver {
     /// LU, without pivoting).
     ProjectedCholesky,
     /// Pseudo-inverse: eigenvalues below `tolerance · max |λ|` in magnitude are discarded.
+    /// [`SolveMethod::Auto`] uses it only where the direct factorisation fails or its residual
+    /// is too large (see there).
     PseudoInverse,
 }
 
@@ -115,7 +128,9 @@ impl RbfParams {
         self
     }
 
-    /// Sets the pseudo-inverse's relative tolerance in (0, 1) (default `1e-12`).
+    /// Sets the pseudo-inverse's relative tolerance in (0, 1) (default `1e-12`); with
+    /// [`SolveMethod::Auto`], `0.1 / tolerance` is also the condition estimate up to which the
+    /// direct factorisation is kept without measuring its residual.
     #[must_use]
     pub fn with_tolerance(mut self, tolerance: f64) -> Self {
         self.tolerance = tolerance;

@@ -1,7 +1,8 @@
-//! The augmented system `[[Φ + λI, P], [Pᵀ, 0]] [C; A] = [D; 0]`: a direct fast path (LU for
-//! small systems; for large ones a Cholesky factorisation on the tail's null space where the
-//! kernel makes the system definite there, faer's LBLᵀ otherwise: the system is symmetric)
-//! with a condition estimate, pseudo-inverse fallback.
+//! The augmented system `[[Φ + λI, P], [Pᵀ, 0]] [C; A] = [D; 0]`: a direct factorisation (LU
+//! for small systems; for large ones a Cholesky factorisation on the tail's null space where
+//! the kernel makes the system definite there, faer's LBLᵀ otherwise: the system is symmetric)
+//! with a condition estimate, checked by its residual and refined where the estimate is large,
+//! and a pseudo-inverse where the factorisation fails or its residual is too large ([`solve`]).
 
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -101,7 +102,34 @@ fn norm1(a: &[f64], size: usize) -> f64 {
         .fold(best, f64::max)
 }
 
+/// Refinement steps at most after an ill-conditioned direct solve.
+const MAX_REFINEMENTS: usize = 3;
+
+/// The largest residual of the kernel rows (the misfit at the centres, of the smoothed
+/// equations when there is smoothing), relative to the largest value, for which an
+/// ill-conditioned direct solve is kept. A backward-stable solve leaves a residual of rounding's
+/// order times the coefficients' size, so one this large means coefficients near the reciprocal
+/// of the machine precision: a system singular to working precision for these values, such as
+/// repeated centres with different values, where the pseudo-inverse's least-squares answer is
+/// the better one.
+const MAX_MISFIT: f64 = 1e-6;
+
 /// Solves the system for right-hand side `rhs` (row-major `(n + q) × m`, tail rows zero).
+///
+/// With [`SolveMethod::Auto`], the direct factorisation ([`small_lu`] up to [`SMALL`]
+/// unknowns, [`solve_large`] above) is kept
+///
+/// * when its condition estimate is at most `0.1 / tolerance`: the pseudo-inverse would then
+///   discard no eigenvalue, and would give the same answer to rounding;
+/// * above that estimate, when the solve is backward stable for these values: the residual of
+///   the kernel rows, after up to [`MAX_REFINEMENTS`] steps of iterative refinement (each kept
+///   only while it halves that residual), at most [`MAX_MISFIT`] of the largest value. LU with
+///   partial pivoting (scipy's solver) stays accurate where the condition number of a smoothed,
+///   badly scaled or flat-kernel system is large but the interpolant is not sensitive to it,
+///   which a truncated pseudo-inverse is not.
+///
+/// The pseudo-inverse runs where the factorisation fails (a zero or non-finite pivot, as with
+/// repeated centres), its coefficients are not finite, or its residual exceeds that bound.
 pub(crate) fn solve(
     basis: &Basis,
     params: &ValidRbfParams,
@@ -109,10 +137,22 @@ pub(crate) fn solve(
     m: usize,
 ) -> Result<Solution, RbfError> {
     let size = basis.size();
-    if params.method() == SolveMethod::Auto && size > SMALL {
-        if let Some(solution) = solve_large(basis, params, &rhs, m)? {
-            return Ok(solution);
+    if params.method() != SolveMethod::Auto {
+        let a = system_matrix(basis, params.smoothing());
+        // Kernel values that overflow (a huge shape parameter) leave nothing to factor.
+        if !all_finite(&a) {
+            return Err(RbfError::NonFiniteFit);
         }
+        return pseudo_inverse(&a, size, params.tolerance(), &rhs, m);
+    }
+    let direct = if size > SMALL {
+        solve_large(basis, params, &rhs, m)?
+    } else {
+        solve_small(basis, params, &rhs, m)?
+    };
+    // The factorisation overwrote the matrix: what follows has it built again (the same
+    // numbers), which costs less than a copy kept on every fit for the few that need it.
+    let Some(solution) = direct else {
         return pseudo_inverse(
             &system_matrix(basis, params.smoothing()),
             size,
@@ -120,46 +160,113 @@ pub(crate) fn solve(
             &rhs,
             m,
         );
+    };
+    if solution.condition <= 0.1 / params.tolerance() {
+        return Ok(solution);
     }
+    let a = system_matrix(basis, params.smoothing());
+    match refine(&a, solution, &rhs, basis.n(), m) {
+        Some(solution) => Ok(solution),
+        None => pseudo_inverse(&a, size, params.tolerance(), &rhs, m),
+    }
+}
+
+/// The direct path of a system up to [`SMALL`] unknowns: our LU, its condition estimate and
+/// the solve. `None` when the LU meets a zero or non-finite pivot or the coefficients are not
+/// finite; `Err` when the kernel values are not finite.
+fn solve_small(
+    basis: &Basis,
+    params: &ValidRbfParams,
+    rhs: &[f64],
+    m: usize,
+) -> Result<Option<Solution>, RbfError> {
+    let size = basis.size();
     let a = system_matrix(basis, params.smoothing());
     // Kernel values that overflow (a huge shape parameter) leave nothing to factor.
     if !all_finite(&a) {
         return Err(RbfError::NonFiniteFit);
     }
-    if params.method() != SolveMethod::Auto {
-        return pseudo_inverse(&a, size, params.tolerance(), &rhs, m);
-    }
-    let max_condition = 0.1 / params.tolerance();
     let norm = norm1(&a, size);
-    if let Some(factor) = small_lu(a, size) {
-        let condition = norm * inverse_norm1_estimate(&factor, size);
-        if condition.is_finite() && condition <= max_condition {
-            let coeffs = factor.solve_rows_to_vec(&rhs, size, m);
-            if all_finite(&coeffs) {
-                return Ok(Solution {
-                    coeffs,
-                    factor,
-                    condition,
-                });
-            }
+    let Some(factor) = small_lu(a, size) else {
+        return Ok(None);
+    };
+    let condition = norm * inverse_norm1_estimate(&factor, size);
+    let coeffs = factor.solve_rows_to_vec(rhs, size, m);
+    Ok(all_finite(&coeffs).then_some(Solution {
+        coeffs,
+        factor,
+        condition,
+    }))
+}
+
+/// Iterative refinement of a direct solution against the system matrix `a` (row-major):
+/// `x ← x + A⁻¹ (b − A x)` with the kept factorisation, each step kept while it halves the
+/// largest residual of the first `n` (kernel) rows, at most [`MAX_REFINEMENTS`] of them. The
+/// solution, if that residual ends at most [`MAX_MISFIT`] of the largest value; `None`
+/// otherwise.
+fn refine(a: &[f64], mut solution: Solution, rhs: &[f64], n: usize, m: usize) -> Option<Solution> {
+    let size = rhs.len() / m;
+    let largest = rhs[..n * m].iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+    let mut residual = vec![0.0; size * m];
+    let mut misfit = residual_into(a, size, &solution.coeffs, rhs, &mut residual, n);
+    let mut candidate = vec![0.0; size * m];
+    let mut next = vec![0.0; size * m];
+    for _ in 0..MAX_REFINEMENTS {
+        // Nothing to refine (or a NaN, which the bound below refuses).
+        if misfit.is_nan() || misfit <= 0.0 {
+            break;
+        }
+        solution.factor.solve_rows_split(&mut residual, size, m);
+        for ((c, x), d) in candidate.iter_mut().zip(&solution.coeffs).zip(&residual) {
+            *c = x + d;
+        }
+        let refined = residual_into(a, size, &candidate, rhs, &mut next, n);
+        if refined.is_nan() || refined >= misfit || !all_finite(&candidate) {
+            break;
+        }
+        std::mem::swap(&mut solution.coeffs, &mut candidate);
+        std::mem::swap(&mut residual, &mut next);
+        let halved = refined <= 0.5 * misfit;
+        misfit = refined;
+        if !halved {
+            break;
         }
     }
-    // The LU factored the matrix in place: the pseudo-inverse gets it built again (the same
-    // numbers), which costs less than a copy kept on every fit for the few that need it.
-    pseudo_inverse(
-        &system_matrix(basis, params.smoothing()),
-        size,
-        params.tolerance(),
-        &rhs,
-        m,
-    )
+    (misfit <= MAX_MISFIT * largest).then_some(solution)
+}
+
+/// `residual = b − A x` for the row-major `a` (`size × size`), `x` and `b` (`size × m`), on one
+/// thread (the same bits on any thread count); returns the largest magnitude over its first
+/// `n` rows (NaN propagates as not finite: the caller's comparisons fail on it).
+fn residual_into(
+    a: &[f64],
+    size: usize,
+    x: &[f64],
+    b: &[f64],
+    residual: &mut [f64],
+    n: usize,
+) -> f64 {
+    let m = b.len() / size;
+    residual.copy_from_slice(b);
+    faer::linalg::matmul::matmul(
+        MatMut::from_row_major_slice_mut(residual, size, m),
+        faer::Accum::Add,
+        MatRef::from_row_major_slice(a, size, size),
+        MatRef::from_row_major_slice(x, size, m),
+        -1.0,
+        Par::Seq,
+    );
+    residual[..n * m]
+        .iter()
+        .try_fold(0.0_f64, |s, v| v.is_finite().then(|| s.max(v.abs())))
+        .unwrap_or(f64::NAN)
 }
 
 /// The fast path of a system larger than [`SMALL`]: the lower triangle built in faer's
 /// column-major order on every rayon thread (no row-major copy: the pseudo-inverse builds its
 /// own if it is needed), LBLᵀ, then the condition estimate and the solve at once, the solve in
-/// two halves of the right-hand side. `None` when the system is singular or too ill-conditioned
-/// for it; `Err` when the kernel values are not finite.
+/// two halves of the right-hand side. `None` when the factorisation fails or the coefficients
+/// are not finite; `Err` when the kernel values are not finite.
 fn solve_large(
     basis: &Basis,
     params: &ValidRbfParams,
@@ -184,7 +291,6 @@ fn solve_large(
     let Some(factor) = factor else {
         return Ok(None);
     };
-    let max_condition = 0.1 / params.tolerance();
     let (condition, coeffs) = rayon::join(
         || norm * inverse_norm1_estimate(&factor, size),
         || {
@@ -193,8 +299,7 @@ fn solve_large(
             coeffs
         },
     );
-    let ok = condition.is_finite() && condition <= max_condition && all_finite(&coeffs);
-    Ok(ok.then_some(Solution {
+    Ok(all_finite(&coeffs).then_some(Solution {
         coeffs,
         factor,
         condition,

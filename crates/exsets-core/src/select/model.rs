@@ -482,8 +482,8 @@ const ROUNDING_OF_EPSILON: f64 = 1e-3;
 /// Checks that set `s`'s network answers within `epsilon` at its own centres (`params`, whose
 /// appearances are `values`; at most [`REPRODUCED_CENTRES`] of them, spread over the list),
 /// as the method promises of a set: one that misses a centre by more was fitted with other
-/// learning parameters than its sets were learned with (a file's `smoothing` of 1e300 turns
-/// every contour into a point). Returns the largest miss.
+/// learning parameters than its sets were learned with (a file's `smoothing` of 1e300 with no
+/// tail turns every contour into a point). Returns the largest miss.
 fn check_reproduces(
     net: &QueryRbf,
     params: &[&[f64]],
@@ -985,8 +985,13 @@ pub(crate) mod tests {
             "{err:?}"
         );
         // Learning parameters that give other networks than the sets were learned with: a
-        // smoothing that turns every contour into a point.
-        let err = edited(&|v| v["params"]["rbf"]["smoothing"] = 1e300.into());
+        // smoothing that turns every contour into a point. (With the affine tail it would give
+        // the least-squares plane, which reproduces these contours, affine in the parameters,
+        // within ε: no other network at the centres.)
+        let err = edited(&|v| {
+            v["params"]["rbf"]["smoothing"] = 1e300.into();
+            v["params"]["rbf"]["tail"] = "None".into();
+        });
         assert!(
             matches!(
                 &err,
