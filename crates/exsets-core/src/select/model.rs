@@ -381,7 +381,8 @@ impl SetModel {
     /// Moves a clamped answer's parameter `param_used`, a point of set `set`'s region that
     /// answers query `x`, to one the set vouches for within `ε`: where the set's bound at
     /// `param_used` exceeds `ε`, the point moves along the line to the set's nearest centre
-    /// until the bound there is `ε`, or to the centre itself when the bound never is, as long
+    /// to the distance from it at which the bound is `ε` (every point that near a centre is
+    /// within `ε`), or to the centre itself when the bound never is, as long
     /// as the point stays in the set's region (else it stays where it was). Returns the new
     /// clamping distance.
     ///
@@ -394,6 +395,11 @@ impl SetModel {
         let centres = entry.net.fitted().centres();
         let dim = x.len();
         let distance = |p: &[f64]| squared_distance(x, p).sqrt();
+        let eps = self.epsilon;
+        // Most clamp targets are vouched for already: the vectorised scan says so.
+        if bound.at(centres, param_used) <= eps {
+            return distance(param_used);
+        }
         let Some((c, d)) = centres
             .chunks_exact(dim)
             .map(|c| (c, squared_distance(c, param_used)))
@@ -402,10 +408,6 @@ impl SetModel {
         else {
             return distance(param_used);
         };
-        let eps = self.epsilon;
-        if bound.at_distance(d) <= eps {
-            return distance(param_used);
-        }
         // The distance from a centre at which the bound reaches ε: every point nearer the
         // centre than that is within ε of it, whatever centre is nearest.
         let reach = match bound.rate() {
@@ -424,19 +426,7 @@ impl SetModel {
                 *m = c + t * (p - c);
             }
         };
-        // Within `reach` of `c` the bound is at most ε; farther along, another centre may
-        // still be near enough: bisect for the last point of the line that one is.
-        let (mut lo, mut hi) = ((reach / d).clamp(0.0, 1.0), 1.0);
-        for _ in 0..VOUCH_BISECTIONS {
-            let mid = 0.5 * (lo + hi);
-            point(mid, moved);
-            if bound.at(centres, moved) <= eps {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        for t in [lo, 0.0] {
+        for t in [(reach / d).clamp(0.0, 1.0), 0.0] {
             point(t, moved);
             if entry.region.contains(moved) {
                 param_used.copy_from_slice(moved);
@@ -470,9 +460,6 @@ impl SetModel {
             .collect()
     }
 }
-
-/// Bisection steps of [`SetModel::vouch_clamp`]'s search along the line to the centre.
-const VOUCH_BISECTIONS: usize = 8;
 
 /// A set's network answers from single-precision coefficients where rounding them moves no
 /// output in the set's box by more than this fraction of the learning's error bound `ε`
