@@ -414,9 +414,25 @@ fn quick_bench_writes_every_output() {
     assert!(!d.join("b/fig1_rail_walk_3d.png").exists());
     let report = read_json(&d.join("b/report.json"));
     let scenes = report["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 10);
+    assert_eq!(scenes.len(), 12);
     let held_out = scenes.iter().filter(|s| s["role"] == "held_out").count();
-    assert_eq!(held_out, 7);
+    assert_eq!(held_out, 9);
+    // The recorded arm knows no truth between its frames: a frontier, no calibration.
+    for name in ["recorded_arm", "recorded_arm_3d"] {
+        let scene = scenes
+            .iter()
+            .find(|s| s["name"] == name)
+            .expect("a recorded scene");
+        assert!(scene["queries_in_hull"].as_u64().expect("count") > 0);
+        assert!(d.join(format!("b/frontier_{name}.png")).is_file());
+        assert!(!d.join(format!("b/calibration_{name}.png")).exists());
+        let methods = scene["methods"].as_array().expect("methods");
+        assert!(
+            methods
+                .iter()
+                .all(|m| m["bound_exceeded_fraction"].is_null())
+        );
+    }
     let rail = scenes
         .iter()
         .find(|s| s["name"] == "rail_walk_3d")
