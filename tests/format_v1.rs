@@ -1,5 +1,6 @@
 //! Files written before figures had parts (format version 1, one contour per example) load
-//! and give the answers they gave (within the f32 rounding of the sets' coefficients): the
+//! and give the answers they gave (within the f32 rounding of the sets' coefficients; a
+//! clamped answer may since have moved to where its set vouches for it): the
 //! fixtures in `tests/fixtures/v1/` were written by
 //! `exsets gen --samples 50 --seed 3`, `exsets fit` and `exsets synth --queries queries.csv`
 //! of the last version-1 program (commit ec69ce3).
@@ -47,6 +48,24 @@ fn a_version_1_model_gives_the_answers_it_gave() {
         assert_eq!(Some(out.clamped), r["clamped"].as_bool());
         let shape = r["shape"].as_array().expect("shape");
         assert_eq!(shape.len(), out.shape.len());
+        // A clamped answer the set did not vouch for within ε has moved since (towards the
+        // set's nearest centre, SetModel's clamping): it carries a bound of at most ε.
+        let saved_param: Vec<f64> = r["param_used"]
+            .as_array()
+            .expect("param_used")
+            .iter()
+            .map(|v| v.as_f64().expect("a number"))
+            .collect();
+        let moved = saved_param
+            .iter()
+            .zip(&out.param_used)
+            .any(|(a, b)| (a - b).abs() > 1e-9);
+        if moved {
+            assert!(out.clamped, "{q:?}: only clamped answers move");
+            let epsilon = model.learned.params().epsilon;
+            assert!(bound <= epsilon * (1.0 + 1e-9), "{q:?}: {bound}");
+            continue;
+        }
         for (p, s) in out.shape.iter().zip(shape) {
             let (x, y) = (s[0].as_f64().expect("x"), s[1].as_f64().expect("y"));
             assert!(
