@@ -148,8 +148,20 @@ fn selection_equals_the_brute_force_search_over_every_set() {
             let s = model.synthesize(q).expect("query");
             let (set, param, distance) = brute_force(&learned, &model, q);
             assert_eq!(s.set, Some(set), "{validity:?} {q:?}");
-            assert_eq!(s.param_used, param, "{validity:?} {q:?}");
-            assert_eq!(s.clamp_distance, distance, "{validity:?} {q:?}");
+            // A clamp target the set does not vouch for within ε moves towards the set's
+            // nearest centre, inside its region (SetModel's clamping); every other answer
+            // is the brute-force one.
+            let epsilon = learned.params().epsilon;
+            if s.clamped && model.bound_at(set, &param) > epsilon {
+                assert!(
+                    model.region(set).contains(&s.param_used),
+                    "{validity:?} {q:?}"
+                );
+                assert!(s.clamp_distance >= distance, "{validity:?} {q:?}");
+            } else {
+                assert_eq!(s.param_used, param, "{validity:?} {q:?}");
+                assert_eq!(s.clamp_distance, distance, "{validity:?} {q:?}");
+            }
             clamped += usize::from(s.clamped);
         }
         // Most queries lie outside every region: the clamping search is what is tested.

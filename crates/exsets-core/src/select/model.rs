@@ -383,22 +383,27 @@ impl SetModel {
     /// `param_used` exceeds `ε`, the point moves along the line to the set's nearest centre
     /// to the distance from it at which the bound is `ε` (every point that near a centre is
     /// within `ε`), or to the centre itself when the bound never is, as long
-    /// as the point stays in the set's region (else it stays where it was). Returns the new
-    /// clamping distance.
+    /// as the point stays in the set's region (else it stays where it was). Returns the
+    /// clamping distance: `distance`, the one so far, where the point stays.
     ///
     /// The nearest point of a region can lie far from every centre, where the bound, and the
     /// network's error, grow: a clamped answer is one the query did not get, and should at
     /// least be one the examples confirm.
-    pub(crate) fn vouch_clamp(&self, set: usize, x: &[f64], param_used: &mut [f64]) -> f64 {
+    pub(crate) fn vouch_clamp(
+        &self,
+        set: usize,
+        x: &[f64],
+        param_used: &mut [f64],
+        distance: f64,
+    ) -> f64 {
         let entry = &self.entries[set];
         let bound = &entry.bound;
         let centres = entry.net.fitted().centres();
         let dim = x.len();
-        let distance = |p: &[f64]| squared_distance(x, p).sqrt();
         let eps = self.epsilon;
         // Most clamp targets are vouched for already: the vectorised scan says so.
         if bound.at(centres, param_used) <= eps {
-            return distance(param_used);
+            return distance;
         }
         let Some((c, d)) = centres
             .chunks_exact(dim)
@@ -406,7 +411,7 @@ impl SetModel {
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(c, d2)| (c, d2.sqrt()))
         else {
-            return distance(param_used);
+            return distance;
         };
         // The distance from a centre at which the bound reaches ε: every point nearer the
         // centre than that is within ε of it, whatever centre is nearest.
@@ -418,7 +423,7 @@ impl SetModel {
         };
         let mut moved = [0.0; 8];
         if dim > moved.len() {
-            return distance(param_used);
+            return distance;
         }
         let moved = &mut moved[..dim];
         let point = |t: f64, moved: &mut [f64]| {
@@ -430,10 +435,10 @@ impl SetModel {
             point(t, moved);
             if entry.region.contains(moved) {
                 param_used.copy_from_slice(moved);
-                break;
+                return squared_distance(x, param_used).sqrt();
             }
         }
-        distance(param_used)
+        distance
     }
 
     pub(crate) fn eval_set(&self, set: usize, out: &mut Synthesis) -> Result<(), SelectError> {
@@ -772,7 +777,7 @@ impl Synthesizer for SetModel {
         out.prepare(self.points, self.dim);
         let (set, mut distance) = self.choose_any(x, &mut out.param_used);
         if distance > 0.0 {
-            distance = self.vouch_clamp(set, x, &mut out.param_used);
+            distance = self.vouch_clamp(set, x, &mut out.param_used, distance);
         }
         out.set = Some(set);
         out.clamped = distance > 0.0;

@@ -218,7 +218,7 @@ impl<M: Borrow<SetModel>> Session<M> {
         }
         self.frame += 1;
         let distance = if distance > 0.0 {
-            model.vouch_clamp(set, x, &mut out.param_used)
+            model.vouch_clamp(set, x, &mut out.param_used, distance)
         } else {
             0.0
         };
