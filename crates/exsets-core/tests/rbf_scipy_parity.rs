@@ -1,52 +1,13 @@
 //! Parity with `scipy.interpolate.RBFInterpolator` (fixtures from `scripts/rbf_fixtures.py`).
 
-use exsets_core::rbf::{Kernel, Rbf, RbfParams, SolveMethod, Tail};
+mod scipy_fixture;
+
+use exsets_core::rbf::{Rbf, SolveMethod};
+use scipy_fixture::{matrix, params};
 use serde_json::Value;
 
 /// Maximum error relative to the case's largest expected magnitude (at least 1).
 const REL_TOL: f64 = 1e-9;
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array()
-        .expect("well-formed fixture")
-        .iter()
-        .map(|row| {
-            row.as_array()
-                .expect("well-formed fixture")
-                .iter()
-                .map(|x| x.as_f64().expect("well-formed fixture"))
-                .collect()
-        })
-        .collect()
-}
-
-fn params(case: &Value) -> RbfParams {
-    let eps = case["epsilon"].as_f64();
-    let kernel = match case["kernel"].as_str().expect("well-formed fixture") {
-        "linear" => Kernel::Linear,
-        "thin_plate_spline" => Kernel::ThinPlate,
-        "cubic" => Kernel::Cubic,
-        "gaussian" => Kernel::Gaussian {
-            epsilon: eps.expect("well-formed fixture"),
-        },
-        "multiquadric" => Kernel::Multiquadric {
-            epsilon: eps.expect("well-formed fixture"),
-        },
-        "inverse_multiquadric" => Kernel::InverseMultiquadric {
-            epsilon: eps.expect("well-formed fixture"),
-        },
-        other => panic!("unknown kernel {other}"),
-    };
-    let tail = match case["degree"].as_i64().expect("well-formed fixture") {
-        -1 => Tail::None,
-        0 => Tail::Constant,
-        1 => Tail::Affine,
-        other => panic!("unsupported degree {other}"),
-    };
-    RbfParams::new(kernel)
-        .with_tail(tail)
-        .with_smoothing(case["smoothing"].as_f64().expect("well-formed fixture"))
-}
 
 fn max_rel_err(rbf: &Rbf, queries: &[Vec<f64>], expected: &[Vec<f64>]) -> f64 {
     let scale = expected

@@ -15,49 +15,16 @@
 //! * the property's reference (the polynomial, the least-squares fit, the unscaled fit) within
 //!   the tolerance the case names.
 
-use exsets_core::rbf::{Kernel, Rbf, RbfParams, SolveMethod, Solver, Tail};
+mod scipy_fixture;
+
+use exsets_core::rbf::{Rbf, SolveMethod, Solver};
+use scipy_fixture::{matrix, params};
 use serde_json::Value;
 
 /// Agreement with scipy beyond ten times scipy's own error.
 const PARITY: f64 = 1e-8;
 /// A misfit this small (relative) is rounding, whatever scipy's.
 const MISFIT_FLOOR: f64 = 1e-13;
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array()
-        .expect("well-formed fixture")
-        .iter()
-        .map(|row| {
-            row.as_array()
-                .expect("well-formed fixture")
-                .iter()
-                .map(|x| x.as_f64().expect("well-formed fixture"))
-                .collect()
-        })
-        .collect()
-}
-
-fn params(case: &Value) -> RbfParams {
-    let eps = || case["epsilon"].as_f64().expect("well-formed fixture");
-    let kernel = match case["kernel"].as_str().expect("well-formed fixture") {
-        "linear" => Kernel::Linear,
-        "thin_plate_spline" => Kernel::ThinPlate,
-        "cubic" => Kernel::Cubic,
-        "gaussian" => Kernel::Gaussian { epsilon: eps() },
-        "multiquadric" => Kernel::Multiquadric { epsilon: eps() },
-        "inverse_multiquadric" => Kernel::InverseMultiquadric { epsilon: eps() },
-        other => panic!("unknown kernel {other}"),
-    };
-    let tail = match case["degree"].as_i64().expect("well-formed fixture") {
-        -1 => Tail::None,
-        0 => Tail::Constant,
-        1 => Tail::Affine,
-        other => panic!("unsupported degree {other}"),
-    };
-    RbfParams::new(kernel)
-        .with_tail(tail)
-        .with_smoothing(case["smoothing"].as_f64().expect("well-formed fixture"))
-}
 
 /// The largest absolute difference between two equally shaped matrices.
 fn max_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {

@@ -176,7 +176,7 @@ pub(super) fn markdown(r: &Report) -> String {
             if sc
                 .methods
                 .iter()
-                .any(|m| m.bound_exceeded_fraction.is_some())
+                .any(|m| m.method == super::DEFAULT_METHOD && m.bound_exceeded_fraction.is_some())
             {
                 let _ = writeln!(
                     s,

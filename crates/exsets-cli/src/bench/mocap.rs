@@ -13,7 +13,7 @@ use anyhow::{Context, Result, bail, ensure};
 use exsets_core::{Example, ExampleSeq, region::Hull};
 use glam::{DVec2, DVec3};
 
-use super::score::{Judge, Queries, Verdict};
+use super::score::{Judge, Queries, Verdict, percentile};
 
 /// The extract: per kept frame, each arm's shoulder, elbow and wrist (see
 /// `scripts/mocap_extract.py`, which wrote it, and `assets/mocap/README.md`).
@@ -84,7 +84,7 @@ impl View {
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+    percentile(&v, 0.5)
 }
 
 /// Parses the extract's rows for the arm whose columns start with `prefix`.
@@ -228,13 +228,10 @@ impl Recorded {
             (lo[k], hi[k]) = (lo[k] - pad, hi[k] + pad);
         }
         let n = if self.dims == 2 { side } else { side / 2 }.max(2);
-        let shoulder = self.poses[0][0];
+        let shoulder = self.param(self.poses[0][0]);
         let [upper, fore] = self.lengths;
         let reachable = |q: &[f64]| {
-            let d = q
-                .iter()
-                .zip(self.param(shoulder))
-                .map(|(a, b)| (a - b).powi(2));
+            let d = q.iter().zip(&shoulder).map(|(a, b)| (a - b).powi(2));
             let d = d.sum::<f64>().sqrt();
             // In 2-D the wrist's height is free: any horizontal distance up to full stretch.
             d <= upper + fore && (self.dims == 2 || d >= (upper - fore).abs())

@@ -391,7 +391,7 @@ fn run_case(
     )?;
     // A scene with no known truth between its examples has no calibration to draw.
     let default_score = scores.iter().find(|s| s.method == DEFAULT_METHOD);
-    if let Some(score) = default_score.filter(|s| !s.calibration.is_empty()) {
+    if let Some(score) = default_score.filter(|s| s.bound_exceeded_fraction.is_some()) {
         outputs.save_png(
             &out_dir.join(format!("calibration_{}.png", case.name)),
             &figures::calibration(&score.calibration)?,

@@ -384,7 +384,8 @@ impl SetModel {
     /// to the distance from it at which the bound is `ε` (every point that near a centre is
     /// within `ε`), or to the centre itself when the bound never is, as long
     /// as the point stays in the set's region (else it stays where it was). Returns the
-    /// clamping distance: `distance`, the one so far, where the point stays.
+    /// clamping distance (`distance`, the one so far, where the point stays) and, where the
+    /// point stays, the set's bound there.
     ///
     /// The nearest point of a region can lie far from every centre, where the bound, and the
     /// network's error, grow: a clamped answer is one the query did not get, and should at
@@ -395,15 +396,16 @@ impl SetModel {
         x: &[f64],
         param_used: &mut [f64],
         distance: f64,
-    ) -> f64 {
+    ) -> (f64, Option<f64>) {
         let entry = &self.entries[set];
         let bound = &entry.bound;
         let centres = entry.net.fitted().centres();
         let dim = x.len();
         let eps = self.epsilon;
         // Most clamp targets are vouched for already: the vectorised scan says so.
-        if bound.at(centres, param_used) <= eps {
-            return distance;
+        let here = bound.at(centres, param_used);
+        if here <= eps {
+            return (distance, Some(here));
         }
         let Some((c, d)) = centres
             .chunks_exact(dim)
@@ -411,19 +413,13 @@ impl SetModel {
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(c, d2)| (c, d2.sqrt()))
         else {
-            return distance;
+            return (distance, Some(here));
         };
-        // The distance from a centre at which the bound reaches ε: every point nearer the
-        // centre than that is within ε of it, whatever centre is nearest.
-        let reach = match bound.rate() {
-            Some(rate) if eps > bound.floor() && rate > 0.0 => {
-                ((eps - bound.floor()) / rate).powf(1.0 / bound.power())
-            }
-            _ => 0.0,
-        };
+        // Every point nearer a centre than this is within ε, whatever centre is nearest.
+        let reach = bound.reach(eps);
         let mut moved = [0.0; 8];
         if dim > moved.len() {
-            return distance;
+            return (distance, Some(here));
         }
         let moved = &mut moved[..dim];
         let point = |t: f64, moved: &mut [f64]| {
@@ -435,17 +431,49 @@ impl SetModel {
             point(t, moved);
             if entry.region.contains(moved) {
                 param_used.copy_from_slice(moved);
-                return squared_distance(x, param_used).sqrt();
+                return (squared_distance(x, param_used).sqrt(), None);
             }
         }
-        distance
+        (distance, Some(here))
     }
 
+    /// Answers query `x` from set `set`, chosen with the clamping `distance` to
+    /// `out.param_used` (0 where the set covers `x`): a clamped answer first moves to where
+    /// the set vouches for it ([`Self::vouch_clamp`]), then the set's network answers there.
+    pub(crate) fn answer(
+        &self,
+        set: usize,
+        x: &[f64],
+        distance: f64,
+        out: &mut Synthesis,
+    ) -> Result<(), SelectError> {
+        let (distance, bound) = if distance > 0.0 {
+            self.vouch_clamp(set, x, &mut out.param_used, distance)
+        } else {
+            (0.0, None)
+        };
+        out.set = Some(set);
+        out.clamped = distance > 0.0;
+        out.clamp_distance = distance;
+        self.eval_set_bounded(set, out, bound)
+    }
+
+    /// Set `set`'s network at `out.param_used`, with its bound there.
     pub(crate) fn eval_set(&self, set: usize, out: &mut Synthesis) -> Result<(), SelectError> {
+        self.eval_set_bounded(set, out, None)
+    }
+
+    /// [`Self::eval_set`], given the bound at `out.param_used` where the caller knows it.
+    fn eval_set_bounded(
+        &self,
+        set: usize,
+        out: &mut Synthesis,
+        bound: Option<f64>,
+    ) -> Result<(), SelectError> {
         let entry = &self.entries[set];
         let param = std::mem::take(&mut out.param_used);
         let result = entry.net.eval_into(&param, out.shape_flat_mut());
-        out.bound = Some(self.bound_at(set, &param));
+        out.bound = Some(bound.unwrap_or_else(|| self.bound_at(set, &param)));
         out.param_used = param;
         result.map_err(SelectError::from)
     }
@@ -775,14 +803,8 @@ impl Synthesizer for SetModel {
     fn synthesize_into(&self, x: &[f64], out: &mut Synthesis) -> Result<(), SelectError> {
         check_query(x, self.dim)?;
         out.prepare(self.points, self.dim);
-        let (set, mut distance) = self.choose_any(x, &mut out.param_used);
-        if distance > 0.0 {
-            distance = self.vouch_clamp(set, x, &mut out.param_used, distance);
-        }
-        out.set = Some(set);
-        out.clamped = distance > 0.0;
-        out.clamp_distance = distance;
-        self.eval_set(set, out)
+        let (set, distance) = self.choose_any(x, &mut out.param_used);
+        self.answer(set, x, distance, out)
     }
 }
 

@@ -217,15 +217,7 @@ impl<M: Borrow<SetModel>> Session<M> {
             self.active = Some(set);
         }
         self.frame += 1;
-        let distance = if distance > 0.0 {
-            model.vouch_clamp(set, x, &mut out.param_used, distance)
-        } else {
-            0.0
-        };
-        out.set = Some(set);
-        out.clamped = distance > 0.0;
-        out.clamp_distance = distance;
-        model.eval_set(set, out)
+        model.answer(set, x, distance, out)
     }
 
     /// Allocating convenience for [`Session::synthesize_into`].
