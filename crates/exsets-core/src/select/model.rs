@@ -440,6 +440,7 @@ impl SetModel {
     /// Answers query `x` from set `set`, chosen with the clamping `distance` to
     /// `out.param_used` (0 where the set covers `x`): a clamped answer first moves to where
     /// the set vouches for it ([`Self::vouch_clamp`]), then the set's network answers there.
+    #[inline]
     pub(crate) fn answer(
         &self,
         set: usize,
@@ -464,6 +465,7 @@ impl SetModel {
     }
 
     /// [`Self::eval_set`], given the bound at `out.param_used` where the caller knows it.
+    #[inline]
     fn eval_set_bounded(
         &self,
         set: usize,
