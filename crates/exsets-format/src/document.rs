@@ -89,7 +89,14 @@ pub(crate) fn parse(
         Ok(parsed) => parsed,
         Err(e) => {
             return Err(match fault.into_inner() {
-                // A syntax error is the text's, whatever was being read.
+                // A syntax error is the text's, whatever was being read; it is named by the
+                // entry it fell in, where there is one (a number out of range in a record).
+                Fault::At { field, index, .. } if e.is_syntax() => FormatError {
+                    path: path.to_owned(),
+                    field,
+                    index,
+                    kind: Box::new(Kind::Json(e)),
+                },
                 _ if e.is_syntax() || e.is_eof() || e.is_io() => {
                     FormatError::file(path, Kind::Json(e))
                 }

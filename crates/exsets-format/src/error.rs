@@ -399,6 +399,7 @@ impl FormatErrorKind {
             | Self::Select(_)
             | Self::ImagesMixed
             | Self::NotANumber(_)
+            | Self::Json(_)
             | Self::BadFirstLine(_) => ": ",
             _ => " ",
         }

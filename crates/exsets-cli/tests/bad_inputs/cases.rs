@@ -450,8 +450,8 @@ pub(crate) const CASES: &[Case] = &[
         name: "param_overflows",
         file: "in.json",
         input: Input::ExamplesText(|t| t.replacen("\"param\":[", "\"param\":[1e999,", 1)),
-        lib: Some(Lib { call: load_examples, variant: "File(None, None, Json(", message: &["not valid JSON", "number out of range at line 1"] }),
-        cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: not valid JSON", "number out of range"] }),
+        lib: Some(Lib { call: load_examples, variant: "File(Some(\"examples\"), Some(0), Json(", message: &["examples[0]: not valid JSON", "number out of range at line 1"] }),
+        cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: examples[0]: not valid JSON", "number out of range"] }),
     },
     Case {
         name: "shape_point_of_three",
