@@ -146,9 +146,7 @@ fn write_images(a: &GenArgs, seq: &ExampleSeq) -> Result<Vec<String>> {
 /// temporary folder beside it and renamed when complete).
 fn write_frames(dir: &std::path::Path, scene: &Scene, t: &Trajectory) -> Result<()> {
     let parent = format::directory_of(dir);
-    let temp = tempfile::Builder::new()
-        .prefix(".frames.")
-        .tempdir_in(parent)
+    let temp = format::temp_dir_in(parent, "frames")
         .with_context(|| format!("--frames: {}: cannot create a folder", parent.display()))?;
     let _unfinished = format::unfinished(temp.path().to_path_buf());
     for sub in ["frames", "masks", "masks-upper", "masks-fore"] {
@@ -290,9 +288,7 @@ impl ImageFolder {
     /// Starts writing: a temporary folder next to the examples file, removed on an interrupt
     /// or an error.
     pub(crate) fn create(self) -> Result<OpenImageFolder> {
-        let temp = tempfile::Builder::new()
-            .prefix(&format!(".{}_images.", self.stem))
-            .tempdir_in(&self.parent)
+        let temp = format::temp_dir_in(&self.parent, &format!("{}_images", self.stem))
             .with_context(|| format!("{}: cannot create a folder", self.parent.display()))?;
         Ok(OpenImageFolder {
             _unfinished: format::unfinished(temp.path().to_path_buf()),

@@ -355,6 +355,87 @@ fn an_interrupted_synth_removes_only_what_it_wrote() {
     }
 }
 
+/// Killed outright (SIGKILL, which no process can catch), `synth` leaves its staged images
+/// behind; the next run that writes into the folder removes them, and only them.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_killed_runs_leftovers_are_removed_by_the_next_run() {
+    let dir = fitted_with_images("150");
+    let d = dir.path();
+    let queries: String = (0..4000)
+        .map(|i| format!("{},{}\n", 100 + i % 80, 100 + i / 80))
+        .collect();
+    std::fs::write(d.join("q.csv"), queries).expect("write");
+    std::fs::write(d.join("q3.csv"), "150,150\n151,150\n152,150\n").expect("write");
+    std::fs::create_dir(d.join("img")).expect("mkdir");
+    // Another program's file whose name only looks like a leftover, and a leftover of a run in
+    // another PID namespace, which this run cannot judge.
+    let foreign = [".exsets-notes.tmp", ".exsets-p1s2n3b0a1b2c3d-x.tmp"];
+    for name in foreign {
+        std::fs::write(d.join("img").join(name), b"keep").expect("write");
+    }
+    let leftovers = || -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(d.join("img"))
+            .expect("img")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with(".exsets-") && !foreign.contains(&n.as_str()))
+            .collect();
+        names.sort();
+        names
+    };
+    let mut child = Command::new(env!("CARGO_BIN_EXE_exsets"))
+        .args([
+            "synth",
+            "model.json",
+            "--queries",
+            "q.csv",
+            "--images",
+            "img",
+            "--out",
+            "out.json",
+        ])
+        .current_dir(d)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn");
+    let started = std::time::Instant::now();
+    while leftovers().len() < 3 {
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(120),
+            "no image staged"
+        );
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "synth ended early"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().expect("SIGKILL");
+    child.wait().expect("wait");
+    assert!(leftovers().len() >= 3, "{:?}", leftovers());
+    ok(
+        &[
+            "synth",
+            "model.json",
+            "--queries",
+            "q3.csv",
+            "--images",
+            "img",
+            "--out",
+            "out.json",
+        ],
+        d,
+    );
+    assert_eq!(leftovers(), Vec::<String>::new());
+    for name in foreign {
+        assert_eq!(
+            std::fs::read(d.join("img").join(name)).expect("kept"),
+            b"keep"
+        );
+    }
+    assert!(d.join("img/image_0002.png").is_file());
+}
+
 /// `--out -` is standard output for `synth`, and refused by the commands whose output is a
 /// file (no file named `-` appears).
 #[test]

@@ -25,6 +25,7 @@
 mod document;
 mod error;
 mod examples;
+mod leftovers;
 mod model;
 mod queries;
 mod read;
@@ -47,7 +48,7 @@ pub use queries::{
 pub use read::{STDIN, guard_inputs, note_inputs, read_text};
 pub use write::{
     Outputs, Unfinished, check_output, directory_of, exit_removing_unfinished, save_png,
-    save_value, unfinished, write_atomic,
+    save_value, temp_dir_in, unfinished, write_atomic,
 };
 
 /// `format` of an examples file.

@@ -675,3 +675,41 @@ fn an_output_folder_is_not_made_over_a_file_or_a_link() {
     }
     assert_eq!(std::fs::read(d.join("file")).unwrap(), b"keep");
 }
+
+/// A commit whose third rename fails puts back the file the first replaced (with its mode)
+/// and removes the one the second added: the outputs appear all together or not at all, and
+/// nothing of the commit is left in the folder.
+#[cfg(unix)]
+#[test]
+fn a_commit_that_fails_halfway_puts_everything_back() {
+    use std::os::unix::fs::PermissionsExt as _;
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (a, b, c) = (d.join("a.json"), d.join("b.json"), d.join("c.json"));
+    std::fs::write(&a, b"old a").unwrap();
+    std::fs::set_permissions(&a, std::fs::Permissions::from_mode(0o600)).unwrap();
+    let mut outputs = Outputs::new();
+    outputs.save_bytes(&a, b"new a").unwrap();
+    outputs.save_bytes(&b, b"new b").unwrap();
+    outputs.save_bytes(&c, b"new c").unwrap();
+    // Something removes the third staged file before the commit renames it.
+    let staged_c = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| std::fs::read(p).is_ok_and(|bytes| bytes == b"new c"))
+        .unwrap();
+    std::fs::remove_file(staged_c).unwrap();
+    let e = outputs.commit().unwrap_err();
+    assert!(e.to_string().starts_with(&c.display().to_string()), "{e}");
+    assert_eq!(std::fs::read(&a).unwrap(), b"old a");
+    let mode = std::fs::metadata(&a).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode, 0o600);
+    assert_eq!(walk(d), vec!["a.json".to_owned()]);
+    // The same outputs commit when nothing is in the way, and leave nothing else.
+    let mut outputs = Outputs::new();
+    outputs.save_bytes(&a, b"new a").unwrap();
+    outputs.save_bytes(&b, b"new b").unwrap();
+    outputs.commit().unwrap();
+    assert_eq!(std::fs::read(&a).unwrap(), b"new a");
+    assert_eq!(walk(d), vec!["a.json".to_owned(), "b.json".to_owned()]);
+}

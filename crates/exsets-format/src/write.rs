@@ -8,8 +8,13 @@
 //!   through a link, and the link stays), a directory, a device, a FIFO or a socket, nor a
 //!   file the run reads (see [`crate::guard_inputs`]);
 //! - a replaced file keeps its permissions;
+//! - a commit that fails halfway puts back every file it had replaced, and removes the ones
+//!   it had added; one that succeeds syncs the folders, so that the renames last;
 //! - a run that fails, or is interrupted ([`exit_removing_unfinished`]), removes only what it
-//!   created: its temporary files, and the folders it made once they are empty again.
+//!   created: its temporary files, and the folders it made once they are empty again;
+//! - a run that is killed outright cannot: its temporary names say whose they are, and the
+//!   next run that writes into the folder removes those whose run is gone
+//!   ([`crate::leftovers`]).
 //!
 //! Links in the folders of a path the caller names are followed, as the system does: the
 //! policy is about the files a command makes, not the way to them.
@@ -22,6 +27,7 @@ use image::RgbaImage;
 use serde::Serialize;
 
 use crate::error::{FormatError, FormatErrorKind as Kind};
+use crate::leftovers;
 use crate::read::{is_input, not_a_file};
 
 type Result<T, E = FormatError> = std::result::Result<T, E>;
@@ -96,8 +102,10 @@ impl Outputs {
     ) -> Result<()> {
         check_output(path)?;
         let ctx = |e| FormatError::file(path, Kind::Write(e));
+        leftovers::sweep(directory_of(path));
+        let prefix = leftovers::file_prefix();
         let mut builder = tempfile::Builder::new();
-        builder.prefix(".exsets-").suffix(".tmp");
+        builder.prefix(&prefix).suffix(leftovers::TEMP_SUFFIX);
         // Ordinary permissions for a new output file (tempfile's default is owner-only); a
         // file it replaces gives its own at the rename.
         #[cfg(unix)]
@@ -175,12 +183,17 @@ impl Outputs {
     }
 
     /// Puts every output in place: checks each target again, then renames each temporary
-    /// file over its target, giving it the permissions of the file it replaces. An interrupt
-    /// waits until all are in place.
+    /// file over its target, giving it the permissions of the file it replaces, and syncs
+    /// the folders. An interrupt waits until all are in place.
+    ///
+    /// While a target is replaced, the file that was there is kept aside (a hard link, or a
+    /// rename where the file system has none): should a later rename fail, every file
+    /// already replaced is put back and every one added removed, so that the command's
+    /// outputs appear all together or not at all.
     ///
     /// # Errors
     /// A target that may no longer be replaced (checked for all before any is renamed), or a
-    /// rename that fails: the outputs not yet in place are removed.
+    /// rename that fails: then no output is in place, and every target is as it was.
     pub fn commit(mut self) -> Result<()> {
         let mut list = unfinished_list();
         let mut replaced = Vec::with_capacity(self.staged.len());
@@ -194,32 +207,52 @@ impl Outputs {
             }
         }
         let staged = std::mem::take(&mut self.staged);
-        let mut renamed = 0;
-        let result = staged
-            .iter()
-            .zip(replaced)
-            .try_for_each(|((temp, target), meta)| {
-                let ctx = |e| FormatError::file(target, Kind::Write(e));
-                if let Some(meta) = meta {
-                    std::fs::set_permissions(temp, meta.permissions()).map_err(ctx)?;
+        // Per output in place: its target, and where the file it replaced waits.
+        let mut done: Vec<(&Path, Option<PathBuf>)> = Vec::with_capacity(staged.len());
+        let mut result = Ok(());
+        for ((temp, target), meta) in staged.iter().zip(replaced) {
+            match put_in_place(temp, target, meta.as_ref()) {
+                Ok(aside) => {
+                    unregister(&mut list, temp);
+                    done.push((target, aside));
                 }
-                std::fs::rename(temp, target).map_err(ctx)?;
-                renamed += 1;
-                Ok(())
-            });
-        for (temp, _) in &staged[..renamed] {
-            unregister(&mut list, temp);
-        }
-        self.staged = staged.into_iter().skip(renamed).collect();
-        if result.is_err() {
-            self.remove(&mut list);
-        } else {
-            // The folders stay with what is now in them.
-            for d in std::mem::take(&mut self.dirs) {
-                unregister(&mut list, &d);
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
             }
         }
-        result
+        if result.is_err() {
+            let renamed = done.len();
+            // Newest first, so that a target named twice gets its first file back.
+            for (target, aside) in done.drain(..).rev() {
+                let _ = match aside {
+                    Some(aside) => std::fs::rename(&aside, target),
+                    None => std::fs::remove_file(target),
+                };
+            }
+            self.staged = staged.into_iter().skip(renamed).collect();
+            self.remove(&mut list);
+            return result;
+        }
+        for (_, aside) in &done {
+            if let Some(aside) = aside {
+                let _ = std::fs::remove_file(aside);
+            }
+        }
+        // The renames last only once their folders are on disk; the new folders' names too.
+        let mut folders: Vec<&Path> = staged.iter().map(|(_, t)| directory_of(t)).collect();
+        folders.extend(self.dirs.iter().map(|d| directory_of(d)));
+        folders.sort();
+        folders.dedup();
+        for folder in folders {
+            sync_folder(folder);
+        }
+        // The folders stay with what is now in them.
+        for d in std::mem::take(&mut self.dirs) {
+            unregister(&mut list, &d);
+        }
+        Ok(())
     }
 
     /// Removes the temporary files and, when empty, the folders made, holding the registry.
@@ -234,6 +267,74 @@ impl Outputs {
             unregister(list, &d);
         }
     }
+}
+
+/// Renames `temp` over `target`, with the permissions of `replaced`, the file there (if any),
+/// which is kept aside: the path it waits at is returned, for [`Outputs::commit`] to put back
+/// or remove.
+fn put_in_place(
+    temp: &Path,
+    target: &Path,
+    replaced: Option<&std::fs::Metadata>,
+) -> Result<Option<PathBuf>> {
+    let ctx = |e| FormatError::file(target, Kind::Write(e));
+    let Some(meta) = replaced else {
+        std::fs::rename(temp, target).map_err(ctx)?;
+        return Ok(None);
+    };
+    std::fs::set_permissions(temp, meta.permissions()).map_err(ctx)?;
+    let aside = aside_path(target);
+    if std::fs::hard_link(target, &aside).is_ok() {
+        if let Err(e) = std::fs::rename(temp, target) {
+            let _ = std::fs::remove_file(&aside);
+            return Err(ctx(e));
+        }
+    } else {
+        // No hard links here: the old file moves aside for the moment of the rename.
+        std::fs::rename(target, &aside).map_err(ctx)?;
+        if let Err(e) = std::fs::rename(temp, target) {
+            let _ = std::fs::rename(&aside, target);
+            return Err(ctx(e));
+        }
+    }
+    Ok(Some(aside))
+}
+
+/// A name beside `target` for the file it replaces while a commit is under way: this run's
+/// mark and a count, so that no two are alike and a killed run's are known as its own.
+fn aside_path(target: &Path) -> PathBuf {
+    static COUNT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    directory_of(target).join(format!(
+        "{}{n}{}",
+        leftovers::file_prefix(),
+        leftovers::BACKUP_SUFFIX
+    ))
+}
+
+/// Syncs `folder`'s entries to disk, as far as the system allows: the outputs are in place
+/// already, and a folder that cannot be synced (some file systems refuse) is no reason to
+/// call the command failed.
+fn sync_folder(folder: &Path) {
+    #[cfg(unix)]
+    if let Ok(f) = std::fs::File::open(folder) {
+        let _ = f.sync_all();
+    }
+    #[cfg(not(unix))]
+    let _ = folder;
+}
+
+/// Creates a temporary folder in `parent`, named `.<label>.exsets-<mark>-…` (see
+/// [`crate::leftovers`]), after removing the leftovers of killed runs there: for outputs that
+/// are whole folders, filled and then renamed into place. Register it with [`unfinished`].
+///
+/// # Errors
+/// The folder cannot be created.
+pub fn temp_dir_in(parent: &Path, label: &str) -> std::io::Result<tempfile::TempDir> {
+    leftovers::sweep(parent);
+    tempfile::Builder::new()
+        .prefix(&leftovers::folder_prefix(label))
+        .tempdir_in(parent)
 }
 
 impl Drop for Outputs {
