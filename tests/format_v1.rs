@@ -49,7 +49,8 @@ fn a_version_1_model_gives_the_answers_it_gave() {
         let shape = r["shape"].as_array().expect("shape");
         assert_eq!(shape.len(), out.shape.len());
         // A clamped answer the set did not vouch for within ε has moved since (towards the
-        // set's nearest centre, SetModel's clamping): it carries a bound of at most ε.
+        // set's nearest centre, SetModel's clamping): the leave-out part of its bound is at
+        // most ε there.
         let saved_param: Vec<f64> = r["param_used"]
             .as_array()
             .expect("param_used")
@@ -63,7 +64,10 @@ fn a_version_1_model_gives_the_answers_it_gave() {
         if moved {
             assert!(out.clamped, "{q:?}: only clamped answers move");
             let epsilon = model.learned.params().epsilon;
-            assert!(bound <= epsilon * (1.0 + 1e-9), "{q:?}: {bound}");
+            let set = out.set.expect("a set");
+            let vouched = model.model.leave_out_bound_at(set, &out.param_used);
+            assert!(vouched <= epsilon * (1.0 + 1e-9), "{q:?}: {vouched}");
+            assert!(vouched <= bound, "{q:?}: {vouched} > {bound}");
             continue;
         }
         for (p, s) in out.shape.iter().zip(shape) {

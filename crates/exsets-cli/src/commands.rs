@@ -459,9 +459,13 @@ struct BoundOut {
     /// interpolates from; `null` for a set of one example.
     rate: Option<f64>,
     power: f64,
+    /// Growth `slope · h` at a distance `h` off the hull of the examples around the nearest
+    /// one: the steepest change of the figure per unit of parameter between neighbours.
+    slope: f64,
     /// The most the bound can be.
     ceiling: f64,
-    /// The distance from the nearest example at which the bound reaches ε (`null`: never).
+    /// The distance from the nearest example at which the bound reaches ε, amid the examples
+    /// (`null`: never).
     reach_of_epsilon: Option<f64>,
     /// `leave_one_out`, or `cautious` where the leave-outs could not all be computed.
     estimate: &'static str,
@@ -474,6 +478,7 @@ impl BoundOut {
             floor: b.floor(),
             rate: b.rate(),
             power: b.power(),
+            slope: b.slope(),
             ceiling: b.ceiling(),
             reach_of_epsilon: reach.is_finite().then_some(reach),
             estimate: match b.source() {
@@ -559,25 +564,27 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
     writeln!(
         stdout,
         "error bound: floor + rate · d^{} at a distance d from the nearest example a set \
-         interpolates from, estimated by leaving each out; {cautious} of {} sets cautious \
+         interpolates from, estimated by leaving each out, + slope · h at a distance h off \
+         the hull of the examples around it; {cautious} of {} sets cautious \
          (too few examples to leave one out: the steepest change between two of them)",
         exsets_core::sets::bound_power(p.rbf.kernel()),
         bounds.len()
     )?;
     writeln!(
         stdout,
-        "{:>5} {:>8} {:>6} {:>10} {:>11} {:>10} {:>9}",
-        "set", "members", "hull", "E_I", "bound rate", "ε reach", "estimate"
+        "{:>5} {:>8} {:>6} {:>10} {:>11} {:>10} {:>10} {:>9}",
+        "set", "members", "hull", "E_I", "bound rate", "slope", "ε reach", "estimate"
     )?;
     for ((i, s), b) in report.sets.iter().enumerate().zip(&bounds) {
         writeln!(
             stdout,
-            "{i:>5} {:>8} {:>6} {:>10.4} {:>11} {:>10} {:>9}",
+            "{i:>5} {:>8} {:>6} {:>10.4} {:>11} {:>10.3e} {:>10} {:>9}",
             s.members,
             s.hull_members,
             s.interior_error,
             b.rate
                 .map_or_else(|| "–".to_owned(), |r| format!("{r:.3e}")),
+            b.slope,
             b.reach_of_epsilon
                 .map_or_else(|| "never".to_owned(), |r| format!("{r:.3}")),
             b.estimate

@@ -354,7 +354,8 @@ mod tests {
     }
 
     /// The default answers every query of the 2-D scene with a valid arm where it clamps,
-    /// at a parameter its set vouches for within ε (or at one of its centres).
+    /// at a parameter its set vouches for within ε by its leave-outs (or at one of its
+    /// centres), with a bound that says at least that.
     #[test]
     fn clamped_answers_are_vouched_for_and_valid() {
         use exsets_core::{LearnParams, SetModel, Synthesizer, learn_trajectory};
@@ -371,11 +372,10 @@ mod tests {
             }
             clamped += 1;
             let set = s.set.unwrap();
-            let at_centre = model.bound_at(set, &s.param_used) <= model.bound(set).floor();
-            assert!(
-                s.bound.unwrap() <= EPSILON_CM * (1.0 + 1e-9) || at_centre,
-                "{s:?}"
-            );
+            let vouched = model.leave_out_bound_at(set, &s.param_used);
+            let at_centre = vouched <= model.bound(set).floor();
+            assert!(vouched <= EPSILON_CM * (1.0 + 1e-9) || at_centre, "{s:?}");
+            assert!(vouched <= s.bound.unwrap(), "{s:?}");
             assert!(model.region(set).contains(&s.param_used));
             assert!(arm.judge(q, &s.shape).unwrap().valid, "{q:?}");
         }

@@ -9,7 +9,7 @@ use crate::example::ExampleSeq;
 use crate::rbf::Rbf;
 use crate::rbf::query::QueryRbf;
 use crate::region::{Region, SupportRegion, Tolerance, bbox_of, box_scale};
-use crate::sets::{ErrorBound, LearnedSets, appearance_diameter};
+use crate::sets::{ErrorBound, LearnedSets, Neighbourhoods, appearance_diameter};
 
 /// One set at query time: its region, median parameter and shape network.
 #[derive(Debug, Clone)]
@@ -22,9 +22,19 @@ struct Entry {
     centres: Vec<usize>,
     /// How far the network may be off, by the distance to its nearest centre.
     bound: ErrorBound,
+    /// Each centre's nearest others, for the bound's lateral term.
+    neighbourhoods: Neighbourhoods,
 }
 
 impl Entry {
+    /// Distance from `x` to the nearest centre, and to the hull of its neighbourhood: what
+    /// the bound is of ([`ErrorBound::at`]).
+    #[inline]
+    fn nearest_and_outside(&self, x: &[f64]) -> (f64, f64) {
+        self.neighbourhoods
+            .nearest_and_outside(self.net.fitted().centres(), x)
+    }
+
     #[inline]
     fn covers(&self, x: &[f64]) -> bool {
         self.region.contains(x) || self.margin.as_ref().is_some_and(|m| m.contains(x))
@@ -119,12 +129,15 @@ impl SetModel {
                 let net = QueryRbf::new(net, &lo, &hi, epsilon * ROUNDING_OF_EPSILON);
                 let misfit = check_reproduces(&net, &params, &values, epsilon, s)?;
                 let witnesses = witnesses(net.fitted(), examples, set.members(), &centres)?;
-                let bound = ErrorBound::estimate(
+                let neighbourhoods =
+                    Neighbourhoods::new(net.fitted().centres(), examples.param_dim());
+                let bound = ErrorBound::estimate_with(
                     net.fitted(),
                     &values,
                     &witnesses,
                     misfit + std::f64::consts::SQRT_2 * net.rounding_bound(),
                     ceiling,
+                    &neighbourhoods,
                 );
                 let entry = Entry {
                     region: set.region().clone(),
@@ -133,6 +146,7 @@ impl SetModel {
                     net,
                     centres,
                     bound,
+                    neighbourhoods,
                 };
                 Ok((entry, bbox))
             })
@@ -219,7 +233,21 @@ impl SetModel {
     #[inline]
     pub fn bound_at(&self, i: usize, x: &[f64]) -> f64 {
         let entry = &self.entries[i];
-        entry.bound.at(entry.net.fitted().centres(), x)
+        let (nearest, outside) = entry.nearest_and_outside(x);
+        entry.bound.at_distances(nearest, outside)
+    }
+
+    /// The leave-out part of set `i`'s bound at `x` ([`ErrorBound::at_distance`] at the
+    /// distance to its nearest centre, without the lateral term): what its regions are
+    /// vouched by and its clamped answers move by ([`Self::vouch_clamp`]); at most
+    /// [`Self::bound_at`].
+    ///
+    /// # Panics
+    /// If `i` is not a set index.
+    #[must_use]
+    pub fn leave_out_bound_at(&self, i: usize, x: &[f64]) -> f64 {
+        let entry = &self.entries[i];
+        entry.bound.at_distance(entry.nearest_and_outside(x).0)
     }
 
     /// The sets adjacent to set `i` (empty for an index out of range).
@@ -377,15 +405,14 @@ impl SetModel {
         self.spacing
     }
 
-    /// Evaluates set `set`'s network at `out.param_used` into `out.shape`.
     /// Moves a clamped answer's parameter `param_used`, a point of set `set`'s region that
-    /// answers query `x`, to one the set vouches for within `ε`: where the set's bound at
-    /// `param_used` exceeds `ε`, the point moves along the line to the set's nearest centre
-    /// to the distance from it at which the bound is `ε` (every point that near a centre is
-    /// within `ε`), or to the centre itself when the bound never is, as long
-    /// as the point stays in the set's region (else it stays where it was). Returns the
-    /// clamping distance (`distance`, the one so far, where the point stays) and, where the
-    /// point stays, the set's bound there.
+    /// answers query `x`, to one the set vouches for within `ε`: where the leave-out part of
+    /// the set's bound at `param_used` exceeds `ε`, the point moves along the line to the
+    /// set's nearest centre to the distance from it at which that part is `ε` (every point
+    /// that near a centre is within it), or to the centre itself when it never is, as long as
+    /// the point stays in the set's region (else it stays where it was). Returns the clamping
+    /// distance (`distance`, the one so far, where the point stays) and the set's whole bound
+    /// at the point, its lateral part included ([`ErrorBound::at`]).
     ///
     /// The nearest point of a region can lie far from every centre, where the bound, and the
     /// network's error, grow: a clamped answer is one the query did not get, and should at
@@ -402,9 +429,10 @@ impl SetModel {
         let centres = entry.net.fitted().centres();
         let dim = x.len();
         let eps = self.epsilon;
-        // Most clamp targets are vouched for already: the vectorised scan says so.
-        let here = bound.at(centres, param_used);
-        if here <= eps {
+        // Most clamp targets are vouched for already.
+        let (nearest, outside) = entry.nearest_and_outside(param_used);
+        let here = bound.at_distances(nearest, outside);
+        if bound.at_distance(nearest) <= eps {
             return (distance, Some(here));
         }
         let Some((c, d)) = centres
@@ -431,7 +459,11 @@ impl SetModel {
             point(t, moved);
             if entry.region.contains(moved) {
                 param_used.copy_from_slice(moved);
-                return (squared_distance(x, param_used).sqrt(), None);
+                let (nearest, outside) = entry.nearest_and_outside(param_used);
+                return (
+                    squared_distance(x, param_used).sqrt(),
+                    Some(bound.at_distances(nearest, outside)),
+                );
             }
         }
         (distance, Some(here))

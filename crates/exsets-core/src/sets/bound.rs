@@ -5,27 +5,33 @@
 //! cross-validation does: leave centre `k` out, and the refitted network misses `y_k` by
 //! `r_k` at a distance `d_k` from the nearest remaining centre. The set's *rate* is
 //! [`BOUND_SAFETY`] times the largest `r_k / d_k^p` over its centres, and at a parameter `x`
-//! whose nearest centre lies `d(x)` away the bound is
+//! whose nearest centre lies `d(x)` away, and `h(x)` from the convex hull of that centre and
+//! its `2 · dim + 1` nearest others, the bound is
 //!
 //! ```text
-//! bound(x) = min(ceiling, floor + rate · d(x)^p)
+//! bound(x) = min(ceiling, floor + rate · d(x)^p + slope · h(x))
 //! ```
 //!
-//! — the error of the worst left-out centre, scaled to the hole `x` sits in. `floor` is how
-//! far the network misses its own centres (rounding), `ceiling` the largest distance two of
-//! the examples' appearances can have. The power `p` ([`bound_power`]) is the rate at which
-//! the kernel's interpolation error grows with the fill distance for the roughest functions
-//! its native space holds: ½ for the linear kernel, 1 for thin-plate splines, 3/2 for the
-//! cubic, 1 for the smooth kernels.
+//! The first term is the error of the worst left-out centre, scaled to the hole `x` sits in.
+//! A leave-out only ever opens a hole among centres, so it says nothing of a direction the
+//! centres do not span: beside a set whose examples lie along a curve, the network
+//! extrapolates across it, and its error grows with the distance off the curve at the rate
+//! the figure changes. The second term is that: `slope` is the steepest change of appearance
+//! per unit of parameter between a centre and its nearest other one, and `h(x)` is 0 amid
+//! the centres. `floor` is how far the network misses its own centres (rounding), `ceiling`
+//! the largest distance two of the examples' appearances can have. The power `p`
+//! ([`bound_power`]) is the rate at which the kernel's interpolation error grows with the
+//! fill distance for the roughest functions its native space holds: ½ for the linear kernel,
+//! 1 for thin-plate splines, 3/2 for the cubic, 1 for the smooth kernels.
 //!
 //! A set's members that its network does not interpolate are measured too, and count as
 //! leave-outs. The candidates this was chosen from (a rate local to the query, other powers)
 //! and how each fared are in `docs/measurements.md`.
 //!
 //! What it promises, and where it can fail: it is an estimate from the examples, not a
-//! theorem. It holds where the figure changes between examples no faster than it does
-//! where examples were left out; a fold or a contact that no example shows is not seen (an
-//! arm at full stretch bends between two straight examples, and no leave-out sees it).
+//! theorem. It holds where the figure changes between and across examples no faster than
+//! it does where examples were left out and between neighbours; a fold or a contact that no
+//! example shows is not seen.
 
 use crate::rbf::{Kernel, Rbf};
 use crate::select::squared_distance;
@@ -71,6 +77,9 @@ pub struct ErrorBound {
     /// `None` when no rate could be estimated (a single centre): the ceiling away from it.
     rate: Option<f64>,
     power: f64,
+    /// The steepest change of appearance per unit of parameter between a centre and its
+    /// nearest other one: how fast the figure may change in a direction no centre spans.
+    slope: f64,
     ceiling: f64,
     source: BoundSource,
 }
@@ -92,6 +101,26 @@ impl ErrorBound {
         floor: f64,
         ceiling: f64,
     ) -> Self {
+        Self::estimate_with(
+            net,
+            values,
+            witnesses,
+            floor,
+            ceiling,
+            &Neighbourhoods::new(net.centres(), net.dim()),
+        )
+    }
+
+    /// [`Self::estimate`], given the [`Neighbourhoods`] of the network's centres.
+    #[must_use]
+    pub(crate) fn estimate_with<V: AsRef<[f64]>>(
+        net: &Rbf,
+        values: &[V],
+        witnesses: &[(&[f64], f64)],
+        floor: f64,
+        ceiling: f64,
+        neighbourhoods: &Neighbourhoods,
+    ) -> Self {
         let dim = net.dim();
         let n = net.n_centres();
         let rms = ((values.first().map_or(2, |v| v.as_ref().len()) / 2).max(1) as f64).sqrt();
@@ -105,17 +134,25 @@ impl ErrorBound {
         };
         let floor = floor.max(rounding).max(0.0);
         let ceiling = ceiling.max(floor);
+        // Each centre's nearest other one, and how far apart they are.
         let nearest_other = |k: usize| {
-            (0..n)
-                .filter(|&j| j != k)
-                .map(|j| squared_distance(centre(k), centre(j)))
-                .fold(f64::INFINITY, f64::min)
-                .sqrt()
+            neighbourhoods
+                .nearest_other(k)
+                .map_or((k, f64::INFINITY), |j| {
+                    (j, squared_distance(centre(k), centre(j)).sqrt())
+                })
         };
         let mut rate = 0.0_f64;
+        let mut slope = 0.0_f64;
         let mut complete = n >= 2;
         for (k, r) in net.leave_one_out_residuals().iter().enumerate() {
-            let d = nearest_other(k);
+            let (j, d) = nearest_other(k);
+            if d > 0.0 && d.is_finite() && values.len() == n {
+                let change = squared_distance(values[k].as_ref(), values[j].as_ref()).sqrt() / rms;
+                if change.is_finite() {
+                    slope = slope.max(change / d);
+                }
+            }
             match r {
                 Some(r) if d > 0.0 && d.is_finite() => {
                     rate = rate.max(r / rms / d.powf(power));
@@ -133,6 +170,7 @@ impl ErrorBound {
             floor,
             rate: rate.map(|r| BOUND_SAFETY * r),
             power,
+            slope,
             ceiling,
             source,
         };
@@ -158,17 +196,32 @@ impl ErrorBound {
         bound(rate, BoundSource::Cautious)
     }
 
-    /// The bound at `x`, for the network's `centres` (row-major, `x.len()` coordinates each).
+    /// The bound at `x`, for the network's `centres` (row-major, `x.len()` coordinates each):
+    /// the leave-out term at the distance to the nearest centre, plus the lateral term at the
+    /// distance to the hull of that centre's neighbourhood ([module](self)).
     #[must_use]
     #[inline]
     pub fn at(&self, centres: &[f64], x: &[f64]) -> f64 {
-        self.at_distance(nearest_distance(centres, x))
+        if self.slope == 0.0 {
+            return self.at_distance(nearest_distance(centres, x));
+        }
+        let (distance, outside) = nearest_and_outside(centres, x);
+        self.at_distances(distance, outside)
     }
 
-    /// The bound at a parameter whose nearest centre lies `distance` away.
+    /// The bound at a parameter whose nearest centre lies `distance` away and that lies
+    /// inside the hull of that centre's neighbourhood: the leave-out term alone.
     #[must_use]
     #[inline]
     pub fn at_distance(&self, distance: f64) -> f64 {
+        self.at_distances(distance, 0.0)
+    }
+
+    /// The bound at a parameter whose nearest centre lies `distance` away, `outside` from the
+    /// hull of that centre's neighbourhood (at most `distance`).
+    #[must_use]
+    #[inline]
+    pub fn at_distances(&self, distance: f64, outside: f64) -> f64 {
         if distance <= 0.0 {
             return self.floor;
         }
@@ -180,8 +233,13 @@ impl ErrorBound {
                         1.0 => distance,
                         p => distance.powf(p),
                     };
+                let lateral = if outside > 0.0 {
+                    self.slope * outside.min(distance)
+                } else {
+                    0.0
+                };
                 // Also maps an overflow (or NaN from ∞ · 0) to the ceiling.
-                let b = self.floor + grown;
+                let b = self.floor + grown + lateral;
                 if b < self.ceiling { b } else { self.ceiling }
             }
             None => self.ceiling,
@@ -221,8 +279,9 @@ impl ErrorBound {
         self.source
     }
 
-    /// The distance from the nearest centre at which the bound reaches `limit` (infinite when
-    /// it never does, 0 when the floor is already above it).
+    /// The distance from the nearest centre at which the leave-out part of the bound reaches
+    /// `limit` (infinite when it never does, 0 when the floor is already above it): within it,
+    /// a parameter amid the centres ([`Self::at_distance`]) is within `limit`.
     #[must_use]
     pub fn reach(&self, limit: f64) -> f64 {
         if self.floor >= limit {
@@ -237,6 +296,232 @@ impl ErrorBound {
             None => 0.0,
         }
     }
+
+    /// The slope of the lateral term: the steepest change of appearance per unit of
+    /// parameter between a centre and its nearest other one.
+    #[must_use]
+    pub fn slope(&self) -> f64 {
+        self.slope
+    }
+}
+
+/// How many centres around a parameter's nearest one span the hull [`Neighbourhoods`]
+/// measures against, per parameter component: enough that a parameter amid a cloud of
+/// centres lies inside theirs, few enough that one beside a curve of them does not.
+const HULL_CENTRES_PER_DIM: usize = 2;
+
+/// The most centres around a nearest one that [`Neighbourhoods`] keeps.
+const MAX_HULL_CENTRES: usize = 2 * 8 + 1;
+
+/// Each centre's nearest other centres, for the lateral term of [`ErrorBound::at`]: a
+/// parameter lies `h` off what the centres around it span when `h` is its distance to the
+/// convex hull of its nearest centre and that centre's `2 · dim + 1` nearest others.
+/// Precomputed once per set, so that a query finds them from its nearest centre alone.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Neighbourhoods {
+    /// Per centre, `per` indices of others, nearest first (`u32::MAX` past the last).
+    others: Vec<u32>,
+    per: usize,
+}
+
+impl Neighbourhoods {
+    /// The neighbourhoods of `centres` (row-major, `dim` coordinates each).
+    pub(crate) fn new(centres: &[f64], dim: usize) -> Self {
+        if dim == 0 {
+            return Self::default();
+        }
+        let per = (HULL_CENTRES_PER_DIM * dim + 1).min(MAX_HULL_CENTRES);
+        let n = centres.len() / dim;
+        let mut others = Vec::with_capacity(n * per);
+        for k in 0..n {
+            let near = k_nearest(centres, &centres[k * dim..(k + 1) * dim], per + 1);
+            // The centre itself comes first (or ties with a repeated one): skip it.
+            others.extend(
+                near.iter()
+                    .filter(|&&(_, i)| i != k)
+                    .take(per)
+                    .map(|&(d2, i)| if d2.is_finite() { i as u32 } else { u32::MAX }),
+            );
+            others.resize((k + 1) * per, u32::MAX);
+        }
+        Self { others, per }
+    }
+
+    /// Centre `k`'s nearest other centre, if any.
+    pub(crate) fn nearest_other(&self, k: usize) -> Option<usize> {
+        let first = *self.others.get(k * self.per)?;
+        (first != u32::MAX).then_some(first as usize)
+    }
+
+    /// Distance from `x` to its nearest of `centres`, and from `x` to the hull of that
+    /// centre's neighbourhood (0 inside it; at most the first).
+    #[inline]
+    pub(crate) fn nearest_and_outside(&self, centres: &[f64], x: &[f64]) -> (f64, f64) {
+        let dim = x.len();
+        let Some((nearest, distance)) = nearest_index(centres, x) else {
+            return (f64::INFINITY, 0.0);
+        };
+        if distance == 0.0 || self.per == 0 {
+            return (distance, 0.0);
+        }
+        let row = &self.others[nearest * self.per..(nearest + 1) * self.per];
+        let count = 1 + row.iter().take_while(|&&i| i != u32::MAX).count();
+        let index = |j: usize| if j == 0 { nearest } else { row[j - 1] as usize };
+        let centre = |j: usize| &centres[index(j) * dim..(index(j) + 1) * dim];
+        (distance, outside_hull(&centre, count, x).min(distance))
+    }
+}
+
+/// Distance from `x` to its nearest centre, and from `x` to the hull of that centre and its
+/// nearest others ([`Neighbourhoods`], found by a scan: for one query).
+pub(crate) fn nearest_and_outside(centres: &[f64], x: &[f64]) -> (f64, f64) {
+    let dim = x.len();
+    let Some((nearest, distance)) = nearest_index(centres, x) else {
+        return (f64::INFINITY, 0.0);
+    };
+    if distance == 0.0 {
+        return (0.0, 0.0);
+    }
+    let per = (HULL_CENTRES_PER_DIM * dim + 1).min(MAX_HULL_CENTRES);
+    let near = k_nearest(
+        centres,
+        &centres[nearest * dim..(nearest + 1) * dim],
+        per + 1,
+    );
+    let mut members = [nearest; MAX_HULL_CENTRES + 1];
+    let mut count = 1;
+    for &(d2, i) in &near {
+        if d2.is_finite() && i != nearest && count <= per {
+            members[count] = i;
+            count += 1;
+        }
+    }
+    let centre = |j: usize| &centres[members[j] * dim..(members[j] + 1) * dim];
+    (distance, outside_hull(&centre, count, x).min(distance))
+}
+
+/// The `k` (at most `MAX_HULL_CENTRES + 1`) nearest of `centres` to `x`, nearest first, as
+/// (squared distance, index); infinite past the last centre.
+fn k_nearest(centres: &[f64], x: &[f64], k: usize) -> [(f64, usize); MAX_HULL_CENTRES + 1] {
+    let dim = x.len();
+    let mut near = [(f64::INFINITY, usize::MAX); MAX_HULL_CENTRES + 1];
+    let k = k.clamp(1, near.len());
+    for (i, c) in centres.chunks_exact(dim).enumerate() {
+        let d2 = squared_distance(c, x);
+        if d2 < near[k - 1].0 {
+            let mut j = k - 1;
+            while j > 0 && near[j - 1].0 > d2 {
+                near[j] = near[j - 1];
+                j -= 1;
+            }
+            near[j] = (d2, i);
+        }
+    }
+    near
+}
+
+/// The nearest of `centres` to `x`, and its distance; `None` for no centre.
+#[inline]
+fn nearest_index(centres: &[f64], x: &[f64]) -> Option<(usize, f64)> {
+    let dim = x.len();
+    if dim == 0 {
+        return None;
+    }
+    let mut best = (usize::MAX, f64::INFINITY);
+    if let &[x0, x1] = x {
+        for (i, c) in centres.chunks_exact(2).enumerate() {
+            let (dx, dy) = (c[0] - x0, c[1] - x1);
+            let d2 = dx * dx + dy * dy;
+            if d2 < best.1 {
+                best = (i, d2);
+            }
+        }
+    } else {
+        for (i, c) in centres.chunks_exact(dim).enumerate() {
+            let d2 = squared_distance(c, x);
+            if d2 < best.1 {
+                best = (i, d2);
+            }
+        }
+    }
+    (best.0 != usize::MAX).then(|| (best.0, best.1.sqrt()))
+}
+
+/// Distance from `x` to the convex hull of the `count` points `centre(j)`: exact in 1-D and
+/// 2-D, Wolfe's algorithm above.
+fn outside_hull<'a>(centre: &impl Fn(usize) -> &'a [f64], count: usize, x: &[f64]) -> f64 {
+    let dim = x.len();
+    match dim {
+        1 => {
+            let (lo, hi) = (0..count).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), j| {
+                (lo.min(centre(j)[0]), hi.max(centre(j)[0]))
+            });
+            (lo - x[0]).max(x[0] - hi).max(0.0)
+        }
+        2 => outside_hull_2d(centre, count, [x[0], x[1]]),
+        _ => {
+            let mut pts = [0.0; (MAX_HULL_CENTRES + 1) * 8];
+            if dim > 8 {
+                return 0.0;
+            }
+            for j in 0..count {
+                pts[j * dim..(j + 1) * dim].copy_from_slice(centre(j));
+            }
+            let members: [usize; MAX_HULL_CENTRES + 1] = std::array::from_fn(|j| j);
+            let mut nearest = [0.0; 8];
+            crate::region::nearest_in_hull(
+                &pts[..count * dim],
+                dim,
+                &members[..count],
+                None,
+                x,
+                &mut nearest[..dim],
+            )
+        }
+    }
+}
+
+/// Distance from `x` to the convex hull of the `count` points `centre(j)` in the plane: 0
+/// unless all of them lie on one side of a line through `x` (one through `x` and one of
+/// them, if any), else the distance to the nearest segment between two.
+fn outside_hull_2d<'a>(centre: &impl Fn(usize) -> &'a [f64], count: usize, x: [f64; 2]) -> f64 {
+    let mut p = [[0.0; 2]; MAX_HULL_CENTRES + 1];
+    for (j, q) in p.iter_mut().enumerate().take(count) {
+        let c = centre(j);
+        *q = [c[0] - x[0], c[1] - x[1]];
+    }
+    let p = &p[..count];
+    let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
+    let one_side = p.iter().any(|&a| {
+        let (mut left, mut right) = (false, false);
+        for &b in p {
+            let c = cross(a, b);
+            left |= c > 0.0;
+            right |= c < 0.0;
+            if left && right {
+                return false;
+            }
+        }
+        true
+    });
+    if !one_side {
+        return 0.0;
+    }
+    let mut best = f64::INFINITY;
+    for (i, &a) in p.iter().enumerate() {
+        for &b in &p[i + 1..] {
+            let ab = [b[0] - a[0], b[1] - a[1]];
+            let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+            let t = if len2 > 0.0 {
+                (-(a[0] * ab[0] + a[1] * ab[1]) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let q = [a[0] + t * ab[0], a[1] + t * ab[1]];
+            best = best.min(q[0] * q[0] + q[1] * q[1]);
+        }
+    }
+    best.sqrt()
 }
 
 /// Distance from `x` to the nearest of `centres` (row-major, `x.len()` coordinates each;
@@ -398,6 +683,53 @@ mod tests {
         assert_eq!(b.at_distance(0.0), 7.0 * FLOOR_OF_CEILING);
         assert_eq!(b.at_distance(1e-3), 7.0);
         assert_eq!(b.at(&[0.0, 0.0], &[0.0, 0.5]), 7.0);
+    }
+
+    /// Beside a curve of centres the bound grows with the distance off the curve at the
+    /// figure's rate of change, which no leave-out sees; amid a cloud of centres that term is
+    /// zero.
+    #[test]
+    fn the_lateral_term_grows_off_a_curve_and_vanishes_amid_a_cloud() {
+        // A slightly bent row of centres; the value changes by 2 per unit along it.
+        let row: Vec<[f64; 2]> = (0..12)
+            .map(|i| {
+                let t = f64::from(i);
+                [t, 0.01 * t * t]
+            })
+            .collect();
+        let values: Vec<[f64; 2]> = row.iter().map(|c| [2.0 * c[0], 0.0]).collect();
+        let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+        let net = Rbf::fit(&params, &row, &values).unwrap();
+        let b = ErrorBound::estimate(&net, &values, &[], 0.0, f64::INFINITY);
+        assert!((b.slope() - 2.0).abs() < 0.05, "{}", b.slope());
+        let centres = net.centres();
+        let table = Neighbourhoods::new(centres, 2);
+        // Off its outer side (its hull's inner side holds the chords).
+        for h in [0.25, 0.5, 1.0] {
+            let x = [5.5, 0.01 * 5.5 * 5.5 - h];
+            let (d, outside) = table.nearest_and_outside(centres, &x);
+            assert!((outside - h).abs() < 0.05 * h + 0.01, "h {h}: {outside}");
+            assert_eq!((d, outside), nearest_and_outside(centres, &x));
+            assert!(b.at(centres, &x) >= b.at_distance(d) + 1.9 * h);
+        }
+        // On the curve, between two centres: the leave-out term alone.
+        let on = [5.5, 0.01 * 5.5 * 5.5];
+        let (d, outside) = table.nearest_and_outside(centres, &on);
+        assert!(outside < 0.02, "{outside}");
+        assert!((b.at(centres, &on) - b.at_distances(d, outside)).abs() < 1e-12);
+        // Amid a grid of centres, every point is inside its nearest centre's neighbourhood.
+        let (grid, values) = grid_fit(1.0);
+        let g = ErrorBound::estimate(&grid, &values, &[], 0.0, f64::INFINITY);
+        let table = Neighbourhoods::new(grid.centres(), 2);
+        for x in [[1.3, 2.6], [2.5, 2.5], [3.9, 1.1], [4.5, 4.2]] {
+            let (d, outside) = table.nearest_and_outside(grid.centres(), &x);
+            assert_eq!(outside, 0.0, "{x:?}");
+            assert_eq!(g.at(grid.centres(), &x), g.at_distance(d));
+            assert_eq!((d, outside), nearest_and_outside(grid.centres(), &x));
+        }
+        // Outside the grid, the lateral term is the distance to it.
+        let (_, outside) = table.nearest_and_outside(grid.centres(), &[2.5, 6.0]);
+        assert!((outside - 1.0).abs() < 1e-9, "{outside}");
     }
 
     #[test]

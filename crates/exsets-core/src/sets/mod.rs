@@ -29,8 +29,8 @@ mod trajectory;
 mod unordered;
 mod validated;
 
-pub(crate) use bound::appearance_diameter;
 pub use bound::{BOUND_SAFETY, BoundSource, ErrorBound, FLOOR_OF_CEILING, bound_power};
+pub(crate) use bound::{Neighbourhoods, appearance_diameter};
 pub use error::SetError;
 pub use example_set::ExampleSet;
 pub use incremental::{Learner, Pushed};
