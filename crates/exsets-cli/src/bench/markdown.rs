@@ -123,6 +123,49 @@ fn images_table(s: &mut String, sc: &SceneReport) {
     }
 }
 
+/// The headline table: per scene, answered / invalid in the examples' hull for the global
+/// RBF, the refusing global RBF and the default, the default over all queries, and how many
+/// of its answers exceeded their bound. `bench` prints it at the end, and the report opens
+/// with it.
+pub(super) fn headline(r: &Report) -> String {
+    let mut s = String::from(
+        "| scene | examples | global RBF | global RBF refusing beyond 5 steps | **default** (sets, validated) | default, all queries | default: bound exceeded |\n|---|---|---|---|---|---|---|\n",
+    );
+    let pair = |a: f64, b: f64| format!("{:.1} % / {:.1} %", 100.0 * a, 100.0 * b);
+    for sc in &r.scenes {
+        let find = |name: &str| sc.methods.iter().find(|m| m.method == name);
+        let in_hull = |m: Option<&MethodScore>| {
+            m.map_or_else(
+                || "–".to_owned(),
+                |m| pair(m.answered_in_hull_fraction, m.invalid_in_hull_fraction),
+            )
+        };
+        let default = find(super::DEFAULT_METHOD);
+        let _ = writeln!(
+            s,
+            "| `{}`{} | {} | {} | {} | **{}** | {} | {} |",
+            sc.name,
+            if sc.role == Role::HeldOut {
+                " (held out)"
+            } else {
+                ""
+            },
+            sc.examples,
+            in_hull(find("global RBF")),
+            in_hull(find(super::REFUSING_METHOD)),
+            in_hull(default),
+            default.map_or_else(
+                || "–".to_owned(),
+                |m| pair(m.answered_fraction, m.invalid_fraction)
+            ),
+            default
+                .and_then(|m| m.bound_exceeded_fraction)
+                .map_or_else(|| "–".to_owned(), |f| format!("{:.1} %", 100.0 * f)),
+        );
+    }
+    s
+}
+
 pub(super) fn markdown(r: &Report) -> String {
     let mut s = String::new();
     let _ = writeln!(
@@ -157,6 +200,11 @@ pub(super) fn markdown(r: &Report) -> String {
         armsim::VALIDITY_THRESHOLD_UPPER_ARM,
         100.0 * super::mocap::LENGTH_TOLERANCE,
         super::mocap::EPSILON_CM
+    );
+    let _ = writeln!(
+        s,
+        "Answered / invalid among the queries inside the examples' hull, at each scene's ε:\n\n{}",
+        headline(r)
     );
     for role in [Role::Tuning, Role::HeldOut] {
         let title = match role {

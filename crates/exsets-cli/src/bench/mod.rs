@@ -657,6 +657,13 @@ pub(crate) fn run(a: &BenchArgs) -> Result<()> {
     outputs.save_bytes(&a.out.join("report.md"), md.as_bytes())?;
     outputs.commit()?;
     say!("wrote {}", a.out.join("report.md").display());
+    // The headline on standard output: all a pipe gets (progress and notes go to the
+    // terminal's standard error).
+    std::io::Write::write_all(
+        &mut std::io::stdout().lock(),
+        markdown::headline(&report).as_bytes(),
+    )
+    .context("standard output")?;
     Ok(())
 }
 
