@@ -532,13 +532,22 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
     writeln!(stdout, "model: {}", a.model.display())?;
     writeln!(
         stdout,
-        "params: epsilon {}, seeds {:?}, kernel {}, tail {:?}, validity {:?}, centres {:?}",
+        "params: epsilon {} (the contour's units), seeds {:?}, kernel {}, tail {:?}, validity {:?}, centres {}",
         p.epsilon,
         p.seeds,
         p.rbf.kernel().name(),
         p.rbf.tail(),
         p.validity,
-        p.centres
+        // Validated sets interpolate from every member and admitted example, whatever
+        // `centres` says.
+        if matches!(
+            p.validity,
+            ValidityMode::Validated | ValidityMode::ValidatedCore
+        ) {
+            "every member and admitted example (validated regions)".to_owned()
+        } else {
+            format!("{:?}", p.centres)
+        }
     )?;
     writeln!(stdout, "sets: {}", report.sets.len())?;
     writeln!(

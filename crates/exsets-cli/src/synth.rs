@@ -2,6 +2,7 @@
 //! are made.
 
 use std::cell::RefCell;
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -225,6 +226,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     }
     let contours = a.png.as_ref().map(|dir| (dir, shape_bounds(&seq)));
     let source = |i: usize| query_source(a, i);
+    let summary = Summary::default();
     // One query's record, and its pictures: run as the results are written.
     let mut answer = |i: usize| -> Result<SynthRecord> {
         let q = &queries[i];
@@ -263,6 +265,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
                 (&out, Vec::new())
             }
         };
+        summary.add(synthesis);
         let record = SynthRecord {
             query: q.clone(),
             shape: synthesis.shape.iter().map(|p| [p.x, p.y]).collect(),
@@ -298,7 +301,50 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     written?;
     results.append(pictures);
     results.commit()?;
+    say!("{}", summary.line(queries.len()));
     Ok(())
+}
+
+/// What `synth` says on standard error when it is done: how many queries were answered
+/// where asked, how many clamped and how far, and the largest error bound.
+#[derive(Debug, Default)]
+struct Summary {
+    clamped: std::cell::Cell<usize>,
+    farthest: std::cell::Cell<f64>,
+    largest_bound: std::cell::Cell<Option<f64>>,
+}
+
+impl Summary {
+    fn add(&self, s: &Synthesis) {
+        if s.clamped {
+            self.clamped.set(self.clamped.get() + 1);
+            self.farthest.set(self.farthest.get().max(s.clamp_distance));
+        }
+        if let Some(b) = s.bound {
+            self.largest_bound
+                .set(Some(self.largest_bound.get().map_or(b, |m| m.max(b))));
+        }
+    }
+
+    fn line(&self, queries: usize) -> String {
+        let clamped = self.clamped.get();
+        let mut line = format!(
+            "{queries} {}: {} answered where asked, {clamped} clamped",
+            if queries == 1 { "query" } else { "queries" },
+            queries - clamped
+        );
+        if clamped > 0 {
+            let _ = write!(
+                line,
+                " (the farthest {:.3} from its query, in the parameter's units)",
+                self.farthest.get()
+            );
+        }
+        if let Some(b) = self.largest_bound.get() {
+            let _ = write!(line, "; largest error bound {b:.3} (the contour's units)");
+        }
+        line
+    }
 }
 
 /// Where query `i` of the run came from, for its errors: `--at` (given first) or the
