@@ -272,6 +272,9 @@ impl ViewerApp {
                 }
                 self.playback.forget_path();
                 self.textures = None;
+                // The panel shows what this model was learned with: an opened model's own
+                // settings, not the ones it was opened with.
+                self.draft = state.config().clone();
                 self.state = Some(state);
             }
             Err(e) => self.last_error = Some(e.to_string()),

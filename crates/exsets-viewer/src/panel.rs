@@ -118,6 +118,15 @@ pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
 }
 
 fn learning_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
+    if let Some(path) = app.state.as_ref().and_then(ViewerState::file) {
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        ui.label(format!(
+            "showing {name}, with its own settings below; \"learn\" makes a new walk of the scene"
+        ));
+    }
     let d = &mut app.draft;
     egui::ComboBox::from_label("scene")
         .selected_text(d.preset.name())

@@ -144,6 +144,8 @@ pub struct SetSection {
 pub struct ViewerState {
     config: LearnConfig,
     name: String,
+    /// The file the examples (and model) came from; `None` for a built-in walk.
+    file: Option<std::path::PathBuf>,
     /// armsim's scene when the figure is its arm; `None` for a figure of its own.
     scene: Option<Scene>,
     plane: ParamPlane,
@@ -287,7 +289,9 @@ impl ViewerState {
         if let Some(l) = &learned {
             config.params = l.params().clone();
         }
-        Self::assemble(&config, name, scene, seq, learned, images, progress)
+        let mut state = Self::assemble(&config, name, scene, seq, learned, images, progress)?;
+        state.file = Some(path.to_owned());
+        Ok(state)
     }
 
     /// The model over `examples`: `learned` as given or learned now, the networks, and the
@@ -364,6 +368,7 @@ impl ViewerState {
         Ok(Self {
             config: config.clone(),
             name,
+            file: None,
             scene,
             plane,
             slice,
@@ -612,10 +617,17 @@ impl ViewerState {
             .filter_map(|e| hand_of(&e.param))
     }
 
-    /// What the model was learned from.
+    /// What the model was learned from: for an opened file, its own learning parameters and
+    /// example count.
     #[must_use]
     pub fn config(&self) -> &LearnConfig {
         &self.config
+    }
+
+    /// The file the examples (and model) came from; `None` for a built-in walk.
+    #[must_use]
+    pub fn file(&self) -> Option<&Path> {
+        self.file.as_deref()
     }
 
     /// The image model, when learned with images.

@@ -462,6 +462,43 @@ fn opening_files_from_the_panel_shows_errors_and_keeps_the_model() {
     assert!(h.query_by_label_contains("learned").is_some());
 }
 
+/// An opened model's panel shows the settings it was learned with (its ε, its example
+/// count), not the defaults it was opened with, and says which file it shows.
+#[test]
+fn an_opened_models_panel_shows_its_own_settings() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = Preset::Paper.scene();
+    let walk = scene
+        .random_walk(&armsim::WalkSpec {
+            samples: 300,
+            seed: 4,
+            images: armsim::ImageMode::None,
+            ..armsim::WalkSpec::default()
+        })
+        .unwrap();
+    let learned = exsets_core::learn_trajectory(&walk.seq, LearnParams::new(2.5)).unwrap();
+    let model = dir.path().join("mine-model.json");
+    let records = exsets_format::records_of(&walk.seq, None);
+    exsets_format::save_model(&model, &records, walk.seq.parts(), &learned).unwrap();
+    let mut h = opened(&model);
+    assert_eq!(h.state().draft.params.epsilon, 2.5);
+    assert_eq!(h.state().draft.samples, walk.seq.len());
+    assert!(
+        h.query_by_label_contains("showing mine-model.json")
+            .is_some()
+    );
+    // A built-in walk learned from the panel shows no file.
+    h.get_by_label("learn").click();
+    h.step();
+    until_learned(&mut h);
+    h.run();
+    assert!(viewer(&h).file().is_none());
+    assert!(
+        h.query_by_label_contains("showing mine-model.json")
+            .is_none()
+    );
+}
+
 /// Opens `path` in a new window and waits for it to be learned.
 fn opened(path: &std::path::Path) -> Harness<'static, ViewerApp> {
     let config = LearnConfig {
