@@ -933,3 +933,23 @@ fn import_refuses_bad_frames_masks_and_rows_clearly() {
     let err = run_fails(with(&["--skip-bad"]));
     assert!(err.contains("000005.png"), "{err}");
 }
+
+/// A reader that closes standard output early (`exsets inspect m.json | head -1`) ends the
+/// command with a failure status and no message: nothing is wrong with the model.
+#[cfg(unix)]
+#[test]
+fn a_closed_standard_output_ends_quietly() {
+    let (dir, _, _) = fitted();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_exsets"))
+        .args(["inspect", "model.json"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    // Closed before the command writes a line.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("wait");
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(String::from_utf8_lossy(&out.stderr), "");
+}
