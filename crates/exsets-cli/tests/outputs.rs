@@ -288,62 +288,82 @@ fn a_failed_bench_leaves_no_folder() {
     }
 }
 
+/// A fitted model with images and, beside it, `q.csv`: enough queries that `synth` is still
+/// making images when the test interrupts it, into `img/`.
+#[cfg(unix)]
+fn long_synth() -> tempfile::TempDir {
+    let dir = fitted_with_images("150");
+    let queries: String = (0..4000)
+        .map(|i| format!("{},{}\n", 100 + i % 80, 100 + i / 80))
+        .collect();
+    std::fs::write(dir.path().join("q.csv"), queries).expect("write");
+    std::fs::create_dir(dir.path().join("img")).expect("mkdir");
+    dir
+}
+
+/// The `synth` arguments that answer `queries` into `img/` and `out.json`.
+#[cfg(unix)]
+fn synth_images(queries: &str) -> [&str; 8] {
+    [
+        "synth",
+        "model.json",
+        "--queries",
+        queries,
+        "--images",
+        "img",
+        "--out",
+        "out.json",
+    ]
+}
+
+/// Starts [`long_synth`]'s `synth` in `d` and returns once `staged()` counts three staged
+/// images, with the run still going.
+#[cfg(unix)]
+fn synth_staging(d: &Path, staged: impl Fn() -> usize) -> std::process::Child {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_exsets"))
+        .args(synth_images("q.csv"))
+        .current_dir(d)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn");
+    let started = std::time::Instant::now();
+    while staged() < 3 {
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(120),
+            "no image staged"
+        );
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "synth ended early"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child
+}
+
 /// Interrupted while it makes images (Ctrl-C, SIGTERM), `synth` removes what it wrote — its
 /// staged images and temporary files — and nothing else: images an earlier run left in the
 /// folder stay as they were. It exits with 130, as a shell expects.
 #[cfg(unix)]
 #[test]
 fn an_interrupted_synth_removes_only_what_it_wrote() {
-    let dir = fitted_with_images("150");
+    let dir = long_synth();
     let d = dir.path();
-    // Enough queries that the run is still making images when it is interrupted.
-    let queries: String = (0..4000)
-        .map(|i| format!("{},{}\n", 100 + i % 80, 100 + i / 80))
-        .collect();
-    std::fs::write(d.join("q.csv"), queries).expect("write");
-    std::fs::create_dir(d.join("img")).expect("mkdir");
     for name in ["img/image_0000.png", "img/image_0001.png", "out.json"] {
         std::fs::write(d.join(name), b"an earlier run").expect("write");
     }
+    let staged = || {
+        std::fs::read_dir(d.join("img"))
+            .expect("img")
+            .filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.file_name().to_string_lossy().starts_with(".exsets-"))
+            })
+            .count()
+    };
     for signal in ["-INT", "-TERM"] {
         let before = snapshot(d);
-        let mut child = Command::new(env!("CARGO_BIN_EXE_exsets"))
-            .args([
-                "synth",
-                "model.json",
-                "--queries",
-                "q.csv",
-                "--images",
-                "img",
-                "--out",
-                "out.json",
-            ])
-            .current_dir(d)
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .expect("spawn");
-        // Wait until it has staged a few images.
-        let started = std::time::Instant::now();
-        let staged = || {
-            std::fs::read_dir(d.join("img"))
-                .expect("img")
-                .filter(|e| {
-                    e.as_ref()
-                        .is_ok_and(|e| e.file_name().to_string_lossy().starts_with(".exsets-"))
-                })
-                .count()
-        };
-        while staged() < 3 {
-            assert!(
-                started.elapsed() < std::time::Duration::from_secs(120),
-                "no image staged"
-            );
-            assert!(
-                child.try_wait().expect("wait").is_none(),
-                "synth ended early"
-            );
-            std::thread::sleep(std::time::Duration::from_millis(5));
-        }
+        let mut child = synth_staging(d, staged);
         let killed = Command::new("kill")
             .args([signal, &child.id().to_string()])
             .status()
@@ -360,14 +380,9 @@ fn an_interrupted_synth_removes_only_what_it_wrote() {
 #[cfg(target_os = "linux")]
 #[test]
 fn a_killed_runs_leftovers_are_removed_by_the_next_run() {
-    let dir = fitted_with_images("150");
+    let dir = long_synth();
     let d = dir.path();
-    let queries: String = (0..4000)
-        .map(|i| format!("{},{}\n", 100 + i % 80, 100 + i / 80))
-        .collect();
-    std::fs::write(d.join("q.csv"), queries).expect("write");
     std::fs::write(d.join("q3.csv"), "150,150\n151,150\n152,150\n").expect("write");
-    std::fs::create_dir(d.join("img")).expect("mkdir");
     // Another program's file whose name only looks like a leftover, and a leftover of a run in
     // another PID namespace, which this run cannot judge.
     let foreign = [".exsets-notes.tmp", ".exsets-p1s2n3b0a1b2c3d-x.tmp"];
@@ -383,49 +398,11 @@ fn a_killed_runs_leftovers_are_removed_by_the_next_run() {
         names.sort();
         names
     };
-    let mut child = Command::new(env!("CARGO_BIN_EXE_exsets"))
-        .args([
-            "synth",
-            "model.json",
-            "--queries",
-            "q.csv",
-            "--images",
-            "img",
-            "--out",
-            "out.json",
-        ])
-        .current_dir(d)
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .expect("spawn");
-    let started = std::time::Instant::now();
-    while leftovers().len() < 3 {
-        assert!(
-            started.elapsed() < std::time::Duration::from_secs(120),
-            "no image staged"
-        );
-        assert!(
-            child.try_wait().expect("wait").is_none(),
-            "synth ended early"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
+    let mut child = synth_staging(d, || leftovers().len());
     child.kill().expect("SIGKILL");
     child.wait().expect("wait");
     assert!(leftovers().len() >= 3, "{:?}", leftovers());
-    ok(
-        &[
-            "synth",
-            "model.json",
-            "--queries",
-            "q3.csv",
-            "--images",
-            "img",
-            "--out",
-            "out.json",
-        ],
-        d,
-    );
+    ok(&synth_images("q3.csv"), d);
     assert_eq!(leftovers(), Vec::<String>::new());
     for name in foreign {
         assert_eq!(

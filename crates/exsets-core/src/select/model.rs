@@ -9,7 +9,7 @@ use crate::example::ExampleSeq;
 use crate::rbf::Rbf;
 use crate::rbf::query::QueryRbf;
 use crate::region::{Region, SupportRegion, Tolerance, bbox_of, box_scale};
-use crate::sets::{ErrorBound, LearnedSets, Neighbourhoods, appearance_diameter};
+use crate::sets::{ErrorBound, LearnedSets, Near, Neighbourhoods, appearance_diameter};
 
 /// One set at query time: its region, median parameter and shape network.
 #[derive(Debug, Clone)]
@@ -30,9 +30,14 @@ impl Entry {
     /// Distance from `x` to the nearest centre, and to the hull of its neighbourhood: what
     /// the bound is of ([`ErrorBound::at`]).
     #[inline]
+    fn near(&self, x: &[f64]) -> Option<Near> {
+        self.neighbourhoods.near(self.net.fitted().centres(), x)
+    }
+
+    /// `(distance, outside)` of [`Self::near`].
+    #[inline]
     fn nearest_and_outside(&self, x: &[f64]) -> (f64, f64) {
-        self.neighbourhoods
-            .nearest_and_outside(self.net.fitted().centres(), x)
+        Near::distances(self.near(x))
     }
 
     #[inline]
@@ -430,19 +435,19 @@ impl SetModel {
         let dim = x.len();
         let eps = self.epsilon;
         // Most clamp targets are vouched for already.
-        let (nearest, outside) = entry.nearest_and_outside(param_used);
+        let near = entry.near(param_used);
+        let (nearest, outside) = Near::distances(near);
         let here = bound.at_distances(nearest, outside);
         if bound.at_distance(nearest) <= eps {
             return (distance, Some(here));
         }
-        let Some((c, d)) = centres
-            .chunks_exact(dim)
-            .map(|c| (c, squared_distance(c, param_used)))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(c, d2)| (c, d2.sqrt()))
-        else {
+        let Some(near) = near else {
             return (distance, Some(here));
         };
+        let (c, d) = (
+            &centres[near.centre * dim..(near.centre + 1) * dim],
+            near.distance,
+        );
         // Every point nearer a centre than this is within ε, whatever centre is nearest.
         let reach = bound.reach(eps);
         let mut moved = [0.0; 8];

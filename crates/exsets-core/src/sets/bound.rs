@@ -324,24 +324,74 @@ pub(crate) struct Neighbourhoods {
     per: usize,
 }
 
+/// A parameter's nearest centre and how far it lies from it and off the hull of its
+/// neighbourhood ([`Neighbourhoods`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Near {
+    /// The nearest centre's index (the first of equally near ones).
+    pub centre: usize,
+    /// The distance to it.
+    pub distance: f64,
+    /// The distance to the hull of its neighbourhood (0 inside; at most `distance`).
+    pub outside: f64,
+}
+
+impl Near {
+    /// `(distance, outside)` of `near`, or of a parameter with no centre at all.
+    pub(crate) fn distances(near: Option<Self>) -> (f64, f64) {
+        near.map_or((f64::INFINITY, 0.0), |n| (n.distance, n.outside))
+    }
+}
+
+/// How many others [`Neighbourhoods`] keeps around each centre, in dimension `dim`.
+fn neighbours_per_centre(dim: usize) -> usize {
+    (HULL_CENTRES_PER_DIM * dim + 1).min(MAX_HULL_CENTRES)
+}
+
+/// The `per` nearest other centres of centre `k`, nearest first (fewer where there are
+/// fewer), as indices.
+fn neighbours_of(centres: &[f64], dim: usize, k: usize, per: usize) -> impl Iterator<Item = usize> {
+    k_nearest(centres, &centres[k * dim..(k + 1) * dim], per + 1)
+        .into_iter()
+        .filter(move |&(d2, i)| d2.is_finite() && i != k)
+        .take(per)
+        .map(|(_, i)| i)
+}
+
+/// [`Near`] for `x`, its nearest centre `nearest` at `distance`, whose neighbourhood is the
+/// `count` centres `member(j)` (`member(0)` the nearest itself).
+fn near_with(
+    centres: &[f64],
+    x: &[f64],
+    (nearest, distance): (usize, f64),
+    member: impl Fn(usize) -> usize,
+    count: usize,
+) -> Near {
+    let dim = x.len();
+    let outside = if distance == 0.0 {
+        0.0
+    } else {
+        let centre = |j: usize| &centres[member(j) * dim..(member(j) + 1) * dim];
+        outside_hull(&centre, count, x).min(distance)
+    };
+    Near {
+        centre: nearest,
+        distance,
+        outside,
+    }
+}
+
 impl Neighbourhoods {
     /// The neighbourhoods of `centres` (row-major, `dim` coordinates each).
     pub(crate) fn new(centres: &[f64], dim: usize) -> Self {
         if dim == 0 {
             return Self::default();
         }
-        let per = (HULL_CENTRES_PER_DIM * dim + 1).min(MAX_HULL_CENTRES);
+        let per = neighbours_per_centre(dim);
         let n = centres.len() / dim;
         let mut others = Vec::with_capacity(n * per);
         for k in 0..n {
-            let near = k_nearest(centres, &centres[k * dim..(k + 1) * dim], per + 1);
-            // The centre itself comes first (or ties with a repeated one): skip it.
-            others.extend(
-                near.iter()
-                    .filter(|&&(_, i)| i != k)
-                    .take(per)
-                    .map(|&(d2, i)| if d2.is_finite() { i as u32 } else { u32::MAX }),
-            );
+            others.extend(neighbours_of(centres, dim, k, per).map(|i| i as u32));
             others.resize((k + 1) * per, u32::MAX);
         }
         Self { others, per }
@@ -353,51 +403,37 @@ impl Neighbourhoods {
         (first != u32::MAX).then_some(first as usize)
     }
 
-    /// Distance from `x` to its nearest of `centres`, and from `x` to the hull of that
-    /// centre's neighbourhood (0 inside it; at most the first).
+    /// [`Near`] for `x` among `centres`; `None` for no centre.
     #[inline]
-    pub(crate) fn nearest_and_outside(&self, centres: &[f64], x: &[f64]) -> (f64, f64) {
-        let dim = x.len();
-        let Some((nearest, distance)) = nearest_index(centres, x) else {
-            return (f64::INFINITY, 0.0);
-        };
-        if distance == 0.0 || self.per == 0 {
-            return (distance, 0.0);
-        }
-        let row = &self.others[nearest * self.per..(nearest + 1) * self.per];
+    pub(crate) fn near(&self, centres: &[f64], x: &[f64]) -> Option<Near> {
+        let nearest = nearest_index(centres, x)?;
+        let row = &self.others[nearest.0 * self.per..(nearest.0 + 1) * self.per];
         let count = 1 + row.iter().take_while(|&&i| i != u32::MAX).count();
-        let index = |j: usize| if j == 0 { nearest } else { row[j - 1] as usize };
-        let centre = |j: usize| &centres[index(j) * dim..(index(j) + 1) * dim];
-        (distance, outside_hull(&centre, count, x).min(distance))
+        let member = |j: usize| {
+            if j == 0 {
+                nearest.0
+            } else {
+                row[j - 1] as usize
+            }
+        };
+        Some(near_with(centres, x, nearest, member, count))
     }
 }
 
 /// Distance from `x` to its nearest centre, and from `x` to the hull of that centre and its
-/// nearest others ([`Neighbourhoods`], found by a scan: for one query).
+/// nearest others ([`Neighbourhoods`], the one row found by a scan: for one query).
 pub(crate) fn nearest_and_outside(centres: &[f64], x: &[f64]) -> (f64, f64) {
     let dim = x.len();
-    let Some((nearest, distance)) = nearest_index(centres, x) else {
-        return (f64::INFINITY, 0.0);
-    };
-    if distance == 0.0 {
-        return (0.0, 0.0);
-    }
-    let per = (HULL_CENTRES_PER_DIM * dim + 1).min(MAX_HULL_CENTRES);
-    let near = k_nearest(
-        centres,
-        &centres[nearest * dim..(nearest + 1) * dim],
-        per + 1,
-    );
-    let mut members = [nearest; MAX_HULL_CENTRES + 1];
-    let mut count = 1;
-    for &(d2, i) in &near {
-        if d2.is_finite() && i != nearest && count <= per {
+    let near = nearest_index(centres, x).map(|nearest| {
+        let mut members = [nearest.0; MAX_HULL_CENTRES + 1];
+        let mut count = 1;
+        for i in neighbours_of(centres, dim, nearest.0, neighbours_per_centre(dim)) {
             members[count] = i;
             count += 1;
         }
-    }
-    let centre = |j: usize| &centres[members[j] * dim..(members[j] + 1) * dim];
-    (distance, outside_hull(&centre, count, x).min(distance))
+        near_with(centres, x, nearest, |j| members[j], count)
+    });
+    Near::distances(near)
 }
 
 /// The `k` (at most `MAX_HULL_CENTRES + 1`) nearest of `centres` to `x`, nearest first, as
@@ -707,14 +743,14 @@ mod tests {
         // Off its outer side (its hull's inner side holds the chords).
         for h in [0.25, 0.5, 1.0] {
             let x = [5.5, 0.01 * 5.5 * 5.5 - h];
-            let (d, outside) = table.nearest_and_outside(centres, &x);
+            let (d, outside) = Near::distances(table.near(centres, &x));
             assert!((outside - h).abs() < 0.05 * h + 0.01, "h {h}: {outside}");
             assert_eq!((d, outside), nearest_and_outside(centres, &x));
             assert!(b.at(centres, &x) >= b.at_distance(d) + 1.9 * h);
         }
         // On the curve, between two centres: the leave-out term alone.
         let on = [5.5, 0.01 * 5.5 * 5.5];
-        let (d, outside) = table.nearest_and_outside(centres, &on);
+        let (d, outside) = Near::distances(table.near(centres, &on));
         assert!(outside < 0.02, "{outside}");
         assert!((b.at(centres, &on) - b.at_distances(d, outside)).abs() < 1e-12);
         // Amid a grid of centres, every point is inside its nearest centre's neighbourhood.
@@ -722,13 +758,13 @@ mod tests {
         let g = ErrorBound::estimate(&grid, &values, &[], 0.0, f64::INFINITY);
         let table = Neighbourhoods::new(grid.centres(), 2);
         for x in [[1.3, 2.6], [2.5, 2.5], [3.9, 1.1], [4.5, 4.2]] {
-            let (d, outside) = table.nearest_and_outside(grid.centres(), &x);
+            let (d, outside) = Near::distances(table.near(grid.centres(), &x));
             assert_eq!(outside, 0.0, "{x:?}");
             assert_eq!(g.at(grid.centres(), &x), g.at_distance(d));
             assert_eq!((d, outside), nearest_and_outside(grid.centres(), &x));
         }
         // Outside the grid, the lateral term is the distance to it.
-        let (_, outside) = table.nearest_and_outside(grid.centres(), &[2.5, 6.0]);
+        let (_, outside) = Near::distances(table.near(grid.centres(), &[2.5, 6.0]));
         assert!((outside - 1.0).abs() < 1e-9, "{outside}");
     }
 
