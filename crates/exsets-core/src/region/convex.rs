@@ -42,6 +42,9 @@ use super::{HullError, Tolerance};
 /// * span dimension ≥ 3: extreme points by Wolfe's minimum-norm-point algorithm (point `i` is
 ///   extreme iff its distance to the hull of the others exceeds `tol / 2`), containment and
 ///   nearest point by Wolfe's algorithm on the vertices. These queries allocate small buffers.
+///   Set learning grows a hull a point at a time; each step tests only the earlier vertices
+///   and the new points, and keeps without a test each earlier vertex that a separating
+///   direction, found when it was tested, still shows extreme.
 ///
 /// # Serialization
 /// Serialized as its input points and [`Tolerance`]; deserializing rebuilds (and so validates)
@@ -85,8 +88,37 @@ enum Shape {
     Interval { lo: f64, hi: f64 },
     /// A polygon in the span's two coordinates.
     Polygon(Polygon),
-    /// The vertices' span coordinates, row-major with rows of length `k`.
-    Polytope { k: usize, coords: Vec<f64> },
+    /// The vertices' span coordinates, row-major with rows of length `k`, and why each is
+    /// one.
+    Polytope {
+        k: usize,
+        coords: Vec<f64>,
+        witnesses: Vec<Witness>,
+        /// The points that stand for their duplicates ([`representatives`]).
+        reps: Vec<usize>,
+    },
+}
+
+/// Why a vertex of a polytope is one: every other point lies at least `margin` below it
+/// along the unit direction `normal` (span coordinates). So it is farther than `margin` from
+/// the hull of the others, and stays a vertex among more points as long as each lies that
+/// far below it too.
+#[derive(Debug, Clone, PartialEq)]
+struct Witness {
+    normal: Vec<f64>,
+    margin: f64,
+}
+
+/// What a hull of fewer of the points says about the vertices ([`Hull::extended`]).
+struct Before<'a> {
+    /// The only points that can be vertices, ascending: the earlier hull's vertices, then
+    /// every point after the earlier hull's.
+    candidates: Vec<usize>,
+    /// The earlier hull's witnesses, by vertex (its first vertices among `candidates`),
+    /// where its span coordinates are these.
+    witnesses: Option<&'a [Witness]>,
+    /// The first point after the earlier hull's.
+    first_new: usize,
 }
 
 /// Which construction to use (the general one cross-checks the 2-D fast path in tests).
@@ -159,7 +191,44 @@ impl Hull {
         Ok(Self::from_point_set(points, tolerance, method))
     }
 
+    /// The hull of `points`, whose first [`len`](Self::len) points are this hull's: the hull
+    /// [`try_with_tolerance`](Self::try_with_tolerance) gives, with this hull's tolerance.
+    ///
+    /// Faster where the span has 3 or more dimensions: a point that is not a vertex here is
+    /// not one among more points, so only this hull's vertices and the points after its own
+    /// are tested. (The hull of the others only grows, and the tolerance with it.) That
+    /// holds while the duplicates among this hull's points stay the same and the span keeps
+    /// its dimension; otherwise, or when the first points are not this hull's, every point
+    /// is tested, as from scratch.
+    ///
+    /// # Errors
+    /// As [`try_with_tolerance`](Self::try_with_tolerance).
+    pub(crate) fn extended<P: AsRef<[f64]>>(&self, points: &[P]) -> Result<Self, HullError> {
+        let points = PointSet::try_from_points(points)?;
+        let before = (points.dim() == self.dim()
+            && points.len() >= self.len()
+            && (0..self.len()).all(|i| points.point(i) == self.points.point(i)))
+        .then_some(self);
+        Ok(Self::from_point_set_after(
+            points,
+            self.tolerance,
+            Method::Auto,
+            before,
+        ))
+    }
+
     fn from_point_set(points: PointSet, tolerance: Tolerance, method: Method) -> Self {
+        Self::from_point_set_after(points, tolerance, method, None)
+    }
+
+    /// [`from_point_set`](Self::from_point_set), given the hull of the first of `points`,
+    /// where there is one ([`extended`](Self::extended)).
+    fn from_point_set_after(
+        points: PointSet,
+        tolerance: Tolerance,
+        method: Method,
+        before: Option<&Self>,
+    ) -> Self {
         let (diag, max_abs) = points.scale();
         let tol = tolerance.resolve(diag, max_abs);
         let eps = 0.5 * tol;
@@ -181,10 +250,14 @@ impl Hull {
                         let v = poly.ccw().to_vec();
                         (Shape::Polygon(poly), v)
                     }
-                    None => polytope(&coords, k, eps),
+                    None => polytope(&coords, k, eps, representatives(&coords, k, eps), None),
                 }
             }
-            _ => polytope(&coords, k, eps),
+            _ => {
+                let reps = representatives(&coords, k, eps);
+                let before = before.and_then(|b| b.before_extending(&span, &reps, eps, n));
+                polytope(&coords, k, eps, reps, before.as_ref())
+            }
         };
         vertices.sort_unstable();
         vertices.dedup();
@@ -200,6 +273,40 @@ impl Hull {
             vertices,
             interior,
         }
+    }
+
+    /// What this hull says about the vertices of a hull of its points and then more, `len`
+    /// in all (in `span`, with representatives `reps` of the duplicates within `eps`): only
+    /// its vertices and the points after its own can be vertices. `None` when that does not
+    /// follow: another span dimension, a smaller tolerance, or other duplicates among this
+    /// hull's points.
+    fn before_extending(
+        &self,
+        span: &AffineSpan,
+        reps: &[usize],
+        eps: f64,
+        len: usize,
+    ) -> Option<Before<'_>> {
+        let Shape::Polytope {
+            witnesses,
+            reps: old_reps,
+            ..
+        } = &self.shape
+        else {
+            return None;
+        };
+        let n = self.len();
+        let same_reps = reps.iter().take_while(|&&r| r < n).eq(old_reps.iter());
+        if self.span.k() != span.k() || eps < 0.5 * self.tol || !same_reps {
+            return None;
+        }
+        let mut candidates = self.vertices.clone();
+        candidates.extend(n..len);
+        Some(Before {
+            candidates,
+            witnesses: (self.span == *span).then_some(witnesses.as_slice()),
+            first_new: n,
+        })
     }
 
     /// Dimension `d` of the points.
@@ -435,30 +542,108 @@ fn interval(t: &[f64], eps: f64) -> (Shape, Vec<usize>) {
 
 /// General method: deduplicate (lowest index first), then keep the points whose distance to
 /// the hull of the other representatives exceeds `eps` (Wolfe's algorithm).
-fn polytope(coords: &[f64], k: usize, eps: f64) -> (Shape, Vec<usize>) {
-    let n = coords.len() / k;
+///
+/// With `before` ([`Hull::extended`]) only its candidates are tested, and an earlier vertex
+/// whose witness still holds over the new points is kept without Wolfe's algorithm: its
+/// distance to the hull of the others is at least the witness's margin, so the test would
+/// keep it too.
+fn polytope(
+    coords: &[f64],
+    k: usize,
+    eps: f64,
+    reps: Vec<usize>,
+    before: Option<&Before<'_>>,
+) -> (Shape, Vec<usize>) {
     let row = |i: usize| &coords[i * k..(i + 1) * k];
-    let eps2 = eps * eps;
-    let mut reps: Vec<usize> = Vec::new();
-    for i in 0..n {
-        if !reps.iter().any(|&r| dist2(row(r), row(i)) <= eps2) {
-            reps.push(i);
-        }
+    if reps.len() == 1 {
+        let shape = Shape::Polytope {
+            k,
+            coords: row(reps[0]).to_vec(),
+            witnesses: Vec::new(),
+            reps: reps.clone(),
+        };
+        return (shape, reps);
     }
     let mut near = vec![0.0; k];
-    let vertices: Vec<usize> = if reps.len() == 1 {
-        reps
-    } else {
-        reps.iter()
-            .copied()
-            .filter(|&i| nearest_in_hull(coords, k, &reps, Some(i), row(i), &mut near) > eps)
-            .collect()
-    };
+    let mut vertices = Vec::new();
+    let mut witnesses = Vec::new();
+    for &i in &reps {
+        let old = match before {
+            Some(b) if b.candidates.binary_search(&i).is_err() => continue,
+            Some(b) => b.witnesses.and_then(|w| {
+                let at = b.candidates.binary_search(&i).ok()?;
+                w.get(at).filter(|_| i < b.first_new)
+            }),
+            None => None,
+        };
+        if let Some(w) = old {
+            let first_new = before.map_or(0, |b| b.first_new);
+            let fresh = reps.iter().copied().filter(|&j| j >= first_new);
+            let m = w.margin.min(lowest_below(coords, k, i, &w.normal, fresh));
+            if m > eps {
+                vertices.push(i);
+                witnesses.push(Witness {
+                    normal: w.normal.clone(),
+                    margin: m,
+                });
+                continue;
+            }
+        }
+        let d = nearest_in_hull(coords, k, &reps, Some(i), row(i), &mut near);
+        if d > eps {
+            let normal: Vec<f64> = row(i).iter().zip(&near).map(|(p, q)| (p - q) / d).collect();
+            let m = lowest_below(coords, k, i, &normal, reps.iter().copied());
+            vertices.push(i);
+            witnesses.push(Witness { normal, margin: m });
+        }
+    }
     let vcoords = vertices
         .iter()
         .flat_map(|&i| row(i).iter().copied())
         .collect();
-    (Shape::Polytope { k, coords: vcoords }, vertices)
+    let shape = Shape::Polytope {
+        k,
+        coords: vcoords,
+        witnesses,
+        reps,
+    };
+    (shape, vertices)
+}
+
+/// How far the lowest of the points `others` of `coords` (rows of `k`), point `i` aside, lies
+/// below point `i` along `normal`.
+fn lowest_below(
+    coords: &[f64],
+    k: usize,
+    i: usize,
+    normal: &[f64],
+    others: impl Iterator<Item = usize>,
+) -> f64 {
+    let row = |j: usize| &coords[j * k..(j + 1) * k];
+    others
+        .filter(|&j| j != i)
+        .map(|j| {
+            normal
+                .iter()
+                .zip(row(i).iter().zip(row(j)))
+                .map(|(n, (a, b))| n * (a - b))
+                .sum::<f64>()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The points of `coords` (rows of `k`) that stand for their duplicates: each point with no
+/// earlier representative within `eps`, in order.
+fn representatives(coords: &[f64], k: usize, eps: f64) -> Vec<usize> {
+    let row = |i: usize| &coords[i * k..(i + 1) * k];
+    let eps2 = eps * eps;
+    let mut reps: Vec<usize> = Vec::new();
+    for i in 0..coords.len() / k {
+        if !reps.iter().any(|&r| dist2(row(r), row(i)) <= eps2) {
+            reps.push(i);
+        }
+    }
+    reps
 }
 
 /// Area of the 2-D convex hull of a few points (the general method's thin-set fallback).
@@ -703,6 +888,63 @@ mod tests {
             }
         }
         assert!(h.vertices().len() > 8 && h.vertices().len() < 120);
+    }
+
+    /// Grows hulls point by point, as set learning does, and checks each against a hull
+    /// built from scratch: curves (every point a vertex), clouds (most inside), repeats,
+    /// points that only just leave the hull, a flat start that becomes solid, 4-D.
+    #[test]
+    fn extended_hulls_match_hulls_from_scratch() {
+        let mut r = lcg(11);
+        let curve = |t: f64| vec![t.cos(), t.sin(), 0.3 * t];
+        let mut families: Vec<Vec<Vec<f64>>> = vec![
+            (0..60).map(|i| curve(0.2 * f64::from(i))).collect(),
+            random_points(5, 80, 3),
+            random_points(6, 50, 4),
+        ];
+        // Repeats and near-repeats of earlier points, and points just beyond the hull.
+        let mut repeats = random_points(8, 30, 3);
+        for i in 0..30 {
+            let p = repeats[i].clone();
+            repeats.push(p.iter().map(|v| v + 1e-12 * r()).collect());
+            repeats.push(p.iter().map(|v| v * (1.0 + 1e-7)).collect());
+        }
+        families.push(repeats);
+        // Flat (span 2) for the first 20 points, then solid.
+        let mut flat: Vec<Vec<f64>> = random_points(9, 40, 3);
+        for p in &mut flat[..20] {
+            p[2] = 0.0;
+        }
+        families.push(flat);
+        for (f, points) in families.iter().enumerate() {
+            let mut hull = Hull::try_new(&points[..1]).unwrap();
+            for n in 2..=points.len() {
+                hull = hull.extended(&points[..n]).unwrap();
+                let scratch = Hull::try_new(&points[..n]).unwrap();
+                assert_eq!(
+                    hull.vertices(),
+                    scratch.vertices(),
+                    "family {f}, {n} points"
+                );
+                assert_eq!(
+                    hull.span_dim(),
+                    scratch.span_dim(),
+                    "family {f}, {n} points"
+                );
+            }
+            // Several points at once, as when members inside the hull were added meanwhile.
+            let half = Hull::try_new(&points[..points.len() / 2]).unwrap();
+            let scratch = Hull::try_new(points).unwrap();
+            assert_eq!(
+                half.extended(points).unwrap().vertices(),
+                scratch.vertices()
+            );
+        }
+        // Points that are not the hull's own are all tested.
+        let pts = random_points(12, 20, 3);
+        let other = Hull::try_new(&random_points(13, 10, 3)).unwrap();
+        let scratch = Hull::try_new(&pts).unwrap();
+        assert_eq!(other.extended(&pts).unwrap().vertices(), scratch.vertices());
     }
 
     #[test]

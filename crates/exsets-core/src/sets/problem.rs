@@ -237,10 +237,18 @@ impl Problem {
         epsilon: f64,
     ) -> Result<Option<Candidate>, SetError> {
         let points: Vec<&[f64]> = members.iter().map(|&i| self.param(i)).collect();
-        let hull = match Hull::try_new(&points) {
-            Ok(h) => h,
-            Err(e) => return Err(hull_error(e)),
-        };
+        let hull = Hull::try_new(&points).map_err(hull_error)?;
+        self.evaluate_hull(rbf, members, hull, epsilon)
+    }
+
+    /// [`Self::evaluate`], given the hull of the members' parameters.
+    fn evaluate_hull(
+        &self,
+        rbf: &RbfParams,
+        members: Vec<usize>,
+        hull: Hull,
+        epsilon: f64,
+    ) -> Result<Option<Candidate>, SetError> {
         if hull.interior().is_empty() {
             return Ok(None);
         }
@@ -303,7 +311,10 @@ impl Problem {
         }
         let mut members = set.members.clone();
         members.push(p);
-        Ok(self.evaluate(rbf, members, epsilon)?.map(|c| {
+        // The hull was built when the set last grew outwards; the members added since lie in it.
+        let points: Vec<&[f64]> = members.iter().map(|&i| self.param(i)).collect();
+        let hull = set.hull.extended(&points).map_err(hull_error)?;
+        Ok(self.evaluate_hull(rbf, members, hull, epsilon)?.map(|c| {
             let error = c.interior_error.max(extrapolation);
             Proposal::NewHull(Box::new(c), error)
         }))

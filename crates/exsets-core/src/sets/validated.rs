@@ -4,12 +4,13 @@
 
 use std::ops::ControlFlow;
 
-use super::bound::{ErrorBound, nearest_distance};
+use super::bound::ErrorBound;
 use super::error::SetError;
 use super::mesh::ExampleMesh;
 use super::problem::Problem;
 use crate::rbf::{Rbf, RbfParams};
 use crate::region::lexicographic;
+use crate::select::squared_distance;
 
 /// A set's validated region before it becomes a [`crate::region::SupportRegion`]: the examples it
 /// admitted (its network's centres) and its simplices over them.
@@ -248,15 +249,40 @@ impl Vouch<'_> {
         let dim = corners.first().map_or(0, |c| c.len());
         let mut x = vec![0.0; dim];
         let mut holds = true;
+        // The centre that vouched for the last point, where the next one's search starts.
+        let mut hint = 0;
         for_each_lattice_point(corners.len(), VOUCH_LATTICE, |weights| {
             for (k, v) in x.iter_mut().enumerate() {
                 *v = corners.iter().zip(weights).map(|(c, &w)| c[k] * w).sum();
             }
-            let d = nearest_distance(self.centres, &x);
-            holds = d <= self.reach && self.bound.at_distance(d) <= self.within;
+            holds = self.holds_at(&x, &mut hint);
             holds
         });
         holds
+    }
+
+    /// Whether the nearest centre to `x` lies within `reach` and the bound there within
+    /// `within`: what the test on the nearest centre's distance says, found sooner where a
+    /// centre near enough turns up first. The search starts at centre `hint`, and leaves
+    /// there the centre that vouched.
+    fn holds_at(&self, x: &[f64], hint: &mut usize) -> bool {
+        let passes = |d: f64| d <= self.reach && self.bound.at_distance(d) <= self.within;
+        let dim = x.len();
+        let count = self.centres.len().checked_div(dim).unwrap_or(0);
+        // Every centre this near vouches (the bound grows with the distance); confirmed by
+        // the test itself, so rounding in `reach` changes nothing.
+        let enough = self.reach.min(self.bound.reach(self.within));
+        let enough2 = enough * enough;
+        let mut nearest2 = f64::INFINITY;
+        for j in (*hint..count).chain(0..(*hint).min(count)) {
+            let d2 = squared_distance(&self.centres[j * dim..(j + 1) * dim], x);
+            if d2 <= enough2 && passes(d2.sqrt()) {
+                *hint = j;
+                return true;
+            }
+            nearest2 = nearest2.min(d2);
+        }
+        passes(nearest2.sqrt())
     }
 }
 
@@ -553,6 +579,49 @@ mod tests {
     use crate::sets::{LearnParams, Seeds, ValidityMode, learn_trajectory};
     use crate::testutil::{toy_examples, toy_shape, two_blocks};
 
+    /// The vouching test's early exit (a centre near enough) and its search from the last
+    /// centre that vouched give the verdict of the plain test on the nearest centre.
+    #[test]
+    fn vouching_from_a_hint_agrees_with_the_nearest_centre() {
+        use super::{ErrorBound, Vouch};
+        use crate::rbf::{Kernel, Rbf, RbfParams, Tail};
+        let centres: Vec<[f64; 2]> = (0..40)
+            .map(|i| {
+                let t = f64::from(i) * 0.3;
+                [t.cos() * (1.0 + 0.1 * t), t.sin() * (1.0 + 0.1 * t)]
+            })
+            .collect();
+        let values: Vec<[f64; 2]> = centres
+            .iter()
+            .map(|c| [c[0].sin() * 3.0, c[1] * c[0]])
+            .collect();
+        let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+        let net = Rbf::fit(&params, &centres, &values).unwrap();
+        let bound = ErrorBound::estimate(&net, &values, &[], 1e-6, 10.0);
+        let mut checked = [0_usize; 2];
+        for (within, reach) in [(0.05, 0.2), (0.2, 0.1), (1.0, 1.0), (0.0, 1.0)] {
+            let vouch = Vouch {
+                bound: &bound,
+                centres: net.centres(),
+                within,
+                reach,
+            };
+            let mut hint = 0;
+            for i in 0..400 {
+                let t = f64::from(i) * 0.031;
+                let x = [2.0 * t.cos() * t.sin(), 1.7 * (1.3 * t).cos()];
+                let d = super::super::bound::nearest_distance(net.centres(), &x);
+                let plain = d <= reach && bound.at_distance(d) <= within;
+                assert_eq!(
+                    vouch.holds_at(&x, &mut hint),
+                    plain,
+                    "{x:?}, within {within}"
+                );
+                checked[usize::from(plain)] += 1;
+            }
+        }
+        assert!(checked[0] > 100 && checked[1] > 100, "{checked:?}");
+    }
     #[test]
     fn a_set_interpolates_from_its_members_once_per_parameter() {
         use super::{MAX_INTERIOR_CENTRES, member_centres};
