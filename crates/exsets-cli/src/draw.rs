@@ -1,4 +1,5 @@
-//! Drawing contours, dots, regions and colour cells with tiny-skia; the one place with colours.
+//! Drawing contours, dots, regions and colour cells with tiny-skia, and laying images out; the
+//! one place with colours (the plots and their text are [`crate::plot`]'s).
 
 use glam::DVec2;
 use image::RgbaImage;
@@ -143,55 +144,6 @@ pub(crate) fn cell(pixmap: &mut Pixmap, x: f32, y: f32, w: f32, h: f32, colour: 
     }
 }
 
-/// Rows of a 3 × 5 pixel glyph, most significant of the three bits on the left.
-fn glyph(c: char) -> Option<[u8; 5]> {
-    Some(match c {
-        '0' => [0b111, 0b101, 0b101, 0b101, 0b111],
-        '1' => [0b010, 0b110, 0b010, 0b010, 0b111],
-        '2' => [0b111, 0b001, 0b111, 0b100, 0b111],
-        '3' => [0b111, 0b001, 0b111, 0b001, 0b111],
-        '4' => [0b101, 0b101, 0b111, 0b001, 0b001],
-        '5' => [0b111, 0b100, 0b111, 0b001, 0b111],
-        '6' => [0b111, 0b100, 0b111, 0b101, 0b111],
-        '7' => [0b111, 0b001, 0b010, 0b010, 0b010],
-        '8' => [0b111, 0b101, 0b111, 0b101, 0b111],
-        '9' => [0b111, 0b101, 0b111, 0b001, 0b111],
-        '%' => [0b101, 0b001, 0b010, 0b100, 0b101],
-        '.' => [0b000, 0b000, 0b000, 0b000, 0b010],
-        _ => return None,
-    })
-}
-
-/// Width in pixels of `text` drawn by [`text`] at `scale`.
-#[must_use]
-pub(crate) fn text_width(text: &str, scale: f32) -> f32 {
-    let n = text.chars().filter(|&c| glyph(c).is_some()).count() as f32;
-    (4.0 * n - 1.0).max(0.0) * scale
-}
-
-/// Draws digits, `%` and `.` (other characters are skipped) with a 3 × 5 pixel font, `scale`
-/// pixels a font pixel, top-left at `(x, y)`: enough for a plot's tick labels.
-pub(crate) fn text(pixmap: &mut Pixmap, x: f32, y: f32, text: &str, scale: f32, colour: [u8; 4]) {
-    let mut left = x;
-    for rows in text.chars().filter_map(glyph) {
-        for (r, bits) in rows.iter().enumerate() {
-            for c in 0..3 {
-                if bits & (0b100 >> c) != 0 {
-                    cell(
-                        pixmap,
-                        left + c as f32 * scale,
-                        y + r as f32 * scale,
-                        scale,
-                        scale,
-                        colour,
-                    );
-                }
-            }
-        }
-        left += 4.0 * scale;
-    }
-}
-
 /// A distinct translucent colour for set `i`.
 #[must_use]
 pub(crate) fn set_colour(i: usize, alpha: u8) -> [u8; 4] {
@@ -271,18 +223,6 @@ mod tests {
         let im = to_image(&p);
         assert_eq!(im.get_pixel(30, 10).0, [255, 0, 0, 255]);
         assert_eq!(im.get_pixel(18, 10).0, theme::PAPER);
-    }
-
-    #[test]
-    fn text_draws_its_digits_and_skips_the_rest() {
-        let mut p = canvas(20, 8).unwrap();
-        text(&mut p, 1.0, 1.0, "1x0", 1.0, [0, 0, 0, 255]);
-        let im = to_image(&p);
-        // "1": the top row's middle pixel; "0": its top-left corner, 4 px on ("x" is skipped).
-        assert_eq!(im.get_pixel(2, 1).0, [0, 0, 0, 255]);
-        assert_eq!(im.get_pixel(5, 1).0, [0, 0, 0, 255]);
-        assert_eq!(im.get_pixel(1, 1).0, theme::PAPER);
-        assert!((text_width("1x0", 2.0) - 14.0).abs() < 1e-6);
     }
 
     #[test]

@@ -14,6 +14,7 @@ mod bench;
 mod commands;
 mod draw;
 mod import;
+mod plot;
 mod synth;
 
 use exsets_format as format;

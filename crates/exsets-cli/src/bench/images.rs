@@ -13,7 +13,7 @@ use glam::DVec2;
 use image::RgbaImage;
 use serde::Serialize;
 
-use crate::draw;
+use crate::{draw, plot};
 
 /// Queries per kind: at examples, held out, at switches (held out again where a trajectory
 /// switches fewer times).
@@ -73,8 +73,8 @@ pub(crate) struct ImageReport {
 }
 
 /// Scores the image models built on `sets` (learned as `learned` on `seq`) and on one global
-/// network against `scene`'s renders; returns the report and the figure (one row per query:
-/// truth, sets, global).
+/// network against `scene`'s renders; returns the report and the figure (under a header
+/// naming the columns, one row per query, titled by its kind and place: truth, sets, global).
 pub(crate) fn images(
     scene: &Scene,
     seq: &ExampleSeq,
@@ -96,7 +96,11 @@ pub(crate) fn images(
         .context("the global network's image model")?;
     let backdrop = scene.backdrop();
     let mut rows = Vec::new();
-    let mut cells = Vec::new();
+    let header = ["truth", "sets, validated", "global RBF"]
+        .map(|title| plot::strip(CELL_PX, title))
+        .into_iter()
+        .collect::<Result<Vec<_>>>()?;
+    let mut cells = vec![draw::side_by_side(&header, 4)];
     let mut out = ImageSynthesis::new();
     for (kind, q) in queries(scene, seq, &poses, &model) {
         let truth = scene.truth(q).context("a query's truth")?;
@@ -125,14 +129,16 @@ pub(crate) fn images(
             |(lo, hi), p| (lo.min(*p), hi.max(*p)),
         );
         let centre = (lo + hi) / 2.0;
-        cells.push(draw::side_by_side(
+        let row = draw::side_by_side(
             &[
                 crop(&truth_image, centre),
                 crop(&sets_image, centre),
                 crop(&global_image, centre),
             ],
             4,
-        ));
+        );
+        let title = format!("{}: query ({:.0}, {:.0}) px", kind.label(), q.x, q.y);
+        cells.push(plot::titled(&row, &title)?);
         rows.push(ImageRow {
             kind,
             query: p,
@@ -242,7 +248,9 @@ mod tests {
         let (report, figure) = images(&scene, &t.seq, &sets, &learned, &rbf).unwrap();
         assert_eq!(report.rows.len(), 8);
         assert_eq!(report.rows[0].kind, Kind::AtExample);
-        assert_eq!(figure.height(), 8 * CELL_PX + 7 * 4);
+        // A header naming the columns, then each query's row under its title.
+        let strip = plot::STRIP_PX;
+        assert_eq!(figure.height(), strip + 8 * (strip + CELL_PX) + 8 * 4);
         assert_eq!(figure.width(), 3 * CELL_PX + 2 * 4);
         for row in &report.rows {
             for q in [row.sets, row.global] {

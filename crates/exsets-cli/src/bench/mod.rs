@@ -31,7 +31,7 @@ use scenes::{Case, Role, World};
 use score::{Judge, MethodScore, Queries, evaluate, score_shapes};
 
 use crate::commands::trajectory;
-use crate::{TrajectoryKind, draw, format};
+use crate::{TrajectoryKind, format};
 
 #[derive(Debug, Args)]
 pub(crate) struct BenchArgs {
@@ -338,9 +338,10 @@ fn run_case(
             // The refusing network's arms are the global one's: no panel of its own.
             if f.name != REFUSING_METHOD {
                 let picks = boundary_queries(scene, &queries.params, 6);
-                panels.push(figures::panel(scene, seq, f.model(), f.synth(), &picks)?);
+                let panel = figures::panel(scene, seq, f.model(), f.synth(), &picks)?;
+                panels.push((f.name, panel));
             }
-            maps.push(figures::outcome_map(scene, &queries, &score, cell)?);
+            maps.push((f.name, figures::outcome_map(scene, &queries, &score, cell)?));
         }
         scores.push(score);
     }
@@ -378,23 +379,23 @@ fn run_case(
     if !panels.is_empty() {
         outputs.save_png(
             &out_dir.join(format!("fig1_{}.png", case.name)),
-            &draw::side_by_side(&panels, 6),
+            &figures::row(&panels, &figures::panel_legend())?,
         )?;
         outputs.save_png(
             &out_dir.join(format!("validity_{}.png", case.name)),
-            &draw::side_by_side(&maps, 6),
+            &figures::row(&maps, &figures::outcome_legend())?,
         )?;
     }
     outputs.save_png(
         &out_dir.join(format!("frontier_{}.png", case.name)),
-        &figures::frontier(&frontier)?,
+        &figures::frontier(case.name, (case.epsilon, case.unit()), &frontier)?,
     )?;
     // A scene with no known truth between its examples has no calibration to draw.
     let default_score = scores.iter().find(|s| s.method == DEFAULT_METHOD);
     if let Some(score) = default_score.filter(|s| s.bound_exceeded_fraction.is_some()) {
         outputs.save_png(
             &out_dir.join(format!("calibration_{}.png", case.name)),
-            &figures::calibration(&score.calibration)?,
+            &figures::calibration(case.name, &score.method, &score.calibration)?,
         )?;
     }
     let queries_in_hull = queries.in_hull_count();

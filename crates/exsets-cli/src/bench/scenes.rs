@@ -41,6 +41,16 @@ pub(crate) struct Case {
     pub(crate) epsilon: f64,
 }
 
+impl Case {
+    /// The unit of the scene's parameter and contours: `cm` for a recorded arm, else `px`.
+    pub(crate) fn unit(&self) -> &'static str {
+        match self.world {
+            World::Recorded(_) => "cm",
+            World::Arm(_) | World::Rail(_) => "px",
+        }
+    }
+}
+
 /// ε of the arm scenes, pixels: just below the validity threshold of the paper's arm (0.02
 /// upper-arm lengths, RMS).
 const ARM_EPSILON: f64 = 1.0;
