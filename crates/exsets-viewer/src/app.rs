@@ -11,7 +11,7 @@ use glam::DVec2;
 use crate::config::LearnConfig;
 use crate::error::ViewerError;
 use crate::job::{LearnJob, Source};
-use crate::panel::side_panel_ui;
+use crate::panel::{foot_ui, side_panel_ui};
 use crate::playback::Playback;
 use crate::state::ViewerState;
 use crate::view::{arm_view_ui, figure_pane_ui, plane_view_ui};
@@ -184,6 +184,10 @@ impl ViewerApp {
             .resizable(false)
             .exact_size(310.0)
             .show(ui, |ui| {
+                // The readout and the log keep the panel's foot; the settings above scroll.
+                egui::Panel::bottom("exsets_side_panel_foot")
+                    .resizable(false)
+                    .show(ui, |ui| foot_ui(ui, self));
                 egui::ScrollArea::vertical().show(ui, |ui| side_panel_ui(ui, self));
             });
         let mut request = None;

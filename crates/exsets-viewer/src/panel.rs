@@ -17,6 +17,9 @@ use crate::theme;
 /// bounds the range; `--samples` on the command line goes beyond at the user's risk.
 const SAMPLES: std::ops::RangeInclusive<usize> = 100..=5_000;
 
+/// Most height the transition log's lines take (points): about six; the rest scrolls.
+const LOG_HEIGHT: f32 = 110.0;
+
 pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
     ui.heading("exsets viewer");
     match &app.state {
@@ -95,7 +98,11 @@ pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
                 app.export();
             }
         });
-    ui.separator();
+}
+
+/// The foot of the side panel, always in view: the last error or status, the frame's
+/// readout and the transition log.
+pub(crate) fn foot_ui(ui: &mut egui::Ui, app: &ViewerApp) {
     if let Some(e) = &app.last_error {
         ui.colored_label(theme::INVALID_TEXT, e.as_str());
     }
@@ -111,8 +118,8 @@ pub(crate) fn side_panel_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
             app.last_ui_time.as_secs_f64() * 1e3
         ));
     }
-    ui.separator();
     if let Some(state) = &app.state {
+        ui.separator();
         transition_log_ui(ui, state);
     }
 }
@@ -369,20 +376,28 @@ fn reason_name(r: Reason) -> &'static str {
     }
 }
 
+/// The transition log, newest first, in a scroll area of its own.
 fn transition_log_ui(ui: &mut egui::Ui, state: &ViewerState) {
     ui.label(format!(
         "transitions ({} logged)",
         state.transitions().len()
     ));
-    for t in state.transitions().rev().take(LOG_SHOWN) {
-        let from = t.from.map_or_else(|| "—".to_owned(), |f| f.to_string());
-        ui.monospace(format!(
-            "{:>6}  {from:>3} → {:<3} {}",
-            t.frame,
-            t.to,
-            reason_name(t.reason)
-        ));
-    }
+    egui::ScrollArea::vertical()
+        .id_salt("transition log")
+        .max_height(LOG_HEIGHT)
+        .min_scrolled_height(LOG_HEIGHT)
+        .auto_shrink([false, true])
+        .show(ui, |ui| {
+            for t in state.transitions().rev().take(LOG_SHOWN) {
+                let from = t.from.map_or_else(|| "—".to_owned(), |f| f.to_string());
+                ui.monospace(format!(
+                    "{:>6}  {from:>3} → {:<3} {}",
+                    t.frame,
+                    t.to,
+                    reason_name(t.reason)
+                ));
+            }
+        });
 }
 
 /// An error bound for the panel: three decimals, or "< 0.001" below them (an answer at an

@@ -22,6 +22,8 @@ pub(crate) const SYNTH_FILL: Color32 = Color32::from_rgba_unmultiplied_const(235
 pub(crate) const SYNTH_EDGE: Color32 = Color32::from_rgb(250, 140, 120);
 /// The true arm's outline.
 pub(crate) const TRUTH: Color32 = Color32::from_rgb(240, 240, 240);
+/// What a canvas is for, in its corner.
+pub(crate) const HINT: Color32 = Color32::from_rgba_unmultiplied_const(200, 200, 210, 150);
 /// The single global RBF network's outline.
 pub(crate) const GLOBAL: Color32 = Color32::from_rgb(170, 110, 240);
 /// The dragged hand and, when clamped, the line to the parameter used.

@@ -78,7 +78,6 @@ pub(crate) fn arm_view_ui(
     let (response, painter) = ui.allocate_painter(Vec2::splat(side), Sense::click_and_drag());
     // Arms reach past the scene's border; keep them on the canvas.
     let painter = painter.with_clip_rect(response.rect);
-    let response = response.on_hover_text("drag the hand");
     response.widget_info(|| {
         egui::WidgetInfo::labeled(egui::Role::Canvas, true, "arm view: drag the hand")
     });
@@ -101,7 +100,23 @@ pub(crate) fn arm_view_ui(
         outline_ui(&painter, state, truth, theme::TRUTH, map);
     }
     query_ui(&painter, state, map);
+    hint_ui(&painter, response.rect, "drag the hand");
     requested(&response, map)
+}
+
+/// Room above a plot for [`hint_ui`]'s line (points).
+const HINT_ROOM: f32 = 20.0;
+
+/// What the canvas `rect` is for, in its top-right corner: on the canvas rather than in a
+/// tooltip, which would follow the pointer over the side panel.
+fn hint_ui(painter: &egui::Painter, rect: Rect, text: &str) {
+    painter.text(
+        rect.right_top() + Vec2::new(-6.0, 4.0),
+        Align2::RIGHT_TOP,
+        text,
+        FontId::proportional(12.0),
+        theme::HINT,
+    );
 }
 
 /// The bound layer: each cell of the state's [`crate::BoundMap`] where a set answers, coloured
@@ -137,11 +152,10 @@ pub(crate) fn plane_view_ui(
 ) -> Option<DVec2> {
     let (response, painter) = ui.allocate_painter(size, Sense::click_and_drag());
     let painter = painter.with_clip_rect(response.rect);
-    let response = response.on_hover_text("drag the query");
     response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, PLANE_LABEL));
     painter.rect_filled(response.rect, 0.0, theme::BACKGROUND);
     let plot = Rect::from_min_max(
-        response.rect.min + Vec2::new(AXIS_ROOM, 8.0),
+        response.rect.min + Vec2::new(AXIS_ROOM, HINT_ROOM),
         response.rect.max - Vec2::new(8.0, AXIS_ROOM),
     );
     let plane = state.plane();
@@ -156,6 +170,7 @@ pub(crate) fn plane_view_ui(
         adjacency_ui(&painter, state, map);
     }
     query_ui(&painter, state, map);
+    hint_ui(&painter, response.rect, "drag the query");
     requested(&response, map)
 }
 

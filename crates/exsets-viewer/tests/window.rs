@@ -68,6 +68,14 @@ fn to_screen(h: &Harness<'_, ViewerApp>, p: DVec2) -> Pos2 {
     rect.min + egui::vec2(p.x as f32, p.y as f32) * s
 }
 
+/// Clicks the panel's widget `label`, scrolled into view first: the settings scroll above
+/// the panel's foot.
+fn click_label(h: &mut Harness<'_, ViewerApp>, label: &str) {
+    h.get_by_label(label).scroll_to_me();
+    h.run();
+    h.get_by_label(label).click();
+}
+
 fn click_canvas(h: &mut Harness<'_, ViewerApp>, p: DVec2) {
     let p = to_screen(h, p);
     press(h, p);
@@ -363,7 +371,7 @@ fn the_window_learns_in_the_background_then_relearns_from_the_panel() {
 fn playback_moves_the_hand_until_the_user_takes_it() {
     let mut h = harness();
     h.state_mut().playback.kind = PathKind::Training;
-    h.get_by_label("play").click();
+    click_label(&mut h, "play");
     for _ in 0..30 {
         h.step();
     }
@@ -402,9 +410,9 @@ fn export_writes_a_png_or_says_why_not() {
     click_canvas(&mut h, DVec2::new(150.0, 120.0));
     let good = dir.path().join("frame.png");
     h.state_mut().export_path = good.display().to_string();
-    h.get_by_label("export").click();
+    click_label(&mut h, "export");
     h.run();
-    h.get_by_label("export PNG").click();
+    click_label(&mut h, "export PNG");
     h.run();
     assert_eq!(h.state().last_error, None);
     let png = image::open(&good).unwrap().to_rgba8();
@@ -412,7 +420,7 @@ fn export_writes_a_png_or_says_why_not() {
 
     let bad = dir.path().join("no such dir").join("frame.png");
     h.state_mut().export_path = bad.display().to_string();
-    h.get_by_label("export PNG").click();
+    click_label(&mut h, "export PNG");
     h.run();
     let err = h.state().last_error.clone().unwrap();
     assert!(err.contains("no such dir"), "{err}");
@@ -646,7 +654,7 @@ fn a_three_dimensional_parameter_is_explored_in_slices() {
     );
     // Playback of the examples' own walk moves the slice too.
     h.state_mut().playback.kind = PathKind::Training;
-    h.get_by_label("play").click();
+    click_label(&mut h, "play");
     h.step();
     h.step();
     let q = viewer(&h).frame().unwrap().query.clone();
@@ -659,4 +667,44 @@ fn a_three_dimensional_parameter_is_explored_in_slices() {
     );
     assert_eq!(viewer(&h).slice(), &q[2..]);
     assert!(h.state().last_error.is_none(), "{:?}", h.state().last_error);
+}
+
+/// At 1120 × 800, after many transitions and with the readout's extra line for a hand out
+/// of reach, the transition log's heading and newest line are on screen at the panel's foot,
+/// and the pointer on the canvas beside the panel raises no tooltip over it.
+#[test]
+fn the_transition_log_stays_in_view_and_uncovered() {
+    let (w, hgt) = (1120.0, 800.0);
+    let state = ViewerState::learn(Preset::Paper, LearnParams::new(1.0), 600, 1).expect("learn");
+    let mut h = Harness::builder().with_size([w, hgt]).build_ui_state(
+        |ui, app: &mut ViewerApp| app.show(ui),
+        ViewerApp::new(state),
+    );
+    h.run();
+    for i in 0..30 {
+        let t = f64::from(i) / 29.0;
+        let p = DVec2::new(20.0 + 220.0 * t, 30.0 + 200.0 * (7.0 * t).sin().abs());
+        click_canvas(&mut h, p);
+    }
+    click_canvas(&mut h, DVec2::new(250.0, 10.0));
+    assert!(h.query_by_label("hand out of reach: no true arm").is_some());
+    let count = viewer(&h).transitions().len();
+    assert!(count > 12, "{count} transitions");
+    let window = egui::Rect::from_min_size(Pos2::ZERO, egui::vec2(w, hgt));
+    let heading = h
+        .get_by_label(&format!("transitions ({count} logged)"))
+        .rect();
+    assert!(window.contains_rect(heading), "{heading:?}");
+    // The six newest lines are on screen; older ones scroll.
+    for t in viewer(&h).transitions().rev().take(6) {
+        let line = h.get_by_label_contains(&format!("{:>6}  ", t.frame)).rect();
+        assert!(window.contains_rect(line), "frame {}: {line:?}", t.frame);
+    }
+    // At the panel's foot, below every setting.
+    let reset = h.get_by_label("reset session").rect();
+    assert!(heading.top() > hgt / 2.0 && heading.top() >= reset.bottom());
+    let canvas = h.get_by_label(CANVAS).rect();
+    h.hover_at(canvas.right_center() - egui::vec2(4.0, 0.0));
+    h.run();
+    assert!(h.query_by_label("drag the hand").is_none(), "a tooltip");
 }
