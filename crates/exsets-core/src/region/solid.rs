@@ -287,7 +287,9 @@ impl Solid {
         limit: f64,
     ) -> Option<([f64; 3], f64)> {
         let mut best: Option<([f64; 3], f64)> = None;
-        let mut best2 = limit * limit;
+        // Every `d2` with `sqrt(d2) ≤ limit` is `≤ best2` (room for rounding), so a point
+        // exactly `limit` away, a tie with a distance found elsewhere, is found.
+        let mut best2 = limit * limit * (1.0 + 1e-12);
         for (prim, b) in self.prims.iter().zip(&self.prim_bbox) {
             if box_dist2(b, q) > best2 {
                 continue;
@@ -299,7 +301,7 @@ impl Solid {
                 best = Some((p, d2.sqrt()));
             }
         }
-        best
+        best.filter(|&(_, d)| d <= limit)
     }
 }
 

@@ -70,7 +70,7 @@ pub struct SetModel {
     /// The learning's `ε`: a clamped answer moves to where its set's bound is at most this
     /// ([`SetModel::vouch_clamp`]).
     epsilon: f64,
-    /// For planar parameters, the sets that may answer a query, per cell of a grid.
+    /// For planar and 3-D parameters, the sets that may answer a query, per cell of a grid.
     cells: Option<Cells>,
 }
 
@@ -169,9 +169,7 @@ impl SetModel {
             epsilon,
             cells: None,
         };
-        if model.dim == 2 {
-            model.cells = Cells::new(&model, &model.bboxes);
-        }
+        model.cells = Cells::new(&model, model.dim, &model.bboxes);
         Ok(model)
     }
 
@@ -292,7 +290,7 @@ impl SetModel {
         self.entries[i].net.rounding_bound()
     }
 
-    /// The cells of a planar model.
+    /// The cells of a planar or 3-D model.
     #[cfg(test)]
     pub(super) fn cells(&self) -> Option<&Cells> {
         self.cells.as_ref()
@@ -377,7 +375,8 @@ impl SetModel {
             kept[..dim].copy_from_slice(param_used);
         }
         for i in candidates {
-            if i == first || self.bbox_distance_sq(i, x) >= best.1 * best.1 {
+            // A box as far as the best may still hold a tie, which the lower index wins.
+            if i == first || self.bbox_distance_sq(i, x) > best.1 * best.1 {
                 continue;
             }
             let d = self.entries[i]
