@@ -124,7 +124,7 @@ enum Answerer {
     /// An RBF baseline.
     Baseline(Box<dyn Synthesizer>),
     /// Example sets, whose regions the panels draw.
-    Sets(SetModel),
+    Sets(Box<SetModel>),
 }
 
 /// One method of a case, fitted.
@@ -142,14 +142,14 @@ impl Fitted {
     fn synth(&self) -> &dyn Synthesizer {
         match &self.answerer {
             Answerer::Baseline(b) => b.as_ref(),
-            Answerer::Sets(m) => m,
+            Answerer::Sets(m) => m.as_ref(),
         }
     }
 
     fn model(&self) -> Option<&SetModel> {
         match &self.answerer {
             Answerer::Baseline(_) => None,
-            Answerer::Sets(m) => Some(m),
+            Answerer::Sets(m) => Some(m.as_ref()),
         }
     }
 }
@@ -174,7 +174,7 @@ fn fit_sets(seq: &ExampleSeq, name: &'static str, params: LearnParams) -> Result
     Ok(Fitted {
         name,
         epsilon: Some(epsilon),
-        answerer: Answerer::Sets(model),
+        answerer: Answerer::Sets(Box::new(model)),
         fit_time_s: t.elapsed().as_secs_f64(),
         sets: Some(learned.sets().len()),
         learned: Some(learned),
