@@ -3,7 +3,7 @@
 
 use armsim::{GridSpec, Preset, Scene, WalkSpec};
 use exsets_core::{
-    LearnParams, Reason, Session, SetModel, Synthesizer, ValidityMode,
+    LearnParams, Session, SetModel, Synthesizer, TransitionReason, ValidityMode,
     baseline::GlobalRbf,
     learn_trajectory,
     rbf::{Kernel, RbfParams, Tail},
@@ -101,14 +101,14 @@ fn dragging_across_the_elbow_boundary_logs_transitions_between_adjacent_sets() {
     }
     let events = session.events();
     assert!(events.len() > 3, "{} transitions", events.len());
-    assert_eq!(events[0].reason, Reason::Initial);
+    assert_eq!(events[0].reason, TransitionReason::Initial);
     for t in &events[1..] {
         let from = t.from.expect("after the first, every change has an origin");
         assert!(
             model.adjacent(from).contains(&t.to),
             "{t:?} is not between adjacent sets"
         );
-        assert_ne!(t.reason, Reason::Jump);
+        assert_ne!(t.reason, TransitionReason::Jump);
     }
 }
 

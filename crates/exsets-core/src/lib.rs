@@ -106,7 +106,9 @@ mod testutil;
 pub mod warp;
 
 pub use example::{DataError, Example, ExampleSeq};
-pub use select::{Reason, SelectError, Session, SetModel, Synthesis, Synthesizer, Transition};
+pub use select::{
+    SelectError, Session, SetModel, Synthesis, Synthesizer, Transition, TransitionReason,
+};
 pub use sets::{
     LearnParams, LearnedSets, SetError, ValidityMode, learn_trajectory, learn_unordered,
 };

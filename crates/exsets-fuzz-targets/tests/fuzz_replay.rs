@@ -133,7 +133,7 @@ fn hull_inside_but_clamped_far() {
 }
 
 /// Found by this replay: collinear points at ±1e300 overflowed a hull's span to NaN and a
-/// query panicked in `f64::clamp`; such points are now `HullError::CoordinateTooLarge`.
+/// query panicked in `f64::clamp`; such points are now `RegionError::CoordinateTooLarge`.
 #[test]
 fn hull_clamp_with_nan_bounds() {
     replay(Target::Hull, "clamp-with-nan-bounds");
@@ -149,7 +149,7 @@ fn hull_wolfe_clamp_not_idempotent_4d() {
 }
 
 /// A finite query at `f64::MAX` in 4-D got a NaN distance from `try_nearest_point`; queries
-/// beyond ±1e150 are now `HullError::QueryTooLarge`.
+/// beyond ±1e150 are now `RegionError::QueryTooLarge`.
 #[test]
 fn hull_query_distance_overflows() {
     replay(Target::Hull, "query-distance-overflows");

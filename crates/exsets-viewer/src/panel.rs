@@ -2,7 +2,7 @@
 //! the transition log.
 
 use armsim::Preset;
-use exsets_core::{Reason, rbf::Tail, sets::Seeds};
+use exsets_core::{TransitionReason, rbf::Tail, sets::Seeds};
 
 use crate::app::{LOG_SHOWN, ViewerApp};
 use crate::config::{
@@ -366,12 +366,12 @@ fn frame_info_ui(ui: &mut egui::Ui, state: &ViewerState) {
     }
 }
 
-fn reason_name(r: Reason) -> &'static str {
+fn reason_name(r: TransitionReason) -> &'static str {
     match r {
-        Reason::Initial => "initial",
-        Reason::LeftRegion => "left region",
-        Reason::Clamped => "clamped",
-        Reason::Jump => "jump",
+        TransitionReason::Initial => "initial",
+        TransitionReason::LeftRegion => "left region",
+        TransitionReason::Clamped => "clamped",
+        TransitionReason::Jump => "jump",
         _ => "other",
     }
 }

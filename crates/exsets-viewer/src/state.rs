@@ -799,7 +799,7 @@ fn write_png_atomically(path: &Path, picture: &RgbaImage) -> Result<(), ViewerEr
 
 #[cfg(test)]
 mod tests {
-    use exsets_core::{Reason, SetError};
+    use exsets_core::{SetError, TransitionReason};
 
     use super::*;
 
@@ -831,12 +831,18 @@ mod tests {
         assert!(global_invalid >= invalid, "{global_invalid} vs {invalid}");
         let log: Vec<Transition> = v.transitions().copied().collect();
         assert!(log.len() > 2);
-        assert_eq!(log[0].reason, Reason::Initial);
+        assert_eq!(log[0].reason, TransitionReason::Initial);
         // Only a jump (after the patience or the lag bound) may leave the adjacency graph.
-        for t in log[1..].iter().filter(|t| t.reason != Reason::Jump) {
+        for t in log[1..]
+            .iter()
+            .filter(|t| t.reason != TransitionReason::Jump)
+        {
             assert!(v.model().adjacent(t.from.unwrap()).contains(&t.to), "{t:?}");
         }
-        let jumps = log.iter().filter(|t| t.reason == Reason::Jump).count();
+        let jumps = log
+            .iter()
+            .filter(|t| t.reason == TransitionReason::Jump)
+            .count();
         assert!(
             jumps * 4 <= log.len(),
             "{jumps} jumps in {} transitions",

@@ -10,7 +10,7 @@ use armsim::Preset;
 use egui::{Key, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use exsets_core::{LearnParams, Reason, Synthesizer, select::DEFAULT_PATIENCE};
+use exsets_core::{LearnParams, Synthesizer, TransitionReason, select::DEFAULT_PATIENCE};
 use exsets_viewer::{
     FIGURE_LABEL, LearnConfig, PLANE_LABEL, PathKind, Source, ViewerApp, ViewerState,
 };
@@ -153,7 +153,7 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
         }
         let t = steps[handover].4.expect("a logged transition");
         assert_eq!((t.from, Some(t.to)), (Some(before), steps[handover].1));
-        if t.reason != Reason::Jump {
+        if t.reason != TransitionReason::Jump {
             assert!(
                 viewer(&h).model().adjacent(before).contains(&t.to),
                 "step {handover}: {t:?} to a set not adjacent to {before}"
@@ -170,7 +170,7 @@ fn dragging_across_the_canvas_hands_over_between_sets() {
     assert!(seen.len() > 1, "the drag visited sets {seen:?}");
     let log: Vec<_> = viewer(&h).transitions().collect();
     assert!(log.len() >= 2, "{log:?}");
-    assert_eq!(log[0].reason, Reason::Initial);
+    assert_eq!(log[0].reason, TransitionReason::Initial);
     assert!(h.state().last_error.is_none());
 }
 
@@ -606,7 +606,8 @@ fn a_figure_of_its_own_is_dragged_on_its_parameter_plane() {
     );
     for t in v.transitions().skip(1) {
         assert!(
-            t.reason == Reason::Jump || v.model().adjacent(t.from.unwrap()).contains(&t.to),
+            t.reason == TransitionReason::Jump
+                || v.model().adjacent(t.from.unwrap()).contains(&t.to),
             "{t:?}"
         );
     }

@@ -18,7 +18,7 @@ use exsets_core::{
     DataError, Example, ExampleSeq, LearnParams, LearnedSets, SelectError, SetError, SetModel,
     Synthesizer, ValidityMode, learn_trajectory,
     rbf::{Kernel, Rbf, RbfError, RbfParams, Tail},
-    region::{Hull, HullError, SupportRegion},
+    region::{Hull, RegionError, SupportRegion},
     sets::Seeds,
     warp::{CanonicalMesh, MeshOptions, WarpError},
 };
@@ -33,7 +33,7 @@ use serde_json::{Value, json};
 pub(crate) enum Typed {
     Data(DataError),
     Rbf(RbfError),
-    Hull(HullError),
+    Hull(RegionError),
     Set(SetError),
     Select(SelectError),
     Warp(WarpError),
@@ -80,7 +80,7 @@ macro_rules! typed_from {
 typed_from!(
     Data(DataError),
     Rbf(RbfError),
-    Hull(HullError),
+    Hull(RegionError),
     Set(SetError),
     Select(SelectError),
     Warp(WarpError)

@@ -7,7 +7,7 @@ use super::points::{PointSet, dist2};
 use super::polygon::Polygon;
 use super::span::AffineSpan;
 use super::wolfe::nearest_in_hull;
-use super::{HullError, Tolerance};
+use super::{RegionError, Tolerance};
 
 /// The convex hull of a point set of any dimension `d ≥ 1`: which members are its vertices
 /// (the paper's `H_x(s)`), whether a query lies inside, and the nearest point of the hull.
@@ -65,7 +65,7 @@ use super::{HullError, Tolerance};
 /// let mut clamped = [0.0; 2];
 /// let dist = hull.nearest_point_into(&[2.0, 0.5], &mut clamped);
 /// assert_eq!((clamped, dist), ([1.0, 0.5], 1.0));
-/// # Ok::<(), exsets_core::region::HullError>(())
+/// # Ok::<(), exsets_core::region::RegionError>(())
 /// ```
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "HullData", into = "HullData")]
@@ -152,8 +152,8 @@ impl From<Hull> for HullData {
 }
 
 impl TryFrom<HullData> for Hull {
-    type Error = HullError;
-    fn try_from(d: HullData) -> Result<Self, HullError> {
+    type Error = RegionError;
+    fn try_from(d: HullData) -> Result<Self, RegionError> {
         Self::try_with_tolerance(&d.points, d.tolerance)
     }
 }
@@ -162,22 +162,22 @@ impl Hull {
     /// The convex hull of `points` with the default tolerance (`1e-9 ×` bounding-box diagonal).
     ///
     /// # Errors
-    /// [`HullError::Empty`], [`HullError::ZeroDimension`], [`HullError::DimensionMismatch`],
-    /// [`HullError::NonFinite`] or [`HullError::CoordinateTooLarge`], naming the point (and
+    /// [`RegionError::Empty`], [`RegionError::ZeroDimension`], [`RegionError::DimensionMismatch`],
+    /// [`RegionError::NonFinite`] or [`RegionError::CoordinateTooLarge`], naming the point (and
     /// component) at fault.
-    pub fn try_new<P: AsRef<[f64]>>(points: &[P]) -> Result<Self, HullError> {
+    pub fn try_new<P: AsRef<[f64]>>(points: &[P]) -> Result<Self, RegionError> {
         Self::try_with_tolerance(points, Tolerance::default())
     }
 
     /// The convex hull of `points` with the given tolerance.
     ///
     /// # Errors
-    /// As [`try_new`](Self::try_new), and [`HullError::InvalidTolerance`] when the tolerance is
+    /// As [`try_new`](Self::try_new), and [`RegionError::InvalidTolerance`] when the tolerance is
     /// not positive and finite.
     pub fn try_with_tolerance<P: AsRef<[f64]>>(
         points: &[P],
         tolerance: Tolerance,
-    ) -> Result<Self, HullError> {
+    ) -> Result<Self, RegionError> {
         Self::build(points, tolerance, Method::Auto)
     }
 
@@ -185,7 +185,7 @@ impl Hull {
         points: &[P],
         tolerance: Tolerance,
         method: Method,
-    ) -> Result<Self, HullError> {
+    ) -> Result<Self, RegionError> {
         let tolerance = tolerance.check()?;
         let points = PointSet::try_from_points(points)?;
         Ok(Self::from_point_set(points, tolerance, method))
@@ -203,7 +203,7 @@ impl Hull {
     ///
     /// # Errors
     /// As [`try_with_tolerance`](Self::try_with_tolerance).
-    pub(crate) fn extended<P: AsRef<[f64]>>(&self, points: &[P]) -> Result<Self, HullError> {
+    pub(crate) fn extended<P: AsRef<[f64]>>(&self, points: &[P]) -> Result<Self, RegionError> {
         let points = PointSet::try_from_points(points)?;
         let before = (points.dim() == self.dim()
             && points.len() >= self.len()
@@ -419,8 +419,8 @@ impl Hull {
     /// Checked [`contains`](Self::contains).
     ///
     /// # Errors
-    /// [`HullError::QueryDimension`] or [`HullError::QueryNonFinite`].
-    pub fn try_contains(&self, q: &[f64]) -> Result<bool, HullError> {
+    /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
+    pub fn try_contains(&self, q: &[f64]) -> Result<bool, RegionError> {
         check_query(self.dim(), q, None)?;
         Ok(self.contains(q))
     }
@@ -464,9 +464,9 @@ impl Hull {
     /// Checked [`nearest_point_into`](Self::nearest_point_into).
     ///
     /// # Errors
-    /// [`HullError::QueryDimension`], [`HullError::QueryNonFinite`] or
-    /// [`HullError::OutputDimension`].
-    pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, HullError> {
+    /// [`RegionError::QueryDimension`], [`RegionError::QueryNonFinite`] or
+    /// [`RegionError::OutputDimension`].
+    pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, RegionError> {
         check_query(self.dim(), q, Some(out))?;
         Ok(self.nearest_point_into(q, out))
     }
@@ -475,8 +475,8 @@ impl Hull {
     /// [`nearest_point_into`](Self::nearest_point_into)).
     ///
     /// # Errors
-    /// [`HullError::QueryDimension`] or [`HullError::QueryNonFinite`].
-    pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), HullError> {
+    /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
+    pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), RegionError> {
         let mut out = vec![0.0; self.dim()];
         let d = self.try_nearest_point_into(q, &mut out)?;
         Ok((out, d))
@@ -677,14 +677,14 @@ mod tests {
     #[test]
     fn errors_are_typed() {
         let empty: [[f64; 2]; 0] = [];
-        assert_eq!(Hull::try_new(&empty).err(), Some(HullError::Empty));
+        assert_eq!(Hull::try_new(&empty).err(), Some(RegionError::Empty));
         assert!(matches!(
             Hull::try_new(&[vec![0.0, 0.0], vec![1.0]]),
-            Err(HullError::DimensionMismatch { index: 1, .. })
+            Err(RegionError::DimensionMismatch { index: 1, .. })
         ));
         assert!(matches!(
             Hull::try_new(&[[0.0, 0.0], [1.0, f64::NAN]]),
-            Err(HullError::NonFinite {
+            Err(RegionError::NonFinite {
                 index: 1,
                 component: 1,
                 ..
@@ -692,24 +692,24 @@ mod tests {
         ));
         assert!(matches!(
             Hull::try_with_tolerance(&[[0.0]], Tolerance::Absolute(-1.0)),
-            Err(HullError::InvalidTolerance { .. })
+            Err(RegionError::InvalidTolerance { .. })
         ));
         let h = Hull::try_new(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]).unwrap();
         assert_eq!(
             h.try_contains(&[0.0]),
-            Err(HullError::QueryDimension {
+            Err(RegionError::QueryDimension {
                 expected: 2,
                 found: 1
             })
         );
         assert!(matches!(
             h.try_contains(&[0.0, f64::INFINITY]),
-            Err(HullError::QueryNonFinite { component: 1, .. })
+            Err(RegionError::QueryNonFinite { component: 1, .. })
         ));
         let mut out = [0.0; 3];
         assert!(matches!(
             h.try_nearest_point_into(&[0.0, 0.0], &mut out),
-            Err(HullError::OutputDimension { .. })
+            Err(RegionError::OutputDimension { .. })
         ));
         // The fast paths answer, never panic, in release; here (debug) only valid calls.
         assert!(!h.contains(&[f64::NAN, 0.0]));

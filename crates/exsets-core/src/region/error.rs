@@ -6,7 +6,7 @@ use super::points::MAX_COORD;
 /// [`SupportRegion`](super::SupportRegion) and [`Region`](super::Region).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
-pub enum HullError {
+pub enum RegionError {
     /// The point set holds no point.
     #[error("a hull needs at least one point, got none")]
     Empty,
@@ -109,7 +109,7 @@ pub enum HullError {
         value: f64,
     },
     /// A query component is beyond `±1e150`, where distances to the region overflow (checked
-    /// by every `try_*` query, like [`HullError::QueryNonFinite`]).
+    /// by every `try_*` query, like [`RegionError::QueryNonFinite`]).
     #[error("query component {component} is {value}, beyond ±{limit}")]
     QueryTooLarge {
         /// Component index inside the query.
@@ -130,18 +130,18 @@ pub enum HullError {
 }
 
 /// Checks a query (and optionally an output buffer) against a region of dimension `dim`.
-pub(crate) fn check_query(dim: usize, q: &[f64], out: Option<&[f64]>) -> Result<(), HullError> {
+pub(crate) fn check_query(dim: usize, q: &[f64], out: Option<&[f64]>) -> Result<(), RegionError> {
     if q.len() != dim {
-        return Err(HullError::QueryDimension {
+        return Err(RegionError::QueryDimension {
             expected: dim,
             found: q.len(),
         });
     }
     if let Some((component, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(HullError::QueryNonFinite { component, value });
+        return Err(RegionError::QueryNonFinite { component, value });
     }
     if let Some((component, &value)) = q.iter().enumerate().find(|(_, v)| v.abs() > MAX_COORD) {
-        return Err(HullError::QueryTooLarge {
+        return Err(RegionError::QueryTooLarge {
             component,
             value,
             limit: MAX_COORD,
@@ -150,7 +150,7 @@ pub(crate) fn check_query(dim: usize, q: &[f64], out: Option<&[f64]>) -> Result<
     if let Some(out) = out
         && out.len() != dim
     {
-        return Err(HullError::OutputDimension {
+        return Err(RegionError::OutputDimension {
             expected: dim,
             found: out.len(),
         });

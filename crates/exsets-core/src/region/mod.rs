@@ -12,7 +12,7 @@
 //!   alike.
 //!
 //! Tolerances are absolute lengths resolved from a [`Tolerance`] (default `1e-9 ×` the
-//! bounding-box diagonal); errors are [`HullError`].
+//! bounding-box diagonal); errors are [`RegionError`].
 
 mod convex;
 mod delaunay3;
@@ -30,7 +30,7 @@ mod tolerance;
 mod wolfe;
 
 pub use convex::Hull;
-pub use error::HullError;
+pub use error::RegionError;
 pub use set_region::Region;
 pub use support::SupportRegion;
 pub use tolerance::Tolerance;

@@ -3,7 +3,7 @@
 
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
-use super::HullError;
+use super::RegionError;
 use super::grid::{Buckets, Grid};
 use super::points::PointSet;
 
@@ -114,8 +114,8 @@ fn cross(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
 
 impl Planar {
     /// # Errors
-    /// [`HullError::CoordinateOutOfRange`] for coordinates beyond spade's range.
-    pub(crate) fn build(points: &PointSet, max_edge: f64) -> Result<Self, HullError> {
+    /// [`RegionError::CoordinateOutOfRange`] for coordinates beyond spade's range.
+    pub(crate) fn build(points: &PointSet, max_edge: f64) -> Result<Self, RegionError> {
         let n = points.len();
         let pts = planar_points(points);
         let mut tri: DelaunayTriangulation<Point2<f64>> = DelaunayTriangulation::new();
@@ -124,7 +124,7 @@ impl Planar {
         for (index, p) in pts.iter().enumerate() {
             for (component, &value) in p.iter().enumerate() {
                 if value.abs() > spade::MAX_ALLOWED_VALUE {
-                    return Err(HullError::CoordinateOutOfRange {
+                    return Err(RegionError::CoordinateOutOfRange {
                         index,
                         component,
                         value,
@@ -141,7 +141,7 @@ impl Planar {
             };
             let h = tri
                 .insert(Point2::new(flush(p[0]), flush(p[1])))
-                .map_err(|_| HullError::CoordinateOutOfRange {
+                .map_err(|_| RegionError::CoordinateOutOfRange {
                     index,
                     component: 0,
                     value: p[0],
@@ -213,17 +213,17 @@ impl Planar {
     /// (they contain their segment).
     ///
     /// # Errors
-    /// [`HullError::TriangleIndex`] for an index out of range or repeated.
+    /// [`RegionError::TriangleIndex`] for an index out of range or repeated.
     pub(crate) fn from_triangles(
         points: &PointSet,
         mut triangles: Vec<[usize; 3]>,
-    ) -> Result<Self, HullError> {
+    ) -> Result<Self, RegionError> {
         let n = points.len();
         let pts = planar_points(points);
         let mut covered = vec![false; n];
         for (k, t) in triangles.iter_mut().enumerate() {
             if t.iter().any(|&i| i >= n) || t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
-                return Err(HullError::TriangleIndex {
+                return Err(RegionError::TriangleIndex {
                     triangle: k,
                     points: n,
                 });
@@ -605,7 +605,7 @@ mod tests {
         for bad in [[0, 1, 4], [0, 0, 1]] {
             assert_eq!(
                 Planar::from_triangles(&extra, vec![[0, 1, 2], bad]).unwrap_err(),
-                HullError::TriangleIndex {
+                RegionError::TriangleIndex {
                     triangle: 1,
                     points: 4
                 }

@@ -1,6 +1,6 @@
 //! A validated, flattened point set (crate-private).
 
-use super::HullError;
+use super::RegionError;
 
 /// Largest coordinate magnitude accepted: squared distances between points of up to 1,024
 /// components stay finite.
@@ -17,27 +17,27 @@ impl PointSet {
     /// Validates and copies caller points.
     ///
     /// # Errors
-    /// [`HullError::Empty`], [`HullError::ZeroDimension`], [`HullError::DimensionMismatch`] or
-    /// [`HullError::NonFinite`] or [`HullError::CoordinateTooLarge`], naming the first point
+    /// [`RegionError::Empty`], [`RegionError::ZeroDimension`], [`RegionError::DimensionMismatch`] or
+    /// [`RegionError::NonFinite`] or [`RegionError::CoordinateTooLarge`], naming the first point
     /// at fault.
-    pub(crate) fn try_from_points<P: AsRef<[f64]>>(points: &[P]) -> Result<Self, HullError> {
-        let first = points.first().ok_or(HullError::Empty)?.as_ref();
+    pub(crate) fn try_from_points<P: AsRef<[f64]>>(points: &[P]) -> Result<Self, RegionError> {
+        let first = points.first().ok_or(RegionError::Empty)?.as_ref();
         let dim = first.len();
         if dim == 0 {
-            return Err(HullError::ZeroDimension);
+            return Err(RegionError::ZeroDimension);
         }
         let mut coords = Vec::with_capacity(dim * points.len());
         for (index, p) in points.iter().enumerate() {
             let p = p.as_ref();
             if p.len() != dim {
-                return Err(HullError::DimensionMismatch {
+                return Err(RegionError::DimensionMismatch {
                     index,
                     expected: dim,
                     found: p.len(),
                 });
             }
             if let Some((component, &value)) = p.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                return Err(HullError::NonFinite {
+                return Err(RegionError::NonFinite {
                     index,
                     component,
                     value,
@@ -46,7 +46,7 @@ impl PointSet {
             if let Some((component, &value)) =
                 p.iter().enumerate().find(|(_, v)| v.abs() > MAX_COORD)
             {
-                return Err(HullError::CoordinateTooLarge {
+                return Err(RegionError::CoordinateTooLarge {
                     index,
                     component,
                     value,
@@ -145,7 +145,7 @@ mod tests {
         let far = [[1e300, 0.0], [-1e300, 0.0]];
         assert_eq!(
             super::super::Hull::try_new(&far).unwrap_err(),
-            HullError::CoordinateTooLarge {
+            RegionError::CoordinateTooLarge {
                 index: 0,
                 component: 0,
                 value: 1e300,
@@ -159,7 +159,7 @@ mod tests {
         // finite query at f64::MAX got a NaN distance; such queries are errors.
         assert_eq!(
             hull.try_nearest_point(&[f64::MAX, 0.0]).unwrap_err(),
-            HullError::QueryTooLarge {
+            RegionError::QueryTooLarge {
                 component: 0,
                 value: f64::MAX,
                 limit: MAX_COORD
@@ -170,16 +170,16 @@ mod tests {
     #[test]
     fn errors_name_the_point() {
         let empty: [[f64; 2]; 0] = [];
-        assert_eq!(PointSet::try_from_points(&empty), Err(HullError::Empty));
+        assert_eq!(PointSet::try_from_points(&empty), Err(RegionError::Empty));
         let zero: [Vec<f64>; 1] = [vec![]];
         assert_eq!(
             PointSet::try_from_points(&zero),
-            Err(HullError::ZeroDimension)
+            Err(RegionError::ZeroDimension)
         );
         let mixed = [vec![0.0, 1.0], vec![1.0, 2.0], vec![3.0]];
         assert_eq!(
             PointSet::try_from_points(&mixed),
-            Err(HullError::DimensionMismatch {
+            Err(RegionError::DimensionMismatch {
                 index: 2,
                 expected: 2,
                 found: 1
@@ -188,7 +188,7 @@ mod tests {
         let nan = [[0.0, 1.0], [1.0, f64::INFINITY]];
         assert!(matches!(
             PointSet::try_from_points(&nan),
-            Err(HullError::NonFinite {
+            Err(RegionError::NonFinite {
                 index: 1,
                 component: 1,
                 ..

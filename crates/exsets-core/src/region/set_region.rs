@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Hull, HullError, SupportRegion};
+use super::{Hull, RegionError, SupportRegion};
 
 /// The valid region of an example set: its convex hull (the paper's choice) or its
 /// [`SupportRegion`]. Set learning and query-time selection use only this API, so they treat
@@ -97,8 +97,8 @@ impl Region {
     /// Checked [`contains`](Self::contains).
     ///
     /// # Errors
-    /// [`HullError::QueryDimension`] or [`HullError::QueryNonFinite`].
-    pub fn try_contains(&self, q: &[f64]) -> Result<bool, HullError> {
+    /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
+    pub fn try_contains(&self, q: &[f64]) -> Result<bool, RegionError> {
         match self {
             Self::ConvexHull(h) => h.try_contains(q),
             Self::Support(s) => s.try_contains(q),
@@ -139,9 +139,9 @@ impl Region {
     /// Checked [`nearest_point_into`](Self::nearest_point_into).
     ///
     /// # Errors
-    /// [`HullError::QueryDimension`], [`HullError::QueryNonFinite`] or
-    /// [`HullError::OutputDimension`].
-    pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, HullError> {
+    /// [`RegionError::QueryDimension`], [`RegionError::QueryNonFinite`] or
+    /// [`RegionError::OutputDimension`].
+    pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, RegionError> {
         match self {
             Self::ConvexHull(h) => h.try_nearest_point_into(q, out),
             Self::Support(s) => s.try_nearest_point_into(q, out),
@@ -151,8 +151,8 @@ impl Region {
     /// The nearest point of the region to `q` and its distance.
     ///
     /// # Errors
-    /// [`HullError::QueryDimension`] or [`HullError::QueryNonFinite`].
-    pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), HullError> {
+    /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
+    pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), RegionError> {
         match self {
             Self::ConvexHull(h) => h.try_nearest_point(q),
             Self::Support(s) => s.try_nearest_point(q),

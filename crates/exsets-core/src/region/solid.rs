@@ -2,7 +2,7 @@
 //! [`SupportRegion::try_from_tetrahedra`](super::SupportRegion::try_from_tetrahedra)): the union
 //! of the tetrahedra and of the points in none of them.
 
-use super::HullError;
+use super::RegionError;
 use super::points::{PointSet, dist2};
 
 /// A union of tetrahedra and lone points in 3-D.
@@ -142,12 +142,12 @@ impl Solid {
     /// points in none of them.
     ///
     /// # Errors
-    /// [`HullError::TriangleIndex`] for a tetrahedron naming a point out of range or one point
+    /// [`RegionError::TriangleIndex`] for a tetrahedron naming a point out of range or one point
     /// twice.
     pub(crate) fn from_tetrahedra(
         points: &PointSet,
         mut tets: Vec<[usize; 4]>,
-    ) -> Result<Self, HullError> {
+    ) -> Result<Self, RegionError> {
         debug_assert_eq!(points.dim(), 3);
         let n = points.len();
         let pts: Vec<[f64; 3]> = (0..n)
@@ -163,7 +163,7 @@ impl Solid {
         for (k, t) in tets.iter_mut().enumerate() {
             let distinct = (0..4).all(|i| (i + 1..4).all(|j| t[i] != t[j]));
             if t.iter().any(|&i| i >= n) || !distinct {
-                return Err(HullError::TriangleIndex {
+                return Err(RegionError::TriangleIndex {
                     triangle: k,
                     points: n,
                 });
@@ -352,7 +352,7 @@ mod tests {
         for bad in [[0, 1, 2, 2], [0, 1, 2, 9]] {
             assert!(matches!(
                 Solid::from_tetrahedra(&points, vec![[0, 1, 2, 4], bad]),
-                Err(HullError::TriangleIndex { triangle: 1, .. })
+                Err(RegionError::TriangleIndex { triangle: 1, .. })
             ));
         }
     }

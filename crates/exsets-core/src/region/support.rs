@@ -7,7 +7,7 @@ use super::intervals::Intervals;
 use super::planar::Planar;
 use super::points::PointSet;
 use super::solid::Solid;
-use super::{Hull, HullError, Tolerance};
+use super::{Hull, RegionError, Tolerance};
 
 /// A valid region that follows the members rather than covering their convex hull.
 ///
@@ -54,7 +54,7 @@ use super::{Hull, HullError, Tolerance};
 /// assert!(hull.contains(&[3.0, 1.0]));
 /// assert!(!support.contains(&[3.0, 1.0]));
 /// assert!(support.contains(&[4.0, 2.5]));
-/// # Ok::<(), exsets_core::region::HullError>(())
+/// # Ok::<(), exsets_core::region::RegionError>(())
 /// ```
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "SupportData", into = "SupportData")]
@@ -117,10 +117,10 @@ impl From<SupportRegion> for SupportData {
 }
 
 impl TryFrom<SupportData> for SupportRegion {
-    type Error = HullError;
-    fn try_from(d: SupportData) -> Result<Self, HullError> {
+    type Error = RegionError;
+    fn try_from(d: SupportData) -> Result<Self, RegionError> {
         match (d.triangles, d.tetrahedra) {
-            (Some(_), Some(_)) => Err(HullError::TrianglesAndTetrahedra),
+            (Some(_), Some(_)) => Err(RegionError::TrianglesAndTetrahedra),
             (Some(triangles), None) => Self::try_from_triangles(&d.points, triangles, d.tolerance),
             (None, Some(tets)) => Self::try_from_tetrahedra(&d.points, tets, d.tolerance),
             (None, None) => Self::try_with_tolerance(&d.points, d.max_edge, d.tolerance),
@@ -132,24 +132,24 @@ impl SupportRegion {
     /// The support region of `points` with edges up to `max_edge`, default tolerance.
     ///
     /// # Errors
-    /// [`HullError::InvalidMaxEdge`] when `max_edge` is not positive and finite; the point
-    /// errors of [`Hull::try_new`]; [`HullError::CoordinateOutOfRange`] (2-D) for coordinates
+    /// [`RegionError::InvalidMaxEdge`] when `max_edge` is not positive and finite; the point
+    /// errors of [`Hull::try_new`]; [`RegionError::CoordinateOutOfRange`] (2-D) for coordinates
     /// beyond the triangulation's range.
-    pub fn try_new<P: AsRef<[f64]>>(points: &[P], max_edge: f64) -> Result<Self, HullError> {
+    pub fn try_new<P: AsRef<[f64]>>(points: &[P], max_edge: f64) -> Result<Self, RegionError> {
         Self::try_with_tolerance(points, max_edge, Tolerance::default())
     }
 
     /// The support region with the given tolerance.
     ///
     /// # Errors
-    /// As [`try_new`](Self::try_new), and [`HullError::InvalidTolerance`].
+    /// As [`try_new`](Self::try_new), and [`RegionError::InvalidTolerance`].
     pub fn try_with_tolerance<P: AsRef<[f64]>>(
         points: &[P],
         max_edge: f64,
         tolerance: Tolerance,
-    ) -> Result<Self, HullError> {
+    ) -> Result<Self, RegionError> {
         if !(max_edge.is_finite() && max_edge > 0.0) {
-            return Err(HullError::InvalidMaxEdge { value: max_edge });
+            return Err(RegionError::InvalidMaxEdge { value: max_edge });
         }
         let tolerance = tolerance.check()?;
         let points = PointSet::try_from_points(points)?;
@@ -180,18 +180,18 @@ impl SupportRegion {
     /// [`max_edge`](Self::max_edge) is then the longest edge of the triangles (0 for none).
     ///
     /// # Errors
-    /// The point errors of [`Hull::try_new`]; [`HullError::TrianglesNotPlanar`] for points
-    /// that are not 2-D; [`HullError::TriangleIndex`] for a triangle naming a point out of
-    /// range or one point twice; [`HullError::InvalidTolerance`].
+    /// The point errors of [`Hull::try_new`]; [`RegionError::TrianglesNotPlanar`] for points
+    /// that are not 2-D; [`RegionError::TriangleIndex`] for a triangle naming a point out of
+    /// range or one point twice; [`RegionError::InvalidTolerance`].
     pub fn try_from_triangles<P: AsRef<[f64]>>(
         points: &[P],
         triangles: Vec<[usize; 3]>,
         tolerance: Tolerance,
-    ) -> Result<Self, HullError> {
+    ) -> Result<Self, RegionError> {
         let tolerance = tolerance.check()?;
         let points = PointSet::try_from_points(points)?;
         if points.dim() != 2 {
-            return Err(HullError::TrianglesNotPlanar { dim: points.dim() });
+            return Err(RegionError::TrianglesNotPlanar { dim: points.dim() });
         }
         let planar = Planar::from_triangles(&points, triangles)?;
         let simplices: Vec<&[usize]> = planar.triangles().iter().map(|t| &t[..]).collect();
@@ -226,18 +226,18 @@ impl SupportRegion {
     /// [`max_edge`](Self::max_edge) is the longest edge of the tetrahedra (0 for none).
     ///
     /// # Errors
-    /// The point errors of [`Hull::try_new`]; [`HullError::TetrahedraNotSolid`] for points
-    /// that are not 3-D; [`HullError::TriangleIndex`] for a tetrahedron naming a point out of
-    /// range or one point twice; [`HullError::InvalidTolerance`].
+    /// The point errors of [`Hull::try_new`]; [`RegionError::TetrahedraNotSolid`] for points
+    /// that are not 3-D; [`RegionError::TriangleIndex`] for a tetrahedron naming a point out of
+    /// range or one point twice; [`RegionError::InvalidTolerance`].
     pub fn try_from_tetrahedra<P: AsRef<[f64]>>(
         points: &[P],
         tetrahedra: Vec<[usize; 4]>,
         tolerance: Tolerance,
-    ) -> Result<Self, HullError> {
+    ) -> Result<Self, RegionError> {
         let tolerance = tolerance.check()?;
         let points = PointSet::try_from_points(points)?;
         if points.dim() != 3 {
-            return Err(HullError::TetrahedraNotSolid { dim: points.dim() });
+            return Err(RegionError::TetrahedraNotSolid { dim: points.dim() });
         }
         let solid = Solid::from_tetrahedra(&points, tetrahedra)?;
         let simplices: Vec<&[usize]> = solid.tetrahedra().iter().map(|t| &t[..]).collect();
@@ -409,8 +409,8 @@ impl SupportRegion {
     /// Checked [`contains`](Self::contains).
     ///
     /// # Errors
-    /// [`HullError::QueryDimension`] or [`HullError::QueryNonFinite`].
-    pub fn try_contains(&self, q: &[f64]) -> Result<bool, HullError> {
+    /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
+    pub fn try_contains(&self, q: &[f64]) -> Result<bool, RegionError> {
         check_query(self.dim(), q, None)?;
         Ok(self.contains(q))
     }
@@ -487,9 +487,9 @@ impl SupportRegion {
     /// Checked [`nearest_point_into`](Self::nearest_point_into).
     ///
     /// # Errors
-    /// [`HullError::QueryDimension`], [`HullError::QueryNonFinite`] or
-    /// [`HullError::OutputDimension`].
-    pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, HullError> {
+    /// [`RegionError::QueryDimension`], [`RegionError::QueryNonFinite`] or
+    /// [`RegionError::OutputDimension`].
+    pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, RegionError> {
         check_query(self.dim(), q, Some(out))?;
         Ok(self.nearest_point_into(q, out))
     }
@@ -497,8 +497,8 @@ impl SupportRegion {
     /// The nearest point of the region to `q` and its distance.
     ///
     /// # Errors
-    /// [`HullError::QueryDimension`] or [`HullError::QueryNonFinite`].
-    pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), HullError> {
+    /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
+    pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), RegionError> {
         let mut out = vec![0.0; self.dim()];
         let d = self.try_nearest_point_into(q, &mut out)?;
         Ok((out, d))
@@ -620,15 +620,15 @@ mod tests {
     fn errors() {
         assert_eq!(
             SupportRegion::try_new(&[[0.0, 0.0]], 0.0).err(),
-            Some(HullError::InvalidMaxEdge { value: 0.0 })
+            Some(RegionError::InvalidMaxEdge { value: 0.0 })
         );
         assert!(matches!(
             SupportRegion::try_new(&[[0.0, 0.0]], f64::NAN),
-            Err(HullError::InvalidMaxEdge { .. })
+            Err(RegionError::InvalidMaxEdge { .. })
         ));
         assert!(matches!(
             SupportRegion::try_new(&[[0.0, 0.0], [1e70, 0.0]], 1.0),
-            Err(HullError::CoordinateOutOfRange {
+            Err(RegionError::CoordinateOutOfRange {
                 index: 1,
                 component: 0,
                 ..
@@ -637,7 +637,7 @@ mod tests {
         let s = SupportRegion::try_new(&[[0.0, 0.0], [1.0, 0.0]], 2.0).unwrap();
         assert!(matches!(
             s.try_contains(&[0.0]),
-            Err(HullError::QueryDimension { .. })
+            Err(RegionError::QueryDimension { .. })
         ));
     }
 
@@ -678,7 +678,7 @@ mod tests {
                 Tolerance::default()
             )
             .unwrap_err(),
-            HullError::TrianglesNotPlanar { dim: 1 }
+            RegionError::TrianglesNotPlanar { dim: 1 }
         );
     }
 

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::HullError;
+use super::RegionError;
 
 /// The geometric tolerance of a [`Hull`](super::Hull) or [`SupportRegion`](super::SupportRegion).
 ///
@@ -38,15 +38,15 @@ impl Tolerance {
     /// Checks the factor or length.
     ///
     /// # Errors
-    /// [`HullError::InvalidTolerance`] when it is not positive and finite.
-    pub fn check(self) -> Result<Self, HullError> {
+    /// [`RegionError::InvalidTolerance`] when it is not positive and finite.
+    pub fn check(self) -> Result<Self, RegionError> {
         let value = match self {
             Self::Relative(v) | Self::Absolute(v) => v,
         };
         if value.is_finite() && value > 0.0 {
             Ok(self)
         } else {
-            Err(HullError::InvalidTolerance { value })
+            Err(RegionError::InvalidTolerance { value })
         }
     }
 
@@ -73,7 +73,7 @@ mod tests {
         for v in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             assert!(matches!(
                 Tolerance::Relative(v).check(),
-                Err(HullError::InvalidTolerance { .. })
+                Err(RegionError::InvalidTolerance { .. })
             ));
             assert!(Tolerance::Absolute(v).check().is_err());
         }

@@ -78,7 +78,7 @@ pub enum SelectError {
         value: f64,
     },
     /// A query component beyond `±1e150`, where distances to regions and kernel values
-    /// overflow to infinity (the bound of [`crate::region::HullError::QueryTooLarge`]).
+    /// overflow to infinity (the bound of [`crate::region::RegionError::QueryTooLarge`]).
     #[error("query[{component}] = {value:e} is beyond ±{limit:e}")]
     QueryTooLarge {
         /// Index of the component.

@@ -13,5 +13,5 @@ pub use error::SelectError;
 pub(crate) use error::check_query;
 pub use model::SetModel;
 pub(crate) use model::squared_distance;
-pub use session::{DEFAULT_LAG, DEFAULT_PATIENCE, Reason, Session, Transition};
+pub use session::{DEFAULT_LAG, DEFAULT_PATIENCE, Session, Transition, TransitionReason};
 pub use synthesis::{Synthesis, Synthesizer};

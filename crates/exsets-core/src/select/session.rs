@@ -11,7 +11,7 @@ use super::synthesis::{Synthesis, Synthesizer};
 /// Why the active set changed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[non_exhaustive]
-pub enum Reason {
+pub enum TransitionReason {
     /// The first query (or the first after [`Session::reset`]): chosen by the model's global
     /// rule among all sets.
     Initial,
@@ -40,7 +40,7 @@ pub struct Transition {
     /// The set active now.
     pub to: usize,
     /// Why.
-    pub reason: Reason,
+    pub reason: TransitionReason,
 }
 
 /// Answers a sequence of queries with temporal consistency.
@@ -53,7 +53,7 @@ pub struct Transition {
 /// If the query stays clamped for [`Session::patience`] consecutive frames, or is clamped
 /// farther than [`Session::lag`] times the examples' spacing ([`SetModel::spacing`]), although
 /// some other set's region contains it or lies nearer, the session re-chooses among all sets
-/// ([`Reason::Jump`]): it never stays frozen on a set while a nearer answer exists, and a
+/// ([`TransitionReason::Jump`]): it never stays frozen on a set while a nearer answer exists, and a
 /// fast drag does not leave the figure behind for the whole patience.
 /// [`Session::reset`] forgets the active set; the next query is chosen among all sets.
 /// Every change of set is recorded as a [`Transition`]. Here a set's region includes its
@@ -125,7 +125,7 @@ impl<M: Borrow<SetModel>> Session<M> {
         self
     }
 
-    /// Consecutive clamped frames tolerated before a [`Reason::Jump`].
+    /// Consecutive clamped frames tolerated before a [`TransitionReason::Jump`].
     #[must_use]
     pub fn patience(&self) -> u32 {
         self.patience
@@ -171,11 +171,11 @@ impl<M: Borrow<SetModel>> Session<M> {
         let (set, distance, reason) = match self.active {
             None => {
                 let (s, d) = model.choose_any(x, &mut out.param_used);
-                (s, d, Reason::Initial)
+                (s, d, TransitionReason::Initial)
             }
             Some(a) if model.covers(a, x) => {
                 out.param_used.copy_from_slice(x);
-                (a, 0.0, Reason::LeftRegion)
+                (a, 0.0, TransitionReason::LeftRegion)
             }
             Some(a) => {
                 let neighbours = std::iter::once(a).chain(model.adjacent(a).iter().copied());
@@ -184,19 +184,19 @@ impl<M: Borrow<SetModel>> Session<M> {
                 if d > 0.0 && (self.clamped_frames >= self.patience || lagging) {
                     let (g, gd) = model.choose_any(x, &mut out.param_used);
                     if gd < d {
-                        (g, gd, Reason::Jump)
+                        (g, gd, TransitionReason::Jump)
                     } else {
                         model.choose(x, std::iter::once(s), &mut out.param_used);
-                        (s, d, Reason::Clamped)
+                        (s, d, TransitionReason::Clamped)
                     }
                 } else {
                     (
                         s,
                         d,
                         if d > 0.0 {
-                            Reason::Clamped
+                            TransitionReason::Clamped
                         } else {
-                            Reason::LeftRegion
+                            TransitionReason::LeftRegion
                         },
                     )
                 }
@@ -254,7 +254,7 @@ mod tests {
                 frame: 0,
                 from: None,
                 to: first,
-                reason: Reason::Initial
+                reason: TransitionReason::Initial
             }]
         );
         // A fresh, stateless answer would pick the other set.
@@ -279,7 +279,7 @@ mod tests {
         assert_ne!(s.set, Some(a));
         assert!(!s.clamped);
         let last = session.events().last().copied().unwrap();
-        assert_eq!(last.reason, Reason::Jump);
+        assert_eq!(last.reason, TransitionReason::Jump);
         assert_eq!((last.from, last.frame), (Some(a), 4));
     }
 
@@ -307,7 +307,7 @@ mod tests {
         assert_eq!(s.set, stateless.set);
         assert_eq!(s.param_used, stateless.param_used);
         let last = session.events().last().copied().unwrap();
-        assert_eq!((last.from, last.reason), (Some(a), Reason::Jump));
+        assert_eq!((last.from, last.reason), (Some(a), TransitionReason::Jump));
         // And it stays there: the nearest set is kept, no further transition.
         session.synthesize(&q).unwrap();
         assert_eq!(session.events().last().copied(), Some(last));
@@ -326,7 +326,10 @@ mod tests {
         let s = session.synthesize(&[8.0, 5.0]).unwrap();
         assert_ne!(s.set, Some(a));
         assert!(!s.clamped);
-        assert_eq!(session.events().last().unwrap().reason, Reason::Jump);
+        assert_eq!(
+            session.events().last().unwrap().reason,
+            TransitionReason::Jump
+        );
         // With a bound above the lag, A keeps it, clamped.
         let mut patient = Session::new(&model)
             .with_patience(u32::MAX)
@@ -356,7 +359,7 @@ mod tests {
                 frame: 1,
                 from: None,
                 to: b,
-                reason: Reason::Initial
+                reason: TransitionReason::Initial
             }
         );
         assert!(session.events().is_empty());

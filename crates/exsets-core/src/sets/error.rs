@@ -2,7 +2,7 @@
 
 use crate::example::DataError;
 use crate::rbf::RbfError;
-use crate::region::HullError;
+use crate::region::RegionError;
 
 /// What can go wrong when learning example sets.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -55,9 +55,9 @@ pub enum SetError {
     /// An RBF network could not be fitted (the parameters given are invalid for it).
     #[error(transparent)]
     Rbf(#[from] RbfError),
-    /// A hull could not be built.
+    /// A hull or region could not be built.
     #[error(transparent)]
-    Hull(#[from] HullError),
+    Region(#[from] RegionError),
     /// A new example does not match the learned examples.
     #[error("new example: parameter dimension {found}, expected {expected}")]
     NewExampleDimension {

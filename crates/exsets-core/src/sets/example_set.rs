@@ -78,7 +78,7 @@ impl ExampleSet {
                         problem,
                         mesh,
                         &params.rbf,
-                        validated::Seed {
+                        validated::Origin {
                             members: &members,
                             hull_members: &hull_members,
                             net: sorted_net,

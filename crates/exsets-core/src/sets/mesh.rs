@@ -6,7 +6,7 @@ use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 use super::error::SetError;
 use super::problem::Problem;
-use crate::region::HullError;
+use crate::region::RegionError;
 
 /// Simplices (triangles or tetrahedra) of the examples' Delaunay triangulation, and the
 /// simplices around each example.
@@ -34,7 +34,7 @@ impl ExampleMesh {
     /// The triangulation of the 2-D or 3-D parameters of `problem`.
     ///
     /// # Errors
-    /// [`HullError::CoordinateOutOfRange`] for a 2-D parameter beyond spade's range.
+    /// [`RegionError::CoordinateOutOfRange`] for a 2-D parameter beyond spade's range.
     pub(crate) fn new(problem: &Problem) -> Result<Self, SetError> {
         debug_assert!(
             Self::supports(problem.dim()),
@@ -64,7 +64,7 @@ impl ExampleMesh {
                 }
             };
             let out_of_range = |component: usize| {
-                SetError::Hull(HullError::CoordinateOutOfRange {
+                SetError::Region(RegionError::CoordinateOutOfRange {
                     index,
                     component,
                     value: p[component],

@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 use super::error::SetError;
 use crate::example::ExampleSeq;
 use crate::rbf::{Rbf, RbfError, RbfParams};
-use crate::region::{Hull, HullError};
+use crate::region::{Hull, RegionError};
 
 /// Examples flattened for learning: row-major parameters (`n × d`) and appearances (`n × m`).
 ///
@@ -357,8 +357,8 @@ impl Proposal {
     }
 }
 
-fn hull_error(e: HullError) -> SetError {
-    SetError::Hull(e)
+fn hull_error(e: RegionError) -> SetError {
+    SetError::Region(e)
 }
 
 /// A set under construction.

@@ -6,12 +6,12 @@ use super::params::ValidLearnParams;
 use super::problem::{Candidate, Problem};
 
 /// Consecutive rejected candidates after which a set stops growing.
-pub(crate) const PATIENCE: usize = 8;
+pub(crate) const MAX_REJECTIONS: usize = 8;
 
 /// Grows the set of `seed`: the smallest group of the seed's nearest appearance neighbours
 /// with a non-empty interior and `E_I < ε`; then, repeatedly, the non-member nearest in
 /// appearance to any member is proposed and added when `E(s, p) < ε`. Growing stops after
-/// [`PATIENCE`] consecutive rejections or when no example is left.
+/// [`MAX_REJECTIONS`] consecutive rejections or when no example is left.
 pub(crate) fn grow_seed(
     problem: &Problem,
     params: &ValidLearnParams,
@@ -46,7 +46,7 @@ pub(crate) fn grow_seed(
         absorb(problem, &mut to_set, m);
     }
     let mut rejections = 0;
-    while rejections < PATIENCE {
+    while rejections < MAX_REJECTIONS {
         let next = (0..n)
             .filter(|&i| !excluded[i])
             .min_by(|&a, &b| to_set[a].total_cmp(&to_set[b]).then(a.cmp(&b)));

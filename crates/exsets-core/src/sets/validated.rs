@@ -34,7 +34,7 @@ pub(crate) struct Validated {
 
 /// The set a region grows from.
 #[derive(Debug, Clone)]
-pub(crate) struct Seed<'a> {
+pub(crate) struct Origin<'a> {
     /// The set's members, ascending.
     pub(crate) members: &'a [usize],
     /// Its hull members, ascending.
@@ -68,16 +68,16 @@ pub(crate) fn grow(
     problem: &Problem,
     mesh: &ExampleMesh,
     rbf: &RbfParams,
-    seed: Seed<'_>,
+    origin: Origin<'_>,
     epsilon: f64,
     with_margin: bool,
     median_step: f64,
 ) -> Result<Validated, SetError> {
-    let Seed {
+    let Origin {
         members,
         hull_members,
         net: seed_net,
-    } = seed;
+    } = origin;
     // Everything here is local to the set: no array over all examples, so a set costs the
     // same however many examples there are.
     let mut inside = Inside::new(members);
