@@ -568,16 +568,19 @@ fn polytope(
     let mut vertices = Vec::new();
     let mut witnesses = Vec::new();
     for &i in &reps {
+        // The earlier witness of `i`, with the first point it has not seen.
         let old = match before {
-            Some(b) if b.candidates.binary_search(&i).is_err() => continue,
-            Some(b) => b.witnesses.and_then(|w| {
-                let at = b.candidates.binary_search(&i).ok()?;
-                w.get(at).filter(|_| i < b.first_new)
-            }),
+            Some(b) => match b.candidates.binary_search(&i) {
+                Err(_) => continue,
+                Ok(at) if i < b.first_new => b
+                    .witnesses
+                    .and_then(|w| w.get(at))
+                    .map(|w| (w, b.first_new)),
+                Ok(_) => None,
+            },
             None => None,
         };
-        if let Some(w) = old {
-            let first_new = before.map_or(0, |b| b.first_new);
+        if let Some((w, first_new)) = old {
             let fresh = reps.iter().copied().filter(|&j| j >= first_new);
             let m = w.margin.min(lowest_below(coords, k, i, &w.normal, fresh));
             if m > eps {

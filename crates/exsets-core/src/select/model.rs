@@ -9,7 +9,9 @@ use crate::example::ExampleSeq;
 use crate::rbf::Rbf;
 use crate::rbf::query::QueryRbf;
 use crate::region::{Region, SupportRegion, Tolerance, bbox_of, box_scale};
-use crate::sets::{ErrorBound, LearnedSets, Near, Neighbourhoods, appearance_diameter};
+use crate::sets::{
+    ErrorBound, LearnedSets, Near, Neighbourhoods, appearance_diameter, nearest_distance,
+};
 
 /// One set at query time: its region, median parameter and shape network.
 #[derive(Debug, Clone)]
@@ -250,7 +252,9 @@ impl SetModel {
     #[must_use]
     pub fn leave_out_bound_at(&self, i: usize, x: &[f64]) -> f64 {
         let entry = &self.entries[i];
-        entry.bound.at_distance(entry.nearest_and_outside(x).0)
+        entry
+            .bound
+            .at_distance(nearest_distance(entry.net.fitted().centres(), x))
     }
 
     /// The sets adjacent to set `i` (empty for an index out of range).

@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 use super::error::SetError;
 use crate::example::ExampleSeq;
 use crate::rbf::{Rbf, RbfError, RbfParams};
-use crate::region::{Hull, RegionError};
+use crate::region::Hull;
 
 /// Examples flattened for learning: row-major parameters (`n × d`) and appearances (`n × m`).
 ///
@@ -237,7 +237,7 @@ impl Problem {
         epsilon: f64,
     ) -> Result<Option<Candidate>, SetError> {
         let points: Vec<&[f64]> = members.iter().map(|&i| self.param(i)).collect();
-        let hull = Hull::try_new(&points).map_err(hull_error)?;
+        let hull = Hull::try_new(&points)?;
         self.evaluate_hull(rbf, members, hull, epsilon)
     }
 
@@ -313,7 +313,7 @@ impl Problem {
         members.push(p);
         // The hull was built when the set last grew outwards; the members added since lie in it.
         let points: Vec<&[f64]> = members.iter().map(|&i| self.param(i)).collect();
-        let hull = set.hull.extended(&points).map_err(hull_error)?;
+        let hull = set.hull.extended(&points)?;
         Ok(self.evaluate_hull(rbf, members, hull, epsilon)?.map(|c| {
             let error = c.interior_error.max(extrapolation);
             Proposal::NewHull(Box::new(c), error)
@@ -355,10 +355,6 @@ impl Proposal {
             Self::NewHull(c, _) => *set = *c,
         }
     }
-}
-
-fn hull_error(e: RegionError) -> SetError {
-    SetError::Region(e)
 }
 
 /// A set under construction.
