@@ -9,6 +9,11 @@
 //! region's tolerance), and can be (or tie with) the nearest only if `d_s − h ≤ min_t d_t + h`.
 //! Distances are compared with a margin far above their rounding error, so no set that a
 //! search over all of them could choose is left out.
+//!
+//! Each cell's entry for a set ([`Candidate`]) also keeps what was learned of it on the way:
+//! whether the set may contain a point of the cell at all, and `d_s − h`, a lower bound on
+//! every point's distance to its region. A query then tests only the sets that may contain
+//! it, and a clamped one measures only the regions that may be nearer than the best so far.
 
 use rayon::prelude::*;
 
@@ -32,6 +37,29 @@ const MARGIN_REL: f64 = 1e-9;
 /// Most dimensions a grid has.
 const MAX_DIM: usize = 3;
 
+/// A set that may answer the queries of a cell, with what the cell knows of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Candidate {
+    pub(crate) set: usize,
+    /// Whether the set's region or margin may contain a query in the cell: when not, it can
+    /// only be the nearest region of a clamped one.
+    pub(crate) may_contain: bool,
+    /// A lower bound on the distance from every query in the cell to the set's region.
+    pub(crate) lower: f64,
+}
+
+impl Candidate {
+    /// Set `set`, of which nothing is known.
+    #[inline]
+    pub(crate) fn any(set: usize) -> Self {
+        Self {
+            set,
+            may_contain: true,
+            lower: 0.0,
+        }
+    }
+}
+
 /// The grid and, per cell, the sets that may answer a query in it (ascending).
 #[derive(Debug, Clone)]
 pub(crate) struct Cells {
@@ -45,7 +73,7 @@ pub(crate) struct Cells {
     /// Cell `k` (`Σ index_a · stride_a`, the first axis fastest) holds
     /// `sets[start[k]..start[k + 1]]`.
     start: Vec<usize>,
-    sets: Vec<usize>,
+    sets: Vec<Candidate>,
 }
 
 impl Cells {
@@ -89,7 +117,7 @@ impl Cells {
         let margin = MARGIN_REL * largest;
         // The half-diagonal, grown: a query's computed cell may be off by rounding.
         let half = 0.5 * size.iter().map(|s| s * s).sum::<f64>().sqrt() + margin;
-        let lists: Vec<Vec<usize>> = (0..total)
+        let lists: Vec<Vec<Candidate>> = (0..total)
             .into_par_iter()
             .map_init(Vec::new, |order, cell| {
                 let mut centre = [0.0; MAX_DIM];
@@ -125,7 +153,7 @@ impl Cells {
     /// The sets that may answer `x` (ascending), or `None` outside the grid, for a query of
     /// another dimension and for NaN.
     #[inline]
-    pub(crate) fn get(&self, x: &[f64]) -> Option<&[usize]> {
+    pub(crate) fn get(&self, x: &[f64]) -> Option<&[Candidate]> {
         if x.len() != self.dim {
             return None;
         }
@@ -166,7 +194,7 @@ impl SetModel {
         half: f64,
         margin: f64,
         order: &mut Vec<(f64, usize)>,
-    ) -> Vec<usize> {
+    ) -> Vec<Candidate> {
         // The set with the nearest box bounds the nearest region's distance; only the sets
         // whose boxes lie within that bound (and `2 · half`) are measured, nearest box first.
         let mut point = [0.0; MAX_DIM];
@@ -181,6 +209,7 @@ impl SetModel {
         order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let reach = half + margin;
         let mut best = first_distance;
+        // (set, distance from `centre` to its region, at least that distance, box distance)
         let mut measured = Vec::new();
         for &(lower, s) in order.iter() {
             // Nothing from here on can be the nearest (its box is too far), nor contain a
@@ -188,20 +217,21 @@ impl SetModel {
             if lower > best + 2.0 * half + margin {
                 break;
             }
-            let d = if s == first {
-                first_distance
+            let (d, at_least) = if s == first {
+                (first_distance, first_distance)
             } else {
                 // A region farther than this can be neither (+∞ then).
                 let region = self.region(s);
                 let limit = (best + 2.0 * half + margin).max(reach + region.tolerance());
-                region.nearest_point_within(centre, point, limit)
+                let d = region.nearest_point_within(centre, point, limit);
+                (d, if d.is_finite() { d } else { limit })
             };
             best = best.min(d);
-            measured.push((s, d, lower));
+            measured.push((s, d, at_least, lower));
         }
-        let mut near: Vec<usize> = measured
+        let mut near: Vec<Candidate> = measured
             .iter()
-            .filter(|&&(s, d, lower)| {
+            .filter_map(|&(s, d, at_least, lower)| {
                 let tolerance = self.region(s).tolerance();
                 let may_contain = lower <= reach
                     && (d <= reach + tolerance
@@ -209,11 +239,15 @@ impl SetModel {
                             let limit = reach + m.tolerance();
                             m.nearest_point_within(centre, point, limit) <= limit
                         }));
-                may_contain || d - half <= best + half + margin
+                (may_contain || d - half <= best + half + margin).then(|| Candidate {
+                    set: s,
+                    may_contain,
+                    // Every query of the cell lies within `half` of `centre`.
+                    lower: (at_least - half - margin).max(0.0),
+                })
             })
-            .map(|&(s, _, _)| s)
             .collect();
-        near.sort_unstable();
+        near.sort_unstable_by_key(|c| c.set);
         near
     }
 }
@@ -252,6 +286,9 @@ mod tests {
             assert!(n >= 5, "{n} sets");
             // Fewer candidates than sets, on average: the cells prune.
             assert!(cells.candidates() < cells.len() * n / 2);
+            // And they know more than the set: some only for clamping, some farther than 0.
+            assert!(cells.sets.iter().any(|c| !c.may_contain));
+            assert!(cells.sets.iter().any(|c| c.lower > 0.0));
             // Every cell's corners, edge midpoints and centre, and a ring of points around
             // the grid (outside it, where every set is searched).
             let (step_x, step_y) = (0.5 / cells.scale[0], 0.5 / cells.scale[1]);
@@ -262,7 +299,7 @@ mod tests {
                         cells.lo[0] + i as f64 * step_x,
                         cells.lo[1] + j as f64 * step_y,
                     ];
-                    let a = model.choose(&x, 0..n, &mut every);
+                    let a = model.choose(&x, (0..n).map(Candidate::any), &mut every);
                     let b = model.choose_any(&x, &mut fast);
                     assert_eq!(a, b, "{x:?}");
                     assert_eq!(every, fast, "{x:?}");
@@ -345,7 +382,7 @@ mod tests {
                             cells.lo[1] + j as f64 * step[1],
                             cells.lo[2] + l as f64 * step[2],
                         ];
-                        let a = model.choose(&x, 0..n, &mut every);
+                        let a = model.choose(&x, (0..n).map(Candidate::any), &mut every);
                         let b = model.choose_any(&x, &mut fast);
                         assert_eq!(a, b, "{x:?}");
                         assert_eq!(every, fast, "{x:?}");

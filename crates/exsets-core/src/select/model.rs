@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use super::cells::Cells;
+use super::cells::{Candidate, Cells};
 use super::error::{SelectError, check_query};
 use super::synthesis::{Synthesis, Synthesizer};
 use crate::example::ExampleSeq;
@@ -283,7 +283,7 @@ impl SetModel {
     pub(crate) fn choose_any(&self, x: &[f64], param_used: &mut [f64]) -> (usize, f64) {
         match self.cells.as_ref().and_then(|c| c.get(x)) {
             Some(candidates) => self.choose(x, candidates.iter().copied(), param_used),
-            None => self.choose(x, 0..self.entries.len(), param_used),
+            None => self.choose(x, (0..self.entries.len()).map(Candidate::any), param_used),
         }
     }
 
@@ -302,16 +302,18 @@ impl SetModel {
 
     /// Picks the set for `x` among `candidates` by the paper's rule and writes the parameter
     /// to use into `param_used`. Returns the set and the clamping distance (0 when a region
-    /// contains `x`). `candidates` must not be empty.
+    /// contains `x`). `candidates` must not be empty; what they say of `x` ([`Candidate`]) must
+    /// hold, and only spares work.
     pub(crate) fn choose(
         &self,
         x: &[f64],
-        candidates: impl Iterator<Item = usize> + Clone,
+        candidates: impl Iterator<Item = Candidate> + Clone,
         param_used: &mut [f64],
     ) -> (usize, f64) {
-        // One pass: the containing regions (only where the box contains `x`) compete by
-        // median; meanwhile the candidate with the nearest box (lowest index on a tie) is
-        // noted to start the clamping search.
+        // One pass: the containing regions (only where the box contains `x`, and the
+        // candidate may contain it) compete by median; meanwhile the candidate with the
+        // lowest bound on its region's distance (lowest index on a tie) is noted to start the
+        // clamping search.
         //
         // The regions whose box holds `x` are tested in order of their median's distance (then
         // of the candidates' order), so the first that contains `x` wins and the rest are not
@@ -321,13 +323,17 @@ impl SetModel {
         // (distance², position among the candidates, set)
         let mut boxed = [(0.0_f64, 0_usize, 0_usize); ORDERED];
         let mut count = 0;
-        let mut nearest_box: Option<(usize, f64)> = None;
-        for i in candidates.clone() {
+        let mut nearest: Option<(usize, f64)> = None;
+        // The square of a lower bound on the distance from `x` to candidate `c`'s region.
+        let lower2 = |c: &Candidate, box2: f64| box2.max(c.lower * c.lower);
+        for c in candidates.clone() {
+            let i = c.set;
             let b = self.bbox_distance_sq(i, x);
-            if nearest_box.is_none_or(|(n, nb)| b < nb || (b == nb && i < n)) {
-                nearest_box = Some((i, b));
+            let l = lower2(&c, b);
+            if nearest.is_none_or(|(n, nl)| l < nl || (l == nl && i < n)) {
+                nearest = Some((i, l));
             }
-            if b == 0.0 {
+            if b == 0.0 && c.may_contain {
                 if count < ORDERED {
                     boxed[count] = (squared_distance(&self.entries[i].median, x), count, i);
                 }
@@ -344,8 +350,10 @@ impl SetModel {
                 .map(|&(_, _, i)| i)
         } else {
             let mut best: Option<(usize, f64)> = None;
-            for i in candidates.clone() {
-                if self.bbox_distance_sq(i, x) == 0.0 && self.entries[i].covers(x) {
+            for c in candidates.clone() {
+                let i = c.set;
+                if c.may_contain && self.bbox_distance_sq(i, x) == 0.0 && self.entries[i].covers(x)
+                {
                     let d = squared_distance(&self.entries[i].median, x);
                     if best.is_none_or(|(_, bd)| d < bd) {
                         best = Some((i, d));
@@ -358,10 +366,11 @@ impl SetModel {
             param_used.copy_from_slice(x);
             return (i, 0.0);
         }
-        // Clamp: the nearest region. Bounding boxes give lower bounds; the candidate with the
-        // nearest box goes first so that most others are pruned without a region query, and
-        // the regions queried after it give up once they are provably farther than the best.
-        let Some((first, _)) = nearest_box else {
+        // Clamp: the nearest region. The lower bounds (boxes, and the candidates' own) prune:
+        // the candidate with the lowest goes first so that most others are pruned without a
+        // region query, and the regions queried after it give up once they are provably
+        // farther than the best.
+        let Some((first, _)) = nearest else {
             return (usize::MAX, f64::INFINITY);
         };
         // The output is the scratch; the winner's point is kept aside (up to 8 dimensions,
@@ -378,9 +387,10 @@ impl SetModel {
         if dim <= kept.len() {
             kept[..dim].copy_from_slice(param_used);
         }
-        for i in candidates {
-            // A box as far as the best may still hold a tie, which the lower index wins.
-            if i == first || self.bbox_distance_sq(i, x) > best.1 * best.1 {
+        for c in candidates {
+            let i = c.set;
+            // A region as far as the best may still be a tie, which the lower index wins.
+            if i == first || lower2(&c, self.bbox_distance_sq(i, x)) > best.1 * best.1 {
                 continue;
             }
             let d = self.entries[i]

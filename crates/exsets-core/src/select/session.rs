@@ -4,6 +4,7 @@ use std::borrow::Borrow;
 
 use serde::{Deserialize, Serialize};
 
+use super::cells::Candidate;
 use super::error::{SelectError, check_query};
 use super::model::SetModel;
 use super::synthesis::{Synthesis, Synthesizer};
@@ -178,7 +179,9 @@ impl<M: Borrow<SetModel>> Session<M> {
                 (a, 0.0, TransitionReason::LeftRegion)
             }
             Some(a) => {
-                let neighbours = std::iter::once(a).chain(model.adjacent(a).iter().copied());
+                let neighbours = std::iter::once(a)
+                    .chain(model.adjacent(a).iter().copied())
+                    .map(Candidate::any);
                 let (s, d) = model.choose(x, neighbours, &mut out.param_used);
                 let lagging = d > self.lag * model.spacing();
                 if d > 0.0 && (self.clamped_frames >= self.patience || lagging) {
@@ -186,7 +189,7 @@ impl<M: Borrow<SetModel>> Session<M> {
                     if gd < d {
                         (g, gd, TransitionReason::Jump)
                     } else {
-                        model.choose(x, std::iter::once(s), &mut out.param_used);
+                        model.choose(x, std::iter::once(Candidate::any(s)), &mut out.param_used);
                         (s, d, TransitionReason::Clamped)
                     }
                 } else {
