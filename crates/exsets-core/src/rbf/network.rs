@@ -38,19 +38,21 @@ impl<'a> TailGram<'a> {
         Self { basis, gram, trace }
     }
 
-    /// Whether the tail's `P` keeps full column rank without centre `k`: every pivot of the
-    /// Cholesky factorisation of `PᵀP − p_k p_kᵀ` above `10⁻⁸ tr(PᵀP)`.
-    fn determined_without(&self, k: usize) -> bool {
+    /// Whether the tail's `P` keeps full column rank without the centres `left_out`: every
+    /// pivot of the Cholesky factorisation of `PᵀP − Σ_k p_k p_kᵀ` above `10⁻⁸ tr(PᵀP)`.
+    fn determined_without(&self, left_out: impl IntoIterator<Item = usize>) -> bool {
         let q = self.basis.q();
         if q == 0 {
             return true;
         }
         let mut row = vec![0.0; q];
-        self.basis.poly_into(self.basis.centre(k), &mut row);
         let mut g = self.gram.clone();
-        for a in 0..q {
-            for b in 0..q {
-                g[a * q + b] -= row[a] * row[b];
+        for k in left_out {
+            self.basis.poly_into(self.basis.centre(k), &mut row);
+            for a in 0..q {
+                for b in 0..q {
+                    g[a * q + b] -= row[a] * row[b];
+                }
             }
         }
         // In-place Cholesky, lower triangle.
@@ -69,6 +71,52 @@ impl<'a> TailGram<'a> {
         }
         true
     }
+}
+
+/// Solves `A X = B` in place by Gaussian elimination with partial pivoting (`A` row-major
+/// `w × w`, `B` `w × m`; `X` overwrites `B`); `None` when a pivot is not above `tiny`, or not
+/// finite.
+fn solve_in_place(a: &mut [f64], b: &mut [f64], w: usize, m: usize, tiny: f64) -> Option<()> {
+    for col in 0..w {
+        let pivot =
+            (col..w).max_by(|&i, &j| a[i * w + col].abs().total_cmp(&a[j * w + col].abs()))?;
+        let p = a[pivot * w + col];
+        // NaN fails too.
+        if p.abs().partial_cmp(&tiny) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        if pivot != col {
+            for c in 0..w {
+                a.swap(pivot * w + c, col * w + c);
+            }
+            for c in 0..m {
+                b.swap(pivot * m + c, col * m + c);
+            }
+        }
+        for r in col + 1..w {
+            let f = a[r * w + col] / p;
+            if f == 0.0 {
+                continue;
+            }
+            for c in col..w {
+                a[r * w + c] -= f * a[col * w + c];
+            }
+            for c in 0..m {
+                b[r * m + c] -= f * b[col * m + c];
+            }
+        }
+    }
+    for col in (0..w).rev() {
+        let p = a[col * w + col];
+        for c in 0..m {
+            let mut v = b[col * m + c];
+            for k in col + 1..w {
+                v -= a[col * w + k] * b[k * m + c];
+            }
+            b[col * m + c] = v / p;
+        }
+    }
+    Some(())
 }
 
 /// Columns of `M⁻¹` computed at once by [`Rbf::leave_one_out_residuals`].
@@ -360,12 +408,132 @@ impl Rbf {
         (0..n)
             .map(|k| {
                 let u = diagonal[k];
-                if !u.is_finite() || u.abs() <= largest * 1e-12 || !tail.determined_without(k) {
+                if !u.is_finite() || u.abs() <= largest * 1e-12 || !tail.determined_without([k]) {
                     return None;
                 }
                 let row = &self.coeffs[k * m..(k + 1) * m];
                 let norm = row.iter().map(|c| c * c).sum::<f64>().sqrt() / u.abs();
                 norm.is_finite().then_some(norm)
+            })
+            .collect()
+    }
+
+    /// The residuals of leaving out runs of consecutive centres: `order` lists the centres
+    /// (indices into the network's centres, each once) in the order that runs follow, a
+    /// trajectory's for instance. For each width `w` of `widths` and each run
+    /// `order[s..s + w]`, `s` in `0..=n − w`, the Euclidean norm over the outputs of
+    /// `y_k − ŷ₋ₛ(x_k)` at each centre `k` of the run (in the run's order), where `ŷ₋ₛ` is
+    /// the network fitted on the other centres. The block form of Rippa's identity gives them
+    /// all from the kept factorisation: `Y_S − Ŷ₋ₛ(X_S) = ((M⁻¹)_SS)⁻¹ C_S`, with `C_S` the
+    /// run's rows of the coefficients, which needs only the entries of `M⁻¹` between centres
+    /// less than the widest run apart in `order`: `O(n² (n + q) + n · w · m)` in all. A width
+    /// of 1 gives [`Self::leave_one_out_residuals`].
+    ///
+    /// `None` for a run whose residuals the system does not determine (a block of `M⁻¹`
+    /// singular to rounding, or a tail the other centres leave undetermined, as when the run
+    /// is every centre). No runs for a width of 0 or above `n`, and none at all when `order`
+    /// is not a permutation of the centres.
+    #[must_use]
+    pub fn leave_runs_out_residuals(
+        &self,
+        order: &[usize],
+        widths: &[usize],
+    ) -> Vec<Vec<Option<Vec<f64>>>> {
+        let (n, size, m) = (self.basis.n(), self.basis.size(), self.m);
+        let mut position = vec![usize::MAX; n];
+        let permutation = order.len() == n
+            && order
+                .iter()
+                .enumerate()
+                .all(|(p, &k)| k < n && std::mem::replace(&mut position[k], p) == usize::MAX);
+        let runs = |w: usize| {
+            if permutation && w >= 1 {
+                (n + 1).saturating_sub(w)
+            } else {
+                0
+            }
+        };
+        let widest = widths
+            .iter()
+            .copied()
+            .filter(|&w| runs(w) > 0)
+            .max()
+            .unwrap_or(0);
+        if widest == 0 {
+            return widths.iter().map(|_| Vec::new()).collect();
+        }
+        // `M⁻¹` between centres at positions `p` and `q` of `order`, `|p − q| ≤ reach`, at
+        // `p · span + reach + q − p`; from M X = I over the first n columns, a block of
+        // columns at a time.
+        let reach = widest - 1;
+        let span = 2 * reach + 1;
+        let mut band = vec![0.0; n * span];
+        let mut block = Vec::new();
+        for start in (0..n).step_by(LOO_BLOCK) {
+            let cols = LOO_BLOCK.min(n - start);
+            block.clear();
+            block.resize(size * cols, 0.0);
+            for j in 0..cols {
+                block[(start + j) * cols + j] = 1.0;
+            }
+            self.factor.solve_rows(&mut block, size, cols);
+            for j in start..start + cols {
+                let p = position[j];
+                for q in p.saturating_sub(reach)..(p + reach + 1).min(n) {
+                    band[q * span + reach + p - q] = block[order[q] * cols + j - start];
+                }
+            }
+        }
+        let inverse = |p: usize, q: usize| band[p * span + reach + q - p];
+        // The coefficient rows' dot products over the same band: a run's residuals are
+        // `X C_S` with `X = ((M⁻¹)_SS)⁻¹`, so their squared norms are `diag(X G_S Xᵀ)`.
+        let mut gram = vec![0.0; n * span];
+        for p in 0..n {
+            let a = &self.coeffs[order[p] * m..(order[p] + 1) * m];
+            for q in p..(p + reach + 1).min(n) {
+                let b = &self.coeffs[order[q] * m..(order[q] + 1) * m];
+                let dot: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
+                gram[p * span + reach + q - p] = dot;
+                gram[q * span + reach + p - q] = dot;
+            }
+        }
+        let dot = |p: usize, q: usize| gram[p * span + reach + q - p];
+        // The scale below which a pivot is rounding: the largest diagonal entry of M⁻¹.
+        let largest = (0..n).map(|p| inverse(p, p).abs()).fold(0.0_f64, f64::max);
+        let tail = TailGram::new(&self.basis);
+        widths
+            .iter()
+            .map(|&w| {
+                let mut a = vec![0.0; w * w];
+                let mut x = vec![0.0; w * w];
+                (0..runs(w))
+                    .map(|s| {
+                        let run = &order[s..s + w];
+                        if n <= w || !tail.determined_without(run.iter().copied()) {
+                            return None;
+                        }
+                        for r in 0..w {
+                            for c in 0..w {
+                                a[r * w + c] = inverse(s + r, s + c);
+                                x[r * w + c] = if r == c { 1.0 } else { 0.0 };
+                            }
+                        }
+                        solve_in_place(&mut a, &mut x, w, w, largest * 1e-12)?;
+                        let norms: Vec<f64> = (0..w)
+                            .map(|r| {
+                                let row = &x[r * w..(r + 1) * w];
+                                let mut squared = 0.0;
+                                for (i, xi) in row.iter().enumerate() {
+                                    for (j, xj) in row.iter().enumerate() {
+                                        squared += xi * xj * dot(s + i, s + j);
+                                    }
+                                }
+                                squared.max(0.0).sqrt()
+                            })
+                            .collect();
+                        norms.iter().all(|v| v.is_finite()).then_some(norms)
+                    })
+                    .collect()
             })
             .collect()
     }
@@ -919,5 +1087,87 @@ mod tests {
         assert_eq!(rbf.dim(), 1);
         assert_eq!(rbf.n_centres(), 7);
         assert_eq!(rbf.coefficients().len(), (7 + 2) * 1000);
+    }
+
+    #[test]
+    fn left_out_runs_are_missed_as_refits_without_them_miss() {
+        use crate::rbf::{Kernel, Tail};
+        let centres = grid(5);
+        let values = values(&centres, 3);
+        // Runs follow a shuffled order, as a trajectory's would.
+        let order: Vec<usize> = (0..centres.len())
+            .map(|i| (i * 7) % centres.len())
+            .collect();
+        for (kernel, tail) in [
+            (Kernel::Linear, Tail::Affine),
+            (Kernel::ThinPlate, Tail::Affine),
+            (Kernel::Cubic, Tail::Constant),
+            (Kernel::Gaussian { epsilon: 2.0 }, Tail::None),
+        ] {
+            let params = RbfParams::new(kernel).with_tail(tail);
+            let net = Rbf::fit(&params, &centres, &values).unwrap();
+            let runs = net.leave_runs_out_residuals(&order, &[1, 3, 25, 26, 0]);
+            assert_eq!(
+                runs.iter().map(Vec::len).collect::<Vec<_>>(),
+                [25, 23, 1, 0, 0]
+            );
+            // Width 1 is the single leave-out; the run of every centre leaves nothing to fit.
+            for (s, run) in runs[0].iter().enumerate() {
+                let single = net.leave_one_out_residuals()[order[s]].unwrap();
+                let r = run.as_ref().unwrap()[0];
+                assert!(
+                    (r - single).abs() <= 1e-9 * single.max(1.0),
+                    "{s}: {r} {single}"
+                );
+            }
+            assert_eq!(runs[2], [None]);
+            for s in [0, 4, 11, 22] {
+                let run = &order[s..s + 3];
+                let keep: Vec<usize> = (0..centres.len()).filter(|j| !run.contains(j)).collect();
+                let c: Vec<[f64; 2]> = keep.iter().map(|&j| centres[j]).collect();
+                let v: Vec<&[f64]> = keep.iter().map(|&j| values[j].as_slice()).collect();
+                let refit = Rbf::fit(&params, &c, &v).unwrap();
+                let got = runs[1][s].as_ref().unwrap();
+                for (&k, &r) in run.iter().zip(got) {
+                    let y = refit.eval(&centres[k]).unwrap();
+                    let want = y
+                        .iter()
+                        .zip(&values[k])
+                        .map(|(a, b)| (a - b) * (a - b))
+                        .sum::<f64>()
+                        .sqrt();
+                    assert!(
+                        (r - want).abs() <= 1e-7 * want.max(1.0),
+                        "{kernel:?} run {s}, centre {k}: {r} against {want}"
+                    );
+                }
+            }
+        }
+        // An order that is not a permutation of the centres gives no runs.
+        let net = Rbf::fit(&RbfParams::default(), &centres, &values).unwrap();
+        assert!(
+            net.leave_runs_out_residuals(&[0, 0, 1], &[1])
+                .iter()
+                .all(Vec::is_empty)
+        );
+        assert!(
+            net.leave_runs_out_residuals(&order[1..], &[2])
+                .iter()
+                .all(Vec::is_empty)
+        );
+    }
+
+    #[test]
+    fn a_run_that_leaves_the_tail_undetermined_has_no_residual() {
+        use crate::rbf::{Kernel, Tail};
+        // Four centres with an affine tail: leaving two out leaves two, which do not
+        // determine a plane.
+        let centres = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
+        let values = values(&centres, 2);
+        let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+        let net = Rbf::fit(&params, &centres, &values).unwrap();
+        let runs = net.leave_runs_out_residuals(&[0, 1, 2, 3], &[1, 2]);
+        assert!(runs[0].iter().all(Option::is_some));
+        assert!(runs[1].iter().all(Option::is_none));
     }
 }

@@ -141,6 +141,7 @@ impl SetModel {
                 let bound = ErrorBound::estimate_with(
                     net.fitted(),
                     &values,
+                    &centres,
                     &witnesses,
                     misfit + std::f64::consts::SQRT_2 * net.rounding_bound(),
                     ceiling,

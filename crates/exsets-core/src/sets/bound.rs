@@ -3,8 +3,13 @@
 //! A set's network returns each of its centres exactly. Between them it interpolates, and
 //! nothing but the examples says how well. The bound reads it off the examples the way
 //! cross-validation does: leave centre `k` out, and the refitted network misses `y_k` by
-//! `r_k` at a distance `d_k` from the nearest remaining centre. The set's *rate* is
-//! [`BOUND_SAFETY`] times the largest `r_k / d_k^p` over its centres, and at a parameter `x`
+//! `r_k` at a distance `d_k` from the nearest remaining centre. A trajectory leaves longer
+//! holes than one example's, between its passes and where it sped up, so runs of
+//! [`RUN_WIDTHS`] consecutive centres along it are left out too, each at once, with each
+//! left-out centre's miss and distance to the nearest centre left in. The set's *rate* is
+//! the larger of [`BOUND_SAFETY`] times the largest single `r_k / d_k^p` (a query may sit in
+//! a hole no leave-out opened) and the largest over the runs (which opened such holes), and
+//! at a parameter `x`
 //! whose nearest centre lies `d(x)` away, and `h(x)` from the convex hull of that centre and
 //! its `2 · dim + 1` nearest others, the bound is
 //!
@@ -54,6 +59,13 @@ pub fn bound_power(kernel: Kernel) -> f64 {
 /// example's hole at a time, and a query may sit in a hole no leave-out opened.
 pub const BOUND_SAFETY: f64 = 2.0;
 
+/// The widths of the runs of consecutive centres (along the trajectory) that the bound
+/// leaves out at once, besides single centres: a trajectory leaves holes as long as a few of
+/// its steps between its passes, which no single leave-out opens. In a run of 4 the deepest
+/// centres lie 2 steps from the centres left, about as deep as regions are vouched for
+/// (3 median steps from a centre).
+pub const RUN_WIDTHS: [usize; 2] = [2, 4];
+
 /// The floor of every bound with a finite ceiling, as a fraction of it: below it, a difference
 /// of appearances is their rounding.
 pub const FLOOR_OF_CEILING: f64 = 1e-9;
@@ -86,7 +98,10 @@ pub struct ErrorBound {
 
 impl ErrorBound {
     /// The bound of `net`, fitted on `values` (its centres' appearances, in the network's
-    /// centre order, two values per point), in the unit of `ε`: RMS over points. `witnesses`
+    /// centre order, two values per point), in the unit of `ε`: RMS over points. `places`
+    /// gives each centre's place along the trajectory (its example's index; runs of
+    /// consecutive places are left out together), in the same order; where it does not hold
+    /// one per centre, the centres' own order stands for it. `witnesses`
     /// are examples the network does not interpolate but was measured at (a set's members
     /// that are not its centres): each one's parameter and the network's error there, which
     /// count as leave-outs too. `floor` is the most the network misses its centres by,
@@ -97,6 +112,7 @@ impl ErrorBound {
     pub(crate) fn estimate<V: AsRef<[f64]>>(
         net: &Rbf,
         values: &[V],
+        places: &[usize],
         witnesses: &[(&[f64], f64)],
         floor: f64,
         ceiling: f64,
@@ -104,6 +120,7 @@ impl ErrorBound {
         Self::estimate_with(
             net,
             values,
+            places,
             witnesses,
             floor,
             ceiling,
@@ -116,6 +133,7 @@ impl ErrorBound {
     pub(crate) fn estimate_with<V: AsRef<[f64]>>(
         net: &Rbf,
         values: &[V],
+        places: &[usize],
         witnesses: &[(&[f64], f64)],
         floor: f64,
         ceiling: f64,
@@ -142,10 +160,31 @@ impl ErrorBound {
                     (j, squared_distance(centre(k), centre(j)).sqrt())
                 })
         };
+        // Single centres left out, and runs of consecutive centres along the trajectory
+        // (one band of `M⁻¹` for all).
+        let mut order: Vec<usize> = (0..n).collect();
+        if places.len() == n {
+            order.sort_by_key(|&k| (places[k], k));
+        }
+        let widths = [1, RUN_WIDTHS[0], RUN_WIDTHS[1]];
+        let residuals = net.leave_runs_out_residuals(&order, &widths);
+        let mut singles = vec![None; n];
+        for (&k, run) in order.iter().zip(&residuals[0]) {
+            singles[k] = run.as_ref().map(|r| r[0]);
+        }
+        let run_rate = run_rate(
+            net,
+            neighbourhoods,
+            &order,
+            &widths[1..],
+            &residuals[1..],
+            rms,
+            power,
+        );
         let mut rate = 0.0_f64;
         let mut slope = 0.0_f64;
         let mut complete = n >= 2;
-        for (k, r) in net.leave_one_out_residuals().iter().enumerate() {
+        for (k, r) in singles.iter().enumerate() {
             let (j, d) = nearest_other(k);
             if d > 0.0 && d.is_finite() && values.len() == n {
                 let change = squared_distance(values[k].as_ref(), values[j].as_ref()).sqrt() / rms;
@@ -168,7 +207,7 @@ impl ErrorBound {
         }
         let bound = |rate: Option<f64>, source| Self {
             floor,
-            rate: rate.map(|r| BOUND_SAFETY * r),
+            rate: rate.map(|r| (BOUND_SAFETY * r).max(run_rate)),
             power,
             slope,
             ceiling,
@@ -397,6 +436,17 @@ impl Neighbourhoods {
         Self { others, per }
     }
 
+    /// Centre `k`'s nearest other centres, nearest first: all the others when there are
+    /// fewer than a neighbourhood holds.
+    pub(crate) fn others(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
+        self.others
+            .get(k * self.per..(k + 1) * self.per)
+            .unwrap_or_default()
+            .iter()
+            .take_while(|&&i| i != u32::MAX)
+            .map(|&i| i as usize)
+    }
+
     /// Centre `k`'s nearest other centre, if any.
     pub(crate) fn nearest_other(&self, k: usize) -> Option<usize> {
         let first = *self.others.get(k * self.per)?;
@@ -418,6 +468,56 @@ impl Neighbourhoods {
         };
         Some(near_with(centres, x, nearest, member, count))
     }
+}
+
+/// The steepest `r / d^p` over runs of consecutive centres left out at once: `runs[i]` holds
+/// the residuals of the runs of `widths[i]` centres along `order`
+/// ([`Rbf::leave_runs_out_residuals`]), `r` a left-out centre's miss (RMS over its `rms²`
+/// points) and `d` its distance to the nearest centre left in. 0 where no run could be left
+/// out.
+fn run_rate(
+    net: &Rbf,
+    neighbourhoods: &Neighbourhoods,
+    order: &[usize],
+    widths: &[usize],
+    runs: &[Vec<Option<Vec<f64>>>],
+    rms: f64,
+    power: f64,
+) -> f64 {
+    let (n, dim) = (net.n_centres(), net.dim());
+    let centres = net.centres();
+    let centre = |k: usize| &centres[k * dim..(k + 1) * dim];
+    let mut rate = 0.0_f64;
+    for (&width, runs) in widths.iter().zip(runs) {
+        for (s, run) in runs.iter().enumerate() {
+            let Some(run) = run else { continue };
+            let left_out = &order[s..s + width];
+            for (&k, &r) in left_out.iter().zip(run) {
+                // The nearest centre left in is the first of `k`'s nearest others outside
+                // the run, when one of them is.
+                let nearest = neighbourhoods
+                    .others(k)
+                    .find(|j| !left_out.contains(j))
+                    .map_or_else(
+                        || {
+                            (0..n)
+                                .filter(|j| !left_out.contains(j))
+                                .map(|j| squared_distance(centre(k), centre(j)))
+                                .fold(f64::INFINITY, f64::min)
+                        },
+                        |j| squared_distance(centre(k), centre(j)),
+                    );
+                let d = nearest.sqrt();
+                if d > 0.0 && d.is_finite() {
+                    let ratio = r / rms / d.powf(power);
+                    if ratio.is_finite() {
+                        rate = rate.max(ratio);
+                    }
+                }
+            }
+        }
+    }
+    rate
 }
 
 /// Distance from `x` to its nearest centre, and from `x` to the hull of that centre and its
@@ -660,12 +760,12 @@ mod tests {
     #[test]
     fn the_bound_grows_from_the_floor_to_the_ceiling() {
         let (net, values) = grid_fit(1.0);
-        let b = ErrorBound::estimate(&net, &values, &[], 1e-6, 50.0);
+        let b = ErrorBound::estimate(&net, &values, &[], &[], 1e-6, 50.0);
         assert_eq!(b.source(), BoundSource::LeaveOneOut);
         assert_eq!(b.at_distance(0.0), 1e-6);
         // The floor is at least the appearances' rounding.
         assert_eq!(
-            ErrorBound::estimate(&net, &values, &[], 0.0, 50.0).floor(),
+            ErrorBound::estimate(&net, &values, &[], &[], 0.0, 50.0).floor(),
             50.0 * FLOOR_OF_CEILING
         );
         let rate = b.rate().unwrap();
@@ -682,7 +782,7 @@ mod tests {
         // The bound at a left-out centre's own gap covers the refitted network's miss there,
         // with the safety factor to spare.
         let (net, values) = grid_fit(1.0);
-        let b = ErrorBound::estimate(&net, &values, &[], 0.0, f64::INFINITY);
+        let b = ErrorBound::estimate(&net, &values, &[], &[], 0.0, f64::INFINITY);
         let mut tightest = f64::INFINITY;
         // One point: the RMS is the norm. Every centre's nearest neighbour is 1 away.
         for r in net.leave_one_out_residuals() {
@@ -695,12 +795,80 @@ mod tests {
     }
 
     #[test]
+    fn a_left_out_run_of_a_trajectory_is_missed_by_no_more_than_the_bound() {
+        // A short bent path, in a shuffled centre order, whose figure bends faster than single
+        // leave-outs show: they see holes of one step, runs the longer holes a trajectory
+        // leaves.
+        let n = 10;
+        let mut order: Vec<usize> = (0..n).map(|i| (i * 3) % n).collect();
+        order.reverse();
+        let at = |t: f64| [t, 0.3 * t * t];
+        let centres: Vec<[f64; 2]> = order.iter().map(|&t| at(t as f64 * 0.2)).collect();
+        let values: Vec<[f64; 2]> = centres
+            .iter()
+            .map(|c| [c[0] * c[0], c[0] * c[0] * c[0]])
+            .collect();
+        let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+        let net = Rbf::fit(&params, &centres, &values).unwrap();
+        let b = ErrorBound::estimate(&net, &values, &order, &[], 0.0, f64::INFINITY);
+        assert_eq!(b.source(), BoundSource::LeaveOneOut);
+        // The runs decide the rate here: above the single leave-outs' with its safety factor.
+        let single = net
+            .leave_one_out_residuals()
+            .iter()
+            .enumerate()
+            .map(|(k, r)| {
+                let d = (0..n)
+                    .filter(|&j| j != k)
+                    .map(|j| squared_distance(&centres[k], &centres[j]))
+                    .fold(f64::INFINITY, f64::min)
+                    .sqrt();
+                r.unwrap() / d.sqrt()
+            })
+            .fold(0.0, f64::max);
+        assert!(
+            b.rate().unwrap() > 1.2 * BOUND_SAFETY * single,
+            "{b:?} {single}"
+        );
+        // In trajectory order, every run of each width left out and refitted: the bound at
+        // each left-out centre's distance from the centres left covers its miss.
+        let path: Vec<usize> = {
+            let mut p: Vec<usize> = (0..n).collect();
+            p.sort_by_key(|&k| order[k]);
+            p
+        };
+        for width in RUN_WIDTHS {
+            for run in path.windows(width) {
+                let keep: Vec<usize> = (0..n).filter(|j| !run.contains(j)).collect();
+                let c: Vec<[f64; 2]> = keep.iter().map(|&j| centres[j]).collect();
+                let v: Vec<[f64; 2]> = keep.iter().map(|&j| values[j]).collect();
+                let refit = Rbf::fit(&params, &c, &v).unwrap();
+                for &k in run {
+                    let y = refit.eval(&centres[k]).unwrap();
+                    let miss =
+                        ((y[0] - values[k][0]).powi(2) + (y[1] - values[k][1]).powi(2)).sqrt();
+                    let d = c
+                        .iter()
+                        .map(|q| squared_distance(q, &centres[k]))
+                        .fold(f64::INFINITY, f64::min)
+                        .sqrt();
+                    assert!(
+                        b.at_distance(d) >= miss * (1.0 - 1e-9),
+                        "run {run:?}: miss {miss} above {}",
+                        b.at_distance(d)
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn too_few_centres_give_the_cautious_bound() {
         let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
         let centres = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
         let values = [[0.0, 0.0], [1.0, 0.0], [0.0, 3.0]];
         let net = Rbf::fit(&params, &centres, &values).unwrap();
-        let b = ErrorBound::estimate(&net, &values, &[], 0.0, f64::INFINITY);
+        let b = ErrorBound::estimate(&net, &values, &[], &[], 0.0, f64::INFINITY);
         assert_eq!(b.source(), BoundSource::Cautious);
         // The steepest change: 3 over a distance of 1, one point.
         assert!(
@@ -714,7 +882,7 @@ mod tests {
             &[[1.0, 2.0]],
         )
         .unwrap();
-        let b = ErrorBound::estimate(&single, &[[1.0, 2.0]], &[], 0.0, 7.0);
+        let b = ErrorBound::estimate(&single, &[[1.0, 2.0]], &[], &[], 0.0, 7.0);
         assert_eq!((b.source(), b.rate()), (BoundSource::Cautious, None));
         assert_eq!(b.at_distance(0.0), 7.0 * FLOOR_OF_CEILING);
         assert_eq!(b.at_distance(1e-3), 7.0);
@@ -736,7 +904,7 @@ mod tests {
         let values: Vec<[f64; 2]> = row.iter().map(|c| [2.0 * c[0], 0.0]).collect();
         let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
         let net = Rbf::fit(&params, &row, &values).unwrap();
-        let b = ErrorBound::estimate(&net, &values, &[], 0.0, f64::INFINITY);
+        let b = ErrorBound::estimate(&net, &values, &[], &[], 0.0, f64::INFINITY);
         assert!((b.slope() - 2.0).abs() < 0.05, "{}", b.slope());
         let centres = net.centres();
         let table = Neighbourhoods::new(centres, 2);
@@ -755,7 +923,7 @@ mod tests {
         assert!((b.at(centres, &on) - b.at_distances(d, outside)).abs() < 1e-12);
         // Amid a grid of centres, every point is inside its nearest centre's neighbourhood.
         let (grid, values) = grid_fit(1.0);
-        let g = ErrorBound::estimate(&grid, &values, &[], 0.0, f64::INFINITY);
+        let g = ErrorBound::estimate(&grid, &values, &[], &[], 0.0, f64::INFINITY);
         let table = Neighbourhoods::new(grid.centres(), 2);
         for x in [[1.3, 2.6], [2.5, 2.5], [3.9, 1.1], [4.5, 4.2]] {
             let (d, outside) = Near::distances(table.near(grid.centres(), &x));

@@ -29,7 +29,7 @@ mod trajectory;
 mod unordered;
 mod validated;
 
-pub use bound::{BOUND_SAFETY, BoundSource, ErrorBound, FLOOR_OF_CEILING, bound_power};
+pub use bound::{BOUND_SAFETY, BoundSource, ErrorBound, FLOOR_OF_CEILING, RUN_WIDTHS, bound_power};
 pub(crate) use bound::{Near, Neighbourhoods, appearance_diameter, nearest_distance};
 pub use error::SetError;
 pub use example_set::ExampleSet;

@@ -146,7 +146,7 @@ pub(crate) fn grow(
     // order it was fitted: `centres` before sorting).
     let bound = {
         let values: Vec<&[f64]> = centres.iter().map(|&i| problem.appearance(i)).collect();
-        ErrorBound::estimate(&net, &values, &[], 0.0, f64::INFINITY)
+        ErrorBound::estimate(&net, &values, &centres, &[], 0.0, f64::INFINITY)
     };
     let centres = {
         centres.sort_unstable();
@@ -597,7 +597,7 @@ mod tests {
             .collect();
         let params = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
         let net = Rbf::fit(&params, &centres, &values).unwrap();
-        let bound = ErrorBound::estimate(&net, &values, &[], 1e-6, 10.0);
+        let bound = ErrorBound::estimate(&net, &values, &[], &[], 1e-6, 10.0);
         let mut checked = [0_usize; 2];
         for (within, reach) in [(0.05, 0.2), (0.2, 0.1), (1.0, 1.0), (0.0, 1.0)] {
             let vouch = Vouch {
