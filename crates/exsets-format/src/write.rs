@@ -166,7 +166,7 @@ impl Outputs {
 
     /// Writes a `width × height` RGBA PNG ([`Self::write`]) a row at a time: `fill(y, row)`
     /// puts row `y`'s straight 8-bit RGBA into `row` (`4 × width` bytes). An image past
-    /// [`WHOLE_PNG_BYTES`] is streamed, so no copy of the whole is made. The same codec and
+    /// `WHOLE_PNG_BYTES` (64 MiB) is streamed, so no copy of the whole is made. The same codec and
     /// settings as [`Self::save_png`].
     ///
     /// # Errors
@@ -324,8 +324,8 @@ fn sync_folder(folder: &Path) {
     let _ = folder;
 }
 
-/// Creates a temporary folder in `parent`, named `.<label>.exsets-<mark>-…` (see
-/// [`crate::leftovers`]), after removing the leftovers of killed runs there: for outputs that
+/// Creates a temporary folder in `parent`, named `.<label>.exsets-<mark>-…` (the run's
+/// mark, by which a later run knows a killed one's leftovers), after removing the leftovers of killed runs there: for outputs that
 /// are whole folders, filled and then renamed into place. Register it with [`unfinished`].
 ///
 /// # Errors

@@ -245,7 +245,7 @@ impl SetModel {
 
     /// The leave-out part of set `i`'s bound at `x` ([`ErrorBound::at_distance`] at the
     /// distance to its nearest centre, without the lateral term): what its regions are
-    /// vouched by and its clamped answers move by ([`Self::vouch_clamp`]); at most
+    /// vouched by and its clamped answers move by (to where it is at most `ε`); at most
     /// [`Self::bound_at`].
     ///
     /// # Panics

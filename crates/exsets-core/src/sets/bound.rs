@@ -1,47 +1,11 @@
 //! [`ErrorBound`]: how far a set's network may be off at a parameter, from its own examples.
 //!
-//! A set's network returns each of its centres exactly. Between them it interpolates, and
-//! nothing but the examples says how well. The bound reads it off the examples the way
-//! cross-validation does: leave centre `k` out, and the refitted network misses `y_k` by
-//! `r_k` at a distance `d_k` from the nearest remaining centre. A trajectory leaves longer
-//! holes than one example's, between its passes and where it sped up, so runs of
-//! [`RUN_WIDTHS`] consecutive centres along it are left out too, each at once, with each
-//! left-out centre's miss and distance to the nearest centre left in. The set's *rate* is
-//! the larger of [`BOUND_SAFETY`] times the largest single `r_k / d_k^p` (a query may sit in
-//! a hole no leave-out opened) and the largest over the runs (which opened such holes), and
-//! at a parameter `x`
-//! whose nearest centre lies `d(x)` away, and `h(x)` from the convex hull of that centre and
-//! its `2 · dim + 1` nearest others, the bound is
-//!
-//! ```text
-//! bound(x) = min(ceiling, floor + rate · d(x)^p + slope · h(x))
-//! ```
-//!
-//! The first term is the error of the worst left-out centre, scaled to the hole `x` sits in.
-//! A leave-out only ever opens a hole among centres, so it says nothing of a direction the
-//! centres do not span: beside a set whose examples lie along a curve, the network
-//! extrapolates across it, and its error grows with the distance off the curve at the rate
-//! the figure changes. The second term is that: `slope` is the steepest change of appearance
-//! per unit of parameter between a centre and its nearest other one, and `h(x)` is 0 amid
-//! the centres. `floor` is how far the network misses its own centres (rounding), `ceiling`
-//! the largest distance two of the examples' appearances can have. The power `p`
-//! ([`bound_power`]) is the rate at which the kernel's interpolation error grows with the
-//! fill distance for the roughest functions its native space holds: ½ for the linear kernel,
-//! 1 for thin-plate splines, 3/2 for the cubic, 1 for the smooth kernels.
-//!
-//! A set's members that its network does not interpolate are measured too, and count as
-//! leave-outs. The candidates this was chosen from (a rate local to the query, other powers)
-//! and how each fared are in `docs/measurements.md`.
-//!
-//! What it promises, and where it can fail: it is an estimate from the examples, not a
-//! theorem. It holds where the figure changes between and across examples no faster than
-//! it does where examples were left out and between neighbours; a fold or a contact that no
-//! example shows is not seen.
+//! The estimate and what it promises are described on [`ErrorBound`].
 
 use crate::rbf::{Kernel, Rbf};
 use crate::select::squared_distance;
 
-/// The power `p` of the distance in a network's bound ([module](self)): the native-space rate
+/// The power `p` of the distance in a network's bound ([`ErrorBound`]): the native-space rate
 /// of its kernel.
 #[must_use]
 pub fn bound_power(kernel: Kernel) -> f64 {
@@ -82,7 +46,44 @@ pub enum BoundSource {
     Cautious,
 }
 
-/// How far a set's network may be off at a parameter: see the [module](self).
+/// How far a set's network may be off at a parameter, from its own examples.
+///
+/// A set's network returns each of its centres exactly. Between them it interpolates, and
+/// nothing but the examples says how well. The bound reads it off the examples the way
+/// cross-validation does: leave centre `k` out, and the refitted network misses `y_k` by
+/// `r_k` at a distance `d_k` from the nearest remaining centre. A trajectory leaves longer
+/// holes than one example's, between its passes and where it sped up, so runs of
+/// [`RUN_WIDTHS`] consecutive centres along it are left out too, each at once, with each
+/// left-out centre's miss and distance to the nearest centre left in. The set's *rate* is
+/// the larger of [`BOUND_SAFETY`] times the largest single `r_k / d_k^p` (a query may sit in
+/// a hole no leave-out opened) and the largest over the runs (which opened such holes). At a
+/// parameter `x` whose nearest centre lies `d(x)` away, and `h(x)` from the convex hull of
+/// that centre and its `2 · dim + 1` nearest others, the bound is
+///
+/// ```text
+/// bound(x) = min(ceiling, floor + rate · d(x)^p + slope · h(x))
+/// ```
+///
+/// The first term is the error of the worst left-out centre, scaled to the hole `x` sits in.
+/// A leave-out only ever opens a hole among centres, so it says nothing of a direction the
+/// centres do not span: beside a set whose examples lie along a curve, the network
+/// extrapolates across it, and its error grows with the distance off the curve at the rate
+/// the figure changes. The second term is that: `slope` is the steepest change of appearance
+/// per unit of parameter between a centre and its nearest other one, and `h(x)` is 0 amid
+/// the centres. `floor` is how far the network misses its own centres (rounding), `ceiling`
+/// the largest distance two of the examples' appearances can have. The power `p`
+/// ([`bound_power`]) is the rate at which the kernel's interpolation error grows with the
+/// fill distance for the roughest functions its native space holds: ½ for the linear kernel,
+/// 1 for thin-plate splines, 3/2 for the cubic, 1 for the smooth kernels.
+///
+/// A set's members that its network does not interpolate are measured too, and count as
+/// leave-outs. The candidates this was chosen from (a rate local to the query, other powers)
+/// and how each fared are in `docs/measurements.md`.
+///
+/// What it promises, and where it can fail: it is an estimate from the examples, not a
+/// theorem. It holds where the figure changes between and across examples no faster than
+/// it does where examples were left out and between neighbours; a fold or a contact that no
+/// example shows is not seen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ErrorBound {
     floor: f64,
@@ -237,7 +238,7 @@ impl ErrorBound {
 
     /// The bound at `x`, for the network's `centres` (row-major, `x.len()` coordinates each):
     /// the leave-out term at the distance to the nearest centre, plus the lateral term at the
-    /// distance to the hull of that centre's neighbourhood ([module](self)).
+    /// distance to the hull of that centre's neighbourhood ([`ErrorBound`]).
     #[must_use]
     #[inline]
     pub fn at(&self, centres: &[f64], x: &[f64]) -> f64 {

@@ -9,7 +9,7 @@
 //!
 //! # The error bound
 //! Each set's [`ErrorBound`] says how far its network may be off at a parameter, from
-//! leave-one-out residuals of its own examples; validated regions keep only the simplices the
+//! leave-out residuals of its own examples, one at a time and in runs along the trajectory; validated regions keep only the simplices the
 //! examples vouch for by it, and every answer carries it ([`crate::Synthesis::bound`]).
 //!
 //! # The appearance norm
