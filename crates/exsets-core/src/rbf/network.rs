@@ -382,26 +382,17 @@ impl Rbf {
     /// leave the tail undetermined), and for every centre when the fit has a single centre.
     #[must_use]
     pub fn leave_one_out_residuals(&self) -> Vec<Option<f64>> {
-        let (n, size, m) = (self.basis.n(), self.basis.size(), self.m);
+        let (n, m) = (self.basis.n(), self.m);
         if n < 2 {
             return vec![None; n];
         }
-        // diag(M⁻¹), from M X = I over the first n columns, a block of columns at a time so
-        // that the scratch stays `size × LOO_BLOCK` however many centres there are.
+        // diag(M⁻¹).
         let mut diagonal = vec![0.0; n];
-        let mut block = Vec::new();
-        for start in (0..n).step_by(LOO_BLOCK) {
-            let width = LOO_BLOCK.min(n - start);
-            block.clear();
-            block.resize(size * width, 0.0);
-            for j in 0..width {
-                block[(start + j) * width + j] = 1.0;
-            }
-            self.factor.solve_rows(&mut block, size, width);
+        self.for_each_inverse_block(|start, width, block| {
             for j in 0..width {
                 diagonal[start + j] = block[(start + j) * width + j];
             }
-        }
+        });
         // The scale below which a diagonal entry of M⁻¹ is rounding: compare with the largest.
         let largest = diagonal.iter().map(|u| u.abs()).fold(0.0_f64, f64::max);
         let tail = TailGram::new(&self.basis);
@@ -416,6 +407,25 @@ impl Rbf {
                 norm.is_finite().then_some(norm)
             })
             .collect()
+    }
+
+    /// Calls `visit(start, cols, block)` for the first `n` columns of `M⁻¹`, `cols` at a time
+    /// from column `start`: `block` holds them row-major (`size × cols`), from `M X = I` over
+    /// those columns, so that the scratch stays `size × LOO_BLOCK` however many centres there
+    /// are.
+    fn for_each_inverse_block(&self, mut visit: impl FnMut(usize, usize, &[f64])) {
+        let (n, size) = (self.basis.n(), self.basis.size());
+        let mut block = Vec::new();
+        for start in (0..n).step_by(LOO_BLOCK) {
+            let cols = LOO_BLOCK.min(n - start);
+            block.clear();
+            block.resize(size * cols, 0.0);
+            for j in 0..cols {
+                block[(start + j) * cols + j] = 1.0;
+            }
+            self.factor.solve_rows(&mut block, size, cols);
+            visit(start, cols, &block);
+        }
     }
 
     /// The residuals of leaving out runs of consecutive centres: `order` lists the centres
@@ -439,7 +449,7 @@ impl Rbf {
         order: &[usize],
         widths: &[usize],
     ) -> Vec<Vec<Option<Vec<f64>>>> {
-        let (n, size, m) = (self.basis.n(), self.basis.size(), self.m);
+        let (n, m) = (self.basis.n(), self.m);
         let mut position = vec![usize::MAX; n];
         let permutation = order.len() == n
             && order
@@ -463,27 +473,18 @@ impl Rbf {
             return widths.iter().map(|_| Vec::new()).collect();
         }
         // `M⁻¹` between centres at positions `p` and `q` of `order`, `|p − q| ≤ reach`, at
-        // `p · span + reach + q − p`; from M X = I over the first n columns, a block of
-        // columns at a time.
+        // `p · span + reach + q − p`.
         let reach = widest - 1;
         let span = 2 * reach + 1;
         let mut band = vec![0.0; n * span];
-        let mut block = Vec::new();
-        for start in (0..n).step_by(LOO_BLOCK) {
-            let cols = LOO_BLOCK.min(n - start);
-            block.clear();
-            block.resize(size * cols, 0.0);
-            for j in 0..cols {
-                block[(start + j) * cols + j] = 1.0;
-            }
-            self.factor.solve_rows(&mut block, size, cols);
+        self.for_each_inverse_block(|start, cols, block| {
             for j in start..start + cols {
                 let p = position[j];
                 for q in p.saturating_sub(reach)..(p + reach + 1).min(n) {
                     band[q * span + reach + p - q] = block[order[q] * cols + j - start];
                 }
             }
-        }
+        });
         let inverse = |p: usize, q: usize| band[p * span + reach + q - p];
         // The coefficient rows' dot products over the same band: a run's residuals are
         // `X C_S` with `X = ((M⁻¹)_SS)⁻¹`, so their squared norms are `diag(X G_S Xᵀ)`.
