@@ -325,8 +325,9 @@ fn sync_folder(folder: &Path) {
 }
 
 /// Creates a temporary folder in `parent`, named `.<label>.exsets-<mark>-…` (the run's
-/// mark, by which a later run knows a killed one's leftovers), after removing the leftovers of killed runs there: for outputs that
-/// are whole folders, filled and then renamed into place. Register it with [`unfinished`].
+/// mark, by which a later run knows a killed one's leftovers), after removing the leftovers
+/// of killed runs there: for outputs that are whole folders, filled and then renamed into
+/// place. Register it with [`unfinished`].
 ///
 /// # Errors
 /// The folder cannot be created.

@@ -17,9 +17,9 @@ impl PointSet {
     /// Validates and copies caller points.
     ///
     /// # Errors
-    /// [`RegionError::Empty`], [`RegionError::ZeroDimension`], [`RegionError::DimensionMismatch`] or
-    /// [`RegionError::NonFinite`] or [`RegionError::CoordinateTooLarge`], naming the first point
-    /// at fault.
+    /// [`RegionError::Empty`], [`RegionError::ZeroDimension`],
+    /// [`RegionError::DimensionMismatch`], [`RegionError::NonFinite`] or
+    /// [`RegionError::CoordinateTooLarge`], naming the first point at fault.
     pub(crate) fn try_from_points<P: AsRef<[f64]>>(points: &[P]) -> Result<Self, RegionError> {
         let first = points.first().ok_or(RegionError::Empty)?.as_ref();
         let dim = first.len();

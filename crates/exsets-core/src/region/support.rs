@@ -26,8 +26,8 @@ use super::{Hull, RegionError, Tolerance};
 /// ([`try_from_tetrahedra`](Self::try_from_tetrahedra)), with the points in none of them.
 ///
 /// Containment and nearest point use the same tolerance as [`Hull`]: a query within
-/// [`tolerance`](Self::tolerance) is contained, and [`nearest_point_into`](Self::nearest_point_into)
-/// returns it itself with distance 0.
+/// [`tolerance`](Self::tolerance) is contained, and
+/// [`nearest_point_into`](Self::nearest_point_into) returns it itself with distance 0.
 ///
 /// In 2-D, containment and nearest point go through a uniform grid built with the region, so a
 /// query looks at a few nearby triangles and edges, not all of them; the answers are those of

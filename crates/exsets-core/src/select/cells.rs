@@ -209,7 +209,8 @@ impl SetModel {
         order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let reach = half + margin;
         let mut best = first_distance;
-        // (set, distance from `centre` to its region, at least that distance, box distance)
+        // (set, distance from `centre` to its region or +∞ beyond the search's limit, a
+        // lower bound on that distance, box distance)
         let mut measured = Vec::new();
         for &(lower, s) in order.iter() {
             // Nothing from here on can be the nearest (its box is too far), nor contain a

@@ -9,8 +9,9 @@
 //!
 //! # The error bound
 //! Each set's [`ErrorBound`] says how far its network may be off at a parameter, from
-//! leave-out residuals of its own examples, one at a time and in runs along the trajectory; validated regions keep only the simplices the
-//! examples vouch for by it, and every answer carries it ([`crate::Synthesis::bound`]).
+//! leave-out residuals of its own examples, one at a time and in runs along the trajectory;
+//! validated regions keep only the simplices the examples vouch for by it, and every answer
+//! carries it ([`crate::Synthesis::bound`]).
 //!
 //! # The appearance norm
 //! Errors are RMS distances between corresponding contour points, `‖y − ŷ‖₂ / √P` for `P`

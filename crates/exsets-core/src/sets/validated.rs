@@ -294,9 +294,9 @@ pub(crate) const VOUCHED_STEPS: f64 = 3.0;
 
 /// A simplex is kept where its set's error bound stays within this multiple of `ε`
 /// ([`Vouch`]; the bound is conservative: [`crate::sets::BOUND_SAFETY`] times the steepest
-/// single leave-out rate, or the steepest run's where larger). Chosen on the tuning scenes with [`VOUCHED_STEPS`]: the smallest of 4, 5
-/// and 6 that keeps their dense walks' reach within 3 points and their invalid answers
-/// below 0.5 %.
+/// single leave-out rate, or the steepest run's where larger). Chosen on the tuning scenes
+/// with [`VOUCHED_STEPS`]: the smallest of 4, 5 and 6 that keeps their dense walks' reach
+/// within 3 points and their invalid answers below 0.5 %.
 pub(crate) const VOUCHED_BOUND_OF_EPSILON: f64 = 5.0;
 
 /// The order of the barycentric lattice [`Vouch`] samples a simplex on: its vertices, the
