@@ -73,7 +73,7 @@ fn solve_in_place(a: &mut [f64], b: &mut [f64], w: usize, m: usize, tiny: f64) -
             (col..w).max_by(|&i, &j| a[i * w + col].abs().total_cmp(&a[j * w + col].abs()))?;
         let p = a[pivot * w + col];
         // NaN fails too.
-        if p.abs().partial_cmp(&tiny) != Some(std::cmp::Ordering::Greater) {
+        if !p.is_finite() || p.abs().partial_cmp(&tiny) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
         if pivot != col {
@@ -110,7 +110,7 @@ fn solve_in_place(a: &mut [f64], b: &mut [f64], w: usize, m: usize, tiny: f64) -
     Some(())
 }
 
-/// Columns of `M⁻¹` computed at once by [`Rbf::leave_one_out_residuals`].
+/// Columns of `M⁻¹` computed at once by [`Rbf::leave_runs_out_residuals`].
 const LOO_BLOCK: usize = 64;
 
 impl Rbf {
@@ -119,37 +119,20 @@ impl Rbf {
     /// `k` (with the same kernel, tail and smoothing). Rippa's identity gives all of them from
     /// the kept factorisation of the augmented system `M`: `y_k − ŷ₋ₖ(x_k) = c_k / (M⁻¹)_kk`,
     /// with `c_k` the coefficients' row `k` — one solve against the identity's first `n`
-    /// columns, `O(n² (n + q))`.
+    /// columns, `O(n² (n + q))`. The runs of one centre of
+    /// [`Self::leave_runs_out_residuals`].
     ///
     /// `None` for a centre whose residual the system does not determine (a diagonal entry of
     /// `M⁻¹` that is zero, not finite or below rounding, as when leaving the centre out would
     /// leave the tail undetermined), and for every centre when the fit has a single centre.
     #[must_use]
     pub fn leave_one_out_residuals(&self) -> Vec<Option<f64>> {
-        let (n, m) = (self.basis.n(), self.m);
-        if n < 2 {
-            return vec![None; n];
-        }
-        // diag(M⁻¹).
-        let mut diagonal = vec![0.0; n];
-        self.for_each_inverse_block(|start, width, block| {
-            for j in 0..width {
-                diagonal[start + j] = block[(start + j) * width + j];
-            }
-        });
-        // The scale below which a diagonal entry of M⁻¹ is rounding: compare with the largest.
-        let largest = diagonal.iter().map(|u| u.abs()).fold(0.0_f64, f64::max);
-        let tail = TailGram::new(&self.basis);
-        (0..n)
-            .map(|k| {
-                let u = diagonal[k];
-                if !u.is_finite() || u.abs() <= largest * 1e-12 || !tail.determined_without([k]) {
-                    return None;
-                }
-                let row = &self.coeffs[k * m..(k + 1) * m];
-                let norm = row.iter().map(|c| c * c).sum::<f64>().sqrt() / u.abs();
-                norm.is_finite().then_some(norm)
-            })
+        let order: Vec<usize> = (0..self.basis.n()).collect();
+        let mut runs = self.leave_runs_out_residuals(&order, &[1]);
+        runs.pop()
+            .unwrap_or_default()
+            .into_iter()
+            .map(|run| run.map(|r| r[0]))
             .collect()
     }
 

@@ -98,26 +98,30 @@ impl Neighbourhoods {
     /// Centre `k`'s nearest other centres, nearest first: all the others when there are
     /// fewer than a neighbourhood holds.
     pub(crate) fn others(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
-        self.others
-            .get(k * self.per..(k + 1) * self.per)
-            .unwrap_or_default()
-            .iter()
-            .take_while(|&&i| i != u32::MAX)
-            .map(|&i| i as usize)
+        self.row(k).iter().map(|&i| i as usize)
     }
 
     /// Centre `k`'s nearest other centre, if any.
     pub(crate) fn nearest_other(&self, k: usize) -> Option<usize> {
-        let first = *self.others.get(k * self.per)?;
-        (first != u32::MAX).then_some(first as usize)
+        self.others(k).next()
+    }
+
+    /// Centre `k`'s row of nearest others, without the padding (empty for no such centre).
+    #[inline]
+    fn row(&self, k: usize) -> &[u32] {
+        let row = self
+            .others
+            .get(k * self.per..(k + 1) * self.per)
+            .unwrap_or_default();
+        &row[..row.iter().take_while(|&&i| i != u32::MAX).count()]
     }
 
     /// [`Near`] for `x` among `centres`; `None` for no centre.
     #[inline]
     pub(crate) fn near(&self, centres: &[f64], x: &[f64]) -> Option<Near> {
         let nearest = nearest_index(centres, x)?;
-        let row = &self.others[nearest.0 * self.per..(nearest.0 + 1) * self.per];
-        let count = 1 + row.iter().take_while(|&&i| i != u32::MAX).count();
+        let row = self.row(nearest.0);
+        let count = 1 + row.len();
         let member = |j: usize| {
             if j == 0 {
                 nearest.0
