@@ -4,6 +4,8 @@
 //! [`crate::baseline`].
 
 mod cells;
+mod check;
+mod choose;
 mod error;
 mod model;
 mod session;

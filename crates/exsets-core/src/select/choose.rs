@@ -1,0 +1,410 @@
+//! Choosing the one set that answers a query (paper §4): the candidates' regions and margins,
+//! clamping to the nearest region, and moving a clamped answer to where its set vouches for it.
+
+use rayon::prelude::*;
+
+use super::cells::Candidate;
+use super::error::{SelectError, check_query};
+use super::model::{SetModel, squared_distance};
+use super::synthesis::{Synthesis, Synthesizer};
+use crate::sets::Near;
+
+impl SetModel {
+    /// [`SetModel::choose`] among every set: among the sets of `x`'s cell, where the model
+    /// has cells ([`Cells`]), which give the same answer.
+    #[inline]
+    pub(crate) fn choose_any(&self, x: &[f64], param_used: &mut [f64]) -> (usize, f64) {
+        match self.cells.as_ref().and_then(|c| c.get(x)) {
+            Some(candidates) => self.choose(x, candidates.iter().copied(), param_used),
+            None => self.choose(x, (0..self.entries.len()).map(Candidate::any), param_used),
+        }
+    }
+
+    /// Picks the set for `x` among `candidates` by the paper's rule and writes the parameter
+    /// to use into `param_used`. Returns the set and the clamping distance (0 when a region
+    /// contains `x`). `candidates` must not be empty; what they say of `x` ([`Candidate`]) must
+    /// hold, and only spares work.
+    pub(crate) fn choose(
+        &self,
+        x: &[f64],
+        candidates: impl Iterator<Item = Candidate> + Clone,
+        param_used: &mut [f64],
+    ) -> (usize, f64) {
+        // One pass: the containing regions (only where the box contains `x`, and the
+        // candidate may contain it) compete by median; meanwhile the candidate with the
+        // lowest bound on its region's distance (lowest index on a tie) is noted to start the
+        // clamping search.
+        //
+        // The regions whose box holds `x` are tested in order of their median's distance (then
+        // of the candidates' order), so the first that contains `x` wins and the rest are not
+        // tested; up to `ORDERED` of them are ordered on the stack, beyond that all are tested
+        // in the candidates' order. Both give the same set.
+        const ORDERED: usize = 32;
+        // (distance², position among the candidates, set)
+        let mut boxed = [(0.0_f64, 0_usize, 0_usize); ORDERED];
+        let mut count = 0;
+        let mut nearest: Option<(usize, f64)> = None;
+        // The square of a lower bound on the distance from `x` to candidate `c`'s region.
+        let lower2 = |c: &Candidate, box2: f64| box2.max(c.lower * c.lower);
+        for c in candidates.clone() {
+            let i = c.set;
+            let b = self.bbox_distance_sq(i, x);
+            let l = lower2(&c, b);
+            if nearest.is_none_or(|(n, nl)| l < nl || (l == nl && i < n)) {
+                nearest = Some((i, l));
+            }
+            if b == 0.0 && c.may_contain {
+                if count < ORDERED {
+                    boxed[count] = (squared_distance(&self.entries[i].median, x), count, i);
+                }
+                count += 1;
+            }
+        }
+        let winner = if count <= ORDERED {
+            let boxed = &mut boxed[..count];
+            // Equal distances keep the candidates' order, as the full scan does.
+            boxed.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            boxed
+                .iter()
+                .find(|&&(_, _, i)| self.entries[i].covers(x))
+                .map(|&(_, _, i)| i)
+        } else {
+            let mut best: Option<(usize, f64)> = None;
+            for c in candidates.clone() {
+                let i = c.set;
+                if c.may_contain && self.bbox_distance_sq(i, x) == 0.0 && self.entries[i].covers(x)
+                {
+                    let d = squared_distance(&self.entries[i].median, x);
+                    if best.is_none_or(|(_, bd)| d < bd) {
+                        best = Some((i, d));
+                    }
+                }
+            }
+            best.map(|(i, _)| i)
+        };
+        if let Some(i) = winner {
+            param_used.copy_from_slice(x);
+            return (i, 0.0);
+        }
+        // Clamp: the nearest region. The lower bounds (boxes, and the candidates' own) prune:
+        // the candidate with the lowest goes first so that most others are pruned without a
+        // region query, and the regions queried after it give up once they are provably
+        // farther than the best.
+        let Some((first, _)) = nearest else {
+            return (usize::MAX, f64::INFINITY);
+        };
+        // The output is the scratch; the winner's point is kept aside (up to 8 dimensions,
+        // else recomputed) so the winner never costs a second region query.
+        let dim = x.len();
+        let mut kept = [0.0; 8];
+        // No region contains `x`, so each is searched for its nearest point outside only.
+        let mut best = (
+            first,
+            self.entries[first]
+                .region
+                .nearest_point_outside(x, param_used, f64::INFINITY),
+        );
+        if dim <= kept.len() {
+            kept[..dim].copy_from_slice(param_used);
+        }
+        for c in candidates {
+            let i = c.set;
+            // A region as far as the best may still be a tie, which the lower index wins.
+            if i == first || lower2(&c, self.bbox_distance_sq(i, x)) > best.1 * best.1 {
+                continue;
+            }
+            let d = self.entries[i]
+                .region
+                .nearest_point_outside(x, param_used, best.1);
+            if d < best.1 || (d == best.1 && i < best.0) {
+                best = (i, d);
+                if dim <= kept.len() {
+                    kept[..dim].copy_from_slice(param_used);
+                }
+            }
+        }
+        let (set, distance) = best;
+        if dim <= kept.len() {
+            param_used.copy_from_slice(&kept[..dim]);
+        } else {
+            self.entries[set]
+                .region
+                .nearest_point_outside(x, param_used, f64::INFINITY);
+        }
+        (set, distance)
+    }
+
+    /// Moves a clamped answer's parameter `param_used`, a point of set `set`'s region that
+    /// answers query `x`, to one the set vouches for within `ε`: where the leave-out part of
+    /// the set's bound at `param_used` exceeds `ε`, the point moves along the line to the
+    /// set's nearest centre to the distance from it at which that part is `ε` (every point
+    /// that near a centre is within it), or to the centre itself when it never is, as long as
+    /// the point stays in the set's region (else it stays where it was). Returns the clamping
+    /// distance (`distance`, the one so far, where the point stays) and the set's whole bound
+    /// at the point, its lateral part included ([`ErrorBound::at`]).
+    ///
+    /// The nearest point of a region can lie far from every centre, where the bound, and the
+    /// network's error, grow: a clamped answer is one the query did not get, and should at
+    /// least be one the examples confirm.
+    pub(crate) fn vouch_clamp(
+        &self,
+        set: usize,
+        x: &[f64],
+        param_used: &mut [f64],
+        distance: f64,
+    ) -> (f64, Option<f64>) {
+        let entry = &self.entries[set];
+        let bound = &entry.bound;
+        let centres = entry.net.fitted().centres();
+        let dim = x.len();
+        let eps = self.epsilon;
+        // Most clamp targets are vouched for already.
+        let near = entry.near(param_used);
+        let (nearest, outside) = Near::distances(near);
+        let here = bound.at_distances(nearest, outside);
+        if bound.at_distance(nearest) <= eps {
+            return (distance, Some(here));
+        }
+        let Some(near) = near else {
+            return (distance, Some(here));
+        };
+        let (c, d) = (
+            &centres[near.centre * dim..(near.centre + 1) * dim],
+            near.distance,
+        );
+        // Every point nearer a centre than this is within ε, whatever centre is nearest.
+        let reach = bound.reach(eps);
+        let mut moved = [0.0; 8];
+        if dim > moved.len() {
+            return (distance, Some(here));
+        }
+        let moved = &mut moved[..dim];
+        let point = |t: f64, moved: &mut [f64]| {
+            for ((m, &p), &c) in moved.iter_mut().zip(param_used.iter()).zip(c) {
+                *m = c + t * (p - c);
+            }
+        };
+        for t in [(reach / d).clamp(0.0, 1.0), 0.0] {
+            point(t, moved);
+            if entry.region.contains(moved) {
+                param_used.copy_from_slice(moved);
+                let (nearest, outside) = entry.nearest_and_outside(param_used);
+                return (
+                    squared_distance(x, param_used).sqrt(),
+                    Some(bound.at_distances(nearest, outside)),
+                );
+            }
+        }
+        (distance, Some(here))
+    }
+
+    /// Answers query `x` from set `set`, chosen with the clamping `distance` to
+    /// `out.param_used` (0 where the set covers `x`): a clamped answer first moves to where
+    /// the set vouches for it ([`Self::vouch_clamp`]), then the set's network answers there.
+    #[inline]
+    pub(crate) fn answer(
+        &self,
+        set: usize,
+        x: &[f64],
+        distance: f64,
+        out: &mut Synthesis,
+    ) -> Result<(), SelectError> {
+        let (distance, bound) = if distance > 0.0 {
+            self.vouch_clamp(set, x, &mut out.param_used, distance)
+        } else {
+            (0.0, None)
+        };
+        out.set = Some(set);
+        out.clamped = distance > 0.0;
+        out.clamp_distance = distance;
+        self.eval_set_bounded(set, out, bound)
+    }
+
+    /// Set `set`'s network at `out.param_used`, with its bound there.
+    pub(crate) fn eval_set(&self, set: usize, out: &mut Synthesis) -> Result<(), SelectError> {
+        self.eval_set_bounded(set, out, None)
+    }
+
+    /// [`Self::eval_set`], given the bound at `out.param_used` where the caller knows it.
+    #[inline]
+    fn eval_set_bounded(
+        &self,
+        set: usize,
+        out: &mut Synthesis,
+        bound: Option<f64>,
+    ) -> Result<(), SelectError> {
+        let entry = &self.entries[set];
+        let param = std::mem::take(&mut out.param_used);
+        let result = entry.net.eval_into(&param, out.shape_flat_mut());
+        out.bound = Some(bound.unwrap_or_else(|| self.bound_at(set, &param)));
+        out.param_used = param;
+        result.map_err(SelectError::from)
+    }
+
+    /// Synthesizes a batch of queries in parallel (results in query order, identical to
+    /// one-by-one calls).
+    ///
+    /// # Errors
+    /// The first query (in order) that is of the wrong dimension or not finite.
+    pub fn synthesize_batch<P: AsRef<[f64]> + Sync>(
+        &self,
+        queries: &[P],
+    ) -> Result<Vec<Synthesis>, SelectError> {
+        queries
+            .par_iter()
+            .map(|q| self.synthesize(q.as_ref()))
+            .collect()
+    }
+}
+
+impl Synthesizer for SetModel {
+    fn name(&self) -> String {
+        "example sets".to_owned()
+    }
+
+    fn param_dim(&self) -> usize {
+        self.dim
+    }
+
+    fn shape_len(&self) -> usize {
+        self.points
+    }
+
+    fn synthesize_into(&self, x: &[f64], out: &mut Synthesis) -> Result<(), SelectError> {
+        check_query(x, self.dim)?;
+        out.prepare(self.points, self.dim);
+        let (set, distance) = self.choose_any(x, &mut out.param_used);
+        self.answer(set, x, distance, out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::select::model::tests::{block_model, block_of};
+
+    #[test]
+    fn inside_one_region_that_set_answers() {
+        let (examples, model) = block_model();
+        let s = model.synthesize(&[2.0, 5.0]).unwrap();
+        assert_eq!(s.set.map(|s| block_of(&examples, &model, s)), Some(0));
+        assert!(!s.clamped);
+        assert_eq!(s.param_used, vec![2.0, 5.0]);
+        // The answer is block A's figure, not a blend with the mirrored one.
+        let truth = crate::testutil::toy_shape([2.0, 5.0], 100.0);
+        for (a, b) in s.shape.iter().zip(&truth) {
+            assert!(a.distance(*b) < 0.3, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn in_the_overlap_the_closest_median_wins() {
+        let (examples, model) = block_model();
+        let left = model.synthesize(&[4.6, 5.0]).unwrap();
+        let right = model.synthesize(&[5.7, 5.0]).unwrap();
+        assert_eq!(left.set.map(|s| block_of(&examples, &model, s)), Some(0));
+        assert_eq!(right.set.map(|s| block_of(&examples, &model, s)), Some(1));
+        assert!(!left.clamped && !right.clamped);
+    }
+
+    #[test]
+    fn outside_every_region_the_query_is_clamped() {
+        let (examples, model) = block_model();
+        let s = model.synthesize(&[12.0, 5.0]).unwrap();
+        assert_eq!(s.set.map(|s| block_of(&examples, &model, s)), Some(1));
+        assert!(s.clamped);
+        assert!((s.param_used[0] - 9.25).abs() < 1e-9 && (s.param_used[1] - 5.0).abs() < 1e-9);
+        assert!((s.clamp_distance - 2.75).abs() < 1e-9);
+    }
+
+    #[test]
+    fn bad_queries_are_errors() {
+        let (_, model) = block_model();
+        assert_eq!(
+            model.synthesize(&[1.0]).unwrap_err(),
+            SelectError::QueryDimension {
+                expected: 2,
+                found: 1
+            }
+        );
+        assert_eq!(
+            model.synthesize(&[1.0, f64::NAN]).unwrap_err().to_string(),
+            "query[1] is not finite (NaN)"
+        );
+        // Finite but so large that distances overflow: refused, where it used to give NaNs.
+        assert!(matches!(
+            model.synthesize(&[1e200, 0.0]).unwrap_err(),
+            SelectError::QueryTooLarge { component: 0, .. }
+        ));
+        // The largest accepted magnitude still clamps to a finite answer.
+        let far = model.synthesize(&[-1e150, 1e150]).unwrap();
+        assert!(far.clamped && far.shape.iter().all(|p| p.is_finite()));
+    }
+
+    #[test]
+    fn every_answer_carries_a_bound_that_covers_the_truth_and_grows_away_from_examples() {
+        let (examples, model) = block_model();
+        let mut grew = false;
+        for i in 0..80 {
+            let q = [f64::from(i) * 0.15 - 1.0, 4.0 + f64::from(i % 7) * 0.3];
+            let s = model.synthesize(&q).unwrap();
+            let set = s.set.unwrap();
+            let bound = s.bound.expect("a set's answer has a bound");
+            assert!(
+                bound.is_finite() && bound >= model.bound(set).floor(),
+                "{q:?}: {bound}"
+            );
+            assert_eq!(bound, model.bound_at(set, &s.param_used));
+            // The truth at the parameter used: block B's figure is mirrored.
+            let split = [100.0, -100.0][block_of(&examples, &model, set)];
+            let truth = crate::testutil::toy_shape([s.param_used[0], s.param_used[1]], split);
+            let error = crate::testutil::rms_distance(&s.shape, &truth);
+            assert!(
+                error <= bound,
+                "{q:?}: error {error} above its bound {bound}"
+            );
+            grew |= bound > 10.0 * model.bound(set).floor();
+        }
+        assert!(grew, "the bound never left its floor");
+        // At an example the set interpolates from, the bound is its floor.
+        let centre = model.centres(0)[0];
+        let at = model
+            .synthesize(&examples.examples()[centre].param)
+            .unwrap();
+        assert_eq!(at.bound, Some(model.bound(at.set.unwrap()).floor()));
+    }
+
+    #[test]
+    fn batches_match_single_queries() {
+        let (_, model) = block_model();
+        let queries: Vec<[f64; 2]> = (0..50).map(|i| [f64::from(i) * 0.3 - 1.0, 5.0]).collect();
+        let batch = model.synthesize_batch(&queries).unwrap();
+        for (q, b) in queries.iter().zip(&batch) {
+            assert_eq!(&model.synthesize(q).unwrap(), b);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn param_used_lies_in_the_chosen_region_and_clamping_is_idempotent(
+            x in -5.0..15.0f64, y in -5.0..15.0f64,
+        ) {
+            let (_, model) = block_model();
+            let s = model.synthesize(&[x, y]).unwrap();
+            let set = s.set.unwrap();
+            if s.clamped {
+                prop_assert!(model.region(set).contains(&s.param_used));
+            } else {
+                prop_assert!(model.covers(set, &s.param_used));
+            }
+            let again = model.synthesize(&s.param_used).unwrap();
+            prop_assert!(!again.clamped || again.clamp_distance < 1e-9);
+            for (a, b) in again.param_used.iter().zip(&s.param_used) {
+                prop_assert!((a - b).abs() < 1e-9);
+            }
+        }
+    }
+}
