@@ -26,6 +26,7 @@ mod learned;
 mod mesh;
 mod params;
 mod problem;
+mod report;
 mod trajectory;
 mod unordered;
 mod validated;
@@ -35,7 +36,6 @@ pub(crate) use bound::{Near, Neighbourhoods, appearance_diameter, nearest_distan
 pub use error::SetError;
 pub use example_set::ExampleSet;
 pub use incremental::{Learner, Pushed};
-pub use learned::{
-    LearnDiagnostics, LearnReport, LearnedSets, SetSummary, learn_trajectory, learn_unordered,
-};
+pub use learned::{LearnDiagnostics, LearnedSets, learn_trajectory, learn_unordered};
 pub use params::{Centres, LearnParams, Seeds, ValidityMode};
+pub use report::{LearnReport, SetSummary};
