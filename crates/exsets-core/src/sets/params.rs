@@ -99,14 +99,12 @@ pub enum Seeds {
 /// distance between corresponding contour points, in pixels); a seed every 8 examples; a linear
 /// kernel `f(r) = r` with an affine tail (the tail is what lets sets grow beyond a handful of
 /// members); regions validated on all examples ([`ValidityMode::DEFAULT`] =
-/// [`ValidityMode::Validated`], with margins: on the arm benchmark's dense walks they answer
-/// 71–84 % of the queries inside the examples' hull with a valid arm at the query, against
-/// 33–46 % for the support regions that follow one pass of the trajectory, and synthesize an
-/// impossible arm for 0.0–1.4 % of them, where the paper's convex hulls, which span space the
-/// trajectory never visited, give 9–12 % — `ValidityMode::ConvexHull` is the paper-faithful
-/// reference); interpolation from
-/// hull members (and, for validated regions, the examples they admitted); seed intervals of at
-/// most 64 examples.
+/// [`ValidityMode::Validated`], with margins), which reach between the passes of a trajectory
+/// where the examples there confirm the set and stop where they do not, unlike the paper's
+/// convex hulls (`ValidityMode::ConvexHull`, the paper-faithful reference), which span space
+/// the trajectory never visited; interpolation from hull members (and, for validated regions,
+/// the examples they admitted); seed intervals of at most 64 examples. How the modes compare
+/// on the benchmark's scenes is in `assets/bench/report.md`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LearnParams {
     /// Largest accepted error, in appearance units (RMS contour-point distance, pixels).
