@@ -101,12 +101,12 @@ impl PremulImage {
         for (dst, &[r, g, b, a]) in out.chunks_exact_mut(4).zip(row) {
             let pixel = match background {
                 None => [unpremul(r, a), unpremul(g, a), unpremul(b, a), a],
-                Some(under) => {
-                    let keep = 255 - u32::from(a);
-                    let over = |c: u8, below: u8| {
-                        (u32::from(c) + (u32::from(below) * keep + 127) / 255).min(255) as u8
-                    };
-                    [over(r, under[0]), over(g, under[1]), over(b, under[2]), 255]
+                // Over an opaque backdrop the result is opaque, and its premultiplied colour
+                // is its straight one.
+                Some([ur, ug, ub]) => {
+                    let mut under = [ur, ug, ub, 255];
+                    draw_pixel_over(&mut under, &[r, g, b, a]);
+                    under
                 }
             };
             dst.copy_from_slice(&pixel);
@@ -193,16 +193,27 @@ impl PremulImage {
         for y in y0 as usize..y1 as usize {
             let row = y * w + x0 as usize..y * w + x1 as usize;
             for (under, over) in self.pixels[row.clone()].iter_mut().zip(&top.pixels[row]) {
-                let keep = 255 - u32::from(over[3]);
-                if keep == 255 {
+                if over[3] == 0 {
                     continue;
                 }
-                for c in 0..4 {
-                    let below = (u32::from(under[c]) * keep + 127) / 255;
-                    under[c] = (u32::from(over[c]) + below).min(255) as u8;
-                }
+                draw_pixel_over(under, over);
             }
         }
+    }
+}
+
+/// Composites premultiplied `top` over `under` in place, `top + under · (1 − αtop)`, each
+/// channel rounded to nearest (and saturated, for colours above their alpha): the one
+/// compositing routine, behind [`PremulImage::draw_over`], the synthesis's layers and
+/// [`PremulImage::straight_row_into`]'s backdrop.
+///
+/// In place and by reference: a version that returns a new pixel packs and unpacks the four
+/// bytes, and the whole-image loop of [`PremulImage::composite_over`] slows down.
+fn draw_pixel_over(under: &mut [u8; 4], top: &[u8; 4]) {
+    let keep = 255 - u32::from(top[3]);
+    for c in 0..4 {
+        let below = (u32::from(under[c]) * keep + 127) / 255;
+        under[c] = (u32::from(top[c]) + below).min(255) as u8;
     }
 }
 
