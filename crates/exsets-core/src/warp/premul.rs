@@ -156,7 +156,6 @@ impl PremulImage {
     }
 }
 
-/// Rejects a zero-size image.
 impl PremulImage {
     /// Composites `top` over this image: premultiplied "over", `top + self · (1 − αtop)`,
     /// rounded to nearest.
@@ -217,6 +216,7 @@ fn draw_pixel_over(under: &mut [u8; 4], top: &[u8; 4]) {
     }
 }
 
+/// Rejects a zero-size image.
 pub(crate) fn check_size(field: &'static str, width: u32, height: u32) -> Result<(), WarpError> {
     if width == 0 || height == 0 {
         return Err(WarpError::EmptyImage {
