@@ -33,6 +33,11 @@ impl ViewerState {
 }
 
 /// Composites premultiplied `arm` over the straight-alpha `picture` of the same size.
+///
+/// Not exsets-core's routine ([`exsets_core::warp::PremulImage::draw_over`], which
+/// [`armsim::composite`] uses): this one rounds each channel down where that one rounds to
+/// nearest, so a partly covered pixel's channels come out up to one level lower here. Changing
+/// it would change the exported PNGs' bits.
 fn over(picture: &mut RgbaImage, arm: &[[u8; 4]]) {
     for (dst, src) in picture.pixels_mut().zip(arm) {
         let inv = 255 - u32::from(src[3]);
