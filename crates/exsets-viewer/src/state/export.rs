@@ -2,7 +2,8 @@
 
 use std::path::Path;
 
-use exsets_core::ImageSynthesis;
+use exsets_core::warp::PremulImage;
+use exsets_core::{ImageSynthesis, SynthError};
 use image::RgbaImage;
 
 use super::ViewerState;
@@ -24,37 +25,20 @@ impl ViewerState {
         images
             .model
             .synthesize_with_set_into(set, &frame.synthesis.param_used, &mut out)?;
-        let mut picture = images.background.clone();
-        if let Some(arm) = out.image() {
-            over(&mut picture, arm.pixels());
-        }
+        let picture = match out.image() {
+            Some(arm) => over(&images.background, arm)?,
+            None => images.background.clone(),
+        };
         write_png_atomically(path, &picture)
     }
 }
 
-/// Composites premultiplied `arm` over the straight-alpha `picture` of the same size.
-///
-/// Not exsets-core's routine ([`exsets_core::warp::PremulImage::draw_over`], which
-/// [`armsim::composite`] uses): this one rounds each channel down where that one rounds to
-/// nearest, so a partly covered pixel's channels come out up to one level lower here. Changing
-/// it would change the exported PNGs' bits.
-fn over(picture: &mut RgbaImage, arm: &[[u8; 4]]) {
-    for (dst, src) in picture.pixels_mut().zip(arm) {
-        let inv = 255 - u32::from(src[3]);
-        let da = u32::from(dst[3]);
-        let out_a = u32::from(src[3]) + da * inv / 255;
-        // Premultiply the straight destination, composite, and divide back out.
-        let mix = |s: u8, d: u8| {
-            let v = u32::from(s) + u32::from(d) * da / 255 * inv / 255;
-            (v * 255).checked_div(out_a).map_or(0, |c| c.min(255) as u8)
-        };
-        *dst = image::Rgba([
-            mix(src[0], dst[0]),
-            mix(src[1], dst[1]),
-            mix(src[2], dst[2]),
-            out_a.min(255) as u8,
-        ]);
-    }
+/// Composites premultiplied `arm` over the straight-alpha `picture` of the same size, with
+/// exsets-core's one compositing routine ([`PremulImage::draw_over`]).
+fn over(picture: &RgbaImage, arm: &PremulImage) -> Result<RgbaImage, ViewerError> {
+    let mut out = PremulImage::from_rgba(picture).map_err(SynthError::from)?;
+    out.draw_over(arm).map_err(SynthError::from)?;
+    Ok(out.to_rgba())
 }
 
 /// Writes `picture` as PNG with the formats' atomic writer: complete or not at all.
@@ -71,14 +55,20 @@ mod tests {
 
     #[test]
     fn compositing_keeps_the_backdrop_where_the_arm_is_transparent() {
-        let mut picture = RgbaImage::from_pixel(3, 1, image::Rgba([10, 20, 30, 255]));
-        over(
-            &mut picture,
-            &[[200, 100, 0, 255], [0, 0, 0, 0], [100, 50, 0, 128]],
-        );
+        let picture = RgbaImage::from_pixel(3, 1, image::Rgba([10, 20, 30, 255]));
+        let mut arm = RgbaImage::new(3, 1);
+        for (x, p) in [[200, 100, 0, 255], [0, 0, 0, 0], [200, 100, 0, 128]]
+            .into_iter()
+            .enumerate()
+        {
+            arm.put_pixel(x as u32, 0, image::Rgba(p));
+        }
+        let arm = PremulImage::from_rgba(&arm).unwrap();
+        let picture = over(&picture, &arm).unwrap();
         assert_eq!(picture.get_pixel(0, 0).0, [200, 100, 0, 255]);
         assert_eq!(picture.get_pixel(1, 0).0, [10, 20, 30, 255]);
-        // Half-covered: the premultiplied arm plus half the backdrop (integer rounding down).
-        assert_eq!(picture.get_pixel(2, 0).0, [104, 59, 14, 255]);
+        // Half-covered: the premultiplied arm (100, 50, 0) plus 127/255 of the backdrop,
+        // rounded to nearest.
+        assert_eq!(picture.get_pixel(2, 0).0, [105, 60, 15, 255]);
     }
 }
