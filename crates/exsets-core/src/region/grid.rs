@@ -44,6 +44,12 @@ pub(crate) struct Buckets {
 }
 
 impl Buckets {
+    /// Buckets from their offsets (`cells + 1`, ascending, the last `items.len()`) and items.
+    pub(crate) fn from_parts(start: Vec<usize>, items: Vec<usize>) -> Self {
+        debug_assert_eq!(start.last(), Some(&items.len()));
+        Self { start, items }
+    }
+
     /// The items of cell `cell`, ascending.
     pub(crate) fn get(&self, cell: usize) -> &[usize] {
         &self.items[self.start[cell]..self.start[cell + 1]]

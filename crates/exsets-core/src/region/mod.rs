@@ -18,6 +18,7 @@ mod convex;
 mod delaunay3;
 mod error;
 mod grid;
+mod grid3;
 mod intervals;
 mod planar;
 mod points;

@@ -3,14 +3,18 @@
 //! of the tetrahedra and of the points in none of them.
 
 use super::RegionError;
+use super::grid::Buckets;
+use super::grid3::{Aabb, Grid3};
 use super::points::{PointSet, dist2};
 
 /// A union of tetrahedra and lone points in 3-D.
 ///
-/// Containment tests the tetrahedra whose bounding box holds the query against their four face
-/// planes; the nearest point of a query outside is the nearest point of the union's boundary
-/// (the faces of exactly one tetrahedron) or of a lone point, found by a scan that skips every
-/// primitive whose bounding box is farther than the best so far.
+/// Containment tests the tetrahedra of the query's grid cell whose bounding box holds it against
+/// their four face planes; the nearest point of a query outside is the nearest point of the
+/// union's boundary (the faces of exactly one tetrahedron) or of a lone point, found by a
+/// search of the grid's cells outwards from the query's ([`Grid3`]) that skips every cell and
+/// primitive whose bounding box is farther than the best so far. Both give what a scan of every
+/// tetrahedron and primitive gives.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Solid {
     /// Positively oriented (`(b − a) · ((c − a) × (d − a)) > 0`), as input indices.
@@ -25,9 +29,19 @@ pub(crate) struct Solid {
     prim_bbox: Vec<Aabb>,
     lone_points: Vec<usize>,
     volume: f64,
+    /// Behind a box, so that a region stays small beside the other kinds.
+    index: Box<Index>,
 }
 
-type Aabb = [[f64; 3]; 2];
+/// One grid over the points' box, for both kinds of item.
+#[derive(Debug, Clone, PartialEq)]
+struct Index {
+    grid: Grid3,
+    /// The tetrahedra per cell of `grid`.
+    tet_cells: Buckets,
+    /// The primitives per cell of `grid`.
+    prim_cells: Buckets,
+}
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
@@ -233,7 +247,12 @@ impl Solid {
             b: pts[i],
             c: pts[i],
         }));
-        let prim_bbox = prims.iter().map(|t| aabb(&[t.a, t.b, t.c])).collect();
+        let prim_bbox: Vec<Aabb> = prims.iter().map(|t| aabb(&[t.a, t.b, t.c])).collect();
+        // The grid is sized by the primitives, which the nearest-point search walks; the
+        // tetrahedra share it.
+        let bbox = aabb(&pts);
+        let (grid, prim_cells) = Grid3::with_buckets(bbox, &prim_bbox);
+        let tet_cells = grid.buckets(&tet_bbox);
         Ok(Self {
             tets,
             planes,
@@ -242,6 +261,11 @@ impl Solid {
             prim_bbox,
             lone_points,
             volume,
+            index: Box::new(Index {
+                grid,
+                tet_cells,
+                prim_cells,
+            }),
         })
     }
 
@@ -265,16 +289,21 @@ impl Solid {
     /// The nearest point of the union to `q` and its distance (`q` itself and 0 inside a
     /// tetrahedron), or `None` when it lies farther than `limit`.
     pub(crate) fn nearest_within(&self, q: [f64; 3], limit: f64) -> Option<([f64; 3], f64)> {
-        for (t, planes) in self.planes.iter().enumerate() {
-            if box_dist2(&self.tet_bbox[t], q) > 0.0 {
-                continue;
-            }
-            if planes
-                .iter()
-                .all(|p| p[0] * q[0] + p[1] * q[1] + p[2] * q[2] - p[3] <= 0.0)
-            {
-                return Some((q, 0.0));
-            }
+        let inside = |t: usize| {
+            box_dist2(&self.tet_bbox[t], q) <= 0.0
+                && self.planes[t]
+                    .iter()
+                    .all(|p| p[0] * q[0] + p[1] * q[1] + p[2] * q[2] - p[3] <= 0.0)
+        };
+        // A tetrahedron that holds `q` has a box that holds it, and so is in `q`'s cell.
+        let ix = &*self.index;
+        if ix
+            .tet_cells
+            .get(ix.grid.cell_of(q))
+            .iter()
+            .any(|&t| inside(t))
+        {
+            return Some((q, 0.0));
         }
         self.nearest_outside_within(q, limit)
     }
@@ -286,10 +315,37 @@ impl Solid {
         q: [f64; 3],
         limit: f64,
     ) -> Option<([f64; 3], f64)> {
-        let mut best: Option<([f64; 3], f64)> = None;
         // Every `d2` with `sqrt(d2) ≤ limit` is `≤ best2` (room for rounding), so a point
         // exactly `limit` away, a tie with a distance found elsewhere, is found.
-        let mut best2 = limit * limit * (1.0 + 1e-12);
+        let limit2 = limit * limit * (1.0 + 1e-12);
+        let ix = &*self.index;
+        let best = if ix.grid.is_single_cell() {
+            self.nearest_prim_scan(q, limit2)
+        } else {
+            // The scan's answer in any order: the nearest primitive, the last in index order
+            // among equally near ones (the scan replaces its best on a tie).
+            let mut best: Option<(usize, [f64; 3], f64)> = None;
+            let mut best2 = limit2;
+            ix.grid.search(q, &ix.prim_cells, limit2, |k| {
+                if box_dist2(&self.prim_bbox[k], q) <= best2 {
+                    let p = self.prims[k].nearest(q);
+                    let d2 = dist2(&p, &q);
+                    if d2 <= best2 && best.is_none_or(|(b, _, bd2)| d2 < bd2 || k > b) {
+                        best2 = d2;
+                        best = Some((k, p, d2));
+                    }
+                }
+                Some(best2)
+            });
+            best.map(|(_, p, d2)| (p, d2.sqrt()))
+        };
+        best.filter(|&(_, d)| d <= limit)
+    }
+
+    /// The nearest primitive's nearest point and its distance, by a scan of every primitive
+    /// (the last among equally near ones), within squared distance `limit2`.
+    fn nearest_prim_scan(&self, q: [f64; 3], mut best2: f64) -> Option<([f64; 3], f64)> {
+        let mut best = None;
         for (prim, b) in self.prims.iter().zip(&self.prim_bbox) {
             if box_dist2(b, q) > best2 {
                 continue;
@@ -301,7 +357,7 @@ impl Solid {
                 best = Some((p, d2.sqrt()));
             }
         }
-        best.filter(|&(_, d)| d <= limit)
+        best
     }
 }
 
@@ -344,6 +400,83 @@ mod tests {
         let (p, d) = s.nearest_within([4.0, 0.5, 0.5], f64::INFINITY).unwrap();
         assert!((d - 1.0).abs() < 1e-12 && p == [5.0, 0.5, 0.5]);
         assert!(s.nearest_within([3.0, 0.5, 0.5], 1.0).is_none());
+    }
+
+    /// What the grid replaces: every tetrahedron, then every primitive, in index order.
+    fn scan(s: &Solid, q: [f64; 3], limit: f64) -> Option<([f64; 3], f64)> {
+        for (t, planes) in s.planes.iter().enumerate() {
+            if box_dist2(&s.tet_bbox[t], q) <= 0.0
+                && planes
+                    .iter()
+                    .all(|p| p[0] * q[0] + p[1] * q[1] + p[2] * q[2] - p[3] <= 0.0)
+            {
+                return Some((q, 0.0));
+            }
+        }
+        s.nearest_prim_scan(q, limit * limit * (1.0 + 1e-12))
+            .filter(|&(_, d)| d <= limit)
+    }
+
+    /// The grid's answers equal a scan's, bit for bit, on regions of many tetrahedra with holes
+    /// and lone points, a flat one among them, at queries inside, near, between and far.
+    #[test]
+    fn the_grid_answers_as_a_scan_of_every_tetrahedron_and_face() {
+        let mut rng = crate::rng::SplitMix64::new(41);
+        for case in 0..12 {
+            let n = [12, 40, 150, 400][case % 4];
+            let flat = case == 5;
+            let mut pts: Vec<[f64; 3]> = (0..n)
+                .map(|_| {
+                    let z = if flat { 0.25 } else { rng.uniform() * 3.0 };
+                    [rng.uniform() * 10.0, rng.uniform() * 4.0 - 2.0, z]
+                })
+                .collect();
+            // Repeated coordinates make ties between equally near faces.
+            if case % 3 == 1 {
+                for p in &mut pts {
+                    *p = p.map(|v| (v * 2.0).round() / 2.0 + 1e-3 * rng.uniform());
+                }
+            }
+            let all = if flat {
+                Vec::new()
+            } else {
+                super::super::tetrahedralize(&pts)
+            };
+            // Keep about two thirds: holes, tunnels and lone points.
+            let tets: Vec<[usize; 4]> = all.into_iter().filter(|_| rng.uniform() < 0.65).collect();
+            let points = PointSet::try_from_points(&pts).unwrap();
+            let s = Solid::from_tetrahedra(&points, tets).unwrap();
+            if n >= 150 {
+                assert!(!s.index.grid.is_single_cell(), "case {case}");
+            }
+            for _ in 0..400 {
+                let q = [
+                    rng.uniform() * 16.0 - 3.0,
+                    rng.uniform() * 8.0 - 4.0,
+                    rng.uniform() * 5.0 - 1.0,
+                ];
+                for limit in [f64::INFINITY, 0.3, 0.0] {
+                    assert_eq!(
+                        s.nearest_within(q, limit),
+                        scan(&s, q, limit),
+                        "case {case}, {q:?} within {limit}"
+                    );
+                    assert_eq!(
+                        s.contains(q, limit.min(1.0)),
+                        scan(&s, q, limit.min(1.0)).is_some(),
+                        "case {case}, {q:?}"
+                    );
+                }
+            }
+            // At the points themselves, where faces meet.
+            for p in pts.iter().step_by(7) {
+                assert_eq!(
+                    s.nearest_within(*p, 1e-9),
+                    scan(&s, *p, 1e-9),
+                    "case {case}"
+                );
+            }
+        }
     }
 
     #[test]
