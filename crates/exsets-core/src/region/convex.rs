@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::error::check_query;
+use super::geometry::Geometry;
 use super::points::{PointSet, dist2};
 use super::polygon::Polygon;
 use super::span::AffineSpan;
@@ -288,12 +288,7 @@ impl Hull {
     /// Input point `i`, or `None` when out of range.
     #[must_use]
     pub fn point(&self, i: usize) -> Option<&[f64]> {
-        (i < self.len()).then(|| self.points.point(i))
-    }
-
-    /// The input points.
-    pub(crate) fn points(&self) -> &PointSet {
-        &self.points
+        Geometry::point(self, i)
     }
 
     /// Dimension of the affine span (0 for a point, 1 for a segment, ..., `d` when full).
@@ -379,8 +374,7 @@ impl Hull {
     /// # Errors
     /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
     pub fn try_contains(&self, q: &[f64]) -> Result<bool, RegionError> {
-        check_query(self.dim(), q, None)?;
-        Ok(self.contains(q))
+        Geometry::try_contains(self, q)
     }
 
     /// Writes the nearest point of the hull to `q` into `out` and returns its distance; a
@@ -425,8 +419,7 @@ impl Hull {
     /// [`RegionError::QueryDimension`], [`RegionError::QueryNonFinite`] or
     /// [`RegionError::OutputDimension`].
     pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, RegionError> {
-        check_query(self.dim(), q, Some(out))?;
-        Ok(self.nearest_point_into(q, out))
+        Geometry::try_nearest_point_into(self, q, out)
     }
 
     /// The nearest point of the hull to `q` and its distance (see
@@ -435,9 +428,7 @@ impl Hull {
     /// # Errors
     /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
     pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), RegionError> {
-        let mut out = vec![0.0; self.dim()];
-        let d = self.try_nearest_point_into(q, &mut out)?;
-        Ok((out, d))
+        Geometry::try_nearest_point(self, q)
     }
 
     /// Distance of a finite, right-length `q` to the hull; writes the nearest point when asked.
@@ -481,6 +472,31 @@ impl Hull {
                 (off2 + d * d).sqrt()
             }
         }
+    }
+}
+
+impl Geometry for Hull {
+    fn points(&self) -> &PointSet {
+        &self.points
+    }
+
+    fn tolerance(&self) -> f64 {
+        Self::tolerance(self)
+    }
+
+    fn area(&self) -> Option<f64> {
+        Self::area(self)
+    }
+
+    #[inline]
+    fn contains(&self, q: &[f64]) -> bool {
+        Self::contains(self, q)
+    }
+
+    /// The nearest point whatever `limit` and `outside` say: a hull has no faster path for them.
+    #[inline]
+    fn nearest_point_within(&self, q: &[f64], out: &mut [f64], _: f64, _: bool) -> f64 {
+        Self::nearest_point_into(self, q, out)
     }
 }
 

@@ -17,6 +17,7 @@
 mod convex;
 mod delaunay3;
 mod error;
+mod geometry;
 mod grid;
 mod grid3;
 mod intervals;

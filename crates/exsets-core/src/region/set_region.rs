@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::geometry::Geometry;
 use super::{Hull, RegionError, SupportRegion};
 
 /// The valid region of an example set: its convex hull (the paper's choice) or its
@@ -29,58 +30,48 @@ impl From<SupportRegion> for Region {
 }
 
 impl Region {
+    /// The variant's geometry, for the accessors and checked queries; the unchecked queries
+    /// match on the variant instead, so they call its implementation statically.
+    fn geometry(&self) -> &dyn Geometry {
+        match self {
+            Self::ConvexHull(h) => h,
+            Self::Support(s) => s,
+        }
+    }
+
     /// Dimension of the parameter space.
     #[must_use]
     pub fn dim(&self) -> usize {
-        match self {
-            Self::ConvexHull(h) => h.dim(),
-            Self::Support(s) => s.dim(),
-        }
+        self.geometry().dim()
     }
 
     /// The bounding box of the region's points, `[lo, hi]` per dimension: the region lies
     /// inside it.
     pub(crate) fn bounds(&self) -> Vec<[f64; 2]> {
-        let points = match self {
-            Self::ConvexHull(h) => h.points(),
-            Self::Support(s) => s.points(),
-        };
-        let (lo, hi) = points.bbox();
+        let (lo, hi) = self.geometry().points().bbox();
         lo.into_iter().zip(hi).map(|(l, h)| [l, h]).collect()
     }
 
     /// Number of the points the region was built from.
     pub(crate) fn point_count(&self) -> usize {
-        match self {
-            Self::ConvexHull(h) => h.points().len(),
-            Self::Support(s) => s.points().len(),
-        }
+        self.geometry().points().len()
     }
 
     /// Point `i` of the points the region was built from.
     pub(crate) fn point(&self, i: usize) -> &[f64] {
-        match self {
-            Self::ConvexHull(h) => h.points().point(i),
-            Self::Support(s) => s.points().point(i),
-        }
+        self.geometry().points().point(i)
     }
 
     /// The absolute tolerance, in parameter units.
     #[must_use]
     pub fn tolerance(&self) -> f64 {
-        match self {
-            Self::ConvexHull(h) => h.tolerance(),
-            Self::Support(s) => s.tolerance(),
-        }
+        self.geometry().tolerance()
     }
 
     /// The region's 2-D measure when `d = 2` (0 for a segment or point); `None` for `d ≠ 2`.
     #[must_use]
     pub fn area(&self) -> Option<f64> {
-        match self {
-            Self::ConvexHull(h) => h.area(),
-            Self::Support(s) => s.area(),
-        }
+        self.geometry().area()
     }
 
     /// Whether `q` lies within the region's tolerance; the unchecked fast path of
@@ -89,8 +80,8 @@ impl Region {
     #[inline]
     pub fn contains(&self, q: &[f64]) -> bool {
         match self {
-            Self::ConvexHull(h) => h.contains(q),
-            Self::Support(s) => s.contains(q),
+            Self::ConvexHull(h) => Geometry::contains(h, q),
+            Self::Support(s) => Geometry::contains(s, q),
         }
     }
 
@@ -99,20 +90,14 @@ impl Region {
     /// # Errors
     /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
     pub fn try_contains(&self, q: &[f64]) -> Result<bool, RegionError> {
-        match self {
-            Self::ConvexHull(h) => h.try_contains(q),
-            Self::Support(s) => s.try_contains(q),
-        }
+        self.geometry().try_contains(q)
     }
 
     /// Nearest point of the region into `out`, returning its distance (0 and `q` itself when
     /// contained; NaN on wrong lengths or a non-finite query).
     #[inline]
     pub fn nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> f64 {
-        match self {
-            Self::ConvexHull(h) => h.nearest_point_into(q, out),
-            Self::Support(s) => s.nearest_point_into(q, out),
-        }
+        self.nearest(q, out, f64::INFINITY, false)
     }
 
     /// [`nearest_point_into`](Self::nearest_point_into) for a `q` the region is known not to
@@ -120,19 +105,22 @@ impl Region {
     /// `q`; when it lies farther, may return +∞ sooner with `out` unspecified.
     #[inline]
     pub(crate) fn nearest_point_outside(&self, q: &[f64], out: &mut [f64], limit: f64) -> f64 {
-        match self {
-            Self::ConvexHull(h) => h.nearest_point_into(q, out),
-            Self::Support(s) => s.nearest_point_within(q, out, limit, true),
-        }
+        self.nearest(q, out, limit, true)
     }
 
     /// [`nearest_point_into`](Self::nearest_point_into) when the region lies within `limit`
     /// of `q`; when it lies farther, may return +∞ sooner with `out` unspecified.
     #[inline]
     pub(crate) fn nearest_point_within(&self, q: &[f64], out: &mut [f64], limit: f64) -> f64 {
+        self.nearest(q, out, limit, false)
+    }
+
+    /// The variant's [`Geometry::nearest_point_within`], called statically.
+    #[inline]
+    fn nearest(&self, q: &[f64], out: &mut [f64], limit: f64, outside: bool) -> f64 {
         match self {
-            Self::ConvexHull(h) => h.nearest_point_into(q, out),
-            Self::Support(s) => s.nearest_point_within(q, out, limit, false),
+            Self::ConvexHull(h) => h.nearest_point_within(q, out, limit, outside),
+            Self::Support(s) => s.nearest_point_within(q, out, limit, outside),
         }
     }
 
@@ -142,10 +130,7 @@ impl Region {
     /// [`RegionError::QueryDimension`], [`RegionError::QueryNonFinite`] or
     /// [`RegionError::OutputDimension`].
     pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, RegionError> {
-        match self {
-            Self::ConvexHull(h) => h.try_nearest_point_into(q, out),
-            Self::Support(s) => s.try_nearest_point_into(q, out),
-        }
+        self.geometry().try_nearest_point_into(q, out)
     }
 
     /// The nearest point of the region to `q` and its distance.
@@ -153,10 +138,7 @@ impl Region {
     /// # Errors
     /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
     pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), RegionError> {
-        match self {
-            Self::ConvexHull(h) => h.try_nearest_point(q),
-            Self::Support(s) => s.try_nearest_point(q),
-        }
+        self.geometry().try_nearest_point(q)
     }
 }
 

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::error::check_query;
+use super::geometry::Geometry;
 use super::intervals::Intervals;
 use super::planar::Planar;
 use super::points::PointSet;
@@ -196,12 +196,7 @@ impl SupportRegion {
     /// Input point `i`, or `None` when out of range.
     #[must_use]
     pub fn point(&self, i: usize) -> Option<&[f64]> {
-        (i < self.len()).then(|| self.points.point(i))
-    }
-
-    /// The input points.
-    pub(crate) fn points(&self) -> &PointSet {
-        &self.points
+        Geometry::point(self, i)
     }
 
     /// The longest edge a kept triangle or segment may have.
@@ -336,8 +331,7 @@ impl SupportRegion {
     /// # Errors
     /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
     pub fn try_contains(&self, q: &[f64]) -> Result<bool, RegionError> {
-        check_query(self.dim(), q, None)?;
-        Ok(self.contains(q))
+        Geometry::try_contains(self, q)
     }
 
     /// Writes the nearest point of the region to `q` into `out` and returns its distance; a
@@ -346,7 +340,43 @@ impl SupportRegion {
     /// When `q` or `out` has the wrong length, `out` is left alone and NaN is returned; a
     /// non-finite query gives NaN. Allocation-free for `d ≤ 2`.
     pub fn nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> f64 {
-        self.nearest_point_within(q, out, f64::INFINITY, false)
+        Geometry::nearest_point_into(self, q, out)
+    }
+
+    /// Checked [`nearest_point_into`](Self::nearest_point_into).
+    ///
+    /// # Errors
+    /// [`RegionError::QueryDimension`], [`RegionError::QueryNonFinite`] or
+    /// [`RegionError::OutputDimension`].
+    pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, RegionError> {
+        Geometry::try_nearest_point_into(self, q, out)
+    }
+
+    /// The nearest point of the region to `q` and its distance.
+    ///
+    /// # Errors
+    /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
+    pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), RegionError> {
+        Geometry::try_nearest_point(self, q)
+    }
+}
+
+impl Geometry for SupportRegion {
+    fn points(&self) -> &PointSet {
+        &self.points
+    }
+
+    fn tolerance(&self) -> f64 {
+        Self::tolerance(self)
+    }
+
+    fn area(&self) -> Option<f64> {
+        Self::area(self)
+    }
+
+    #[inline]
+    fn contains(&self, q: &[f64]) -> bool {
+        Self::contains(self, q)
     }
 
     /// [`nearest_point_into`](Self::nearest_point_into) when the region lies within `limit`
@@ -355,13 +385,7 @@ impl SupportRegion {
     /// far. With `outside`, the caller knows that the region does not contain `q`
     /// ([`contains`](Self::contains) said so, or its bounding box does not hold `q`), and the
     /// inside of the region is not searched again.
-    pub(crate) fn nearest_point_within(
-        &self,
-        q: &[f64],
-        out: &mut [f64],
-        limit: f64,
-        outside: bool,
-    ) -> f64 {
+    fn nearest_point_within(&self, q: &[f64], out: &mut [f64], limit: f64, outside: bool) -> f64 {
         debug_assert_eq!(q.len(), self.dim(), "query dimension");
         debug_assert_eq!(out.len(), self.dim(), "output dimension");
         if q.len() != self.dim() || out.len() != self.dim() || !q.iter().all(|v| v.is_finite()) {
@@ -407,26 +431,6 @@ impl SupportRegion {
         } else {
             d
         }
-    }
-
-    /// Checked [`nearest_point_into`](Self::nearest_point_into).
-    ///
-    /// # Errors
-    /// [`RegionError::QueryDimension`], [`RegionError::QueryNonFinite`] or
-    /// [`RegionError::OutputDimension`].
-    pub fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, RegionError> {
-        check_query(self.dim(), q, Some(out))?;
-        Ok(self.nearest_point_into(q, out))
-    }
-
-    /// The nearest point of the region to `q` and its distance.
-    ///
-    /// # Errors
-    /// [`RegionError::QueryDimension`] or [`RegionError::QueryNonFinite`].
-    pub fn try_nearest_point(&self, q: &[f64]) -> Result<(Vec<f64>, f64), RegionError> {
-        let mut out = vec![0.0; self.dim()];
-        let d = self.try_nearest_point_into(q, &mut out)?;
-        Ok((out, d))
     }
 }
 
