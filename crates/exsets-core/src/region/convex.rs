@@ -11,7 +11,7 @@ use super::{RegionError, Tolerance};
 
 mod vertices;
 
-use vertices::{interval, polytope, representatives};
+use vertices::{Witness, interval, polytope, representatives};
 
 /// The convex hull of a point set of any dimension `d ≥ 1`: which members are its vertices
 /// (the paper's `H_x(s)`), whether a query lies inside, and the nearest point of the hull.
@@ -101,16 +101,6 @@ enum Shape {
         /// The points that stand for their duplicates ([`representatives`]).
         reps: Vec<usize>,
     },
-}
-
-/// Why a vertex of a polytope is one: every other point lies at least `margin` below it
-/// along the unit direction `normal` (span coordinates). So it is farther than `margin` from
-/// the hull of the others, and stays a vertex among more points as long as each lies that
-/// far below it too.
-#[derive(Debug, Clone, PartialEq)]
-struct Witness {
-    normal: Vec<f64>,
-    margin: f64,
 }
 
 /// Which construction to use (the general one cross-checks the 2-D fast path in tests).

@@ -3,10 +3,20 @@
 //! In span coordinates. A polytope's vertices keep the witnesses that let a grown hull
 //! ([`Hull::extended`]) skip their tests.
 
-use super::{Hull, Shape, Witness};
+use super::{Hull, Shape};
 use crate::region::points::dist2;
 use crate::region::span::AffineSpan;
 use crate::region::wolfe::nearest_in_hull;
+
+/// Why a vertex of a polytope is one: every other point lies at least `margin` below it
+/// along the unit direction `normal` (span coordinates). So it is farther than `margin` from
+/// the hull of the others, and stays a vertex among more points as long as each lies that
+/// far below it too.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Witness {
+    normal: Vec<f64>,
+    margin: f64,
+}
 
 /// What a hull of fewer of the points says about the vertices ([`Hull::extended`]).
 pub(super) struct Before<'a> {
