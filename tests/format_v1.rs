@@ -18,7 +18,9 @@ fn fixture(name: &str) -> PathBuf {
 
 #[test]
 fn version_1_examples_load_as_one_part() {
-    let file = format::load_examples(&fixture("examples.json")).expect("a version 1 file");
+    let file = format::Load::new()
+        .examples(&fixture("examples.json"))
+        .expect("a version 1 file");
     assert_eq!(file.seq.len(), 50);
     assert_eq!(file.seq.parts(), [file.seq.shape_len()]);
     // Saved again, a one-part figure is still version 1, byte for byte.
@@ -29,7 +31,9 @@ fn version_1_examples_load_as_one_part() {
 
 #[test]
 fn a_version_1_model_gives_the_answers_it_gave() {
-    let model = format::load_model(&fixture("model.json")).expect("a version 1 model");
+    let model = format::Load::new()
+        .model(&fixture("model.json"))
+        .expect("a version 1 model");
     let queries =
         format::load_queries_csv(&fixture("queries.csv"), model.seq.param_dim()).expect("queries");
     let text = std::fs::read_to_string(fixture("synthesis.json")).expect("read");

@@ -119,7 +119,7 @@ proptest! {
         prop_assume!(!learned.sets().is_empty());
         let saved = model_bytes(&seq, &learned);
         let text = String::from_utf8(saved.clone()).expect("utf-8");
-        let loaded = format::model_from_str(Path::new("model.json"), &text).expect("load");
+        let loaded = format::Load::new().model_from_str(Path::new("model.json"), &text).expect("load");
         let again = format::model_to_vec(
             &format::records_of(&loaded.seq, None),
             loaded.seq.parts(),
@@ -180,7 +180,7 @@ proptest! {
         let points = records[0].shape.len();
         let parts = if points >= 6 { vec![3, points - 3] } else { vec![points] };
         let saved = format::examples_to_vec(&records, &parts).expect("serialize");
-        let loaded = format::examples_from_str(path, std::str::from_utf8(&saved).expect("utf-8"))
+        let loaded = format::Load::new().examples_from_str(path, std::str::from_utf8(&saved).expect("utf-8"))
             .expect("load");
         // Exactly the values written, signed zeros included.
         for (a, b) in loaded.records.iter().zip(&records) {

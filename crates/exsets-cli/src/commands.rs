@@ -392,8 +392,10 @@ pub(crate) fn fit(a: &FitArgs) -> Result<()> {
     format::note_inputs([a.examples.as_path()]);
     format::check_output(&a.out).context("--out")?;
     // Learning needs the shapes only: the images are checked (and their budget), not decoded.
-    let (mut file, _images) =
-        format::load_examples_deferring_images(&a.examples, a.limits.limits())?;
+    let mut file = format::Load::new()
+        .limits(a.limits.limits())
+        .defer_images()
+        .examples(&a.examples)?;
     // The model names the examples' images relative to itself.
     format::relocate_images(&mut file.records, &a.examples, &a.out).context("--out")?;
     let params = learn_params(a, &file.seq)?;
@@ -504,7 +506,10 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
         );
     }
     // The report needs no image: they are checked (and their budget), not decoded.
-    let (model, _images) = format::load_model_deferring_images(&a.model, a.limits.limits())?;
+    let model = format::Load::new()
+        .limits(a.limits.limits())
+        .defer_images()
+        .model(&a.model)?;
     let report = model.learned.report(&model.seq, a.area_samples);
     let (mean_deg, max_deg) = adjacency_degree(&model.learned);
     // The bounds come from the sets' networks, fitted as `synth` fits them.

@@ -165,13 +165,16 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     }
     // The images are checked now (and their budget), and decoded only with `--images`, when
     // the image model asks for them: its textured examples' (the sets' centres).
-    let (file, image_files) = format::load_model_deferring_images(&a.model, a.limits.limits())?;
-    let image_files = a.images.is_some().then_some(image_files);
     let format::ModelFile {
         seq,
         learned,
         model,
-    } = file;
+        images: image_files,
+    } = format::Load::new()
+        .limits(a.limits.limits())
+        .defer_images()
+        .model(&a.model)?;
+    let image_files = a.images.is_some().then_some(image_files);
     // One set model, shared with the image model when there is one.
     let model = Arc::new(model);
     // With `--images`: the image model and the folder its images go to.

@@ -718,8 +718,12 @@ fn imported_frames_and_masks_give_contours_and_images_close_to_the_truth() {
         said
     };
     let said = import(&["--masks", "af/masks", "--fill-holes"], "mine");
-    let truth = exsets_format::load_examples(&d.join("truth.json")).expect("truth");
-    let mine = exsets_format::load_examples(&d.join("mine.json")).expect("imported");
+    let truth = exsets_format::Load::new()
+        .examples(&d.join("truth.json"))
+        .expect("truth");
+    let mine = exsets_format::Load::new()
+        .examples(&d.join("mine.json"))
+        .expect("imported");
     assert!(
         said.contains(&format!(
             "kept {} of {} frames",
@@ -754,7 +758,9 @@ fn imported_frames_and_masks_give_contours_and_images_close_to_the_truth() {
         "parts",
     );
     assert!(said.contains("64 points in each of 2 parts"), "{said}");
-    let parted = exsets_format::load_examples(&d.join("parts.json")).expect("parts");
+    let parted = exsets_format::Load::new()
+        .examples(&d.join("parts.json"))
+        .expect("parts");
     assert_eq!(parted.seq.parts(), &[64, 64]);
     // Traced around the masks' antialiased edge, with the frames' own pixels as textures, as
     // armsim's examples are.

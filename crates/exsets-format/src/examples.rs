@@ -1,20 +1,16 @@
-//! Examples files: records, their checks, images, parts.
+//! Examples files: records, their checks, parts, and saving.
 
-use std::path::{Component, Path, PathBuf};
+use std::path::Path;
 
 use exsets_core::{Example, ExampleSeq};
 use glam::DVec2;
-use image::RgbaImage;
 use serde::{Deserialize, Serialize};
 
-use crate::document::{self, Expect};
-use crate::error::{FormatError, FormatErrorKind as Kind, ImageProblem};
-use crate::read::{check_values, read_json_text, regular_file};
+use crate::error::{FormatError, FormatErrorKind as Kind};
+use crate::images::ImageFiles;
+use crate::read::check_values;
 use crate::write::{check_readable_size, json_to_vec, write_atomic};
-use crate::{
-    EXAMPLES_FORMAT, Limits, MAX_IMAGE_SIDE, MAX_PARAM_DIM, MAX_SHAPE_POINTS, PARTS_VERSION,
-    VERSION,
-};
+use crate::{EXAMPLES_FORMAT, MAX_PARAM_DIM, MAX_SHAPE_POINTS, PARTS_VERSION, VERSION};
 
 type Result<T, E = FormatError> = std::result::Result<T, E>;
 
@@ -91,13 +87,16 @@ pub(crate) fn parts_header(parts: &[usize]) -> (u64, Option<&[usize]>) {
     }
 }
 
-/// A loaded examples file.
+/// A loaded examples file ([`crate::Load::examples`]).
 #[derive(Debug, Clone)]
 pub struct ExamplesFile {
     /// The records as stored (image paths kept for re-saving in a model file).
     pub records: Vec<ExampleRecord>,
-    /// The validated examples, images decoded.
+    /// The validated examples, images decoded (unless they were deferred).
     pub seq: ExampleSeq,
+    /// The examples' images, checked; with [`crate::Load::defer_images`], the seq carries
+    /// none and [`ImageFiles::load`] decodes the ones asked for.
+    pub images: ImageFiles,
 }
 
 /// Records for `seq`, images referenced by `image_paths` (one per example) when given.
@@ -222,175 +221,6 @@ pub fn relocate_images(records: &mut [ExampleRecord], from: &Path, to: &Path) ->
     Ok(())
 }
 
-/// Resolves an image path of a record relative to the file's directory.
-fn image_path(path: &Path, rel: &str) -> Result<PathBuf, Kind> {
-    let p = Path::new(rel);
-    if p.is_absolute() || p.components().any(|c| matches!(c, Component::Prefix(_))) {
-        return Err(Kind::ImageAbsolute(rel.to_owned()));
-    }
-    if p.components().any(|c| matches!(c, Component::ParentDir)) {
-        return Err(Kind::ImageEscapes(rel.to_owned()));
-    }
-    let dir = path.parent().unwrap_or_else(|| Path::new("."));
-    Ok(dir.join(p))
-}
-
-/// A [`Kind::Image`] for the image at `full`.
-fn image_problem(full: &Path, problem: ImageProblem) -> Kind {
-    Kind::Image {
-        file: full.to_path_buf(),
-        problem,
-    }
-}
-
-/// The size an image file declares, checked against [`MAX_IMAGE_SIDE`] (the file must be a
-/// regular file; only its header is read).
-fn image_header(full: &Path) -> Result<(u32, u32), Kind> {
-    let problem = |p| image_problem(full, p);
-    regular_file(full).map_err(|kind| match kind {
-        Kind::NotAFile(what) => problem(ImageProblem::NotAFile(what)),
-        Kind::Open(e) => problem(ImageProblem::Open(e)),
-        other => other,
-    })?;
-    let reader = image::ImageReader::open(full)
-        .map_err(|e| problem(ImageProblem::Open(e)))?
-        .with_guessed_format()
-        .map_err(|e| problem(ImageProblem::Open(e)))?;
-    let (width, height) = reader
-        .into_dimensions()
-        .map_err(|e| problem(ImageProblem::Decode(e)))?;
-    if width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
-        return Err(problem(ImageProblem::TooLarge {
-            width,
-            height,
-            max: MAX_IMAGE_SIDE,
-        }));
-    }
-    Ok((width, height))
-}
-
-/// Decodes the image at `full` (its header was checked).
-fn decode_image(full: &Path) -> Result<RgbaImage, Kind> {
-    Ok(decode(full).map_err(|e| image_problem(full, e))?.to_rgba8())
-}
-
-/// Decodes the image at `full`, whose header was checked against [`MAX_IMAGE_SIDE`] and the
-/// caller's pixel budget: the codec's own allocation cap (512 MiB) would refuse images the
-/// limits allow, up to 16,384² RGBA (1 GiB).
-fn decode(full: &Path) -> Result<image::DynamicImage, ImageProblem> {
-    let mut reader = image::ImageReader::open(full)
-        .map_err(ImageProblem::Open)?
-        .with_guessed_format()
-        .map_err(ImageProblem::Open)?;
-    let mut limits = image::Limits::default();
-    limits.max_image_width = Some(MAX_IMAGE_SIDE);
-    limits.max_image_height = Some(MAX_IMAGE_SIDE);
-    // Up to 16 bits per channel, four channels, at the largest side allowed.
-    limits.max_alloc = Some(8 * u64::from(MAX_IMAGE_SIDE) * u64::from(MAX_IMAGE_SIDE));
-    reader.limits(limits);
-    reader.decode().map_err(ImageProblem::Decode)
-}
-
-/// Reads one image file as it is stored (grey, RGB or RGBA), with the checks an examples
-/// file's images get: a regular file, at most [`MAX_IMAGE_SIDE`] px on a side by its header
-/// before any pixel is decoded, decodable.
-///
-/// # Errors
-/// What is wrong with the file, for the caller to name it.
-pub fn read_image(path: &Path) -> Result<image::DynamicImage, ImageProblem> {
-    let problem = |kind| match kind {
-        Kind::Image { problem, .. } => problem,
-        // The header check reports nothing but images' problems.
-        other => ImageProblem::Open(std::io::Error::other(other.to_string())),
-    };
-    image_header(path).map_err(problem)?;
-    decode(path)
-}
-
-/// The images an examples or model file names, decoded one at a time on demand
-/// ([`load_examples_deferring_images`], [`crate::load_model_deferring_images`]): for image
-/// synthesis, which needs only the images of the examples it takes textures from. Every
-/// image's path, file and declared size were checked at load; [`Self::load`] decodes one,
-/// within the file's pixel budget ([`Limits::image_pixels`]) over the images decoded so far.
-#[derive(Debug)]
-pub struct ImageFiles {
-    path: PathBuf,
-    /// Per example: its image file, and the size its header declares.
-    images: Vec<(PathBuf, (u32, u32))>,
-    limit: u64,
-    decoded: std::sync::atomic::AtomicU64,
-}
-
-impl ImageFiles {
-    /// Checks every record's image (path, file, declared size) without decoding any, and
-    /// their declared pixels together against the budget ([`Limits::image_pixels`]): a file
-    /// whose images are over it is refused before any is decoded.
-    pub(crate) fn check(path: &Path, records: &[ExampleRecord], limits: Limits) -> Result<Self> {
-        let mut pixels = 0_u64;
-        let images = records
-            .iter()
-            .enumerate()
-            .filter_map(|(i, rec)| rec.image.as_ref().map(|rel| (i, rel)))
-            .map(|(i, rel)| {
-                let at = |kind| FormatError::entry(path, "examples.image", i, kind);
-                let full = image_path(path, rel).map_err(at)?;
-                let (w, h) = image_header(&full).map_err(at)?;
-                pixels = pixels.saturating_add(u64::from(w) * u64::from(h));
-                if pixels > limits.image_pixels {
-                    let (total, limit) = (pixels, limits.image_pixels);
-                    return Err(at(image_problem(
-                        &full,
-                        ImageProblem::Pixels { total, limit },
-                    )));
-                }
-                Ok((full, (w, h)))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        Ok(Self {
-            path: path.to_owned(),
-            images,
-            limit: limits.image_pixels,
-            decoded: std::sync::atomic::AtomicU64::new(0),
-        })
-    }
-
-    /// Number of examples with an image (all of them, or none).
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.images.len()
-    }
-
-    /// Whether the examples have no images.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.images.is_empty()
-    }
-
-    /// Decodes example `index`'s image. It may be called from several threads at once.
-    ///
-    /// # Errors
-    /// An example without an image ([`Kind::Missing`]), an image over the file's pixel budget
-    /// with those decoded before it, or one that cannot be decoded; the error names the file,
-    /// `examples.image` and the index.
-    pub fn load(&self, index: usize) -> Result<RgbaImage> {
-        let at = |kind| FormatError::entry(&self.path, "examples.image", index, kind);
-        let (full, (w, h)) = self.images.get(index).ok_or_else(|| at(Kind::Missing))?;
-        let pixels = u64::from(*w) * u64::from(*h);
-        let total = self
-            .decoded
-            .fetch_add(pixels, std::sync::atomic::Ordering::Relaxed)
-            .saturating_add(pixels);
-        if total > self.limit {
-            let limit = self.limit;
-            return Err(at(image_problem(
-                full,
-                ImageProblem::Pixels { total, limit },
-            )));
-        }
-        decode_image(full).map_err(at)
-    }
-}
-
 /// The `parts` a file of `version` gives: none, or in version [`PARTS_VERSION`] point counts
 /// (checked against the shapes in [`to_seq`]).
 pub(crate) fn check_parts(
@@ -409,24 +239,21 @@ pub(crate) fn check_parts(
     Ok(parts)
 }
 
-/// Builds the validated sequence from records, loading images within `limits` (none without
-/// them), with the shapes split into `parts` when given.
+/// Builds the validated sequence from records, decoding their images from `images` (checked
+/// already: every image's header and the budget first, then the decoding; none without them),
+/// with the shapes split into `parts` when given.
 pub(crate) fn to_seq(
     path: &Path,
     records: &[ExampleRecord],
     parts: Option<Vec<usize>>,
-    limits: Option<Limits>,
+    images: Option<&ImageFiles>,
 ) -> Result<ExampleSeq> {
-    // Every image's header and the budget first, then the decoding.
-    let images = limits
-        .map(|limits| ImageFiles::check(path, records, limits))
-        .transpose()?
-        .filter(|files| !files.is_empty());
+    let images = images.filter(|files| !files.is_empty());
     let mut examples = Vec::with_capacity(records.len());
     for (i, rec) in records.iter().enumerate() {
         let shape = rec.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
         let mut ex = Example::new(rec.param.clone(), shape);
-        if let Some(files) = &images {
+        if let Some(files) = images {
             ex = ex.with_image(files.load(i)?);
         }
         examples.push(ex);
@@ -439,65 +266,6 @@ pub(crate) fn to_seq(
             .map_err(|e| FormatError::field(path, "parts", Kind::Data(e))),
         None => Ok(seq),
     }
-}
-
-/// Loads and validates an examples file.
-///
-/// # Errors
-/// Unreadable or oversized file, invalid JSON, wrong `format`/`version`, a bad example (the
-/// message names its index and field), a missing or undecodable image.
-pub fn load_examples(path: &Path) -> Result<ExamplesFile> {
-    load_examples_with(path, Limits::default())
-}
-
-/// [`load_examples`] under `limits`.
-///
-/// # Errors
-/// As [`load_examples`].
-pub fn load_examples_with(path: &Path, limits: Limits) -> Result<ExamplesFile> {
-    examples_from_str_with(path, &read_json_text(path)?, limits)
-}
-
-/// Parses and validates the text of an examples file; `path` names it in messages and is
-/// where image paths are resolved from.
-///
-/// # Errors
-/// As [`load_examples`], less the reading.
-pub fn examples_from_str(path: &Path, text: &str) -> Result<ExamplesFile> {
-    examples_from_str_with(path, text, Limits::default())
-}
-
-/// [`examples_from_str`] under `limits`.
-///
-/// # Errors
-/// As [`examples_from_str`].
-pub fn examples_from_str_with(path: &Path, text: &str, limits: Limits) -> Result<ExamplesFile> {
-    examples_from_text(path, text, Some(limits))
-}
-
-/// The examples of `text`, their images decoded within `limits` (none without them).
-fn examples_from_text(path: &Path, text: &str, limits: Option<Limits>) -> Result<ExamplesFile> {
-    let doc = document::parse(path, text, EXAMPLES_FORMAT, PARTS_VERSION, Expect::Examples)?;
-    let parts = check_parts(path, doc.parts, doc.version)?;
-    let seq = to_seq(path, &doc.records, parts, limits)?;
-    Ok(ExamplesFile {
-        records: doc.records,
-        seq,
-    })
-}
-
-/// [`load_examples_with`], with the images checked but not decoded: the examples carry none,
-/// and [`ImageFiles::load`] decodes the ones asked for.
-///
-/// # Errors
-/// As [`load_examples`], less the decoding.
-pub fn load_examples_deferring_images(
-    path: &Path,
-    limits: Limits,
-) -> Result<(ExamplesFile, ImageFiles)> {
-    let file = examples_from_text(path, &read_json_text(path)?, None)?;
-    let images = ImageFiles::check(path, &file.records, limits)?;
-    Ok((file, images))
 }
 
 /// The bytes [`save_examples`] writes.

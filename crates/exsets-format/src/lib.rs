@@ -3,21 +3,23 @@
 //! benchmark and the tests read and write files. The formats are described in the command
 //! line's README (`crates/exsets-cli/README.md`).
 //!
-//! Every `load_*` function reads a file and hands its text to the matching `*_from_str`
-//! function, which does all the checking; the path given to those only names the file in
-//! messages and anchors relative image paths. The `*_to_vec` functions give the exact bytes
-//! the `save_*` functions write.
+//! Examples and model files are loaded through one [`Load`] value, which says the limits and
+//! whether images are decoded now or deferred: [`Load::examples`] reads a file and hands its
+//! text to [`Load::examples_from_str`], which does all the checking (the path given to it
+//! only names the file in messages and anchors relative image paths); likewise for models.
+//! The `*_to_vec` functions give the exact bytes the `save_*` functions write.
 //!
 //! ```
 //! use std::path::Path;
+//! use exsets_format::Load;
 //!
 //! let text = r#"{"format": "exsets-examples", "version": 1, "examples": [
 //!     {"param": [0.0, 0.0], "shape": [[0.0, 0.0], [1.0, 1.0]]}]}"#;
-//! let file = exsets_format::examples_from_str(Path::new("ex.json"), text)?;
+//! let file = Load::new().examples_from_str(Path::new("ex.json"), text)?;
 //! assert_eq!(file.seq.len(), 1);
 //! // Saving gives canonical bytes: loading and saving them again changes nothing.
 //! let bytes = exsets_format::examples_to_vec(&file.records, file.seq.parts())?;
-//! let again = exsets_format::examples_from_str(Path::new("ex.json"), std::str::from_utf8(&bytes)?)?;
+//! let again = Load::new().examples_from_str(Path::new("ex.json"), std::str::from_utf8(&bytes)?)?;
 //! assert_eq!(exsets_format::examples_to_vec(&again.records, again.seq.parts())?, bytes);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -25,7 +27,9 @@
 mod document;
 mod error;
 mod examples;
+mod images;
 mod leftovers;
+mod load;
 mod model;
 mod queries;
 mod read;
@@ -33,14 +37,11 @@ mod write;
 
 pub use error::{FormatError, FormatErrorKind, ImageProblem};
 pub use examples::{
-    ExampleRecord, ExamplesFile, ImageFiles, examples_from_str, examples_from_str_with,
-    examples_to_vec, load_examples, load_examples_deferring_images, load_examples_with, read_image,
-    records_of, relocate_images, save_examples,
+    ExampleRecord, ExamplesFile, examples_to_vec, records_of, relocate_images, save_examples,
 };
-pub use model::{
-    ModelFile, load_model, load_model_deferring_images, load_model_with, model_from_str,
-    model_from_str_with, model_to_vec, save_model,
-};
+pub use images::{ImageFiles, read_image};
+pub use load::Load;
+pub use model::{ModelFile, model_to_vec, save_model};
 pub use queries::{
     check_csv_header, check_query, load_queries_csv, load_queries_json, queries_from_csv_str,
     queries_from_json_str, queries_to_vec, save_queries, shortened,

@@ -6,6 +6,7 @@ use image::RgbaImage;
 
 use super::*;
 use crate::examples::to_seq;
+use crate::images::ImageFiles as Checked;
 use crate::write::{Leftover, check_readable_size, encode_png_rows, remove_all, unfinished_list};
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -29,16 +30,22 @@ fn a_repeated_key_is_an_error() {
         ("inner.json", inner, "examples[0]: duplicate field `param`"),
     ] {
         let p = write(dir.path(), name, &text);
-        let err = load_examples(&p).unwrap_err().to_string();
+        let err = Load::new().examples(&p).unwrap_err().to_string();
         assert!(err.contains(name) && err.contains(needle), "{err}");
     }
     // In a field read past, too.
     let ignored = GOOD.replacen(r#""version":1"#, r#""version":1,"x":{"a":1,"a":2}"#, 1);
-    let err = examples_from_str(Path::new("x.json"), &ignored).unwrap_err();
+    let err = Load::new()
+        .examples_from_str(Path::new("x.json"), &ignored)
+        .unwrap_err();
     assert!(matches!(*err.kind, FormatErrorKind::Json(_)), "{err}");
     assert!(err.to_string().contains("duplicate key \"a\""), "{err}");
     // Without repeats the same text loads.
-    assert!(load_examples(&write(dir.path(), "good.json", GOOD)).is_ok());
+    assert!(
+        Load::new()
+            .examples(&write(dir.path(), "good.json", GOOD))
+            .is_ok()
+    );
 }
 
 /// Two-point examples at parameters `(i, 0)`, example `i` naming the image `names[i]`.
@@ -63,7 +70,10 @@ fn the_images_of_a_file_share_one_pixel_budget() {
     }
     let records = imaged_records(&["a.png", "b.png"]);
     let path = dir.path().join("ex.json");
-    let within = |image_pixels| to_seq(&path, &records, None, Some(Limits { image_pixels }));
+    let within = |image_pixels| {
+        Checked::check(&path, &records, Limits { image_pixels })
+            .and_then(|images| to_seq(&path, &records, None, Some(&images)))
+    };
     assert!(within(128).is_ok());
     let err = format!("{:#}", within(100).unwrap_err());
     assert!(
@@ -91,7 +101,10 @@ fn the_pixel_budget_is_checked_from_headers_before_any_decoding() {
     std::fs::write(dir.path().join("cut.png"), &whole[..idat + 6]).unwrap();
     let records = imaged_records(&names);
     let path = dir.path().join("ex.json");
-    let within = |image_pixels| to_seq(&path, &records, None, Some(Limits { image_pixels }));
+    let within = |image_pixels| {
+        Checked::check(&path, &records, Limits { image_pixels })
+            .and_then(|images| to_seq(&path, &records, None, Some(&images)))
+    };
     let e = within(150).unwrap_err();
     assert_eq!((e.field, e.index), (Some("examples.image"), Some(2)), "{e}");
     assert!(e.to_string().contains("192 pixels"), "{e}");
@@ -130,11 +143,19 @@ fn deferred_images_are_checked_at_load_and_decoded_on_demand() {
     let path = dir.path().join("ex.json");
     save_examples(&path, &records, &[3]).unwrap();
     // The images' headers against the budget, at load.
-    let e = load_examples_deferring_images(&path, Limits { image_pixels: 100 }).unwrap_err();
+    let e = Load::new()
+        .limits(Limits { image_pixels: 100 })
+        .defer_images()
+        .examples(&path)
+        .unwrap_err();
     assert_eq!((e.field, e.index), (Some("examples.image"), Some(1)));
     assert!(e.to_string().contains("128 pixels"), "{e}");
-    let (file, images) =
-        load_examples_deferring_images(&path, Limits { image_pixels: 128 }).unwrap();
+    let file = Load::new()
+        .limits(Limits { image_pixels: 128 })
+        .defer_images()
+        .examples(&path)
+        .unwrap();
+    let images = &file.images;
     assert!(file.seq.image_size().is_none());
     assert_eq!(images.len(), 2);
     assert_eq!(images.load(1).unwrap(), image);
@@ -149,7 +170,7 @@ fn deferred_images_are_checked_at_load_and_decoded_on_demand() {
     ));
     // A missing image is refused at load, not when it is first asked for.
     std::fs::remove_file(dir.path().join("a.png")).unwrap();
-    let e = load_examples_deferring_images(&path, Limits::default()).unwrap_err();
+    let e = Load::new().defer_images().examples(&path).unwrap_err();
     assert_eq!((e.field, e.index), (Some("examples.image"), Some(0)));
 }
 
@@ -178,7 +199,7 @@ fn only_regular_files_are_read() {
         {"param":[0,0],"shape":[[0,0],[1,1]],"image":"../x.png"},
         {"param":[1,0],"shape":[[1,0],[2,1]],"image":"../x.png"}]}"#;
     let p = write(dir.path(), "up.json", up);
-    let err = format!("{:#}", load_examples(&p).unwrap_err());
+    let err = format!("{:#}", Load::new().examples(&p).unwrap_err());
     assert!(
         err.contains("examples[0].image") && err.contains("inside the file's directory"),
         "{err}"
@@ -189,11 +210,11 @@ fn only_regular_files_are_read() {
 fn a_good_file_loads_and_round_trips() {
     let dir = tempfile::tempdir().unwrap();
     let p = write(dir.path(), "a.json", GOOD);
-    let f = load_examples(&p).unwrap();
+    let f = Load::new().examples(&p).unwrap();
     assert_eq!(f.seq.len(), 2);
     let q = dir.path().join("b.json");
     save_examples(&q, &f.records, f.seq.parts()).unwrap();
-    let g = load_examples(&q).unwrap();
+    let g = Load::new().examples(&q).unwrap();
     assert_eq!(g.records, f.records);
     // One part: written as version 1, byte for byte what older programs read.
     assert!(
@@ -210,12 +231,12 @@ fn parts_need_version_2_and_add_up_to_the_shape() {
         {"param":[0,0],"shape":[[0,0],[1,0],[0,1],[5,5],[6,5],[5,6]]},
         {"param":[1,0],"shape":[[1,0],[2,0],[1,1],[6,5],[7,5],[6,6]]}]}"#;
     let p = write(dir.path(), "parts.json", four);
-    let f = load_examples(&p).unwrap();
+    let f = Load::new().examples(&p).unwrap();
     assert_eq!(f.seq.parts(), [3, 3]);
     let bytes = examples_to_vec(&f.records, f.seq.parts()).unwrap();
     let text = std::str::from_utf8(&bytes).unwrap();
     assert!(text.starts_with(r#"{"format":"exsets-examples","version":2,"parts":[3,3],"#));
-    let again = examples_from_str(&p, text).unwrap();
+    let again = Load::new().examples_from_str(&p, text).unwrap();
     assert_eq!(again.seq, f.seq);
     for (text, needle) in [
         (
@@ -228,7 +249,7 @@ fn parts_need_version_2_and_add_up_to_the_shape() {
         (four.replace("[3,3]", "[3,-3]"), "`parts` must be an array"),
     ] {
         let p = write(dir.path(), "bad.json", &text);
-        let msg = format!("{:#}", load_examples(&p).unwrap_err());
+        let msg = format!("{:#}", Load::new().examples(&p).unwrap_err());
         assert!(msg.contains(needle), "{needle:?} not in {msg:?}");
         assert!(msg.contains("bad.json"), "{msg}");
     }
@@ -246,7 +267,9 @@ fn numbers_load_back_exactly() {
     }];
     let bytes = examples_to_vec(&records, &[1]).unwrap();
     let text = std::str::from_utf8(&bytes).unwrap();
-    let f = examples_from_str(Path::new("a.json"), text).unwrap();
+    let f = Load::new()
+        .examples_from_str(Path::new("a.json"), text)
+        .unwrap();
     assert_eq!(f.records[0].param[0].to_bits(), v.to_bits());
     assert_eq!(examples_to_vec(&f.records, f.seq.parts()).unwrap(), bytes);
 }
@@ -274,7 +297,7 @@ fn errors_name_the_field_and_index() {
     ];
     for (text, needle) in cases {
         let p = write(dir.path(), "bad.json", &text);
-        let msg = format!("{:#}", load_examples(&p).unwrap_err());
+        let msg = format!("{:#}", Load::new().examples(&p).unwrap_err());
         assert!(msg.contains(needle), "{needle:?} not in {msg:?}");
         assert!(msg.contains("bad.json"), "{msg}");
     }
@@ -289,7 +312,7 @@ fn an_oversized_file_is_refused_before_reading() {
         .unwrap()
         .set_len(MAX_FILE_BYTES + 1)
         .unwrap();
-    let msg = format!("{:#}", load_examples(&p).unwrap_err());
+    let msg = format!("{:#}", Load::new().examples(&p).unwrap_err());
     assert!(
         msg.contains("more than the limit") && msg.contains("huge.json"),
         "{msg}"
@@ -548,10 +571,13 @@ fn arrays_past_the_limit_are_refused_at_the_entry_past_it() {
 fn unknown_fields_are_read_past() {
     let junk = format!(r#""junk":[{}],"#, vec!["{\"a\":[1,2]}"; 1000].join(","));
     let text = GOOD.replacen(r#""examples""#, &format!(r#"{junk}"examples""#), 1);
-    let file = examples_from_str(Path::new("x.json"), &text).unwrap();
+    let file = Load::new()
+        .examples_from_str(Path::new("x.json"), &text)
+        .unwrap();
     assert_eq!(file.seq.len(), 2);
-    let e =
-        examples_from_str(Path::new("x.json"), r#"[{"format":"exsets-examples"}]"#).unwrap_err();
+    let e = Load::new()
+        .examples_from_str(Path::new("x.json"), r#"[{"format":"exsets-examples"}]"#)
+        .unwrap_err();
     assert!(matches!(*e.kind, FormatErrorKind::NotAnObject), "{e}");
     assert_eq!(e.to_string(), "x.json: top level must be a JSON object");
 }
@@ -562,7 +588,7 @@ fn unknown_fields_are_read_past() {
 fn a_byte_order_mark_is_read_past() {
     let dir = tempfile::tempdir().unwrap();
     let json = write(dir.path(), "bom.json", &format!("\u{feff}{GOOD}"));
-    assert_eq!(load_examples(&json).unwrap().seq.len(), 2);
+    assert_eq!(Load::new().examples(&json).unwrap().seq.len(), 2);
     let csv = write(dir.path(), "bom.csv", "\u{feff}x,y\n1,2\n");
     assert_eq!(load_queries_csv(&csv, 2).unwrap(), vec![vec![1.0, 2.0]]);
     let inner = write(dir.path(), "inner.csv", "x,y\n\u{feff}1,2\n");
@@ -602,13 +628,13 @@ fn a_json_loader_refuses_at_the_first_byte_that_cannot_start_an_object() {
         // Sparse: its length is at the cap, its bytes past the first are never read.
         f.set_len(MAX_FILE_BYTES).unwrap();
     }
-    let e = load_examples(&p).unwrap_err();
+    let e = Load::new().examples(&p).unwrap_err();
     assert!(matches!(*e.kind, FormatErrorKind::NotAnObject), "{e}");
     let e = load_queries_json(&p, 2).unwrap_err();
     assert!(matches!(*e.kind, FormatErrorKind::NotAnObject), "{e}");
     // White space and a byte-order mark before the object are fine.
     let ok = write(dir.path(), "ok.json", &format!("\u{feff}\n\n  {GOOD}"));
-    assert_eq!(load_examples(&ok).unwrap().seq.len(), 2);
+    assert_eq!(Load::new().examples(&ok).unwrap().seq.len(), 2);
 }
 
 /// A PNG written a row at a time decodes to the pixels given, as one written whole does.

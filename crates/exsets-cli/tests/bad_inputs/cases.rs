@@ -197,19 +197,19 @@ pub(crate) fn write_input(case: &Case, dir: &Path, examples: &str, model: &str) 
 
 /// Loads the row's input as an examples file.
 fn load_examples(f: &Fixture) -> Result<(), Typed> {
-    format::load_examples(&f.input)?;
+    format::Load::new().examples(&f.input)?;
     Ok(())
 }
 
 /// Loads the row's input as a model file.
 fn load_model(f: &Fixture) -> Result<(), Typed> {
-    format::load_model(&f.input)?;
+    format::Load::new().model(&f.input)?;
     Ok(())
 }
 
 /// Loads the row's input as an examples file and learns with `params`.
 fn learn_with(f: &Fixture, params: LearnParams) -> Result<(), Typed> {
-    let file = format::load_examples(&f.input)?;
+    let file = format::Load::new().examples(&f.input)?;
     let learned = learn_trajectory(&file.seq, params)?;
     SetModel::new(&file.seq, &learned)?;
     Ok(())
@@ -333,7 +333,7 @@ fn images(v: &mut Value, path: &str) {
 /// The rows.
 #[rustfmt::skip]
 pub(crate) const CASES: &[Case] = &[
-    // ---- examples files (`exsets fit`; the library: `format::load_examples`) ----
+    // ---- examples files (`exsets fit`; the library: `format::Load::examples`) ----
     Case {
         name: "examples_truncated",
         file: "in.json",
@@ -615,7 +615,7 @@ pub(crate) const CASES: &[Case] = &[
         lib: Some(Lib { call: |f| learn_with(f, LearnParams::new(1e-9)), variant: "Select(NoSets)", message: &["the model has no example set"] }),
         cli: Some(Cli { args: &["fit", "ex.json", "--out", "out.json", "--epsilon", "1e-9"], code: 1, stderr: &["ex.json: no example set could be formed", "try a larger --epsilon"] }),
     },
-    // ---- model files (`exsets synth`; the library: `format::load_model`, the core alone) ----
+    // ---- model files (`exsets synth`; the library: `format::Load::model`, the core alone) ----
     Case {
         name: "model_is_an_examples_file",
         file: "in.json",

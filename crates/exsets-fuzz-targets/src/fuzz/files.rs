@@ -65,11 +65,11 @@ fn examples_value(u: &mut Unstructured<'_>) -> Result<Value> {
 /// Loads `text` as an examples file; when it loads, saving it, loading the saved bytes and
 /// saving again must give the same bytes.
 fn check_examples(path: &Path, text: &str) {
-    let Ok(file) = format::examples_from_str(path, text) else {
+    let Ok(file) = format::Load::new().examples_from_str(path, text) else {
         return;
     };
     let saved = resave_examples(&file.records, file.seq.parts());
-    let again = match format::examples_from_str(path, &saved) {
+    let again = match format::Load::new().examples_from_str(path, &saved) {
         Ok(f) => f,
         Err(e) => panic!("a saved examples file does not load: {e:#}\n{saved}"),
     };
@@ -181,12 +181,12 @@ pub(crate) fn model_file(u: &mut Unstructured<'_>) -> Result<()> {
     let Some(text) = file_text(u, model_value)? else {
         return Ok(());
     };
-    if let Ok(file) = format::model_from_str(&path, &text) {
+    if let Ok(file) = format::Load::new().model_from_str(&path, &text) {
         let qs = queries(u, &file.learned, file.seq.param_dim())?;
         check_answers(&file.model, &qs);
         let records = format::records_of(&file.seq, None);
         let saved = resave_model(&records, file.seq.parts(), &file.learned);
-        let again = match format::model_from_str(&path, &saved) {
+        let again = match format::Load::new().model_from_str(&path, &saved) {
             Ok(f) => f,
             Err(e) => panic!("a saved model file does not load: {e:#}"),
         };
@@ -254,7 +254,9 @@ mod tests {
         let models = base_models();
         assert_eq!(models.len(), 2);
         for m in models {
-            let file = format::model_from_str(Path::new("m.json"), &m.to_string()).unwrap();
+            let file = format::Load::new()
+                .model_from_str(Path::new("m.json"), &m.to_string())
+                .unwrap();
             assert!(
                 file.learned.sets().len() >= 2,
                 "{} sets",
