@@ -45,12 +45,12 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
             .chain(a.keypoints.as_deref()),
     );
     format::check_output(&a.out).context("--out")?;
-    let params = numeric_csv(&a.params, "--params")?;
-    if params.rows.len() != frames.len() {
+    let params = format::load_params_csv(&a.params).context("--params")?;
+    if params.len() != frames.len() {
         bail!(
             "{}: {} parameter rows for {} frames (--params needs one row per frame, in the frames' order{})",
             a.params.display(),
-            params.rows.len(),
+            params.len(),
             frames.len(),
             if a.frames.len() == 1 && a.frames[0].is_dir() {
                 ": their file names' order"
@@ -81,7 +81,7 @@ pub(crate) fn import(a: &ImportArgs) -> Result<()> {
     let examples: Vec<Example> = kept
         .iter()
         .zip(shapes)
-        .map(|(&f, shape)| Example::new(params.rows[f].1.clone(), shape))
+        .map(|(&f, shape)| Example::new(params[f].values.clone(), shape))
         .collect();
     let seq = ExampleSeq::new(examples)
         .and_then(|seq| {
@@ -469,76 +469,6 @@ fn fixed_part_centre(covered: &[u32], coverage: &[f64], frames: usize, width: u3
         .unwrap_or(DVec2::ZERO)
 }
 
-/// A CSV of numbers: each row's line number and values.
-struct NumericCsv {
-    header: Option<Vec<String>>,
-    rows: Vec<(usize, Vec<f64>)>,
-}
-
-/// Reads a CSV of numbers (`flag` names it in messages): comma-separated, blank lines skipped,
-/// an optional first line with no number in it a header; every row as many values as the first
-/// and every value finite.
-fn numeric_csv(path: &Path, flag: &str) -> Result<NumericCsv> {
-    let text = format::read_text(path).with_context(|| flag.to_owned())?;
-    let mut header = None;
-    let mut rows: Vec<(usize, Vec<f64>)> = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line_no = i + 1;
-        let line = line.trim();
-        if line.is_empty() {
-            continue;
-        }
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        let values: Vec<Option<f64>> = fields.iter().map(|f| f.parse().ok()).collect();
-        if rows.is_empty() && header.is_none() && values.iter().all(Option::is_none) {
-            format::check_csv_header(line).map_err(|kind| {
-                anyhow::anyhow!(
-                    "{} ({flag}) line {line_no}{}{}",
-                    path.display(),
-                    kind.separator(),
-                    crate::printable(&kind.to_string())
-                )
-            })?;
-            header = Some(fields.iter().map(|&f| f.to_owned()).collect());
-            continue;
-        }
-        let mut row = Vec::with_capacity(fields.len());
-        for (k, (field, value)) in fields.iter().zip(&values).enumerate() {
-            match value {
-                Some(v) if v.is_finite() => row.push(*v),
-                _ => bail!(
-                    "{} line {line_no}: field {} ({}) is not a finite number",
-                    path.display(),
-                    k + 1,
-                    format::shortened(field)
-                ),
-            }
-        }
-        if let Some((first_line, first)) = rows.first()
-            && first.len() != row.len()
-        {
-            bail!(
-                "{} line {line_no}: {} fields, line {first_line} has {}",
-                path.display(),
-                row.len(),
-                first.len()
-            );
-        }
-        if rows.len() >= format::MAX_EXAMPLES {
-            bail!(
-                "{}: more than {} rows",
-                path.display(),
-                format::MAX_EXAMPLES
-            );
-        }
-        rows.push((line_no, row));
-    }
-    if rows.is_empty() {
-        bail!("{} ({flag}): no row of numbers", path.display());
-    }
-    Ok(NumericCsv { header, rows })
-}
-
 /// Named 2-D keypoints per frame: the correspondence anchors.
 struct Keypoints {
     path: PathBuf,
@@ -549,40 +479,9 @@ struct Keypoints {
 }
 
 impl Keypoints {
-    /// Reads `path`: a header `name_x,name_y,...` naming each keypoint's two columns, then one
-    /// row per frame.
+    /// Reads `path` ([`format::load_keypoints_csv`]): one row per frame.
     fn load(path: &Path, frames: usize) -> Result<Self> {
-        let csv = numeric_csv(path, "--keypoints")?;
-        let Some(header) = &csv.header else {
-            bail!(
-                "{}: the first line must name the columns, `<name>_x,<name>_y` for each keypoint",
-                path.display()
-            );
-        };
-        let pairs = header.len() / 2;
-        let names: Vec<&str> = (0..pairs)
-            .map(|k| {
-                let (x, y) = (&header[2 * k], &header[2 * k + 1]);
-                match (x.strip_suffix("_x"), y.strip_suffix("_y")) {
-                    (Some(a), Some(b)) if a == b && !a.is_empty() => Ok(a),
-                    _ => bail!(
-                        "{} line 1: columns {} and {} ({}, {}) are not `<name>_x,<name>_y`",
-                        path.display(),
-                        2 * k + 1,
-                        2 * k + 2,
-                        crate::printable(x),
-                        crate::printable(y)
-                    ),
-                }
-            })
-            .collect::<Result<_>>()?;
-        if header.len() % 2 != 0 || names.is_empty() {
-            bail!(
-                "{} line 1: {} columns; keypoints take two each, `<name>_x,<name>_y`",
-                path.display(),
-                header.len()
-            );
-        }
+        let csv = format::load_keypoints_csv(path).context("--keypoints")?;
         if csv.rows.len() != frames {
             bail!(
                 "{}: {} keypoint rows for {frames} frames (one row per frame, in the frames' order)",
@@ -590,30 +489,12 @@ impl Keypoints {
                 csv.rows.len()
             );
         }
-        let mut points = Vec::with_capacity(frames);
-        for (line_no, row) in &csv.rows {
-            if row.len() != header.len() {
-                bail!(
-                    "{} line {line_no}: {} fields, the header names {}",
-                    path.display(),
-                    row.len(),
-                    header.len()
-                );
-            }
-            points.push((
-                *line_no,
-                row.chunks_exact(2)
-                    .map(|xy| DVec2::new(xy[0], xy[1]))
-                    .collect(),
-            ));
-        }
         Ok(Self {
             path: path.to_path_buf(),
-            names: names.iter().map(|&n| n.to_owned()).collect(),
-            points,
+            names: csv.names,
+            points: csv.rows.into_iter().map(|r| (r.line, r.points)).collect(),
         })
     }
-
     /// Checks that frame `i`'s keypoints lie inside its `width × height` image.
     fn check_inside(&self, i: usize, frame: &Path, (width, height): (u32, u32)) -> Result<()> {
         let (line_no, points) = &self.points[i];

@@ -1,9 +1,7 @@
 //! `exsets synth`: answer queries from a model file, as contours or images, written as they
 //! are made.
 
-use std::cell::RefCell;
 use std::fmt::Write as _;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -14,70 +12,9 @@ use exsets_core::{
 };
 use glam::DVec2;
 use image::RgbaImage;
-use serde::Serialize;
 
 use crate::format;
 use crate::{Background, SynthArgs, draw};
-
-/// One answered query in `synth`'s output.
-#[derive(Debug, Serialize)]
-struct SynthRecord {
-    query: Vec<f64>,
-    shape: Vec<[f64; 2]>,
-    set: Option<usize>,
-    param_used: Vec<f64>,
-    clamped: bool,
-    clamp_distance: f64,
-    /// How far `shape` may be off the figure at `param_used`, in the contour's units.
-    bound: Option<f64>,
-    /// With `--images`: the examples whose textures were blended, and their weights.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    textures: Vec<TextureWeight>,
-}
-
-/// One texture of a synthesized image: its example and its cardinal weight.
-#[derive(Debug, Serialize)]
-struct TextureWeight {
-    example: usize,
-    weight: f64,
-}
-
-#[derive(Serialize)]
-struct SynthOut<'a> {
-    format: &'a str,
-    version: u64,
-    results: Answers<'a>,
-}
-
-/// Makes the record of query `i`.
-type Answer<'a> = dyn FnMut(usize) -> Result<SynthRecord> + 'a;
-
-/// The results, each made when it is written: `answer(i)` for every query `i`. The first
-/// error stops the writing and is kept in `failure`.
-struct Answers<'a> {
-    count: usize,
-    answer: RefCell<&'a mut Answer<'a>>,
-    failure: &'a RefCell<Option<anyhow::Error>>,
-}
-
-impl Serialize for Answers<'_> {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::{Error as _, SerializeSeq as _};
-        let mut seq = s.serialize_seq(Some(self.count))?;
-        let mut answer = self.answer.borrow_mut();
-        for i in 0..self.count {
-            match answer(i) {
-                Ok(record) => seq.serialize_element(&record)?,
-                Err(e) => {
-                    let message = format!("{e:#}");
-                    *self.failure.borrow_mut() = Some(e);
-                    return Err(S::Error::custom(message));
-                }
-            }
-        }
-        seq.end()
-    }
-}
 
 /// Parses `--at` values.
 fn parse_at(values: &[String], dim: usize) -> Result<Vec<Vec<f64>>> {
@@ -190,9 +127,12 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     let dim = seq.param_dim();
     let mut queries = parse_at(&a.at, dim)?;
     if let Some(path) = &a.queries {
+        // A `.csv` file is CSV; another is what it holds: a JSON object is a queries file
+        // (or the wrong kind of file, which the loader names), other text CSV.
         let is_csv = path
             .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+            .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+            || (path != Path::new(format::STDIN) && format::sniff(path)? == format::FileKind::Text);
         queries.extend(if is_csv {
             format::load_queries_csv(path, dim)?
         } else {
@@ -231,7 +171,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
     let source = |i: usize| query_source(a, i);
     let summary = Summary::default();
     // One query's record, and its pictures: run as the results are written.
-    let mut answer = |i: usize| -> Result<SynthRecord> {
+    let answer = |i: usize| -> Result<format::SynthesisRecord> {
         let q = &queries[i];
         let (synthesis, textures) = match &images {
             Some((im, dir)) => {
@@ -242,7 +182,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
                     .texture_indices()
                     .iter()
                     .zip(image_out.weights())
-                    .map(|(&t, &weight)| TextureWeight {
+                    .map(|(&t, &weight)| format::TextureWeight {
                         example: textured[t],
                         weight,
                     })
@@ -269,7 +209,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
             }
         };
         summary.add(synthesis);
-        let record = SynthRecord {
+        let record = format::SynthesisRecord {
             query: q.clone(),
             shape: synthesis.shape.iter().map(|p| [p.x, p.y]).collect(),
             set: synthesis.set,
@@ -285,23 +225,9 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
         }
         Ok(record)
     };
-    let failure = RefCell::new(None);
-    let doc = SynthOut {
-        format: "exsets-synthesis",
-        version: format::VERSION,
-        results: Answers {
-            count: queries.len(),
-            answer: RefCell::new(&mut answer),
-            failure: &failure,
-        },
-    };
     let mut results = format::Outputs::new();
-    let written = write_synthesis(out_file, &doc, &mut results);
-    // A query that failed stopped the writing: its error is the one to report.
-    if let Some(e) = failure.into_inner() {
-        return Err(e);
-    }
-    written?;
+    // A query that failed stops the writing: its error is the one reported.
+    write_synthesis(out_file, queries.len(), answer, &mut results)?;
     results.append(pictures);
     results.commit()?;
     say!("{}", summary.line(queries.len()));
@@ -369,7 +295,11 @@ fn picture_path(dir: &Path, prefix: &str, i: usize) -> PathBuf {
 
 /// The contour picture of one result (`--png`): its contour over the examples' `bounds`, and
 /// the query.
-fn contour_png(seq: &ExampleSeq, r: &SynthRecord, (lo, hi): (DVec2, DVec2)) -> Result<RgbaImage> {
+fn contour_png(
+    seq: &ExampleSeq,
+    r: &format::SynthesisRecord,
+    (lo, hi): (DVec2, DVec2),
+) -> Result<RgbaImage> {
     let size = (hi - lo).ceil().clamp(DVec2::ONE, DVec2::splat(4096.0));
     let mut pix = draw::canvas(size.x as u32, size.y as u32)?;
     let shape: Vec<DVec2> = r.shape.iter().map(|&[x, y]| DVec2::new(x, y)).collect();
@@ -385,22 +315,20 @@ fn contour_png(seq: &ExampleSeq, r: &SynthRecord, (lo, hi): (DVec2, DVec2)) -> R
     Ok(draw::to_image(&pix))
 }
 
-/// Writes the synthesis document as the results are made: staged in `results` for `out`
-/// (in place when the run succeeds), or to standard output (where a failure stops it short,
-/// and the exit status says so).
+/// Writes the synthesis document of `count` results as they are made by `answer`: staged
+/// in `results` for `out` (in place when the run succeeds), or to standard output (where a
+/// failure stops it short, and the exit status says so).
 fn write_synthesis(
     out: Option<&Path>,
-    doc: &SynthOut,
+    count: usize,
+    answer: impl FnMut(usize) -> Result<format::SynthesisRecord>,
     results: &mut format::Outputs,
 ) -> Result<()> {
     match out {
-        Some(path) => results.save_value(path, doc)?,
+        Some(path) => format::save_synthesis(results, path, count, answer),
         None => {
             let mut w = std::io::BufWriter::new(std::io::stdout().lock());
-            serde_json::to_writer_pretty(&mut w, doc)?;
-            w.write_all(b"\n")?;
-            w.flush()?;
+            format::write_synthesis_pretty(&mut w, count, answer)
         }
     }
-    Ok(())
 }

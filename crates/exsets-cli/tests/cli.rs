@@ -881,7 +881,7 @@ fn import_refuses_bad_frames_masks_and_rows_clearly() {
     args[5] = "bad.csv".to_owned();
     let err = run_fails(args);
     assert!(
-        err.contains("bad.csv line 2") && err.contains("not a finite number"),
+        err.contains("bad.csv: line 2 field") && err.contains("not a finite number"),
         "{err}"
     );
     // A keypoint outside its frame.

@@ -271,6 +271,61 @@ pub enum FormatErrorKind {
     /// A queries file with no query.
     #[error("no query")]
     NoQuery,
+    /// A field of a CSV of numbers that is not a finite number.
+    #[error("field {field} ({text}) is not a finite number")]
+    NotFiniteField {
+        /// The field, from 1.
+        field: usize,
+        /// Its text (the first 40 characters).
+        text: String,
+    },
+    /// A CSV row with another number of fields than the first row.
+    #[error("{found} fields, line {first_line} has {first}")]
+    FieldsMismatch {
+        /// This row's.
+        found: usize,
+        /// The first row's line.
+        first_line: usize,
+        /// The first row's.
+        first: usize,
+    },
+    /// More CSV rows than the limit.
+    #[error("more than {limit} rows")]
+    TooManyRows {
+        /// The limit ([`crate::MAX_EXAMPLES`]).
+        limit: usize,
+    },
+    /// A CSV of numbers with no row of them.
+    #[error("no row of numbers")]
+    NoRow,
+    /// A keypoints CSV whose first line does not name its columns.
+    #[error("the first line must name the columns, `<name>_x,<name>_y` for each keypoint")]
+    NoKeypointNames,
+    /// Two header columns of a keypoints CSV that are not `<name>_x,<name>_y`.
+    #[error(
+        "columns {} and {} ({}, {}) are not `<name>_x,<name>_y`",
+        .columns.0, .columns.1, .names.0, .names.1
+    )]
+    NotKeypointColumns {
+        /// The columns, from 1.
+        columns: (usize, usize),
+        /// Their names.
+        names: (String, String),
+    },
+    /// A keypoints CSV header of an odd number of columns, or none.
+    #[error("{columns} columns; keypoints take two each, `<name>_x,<name>_y`")]
+    KeypointColumns {
+        /// The header's columns.
+        columns: usize,
+    },
+    /// A keypoints CSV row of another length than its header.
+    #[error("{found} fields, the header names {header}")]
+    RowLength {
+        /// The row's fields.
+        found: usize,
+        /// The header's columns.
+        header: usize,
+    },
     /// The output cannot be written.
     #[error("cannot write: {0}")]
     Write(io::Error),
@@ -400,7 +455,10 @@ impl FormatErrorKind {
             | Self::ImagesMixed
             | Self::NotANumber(_)
             | Self::Json(_)
-            | Self::BadFirstLine(_) => ": ",
+            | Self::BadFirstLine(_)
+            | Self::FieldsMismatch { .. }
+            | Self::KeypointColumns { .. }
+            | Self::RowLength { .. } => ": ",
             _ => " ",
         }
     }

@@ -24,20 +24,29 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod csv;
 mod document;
 mod error;
 mod examples;
+mod external;
 mod images;
 mod leftovers;
 mod load;
 mod model;
 mod queries;
 mod read;
+mod scalar;
+mod sniff;
+mod synthesis;
 mod write;
 
+pub use csv::{KeypointsCsv, KeypointsRow, ParamsRow, load_keypoints_csv, load_params_csv};
 pub use error::{FormatError, FormatErrorKind, ImageProblem};
 pub use examples::{
     ExampleRecord, ExamplesFile, examples_to_vec, records_of, relocate_images, save_examples,
+};
+pub use external::{
+    ExternalMethod, external_from_str, external_to_vec, load_external, save_external,
 };
 pub use images::{ImageFiles, read_image};
 pub use load::Load;
@@ -47,6 +56,11 @@ pub use queries::{
     queries_from_json_str, queries_to_vec, save_queries, shortened,
 };
 pub use read::{STDIN, guard_inputs, note_inputs, read_text};
+pub use sniff::{FileKind, sniff};
+pub use synthesis::{
+    SynthesisRecord, TextureWeight, load_synthesis, save_synthesis, synthesis_from_str,
+    write_synthesis_pretty,
+};
 pub use write::{
     Outputs, Unfinished, check_output, directory_of, exit_removing_unfinished, save_png,
     save_value, temp_dir_in, unfinished, write_atomic,
@@ -58,6 +72,10 @@ pub const EXAMPLES_FORMAT: &str = "exsets-examples";
 pub const MODEL_FORMAT: &str = "exsets-model";
 /// `format` of a queries file.
 pub const QUERIES_FORMAT: &str = "exsets-queries";
+/// `format` of a synthesis file (the output of `exsets synth`).
+pub const SYNTHESIS_FORMAT: &str = "exsets-synthesis";
+/// `format` of an external contours file (scored by `exsets bench --score-external`).
+pub const EXTERNAL_FORMAT: &str = "exsets-external";
 /// The version of the queries file, the synthesis output and the bench's external file, and
 /// of examples and model files whose figure is one part (the only kind before parts).
 pub const VERSION: u64 = 1;

@@ -739,3 +739,112 @@ fn a_commit_that_fails_halfway_puts_everything_back() {
     assert_eq!(std::fs::read(&a).unwrap(), b"new a");
     assert_eq!(walk(d), vec!["a.json".to_owned(), "b.json".to_owned()]);
 }
+
+#[test]
+fn sniff_tells_each_kind_from_its_format_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let kind = |name: &str, text: &str| sniff(&write(dir.path(), name, text));
+    assert_eq!(kind("e.json", GOOD).unwrap(), FileKind::Examples);
+    let model = r#"{"format": "exsets-model", "version": 1, "examples": []}"#;
+    assert_eq!(kind("m.json", model).unwrap(), FileKind::Model);
+    // The format is found after other fields, and nothing past it is read (the rest is not
+    // even JSON).
+    let late = r#"  {"version": 1, "x": [1, {"a": 2}], "format": "exsets-queries" oops"#;
+    assert_eq!(kind("q.json", late).unwrap(), FileKind::Queries);
+    let other = r#"{"format": "something-else"}"#;
+    assert_eq!(
+        kind("o.json", other).unwrap(),
+        FileKind::Other("something-else".to_owned())
+    );
+    assert_eq!(kind("q.csv", "x,y\n1,2\n").unwrap(), FileKind::Text);
+    assert_eq!(
+        kind("bom.csv", "\u{feff}  \n1,2\n").unwrap(),
+        FileKind::Text
+    );
+    let e = kind("n.json", r#"{"version": 1}"#).unwrap_err();
+    assert_eq!(e.field, Some("format"), "{e}");
+    let e = kind("s.json", r#"{"version": 1, "x": [1,"#).unwrap_err();
+    assert!(matches!(*e.kind, FormatErrorKind::Json(_)), "{e}");
+    assert!(sniff(dir.path()).is_err());
+}
+
+#[test]
+fn synthesis_and_external_files_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let record = |i: usize| SynthesisRecord {
+        query: vec![i as f64, 1.0],
+        shape: vec![[0.0, 1.0], [2.0, 3.5]],
+        set: (i > 0).then_some(i),
+        param_used: vec![i as f64, 1.0],
+        clamped: i == 2,
+        clamp_distance: 0.25,
+        bound: None,
+        textures: vec![TextureWeight {
+            example: i,
+            weight: 1.0,
+        }],
+    };
+    let path = dir.path().join("out.json");
+    let mut outputs = Outputs::new();
+    save_synthesis::<FormatError>(&mut outputs, &path, 3, |i| Ok(record(i))).unwrap();
+    outputs.commit().unwrap();
+    let back = load_synthesis(&path).unwrap();
+    assert_eq!(back, (0..3).map(record).collect::<Vec<_>>());
+    assert_eq!(sniff(&path).unwrap(), FileKind::Synthesis);
+    let mut pretty = Vec::new();
+    write_synthesis_pretty::<std::io::Error>(&mut pretty, 3, |i| Ok(record(i))).unwrap();
+    let text = std::str::from_utf8(&pretty).unwrap();
+    assert_eq!(synthesis_from_str(&path, text).unwrap(), back);
+    // A result that fails stops the writing, and its error is the one returned.
+    let mut outputs = Outputs::new();
+    let e = save_synthesis(&mut outputs, &path, 3, |i| match i {
+        1 => Err(FormatError::file(Path::new("q"), FormatErrorKind::NoQuery)),
+        i => Ok(record(i)),
+    })
+    .unwrap_err();
+    assert_eq!(e.to_string(), "q: no query");
+    drop(outputs);
+    assert_eq!(load_synthesis(&path).unwrap(), back);
+
+    let methods = vec![ExternalMethod {
+        name: "scipy".to_owned(),
+        shapes: vec![vec![[1.0, 2.0]]],
+        fit_time_s: Some(0.5),
+    }];
+    let ext = dir.path().join("ext.json");
+    save_external(&ext, &methods).unwrap();
+    assert_eq!(load_external(&ext).unwrap(), methods);
+    assert_eq!(sniff(&ext).unwrap(), FileKind::External);
+    let e = load_external(&path).unwrap_err();
+    assert_eq!(e.field, Some("format"), "{e}");
+}
+
+#[test]
+fn csv_errors_name_the_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let params = write(dir.path(), "p.csv", "x,y\n1,2\n\n3,4\n");
+    let rows = load_params_csv(&params).unwrap();
+    assert_eq!(rows.iter().map(|r| r.line).collect::<Vec<_>>(), [2, 4]);
+    let bad = write(dir.path(), "bad.csv", "x,y\n1,2\n3,z\n");
+    let e = load_params_csv(&bad).unwrap_err().to_string();
+    assert!(
+        e.ends_with("bad.csv: line 3 field 2 (z) is not a finite number"),
+        "{e}"
+    );
+    let short = write(dir.path(), "short.csv", "1,2\n3\n");
+    let e = load_params_csv(&short).unwrap_err().to_string();
+    assert!(
+        e.ends_with("short.csv: line 2: 1 fields, line 1 has 2"),
+        "{e}"
+    );
+    let keys = write(dir.path(), "k.csv", "a_x,a_y,b_x,b_y\n1,2,3,4\n");
+    let k = load_keypoints_csv(&keys).unwrap();
+    assert_eq!(k.names, ["a", "b"]);
+    assert_eq!(k.rows[0].points[1], glam::DVec2::new(3.0, 4.0));
+    let odd = write(dir.path(), "odd.csv", "a_x,b_y\n1,2\n");
+    let e = load_keypoints_csv(&odd).unwrap_err().to_string();
+    assert!(
+        e.ends_with("odd.csv: line 1 columns 1 and 2 (a_x, b_y) are not `<name>_x,<name>_y`"),
+        "{e}"
+    );
+}

@@ -17,7 +17,7 @@ use exsets_core::{
     region::Hull,
 };
 use glam::DVec2;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 mod figures;
 mod images;
@@ -87,23 +87,6 @@ struct Report {
     machine: String,
     scenes: Vec<SceneReport>,
     scaling: Vec<ScalingRow>,
-}
-
-/// External contours: `{"format": "exsets-external", "version": 1, "methods": [{"name": ..,
-/// "shapes": [[[x, y], ..], ..]}]}`, one shape per exported query.
-#[derive(Debug, Deserialize)]
-struct ExternalFile {
-    format: String,
-    version: u64,
-    methods: Vec<ExternalMethod>,
-}
-
-#[derive(Debug, Deserialize)]
-struct ExternalMethod {
-    name: String,
-    shapes: Vec<Vec<[f64; 2]>>,
-    #[serde(default)]
-    fit_time_s: Option<f64>,
 }
 
 /// The name of the default method among [`set_methods`].
@@ -475,28 +458,15 @@ fn scaling(quick: bool, bar: &indicatif::ProgressBar) -> Result<Vec<ScalingRow>>
     Ok(rows)
 }
 
-/// Reads and checks an external file (before the bench runs, so a bad file fails at once).
-fn read_external(path: &Path) -> Result<ExternalFile> {
-    let text = format::read_text(path)?;
-    let file: ExternalFile = serde_json::from_str(&text)
-        .with_context(|| format!("{}: not a valid external file", path.display()))?;
-    if file.format != "exsets-external" || file.version != format::VERSION {
-        bail!(
-            "{}: format {:?} version {}, expected \"exsets-external\" version {}",
-            path.display(),
-            file.format,
-            file.version,
-            format::VERSION
-        );
-    }
-    Ok(file)
-}
-
 /// Scores an external file against the exported queries.
-fn score_external(path: &Path, file: &ExternalFile, export: &Export) -> Result<Vec<MethodScore>> {
+fn score_external(
+    path: &Path,
+    methods: &[format::ExternalMethod],
+    export: &Export,
+) -> Result<Vec<MethodScore>> {
     let queries = export.queries.params.len();
     let points = export.scene.contour_points();
-    for (m, method) in file.methods.iter().enumerate() {
+    for (m, method) in methods.iter().enumerate() {
         if method.shapes.len() != queries {
             bail!(
                 "{}: methods[{m}] has {} shapes, there are {queries} queries",
@@ -519,7 +489,7 @@ fn score_external(path: &Path, file: &ExternalFile, export: &Export) -> Result<V
         }
     }
     let mut scores = Vec::new();
-    for (m, method) in file.methods.iter().enumerate() {
+    for (m, method) in methods.iter().enumerate() {
         let shapes: Vec<Vec<DVec2>> = method
             .shapes
             .iter()
@@ -598,7 +568,7 @@ pub(crate) fn run(a: &BenchArgs) -> Result<()> {
     let external = a
         .score_external
         .as_deref()
-        .map(read_external)
+        .map(format::load_external)
         .transpose()
         .context("--score-external")?;
     let scalings = if a.quick { 4 } else { 8 };
@@ -686,10 +656,13 @@ mod tests {
         };
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("ext.json");
-        let doc = serde_json::json!({"format": "exsets-external", "version": 1,
-            "methods": [{"name": "truth", "shapes": [shape]}]});
-        std::fs::write(&p, doc.to_string()).unwrap();
-        let file = read_external(&p).unwrap();
+        let methods = [format::ExternalMethod {
+            name: "truth".to_owned(),
+            shapes: vec![shape],
+            fit_time_s: None,
+        }];
+        format::save_external(&p, &methods).unwrap();
+        let file = format::load_external(&p).unwrap();
         let scores = score_external(&p, &file, &export(1)).unwrap();
         assert_eq!(scores.len(), 1);
         assert!(scores[0].invalid_fraction.abs() < 1e-12);
