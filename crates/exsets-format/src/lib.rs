@@ -1,7 +1,7 @@
-//! The versioned JSON file formats of exsets (examples, model, queries), with their checked,
-//! size-capped loading and atomic saving: the one place the command line, the viewer, the
-//! benchmark and the tests read and write files. The formats are described in the command
-//! line's README (`crates/exsets-cli/README.md`).
+//! The versioned file formats of exsets (examples, model, queries, synthesis output, external
+//! contours, and import's CSVs), with their checked, size-capped loading and atomic saving:
+//! the one place the command line, the viewer, the benchmark and the tests read and write
+//! files. The formats are specified below (the crate's `README.md`).
 //!
 //! Examples and model files are loaded through one [`Load`] value, which says the limits and
 //! whether images are decoded now or deferred: [`Load::examples`] reads a file and hands its
@@ -23,6 +23,8 @@
 //! assert_eq!(exsets_format::examples_to_vec(&again.records, again.seq.parts())?, bytes);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+#![doc = ""]
+#![doc = include_str!("../README.md")]
 
 mod csv;
 mod document;

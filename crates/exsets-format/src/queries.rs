@@ -23,7 +23,7 @@ struct QueriesFileOut<'a> {
 /// each query of dimension `dim`.
 ///
 /// # Errors
-/// As [`crate::load_examples`]; a query of another dimension or with a non-finite value.
+/// As [`crate::Load::examples`]; a query of another dimension or with a non-finite value.
 pub fn load_queries_json(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>> {
     queries_from_json_str(path, &read_json_text(path)?, dim)
 }
