@@ -259,7 +259,8 @@ pub(super) fn markdown(r: &Report) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Report, ScalingRow};
+    use super::super::Report;
+    use super::super::report::ScalingRow;
     use super::*;
 
     #[test]

@@ -7,31 +7,34 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use armsim::{Elbow, GridSpec, Preset, Scene};
+use armsim::Scene;
 use clap::Args;
 use exsets_core::{
     ExampleSeq, LearnParams, SetModel, Synthesizer, ValidityMode,
     baseline::{GlobalRbf, LocalRbf},
     learn_trajectory,
     rbf::{Kernel, RbfParams, Tail},
-    region::Hull,
 };
 use glam::DVec2;
-use serde::Serialize;
 
 mod figures;
+mod grid;
 mod images;
 mod markdown;
 mod mocap;
 mod rail;
+mod report;
+mod scaling;
 mod scenes;
 mod score;
 
-use scenes::{Case, Role, World};
+use grid::{boundary_queries, query_grid};
+use report::{Report, SceneReport, machine};
+use scaling::scaling;
+use scenes::{Case, World};
 use score::{Judge, MethodScore, Queries, evaluate, score_shapes};
 
-use crate::commands::trajectory;
-use crate::{TrajectoryKind, format};
+use crate::format;
 
 #[derive(Debug, Args)]
 pub(crate) struct BenchArgs {
@@ -49,44 +52,6 @@ pub(crate) struct BenchArgs {
     /// `--score-external` needs the first scene, paper_walk.
     #[arg(long = "scene", value_name = "NAME")]
     pub(crate) scenes: Vec<String>,
-}
-
-#[derive(Debug, Serialize)]
-struct SceneReport {
-    name: String,
-    role: Role,
-    examples: usize,
-    queries: usize,
-    queries_in_hull: usize,
-    support_max_edge_px: f64,
-    /// Every method at ε = 1 px.
-    methods: Vec<MethodScore>,
-    /// The set methods at the other ε of the sweep (the frontier adds `methods`).
-    sweep: Vec<MethodScore>,
-    /// Synthesized images against the true renders (arm scenes).
-    images: Option<images::ImageReport>,
-}
-
-#[derive(Debug, Serialize)]
-struct ScalingRow {
-    /// The walk's scene: `paper` (2-D hand parameter) or `rail` (3-D).
-    scene: &'static str,
-    examples: usize,
-    validity: String,
-    learn_time_s: f64,
-    sets: usize,
-}
-
-#[derive(Debug, Serialize)]
-struct Report {
-    quick: bool,
-    command: String,
-    /// Rayon's worker threads in this run.
-    threads: usize,
-    /// The machine: CPU model (from `/proc/cpuinfo` where there is one) and logical CPUs.
-    machine: String,
-    scenes: Vec<SceneReport>,
-    scaling: Vec<ScalingRow>,
 }
 
 /// The name of the default method among [`set_methods`].
@@ -162,55 +127,6 @@ fn fit_sets(seq: &ExampleSeq, name: &'static str, params: LearnParams) -> Result
         sets: Some(learned.sets().len()),
         learned: Some(learned),
     })
-}
-
-/// The reachable, unblocked hand positions of a `side × side` grid over the canvas, and which
-/// lie inside the examples' convex hull.
-fn query_grid(scene: &Scene, seq: &ExampleSeq, side: usize) -> Result<Queries> {
-    let g = scene.grid(&GridSpec {
-        columns: side,
-        rows: side,
-        ..GridSpec::default()
-    })?;
-    let mut params: Vec<Vec<f64>> = g.seq.examples().iter().map(|e| e.param.clone()).collect();
-    // Row-major order (the grid is a serpentine) so maps and exports read naturally.
-    params.sort_by(|a, b| a[1].total_cmp(&b[1]).then(a[0].total_cmp(&b[0])));
-    let points: Vec<&[f64]> = seq.examples().iter().map(|e| e.param.as_slice()).collect();
-    let hull = Hull::try_new(&points)?;
-    let in_hull = params.iter().map(|q| hull.contains(q)).collect();
-    Ok(Queries { params, in_hull })
-}
-
-/// Up to `n` queries near the elbow-switch boundary, spread over it.
-fn boundary_queries(scene: &Scene, queries: &[Vec<f64>], n: usize) -> Vec<Vec<f64>> {
-    let map = scene.elbow_map();
-    let (w, h) = scene.size();
-    let at = |x: i64, y: i64| -> Option<Elbow> {
-        if x < 0 || y < 0 || x >= i64::from(w) || y >= i64::from(h) {
-            return None;
-        }
-        map[(y as usize) * (w as usize) + x as usize]
-    };
-    let near: Vec<&Vec<f64>> = queries
-        .iter()
-        .filter(|q| {
-            let (x, y) = (q[0] as i64, q[1] as i64);
-            let here = at(x, y);
-            here.is_some()
-                && [(-6, 0), (6, 0), (0, -6), (0, 6)]
-                    .iter()
-                    .any(|(dx, dy)| matches!(at(x + dx, y + dy), Some(e) if Some(e) != here))
-        })
-        .collect();
-    if near.is_empty() {
-        return queries.iter().take(n).cloned().collect();
-    }
-    let step = (near.len() as f64 / n as f64).max(1.0);
-    (0..n)
-        .map(|i| ((i as f64 + 0.5) * step) as usize)
-        .filter(|&i| i < near.len())
-        .map(|i| near[i].clone())
-        .collect()
 }
 
 /// What the first scene leaves for scoring external contours: its scene and queries.
@@ -416,48 +332,6 @@ fn run_case(
     ))
 }
 
-/// Learning time and set count against trajectory length, for the paper's convex hulls and
-/// the validated regions.
-fn scaling(quick: bool, bar: &indicatif::ProgressBar) -> Result<Vec<ScalingRow>> {
-    let scene = Preset::Paper.scene();
-    let sizes: &[usize] = if quick {
-        &[500, 1000, 2000]
-    } else {
-        &[500, 1000, 2000, 5000, 10_000, 20_000]
-    };
-    let rail = rail::Rail::new();
-    let rail_sizes: &[usize] = if quick { &[500] } else { &[500, 2000] };
-    let walks = sizes
-        .iter()
-        .map(|&n| ("paper", n))
-        .chain(rail_sizes.iter().map(|&n| ("rail", n)));
-    let mut rows = Vec::new();
-    for (name, n) in walks {
-        let seq = if name == "rail" {
-            rail.walk(n, 1, 3.0)?
-        } else {
-            trajectory(&scene, TrajectoryKind::Walk, n, 1, armsim::ImageMode::None)?.seq
-        };
-        for (label, mode) in [
-            ("convex hull", ValidityMode::ConvexHull),
-            ("validated", ValidityMode::Validated),
-        ] {
-            bar.set_message(format!("scaling: {name}, {n} examples, {label}"));
-            let t = Instant::now();
-            let learned = learn_trajectory(&seq, LearnParams::new(1.0).with_validity(mode))?;
-            rows.push(ScalingRow {
-                scene: name,
-                examples: seq.len(),
-                validity: label.to_owned(),
-                learn_time_s: t.elapsed().as_secs_f64(),
-                sets: learned.sets().len(),
-            });
-        }
-        bar.inc(1);
-    }
-    Ok(rows)
-}
-
 /// Scores an external file against the exported queries.
 fn score_external(
     path: &Path,
@@ -507,21 +381,6 @@ fn score_external(
         scores.push(score);
     }
     Ok(scores)
-}
-
-/// The CPU model and the number of logical CPUs, for the report.
-fn machine() -> String {
-    let model = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|info| {
-            info.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split_once(':'))
-                .map(|(_, v)| v.trim().to_owned())
-        })
-        .unwrap_or_else(|| "unknown CPU".to_owned());
-    let cpus = std::thread::available_parallelism().map_or(0, std::num::NonZero::get);
-    format!("{model}, {cpus} logical CPUs")
 }
 
 /// `exsets bench`.
@@ -641,6 +500,7 @@ pub(crate) fn run(a: &BenchArgs) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use armsim::Preset;
 
     #[test]
     fn external_contours_are_scored_and_checked_against_the_queries() {
@@ -673,26 +533,5 @@ mod tests {
             msg.contains("methods[0] has 1 shapes, there are 2 queries"),
             "{msg}"
         );
-    }
-
-    #[test]
-    fn boundary_queries_lie_near_a_switch() {
-        let scene = Preset::Paper.scene();
-        let seq = trajectory(
-            &scene,
-            TrajectoryKind::Walk,
-            200,
-            1,
-            armsim::ImageMode::None,
-        )
-        .unwrap()
-        .seq;
-        let q = query_grid(&scene, &seq, 20).unwrap();
-        assert!(q.in_hull_count() > 0 && q.in_hull_count() < q.params.len());
-        let picks = boundary_queries(&scene, &q.params, 6);
-        assert!(!picks.is_empty() && picks.len() <= 6);
-        for p in &picks {
-            assert!(q.params.contains(p));
-        }
     }
 }
