@@ -13,6 +13,7 @@ macro_rules! say {
 mod bench;
 mod commands;
 mod draw;
+mod image_folder;
 mod import;
 mod plot;
 mod synth;
