@@ -35,11 +35,13 @@ mod images;
 mod leftovers;
 mod load;
 mod model;
+mod png;
 mod queries;
 mod read;
 mod scalar;
 mod sniff;
 mod synthesis;
+mod unfinished;
 mod write;
 
 pub use csv::{KeypointsCsv, KeypointsRow, ParamsRow, load_keypoints_csv, load_params_csv};
@@ -63,9 +65,9 @@ pub use synthesis::{
     SynthesisRecord, TextureWeight, load_synthesis, save_synthesis, synthesis_from_str,
     write_synthesis_pretty,
 };
+pub use unfinished::{Unfinished, exit_removing_unfinished, unfinished};
 pub use write::{
-    Outputs, Unfinished, check_output, directory_of, exit_removing_unfinished, save_png,
-    save_value, temp_dir_in, unfinished, write_atomic,
+    Outputs, check_output, directory_of, save_png, save_value, temp_dir_in, write_atomic,
 };
 
 /// `format` of an examples file.

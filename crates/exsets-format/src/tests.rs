@@ -7,7 +7,9 @@ use image::RgbaImage;
 use super::*;
 use crate::examples::to_seq;
 use crate::images::ImageFiles as Checked;
-use crate::write::{Leftover, check_readable_size, encode_png_rows, remove_all, unfinished_list};
+use crate::png::encode_png_rows;
+use crate::unfinished::{Leftover, remove_all, unfinished_list};
+use crate::write::check_readable_size;
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);

@@ -10,7 +10,7 @@
 //! - a replaced file keeps its permissions;
 //! - a commit that fails halfway puts back every file it had replaced, and removes the ones
 //!   it had added; one that succeeds syncs the folders, so that the renames last;
-//! - a run that fails, or is interrupted ([`exit_removing_unfinished`]), removes only what it
+//! - a run that fails, or is interrupted ([`crate::exit_removing_unfinished`]), removes only what it
 //!   created: its temporary files, and the folders it made once they are empty again;
 //! - a run that is killed outright cannot: its temporary names say whose they are, and the
 //!   next run that writes into the folder removes those whose run is gone
@@ -21,24 +21,17 @@
 
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 use image::RgbaImage;
 use serde::Serialize;
 
 use crate::error::{FormatError, FormatErrorKind as Kind};
 use crate::leftovers;
+use crate::png::{WHOLE_PNG_BYTES, encode_png_rows, png_bytes};
 use crate::read::{is_input, not_a_file};
+use crate::unfinished::{Leftover, unfinished_list, unregister};
 
 type Result<T, E = FormatError> = std::result::Result<T, E>;
-
-/// The largest image [`Outputs::save_png_rows`] encodes whole, from one buffer (64 MiB: 4096²
-/// RGBA), as the image crate does and as fast; a larger one is streamed a row at a time, so
-/// that its memory is the rows', not a copy of the image.
-const WHOLE_PNG_BYTES: usize = 1 << 26;
-
-/// The image data [`Outputs::save_png_rows`] streams to the codec at a time.
-const STREAM_CHUNK: usize = 1 << 20;
 
 /// The outputs of one command, staged as temporary files beside their targets and put in
 /// place together by [`Self::commit`]. Dropped uncommitted (a later step failed), it removes
@@ -327,7 +320,7 @@ fn sync_folder(folder: &Path) {
 /// Creates a temporary folder in `parent`, named `.<label>.exsets-<mark>-…` (the run's
 /// mark, by which a later run knows a killed one's leftovers), after removing the leftovers
 /// of killed runs there: for outputs that are whole folders, filled and then renamed into
-/// place. Register it with [`unfinished`].
+/// place. Register it with [`crate::unfinished()`].
 ///
 /// # Errors
 /// The folder cannot be created.
@@ -358,124 +351,6 @@ pub fn write_atomic(
     let mut outputs = Outputs::new();
     outputs.write(path, write)?;
     outputs.commit()
-}
-
-/// Encodes a `width × height` RGBA PNG into `w` from the rows `fill` gives: whole when its
-/// data is at most `whole_bytes`, else streamed a row at a time ([`Outputs::save_png_rows`]).
-pub(crate) fn encode_png_rows(
-    w: &mut dyn Write,
-    (width, height): (u32, u32),
-    fill: &mut dyn FnMut(u32, &mut [u8]),
-    whole_bytes: usize,
-) -> std::io::Result<()> {
-    let mut encoder = png::Encoder::new(w, width, height);
-    encoder.set_color(png::ColorType::Rgba);
-    encoder.set_depth(png::BitDepth::Eight);
-    // What the image crate's default PNG encoder sets.
-    encoder.set_compression(png::Compression::Fast);
-    encoder.set_filter(png::Filter::Adaptive);
-    let mut header = encoder.write_header().map_err(std::io::Error::other)?;
-    let row_bytes = 4 * width as usize;
-    if row_bytes * height as usize <= whole_bytes {
-        // Small: encoded whole, as the image crate does.
-        let mut data = vec![0; row_bytes * height as usize];
-        for (y, row) in (0..height).zip(data.chunks_exact_mut(row_bytes)) {
-            fill(y, row);
-        }
-        return header
-            .write_image_data(&data)
-            .map_err(std::io::Error::other);
-    }
-    let mut stream = header
-        .stream_writer_with_size(STREAM_CHUNK)
-        .map_err(std::io::Error::other)?;
-    let mut row = vec![0; row_bytes];
-    for y in 0..height {
-        fill(y, &mut row);
-        stream.write_all(&row)?;
-    }
-    stream.finish().map_err(std::io::Error::other)
-}
-
-/// What an interrupt removes ([`exit_removing_unfinished`]).
-#[derive(Debug, PartialEq, Eq)]
-pub(crate) enum Leftover {
-    /// A temporary file of [`Outputs`].
-    File(PathBuf),
-    /// A folder [`Outputs`] created: removed when empty.
-    Folder(PathBuf),
-    /// A folder registered by [`unfinished`]: removed with what it holds.
-    Tree(PathBuf),
-}
-
-impl Leftover {
-    pub(crate) fn path(&self) -> &Path {
-        match self {
-            Self::File(p) | Self::Folder(p) | Self::Tree(p) => p,
-        }
-    }
-}
-
-/// Outputs under way: the temporary files and folders of [`Outputs`], and whatever a command
-/// registers with [`unfinished`] until it is complete. Its lock also serialises creating,
-/// renaming and removing them with [`exit_removing_unfinished`], so that an interrupt never
-/// falls between a file's appearing and its registration, nor within a commit.
-static UNFINISHED: Mutex<Vec<Leftover>> = Mutex::new(Vec::new());
-
-pub(crate) fn unfinished_list() -> std::sync::MutexGuard<'static, Vec<Leftover>> {
-    UNFINISHED
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner)
-}
-
-/// Takes the last entry for `path` off the locked registry `list`.
-fn unregister(list: &mut Vec<Leftover>, path: &Path) {
-    if let Some(k) = list.iter().rposition(|p| p.path() == path) {
-        list.remove(k);
-    }
-}
-
-/// Keeps a folder registered as unfinished output until dropped (see
-/// [`exit_removing_unfinished`]).
-#[derive(Debug)]
-#[must_use = "the folder is unregistered when the guard drops"]
-pub struct Unfinished {
-    path: PathBuf,
-}
-
-/// Registers `dir`, a folder this command created and fills (a temporary folder, renamed into
-/// place when complete), as output under way: an interrupt removes it with what it holds.
-pub fn unfinished(dir: PathBuf) -> Unfinished {
-    unfinished_list().push(Leftover::Tree(dir.clone()));
-    Unfinished { path: dir }
-}
-
-impl Drop for Unfinished {
-    fn drop(&mut self) {
-        unregister(&mut unfinished_list(), &self.path);
-    }
-}
-
-/// Removes every registered output, newest first (files before the folders that hold them).
-/// Errors are ignored.
-pub(crate) fn remove_all(list: &mut Vec<Leftover>) {
-    while let Some(leftover) = list.pop() {
-        let _ = match &leftover {
-            Leftover::File(p) => std::fs::remove_file(p),
-            Leftover::Folder(p) => std::fs::remove_dir(p),
-            Leftover::Tree(p) => std::fs::remove_dir_all(p),
-        };
-    }
-}
-
-/// For the binary's Ctrl-C / SIGTERM handler: removes every output still under way and exits
-/// with `code`, holding the registry, so that no save completes or starts in between: an
-/// interrupted command leaves no temporary file and no half-written output behind, and
-/// removes nothing it did not create.
-pub fn exit_removing_unfinished(code: i32) -> ! {
-    let mut list = unfinished_list();
-    remove_all(&mut list);
-    std::process::exit(code)
 }
 
 /// Checks, before any work, that an output may be written at `path`: its directory exists,
@@ -574,13 +449,4 @@ pub fn save_png(path: &Path, image: &RgbaImage) -> Result<()> {
     let mut outputs = Outputs::new();
     outputs.save_png(path, image)?;
     outputs.commit()
-}
-
-/// `image` encoded as PNG; `path` names the output in the error.
-fn png_bytes(path: &Path, image: &RgbaImage) -> Result<Vec<u8>> {
-    let mut buf = std::io::Cursor::new(Vec::new());
-    image
-        .write_to(&mut buf, image::ImageFormat::Png)
-        .map_err(|e| FormatError::file(path, Kind::Encode(e)))?;
-    Ok(buf.into_inner())
 }
