@@ -38,6 +38,20 @@ pub enum FileKind {
 }
 
 impl FileKind {
+    /// The `format` field of a file of this kind; `None` for [`Self::Text`].
+    #[must_use]
+    pub fn format(&self) -> Option<&str> {
+        match self {
+            Self::Examples => Some(EXAMPLES_FORMAT),
+            Self::Model => Some(MODEL_FORMAT),
+            Self::Queries => Some(QUERIES_FORMAT),
+            Self::Synthesis => Some(SYNTHESIS_FORMAT),
+            Self::External => Some(EXTERNAL_FORMAT),
+            Self::Other(format) => Some(format),
+            Self::Text => None,
+        }
+    }
+
     /// The kind of a file whose `format` field is `format`.
     fn of(format: String) -> Self {
         match format.as_str() {

@@ -18,20 +18,6 @@ use crate::plane::ParamPlane;
 /// the reach metric's tolerance.
 const ARM_TOLERANCE_PX: f64 = 1.5;
 
-/// The `format` field of a file's JSON `text`.
-fn file_format(path: &Path, text: &str) -> Result<String, ViewerError> {
-    #[derive(serde::Deserialize)]
-    struct Header {
-        format: String,
-    }
-    serde_json::from_str::<Header>(text)
-        .map(|h| h.format)
-        .map_err(|e| ViewerError::File {
-            path: path.to_owned(),
-            reason: format!("not an exsets file: {e}"),
-        })
-}
-
 impl ViewerState {
     /// Opens an examples file (learned with `config`'s parameters) or a model file (its sets
     /// as saved), in the command line's formats (`exsets gen`, `exsets import` / `exsets fit`).
@@ -58,24 +44,28 @@ impl ViewerState {
             reason: e.reason(),
             path: e.path,
         };
-        let text = exsets_format::read_text(path).map_err(file_error)?;
-        let (seq, learned) = match file_format(path, &text)?.as_str() {
-            exsets_format::MODEL_FORMAT => {
-                let file = exsets_format::model_from_str(path, &text).map_err(file_error)?;
+        let load = exsets_format::Load::new();
+        let (seq, learned) = match exsets_format::sniff(path).map_err(file_error)? {
+            exsets_format::FileKind::Model => {
+                let file = load.model(path).map_err(file_error)?;
                 (file.seq, Some(file.learned))
             }
-            exsets_format::EXAMPLES_FORMAT => {
-                let file = exsets_format::examples_from_str(path, &text).map_err(file_error)?;
+            exsets_format::FileKind::Examples => {
+                let file = load.examples(path).map_err(file_error)?;
                 (file.seq, None)
             }
             other => {
+                let opens = format!(
+                    "the viewer opens {:?} and {:?} files",
+                    exsets_format::EXAMPLES_FORMAT,
+                    exsets_format::MODEL_FORMAT
+                );
                 return Err(ViewerError::File {
                     path: path.to_owned(),
-                    reason: format!(
-                        "field `format` is {other:?}; the viewer opens {:?} and {:?} files",
-                        exsets_format::EXAMPLES_FORMAT,
-                        exsets_format::MODEL_FORMAT
-                    ),
+                    reason: match other.format() {
+                        Some(format) => format!("field `format` is {format:?}; {opens}"),
+                        None => format!("not an exsets file (not a JSON object); {opens}"),
+                    },
                 });
             }
         };
@@ -188,7 +178,8 @@ mod tests {
         };
         let cases = [
             (dir.path().join("missing.json"), "cannot open"),
-            (write("garbage.json", "{not json"), "not an exsets file"),
+            (write("garbage.json", "{not json"), "not valid JSON"),
+            (write("text.csv", "1,2\n"), "not an exsets file"),
             (
                 write(
                     "queries.json",
