@@ -30,7 +30,7 @@ fn parse_at(values: &[String], dim: usize) -> Result<Vec<Vec<f64>>> {
                     format::shortened(v)
                 )
             })?;
-        format::check_query(&q, dim)
+        format::check_query_row(&q, dim)
             .map_err(|kind| anyhow!("--at: query {i}{}{kind}", kind.separator()))?;
         out.push(q);
     }

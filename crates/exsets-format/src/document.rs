@@ -17,7 +17,7 @@ use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
 
 use crate::error::{FormatError, FormatErrorKind as Kind};
 use crate::examples::{ExampleRecord, check_record};
-use crate::queries::check_query;
+use crate::queries::check_query_row;
 use crate::scalar::{Scalar, Skip, Value};
 use crate::{MAX_EXAMPLES, MAX_SHAPE_POINTS, VERSION};
 
@@ -257,7 +257,7 @@ impl<'de> Visitor<'de> for Top<'_> {
                     seen.entries = true;
                     self.at(Some("queries"), None, |_| Kind::NotAnArray);
                     let check = |i, q: &Vec<f64>, _: Option<&_>| {
-                        check_query(q, dim)
+                        check_query_row(q, dim)
                             .map_err(|kind| FormatError::entry(path, "queries", i, kind))
                     };
                     doc.queries = map.next_value_seed(Entries::new(&self, "queries", check))?;

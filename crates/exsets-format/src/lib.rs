@@ -56,7 +56,7 @@ pub use images::{ImageFiles, read_image};
 pub use load::Load;
 pub use model::{ModelFile, model_to_vec, save_model};
 pub use queries::{
-    check_csv_header, check_query, load_queries_csv, load_queries_json, queries_from_csv_str,
+    check_csv_header, check_query_row, load_queries_csv, load_queries_json, queries_from_csv_str,
     queries_from_json_str, queries_to_vec, save_queries, shortened,
 };
 pub use read::{STDIN, guard_inputs, note_inputs, read_text};

@@ -62,7 +62,7 @@ pub fn queries_from_csv_str(path: &Path, text: &str, dim: usize) -> Result<Vec<V
             line.split(',').map(|f| f.trim().parse::<f64>()).collect();
         match parsed {
             Ok(q) => {
-                check_query(&q, dim).map_err(at)?;
+                check_query_row(&q, dim).map_err(at)?;
                 out.push(q);
             }
             // A header names its columns: a first line with a number in it is a mistyped
@@ -153,11 +153,12 @@ pub fn shortened(text: &str) -> String {
     }
 }
 
-/// Checks one query's dimension (`dim`) and values.
+/// Checks one query of a queries file (a row of the CSV, an entry of the JSON): its dimension
+/// (`dim`) and values.
 ///
 /// # Errors
 /// [`Kind::QueryDimension`] or [`Kind::NonFinite`], for the caller to place.
-pub fn check_query(q: &[f64], dim: usize) -> Result<(), Kind> {
+pub fn check_query_row(q: &[f64], dim: usize) -> Result<(), Kind> {
     if q.len() != dim {
         return Err(Kind::QueryDimension {
             found: q.len(),

@@ -156,8 +156,8 @@ impl Basis {
         &self.centres
     }
 
-    /// Checks a query's dimension and finiteness.
-    pub(crate) fn check_query(&self, x: &[f64], index: usize) -> Result<(), RbfError> {
+    /// Checks an input point's dimension and finiteness (`index`: its place in a batch).
+    pub(crate) fn check_input(&self, x: &[f64], index: usize) -> Result<(), RbfError> {
         if x.len() != self.dim {
             return Err(RbfError::QueryDimension {
                 index,

@@ -128,7 +128,7 @@ impl Rbf {
         out: &mut [f64],
     ) -> Result<(), RbfError> {
         debug_assert_eq!(coeffs.len(), self.coeffs.len());
-        self.basis.check_query(x, 0)?;
+        self.basis.check_input(x, 0)?;
         if out.len() != self.m {
             return Err(RbfError::OutputLength {
                 buffer: "out",
@@ -153,7 +153,7 @@ impl Rbf {
     /// the first bad query.
     pub(crate) fn eval4_into(&self, xs: [&[f64]; 4], out: &mut [f64]) -> Result<(), RbfError> {
         for (index, x) in xs.iter().enumerate() {
-            self.basis.check_query(x, index)?;
+            self.basis.check_input(x, index)?;
         }
         if out.len() != 4 * self.m {
             return Err(RbfError::OutputLength {
@@ -216,7 +216,7 @@ impl Rbf {
             });
         }
         for (index, x) in queries.iter().enumerate() {
-            self.basis.check_query(x.as_ref(), index)?;
+            self.basis.check_input(x.as_ref(), index)?;
         }
         let size = self.basis.size();
         let work = queries.len() * size * self.m;
@@ -271,7 +271,7 @@ impl Rbf {
     ///
     /// [`RbfError::QueryDimension`] or [`RbfError::NonFinite`] for a bad query.
     pub fn weights(&self, x: &[f64]) -> Result<Vec<f64>, RbfError> {
-        self.basis.check_query(x, 0)?;
+        self.basis.check_input(x, 0)?;
         let mut v = vec![0.0; self.basis.size()];
         self.basis.features_into(x, &mut v);
         // b = (A⁻¹ v)[..n] because A is symmetric.

@@ -129,8 +129,8 @@ pub enum RegionError {
     },
 }
 
-/// Checks a query (and optionally an output buffer) against a region of dimension `dim`.
-pub(crate) fn check_query(dim: usize, q: &[f64], out: Option<&[f64]>) -> Result<(), RegionError> {
+/// Checks a point queried of a region of dimension `dim` (and optionally an output buffer).
+pub(crate) fn check_point(q: &[f64], dim: usize, out: Option<&[f64]>) -> Result<(), RegionError> {
     if q.len() != dim {
         return Err(RegionError::QueryDimension {
             expected: dim,

@@ -4,7 +4,7 @@
 //! forwarding each question per variant.
 
 use super::RegionError;
-use super::error::check_query;
+use super::error::check_point;
 use super::points::PointSet;
 
 /// The point-set geometry a valid region answers for: its points, tolerance and measure,
@@ -52,13 +52,13 @@ pub(crate) trait Geometry {
 
     /// Checked [`contains`](Self::contains).
     fn try_contains(&self, q: &[f64]) -> Result<bool, RegionError> {
-        check_query(self.dim(), q, None)?;
+        check_point(q, self.dim(), None)?;
         Ok(self.contains(q))
     }
 
     /// Checked [`nearest_point_into`](Self::nearest_point_into).
     fn try_nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> Result<f64, RegionError> {
-        check_query(self.dim(), q, Some(out))?;
+        check_point(q, self.dim(), Some(out))?;
         Ok(self.nearest_point_into(q, out))
     }
 
