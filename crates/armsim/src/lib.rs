@@ -10,8 +10,9 @@
 //! an example's parameter is the hand position in those pixels.
 //!
 //! Dependencies point one way: armsim depends on nothing of exsets but `exsets-core`'s plain
-//! data types ([`exsets_core::Example`], [`exsets_core::ExampleSeq`]); core knows nothing of the
-//! arm.
+//! data types ([`exsets_core::Example`], [`exsets_core::ExampleSeq`], [`exsets_core::DataError`]),
+//! its generator ([`exsets_core::rng::SplitMix64`]) and its premultiplied image with the one
+//! compositing routine ([`exsets_core::warp::PremulImage`]); core knows nothing of the arm.
 //!
 //! ```
 //! use armsim::{Elbow, Preset};

@@ -1,7 +1,7 @@
 //! `exsets`: generate arm examples, fit example sets, synthesize, inspect and benchmark.
 //!
 //! This binary sits on top of `exsets-core` and `armsim`; neither knows about it. File formats
-//! are described in the crate README.
+//! are `exsets-format`'s, described in its README.
 
 /// `eprintln!` through [`printable`]: for messages that hold paths or file contents.
 macro_rules! say {

@@ -1,5 +1,5 @@
-//! The output policy every writer follows ([`Outputs`]), the registry of outputs under way
-//! (removed on an interrupt), and the checks of an output path.
+//! The output policy every writer follows ([`Outputs`]) and the checks of an output path (the
+//! registry of outputs under way, which an interrupt removes, is `unfinished.rs`).
 //!
 //! The policy, for every file a command writes:
 //! - it is written to a temporary file beside its target, and renamed into place only when

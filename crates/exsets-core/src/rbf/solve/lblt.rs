@@ -10,10 +10,9 @@ use faer::{Conj, Mat, MatMut, Par};
 
 use super::Factor;
 
-/// The factorisation and its solves run on one thread. Measured on 2 cores
-/// (`cargo bench -p exsets-core --bench rbf`, N = 250 / 1,000 / 4,000, m = 128): faer's
-/// parallel LBLᵀ took 2.9 ms / 43 ms / 1.28 s against 1.6 ms / 30 ms / 1.16 s on one thread,
-/// the synchronisation costing more than the second core gives back.
+/// The factorisation and its solves run on one thread: on the sizes sets reach, faer's parallel
+/// LBLᵀ spends more on synchronisation than a second core gives back (`docs/measurements.md`,
+/// "faer's parallel LBLᵀ").
 const PAR: Par = Par::Seq;
 
 /// The LBLᵀ factorisation (Bunch–Kaufman) of the symmetric row-major `a`, in faer's column
