@@ -11,7 +11,6 @@ use exsets_core::{
     rbf::{Kernel, RbfParams, Tail},
     sets::{Centres, Seeds},
 };
-use serde::Serialize;
 
 use crate::format;
 use crate::image_folder::{ImageFolder, fnv1a};
@@ -312,56 +311,6 @@ pub(crate) fn adjacency_degree(learned: &LearnedSets) -> (f64, usize) {
     (mean, degrees.iter().copied().max().unwrap_or(0))
 }
 
-#[derive(Debug, Serialize)]
-struct InspectOut {
-    report: exsets_core::sets::LearnReport,
-    params: LearnParams,
-    adjacency_mean_degree: f64,
-    adjacency_max_degree: usize,
-    diagnostics: exsets_core::sets::LearnDiagnostics,
-    /// Per set, its error bound.
-    bounds: Vec<BoundOut>,
-}
-
-/// One set's [`exsets_core::sets::ErrorBound`] in `inspect --json`.
-#[derive(Debug, Serialize)]
-struct BoundOut {
-    /// At the set's own examples.
-    floor: f64,
-    /// Growth `rate · d^power` at a distance `d` from the nearest example the set
-    /// interpolates from; `null` for a set of one example.
-    rate: Option<f64>,
-    power: f64,
-    /// Growth `slope · h` at a distance `h` off the hull of the examples around the nearest
-    /// one: the steepest change of the figure per unit of parameter between neighbours.
-    slope: f64,
-    /// The most the bound can be.
-    ceiling: f64,
-    /// The distance from the nearest example at which the bound reaches ε, amid the examples
-    /// (`null`: never).
-    reach_of_epsilon: Option<f64>,
-    /// `leave_one_out`, or `cautious` where the leave-outs could not all be computed.
-    estimate: &'static str,
-}
-
-impl BoundOut {
-    fn of(b: &exsets_core::sets::ErrorBound, epsilon: f64) -> Self {
-        let reach = b.reach(epsilon);
-        Self {
-            floor: b.floor(),
-            rate: b.rate(),
-            power: b.power(),
-            slope: b.slope(),
-            ceiling: b.ceiling(),
-            reach_of_epsilon: reach.is_finite().then_some(reach),
-            estimate: match b.source() {
-                exsets_core::sets::BoundSource::LeaveOneOut => "leave_one_out",
-                exsets_core::sets::BoundSource::Cautious => "cautious",
-            },
-        }
-    }
-}
-
 /// Largest `--area-samples`: a 4,096² grid of containment tests.
 const MAX_AREA_SAMPLES: usize = 4096;
 
@@ -387,12 +336,12 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
     let sets = SetModel::new(&model.seq, &model.learned)
         .with_context(|| format!("{}: the sets do not fit the examples", a.model.display()))?;
     let epsilon = model.learned.params().epsilon;
-    let bounds: Vec<BoundOut> = (0..sets.set_count())
-        .map(|i| BoundOut::of(sets.bound(i), epsilon))
+    let bounds: Vec<format::BoundSummary> = (0..sets.set_count())
+        .map(|i| format::BoundSummary::of(sets.bound(i), epsilon))
         .collect();
     let mut stdout = std::io::stdout().lock();
     if a.json {
-        let doc = InspectOut {
+        let doc = format::InspectReport {
             report,
             params: model.learned.params().clone(),
             adjacency_mean_degree: mean_deg,
@@ -400,8 +349,7 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
             diagnostics: model.learned.diagnostics().clone(),
             bounds,
         };
-        serde_json::to_writer_pretty(&mut stdout, &doc)?;
-        writeln!(stdout)?;
+        format::write_inspect_json(&mut stdout, &doc)?;
         return Ok(());
     }
     let p = model.learned.params();

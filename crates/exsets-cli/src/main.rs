@@ -426,11 +426,6 @@ fn reader_gone(e: &anyhow::Error) -> bool {
         cause
             .downcast_ref::<std::io::Error>()
             .map(std::io::Error::kind)
-            .or_else(|| {
-                cause
-                    .downcast_ref::<serde_json::Error>()
-                    .and_then(serde_json::Error::io_error_kind)
-            })
             == Some(std::io::ErrorKind::BrokenPipe)
     })
 }

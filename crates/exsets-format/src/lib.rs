@@ -32,6 +32,7 @@ mod error;
 mod examples;
 mod external;
 mod images;
+mod inspect;
 mod leftovers;
 mod load;
 mod model;
@@ -53,6 +54,7 @@ pub use external::{
     ExternalMethod, external_from_str, external_to_vec, load_external, save_external,
 };
 pub use images::{ImageFiles, read_image};
+pub use inspect::{BoundSummary, InspectReport, write_inspect_json};
 pub use load::Load;
 pub use model::{ModelFile, model_to_vec, save_model};
 pub use queries::{
