@@ -174,8 +174,7 @@ fn write_frames(dir: &std::path::Path, scene: &Scene, t: &Trajectory) -> Result<
                 image::Luma([cut.get_pixel(x, y)[3]])
             });
             let path = temp.path().join(sub).join(&name);
-            mask.save(&path)
-                .with_context(|| format!("{}: cannot write", path.display()))?;
+            format::save_grey_png(&path, &mask)?;
         }
         params.push_str(&format!("{},{}\n", ex.param[0], ex.param[1]));
         // Landmarks on the silhouette, which keep their order along it in either elbow

@@ -69,7 +69,8 @@ pub use synthesis::{
 };
 pub use unfinished::{Unfinished, exit_removing_unfinished, unfinished};
 pub use write::{
-    Outputs, check_output, directory_of, save_png, save_value, temp_dir_in, write_atomic,
+    Outputs, check_output, directory_of, save_grey_png, save_png, save_value, temp_dir_in,
+    write_atomic,
 };
 
 /// `format` of an examples file.

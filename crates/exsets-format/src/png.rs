@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use image::RgbaImage;
+use image::{GrayImage, RgbaImage};
 
 use crate::error::{FormatError, FormatErrorKind as Kind};
 
@@ -52,6 +52,15 @@ pub(crate) fn encode_png_rows(
         stream.write_all(&row)?;
     }
     stream.finish().map_err(std::io::Error::other)
+}
+
+/// `mask` encoded as an 8-bit grey PNG, with the image crate's default settings as
+/// [`png_bytes`]; `path` names the output in the error.
+pub(crate) fn grey_png_bytes(path: &Path, mask: &GrayImage) -> Result<Vec<u8>> {
+    let mut buf = std::io::Cursor::new(Vec::new());
+    mask.write_to(&mut buf, image::ImageFormat::Png)
+        .map_err(|e| FormatError::file(path, Kind::Encode(e)))?;
+    Ok(buf.into_inner())
 }
 
 /// `image` encoded as PNG; `path` names the output in the error.

@@ -22,12 +22,12 @@
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use image::RgbaImage;
+use image::{GrayImage, RgbaImage};
 use serde::Serialize;
 
 use crate::error::{FormatError, FormatErrorKind as Kind};
 use crate::leftovers;
-use crate::png::{WHOLE_PNG_BYTES, encode_png_rows, png_bytes};
+use crate::png::{WHOLE_PNG_BYTES, encode_png_rows, grey_png_bytes, png_bytes};
 use crate::read::{is_input, not_a_file};
 use crate::unfinished::{Leftover, unfinished_list, unregister};
 
@@ -448,5 +448,16 @@ pub fn save_value<T: Serialize>(path: &Path, value: &T) -> Result<()> {
 pub fn save_png(path: &Path, image: &RgbaImage) -> Result<()> {
     let mut outputs = Outputs::new();
     outputs.save_png(path, image)?;
+    outputs.commit()
+}
+
+/// Saves an 8-bit grey PNG (a mask: coverage per pixel) atomically.
+///
+/// # Errors
+/// As [`write_atomic`], or an encoding failure.
+pub fn save_grey_png(path: &Path, mask: &GrayImage) -> Result<()> {
+    let bytes = grey_png_bytes(path, mask)?;
+    let mut outputs = Outputs::new();
+    outputs.write(path, |w| w.write_all(&bytes))?;
     outputs.commit()
 }
