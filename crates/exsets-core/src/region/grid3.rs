@@ -12,13 +12,7 @@
 //! so a point of the item always lies in a cell that holds it; distance bounds are shrunk by a
 //! margin far above rounding error, so pruning never skips an item a linear scan would take.
 
-use super::grid::{Buckets, CELLS_PER_ITEM};
-
-/// Up to this many items, one cell: a scan of so few beats walking cells.
-const SINGLE_CELL_ITEMS: usize = 16;
-
-/// Relative safety margin on distance lower bounds (rounding error is ~1e-16).
-const MARGIN_REL: f64 = 1e-9;
+use super::grid::{Buckets, CELLS_PER_ITEM, MARGIN_REL, SINGLE_CELL_ITEMS};
 
 /// The most bucket entries per item, on average, before the grid is made coarser: long thin
 /// items (slivers) meet many cells, and memory stays linear in the items.
