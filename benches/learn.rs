@@ -5,7 +5,7 @@ use std::hint::black_box;
 
 use armsim::{Preset, WalkSpec};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use exsets_core::{LearnParams, ValidityMode, learn_trajectory};
+use exsets_core::{LearnParams, RegionRule, learn_trajectory};
 
 fn learn(c: &mut Criterion) {
     let scene = Preset::Paper.scene();
@@ -20,10 +20,10 @@ fn learn(c: &mut Criterion) {
             .expect("walk")
             .seq;
         for (name, validity) in [
-            ("convex hull", ValidityMode::ConvexHull),
-            ("support", ValidityMode::Support { max_edge: 12.0 }),
-            ("validated, no margin", ValidityMode::ValidatedCore),
-            ("validated", ValidityMode::Validated),
+            ("convex hull", RegionRule::ConvexHull),
+            ("support", RegionRule::Support { max_edge: 12.0 }),
+            ("validated, no margin", RegionRule::ValidatedCore),
+            ("validated", RegionRule::Validated),
         ] {
             let params = LearnParams::new(1.0).with_validity(validity);
             group.bench_with_input(BenchmarkId::new(name, samples), &examples, |b, ex| {

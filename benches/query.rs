@@ -8,7 +8,7 @@ use std::hint::black_box;
 use armsim::{GridSpec, Preset, WalkSpec};
 use criterion::{Criterion, criterion_group, criterion_main};
 use exsets_core::{
-    LearnParams, Session, SetModel, Synthesis, Synthesizer, ValidityMode, learn_trajectory,
+    LearnParams, RegionRule, Session, SetModel, Synthesis, Synthesizer, learn_trajectory,
     sets::Seeds,
 };
 
@@ -39,9 +39,9 @@ fn query(c: &mut Criterion) {
         .map(|e| e.param.as_slice())
         .collect();
     for (name, validity) in [
-        ("support", ValidityMode::Support { max_edge: 12.0 }),
-        ("validated, no margin", ValidityMode::ValidatedCore),
-        ("validated", ValidityMode::Validated),
+        ("support", RegionRule::Support { max_edge: 12.0 }),
+        ("validated, no margin", RegionRule::ValidatedCore),
+        ("validated", RegionRule::Validated),
     ] {
         let params = LearnParams::new(2.0)
             .with_seeds(Seeds::Every(8))

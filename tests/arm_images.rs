@@ -347,7 +347,7 @@ fn the_round_trip_keeps_an_examples_image() {
     };
     let (coarse, default) = (
         round_trip(1),
-        round_trip(exsets_core::synth::DEFAULT_TEXELS_PER_PX),
+        round_trip(exsets_core::warp::DEFAULT_TEXELS_PER_PX),
     );
     eprintln!("round trip: {coarse:.2} dB at 1 texel per pixel, {default:.2} dB by default");
     assert!(default > 30.0, "{default:.2} dB");

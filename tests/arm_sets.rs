@@ -3,7 +3,7 @@
 
 use armsim::{GridSpec, Preset, Scene, WalkSpec};
 use exsets_core::{
-    LearnParams, Session, SetModel, Synthesizer, TransitionReason, ValidityMode,
+    LearnParams, RegionRule, Session, SetModel, Synthesizer, TransitionReason,
     baseline::GlobalRbf,
     learn_trajectory,
     rbf::{Kernel, RbfParams, Tail},
@@ -70,7 +70,7 @@ fn the_paper_criterion_keeps_every_learned_example_within_epsilon() {
     let scene = Preset::Paper.scene();
     let examples = walk(&scene, 600);
     let epsilon = 1.0;
-    let params = LearnParams::new(epsilon).with_validity(ValidityMode::ConvexHull);
+    let params = LearnParams::new(epsilon).with_validity(RegionRule::ConvexHull);
     let learned = learn_trajectory(&examples, params).expect("learn");
     assert!(!learned.sets().is_empty());
     for set in learned.sets() {
@@ -86,7 +86,7 @@ fn the_paper_criterion_keeps_every_learned_example_within_epsilon() {
 fn dragging_across_the_elbow_boundary_logs_transitions_between_adjacent_sets() {
     let scene = Preset::Paper.scene();
     let examples = walk(&scene, 2000);
-    let params = LearnParams::new(1.0).with_validity(ValidityMode::Support { max_edge: 12.0 });
+    let params = LearnParams::new(1.0).with_validity(RegionRule::Support { max_edge: 12.0 });
     let learned = learn_trajectory(&examples, params).expect("learn");
     let model = SetModel::new(&examples, &learned).expect("model");
     // The paper's session: no jump, however long or far the answer is clamped.

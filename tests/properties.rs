@@ -12,7 +12,7 @@ use std::path::Path;
 
 use armsim::{Preset, WalkSpec};
 use exsets_core::{
-    ExampleSeq, LearnParams, LearnedSets, Session, SetModel, Synthesizer, ValidityMode,
+    ExampleSeq, LearnParams, LearnedSets, RegionRule, Session, SetModel, Synthesizer,
     learn_trajectory, learn_unordered, sets::Centres,
 };
 use exsets_format as format;
@@ -31,11 +31,11 @@ fn walk(seed: u64, samples: usize) -> ExampleSeq {
         .seq
 }
 
-fn validity(support: bool) -> ValidityMode {
+fn validity(support: bool) -> RegionRule {
     if support {
-        ValidityMode::DEFAULT
+        RegionRule::DEFAULT
     } else {
-        ValidityMode::ConvexHull
+        RegionRule::ConvexHull
     }
 }
 
@@ -94,7 +94,8 @@ proptest! {
         all_members in any::<bool>(),
     ) {
         let seq = walk(seed, 160);
-        let centres = if all_members { Centres::AllMembers } else { Centres::HullMembers };
+        // Validated regions take hull centres only (they interpolate from all members anyway).
+        let centres = if all_members && !support { Centres::AllMembers } else { Centres::HullMembers };
         let params = LearnParams::new(1.0).with_validity(validity(support)).with_centres(centres);
         let run = || if unordered {
             learn_unordered(&seq, params.clone())

@@ -7,7 +7,7 @@ use std::cell::Cell;
 
 use armsim::{GridSpec, Preset, Scene, WalkSpec};
 use exsets_core::{
-    ExampleSeq, LearnParams, LearnedSets, SetModel, Synthesis, Synthesizer, ValidityMode,
+    ExampleSeq, LearnParams, LearnedSets, RegionRule, SetModel, Synthesis, Synthesizer,
     learn_trajectory, sets::Seeds,
 };
 
@@ -50,7 +50,7 @@ fn allocations() -> usize {
 }
 
 /// The query benchmark's model: a 400-sample walk of the paper scene, about 27 sets.
-fn model(scene: &Scene, validity: ValidityMode) -> (ExampleSeq, LearnedSets, SetModel) {
+fn model(scene: &Scene, validity: RegionRule) -> (ExampleSeq, LearnedSets, SetModel) {
     let examples = scene
         .random_walk(&WalkSpec {
             samples: 400,
@@ -137,9 +137,9 @@ fn selection_equals_the_brute_force_search_over_every_set() {
     let scene = Preset::Paper.scene();
     let qs = queries(&scene);
     for validity in [
-        ValidityMode::Validated,
-        ValidityMode::Support { max_edge: 12.0 },
-        ValidityMode::ConvexHull,
+        RegionRule::Validated,
+        RegionRule::Support { max_edge: 12.0 },
+        RegionRule::ConvexHull,
     ] {
         let (_, learned, model) = model(&scene, validity);
         assert!(model.set_count() > 10, "{} sets", model.set_count());
@@ -174,9 +174,9 @@ fn a_steady_state_query_allocates_nothing() {
     let scene = Preset::Paper.scene();
     let qs = queries(&scene);
     for validity in [
-        ValidityMode::Validated,
-        ValidityMode::Support { max_edge: 12.0 },
-        ValidityMode::ConvexHull,
+        RegionRule::Validated,
+        RegionRule::Support { max_edge: 12.0 },
+        RegionRule::ConvexHull,
     ] {
         let (_, _, model) = model(&scene, validity);
         // The counter counts: the allocating convenience call allocates its output.

@@ -6,8 +6,7 @@ use anyhow::{Context, Result, bail};
 use armsim::{GridSpec, ImageMode, LissajousSpec, Scene, Trajectory, WalkSpec};
 use clap::ValueEnum as _;
 use exsets_core::{
-    ExampleSeq, LearnParams, LearnedSets, SetModel, ValidityMode, learn_trajectory,
-    learn_unordered,
+    ExampleSeq, LearnParams, LearnedSets, RegionRule, SetModel, learn_trajectory, learn_unordered,
     rbf::{Kernel, RbfParams, Tail},
     sets::{Centres, Seeds},
 };
@@ -231,19 +230,23 @@ pub(crate) fn learn_params(a: &FitArgs, seq: &ExampleSeq) -> Result<LearnParams>
         );
     }
     let validity = match a.validity {
-        ValidityArg::Validated => ValidityMode::Validated,
-        ValidityArg::ValidatedCore => ValidityMode::ValidatedCore,
-        ValidityArg::ConvexHull => ValidityMode::ConvexHull,
+        ValidityArg::Validated => RegionRule::Validated,
+        ValidityArg::ValidatedCore => RegionRule::ValidatedCore,
+        ValidityArg::ConvexHull => RegionRule::ConvexHull,
         ValidityArg::Support => {
             let max_edge = a.max_edge.unwrap_or_else(|| 4.0 * seq.median_step());
             if !(max_edge.is_finite() && max_edge > 0.0) {
                 bail!("--max-edge must be a positive number, got {max_edge}");
             }
-            ValidityMode::Support { max_edge }
+            RegionRule::Support { max_edge }
         }
     };
     let centres = match a.centres {
         CentresArg::Hull => Centres::HullMembers,
+        CentresArg::All if validity.is_validated() => bail!(
+            "--centres all needs --validity convex-hull or support: a validated set \
+             interpolates from all its members and the examples its region admitted"
+        ),
         CentresArg::All => Centres::AllMembers,
     };
     Ok(LearnParams::new(a.epsilon)
@@ -365,7 +368,7 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
         // `centres` says.
         if matches!(
             p.validity,
-            ValidityMode::Validated | ValidityMode::ValidatedCore
+            RegionRule::Validated | RegionRule::ValidatedCore
         ) {
             "every member and admitted example (validated regions)".to_owned()
         } else {

@@ -265,8 +265,9 @@ pub(crate) struct FitArgs {
     /// the median step between consecutive examples).
     #[arg(long)]
     pub(crate) max_edge: Option<f64>,
-    /// Which members a set interpolates from (convex-hull and support validity; a validated set
-    /// interpolates from all its members and the examples its region admitted).
+    /// Which members a set interpolates from (convex-hull and support validity only: a validated
+    /// set interpolates from all its members and the examples its region admitted, and `all`
+    /// with a validated rule is refused).
     #[arg(long, value_enum, default_value = "hull")]
     pub(crate) centres: CentresArg,
     /// How sets grow.

@@ -371,7 +371,7 @@ impl ExampleSeq {
 
     /// Median parameter distance between consecutive examples, pauses (steps of zero) left
     /// out: the trajectory's typical step, the unit of
-    /// [`crate::ValidityMode::SupportRelative`] and of the validated regions' reach. 1 when
+    /// [`crate::RegionRule::SupportRelative`] and of the validated regions' reach. 1 when
     /// there is only one example or every step is zero, so that a multiple of it is always a
     /// usable length.
     #[must_use]

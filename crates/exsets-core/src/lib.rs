@@ -109,7 +109,5 @@ pub use example::{DataError, Example, ExampleSeq};
 pub use select::{
     SelectError, Session, SetModel, Synthesis, Synthesizer, Transition, TransitionReason,
 };
-pub use sets::{
-    LearnParams, LearnedSets, SetError, ValidityMode, learn_trajectory, learn_unordered,
-};
+pub use sets::{LearnParams, LearnedSets, RegionRule, SetError, learn_trajectory, learn_unordered};
 pub use synth::{ImageModel, ImageOptions, ImageSession, ImageSynthesis, SynthError};

@@ -2,7 +2,7 @@
 
 use armsim::Preset;
 use exsets_core::{
-    LearnParams, ValidityMode,
+    LearnParams, RegionRule,
     rbf::{Kernel, Tail},
     sets::Seeds,
 };
@@ -16,7 +16,7 @@ pub struct LearnConfig {
     pub samples: usize,
     /// The walk's seed.
     pub seed: u64,
-    /// Set learning (ε, seeds, kernel and tail, validity mode, centres).
+    /// Set learning (ε, seeds, kernel and tail, region rule, centres).
     pub params: LearnParams,
     /// Render the examples and build the image model (the textured arm and PNG export).
     pub images: bool,
@@ -118,7 +118,7 @@ pub(crate) fn tail_name(tail: Tail) -> &'static str {
     }
 }
 
-/// The validity modes offered in the panel.
+/// The region rules offered in the panel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum ValidityChoice {
     ConvexHull,
@@ -137,24 +137,24 @@ impl ValidityChoice {
         Self::ConvexHull,
     ];
 
-    pub(crate) fn of(mode: ValidityMode) -> Self {
+    pub(crate) fn of(mode: RegionRule) -> Self {
         match mode {
-            ValidityMode::ConvexHull => Self::ConvexHull,
-            ValidityMode::Support { .. } => Self::Support,
-            ValidityMode::Validated => Self::Validated,
-            ValidityMode::ValidatedCore => Self::ValidatedCore,
+            RegionRule::ConvexHull => Self::ConvexHull,
+            RegionRule::Support { .. } => Self::Support,
+            RegionRule::Validated => Self::Validated,
+            RegionRule::ValidatedCore => Self::ValidatedCore,
             _ => Self::SupportRelative,
         }
     }
 
     /// The mode, with `value` as its edge length or step multiple.
-    pub(crate) fn mode(self, value: f64) -> ValidityMode {
+    pub(crate) fn mode(self, value: f64) -> RegionRule {
         match self {
-            Self::ConvexHull => ValidityMode::ConvexHull,
-            Self::Validated => ValidityMode::Validated,
-            Self::ValidatedCore => ValidityMode::ValidatedCore,
-            Self::Support => ValidityMode::Support { max_edge: value },
-            Self::SupportRelative => ValidityMode::SupportRelative {
+            Self::ConvexHull => RegionRule::ConvexHull,
+            Self::Validated => RegionRule::Validated,
+            Self::ValidatedCore => RegionRule::ValidatedCore,
+            Self::Support => RegionRule::Support { max_edge: value },
+            Self::SupportRelative => RegionRule::SupportRelative {
                 step_multiple: value,
             },
         }
@@ -171,12 +171,12 @@ impl ValidityChoice {
     }
 }
 
-/// The edge length or step multiple of a validity mode (`None` for the convex hull and the
+/// The edge length or step multiple of a region rule (`None` for the convex hull and the
 /// validated regions).
-pub(crate) fn validity_value(mode: ValidityMode) -> Option<f64> {
+pub(crate) fn validity_value(mode: RegionRule) -> Option<f64> {
     match mode {
-        ValidityMode::Support { max_edge } => Some(max_edge),
-        ValidityMode::SupportRelative { step_multiple } => Some(step_multiple),
+        RegionRule::Support { max_edge } => Some(max_edge),
+        RegionRule::SupportRelative { step_multiple } => Some(step_multiple),
         _ => None,
     }
 }

@@ -10,7 +10,7 @@ use anyhow::{Context, Result, bail};
 use armsim::Scene;
 use clap::Args;
 use exsets_core::{
-    ExampleSeq, LearnParams, SetModel, Synthesizer, ValidityMode,
+    ExampleSeq, LearnParams, RegionRule, SetModel, Synthesizer,
     baseline::{GlobalRbf, LocalRbf},
     learn_trajectory,
     rbf::{Kernel, RbfParams, Tail},
@@ -57,13 +57,13 @@ pub(crate) struct BenchArgs {
 /// The name of the default method among [`set_methods`].
 const DEFAULT_METHOD: &str = "sets, validated";
 
-/// The set methods: name and validity mode, given the support region's max edge.
-fn set_methods(max_edge: f64) -> [(&'static str, ValidityMode); 4] {
+/// The set methods: name and region rule, given the support region's max edge.
+fn set_methods(max_edge: f64) -> [(&'static str, RegionRule); 4] {
     [
-        ("sets, convex hull (paper)", ValidityMode::ConvexHull),
-        ("sets, support", ValidityMode::Support { max_edge }),
-        ("sets, validated, no margin", ValidityMode::ValidatedCore),
-        (DEFAULT_METHOD, ValidityMode::Validated),
+        ("sets, convex hull (paper)", RegionRule::ConvexHull),
+        ("sets, support", RegionRule::Support { max_edge }),
+        ("sets, validated, no margin", RegionRule::ValidatedCore),
+        (DEFAULT_METHOD, RegionRule::Validated),
     ]
 }
 

@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 use armsim::Preset;
-use exsets_core::{LearnParams, ValidityMode, learn_trajectory};
+use exsets_core::{LearnParams, RegionRule, learn_trajectory};
 
 use super::rail;
 use super::report::ScalingRow;
@@ -34,8 +34,8 @@ pub(crate) fn scaling(quick: bool, bar: &indicatif::ProgressBar) -> Result<Vec<S
             trajectory(&scene, TrajectoryKind::Walk, n, 1, armsim::ImageMode::None)?.seq
         };
         for (label, mode) in [
-            ("convex hull", ValidityMode::ConvexHull),
-            ("validated", ValidityMode::Validated),
+            ("convex hull", RegionRule::ConvexHull),
+            ("validated", RegionRule::Validated),
         ] {
             bar.set_message(format!("scaling: {name}, {n} examples, {label}"));
             let t = Instant::now();

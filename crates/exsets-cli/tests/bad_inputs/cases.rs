@@ -15,11 +15,11 @@ use std::path::{Path, PathBuf};
 
 use armsim::{Preset, WalkSpec};
 use exsets_core::{
-    DataError, Example, ExampleSeq, LearnParams, LearnedSets, SelectError, SetError, SetModel,
-    Synthesizer, ValidityMode, learn_trajectory,
+    DataError, Example, ExampleSeq, LearnParams, LearnedSets, RegionRule, SelectError, SetError,
+    SetModel, Synthesizer, learn_trajectory,
     rbf::{Kernel, Rbf, RbfError, RbfParams, Tail},
     region::{Hull, RegionError, SupportRegion},
-    sets::Seeds,
+    sets::{Centres, Seeds},
     warp::{CanonicalMesh, MeshOptions, WarpError},
 };
 use exsets_format as format;
@@ -598,8 +598,15 @@ pub(crate) const CASES: &[Case] = &[
         name: "max_edge_negative",
         file: "ex.json",
         input: Input::Args,
-        lib: Some(Lib { call: |f| { learn_with(f, LearnParams::new(1.0).with_validity(ValidityMode::Support { max_edge: -1.0 }),) }, variant: "Set(MaxEdge(-1.0))", message: &["max_edge / step_multiple must be finite and > 0, got -1"] }),
+        lib: Some(Lib { call: |f| { learn_with(f, LearnParams::new(1.0).with_validity(RegionRule::Support { max_edge: -1.0 }),) }, variant: "Set(MaxEdge(-1.0))", message: &["max_edge / step_multiple must be finite and > 0, got -1"] }),
         cli: Some(Cli { args: &["fit", "ex.json", "--out", "out.json", "--validity", "support", "--max-edge=-1"], code: 1, stderr: &["--max-edge must be a positive number, got -1"] }),
+    },
+    Case {
+        name: "all_centres_with_validated_regions",
+        file: "ex.json",
+        input: Input::Args,
+        lib: Some(Lib { call: |f| learn_with(f, LearnParams::new(1.0).with_centres(Centres::AllMembers)), variant: "Set(CentresWithValidated { rule: Validated })", message: &["centres: AllMembers applies to convex-hull and support regions only"] }),
+        cli: Some(Cli { args: &["fit", "ex.json", "--out", "out.json", "--centres", "all"], code: 1, stderr: &["--centres all needs --validity convex-hull or support"] }),
     },
     Case {
         name: "max_edge_without_support",

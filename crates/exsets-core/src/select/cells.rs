@@ -257,16 +257,16 @@ impl SetModel {
 mod tests {
     use super::*;
     use crate::example::{Example, ExampleSeq};
-    use crate::sets::{LearnParams, Seeds, ValidityMode, learn_trajectory};
+    use crate::sets::{LearnParams, RegionRule, Seeds, learn_trajectory};
     use crate::testutil::{toy_examples, toy_shape, walk};
 
-    /// Models of many sets over one walk, in each validity mode.
+    /// Models of many sets over one walk, under each region rule.
     fn models() -> Vec<SetModel> {
         let examples = toy_examples(&walk(400, 0.4, 2), 5.0);
         [
-            ValidityMode::Validated,
-            ValidityMode::Support { max_edge: 1.5 },
-            ValidityMode::ConvexHull,
+            RegionRule::Validated,
+            RegionRule::Support { max_edge: 1.5 },
+            RegionRule::ConvexHull,
         ]
         .into_iter()
         .map(|validity| {
@@ -353,10 +353,7 @@ mod tests {
     #[test]
     fn a_three_dimensional_query_chooses_among_its_cell_as_among_every_set() {
         let examples = examples_3d(500);
-        for validity in [
-            ValidityMode::Validated,
-            ValidityMode::Support { max_edge: 1.5 },
-        ] {
+        for validity in [RegionRule::Validated, RegionRule::Support { max_edge: 1.5 }] {
             let params = LearnParams::new(0.01)
                 .with_seeds(Seeds::Every(8))
                 .with_validity(validity);

@@ -100,8 +100,7 @@ impl SetModel {
         }
         learned
             .params()
-            .clone()
-            .check()
+            .check_stored()
             .map_err(SelectError::Params)?;
         check_sets(examples, learned)?;
         let rbf = &learned.params().rbf;
@@ -319,7 +318,7 @@ pub(crate) fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::sets::{LearnParams, Seeds, ValidityMode, learn_trajectory};
+    use crate::sets::{LearnParams, RegionRule, Seeds, learn_trajectory};
     use crate::testutil::two_blocks;
 
     pub(crate) fn block_model() -> (ExampleSeq, SetModel) {
@@ -328,7 +327,7 @@ pub(crate) mod tests {
         // over all examples (the default) is cut up by the other block's examples.
         let params = LearnParams::new(0.5)
             .with_seeds(Seeds::Count(2))
-            .with_validity(ValidityMode::SupportRelative { step_multiple: 4.0 });
+            .with_validity(RegionRule::SupportRelative { step_multiple: 4.0 });
         let learned = learn_trajectory(&examples, params).unwrap();
         let model = SetModel::new(&examples, &learned).unwrap();
         (examples, model)

@@ -18,8 +18,19 @@ pub enum SetError {
         what: &'static str,
     },
     /// The support region's edge bound (or step multiple) is not a finite positive number.
-    #[error("validity mode: max_edge / step_multiple must be finite and > 0, got {0}")]
+    #[error("region rule: max_edge / step_multiple must be finite and > 0, got {0}")]
     MaxEdge(f64),
+    /// [`crate::sets::Centres::AllMembers`] asked of validated regions, whose sets interpolate
+    /// from all their members and the examples their region admitted whatever `centres` says.
+    #[error(
+        "centres: AllMembers applies to convex-hull and support regions only; a validated set \
+         ({rule:?}) interpolates from all its members and the examples its region admitted, so \
+         leave centres at HullMembers or choose another region rule"
+    )]
+    CentresWithValidated {
+        /// The region rule given.
+        rule: crate::sets::RegionRule,
+    },
     /// The largest interval tried for a seed is too small to have an interior.
     #[error("max_seed_len must be at least {min} (parameter dimension + 2), got {found}")]
     MaxSeedLen {

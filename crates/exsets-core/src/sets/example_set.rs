@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::SetError;
 use super::mesh::ExampleMesh;
-use super::params::{Centres, SUPPORT_STEP_MULTIPLE, ValidLearnParams, ValidityMode};
+use super::params::{Centres, RegionRule, SUPPORT_STEP_MULTIPLE, ValidLearnParams};
 use super::problem::{Candidate, Problem};
 use super::validated;
 use crate::region::{Region, SupportRegion, Tolerance};
@@ -19,7 +19,7 @@ pub struct ExampleSet {
     median_param: Vec<f64>,
     region: Region,
     /// The example behind each of the region's points, for a region grown over all examples
-    /// ([`ValidityMode::Validated`]); empty for the other modes, whose points are the members.
+    /// ([`RegionRule::Validated`]); empty for the other modes, whose points are the members.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     region_examples: Vec<usize>,
     /// The examples a set with a region grown over all examples interpolates from: its hull
@@ -38,7 +38,7 @@ pub(crate) struct RegionBuilder<'a> {
     pub(crate) params: &'a ValidLearnParams,
     /// Median distance between consecutive examples.
     pub(crate) median_step: f64,
-    /// The examples' triangulation, for [`ValidityMode::Validated`] in 2-D and 3-D.
+    /// The examples' triangulation, for [`RegionRule::Validated`] in 2-D and 3-D.
     pub(crate) mesh: Option<&'a ExampleMesh>,
 }
 
@@ -62,16 +62,16 @@ impl ExampleSet {
         };
         let (mut region_examples, mut region_centres, mut margin) = (Vec::new(), Vec::new(), None);
         let region = match build.params.params().validity {
-            ValidityMode::ConvexHull => {
+            RegionRule::ConvexHull => {
                 let hull_points: Vec<&[f64]> =
                     hull_members.iter().map(|&i| problem.param(i)).collect();
                 Region::ConvexHull(crate::region::Hull::try_new(&hull_points)?)
             }
-            ValidityMode::Support { max_edge } => {
+            RegionRule::Support { max_edge } => {
                 Region::Support(SupportRegion::try_new(&points, max_edge)?)
             }
-            ValidityMode::SupportRelative { step_multiple } => support(step_multiple)?,
-            mode @ (ValidityMode::Validated | ValidityMode::ValidatedCore) => match build.mesh {
+            RegionRule::SupportRelative { step_multiple } => support(step_multiple)?,
+            mode @ (RegionRule::Validated | RegionRule::ValidatedCore) => match build.mesh {
                 Some(mesh) => {
                     let params = build.params.params();
                     let grown = validated::grow(
@@ -84,7 +84,7 @@ impl ExampleSet {
                             net: sorted_net,
                         },
                         params.epsilon,
-                        mode == ValidityMode::Validated,
+                        mode == RegionRule::Validated,
                         build.median_step,
                     )?;
                     let coords: Vec<&[f64]> =
@@ -138,7 +138,7 @@ impl ExampleSet {
     }
 
     /// The examples behind the region's points, ascending, for a region grown over all
-    /// examples ([`ValidityMode::Validated`]): the members and every example the set's
+    /// examples ([`RegionRule::Validated`]): the members and every example the set's
     /// network was found to reproduce within `ε` there. Empty for the other modes, whose
     /// region points are the members.
     #[must_use]
@@ -159,7 +159,7 @@ impl ExampleSet {
     }
 
     /// The examples the set interpolates from under `centres`; for a region grown over all
-    /// examples ([`ValidityMode::Validated`]), always its members (one per parameter, at most 96
+    /// examples ([`RegionRule::Validated`]), always its members (one per parameter, at most 96
     /// inside its hull) and the examples its region admitted, one cross-validation at a time
     /// ([`region_examples`](Self::region_examples)).
     #[must_use]
@@ -200,7 +200,7 @@ impl ExampleSet {
         &self.region
     }
 
-    /// The margin of a region grown over all examples ([`ValidityMode::Validated`]): the parts
+    /// The margin of a region grown over all examples ([`RegionRule::Validated`]): the parts
     /// of the simplices across the region's edge where the set's error, measured at the
     /// simplices' vertices (below `ε` at the examples it reproduces, above at those it does
     /// not) and interpolated linearly between them, stays below `ε`. The set answers queries

@@ -179,7 +179,7 @@ mod tests {
         // The paper's compression holds for regions of the members; validated regions (the
         // default) interpolate from the examples they admit too.
         let params = LearnParams::new(0.5)
-            .with_validity(crate::ValidityMode::SupportRelative { step_multiple: 4.0 });
+            .with_validity(crate::RegionRule::SupportRelative { step_multiple: 4.0 });
         let mut learner = Learner::new(params).unwrap();
         let mut outcomes = Vec::new();
         for ex in examples.examples() {

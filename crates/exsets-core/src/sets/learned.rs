@@ -246,7 +246,7 @@ impl LearnedSets {
     /// when they share a member: both sets reproduce a shared example within `ε` at its
     /// parameter, so a transition there is seamless, and sets grown along one trajectory
     /// overlap far more often than their hull members happen to be `ε`-close. Regions grown
-    /// over all examples ([`crate::ValidityMode::Validated`]) count every example of theirs as
+    /// over all examples ([`crate::RegionRule::Validated`]) count every example of theirs as
     /// shared in this sense ([`ExampleSet::region_examples`]). Empty for an index out of
     /// range.
     #[must_use]
@@ -403,14 +403,14 @@ fn adjacency(problem: &Problem, sets: &[ExampleSet], epsilon: f64) -> Vec<Vec<us
 mod tests {
     use super::*;
     use crate::rbf::Rbf;
-    use crate::sets::{Seeds, ValidityMode};
+    use crate::sets::{RegionRule, Seeds};
     use crate::testutil::{toy_examples, toy_shape, walk};
 
     /// The paper-faithful settings.
     fn params(epsilon: f64) -> LearnParams {
         LearnParams::new(epsilon)
             .with_seeds(Seeds::Every(10))
-            .with_validity(ValidityMode::ConvexHull)
+            .with_validity(RegionRule::ConvexHull)
     }
 
     #[test]
@@ -543,14 +543,14 @@ mod tests {
         let hull = learn_trajectory(&examples, params(0.5)).unwrap();
         let support = learn_trajectory(
             &examples,
-            params(0.5).with_validity(ValidityMode::Support { max_edge: 1.5 }),
+            params(0.5).with_validity(RegionRule::Support { max_edge: 1.5 }),
         )
         .unwrap();
         let area = |l: &LearnedSets| l.report(&examples, 64).area_fraction.unwrap();
         assert!(area(&support) < area(&hull));
         let relative = learn_trajectory(
             &examples,
-            params(0.5).with_validity(ValidityMode::SupportRelative {
+            params(0.5).with_validity(RegionRule::SupportRelative {
                 step_multiple: 3.75,
             }),
         )

@@ -1,6 +1,6 @@
 //! The Delaunay triangulation of all examples' parameters (triangles in 2-D, tetrahedra in
 //! 3-D), over which validated regions grow
-//! ([`ValidityMode::Validated`](super::ValidityMode::Validated)).
+//! ([`RegionRule::Validated`](super::RegionRule::Validated)).
 
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 

@@ -37,5 +37,5 @@ pub use error::SetError;
 pub use example_set::ExampleSet;
 pub use incremental::{Learner, Pushed};
 pub use learned::{LearnDiagnostics, LearnedSets, learn_trajectory, learn_unordered};
-pub use params::{Centres, LearnParams, Seeds, ValidityMode};
+pub use params::{Centres, LearnParams, RegionRule, Seeds};
 pub use report::{LearnReport, SetSummary};

@@ -5,10 +5,11 @@ use serde::{Deserialize, Serialize};
 use super::error::SetError;
 use crate::rbf::{Kernel, RbfParams, Tail};
 
-/// Where a learned set may answer queries.
+/// The rule that draws each learned set's region: where the set may answer queries. (Whether
+/// a synthesized figure is physically possible is the scene's business, not this rule's.)
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[non_exhaustive]
-pub enum ValidityMode {
+pub enum RegionRule {
     /// The paper's rule: the convex hull of the members' parameters.
     ConvexHull,
     /// The part of the hull the members support: the union of the members' Delaunay
@@ -19,9 +20,9 @@ pub enum ValidityMode {
         /// Longest Delaunay edge kept, in parameter units.
         max_edge: f64,
     },
-    /// [`ValidityMode::Support`] with `max_edge` set from the examples: `step_multiple` times
+    /// [`RegionRule::Support`] with `max_edge` set from the examples: `step_multiple` times
     /// the median distance between consecutive examples of the sequence (the default before
-    /// [`ValidityMode::Validated`], with `step_multiple = 4`).
+    /// [`RegionRule::Validated`], with `step_multiple = 4`).
     SupportRelative {
         /// Multiple of the median trajectory step.
         step_multiple: f64,
@@ -41,7 +42,7 @@ pub enum ValidityMode {
     /// Around the region lies its margin ([`crate::sets::ExampleSet::margin`]): the parts of the
     /// triangles across the region's edge where the set's error, measured at their vertices
     /// and interpolated linearly between them, stays below `epsilon`. The set answers queries in its margin as in its region; clamping goes to the
-    /// region alone. The default ([`ValidityMode::DEFAULT`]).
+    /// region alone. The default ([`RegionRule::DEFAULT`]).
     ///
     /// In 2-D the mesh is spade's Delaunay triangulation; in 3-D it is the Delaunay
     /// tetrahedralization of the examples (exact predicates) and the region is a union of
@@ -51,21 +52,21 @@ pub enum ValidityMode {
     /// (`SupportRelative { step_multiple: 4.0 }`), which above 3-D is the members' convex
     /// hull: there, as in the paper, a set is trusted on the hull of its members.
     Validated,
-    /// [`ValidityMode::Validated`] without the margin: the set answers only on the simplices
+    /// [`RegionRule::Validated`] without the margin: the set answers only on the simplices
     /// whose vertices it reproduces (the default before margins, kept as a reference).
     ValidatedCore,
 }
 
-/// The `step_multiple` of [`ValidityMode::Validated`]'s region in 1-D and above 3-D, a support region
+/// The `step_multiple` of [`RegionRule::Validated`]'s region in 1-D and above 3-D, a support region
 /// (`SupportRelative`).
 pub(crate) const SUPPORT_STEP_MULTIPLE: f64 = 4.0;
 
-impl ValidityMode {
-    /// The default: regions validated on all examples ([`ValidityMode::Validated`]).
+impl RegionRule {
+    /// The default: regions validated on all examples ([`RegionRule::Validated`]).
     pub const DEFAULT: Self = Self::Validated;
 
-    /// Whether regions are grown over all examples: [`ValidityMode::Validated`] or
-    /// [`ValidityMode::ValidatedCore`].
+    /// Whether regions are grown over all examples: [`RegionRule::Validated`] or
+    /// [`RegionRule::ValidatedCore`].
     #[must_use]
     pub fn is_validated(self) -> bool {
         matches!(self, Self::Validated | Self::ValidatedCore)
@@ -77,7 +78,8 @@ impl ValidityMode {
 #[non_exhaustive]
 pub enum Centres {
     /// The members on the convex hull in parameter space, `H_x(s)` (the paper's choice, and
-    /// the centres the learning criterion itself uses).
+    /// the centres the learning criterion itself uses). The one value validated regions take:
+    /// see [`LearnParams::centres`].
     HullMembers,
     /// Every member of the set.
     AllMembers,
@@ -98,10 +100,10 @@ pub enum Seeds {
 /// Defaults: `epsilon` must be chosen by the caller (it is in appearance units: the RMS
 /// distance between corresponding contour points, in pixels); a seed every 8 examples; a linear
 /// kernel `f(r) = r` with an affine tail (the tail is what lets sets grow beyond a handful of
-/// members); regions validated on all examples ([`ValidityMode::DEFAULT`] =
-/// [`ValidityMode::Validated`], with margins), which reach between the passes of a trajectory
+/// members); regions validated on all examples ([`RegionRule::DEFAULT`] =
+/// [`RegionRule::Validated`], with margins), which reach between the passes of a trajectory
 /// where the examples there confirm the set and stop where they do not, unlike the paper's
-/// convex hulls (`ValidityMode::ConvexHull`, the paper-faithful reference), which span space
+/// convex hulls (`RegionRule::ConvexHull`, the paper-faithful reference), which span space
 /// the trajectory never visited; interpolation from hull members (and, for validated regions,
 /// the examples they admitted); seed intervals of at most 64 examples. How the modes compare
 /// on the benchmark's scenes is in `assets/bench/report.md`.
@@ -113,10 +115,13 @@ pub struct LearnParams {
     pub seeds: Seeds,
     /// The RBF network of every set.
     pub rbf: RbfParams,
-    /// Where each set is valid.
-    pub validity: ValidityMode,
-    /// Which members a set interpolates from at query time, for convex-hull and support regions;
-    /// a validated set interpolates from all its members and the examples its region admitted.
+    /// The rule for each set's region (serialized as `validity`, the paper's "region of
+    /// validity").
+    pub validity: RegionRule,
+    /// Which members a set interpolates from at query time, for convex-hull and support regions.
+    /// A validated set interpolates from all its members and the examples its region admitted,
+    /// so with a validated rule this must stay [`Centres::HullMembers`] (the default): learning
+    /// refuses [`Centres::AllMembers`] there rather than ignore it.
     pub centres: Centres,
     /// Longest trajectory interval tried when looking for a seed's first set.
     pub max_seed_len: usize,
@@ -136,7 +141,7 @@ impl LearnParams {
             epsilon,
             seeds: Seeds::Every(8),
             rbf: RbfParams::new(Kernel::Linear).with_tail(Tail::Affine),
-            validity: ValidityMode::DEFAULT,
+            validity: RegionRule::DEFAULT,
             centres: Centres::HullMembers,
             max_seed_len: 64,
         }
@@ -156,9 +161,9 @@ impl LearnParams {
         self
     }
 
-    /// Sets the validity mode.
+    /// Sets the region rule.
     #[must_use]
-    pub fn with_validity(mut self, validity: ValidityMode) -> Self {
+    pub fn with_validity(mut self, validity: RegionRule) -> Self {
         self.validity = validity;
         self
     }
@@ -170,7 +175,7 @@ impl LearnParams {
         self
     }
 
-    /// Checks every setting.
+    /// Checks every setting, as learning does.
     ///
     /// # Errors
     /// A [`SetError`] naming the setting at fault.
@@ -180,6 +185,19 @@ impl LearnParams {
 
     /// [`Self::check`], keeping the proof: what the learners take.
     pub(crate) fn validate(self) -> Result<ValidLearnParams, SetError> {
+        if self.validity.is_validated() && self.centres != Centres::HullMembers {
+            return Err(SetError::CentresWithValidated {
+                rule: self.validity,
+            });
+        }
+        self.check_stored()?;
+        Ok(ValidLearnParams { params: self })
+    }
+
+    /// The checks a stored model's settings pass: every one of [`Self::check`]'s but the
+    /// centres rule. A model learned before learning refused [`Centres::AllMembers`] with a
+    /// validated rule was learned exactly as with [`Centres::HullMembers`], so it still loads.
+    pub(crate) fn check_stored(&self) -> Result<(), SetError> {
         if !(self.epsilon.is_finite() && self.epsilon > 0.0) {
             return Err(SetError::Epsilon(self.epsilon));
         }
@@ -189,8 +207,8 @@ impl LearnParams {
             _ => {}
         }
         match self.validity {
-            ValidityMode::Support { max_edge: v }
-            | ValidityMode::SupportRelative { step_multiple: v }
+            RegionRule::Support { max_edge: v }
+            | RegionRule::SupportRelative { step_multiple: v }
                 if !(v.is_finite() && v > 0.0) =>
             {
                 return Err(SetError::MaxEdge(v));
@@ -198,7 +216,7 @@ impl LearnParams {
             _ => {}
         }
         self.rbf.check()?;
-        Ok(ValidLearnParams { params: self })
+        Ok(())
     }
 }
 
@@ -234,6 +252,26 @@ mod tests {
     use super::*;
 
     #[test]
+    fn validated_regions_refuse_all_members_but_stored_models_keep_loading() {
+        let all = LearnParams::new(1.0).with_centres(Centres::AllMembers);
+        for rule in [RegionRule::Validated, RegionRule::ValidatedCore] {
+            let p = all.clone().with_validity(rule);
+            assert_eq!(
+                p.check().unwrap_err(),
+                SetError::CentresWithValidated { rule }
+            );
+            assert_eq!(p.check_stored(), Ok(()));
+        }
+        for rule in [
+            RegionRule::ConvexHull,
+            RegionRule::Support { max_edge: 3.0 },
+        ] {
+            assert_eq!(all.clone().with_validity(rule).check(), Ok(()));
+        }
+        assert_eq!(LearnParams::new(1.0).check(), Ok(()));
+    }
+
+    #[test]
     fn rejects_bad_settings() {
         assert_eq!(
             LearnParams::new(0.0).check().unwrap_err(),
@@ -252,7 +290,7 @@ mod tests {
         );
         assert_eq!(
             LearnParams::new(1.0)
-                .with_validity(ValidityMode::Support { max_edge: -1.0 })
+                .with_validity(RegionRule::Support { max_edge: -1.0 })
                 .check()
                 .unwrap_err(),
             SetError::MaxEdge(-1.0)

@@ -1,4 +1,4 @@
-//! Validated regions ([`ValidityMode::Validated`](super::ValidityMode::Validated)): the
+//! Validated regions ([`RegionRule::Validated`](super::RegionRule::Validated)): the
 //! simplices (triangles in 2-D, tetrahedra in 3-D) of all examples on which a set's network
 //! holds.
 
@@ -406,7 +406,7 @@ mod tests {
     use crate::SetModel;
     use crate::region::Region;
     use crate::select::Synthesizer;
-    use crate::sets::{LearnParams, Seeds, ValidityMode, learn_trajectory};
+    use crate::sets::{LearnParams, RegionRule, Seeds, learn_trajectory};
     use crate::testutil::{toy_examples, toy_shape, two_blocks};
 
     /// The vouching test's early exit (a centre near enough) and its search from the last
@@ -548,9 +548,9 @@ mod tests {
         // Midway between the two passes, no example within 2 units (10 steps): support
         // regions, which follow one pass, clamp it...
         let gap = [4.5, 4.0];
-        let support = learn(ValidityMode::SupportRelative { step_multiple: 4.0 });
+        let support = learn(RegionRule::SupportRelative { step_multiple: 4.0 });
         assert!(support.synthesize(&gap).unwrap().clamped);
-        let validated = learn(ValidityMode::Validated);
+        let validated = learn(RegionRule::Validated);
         // ...and so do the validated regions now: however well
         // the far pass is predicted, nothing there vouches for the figure, so it is clamped.
         let out = validated.synthesize(&gap).unwrap();
@@ -579,8 +579,8 @@ mod tests {
             let p = LearnParams::new(0.3).with_validity(validity);
             learn_trajectory(&examples, p).unwrap()
         };
-        let learned = learn(ValidityMode::Validated);
-        let core = learn(ValidityMode::ValidatedCore);
+        let learned = learn(RegionRule::Validated);
+        let core = learn(RegionRule::ValidatedCore);
         let model = SetModel::new(&examples, &learned).unwrap();
         let mut margins = 0;
         for (set, without) in learned.sets().iter().zip(core.sets()) {
@@ -673,7 +673,7 @@ mod tests {
             &examples,
             LearnParams::new(0.3)
                 .with_seeds(Seeds::Count(4))
-                .with_validity(ValidityMode::Validated),
+                .with_validity(RegionRule::Validated),
         )
         .unwrap();
         let Region::Support(region) = learned.sets()[0].region() else {
@@ -712,7 +712,7 @@ mod tests {
         let examples = toy_examples_3d(&params, 4.2);
         let learned = learn_trajectory(
             &examples,
-            LearnParams::new(0.5).with_validity(ValidityMode::Validated),
+            LearnParams::new(0.5).with_validity(RegionRule::Validated),
         )
         .unwrap();
         for (s, set) in learned.sets().iter().enumerate() {
@@ -734,7 +734,7 @@ mod tests {
             &examples,
             LearnParams::new(0.5)
                 .with_seeds(Seeds::Count(2))
-                .with_validity(ValidityMode::Validated),
+                .with_validity(RegionRule::Validated),
         )
         .unwrap();
         assert_eq!(learned.sets().len(), 2);

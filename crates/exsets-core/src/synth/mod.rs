@@ -26,7 +26,7 @@ mod session;
 
 pub use error::SynthError;
 pub use model::ImageModel;
-pub use options::{DEFAULT_TEXELS_PER_PX, ImageOptions};
+pub use options::ImageOptions;
 pub use output::ImageSynthesis;
 pub use part::ImagePart;
 pub use session::ImageSession;

@@ -343,7 +343,7 @@ impl ImageModel {
 mod tests {
     use super::*;
     use crate::select::SelectError;
-    use crate::sets::{LearnParams, ValidityMode, learn_trajectory};
+    use crate::sets::{LearnParams, RegionRule, learn_trajectory};
     use crate::testutil::image::{SIZE, examples, interior_error, learned};
 
     fn model() -> (ExampleSeq, ImageModel) {
@@ -420,7 +420,7 @@ mod tests {
         let ex = examples(200, true);
         // Validated sets interpolate from every example of their regions; the paper's sets
         // from their hull members only, so most examples' images are never stored.
-        let hulls = LearnParams::new(0.5).with_validity(ValidityMode::ConvexHull);
+        let hulls = LearnParams::new(0.5).with_validity(RegionRule::ConvexHull);
         let paper = learn_trajectory(&ex, hulls).unwrap();
         for learned in [&learned(&ex), &paper] {
             let model = ImageModel::new(&ex, learned, ImageOptions::new()).unwrap();

@@ -15,10 +15,6 @@ pub struct ImageOptions {
     weight_threshold: f64,
 }
 
-/// Texels per pixel of the canonical textures unless [`ImageOptions::with_texels_per_px`]
-/// says otherwise.
-pub const DEFAULT_TEXELS_PER_PX: u32 = 2;
-
 /// Smallest default interior spacing, px.
 const MIN_DEFAULT_SPACING_PX: f64 = 2.0;
 
@@ -37,7 +33,7 @@ impl ImageOptions {
     }
 
     /// Canonical textures of `texels_per_px` texels per pixel along each axis (1 to
-    /// [`crate::warp::MAX_TEXELS_PER_PX`]; default [`DEFAULT_TEXELS_PER_PX`]). See
+    /// [`crate::warp::MAX_TEXELS_PER_PX`]; default [`crate::warp::DEFAULT_TEXELS_PER_PX`]). See
     /// [`crate::warp::MeshOptions::with_texels_per_px`].
     #[must_use]
     pub fn with_texels_per_px(mut self, texels_per_px: u32) -> Self {
@@ -48,7 +44,8 @@ impl ImageOptions {
     /// Texels per pixel of the canonical textures.
     #[must_use]
     pub fn texels_per_px(&self) -> u32 {
-        self.texels_per_px.unwrap_or(DEFAULT_TEXELS_PER_PX)
+        self.texels_per_px
+            .unwrap_or(crate::warp::DEFAULT_TEXELS_PER_PX)
     }
 
     /// Texture weights with `|b_i|` at most this are dropped and the rest renormalised to sum
@@ -121,6 +118,13 @@ mod tests {
         assert!((o.spacing_for(6400.0) - 10.0).abs() < 1e-12);
         assert!((o.spacing_for(4.0) - 2.0).abs() < 1e-12);
         assert!((o.with_interior_spacing_px(3.0).spacing_for(6400.0) - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_image_model_and_a_bare_mesh_default_to_one_texel_density() {
+        let mesh = crate::warp::MeshOptions::default();
+        assert_eq!(ImageOptions::new().texels_per_px(), mesh.texels_per_px());
+        assert_eq!(mesh.texels_per_px(), crate::warp::DEFAULT_TEXELS_PER_PX);
     }
 
     #[test]

@@ -30,6 +30,11 @@ pub struct MeshOptions {
 /// Most texels per pixel [`MeshOptions::with_texels_per_px`] accepts.
 pub const MAX_TEXELS_PER_PX: u32 = 8;
 
+/// Texels per pixel of canonical textures unless [`MeshOptions::with_texels_per_px`] (or
+/// [`crate::synth::ImageOptions::with_texels_per_px`]) says otherwise: two along each axis keep
+/// the examples' edges through synthesis's two resamplings at four times the texels of one.
+pub const DEFAULT_TEXELS_PER_PX: u32 = 2;
+
 /// Why a texel density is refused, for every option that sets one.
 pub(crate) const TEXELS_PER_PX_RULE: &str = "must be 1 to MAX_TEXELS_PER_PX (8)";
 
@@ -56,7 +61,7 @@ impl MeshOptions {
     }
 
     /// Canonical textures of `texels_per_px` texels per pixel along each axis (1 to
-    /// [`MAX_TEXELS_PER_PX`]; the default is 1). Finer textures keep more of the examples'
+    /// [`MAX_TEXELS_PER_PX`]; default [`DEFAULT_TEXELS_PER_PX`]). Finer textures keep more of the examples'
     /// detail through the two resamplings of synthesis (example to canonical frame, canonical
     /// frame to output), at `texels_per_px²` times the memory and blend work.
     #[must_use]
@@ -68,7 +73,7 @@ impl MeshOptions {
     /// Texels per pixel of the canonical frame.
     #[must_use]
     pub fn texels_per_px(&self) -> u32 {
-        self.texels_per_px.unwrap_or(1)
+        self.texels_per_px.unwrap_or(DEFAULT_TEXELS_PER_PX)
     }
 }
 
@@ -480,7 +485,8 @@ mod tests {
 
     #[test]
     fn contour_only_mesh_covers_the_polygon_exactly() {
-        let mesh = CanonicalMesh::new(&l_shape(), MeshOptions::default()).unwrap();
+        let one_texel = MeshOptions::default().with_texels_per_px(1);
+        let mesh = CanonicalMesh::new(&l_shape(), one_texel).unwrap();
         assert_eq!(mesh.vertex_count(), 6);
         assert_eq!(mesh.triangles().len(), 4); // n - 2 for a simple polygon
         assert!((total_area(&mesh) - 2000.0).abs() < 1e-9);

@@ -5,8 +5,8 @@ use std::sync::OnceLock;
 
 use arbitrary::{Result, Unstructured};
 use exsets_core::{
-    Example, ExampleSeq, LearnParams, LearnedSets, SelectError, SetModel, Synthesizer,
-    ValidityMode, learn_trajectory, rbf::RbfError, sets::Centres,
+    Example, ExampleSeq, LearnParams, LearnedSets, RegionRule, SelectError, SetModel, Synthesizer,
+    learn_trajectory, rbf::RbfError, sets::Centres,
 };
 use exsets_format as format;
 use glam::DVec2;
@@ -125,7 +125,7 @@ fn base_models() -> &'static [Value] {
         [
             LearnParams::new(0.05),
             LearnParams::new(0.05)
-                .with_validity(ValidityMode::ConvexHull)
+                .with_validity(RegionRule::ConvexHull)
                 .with_centres(Centres::AllMembers),
         ]
         .into_iter()

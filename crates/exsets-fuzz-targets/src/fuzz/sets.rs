@@ -2,7 +2,7 @@
 
 use arbitrary::{Result, Unstructured};
 use exsets_core::{
-    Example, ExampleSeq, LearnParams, SelectError, Session, SetModel, Synthesizer, ValidityMode,
+    Example, ExampleSeq, LearnParams, RegionRule, SelectError, Session, SetModel, Synthesizer,
     learn_trajectory, learn_unordered,
     rbf::{Kernel, RbfError, RbfParams, Tail},
     sets::{Centres, Learner, Seeds},
@@ -23,14 +23,14 @@ fn params(u: &mut Unstructured<'_>) -> Result<LearnParams> {
         Seeds::Count(u.int_in_range(0..=6)?)
     };
     let validity = match u.int_in_range(0u8..=3)? {
-        0 => ValidityMode::ConvexHull,
-        1 => ValidityMode::Support {
+        0 => RegionRule::ConvexHull,
+        1 => RegionRule::Support {
             max_edge: number(u)?,
         },
-        2 => ValidityMode::SupportRelative {
+        2 => RegionRule::SupportRelative {
             step_multiple: number(u)?,
         },
-        _ => ValidityMode::DEFAULT,
+        _ => RegionRule::DEFAULT,
     };
     let kernel = *u.choose(&[Kernel::Linear, Kernel::ThinPlate, Kernel::Cubic])?;
     let tail = *u.choose(&[Tail::Affine, Tail::Affine, Tail::Constant, Tail::None])?;

@@ -12,7 +12,7 @@ impl SupportRegion {
     /// The region made of the given triangles of 2-D `points` (input indices, either
     /// orientation) and of the points in none of them: for a region whose triangles were
     /// chosen elsewhere, such as the examples' triangles a set's network was checked on
-    /// ([`ValidityMode::Validated`](crate::ValidityMode::Validated)).
+    /// ([`RegionRule::Validated`](crate::RegionRule::Validated)).
     /// [`max_edge`](Self::max_edge) is then the longest edge of the triangles (0 for none).
     ///
     /// # Errors
@@ -58,7 +58,7 @@ impl SupportRegion {
     /// The 3-D region made of the given tetrahedra of `points` (input indices, either
     /// orientation) and of the points in none of them: the 3-D counterpart of
     /// [`try_from_triangles`](Self::try_from_triangles), for the examples' tetrahedra a set's
-    /// network was checked on ([`ValidityMode::Validated`](crate::ValidityMode::Validated)).
+    /// network was checked on ([`RegionRule::Validated`](crate::RegionRule::Validated)).
     /// [`max_edge`](Self::max_edge) is the longest edge of the tetrahedra (0 for none).
     ///
     /// # Errors
