@@ -30,6 +30,9 @@
 //! assert!(scene.validity(&scene.contour(&up))?.penetrates);
 //! # Ok::<(), armsim::ArmError>(())
 //! ```
+// Every dependency in Cargo.toml is used (a test build also sees the dev-dependencies,
+// which each test target uses only in part, so the check is off there).
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
 
 mod arm;
 mod contour;

@@ -2,6 +2,9 @@
 //!
 //! This binary sits on top of `exsets-core` and `armsim`; neither knows about it. File formats
 //! are `exsets-format`'s, described in its README.
+// Every dependency in Cargo.toml is used (a test build also sees the dev-dependencies,
+// which each test target uses only in part, so the check is off there).
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
 
 /// `eprintln!` through [`printable`]: for messages that hold paths or file contents.
 macro_rules! say {

@@ -412,6 +412,9 @@ fn quick_bench_writes_every_output() {
     }
     // The 3-D scene has no hand-plane panels or maps.
     assert!(!d.join("b/fig1_rail_walk_3d.png").exists());
+    // A quick run textures the first scene only.
+    assert!(d.join("b/images_paper_walk.png").is_file());
+    assert!(!d.join("b/images_cluttered_walk.png").exists());
     let report = read_json(&d.join("b/report.json"));
     let scenes = report["scenes"].as_array().expect("scenes");
     assert_eq!(scenes.len(), 12);

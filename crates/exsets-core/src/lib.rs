@@ -91,6 +91,9 @@
 //!
 //! Dependencies point one way: this crate knows nothing of the arm simulator, the viewer or files
 //! on disk beyond its own model format.
+// Every dependency in Cargo.toml is used (a test build also sees the dev-dependencies,
+// which each test target uses only in part, so the check is off there).
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
 
 pub mod baseline;
 mod example;

@@ -25,6 +25,9 @@
 //! ```
 #![doc = ""]
 #![doc = include_str!("../README.md")]
+// Every dependency in Cargo.toml is used (a test build also sees the dev-dependencies,
+// which each test target uses only in part, so the check is off there).
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
 
 mod csv;
 mod document;

@@ -15,6 +15,9 @@
 //!     target.run(b"\x01\x02\x03 arbitrary bytes");
 //! }
 //! ```
+// Every dependency in Cargo.toml is used (a test build also sees the dev-dependencies,
+// which each test target uses only in part, so the check is off there).
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
 
 mod fuzz;
 

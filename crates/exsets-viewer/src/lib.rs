@@ -34,6 +34,12 @@
 //!   playback, export, readouts, transition log). The `exsets-viewer` binary opens it.
 //!
 //! Depends on `exsets-core`, `armsim`, `egui` and `eframe`; nothing depends on it.
+// Every dependency in Cargo.toml is used (a test build also sees the dev-dependencies,
+// which each test target uses only in part, so the check is off there).
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+
+// The binary's argument parser: a dependency of the package that the library does not use.
+use clap as _;
 
 mod app;
 mod bounds;

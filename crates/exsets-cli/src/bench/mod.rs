@@ -38,7 +38,8 @@ use crate::format;
 
 #[derive(Debug, Args)]
 pub(crate) struct BenchArgs {
-    /// Small sizes (600-example walks, 20×20 query grid, ε = 1 only, scaling up to 2,000) for CI.
+    /// Small sizes (600-example walks, 20×20 query grid, ε = 1 only, images of the first scene
+    /// only, scaling up to 2,000) for CI.
     #[arg(long)]
     pub(crate) quick: bool,
     /// Output directory.
@@ -142,10 +143,11 @@ enum Exports {
     Skip,
 }
 
-/// Runs every method on one case, and the set methods over the ε sweep.
+/// Runs every method on one case, and the set methods over the ε sweep; `images` asks for its
+/// image figure.
 fn run_case(
     case: &Case,
-    quick: bool,
+    (quick, images): (bool, bool),
     (out_dir, outputs): (&Path, &mut format::Outputs),
     exports: Exports,
     bar: &indicatif::ProgressBar,
@@ -248,7 +250,7 @@ fn run_case(
     // has no renderer of its own).
     let default = fitted.iter().find(|f| f.name == DEFAULT_METHOD);
     let image_report = match (&case.world, default) {
-        (World::Arm(scene), Some(f)) => match (f.model(), &f.learned) {
+        (World::Arm(scene), Some(f)) if images => match (f.model(), &f.learned) {
             (Some(sets), Some(learned)) => {
                 bar.set_message(format!("{}: images", case.name));
                 let (report, figure) = images::images(scene, seq, sets, learned, &rbf())?;
@@ -444,7 +446,16 @@ pub(crate) fn run(a: &BenchArgs) -> Result<()> {
         } else {
             Exports::Skip
         };
-        let (report, ex) = run_case(case, a.quick, (&a.out, &mut outputs), exports, &bar)?;
+        // Textured image models are the costliest part of a scene: a quick run makes them
+        // for its first scene only.
+        let images = !a.quick || i == 0;
+        let (report, ex) = run_case(
+            case,
+            (a.quick, images),
+            (&a.out, &mut outputs),
+            exports,
+            &bar,
+        )?;
         scenes.push(report);
         if ex.is_some() {
             export = ex;
