@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Time scipy.interpolate.RBFInterpolator on the problems of crates/exsets-core/benches/rbf.rs.
+"""Time scipy.interpolate.RBFInterpolator on the problems of crates/exsets-bench/benches/rbf.rs.
 
 The data are bit-identical to the Rust benchmark's (same splitmix64 stream). Prints the median
 of several timed repeats per problem.

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Time scikit-image and OpenCV piecewise-affine warps on the data of the Rust warp benchmark.
 
-First run `cargo bench -p exsets-core --bench warp` (its setup writes target/warp-bench/:
+First run `cargo bench -p exsets-bench --bench warp` (its setup writes target/warp-bench/:
 mesh.json with the canonical-frame source vertices, the destination vertices, the triangles and
 the blend weights, and texture_NN.png with the 16 premultiplied canonical textures). Then:
 

@@ -1,12 +1,12 @@
 //! Synthesis speed: a 512 × 512 frame from 16 (and from 1) canonical textures through an
 //! arm-like mesh (64 contour points, interior grid every 16 px).
 //!
-//! Run with `cargo bench -p exsets-core --bench warp`. The setup also writes the mesh, the
+//! Run with `cargo bench -p exsets-bench --bench warp`. The setup also writes the mesh, the
 //! weights, the textures and our 16-texture frame to `target/warp-bench/` for
 //! `scripts/bench_warp_python.py`, which times scikit-image and OpenCV on the same data and
 //! compares OpenCV's frame, an independent piecewise-affine warp, with ours.
 
-#[path = "../tests/warp_support/mod.rs"]
+#[path = "../../exsets-core/tests/warp_support/mod.rs"]
 mod warp_support;
 
 use std::hint::black_box;

@@ -1,7 +1,7 @@
 //! Query-time speed on a paper-scale arm model: one query (selection + shape network), a
 //! session step, and a parallel batch.
 //!
-//! `cargo bench -p exsets-e2e --bench query`
+//! `cargo bench -p exsets-bench --bench query`
 
 use std::hint::black_box;
 

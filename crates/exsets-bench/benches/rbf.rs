@@ -1,7 +1,7 @@
 //! RBF fit and evaluation speed. Compare with `python3 scripts/bench_scipy_rbf.py`, which times
 //! scipy's `RBFInterpolator` on bit-identical problems (same splitmix64 data).
 //!
-//! Run: `cargo bench -p exsets-core --bench rbf`.
+//! Run: `cargo bench -p exsets-bench --bench rbf`.
 
 use std::hint::black_box;
 

@@ -1,6 +1,6 @@
 //! Hull and region benchmarks: 2-D build, containment and nearest point per query.
 //!
-//! `cargo bench -p exsets-core --bench hull`
+//! `cargo bench -p exsets-bench --bench hull`
 
 use std::hint::black_box;
 

@@ -1,5 +1,5 @@
 //! Set learning speed on realistic arm trajectories (run with `RAYON_NUM_THREADS=1` for the
-//! one-core figure): `cargo bench -p exsets-e2e --bench learn`
+//! one-core figure): `cargo bench -p exsets-bench --bench learn`
 
 use std::hint::black_box;
 

@@ -8,9 +8,9 @@
 //! joint angles and painted with a smooth pattern; core's benches cannot use armsim itself
 //! (armsim depends on core). The `*_two_parts` frames draw the same arm as armsim's figure is
 //! drawn: two parts, each link a capsule with its own mesh and textures, the forearm
-//! composited over the upper arm. Run with `cargo bench -p exsets-core --bench synth`.
+//! composited over the upper arm. Run with `cargo bench -p exsets-bench --bench synth`.
 
-#[path = "../tests/warp_support/mod.rs"]
+#[path = "../../exsets-core/tests/warp_support/mod.rs"]
 mod warp_support;
 
 use std::hint::black_box;
