@@ -69,18 +69,7 @@ fn model(scene: &Scene, validity: RegionRule) -> (ExampleSeq, LearnedSets, SetMo
 /// The benchmark's 32 × 32 grid of valid parameters, plus a deterministic scatter over a
 /// box twice the grid's size (far outside every region).
 fn queries(scene: &Scene) -> Vec<Vec<f64>> {
-    let mut qs: Vec<Vec<f64>> = scene
-        .grid(&GridSpec {
-            columns: 32,
-            rows: 32,
-            ..GridSpec::default()
-        })
-        .expect("grid")
-        .seq
-        .examples()
-        .iter()
-        .map(|e| e.param.clone())
-        .collect();
+    let mut qs = scene.grid(&GridSpec::default()).expect("grid").params();
     let (lo, hi) = qs.iter().fold(
         ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
         |(lo, hi), q| {

@@ -38,6 +38,18 @@ pub struct Trajectory {
     pub blocked: usize,
 }
 
+impl Trajectory {
+    /// The examples' parameters (hand positions), in order.
+    #[must_use]
+    pub fn params(&self) -> Vec<Vec<f64>> {
+        self.seq
+            .examples()
+            .iter()
+            .map(|e| e.param.clone())
+            .collect()
+    }
+}
+
 /// A smooth random walk of the hand with momentum, like a filmed arm wandering over its
 /// workspace; see [`Scene::random_walk`].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -21,18 +21,8 @@ fn query(c: &mut Criterion) {
         })
         .expect("walk")
         .seq;
-    let queries: Vec<Vec<f64>> = scene
-        .grid(&GridSpec {
-            columns: 32,
-            rows: 32,
-            ..GridSpec::default()
-        })
-        .expect("grid")
-        .seq
-        .examples()
-        .iter()
-        .map(|e| e.param.clone())
-        .collect();
+    // 32 × 32 hand positions over the canvas.
+    let queries = scene.grid(&GridSpec::default()).expect("grid").params();
     let path: Vec<&[f64]> = examples
         .examples()
         .iter()
