@@ -364,12 +364,9 @@ pub(crate) fn inspect(a: &InspectArgs) -> Result<()> {
         p.rbf.kernel().name(),
         p.rbf.tail(),
         p.validity,
-        // Validated sets interpolate from every member and admitted example, whatever
-        // `centres` says.
-        if matches!(
-            p.validity,
-            RegionRule::Validated | RegionRule::ValidatedCore
-        ) {
+        // Validated sets interpolate from every member and admitted example (`centres` is
+        // HullMembers there, or AllMembers in a model learned before that was refused).
+        if p.validity.is_validated() {
             "every member and admitted example (validated regions)".to_owned()
         } else {
             format!("{:?}", p.centres)
