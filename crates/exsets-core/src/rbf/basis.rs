@@ -183,11 +183,25 @@ impl Basis {
     /// `φ(|x − x_i|)` for the centres in `centres` (a row-major block) into `out`.
     #[inline(always)]
     fn radial_into(&self, x: &[f64], centres: &[f64], out: &mut [f64]) {
-        // One loop per kernel, so that the loop has no branch and vectorises.
+        // One loop per kernel, so that the loop has no branch and vectorises: the squared
+        // distances first, then the kernel over them in place, so that a kernel built on a
+        // square root runs on full vectors (the values are those of one pass).
         #[inline(always)]
         fn fill(dim: usize, x: &[f64], centres: &[f64], out: &mut [f64], phi: impl Fn(f64) -> f64) {
-            for (o, c) in out.iter_mut().zip(centres.chunks_exact(dim)) {
-                *o = phi(Basis::dist_sq(x, c));
+            let count = out.len().min(centres.len() / dim);
+            let out = &mut out[..count];
+            if let &[x0, x1] = x {
+                for (o, c) in out.iter_mut().zip(centres.chunks_exact(2)) {
+                    let (a, b) = (x0 - c[0], x1 - c[1]);
+                    *o = a * a + b * b;
+                }
+            } else {
+                for (o, c) in out.iter_mut().zip(centres.chunks_exact(dim)) {
+                    *o = Basis::dist_sq(x, c);
+                }
+            }
+            for o in out.iter_mut() {
+                *o = phi(*o);
             }
         }
         let dim = self.dim;
