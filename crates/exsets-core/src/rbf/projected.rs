@@ -21,6 +21,8 @@ use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt;
 use faer::linalg::matmul::matmul;
 use faer::reborrow::{Reborrow, ReborrowMut};
+
+use super::solve::cholesky::cholesky_in_place;
 use faer::{Accum, Conj, Mat, MatMut, Par};
 
 /// Householder reflections `H_k = I − τ_k v_k v_kᵀ` (`v_k` zero above row `k`, 1 at row `k`).
@@ -166,19 +168,9 @@ impl Projected {
             reflect_both_sides(&mut system, n, v, reflections.tau[k]);
         }
         let s = n - q;
-        let mut mem = MemBuffer::new(llt::factor::cholesky_in_place_scratch::<f64>(
-            s,
-            Par::Seq,
-            Default::default(),
-        ));
-        llt::factor::cholesky_in_place(
-            system.as_mut().submatrix_mut(q, q, s, s),
-            Default::default(),
-            Par::Seq,
-            MemStack::new(&mut mem),
-            Default::default(),
-        )
-        .ok()?;
+        if !cholesky_in_place(system.as_mut().submatrix_mut(q, q, s, s)) {
+            return None;
+        }
         let l = system.as_ref().submatrix(q, q, s, s);
         if !(0..s).all(|i| l[(i, i)].is_finite()) {
             return None;

@@ -16,6 +16,7 @@ use super::params::{SolveMethod, Solver, ValidRbfParams};
 use super::projected::Projected;
 use super::simd::all_finite;
 
+pub(super) mod cholesky;
 mod condition;
 mod lblt;
 mod lu;
