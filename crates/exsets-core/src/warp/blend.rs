@@ -66,6 +66,75 @@ impl<'a> TextureBlend<'a> {
     }
 }
 
+/// Drops the terms of a blend that cannot move it by more than a stated amount: those of
+/// smallest weight, as long as their weights' magnitudes sum to at most `levels / 255`
+/// ([`Self::prune`]).
+///
+/// Texels lie in `0 ..= 255`, so leaving out terms whose weights' magnitudes sum to `m` moves
+/// every blended channel by at most `255 · m`, and the warp (bilinear sampling, coverage,
+/// clamping to the premultiplied range) moves no channel farther. With `levels` below 1, each
+/// stored channel differs from the full blend's by at most one level, and the image stays
+/// within 48 dB PSNR of it. A set's cardinal weights at a query are mostly small, so an
+/// interactive frame blends a fraction of the set's textures.
+#[derive(Debug, Clone, Default)]
+pub struct TermPruner {
+    order: Vec<usize>,
+    dropped: Vec<bool>,
+}
+
+impl TermPruner {
+    /// Empty scratch; it grows on first use, then allocates nothing.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Removes from `indices` and `weights` (one per term, as for [`TextureBlend::chosen`])
+    /// the terms of smallest `|weight|` (the later term first on a tie) while the removed
+    /// magnitudes sum to at most `levels / 255`, keeping the others in their order. Returns
+    /// that sum. A NaN or negative `levels`, or a NaN weight, removes nothing more; zero
+    /// weights are always removed, as the blend skips them anyway.
+    ///
+    /// # Panics
+    /// If `indices` and `weights` differ in length.
+    pub fn prune(&mut self, indices: &mut Vec<usize>, weights: &mut Vec<f64>, levels: f64) -> f64 {
+        assert_eq!(indices.len(), weights.len(), "one weight per term");
+        let budget = levels / 255.0;
+        self.order.clear();
+        self.order.extend(0..weights.len());
+        self.order.sort_unstable_by(|&a, &b| {
+            weights[a]
+                .abs()
+                .total_cmp(&weights[b].abs())
+                .then(b.cmp(&a))
+        });
+        self.dropped.clear();
+        self.dropped.resize(weights.len(), false);
+        let mut sum = 0.0;
+        for &k in &self.order {
+            let w = weights[k].abs();
+            // Stops at a NaN too (a NaN budget or weight compares as neither).
+            let within = (sum + w).partial_cmp(&budget).is_some_and(|o| o.is_le());
+            if w != 0.0 && !within {
+                break;
+            }
+            sum += w;
+            self.dropped[k] = true;
+        }
+        let mut k = 0;
+        indices.retain(|_| {
+            k += 1;
+            !self.dropped[k - 1]
+        });
+        let mut k = 0;
+        weights.retain(|_| {
+            k += 1;
+            !self.dropped[k - 1]
+        });
+        sum
+    }
+}
+
 /// Reusable state for synthesis: the blend buffer and the warp scratch. After the first call
 /// for a given mesh and output size, [`Self::warp_into`] allocates nothing (unless a
 /// shape's silhouette is longer than all before, as for [`Warper::warp_into`]).
@@ -379,18 +448,25 @@ mod tests {
     use super::*;
     use crate::warp::MeshOptions;
 
-    #[test]
-    fn the_blend_alone_is_the_weighted_textures_clamped() {
-        let square = |dx: f64| {
-            [(10.0, 10.0), (30.0, 10.0), (30.0, 30.0), (10.0, 30.0)]
-                .map(|(x, y)| DVec2::new(x + dx, y))
-                .to_vec()
-        };
-        let mesh = CanonicalMesh::new(
+    /// A 20 px square moved right by `dx`.
+    fn square(dx: f64) -> Vec<DVec2> {
+        [(10.0, 10.0), (30.0, 10.0), (30.0, 30.0), (10.0, 30.0)]
+            .map(|(x, y)| DVec2::new(x + dx, y))
+            .to_vec()
+    }
+
+    /// The square's canonical mesh.
+    fn square_mesh() -> CanonicalMesh {
+        CanonicalMesh::new(
             &square(0.0),
             MeshOptions::default().with_interior_spacing_px(5.0),
         )
-        .unwrap();
+        .unwrap()
+    }
+
+    #[test]
+    fn the_blend_alone_is_the_weighted_textures_clamped() {
+        let mesh = square_mesh();
         let red = PremulImage::from_pixels(64, 40, vec![[255, 0, 0, 255]; 64 * 40]).unwrap();
         let blue = PremulImage::from_pixels(64, 40, vec![[0, 0, 255, 255]; 64 * 40]).unwrap();
         let mut v = Vec::new();
@@ -452,6 +528,99 @@ mod tests {
                 weights: 1
             })
         );
+    }
+
+    #[test]
+    fn pruned_terms_move_no_channel_by_more_than_one_level() {
+        let mesh = square_mesh();
+        let mut v = Vec::new();
+        mesh.vertices_for(&square(0.0), &mut v).unwrap();
+        // 40 noisy textures; weights like a set's cardinal ones: a few large, many small of
+        // either sign.
+        let mut s = 9u64;
+        let mut next = move || {
+            s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (s >> 33) as u32
+        };
+        let textures: Vec<CanonicalTexture> = (0..40)
+            .map(|_| {
+                let px = (0..64 * 40)
+                    .map(|_| {
+                        let a = (next() % 256) as u8;
+                        [0, 1, 2]
+                            .map(|_| (next() % (u32::from(a) + 1)) as u8)
+                            .into_iter()
+                            .chain([a])
+                            .collect::<Vec<u8>>()
+                            .try_into()
+                            .unwrap()
+                    })
+                    .collect();
+                let img = PremulImage::from_pixels(64, 40, px).unwrap();
+                CanonicalTexture::new(&mesh, &img, &v).unwrap()
+            })
+            .collect();
+        let all: Vec<usize> = (0..textures.len()).rev().collect();
+        let weights: Vec<f64> = (0..textures.len())
+            .map(|k| {
+                let sign = if next() % 2 == 0 { 1.0 } else { -1.0 };
+                match k {
+                    0 => 0.6,
+                    1 => 0.3,
+                    2 => 0.0,
+                    _ => sign * 0.4 * 0.7_f64.powi(k as i32),
+                }
+            })
+            .collect();
+        let mut pruner = TermPruner::new();
+        let (mut warper, mut full_warper) = (BlendWarper::new(), BlendWarper::new());
+        let (mut out, mut full) = (
+            PremulImage::new(1, 1).unwrap(),
+            PremulImage::new(1, 1).unwrap(),
+        );
+        let (mut warped, mut full_warped) = (
+            PremulImage::new(64, 40).unwrap(),
+            PremulImage::new(64, 40).unwrap(),
+        );
+        mesh.vertices_for(&square(6.0), &mut v).unwrap();
+        for levels in [0.0, 0.5, 0.99] {
+            let (mut idx, mut w) = (all.clone(), weights.clone());
+            let dropped = pruner.prune(&mut idx, &mut w, levels);
+            assert!(dropped <= levels / 255.0, "{levels}: {dropped}");
+            // The zero weight always goes; past that, only what the budget allows.
+            assert!(!w.contains(&0.0));
+            if levels > 0.0 {
+                assert!(idx.len() < all.len() - 10, "{levels}: {} kept", idx.len());
+            } else {
+                assert_eq!(idx.len(), all.len() - 1);
+            }
+            // The kept terms keep their order.
+            let kept: Vec<usize> = all.iter().copied().filter(|i| idx.contains(i)).collect();
+            assert_eq!(idx, kept);
+            let pruned = TextureBlend::chosen(&textures, &idx, &w);
+            let whole = TextureBlend::chosen(&textures, &all, &weights);
+            warper.blend_into(&mesh, pruned, &mut out).unwrap();
+            full_warper.blend_into(&mesh, whole, &mut full).unwrap();
+            warper.warp_into(&mesh, pruned, &v, &mut warped).unwrap();
+            full_warper
+                .warp_into(&mesh, whole, &v, &mut full_warped)
+                .unwrap();
+            for (a, b) in [(&out, &full), (&warped, &full_warped)] {
+                let worst = a
+                    .pixels()
+                    .as_flattened()
+                    .iter()
+                    .zip(b.pixels().as_flattened())
+                    .map(|(&x, &y)| x.abs_diff(y))
+                    .max()
+                    .unwrap();
+                assert!(worst <= 1, "{levels}: {worst}");
+            }
+        }
+        // Nothing but zeros is dropped without a budget.
+        let (mut idx, mut w) = (vec![4, 5, 6], vec![0.5, 0.0, 1e-9]);
+        assert_eq!(pruner.prune(&mut idx, &mut w, f64::NAN), 0.0);
+        assert_eq!((idx, w), (vec![4, 6], vec![0.5, 1e-9]));
     }
 
     /// The fused and the unfused blend agree to float rounding (they differ only in whether

@@ -26,7 +26,7 @@ mod stats;
 mod texture;
 mod triangle;
 
-pub use blend::{BlendWarper, TextureBlend, blend_warp};
+pub use blend::{BlendWarper, TermPruner, TextureBlend, blend_warp};
 pub use error::WarpError;
 pub use frame::CanonicalFrame;
 pub use mesh::{CanonicalMesh, DEFAULT_TEXELS_PER_PX, MAX_TEXELS_PER_PX, MeshOptions};

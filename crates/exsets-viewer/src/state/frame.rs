@@ -1,13 +1,15 @@
 //! One frame's content ([`Frame`]) and its textured arm, blended on the CPU for the GPU to warp.
 //!
 //! Each part's texture is the blend of the set's textures over its canonical frame, with the
-//! part's mesh vertices on the synthesized contour.
+//! part's mesh vertices on the synthesized contour. The blend leaves out the set's textures
+//! whose weights cannot move a channel by more than [`BLEND_LEVELS`] together
+//! ([`TermPruner`]): each stored channel is then within one level of the full blend's.
 
 #[cfg(doc)]
 use exsets_core::ImageModel;
 use exsets_core::{
     SynthError, Synthesis,
-    warp::{BlendWarper, PremulImage, TextureBlend},
+    warp::{BlendWarper, PremulImage, TermPruner, TextureBlend},
 };
 use glam::DVec2;
 
@@ -66,11 +68,15 @@ pub struct Frame {
     pub texture: Option<FrameTexture>,
 }
 
+/// How far, in levels of a channel, the textures a frame leaves out may move its blend.
+const BLEND_LEVELS: f64 = 0.5;
+
 /// Scratch of the texture blend, kept across frames.
 #[derive(Debug, Default)]
 pub(super) struct BlendScratch {
     textures: Vec<usize>,
     weights: Vec<f64>,
+    pruner: TermPruner,
     warper: BlendWarper,
 }
 
@@ -91,6 +97,9 @@ pub(super) fn textured_arm(
         &mut scratch.textures,
         &mut scratch.weights,
     )?;
+    scratch
+        .pruner
+        .prune(&mut scratch.textures, &mut scratch.weights, BLEND_LEVELS);
     let parts = model.parts();
     out.parts.truncate(parts.len());
     while out.parts.len() < parts.len() {
@@ -139,6 +148,15 @@ mod tests {
         images
             .texture_weights_into(s.set.unwrap(), &s.param_used, &mut idx, &mut w)
             .unwrap();
+        let (mut kept, mut kept_w) = (idx.clone(), w.clone());
+        TermPruner::new().prune(&mut kept, &mut kept_w, BLEND_LEVELS);
+        // The frame leaves out most of the set's textures.
+        assert!(
+            kept.len() * 2 < idx.len(),
+            "{} of {}",
+            kept.len(),
+            idx.len()
+        );
         for (t, part) in texture.parts.iter().zip(images.parts()) {
             // Every texel is valid premultiplied RGBA, and the link is there.
             assert!(
@@ -151,14 +169,28 @@ mod tests {
             // The mesh lands on the part's points of the synthesized contour.
             let contour = part.mesh().contour_len();
             assert_eq!(&t.vertices[..contour], &f.synthesis.shape[part.points()]);
-            // The texture is the set's blend at the parameter used (the blend itself, single
+            // The texture is the set's blend at the parameter used, of the textures that
+            // matter, and within one level of the whole set's (the blend itself, single
             // textures and clamped extrapolation, is tested in exsets-core's warp::blend).
-            let mut want = PremulImage::new(1, 1).unwrap();
-            let blend = TextureBlend::chosen(part.textures(), &idx, &w);
-            BlendWarper::new()
-                .blend_into(part.mesh(), blend, &mut want)
-                .unwrap();
-            assert_eq!(t.image, want);
+            let blend = |idx: &[usize], w: &[f64]| {
+                let mut image = PremulImage::new(1, 1).unwrap();
+                let terms = TextureBlend::chosen(part.textures(), idx, w);
+                BlendWarper::new()
+                    .blend_into(part.mesh(), terms, &mut image)
+                    .unwrap();
+                image
+            };
+            assert_eq!(t.image, blend(&kept, &kept_w));
+            let whole = blend(&idx, &w);
+            let worst = t
+                .image
+                .pixels()
+                .as_flattened()
+                .iter()
+                .zip(whole.pixels().as_flattened())
+                .map(|(&a, &b)| a.abs_diff(b))
+                .max();
+            assert!(worst <= Some(1), "{worst:?}");
         }
     }
 }
