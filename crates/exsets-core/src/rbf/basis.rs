@@ -190,6 +190,8 @@ impl Basis {
         fn fill(dim: usize, x: &[f64], centres: &[f64], out: &mut [f64], phi: impl Fn(f64) -> f64) {
             let count = out.len().min(centres.len() / dim);
             let out = &mut out[..count];
+            // The planar case with a width known at compile time: faster than `dist_sq` per
+            // centre over runtime-width chunks, for the same values.
             if let &[x0, x1] = x {
                 for (o, c) in out.iter_mut().zip(centres.chunks_exact(2)) {
                     let (a, b) = (x0 - c[0], x1 - c[1]);

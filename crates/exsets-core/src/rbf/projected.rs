@@ -21,9 +21,9 @@ use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt;
 use faer::linalg::matmul::matmul;
 use faer::reborrow::{Reborrow, ReborrowMut};
+use faer::{Accum, Conj, Mat, MatMut, Par};
 
 use super::solve::cholesky::cholesky_in_place;
-use faer::{Accum, Conj, Mat, MatMut, Par};
 
 /// Householder reflections `H_k = I − τ_k v_k v_kᵀ` (`v_k` zero above row `k`, 1 at row `k`).
 #[derive(Debug, Clone)]

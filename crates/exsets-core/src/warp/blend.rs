@@ -121,16 +121,16 @@ impl TermPruner {
             sum += w;
             self.dropped[k] = true;
         }
-        let mut k = 0;
-        indices.retain(|_| {
-            k += 1;
-            !self.dropped[k - 1]
-        });
-        let mut k = 0;
-        weights.retain(|_| {
-            k += 1;
-            !self.dropped[k - 1]
-        });
+        // The kept terms, moved down in order.
+        let mut kept = 0;
+        for k in 0..weights.len() {
+            if !self.dropped[k] {
+                (indices[kept], weights[kept]) = (indices[k], weights[k]);
+                kept += 1;
+            }
+        }
+        indices.truncate(kept);
+        weights.truncate(kept);
         sum
     }
 }
