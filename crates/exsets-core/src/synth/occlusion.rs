@@ -9,6 +9,7 @@
 //! nearest examples, in parameter space, whose images do show it.
 
 use glam::DVec2;
+use rayon::prelude::*;
 
 use crate::warp::{CanonicalMesh, CanonicalTexture, PremulImage, WarpError, Warper};
 
@@ -65,12 +66,12 @@ pub(crate) fn unknown_texels(
     mask: &PremulImage,
     vertices: &[DVec2],
 ) -> Result<Vec<bool>, WarpError> {
-    let warped = CanonicalTexture::new_with(warper, mesh, mask, vertices)?;
+    // The bleed colours only uncovered texels, which are never unknown: it is left out.
+    let warped = CanonicalTexture::unbled(warper, mesh, mask, vertices)?;
     Ok(warped
-        .image()
         .pixels()
         .iter()
-        .zip(warped.coverage())
+        .zip(mesh.coverage().iter())
         .map(|(p, &c)| c > 0 && p[3] > 0)
         .collect())
 }
@@ -83,41 +84,47 @@ pub(crate) fn complete(
     unknown: &[Vec<bool>],
     params: &[&[f64]],
 ) {
-    // The last part, and any part nothing covers: no texel to take, no copy to make.
-    if unknown.iter().all(|u| !u.contains(&true)) {
-        return;
-    }
-    let originals: Vec<Vec<[u8; 4]>> = textures
-        .iter()
-        .map(|t| t.image().pixels().to_vec())
-        .collect();
+    // A texel is taken only from a texture that knows it, and only unknown texels are
+    // replaced: what is read is never written, so every texture's replacements can be found
+    // at once (in parallel) on the textures as they are, then written.
     let dist2 =
         |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum() };
-    let mut donors: Vec<(f64, usize)> = Vec::with_capacity(textures.len());
-    for (k, texture) in textures.iter_mut().enumerate() {
-        if !unknown[k].contains(&true) {
-            continue;
-        }
-        donors.clear();
-        donors.extend(
-            (0..params.len())
-                .filter(|&j| j != k)
-                .map(|j| (dist2(params[k], params[j]), j)),
-        );
-        let keep = donors.len().min(MAX_DONORS);
-        if keep < donors.len() {
-            donors.select_nth_unstable_by(keep, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            donors.truncate(keep);
-        }
-        donors.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let pixels = texture.pixels_mut();
-        for (t, _) in unknown[k].iter().enumerate().filter(|(_, u)| **u) {
-            let seen = donors
-                .iter()
-                .find(|&&(_, j)| unknown[j].get(t).is_none_or(|u| !u));
-            if let Some(&(_, j)) = seen {
-                pixels[t] = originals[j][t];
+    let read: &[CanonicalTexture] = textures;
+    let taken: Vec<Vec<(usize, [u8; 4])>> = (0..read.len())
+        .into_par_iter()
+        .map_init(Vec::new, |donors: &mut Vec<(f64, usize)>, k| {
+            if !unknown[k].contains(&true) {
+                return Vec::new();
             }
+            donors.clear();
+            donors.extend(
+                (0..params.len())
+                    .filter(|&j| j != k)
+                    .map(|j| (dist2(params[k], params[j]), j)),
+            );
+            let keep = donors.len().min(MAX_DONORS);
+            if keep < donors.len() {
+                donors.select_nth_unstable_by(keep, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                donors.truncate(keep);
+            }
+            donors.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            unknown[k]
+                .iter()
+                .enumerate()
+                .filter(|(_, u)| **u)
+                .filter_map(|(t, _)| {
+                    let &(_, j) = donors
+                        .iter()
+                        .find(|&&(_, j)| unknown[j].get(t).is_none_or(|u| !u))?;
+                    Some((t, read[j].image().pixels()[t]))
+                })
+                .collect()
+        })
+        .collect();
+    for (texture, taken) in textures.iter_mut().zip(taken) {
+        let pixels = texture.pixels_mut();
+        for (t, texel) in taken {
+            pixels[t] = texel;
         }
     }
 }

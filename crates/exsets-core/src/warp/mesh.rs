@@ -1,5 +1,6 @@
 //! [`CanonicalMesh`]: the dense correspondence shared by every example.
 
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::DVec2;
@@ -13,7 +14,7 @@ use super::polygon::{
 };
 use super::raster::{Edges, Warper};
 use super::sample::TRANSPARENT;
-use super::texture::BLEED_PX;
+use super::texture::{BLEED_PX, BleedPlan};
 
 /// Most interior vertices a mesh may have; a finer spacing is rejected.
 const MAX_INTERIOR: usize = 200_000;
@@ -103,6 +104,10 @@ pub struct CanonicalMesh {
     /// The texels a texture of this mesh can make non-zero, as row-major index ranges
     /// `[start, end)` in increasing order.
     texel_runs: Vec<(usize, usize)>,
+    /// Per texel of the frame, the fraction of it the silhouette covers, 0–255 (what every
+    /// texture on this mesh reports as its coverage).
+    coverage: Arc<[u8]>,
+    bleed: BleedPlan,
     id: u64,
 }
 
@@ -252,13 +257,19 @@ impl CanonicalMesh {
             boundary,
             frame,
             texel_runs: Vec::new(),
+            coverage: Arc::new([]),
+            bleed: BleedPlan::default(),
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
         };
         let mut vertices = Vec::new();
         mesh.vertices_for(canonical_contour, &mut vertices)?;
         mesh.frame_vertices = vertices.iter().map(|&v| frame.frame_point(v)).collect();
         mesh.canonical_vertices = vertices;
-        mesh.texel_runs = texel_runs(&mesh);
+        let coverage = silhouette_coverage(&mesh);
+        let (w, h) = (frame.width as usize, frame.height as usize);
+        mesh.texel_runs = texel_runs(&coverage, w, h);
+        mesh.bleed = BleedPlan::new(&coverage, w, h);
+        mesh.coverage = coverage.into();
         Ok(mesh)
     }
 
@@ -353,6 +364,14 @@ impl CanonicalMesh {
         &self.texel_runs
     }
 
+    pub(crate) fn coverage(&self) -> &Arc<[u8]> {
+        &self.coverage
+    }
+
+    pub(crate) fn bleed(&self) -> &BleedPlan {
+        &self.bleed
+    }
+
     pub(crate) fn id(&self) -> u64 {
         self.id
     }
@@ -404,10 +423,9 @@ fn interior_points(
     Ok(out)
 }
 
-/// The texels a texture built on `mesh` can make non-zero: those within [`BLEED_PX`]
-/// (Chebyshev distance, as the bleed spreads over 8-neighbours) of a texel the canonical
-/// silhouette covers, with coverage computed by the same rasteriser as the textures'.
-fn texel_runs(mesh: &CanonicalMesh) -> Vec<(usize, usize)> {
+/// The silhouette coverage of `mesh`'s frame (0–255 per texel), computed by the same
+/// rasteriser as the textures'.
+fn silhouette_coverage(mesh: &CanonicalMesh) -> Vec<u8> {
     let (w, h) = (mesh.frame.width as usize, mesh.frame.height as usize);
     let mut coverage = vec![0u8; w * h];
     let mut colour = vec![[0u8; 4]; w * h];
@@ -421,6 +439,13 @@ fn texel_runs(mesh: &CanonicalMesh) -> Vec<(usize, usize)> {
         (w, h),
         Edges::Separate(&mut coverage),
     );
+    coverage
+}
+
+/// The texels a texture built on a `w × h` frame of silhouette `coverage` can make non-zero:
+/// those within [`BLEED_PX`] (Chebyshev distance, as the bleed spreads over 8-neighbours) of
+/// a texel the silhouette covers.
+fn texel_runs(coverage: &[u8], w: usize, h: usize) -> Vec<(usize, usize)> {
     let mut runs = Vec::new();
     let mut near = vec![false; w];
     for r in 0..h {

@@ -64,13 +64,8 @@ impl PremulImage {
     pub fn from_rgba(straight: &RgbaImage) -> Result<Self, WarpError> {
         let (width, height) = straight.dimensions();
         check_size("image", width, height)?;
-        let pixels = straight
-            .pixels()
-            .map(|p| {
-                let [r, g, b, a] = p.0;
-                [premul(r, a), premul(g, a), premul(b, a), a]
-            })
-            .collect();
+        let mut pixels = vec![[0u8; 4]; width as usize * height as usize];
+        premultiply_bytes(straight.as_raw(), pixels.as_flattened_mut());
         Ok(Self {
             width,
             height,
@@ -227,9 +222,44 @@ pub(crate) fn check_size(field: &'static str, width: u32, height: u32) -> Result
     Ok(())
 }
 
+/// Premultiplies straight RGBA bytes `src` into `dst` (as long). Opaque pixels, most of a
+/// rendered or photographed frame, are copied as they are, eight at a time where they can be.
+fn premultiply_bytes(src: &[u8], dst: &mut [u8]) {
+    const BLOCK: usize = 32;
+    let pixels = |s: &[u8], d: &mut [u8]| {
+        for (s, d) in s.chunks_exact(4).zip(d.chunks_exact_mut(4)) {
+            let a = s[3];
+            if a == 255 {
+                d.copy_from_slice(s);
+            } else {
+                d.copy_from_slice(&[premul(s[0], a), premul(s[1], a), premul(s[2], a), a]);
+            }
+        }
+    };
+    let mut blocks = src.chunks_exact(BLOCK).zip(dst.chunks_exact_mut(BLOCK));
+    for (s, d) in blocks.by_ref() {
+        // Every fourth byte, alpha, is 255 in all eight pixels.
+        const ALPHA: u64 = 0xff00_0000_ff00_0000;
+        let all = s
+            .chunks_exact(8)
+            .map(|w| u64::from_le_bytes(w.try_into().unwrap_or_default()))
+            .fold(ALPHA, |m, w| m & w);
+        if all & ALPHA == ALPHA {
+            d.copy_from_slice(s);
+        } else {
+            pixels(s, d);
+        }
+    }
+    let tail = src.len() / BLOCK * BLOCK;
+    pixels(&src[tail..], &mut dst[tail..]);
+}
+
+#[inline(always)]
 fn premul(c: u8, a: u8) -> u8 {
-    // (c * a + 127) / 255, exact rounding of c * a / 255.
-    ((u32::from(c) * u32::from(a) + 127) / 255) as u8
+    // c · a / 255 rounded to nearest (never a tie, 255 being odd): with t = c · a + 128,
+    // (t + t / 256) / 256, exact over all of u8 × u8 and never above u16.
+    let t = u16::from(c) * u16::from(a) + 128;
+    ((t + (t >> 8)) >> 8) as u8
 }
 
 fn unpremul(c: u8, a: u8) -> u8 {
@@ -244,6 +274,42 @@ fn unpremul(c: u8, a: u8) -> u8 {
 mod tests {
     use super::*;
     use image::Rgba;
+
+    #[test]
+    fn whole_images_premultiply_pixel_by_pixel() {
+        // 13 × 3: opaque blocks of eight, blocks with one translucent pixel, and a tail.
+        let mut img = RgbaImage::new(13, 3);
+        for (k, p) in img.pixels_mut().enumerate() {
+            let k = k as u32;
+            let a = if k < 16 || k % 11 != 5 {
+                255
+            } else {
+                (k * 53 % 256) as u8
+            };
+            *p = Rgba([
+                (k * 37 % 256) as u8,
+                (k * 91 % 256) as u8,
+                (k * 13 % 256) as u8,
+                a,
+            ]);
+        }
+        let premul_img = PremulImage::from_rgba(&img).unwrap();
+        for (p, q) in img.pixels().zip(premul_img.pixels()) {
+            let [r, g, b, a] = p.0;
+            assert_eq!(*q, [premul(r, a), premul(g, a), premul(b, a), a], "{p:?}");
+        }
+        assert!(premul_img.pixels().iter().any(|q| q[3] < 255 && q[0] > 0));
+    }
+
+    #[test]
+    fn premultiplying_rounds_to_nearest_everywhere() {
+        for a in 0..=255u8 {
+            for c in 0..=255u8 {
+                let exact = (f64::from(c) * f64::from(a) / 255.0).round() as u8;
+                assert_eq!(premul(c, a), exact, "c {c}, a {a}");
+            }
+        }
+    }
 
     /// A row at a time gives the bits of the whole-image conversions: [`PremulImage::to_rgba`],
     /// and "over" an opaque backdrop as [`PremulImage::draw_over`] computes it.

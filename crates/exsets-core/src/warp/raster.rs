@@ -73,6 +73,8 @@ pub struct Warper {
     boundary: Vec<[u32; 2]>,
     /// The drawn triangles of the current call, set up.
     setups: Vec<Setup>,
+    /// Scratch for the coverage a canonical texture's warp writes.
+    pub(crate) coverage: Vec<u8>,
     #[cfg(test)]
     pub(crate) hits: Vec<u16>,
 }
