@@ -284,7 +284,18 @@ impl Scene {
 
 fn to_image(pixmap: Pixmap) -> RgbaImage {
     let (w, h) = (pixmap.width(), pixmap.height());
-    match RgbaImage::from_raw(w, h, pixmap.take_demultiplied()) {
+    // An opaque canvas (the scenes' own) is its straight colours already. Alpha is every
+    // fourth byte; eight bytes at a time.
+    const ALPHA: u64 = 0xff00_0000_ff00_0000;
+    let opaque = pixmap.data().chunks(8).all(|w| {
+        w.len() == 8 && u64::from_le_bytes(w.try_into().unwrap_or_default()) & ALPHA == ALPHA
+    });
+    let data = if opaque {
+        pixmap.take()
+    } else {
+        pixmap.take_demultiplied()
+    };
+    match RgbaImage::from_raw(w, h, data) {
         Some(img) => img,
         None => unreachable!("a pixmap holds exactly width * height * 4 bytes"),
     }
