@@ -19,6 +19,11 @@ use crate::view::{arm_view_ui, figure_pane_ui, plane_view_ui};
 /// Transitions listed in the side panel, newest first.
 pub const LOG_SHOWN: usize = 20;
 
+/// How often the window repaints while a learning job runs, for the progress line's clock
+/// (the job wakes it at each stage and when it is done). Seldom: with a software renderer a
+/// repaint of the whole window takes CPU time from the job.
+const JOB_REPAINT: Duration = Duration::from_millis(500);
+
 /// What the arm view draws besides the sets' arm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ViewOptions {
@@ -222,10 +227,14 @@ impl ViewerApp {
             None => learning_placeholder_ui(ui, self.job.as_ref()),
         });
         let moved = self.update_state(ui, request);
-        if moved || self.job.is_some() || self.playback.playing {
+        if moved || self.playback.playing {
             // This pass drew the previous frame; draw the new one at once (and keep the
-            // progress line or the playback moving).
+            // playback moving).
             ctx.request_repaint();
+        } else if self.job.is_some() {
+            // The progress line's clock only needs to tick: repainting at the display's rate
+            // would take a core from the job.
+            ctx.request_repaint_after(JOB_REPAINT);
         }
         self.last_ui_time = start.elapsed();
         if self.log_timing {
@@ -398,7 +407,6 @@ fn learning_placeholder_ui(ui: &mut egui::Ui, job: Option<&LearnJob>) {
         Some(job) => {
             ui.vertical_centered(|ui| {
                 ui.add_space(ui.available_height() / 2.0 - 40.0);
-                ui.spinner();
                 ui.label(format!(
                     "{} ({:.1} s)",
                     job.stage().describe(),

@@ -57,14 +57,35 @@ impl Stage {
     }
 }
 
-/// Progress shared between a job's thread and whoever watches it; also carries cancellation.
-#[derive(Debug, Default)]
+/// Progress shared between a job's thread and whoever watches it; also carries cancellation,
+/// and wakes the watcher (if it gave a waker) whenever the stage changes.
+#[derive(Default)]
 pub struct Progress {
     stage: AtomicU8,
     cancelled: AtomicBool,
+    waker: Option<Box<dyn Fn() + Send + Sync>>,
+}
+
+impl std::fmt::Debug for Progress {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Progress")
+            .field("stage", &self.stage())
+            .field("cancelled", &self.cancelled.load(Ordering::Relaxed))
+            .field("waker", &self.waker.is_some())
+            .finish()
+    }
 }
 
 impl Progress {
+    /// Progress that calls `wake` after every change of stage (on the job's thread).
+    #[must_use]
+    pub fn with_waker(wake: impl Fn() + Send + Sync + 'static) -> Self {
+        Self {
+            waker: Some(Box::new(wake)),
+            ..Self::default()
+        }
+    }
+
     /// Marks the start of `stage`.
     ///
     /// # Errors
@@ -84,6 +105,9 @@ impl Progress {
             .unwrap_or_default();
         // Five stages fit a u8.
         self.stage.store(i as u8, Ordering::Relaxed);
+        if let Some(wake) = &self.waker {
+            wake();
+        }
     }
 
     /// The current stage.
@@ -129,11 +153,12 @@ pub struct LearnJob {
 }
 
 impl LearnJob {
-    /// Starts learning from `source`; `on_done` runs on the job's thread when it finishes (the
-    /// window asks for a repaint there, so the result is picked up at once).
+    /// Starts learning from `source`; `wake` runs on the job's thread at every change of stage
+    /// and once the result is ready (the window asks for a repaint there, so the progress line
+    /// moves and the result is picked up at once).
     #[must_use]
-    pub fn spawn(source: Source, on_done: impl FnOnce() + Send + 'static) -> Self {
-        let progress = Arc::new(Progress::default());
+    pub fn spawn(source: Source, wake: impl Fn() + Send + Sync + 'static) -> Self {
+        let progress = Arc::new(Progress::with_waker(wake));
         let (tx, result) = mpsc::channel();
         let job_source = source.clone();
         let job_progress = Arc::clone(&progress);
@@ -142,10 +167,10 @@ impl LearnJob {
                 Source::Builtin(config) => ViewerState::build(config, &job_progress),
                 Source::File(path, config) => ViewerState::open(path, config, &job_progress),
             };
-            job_progress.set(Stage::Done);
             // The receiver is gone when the job was dropped: nobody wants the state.
             let _ = tx.send(state);
-            on_done();
+            // After the send, so that the wake finds the result.
+            job_progress.set(Stage::Done);
         });
         Self {
             source,
@@ -209,11 +234,19 @@ mod tests {
             ..LearnConfig::default()
         };
         let (tx, rx) = mpsc::channel();
-        let job = LearnJob::spawn(Source::Builtin(config), move || {
+        let mut job = LearnJob::spawn(Source::Builtin(config), move || {
             let _ = tx.send(());
         });
-        let state = job.wait().unwrap();
-        rx.recv().unwrap();
+        // A wake for each stage (no textures without images), the last once the result is
+        // there.
+        for _ in 0..4 {
+            rx.recv().unwrap();
+        }
+        let state = job
+            .poll()
+            .expect("the result is ready at the last wake")
+            .unwrap();
+        assert!(rx.try_recv().is_err(), "one wake a stage");
         assert!(!state.learned().sets().is_empty());
         assert!(state.images().is_none());
     }

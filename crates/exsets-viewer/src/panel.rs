@@ -234,14 +234,11 @@ fn learning_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
         }
     });
     if let Some(job) = &app.job {
-        ui.horizontal(|ui| {
-            ui.spinner();
-            ui.label(format!(
-                "{} ({:.1} s)",
-                job.stage().describe(),
-                job.elapsed().as_secs_f64()
-            ));
-        });
+        ui.label(format!(
+            "{} ({:.1} s)",
+            job.stage().describe(),
+            job.elapsed().as_secs_f64()
+        ));
         ui.add(egui::ProgressBar::new(job.stage().fraction()));
     }
 }
