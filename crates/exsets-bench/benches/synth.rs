@@ -8,7 +8,12 @@
 //! joint angles and painted with a smooth pattern; core's benches cannot use armsim itself
 //! (armsim depends on core). The `*_two_parts` frames draw the same arm as armsim's figure is
 //! drawn: two parts, each link a capsule with its own mesh and textures, the forearm
-//! composited over the upper arm. Run with `cargo bench -p exsets-bench --bench synth`.
+//! composited over the upper arm.
+//!
+//! `image_model_paper_walk` builds the image model the viewer starts with: armsim's paper
+//! scene, a 1,500-step walk (seed 1), learned with ε = 1 px; each textured example is
+//! rendered, warped to the canonical frame per part, and its occluded texels completed.
+//! Run with `cargo bench -p exsets-bench --bench synth`.
 
 #[path = "../../exsets-core/tests/warp_support/mod.rs"]
 mod warp_support;
@@ -17,7 +22,8 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use exsets_core::{
-    Example, ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnParams, learn_trajectory,
+    Example, ExampleSeq, ImageModel, ImageOptions, ImageSynthesis, LearnParams, SetModel,
+    learn_trajectory,
 };
 use glam::DVec2;
 use warp_support::{PART_POINTS, arm_contour, pattern, render, render_parts, two_part_arm};
@@ -134,5 +140,38 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+/// The image model of the viewer's default scene, built from its learned sets.
+fn image_model(c: &mut Criterion) {
+    let scene = armsim::Preset::Paper.scene();
+    let walk = scene
+        .random_walk(&armsim::WalkSpec {
+            samples: 1500,
+            seed: 1,
+            ..armsim::WalkSpec::default()
+        })
+        .expect("a walk");
+    let learned = learn_trajectory(&walk.seq, LearnParams::new(1.0)).expect("learnable");
+    let sets = std::sync::Arc::new(SetModel::new(&walk.seq, &learned).expect("set model"));
+    let build = || {
+        ImageModel::from_set_model_with_images(
+            std::sync::Arc::clone(&sets),
+            &walk.seq,
+            &learned,
+            ImageOptions::new(),
+            |i| Ok(scene.render(&walk.poses[i])),
+        )
+        .expect("image model")
+    };
+    eprintln!(
+        "image_model_paper_walk: {} examples, {} textured",
+        walk.seq.len(),
+        build().textured_examples().len()
+    );
+    let mut group = c.benchmark_group("image_model");
+    group.sample_size(10);
+    group.bench_function("image_model_paper_walk", |b| b.iter(|| black_box(build())));
+    group.finish();
+}
+
+criterion_group!(benches, bench, image_model);
 criterion_main!(benches);
