@@ -86,6 +86,20 @@ pub enum WarpError {
         /// What is required.
         reason: &'static str,
     },
+    /// The canonical frame around the contour, at the mesh's texel density, would be too
+    /// large for its textures.
+    #[error(
+        "the canonical frame would be {width} × {height} texels, more than {limit}: the contour \
+         spans too many pixels for its texel density"
+    )]
+    FrameTooLarge {
+        /// Frame width, texels.
+        width: u32,
+        /// Frame height, texels.
+        height: u32,
+        /// [`crate::warp::MAX_FRAME_TEXELS`].
+        limit: u64,
+    },
     /// A triangle refers to a vertex that does not exist.
     #[error(
         "triangle {triangle} refers to vertex {vertex}, but only {vertex_count} vertices were given"

@@ -19,6 +19,10 @@ use super::texture::{BLEED_PX, BleedPlan};
 /// Most interior vertices a mesh may have; a finer spacing is rejected.
 const MAX_INTERIOR: usize = 200_000;
 
+/// Most texels a canonical frame may hold (8192², 256 MiB a texture): every texture of the
+/// mesh has this many, so a larger contour, or density, is refused before any is built.
+pub const MAX_FRAME_TEXELS: u64 = 1 << 26;
+
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
 /// Options for [`CanonicalMesh::new`].
@@ -120,7 +124,9 @@ impl CanonicalMesh {
     /// [`WarpError::OutOfRange`] for a bad coordinate, [`WarpError::ZeroArea`] for a
     /// degenerate polygon, [`WarpError::DuplicatePoint`] / [`WarpError::SelfIntersection`]
     /// when it is not simple, [`WarpError::BadOption`] for a non-positive, non-finite or
-    /// too fine interior spacing or a texel density out of range, [`WarpError::Triangulation`] if spade rejects a point.
+    /// too fine interior spacing or a texel density out of range, [`WarpError::FrameTooLarge`]
+    /// when the canonical frame would hold more than [`MAX_FRAME_TEXELS`] texels,
+    /// [`WarpError::Triangulation`] if spade rejects a point.
     pub fn new(canonical_contour: &[DVec2], options: MeshOptions) -> Result<Self, WarpError> {
         let n = canonical_contour.len();
         if n < 3 {
@@ -146,6 +152,15 @@ impl CanonicalMesh {
                 field: "texels_per_px",
                 value: f64::from(texels_per_px),
                 reason: TEXELS_PER_PX_RULE,
+            });
+        }
+        let frame = CanonicalFrame::around(min, max, texels_per_px);
+        let texels = u64::from(frame.width) * u64::from(frame.height);
+        if texels > MAX_FRAME_TEXELS {
+            return Err(WarpError::FrameTooLarge {
+                width: frame.width,
+                height: frame.height,
+                limit: MAX_FRAME_TEXELS,
             });
         }
 
@@ -247,7 +262,6 @@ impl CanonicalMesh {
             interior_weights.extend(mean_value_coordinates(canonical_contour, p));
         }
         let boundary = (0..n as u32).map(|i| [i, (i + 1) % n as u32]).collect();
-        let frame = CanonicalFrame::around(min, max, texels_per_px);
         let mut mesh = Self {
             contour_len: n,
             canonical_vertices: Vec::new(),
@@ -495,6 +509,29 @@ mod tests {
         ]
         .map(|(x, y)| DVec2::new(x, y))
         .to_vec()
+    }
+
+    #[test]
+    fn a_frame_too_large_for_its_textures_is_refused_before_any_work() {
+        // 5,000 px square at the default 2 texels a pixel: over 10⁸ texels.
+        let square = [(0.0, 0.0), (5000.0, 0.0), (5000.0, 5000.0), (0.0, 5000.0)]
+            .map(|(x, y)| DVec2::new(x, y))
+            .to_vec();
+        let err = CanonicalMesh::new(&square, MeshOptions::default()).unwrap_err();
+        let WarpError::FrameTooLarge {
+            width,
+            height,
+            limit,
+        } = err
+        else {
+            panic!("{err:?}");
+        };
+        assert!(u64::from(width) * u64::from(height) > limit);
+        assert_eq!(limit, MAX_FRAME_TEXELS);
+        assert!(err.to_string().contains("texels"), "{err}");
+        // The same square in tenths fits.
+        let small: Vec<DVec2> = square.iter().map(|&p| p / 10.0).collect();
+        assert!(CanonicalMesh::new(&small, MeshOptions::default()).is_ok());
     }
 
     fn total_area(mesh: &CanonicalMesh) -> f64 {

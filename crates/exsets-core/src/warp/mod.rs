@@ -29,7 +29,9 @@ mod triangle;
 pub use blend::{BlendWarper, TermPruner, TextureBlend, blend_warp};
 pub use error::WarpError;
 pub use frame::CanonicalFrame;
-pub use mesh::{CanonicalMesh, DEFAULT_TEXELS_PER_PX, MAX_TEXELS_PER_PX, MeshOptions};
+pub use mesh::{
+    CanonicalMesh, DEFAULT_TEXELS_PER_PX, MAX_FRAME_TEXELS, MAX_TEXELS_PER_PX, MeshOptions,
+};
 pub(crate) use mesh::{TEXELS_PER_PX_RULE, texels_per_px_ok};
 pub(crate) use polygon::signed_area2;
 pub use premul::PremulImage;
