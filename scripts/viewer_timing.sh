@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Measures the viewer's UI CPU time per frame while the hand is dragged: starts the binary
+# Measures the viewer's UI time per frame (the wall-clock time of its UI pass, which includes
+# any wait for a core while the renderer's threads hold both) while the hand is dragged, and
+# prints how long learning took: starts the binary
 # under Xvfb with --timing, waits until the model is learned, drags the hand with the real
 # pointer (xdotool: press, then 600 moves along a loop over the canvas, release) and reports
 # the median and p90 of the passes that moved the hand. Needs xvfb, xdotool and a Vulkan
