@@ -83,9 +83,25 @@ pub struct ViewerState {
     scratch: BlendScratch,
     /// The bound over the view, computed when first asked for (at this slice).
     bound_map: std::sync::OnceLock<BoundMap>,
+    /// This state among all the process made ([`Self::id`]).
+    id: u64,
 }
 
+/// The next [`ViewerState::id`].
+static NEXT_STATE_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
 impl ViewerState {
+    /// A number no other state of this process has: what a view keeps drawn for one model
+    /// is not shown for another.
+    #[must_use]
+    pub fn id(&self) -> u64 {
+        self.id
+    }
+
+    fn next_id() -> u64 {
+        NEXT_STATE_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    }
+
     /// The current frame, once a position was given.
     #[must_use]
     pub fn frame(&self) -> Option<&Frame> {

@@ -17,7 +17,7 @@ use glam::DVec2;
 
 pub use self::figure::figure_meshes;
 use self::figure::{figure_ui, outline_ui};
-use self::layers::{adjacency_ui, bound_layer_ui, examples_ui, obstacles_ui, query_ui, regions_ui};
+use self::layers::{backdrop_ui, query_ui};
 use crate::app::ViewOptions;
 use crate::plane::{ParamPlane, ticks};
 use crate::state::{ViewerState, hand_of};
@@ -87,15 +87,7 @@ pub(crate) fn arm_view_ui(
     });
     let map = Mapping::uniform(response.rect.min, side / w.max(h).max(1) as f32);
     painter.rect_filled(response.rect, 0.0, theme::BACKGROUND);
-    if options.show_bound {
-        bound_layer_ui(&painter, state, map);
-    }
-    obstacles_ui(&painter, scene, map);
-    regions_ui(&painter, state, options, map);
-    examples_ui(&painter, state, map);
-    if options.show_adjacency {
-        adjacency_ui(&painter, state, map);
-    }
+    backdrop_ui(&painter, response.id, state, Some(scene), options, map);
     figure_ui(&painter, state, options, textures, map);
     if let Some(frame) = state.frame()
         && options.show_truth
@@ -153,14 +145,7 @@ pub(crate) fn plane_view_ui(
     let plane = state.plane();
     let map = plane_mapping(plane, plot)?;
     axes_ui(&painter, plane, map);
-    if options.show_bound {
-        bound_layer_ui(&painter, state, map);
-    }
-    regions_ui(&painter, state, options, map);
-    examples_ui(&painter, state, map);
-    if options.show_adjacency {
-        adjacency_ui(&painter, state, map);
-    }
+    backdrop_ui(&painter, response.id, state, None, options, map);
     query_ui(&painter, state, map);
     hint_ui(&painter, response.rect, "drag the query");
     requested(&response, map)

@@ -164,6 +164,7 @@ impl ViewerState {
             log: VecDeque::with_capacity(LOG_CAPACITY),
             scratch: BlendScratch::default(),
             bound_map: std::sync::OnceLock::new(),
+            id: Self::next_id(),
         })
     }
 }

@@ -18,20 +18,99 @@ use crate::theme;
 /// bright; the others faint).
 const ON_SLICE: f64 = 0.05;
 
+/// The layers that stay put while the hand moves — the bound, the obstacles, the regions, the
+/// examples and the adjacency, in that order — drawn from shapes kept in egui's memory under
+/// `id` and rebuilt only when what they show changes: another model, mapping, slice, active
+/// set or choice of layers.
+pub(super) fn backdrop_ui(
+    painter: &egui::Painter,
+    id: egui::Id,
+    state: &ViewerState,
+    scene: Option<&Scene>,
+    options: ViewOptions,
+    map: Mapping,
+) {
+    let key = BackdropKey::of(state, options, map);
+    let ctx = painter.ctx();
+    let kept = ctx
+        .data(|d| d.get_temp::<std::sync::Arc<Backdrop>>(id))
+        .filter(|b| b.key == key);
+    let backdrop = kept.unwrap_or_else(|| {
+        let mut shapes = Vec::new();
+        if options.show_bound {
+            bound_layer_ui(&mut shapes, state, map);
+        }
+        if let Some(scene) = scene {
+            obstacles_ui(&mut shapes, scene, map);
+        }
+        regions_ui(&mut shapes, state, options, map);
+        examples_ui(&mut shapes, state, map);
+        if options.show_adjacency {
+            adjacency_ui(&mut shapes, state, map);
+        }
+        let built = std::sync::Arc::new(Backdrop { key, shapes });
+        ctx.data_mut(|d| d.insert_temp(id, std::sync::Arc::clone(&built)));
+        built
+    });
+    painter.extend(backdrop.shapes.iter().cloned());
+}
+
+/// What a [`Backdrop`] was drawn for.
+#[derive(Debug, Clone, PartialEq)]
+struct BackdropKey {
+    state: u64,
+    origin: Pos2,
+    scale: egui::Vec2,
+    offset: DVec2,
+    active: Option<usize>,
+    slice: Vec<f64>,
+    /// Bound, regions, adjacency shown.
+    layers: [bool; 3],
+}
+
+impl BackdropKey {
+    fn of(state: &ViewerState, options: ViewOptions, map: Mapping) -> Self {
+        Self {
+            state: state.id(),
+            origin: map.origin,
+            scale: map.scale,
+            offset: map.offset,
+            active: state.active_set(),
+            slice: state.slice().to_vec(),
+            layers: [
+                options.show_bound,
+                options.show_regions,
+                options.show_adjacency,
+            ],
+        }
+    }
+}
+
+/// The shapes of [`backdrop_ui`]'s layers, as drawn for `key`.
+#[derive(Debug)]
+struct Backdrop {
+    key: BackdropKey,
+    shapes: Vec<Shape>,
+}
+
 /// The bound layer: each cell of the state's [`crate::BoundMap`] where a set answers, coloured
 /// by its bound against ε ([`theme::bound_colour`]).
-pub(super) fn bound_layer_ui(painter: &egui::Painter, state: &ViewerState, map: Mapping) {
+fn bound_layer_ui(out: &mut Vec<Shape>, state: &ViewerState, map: Mapping) {
     let bounds = state.bound_map();
     let epsilon = bounds.epsilon();
     for (centre, size, bound) in bounds.cells() {
         let (lo, hi) = (centre - size / 2.0, centre + size / 2.0);
         let rect = Rect::from_two_pos(map.to_screen(lo), map.to_screen(hi));
-        painter.rect_filled(rect, 0.0, theme::bound_colour(bound / epsilon));
+        out.push(Shape::rect_filled(
+            rect,
+            0.0,
+            theme::bound_colour(bound / epsilon),
+        ));
     }
 }
 
 /// `triangles` filled as one mesh (no seams between them).
-fn triangles_ui(painter: &egui::Painter, triangles: &[[DVec2; 3]], fill: Color32, map: Mapping) {
+fn triangles_ui(out: &mut Vec<Shape>, triangles: &[[DVec2; 3]], fill: Color32, map: Mapping) {
     if triangles.is_empty() {
         return;
     }
@@ -44,18 +123,18 @@ fn triangles_ui(painter: &egui::Painter, triangles: &[[DVec2; 3]], fill: Color32
         let k = k as u32 * 3;
         mesh.add_triangle(k, k + 1, k + 2);
     }
-    painter.add(Shape::mesh(mesh));
+    out.push(Shape::mesh(mesh));
 }
 
-pub(super) fn obstacles_ui(painter: &egui::Painter, scene: &Scene, map: Mapping) {
+fn obstacles_ui(out: &mut Vec<Shape>, scene: &Scene, map: Mapping) {
     for o in scene.obstacles() {
         match *o {
             Obstacle::Disc { center, radius } => {
-                painter.circle_filled(
+                out.push(Shape::circle_filled(
                     map.to_screen(center),
                     radius as f32 * map.scale.x,
                     theme::OBSTACLE,
-                );
+                ));
             }
             Obstacle::Rect {
                 center,
@@ -68,7 +147,7 @@ pub(super) fn obstacles_ui(painter: &egui::Painter, scene: &Scene, map: Mapping)
                         map.to_screen(center + rot.rotate(half_size * DVec2::new(sx, sy)))
                     })
                     .to_vec();
-                painter.add(Shape::convex_polygon(
+                out.push(Shape::convex_polygon(
                     corners,
                     theme::OBSTACLE,
                     Stroke::NONE,
@@ -80,12 +159,7 @@ pub(super) fn obstacles_ui(painter: &egui::Painter, scene: &Scene, map: Mapping)
 
 /// Every set's region (the active one bright and outlined) with its margin fainter; above 2-D,
 /// their sections by the slice.
-pub(super) fn regions_ui(
-    painter: &egui::Painter,
-    state: &ViewerState,
-    options: ViewOptions,
-    map: Mapping,
-) {
+fn regions_ui(out: &mut Vec<Shape>, state: &ViewerState, options: ViewOptions, map: Mapping) {
     let active = state.active_set();
     for (i, set) in state.learned().sets().iter().enumerate() {
         let is_active = active == Some(i);
@@ -104,36 +178,30 @@ pub(super) fn regions_ui(
         // outline.
         let faint = fill.gamma_multiply(0.5);
         if let Some(section) = state.section(i) {
-            triangles_ui(painter, &section.region, fill, map);
-            triangles_ui(painter, &section.margin, faint, map);
+            triangles_ui(out, &section.region, fill, map);
+            triangles_ui(out, &section.margin, faint, map);
             continue;
         }
-        region_ui(painter, set.region(), fill, stroke, map);
+        region_ui(out, set.region(), fill, stroke, map);
         if let Some(margin) = set.margin() {
-            support_ui(painter, margin, faint, Stroke::NONE, map);
+            support_ui(out, margin, faint, Stroke::NONE, map);
         }
     }
 }
 
-fn region_ui(
-    painter: &egui::Painter,
-    region: &Region,
-    fill: Color32,
-    stroke: Stroke,
-    map: Mapping,
-) {
+fn region_ui(out: &mut Vec<Shape>, region: &Region, fill: Color32, stroke: Stroke, map: Mapping) {
     match region {
-        Region::Support(s) => support_ui(painter, s, fill, stroke, map),
+        Region::Support(s) => support_ui(out, s, fill, stroke, map),
         Region::ConvexHull(hull) => {
             let pt = |i: &usize| hull.point(*i).and_then(|p| map.param(p));
             match hull.polygon_ccw() {
                 Some(ccw) => {
                     let pts: Vec<Pos2> = ccw.iter().filter_map(pt).collect();
-                    painter.add(Shape::convex_polygon(pts, fill, stroke));
+                    out.push(Shape::convex_polygon(pts, fill, stroke));
                 }
                 None => {
                     for p in hull.vertices().iter().filter_map(pt) {
-                        painter.circle_filled(p, theme::DEGENERATE_RADIUS, fill);
+                        out.push(Shape::circle_filled(p, theme::DEGENERATE_RADIUS, fill));
                     }
                 }
             }
@@ -143,7 +211,7 @@ fn region_ui(
 }
 
 fn support_ui(
-    painter: &egui::Painter,
+    out: &mut Vec<Shape>,
     s: &SupportRegion,
     fill: Color32,
     stroke: Stroke,
@@ -153,7 +221,7 @@ fn support_ui(
     if s.triangles().is_empty() {
         // A region of segments or points (no kept triangle): its members as dots.
         for p in (0..s.len()).filter_map(pt) {
-            painter.circle_filled(p, theme::DEGENERATE_RADIUS, fill);
+            out.push(Shape::circle_filled(p, theme::DEGENERATE_RADIUS, fill));
         }
     }
     // One mesh for the fill (no seams, no per-triangle feathering), the outline drawn
@@ -166,7 +234,7 @@ fn support_ui(
         // Region members are far fewer than u32::MAX.
         mesh.add_triangle(t[0] as u32, t[1] as u32, t[2] as u32);
     }
-    painter.add(Shape::mesh(mesh));
+    out.push(Shape::mesh(mesh));
     // Short edges in no kept triangle are part of the region too.
     let lone = if stroke == Stroke::NONE {
         Stroke::new(theme::DEGENERATE_RADIUS, fill)
@@ -175,13 +243,13 @@ fn support_ui(
     };
     for [a, b] in s.edges() {
         if let (Some(a), Some(b)) = (pt(*a), pt(*b)) {
-            painter.line_segment([a, b], lone);
+            out.push(Shape::line_segment([a, b], lone));
         }
     }
     if stroke != Stroke::NONE {
         for [a, b] in s.boundary_edges() {
             if let (Some(a), Some(b)) = (pt(*a), pt(*b)) {
-                painter.line_segment([a, b], stroke);
+                out.push(Shape::line_segment([a, b], stroke));
             }
         }
     }
@@ -189,7 +257,7 @@ fn support_ui(
 
 /// The examples' parameters; above 2-D, those off the slice (farther than [`ON_SLICE`] of a
 /// coordinate's range from it) faint.
-pub(super) fn examples_ui(painter: &egui::Painter, state: &ViewerState, map: Mapping) {
+fn examples_ui(out: &mut Vec<Shape>, state: &ViewerState, map: Mapping) {
     let plane = state.plane();
     let slice = state.slice();
     let on_slice = |param: &[f64]| {
@@ -208,12 +276,12 @@ pub(super) fn examples_ui(painter: &egui::Painter, state: &ViewerState, map: Map
             } else {
                 theme::EXAMPLE.gamma_multiply(0.3)
             };
-            painter.circle_filled(p, theme::EXAMPLE_RADIUS, colour);
+            out.push(Shape::circle_filled(p, theme::EXAMPLE_RADIUS, colour));
         }
     }
 }
 
-pub(super) fn adjacency_ui(painter: &egui::Painter, state: &ViewerState, map: Mapping) {
+fn adjacency_ui(out: &mut Vec<Shape>, state: &ViewerState, map: Mapping) {
     let sets = state.learned().sets();
     let stroke = Stroke::new(1.0, theme::ADJACENCY);
     for (i, set) in sets.iter().enumerate() {
@@ -227,7 +295,7 @@ pub(super) fn adjacency_ui(painter: &egui::Painter, state: &ViewerState, map: Ma
             ) else {
                 continue;
             };
-            painter.line_segment([a, b], stroke);
+            out.push(Shape::line_segment([a, b], stroke));
         }
     }
 }
@@ -244,5 +312,48 @@ pub(super) fn query_ui(painter: &egui::Painter, state: &ViewerState, map: Mappin
     {
         painter.line_segment([hand, used], Stroke::new(1.0, theme::CLAMPED));
         painter.circle_filled(used, 3.0, theme::CLAMPED);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use armsim::Preset;
+    use exsets_core::LearnParams;
+
+    use super::*;
+
+    /// The backdrop is drawn anew exactly when what it shows changes.
+    #[test]
+    fn the_backdrop_is_redrawn_for_another_set_model_view_or_layer() {
+        let mut state = ViewerState::learn(Preset::Paper, LearnParams::new(1.0), 400, 1).unwrap();
+        let map = Mapping::uniform(Pos2::new(10.0, 20.0), 2.0);
+        let options = ViewOptions::default();
+        let first = state.examples().examples()[0].param.clone();
+        state.go_to(&first).unwrap();
+        let key = BackdropKey::of(&state, options, map);
+        assert_eq!(
+            BackdropKey::of(&state, options, map),
+            key,
+            "nothing changed"
+        );
+
+        // Another active set: the walk's far end (the session hands over on the way).
+        let last = state.examples().examples().last().unwrap().param.clone();
+        state.go_to(&last).unwrap();
+        assert_ne!(state.active_set(), key.active);
+        assert_ne!(BackdropKey::of(&state, options, map), key);
+
+        // Another model, mapping or choice of layers.
+        let relearned = ViewerState::learn(Preset::Paper, LearnParams::new(1.0), 400, 1).unwrap();
+        assert_ne!(relearned.id(), state.id());
+        let here = BackdropKey::of(&state, options, map);
+        assert_ne!(BackdropKey::of(&relearned, options, map).state, here.state);
+        let zoomed = Mapping::uniform(Pos2::new(10.0, 20.0), 3.0);
+        assert_ne!(BackdropKey::of(&state, options, zoomed), here);
+        let no_regions = ViewOptions {
+            show_regions: false,
+            ..options
+        };
+        assert_ne!(BackdropKey::of(&state, no_regions, map), here);
     }
 }
