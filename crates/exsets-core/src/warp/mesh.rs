@@ -451,7 +451,7 @@ fn silhouette_coverage(mesh: &CanonicalMesh) -> Vec<u8> {
         &mesh.boundary,
         &mut colour,
         (w, h),
-        Edges::Separate(&mut coverage),
+        Edges::Separate(Some(&mut coverage)),
     );
     coverage
 }

@@ -16,8 +16,10 @@ mod boundary;
 pub(crate) enum Edges<'a> {
     /// Multiply colour by coverage (antialiased output).
     Antialias,
-    /// Write colour unattenuated and the coverage (0–255) into the given per-pixel buffer.
-    Separate(&'a mut [u8]),
+    /// Write colour unattenuated and, where a per-pixel buffer is given, the coverage (0–255)
+    /// into it. Coverage depends on the destination vertices alone, so a caller that has it
+    /// already passes none.
+    Separate(Option<&'a mut [u8]>),
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -73,8 +75,6 @@ pub struct Warper {
     boundary: Vec<[u32; 2]>,
     /// The drawn triangles of the current call, set up.
     setups: Vec<Setup>,
-    /// Scratch for the coverage a canonical texture's warp writes.
-    pub(crate) coverage: Vec<u8>,
     #[cfg(test)]
     pub(crate) hits: Vec<u16>,
 }
@@ -229,7 +229,7 @@ impl Warper {
         for s in &setups {
             let cov = match &mut edges {
                 Edges::Antialias => None,
-                Edges::Separate(cov) => Some(&mut **cov),
+                Edges::Separate(cov) => cov.as_deref_mut(),
             };
             stats.interior_pixels +=
                 self.draw_centres(s, sampler, out, cov, (width, height), kernel);
@@ -270,7 +270,9 @@ impl Warper {
                     } else {
                         [0; 4]
                     };
-                    cov[slot.pixel] = (coverage * 255.0 + 0.5) as u8;
+                    if let Some(cov) = cov {
+                        cov[slot.pixel] = (coverage * 255.0 + 0.5) as u8;
+                    }
                 }
             }
             self.mask[slot.pixel] = 0;

@@ -90,11 +90,7 @@ impl CanonicalTexture {
         let frame = mesh.frame();
         let (w, h) = (frame.width() as usize, frame.height() as usize);
         let mut image = PremulImage::new(frame.width(), frame.height())?;
-        // Coverage depends on the frame vertices alone, so it is the mesh's own: the scratch
-        // only receives it.
-        let mut coverage = std::mem::take(&mut warper.coverage);
-        coverage.clear();
-        coverage.resize(w * h, 0);
+        // Coverage depends on the frame vertices alone: it is the mesh's, not drawn again.
         warper.rasterize(
             Grid::from(example_image),
             example_vertices,
@@ -103,10 +99,8 @@ impl CanonicalTexture {
             mesh.boundary_edges(),
             image.pixels_mut(),
             (w, h),
-            Edges::Separate(&mut coverage),
+            Edges::Separate(None),
         );
-        debug_assert_eq!(&coverage[..], &mesh.coverage()[..]);
-        warper.coverage = coverage;
         Ok(image)
     }
 
@@ -284,7 +278,7 @@ mod tests {
             mesh.boundary_edges(),
             &mut vec![[0; 4]; coverage.len()],
             (w as usize, h as usize),
-            Edges::Separate(&mut coverage),
+            Edges::Separate(Some(&mut coverage)),
         );
         assert_eq!(texture.coverage(), &coverage[..]);
         bleed_by_passes(expected.pixels_mut(), &coverage, w as usize, h as usize);
