@@ -14,7 +14,7 @@ use super::polygon::{
 };
 use super::raster::{Edges, Warper};
 use super::sample::TRANSPARENT;
-use super::texture::{BLEED_PX, BleedPlan};
+use super::texture::BleedPlan;
 
 /// Most interior vertices a mesh may have; a finer spacing is rejected.
 const MAX_INTERIOR: usize = 200_000;
@@ -281,8 +281,8 @@ impl CanonicalMesh {
         mesh.canonical_vertices = vertices;
         let coverage = silhouette_coverage(&mesh);
         let (w, h) = (frame.width as usize, frame.height as usize);
-        mesh.texel_runs = texel_runs(&coverage, w, h);
         mesh.bleed = BleedPlan::new(&coverage, w, h);
+        mesh.texel_runs = texel_runs(&coverage, &mesh.bleed);
         mesh.coverage = coverage.into();
         Ok(mesh)
     }
@@ -456,40 +456,20 @@ fn silhouette_coverage(mesh: &CanonicalMesh) -> Vec<u8> {
     coverage
 }
 
-/// The texels a texture built on a `w × h` frame of silhouette `coverage` can make non-zero:
-/// those within [`BLEED_PX`] (Chebyshev distance, as the bleed spreads over 8-neighbours) of
-/// a texel the silhouette covers.
-fn texel_runs(coverage: &[u8], w: usize, h: usize) -> Vec<(usize, usize)> {
+/// The texels a texture built on a frame of silhouette `coverage` can make non-zero: those
+/// the silhouette covers and those the bleed fills, as maximal row-major runs.
+fn texel_runs(coverage: &[u8], bleed: &BleedPlan) -> Vec<(usize, usize)> {
+    let mut live: Vec<bool> = coverage.iter().map(|&c| c > 0).collect();
+    for &t in bleed.targets() {
+        live[t] = true;
+    }
     let mut runs = Vec::new();
-    let mut near = vec![false; w];
-    for r in 0..h {
-        // Columns with a covered texel within BLEED_PX rows.
-        near.fill(false);
-        for rr in r.saturating_sub(BLEED_PX)..(r + BLEED_PX + 1).min(h) {
-            for (n, &c) in near.iter_mut().zip(&coverage[rr * w..(rr + 1) * w]) {
-                *n |= c > 0;
-            }
+    let mut start = 0;
+    for run in live.chunk_by(|a, b| a == b) {
+        if run[0] {
+            runs.push((start, start + run.len()));
         }
-        // Runs of those, widened by BLEED_PX columns and merged.
-        let mut x = 0;
-        while x < w {
-            if !near[x] {
-                x += 1;
-                continue;
-            }
-            let start = x;
-            while x < w && near[x] {
-                x += 1;
-            }
-            let (a, b) = (
-                r * w + start.saturating_sub(BLEED_PX),
-                r * w + (x + BLEED_PX).min(w),
-            );
-            match runs.last_mut() {
-                Some((_, end)) if *end >= a => *end = b,
-                _ => runs.push((a, b)),
-            }
-        }
+        start += run.len();
     }
     runs
 }

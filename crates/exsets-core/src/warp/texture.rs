@@ -184,6 +184,11 @@ impl BleedPlan {
         plan
     }
 
+    /// The texels the bleed fills (outside the silhouette), pass after pass.
+    pub(crate) fn targets(&self) -> &[usize] {
+        &self.targets
+    }
+
     /// Bleeds `pixels` (a texture of the plan's mesh, zero outside the silhouette). A pass
     /// reads only texels filled before it, so running the targets in order is the passes'
     /// result.
