@@ -284,13 +284,8 @@ impl Scene {
 
 fn to_image(pixmap: Pixmap) -> RgbaImage {
     let (w, h) = (pixmap.width(), pixmap.height());
-    // An opaque canvas (the scenes' own) is its straight colours already. Alpha is every
-    // fourth byte; eight bytes at a time.
-    const ALPHA: u64 = 0xff00_0000_ff00_0000;
-    let opaque = pixmap.data().chunks(8).all(|w| {
-        w.len() == 8 && u64::from_le_bytes(w.try_into().unwrap_or_default()) & ALPHA == ALPHA
-    });
-    let data = if opaque {
+    // An opaque canvas (the scenes' own) is its straight colours already.
+    let data = if exsets_core::warp::rgba_opaque(pixmap.data()) {
         pixmap.take()
     } else {
         pixmap.take_demultiplied()

@@ -34,8 +34,8 @@ pub use mesh::{
 };
 pub(crate) use mesh::{TEXELS_PER_PX_RULE, texels_per_px_ok};
 pub(crate) use polygon::signed_area2;
-pub use premul::PremulImage;
 pub(crate) use premul::check_size;
+pub use premul::{PremulImage, rgba_opaque};
 pub use raster::{Warper, warp};
 pub use stats::WarpStats;
 pub use texture::CanonicalTexture;

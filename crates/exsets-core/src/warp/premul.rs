@@ -222,6 +222,22 @@ pub(crate) fn check_size(field: &'static str, width: u32, height: u32) -> Result
     Ok(())
 }
 
+/// Whether every pixel of the RGBA bytes `rgba` (four a pixel) is opaque: its alpha, the
+/// fourth byte, 255. Eight bytes at a time; a trailing partial pixel counts as not opaque.
+/// Opaque pixels read the same straight or premultiplied.
+#[must_use]
+#[inline]
+pub fn rgba_opaque(rgba: &[u8]) -> bool {
+    const ALPHA: u64 = 0xff00_0000_ff00_0000;
+    let mut words = rgba.chunks_exact(8);
+    let all = words
+        .by_ref()
+        .map(|w| u64::from_le_bytes(w.try_into().unwrap_or_default()))
+        .fold(ALPHA, |m, w| m & w);
+    let tail = words.remainder();
+    all & ALPHA == ALPHA && (tail.is_empty() || tail.len() == 4 && tail[3] == 255)
+}
+
 /// Premultiplies straight RGBA bytes `src` into `dst` (as long). Opaque pixels, most of a
 /// rendered or photographed frame, are copied as they are, eight at a time where they can be.
 fn premultiply_bytes(src: &[u8], dst: &mut [u8]) {
@@ -238,13 +254,7 @@ fn premultiply_bytes(src: &[u8], dst: &mut [u8]) {
     };
     let mut blocks = src.chunks_exact(BLOCK).zip(dst.chunks_exact_mut(BLOCK));
     for (s, d) in blocks.by_ref() {
-        // Every fourth byte, alpha, is 255 in all eight pixels.
-        const ALPHA: u64 = 0xff00_0000_ff00_0000;
-        let all = s
-            .chunks_exact(8)
-            .map(|w| u64::from_le_bytes(w.try_into().unwrap_or_default()))
-            .fold(ALPHA, |m, w| m & w);
-        if all & ALPHA == ALPHA {
+        if rgba_opaque(s) {
             d.copy_from_slice(s);
         } else {
             pixels(s, d);
@@ -299,6 +309,22 @@ mod tests {
             assert_eq!(*q, [premul(r, a), premul(g, a), premul(b, a), a], "{p:?}");
         }
         assert!(premul_img.pixels().iter().any(|q| q[3] < 255 && q[0] > 0));
+    }
+
+    #[test]
+    fn opaque_means_every_alpha_byte_is_full() {
+        let mut px = [7u8, 8, 9, 255].repeat(5);
+        assert!(rgba_opaque(&px));
+        assert!(rgba_opaque(&[]));
+        for k in 0..5 {
+            let mut one = px.clone();
+            one[4 * k + 3] = 254;
+            assert!(!rgba_opaque(&one), "pixel {k}");
+        }
+        // Colour bytes do not count; a partial pixel is not opaque.
+        px[0] = 0;
+        assert!(rgba_opaque(&px));
+        assert!(!rgba_opaque(&px[..18]));
     }
 
     #[test]
