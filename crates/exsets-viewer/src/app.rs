@@ -407,11 +407,7 @@ fn learning_placeholder_ui(ui: &mut egui::Ui, job: Option<&LearnJob>) {
         Some(job) => {
             ui.vertical_centered(|ui| {
                 ui.add_space(ui.available_height() / 2.0 - 40.0);
-                ui.label(format!(
-                    "{} ({:.1} s)",
-                    job.stage().describe(),
-                    job.elapsed().as_secs_f64()
-                ));
+                ui.label(job.progress_line());
                 ui.add(egui::ProgressBar::new(job.stage().fraction()).desired_width(240.0));
             });
         }

@@ -214,6 +214,16 @@ impl LearnJob {
     pub fn elapsed(&self) -> Duration {
         self.started.elapsed()
     }
+
+    /// What the window shows of the job: its stage and time so far.
+    #[must_use]
+    pub fn progress_line(&self) -> String {
+        format!(
+            "{} ({:.1} s)",
+            self.stage().describe(),
+            self.elapsed().as_secs_f64()
+        )
+    }
 }
 
 impl Drop for LearnJob {
@@ -247,6 +257,11 @@ mod tests {
             .expect("the result is ready at the last wake")
             .unwrap();
         assert!(rx.try_recv().is_err(), "one wake a stage");
+        assert!(
+            job.progress_line().starts_with("done ("),
+            "{}",
+            job.progress_line()
+        );
         assert!(!state.learned().sets().is_empty());
         assert!(state.images().is_none());
     }

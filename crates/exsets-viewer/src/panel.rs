@@ -234,11 +234,7 @@ fn learning_ui(ui: &mut egui::Ui, app: &mut ViewerApp) {
         }
     });
     if let Some(job) = &app.job {
-        ui.label(format!(
-            "{} ({:.1} s)",
-            job.stage().describe(),
-            job.elapsed().as_secs_f64()
-        ));
+        ui.label(job.progress_line());
         ui.add(egui::ProgressBar::new(job.stage().fraction()));
     }
 }
