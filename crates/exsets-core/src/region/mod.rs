@@ -14,6 +14,7 @@
 //! Tolerances are absolute lengths resolved from a [`Tolerance`] (default `1e-9 ×` the
 //! bounding-box diagonal); errors are [`RegionError`].
 
+mod bvh;
 mod convex;
 mod delaunay3;
 mod error;

@@ -4,17 +4,18 @@
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 use super::RegionError;
-use super::grid::{Buckets, Grid};
+use super::bvh::Bvh;
+use super::grid::{Buckets, Grid, MARGIN_REL};
 use super::points::PointSet;
 
 /// The union of the members' Delaunay triangles whose three edges are all `≤ max_edge`, the
 /// Delaunay edges `≤ max_edge` in no kept triangle, and the members in neither.
 ///
-/// Queries go through a [`Grid`] over the bounding box: containment tests only the triangles
-/// bucketed in the query's cell, and the nearest point searches the boundary primitives
-/// (boundary edges, lone edges, lone points, in that order) cell ring by cell ring. Answers are
-/// those of a linear scan over everything: among primitives at the same distance, the first
-/// in that order wins.
+/// Containment tests only the triangles bucketed in the query's cell of a [`Grid`] over the
+/// bounding box, and the nearest point descends a hierarchy of the boundary primitives'
+/// boxes ([`Bvh`]; boundary edges, lone edges, lone points, in that order). Answers are those
+/// of a linear scan over everything: among primitives at the same distance, the first in that
+/// order wins.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Planar {
     pts: Vec<[f64; 2]>,
@@ -34,17 +35,21 @@ pub(crate) struct Planar {
     index: Box<Index>,
 }
 
-/// What queries use, built from the rest: the grid, its buckets and the primitives' geometry.
+/// What queries use, built from the rest: the triangles' grid and buckets, and the
+/// primitives' hierarchy and geometry.
 #[derive(Debug, Clone, PartialEq)]
 struct Index {
     grid: Grid,
     /// Kept triangles per cell.
     tri_cells: Buckets,
-    /// Primitives per cell: `0..boundary.len()` boundary edges, then lone edges, then lone
+    /// Over the primitives: `0..boundary.len()` boundary edges, then lone edges, then lone
     /// points.
-    prim_cells: Buckets,
-    /// Each primitive as a segment, ready for [`Segment::dist2`] (a point has `d = 0`).
+    prims: Bvh<2>,
+    /// Each primitive as a segment, ready for [`Segment::dist2`] (a point has `d = 0`), in the
+    /// hierarchy's leaf order ([`Bvh::order`])…
     segments: Vec<Segment>,
+    /// …and its index among the primitives.
+    prim_of: Vec<usize>,
 }
 
 /// A segment `a + t·d`, `t ∈ [0, 1]`, with `len2 = |d|²` computed once.
@@ -264,7 +269,7 @@ impl Planar {
         ))
     }
 
-    /// The region from its parts, with its grid index.
+    /// The region from its parts, with its index.
     fn assemble(
         pts: Vec<[f64; 2]>,
         triangles: Vec<[usize; 3]>,
@@ -283,22 +288,25 @@ impl Planar {
         let bbox = bbox_of(&pts);
         let mut lone_points = lone_points;
         lone_points.sort_unstable();
-        let prims = boundary.len() + lone_edges.len() + lone_points.len();
-        let grid = Grid::new(bbox, triangles.len().max(prims));
+        let grid = Grid::new(bbox, triangles.len());
         let tri_cells = grid.buckets(tri_bbox.iter().copied());
-        let prim_cells = grid.buckets(
-            boundary
-                .iter()
-                .chain(&lone_edges)
-                .map(|e| bbox_of(&[pts[e[0]], pts[e[1]]]))
-                .chain(lone_points.iter().map(|&i| bbox_of(&[pts[i]]))),
-        );
-        let segments = boundary
+        let prim_boxes: Vec<[[f64; 2]; 2]> = boundary
+            .iter()
+            .chain(&lone_edges)
+            .map(|e| bbox_of(&[pts[e[0]], pts[e[1]]]))
+            .chain(lone_points.iter().map(|&i| bbox_of(&[pts[i]])))
+            .map(|b| [[b[0], b[1]], [b[2], b[3]]])
+            .collect();
+        let size = bbox.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let hierarchy = Bvh::new(&prim_boxes, MARGIN_REL * size);
+        let all: Vec<Segment> = boundary
             .iter()
             .chain(&lone_edges)
             .map(|e| Segment::new(pts[e[0]], pts[e[1]]))
             .chain(lone_points.iter().map(|&i| Segment::new(pts[i], pts[i])))
             .collect();
+        let prim_of = hierarchy.order().to_vec();
+        let segments = prim_of.iter().map(|&k| all[k]).collect();
         Self {
             pts,
             triangles,
@@ -311,8 +319,9 @@ impl Planar {
             index: Box::new(Index {
                 grid,
                 tri_cells,
-                prim_cells,
+                prims: hierarchy,
                 segments,
+                prim_of,
             }),
         }
     }
@@ -382,29 +391,17 @@ impl Planar {
         // Starting from (0, +∞), only a finite distance is ever taken, as in a linear scan.
         let (mut best_k, mut best_d2) = (0, f64::INFINITY);
         let ix = &*self.index;
-        if ix.grid.is_single_cell() {
-            // Nothing to prune: a plain scan, in index order.
-            for (k, segment) in ix.segments.iter().enumerate() {
-                let d2 = segment.dist2(q);
-                if d2 <= limit2 && d2 < best_d2 {
-                    (best_k, best_d2) = (k, d2);
-                    if first {
-                        break;
-                    }
+        ix.prims.search(q, limit2, |position| {
+            let d2 = ix.segments[position].dist2(q);
+            let k = ix.prim_of[position];
+            if d2 <= limit2 && (d2 < best_d2 || (d2 == best_d2 && k < best_k)) {
+                (best_k, best_d2) = (k, d2);
+                if first {
+                    return -1.0;
                 }
             }
-        } else {
-            ix.grid.search(q, &ix.prim_cells, limit2, |k| {
-                let d2 = ix.segments[k].dist2(q);
-                if d2 <= limit2 && (d2 < best_d2 || (d2 == best_d2 && k < best_k)) {
-                    (best_k, best_d2) = (k, d2);
-                    if first {
-                        return None;
-                    }
-                }
-                Some(best_d2.min(limit2))
-            });
-        }
+            best_d2.min(limit2)
+        });
         (best_d2 < f64::INFINITY).then_some((best_k, best_d2))
     }
 
@@ -470,7 +467,7 @@ mod tests {
         Planar::build(&PointSet::try_from_points(pts).unwrap(), max_edge).unwrap()
     }
 
-    /// The linear scans the grid replaced: every kept triangle.
+    /// The linear scans the index replaced: every kept triangle.
     fn scan_in_triangle(p: &Planar, q: [f64; 2]) -> bool {
         (0..p.triangles.len()).any(|t| p.triangle_contains(t, q))
     }
@@ -516,7 +513,8 @@ mod tests {
         (c, d2.sqrt())
     }
 
-    /// The grid's answers are the scans' answers, bit for bit, within and beyond `limit`.
+    /// The index's answers (grid and hierarchy) are the scans' answers, bit for bit, within
+    /// and beyond `limit`.
     fn check_against_scan(p: &Planar, q: [f64; 2], tol: f64, limit: f64) {
         assert_eq!(
             p.contains(q, tol),
@@ -672,7 +670,7 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(64))]
 
         #[test]
-        fn grid_answers_equal_the_linear_scan(
+        fn indexed_answers_equal_the_linear_scan(
             pts in prop::collection::vec(prop::array::uniform2(-5.0..5.0f64), 1..60),
             max_edge in 0.3..6.0f64,
             tol in prop::sample::select(vec![1e-9, 1e-3, 0.2]),
@@ -689,7 +687,7 @@ mod tests {
         }
 
         #[test]
-        fn grid_answers_equal_the_scan_on_snapped_points(
+        fn indexed_answers_equal_the_scan_on_snapped_points(
             cells in prop::collection::vec((0..8i32, 0..8i32), 1..40),
             max_edge in 0.9..3.0f64,
             qs in prop::collection::vec((-8..24i32, -8..24i32), 32),

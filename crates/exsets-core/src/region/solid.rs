@@ -3,18 +3,19 @@
 //! of the tetrahedra and of the points in none of them.
 
 use super::RegionError;
-use super::grid::Buckets;
+use super::bvh::{Bvh, box_dist2};
+use super::grid::{Buckets, MARGIN_REL};
 use super::grid3::{Aabb, Grid3};
 use super::points::{PointSet, dist2};
 
 /// A union of tetrahedra and lone points in 3-D.
 ///
-/// Containment tests the tetrahedra of the query's grid cell whose bounding box holds it against
-/// their four face planes; the nearest point of a query outside is the nearest point of the
-/// union's boundary (the faces of exactly one tetrahedron) or of a lone point, found by a
-/// search of the grid's cells outwards from the query's ([`Grid3`]) that skips every cell and
-/// primitive whose bounding box is farther than the best so far. Both give what a scan of every
-/// tetrahedron and primitive gives.
+/// Containment tests the tetrahedra of the query's grid cell ([`Grid3`]) whose bounding box
+/// holds it against their four face planes; the nearest point of a query outside is the
+/// nearest point of the union's boundary (the faces of exactly one tetrahedron) or of a lone
+/// point, found by a descent of a hierarchy of their bounding boxes ([`Bvh`]) that skips every
+/// subtree and primitive whose box is farther than the best so far. Both give what a scan of
+/// every tetrahedron and primitive gives.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Solid {
     /// Positively oriented (`(b − a) · ((c − a) × (d − a)) > 0`), as input indices.
@@ -24,23 +25,25 @@ pub(crate) struct Solid {
     planes: Vec<[[f64; 4]; 4]>,
     tet_bbox: Vec<Aabb>,
     /// Faces of exactly one tetrahedron, and lone points (`[i, i, i]`), ready for the nearest
-    /// point.
+    /// point, in the order of the hierarchy's leaves ([`Bvh::order`]).
     prims: Vec<Triangle>,
     prim_bbox: Vec<Aabb>,
+    /// Each primitive's rank in ascending order of its corners (faces, then lone points): the
+    /// order in which a scan breaks ties.
+    prim_rank: Vec<usize>,
     lone_points: Vec<usize>,
     volume: f64,
     /// Behind a box, so that a region stays small beside the other kinds.
     index: Box<Index>,
 }
 
-/// One grid over the points' box, for both kinds of item.
+/// The tetrahedra's grid over the points' box, and the primitives' hierarchy.
 #[derive(Debug, Clone, PartialEq)]
 struct Index {
     grid: Grid3,
     /// The tetrahedra per cell of `grid`.
     tet_cells: Buckets,
-    /// The primitives per cell of `grid`.
-    prim_cells: Buckets,
+    prims: Bvh<3>,
 }
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -68,16 +71,6 @@ fn aabb(points: &[[f64; 3]]) -> Aabb {
         }
     }
     b
-}
-
-/// Squared distance from `q` to the box (0 inside).
-fn box_dist2(b: &Aabb, q: [f64; 3]) -> f64 {
-    (0..3)
-        .map(|k| {
-            let d = (b[0][k] - q[k]).max(q[k] - b[1][k]).max(0.0);
-            d * d
-        })
-        .sum()
 }
 
 /// A triangle `a, b, c` (possibly a point, `a = b = c`).
@@ -248,23 +241,25 @@ impl Solid {
             c: pts[i],
         }));
         let prim_bbox: Vec<Aabb> = prims.iter().map(|t| aabb(&[t.a, t.b, t.c])).collect();
-        // The grid is sized by the primitives, which the nearest-point search walks; the
-        // tetrahedra share it.
-        let bbox = aabb(&pts);
-        let (grid, prim_cells) = Grid3::with_buckets(bbox, &prim_bbox);
-        let tet_cells = grid.buckets(&tet_bbox);
+        let (grid, tet_cells) = Grid3::with_buckets(aabb(&pts), &tet_bbox);
+        let size = pts.iter().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let prim_index = Bvh::new(&prim_bbox, MARGIN_REL * size);
+        let prim_rank = prim_index.order().to_vec();
+        let prims = prim_rank.iter().map(|&k| prims[k]).collect();
+        let prim_bbox = prim_rank.iter().map(|&k| prim_bbox[k]).collect();
         Ok(Self {
             tets,
             planes,
             tet_bbox,
             prims,
             prim_bbox,
+            prim_rank,
             lone_points,
             volume,
             index: Box::new(Index {
                 grid,
                 tet_cells,
-                prim_cells,
+                prims: prim_index,
             }),
         })
     }
@@ -318,46 +313,24 @@ impl Solid {
         // Every `d2` with `sqrt(d2) ≤ limit` is `≤ best2` (room for rounding), so a point
         // exactly `limit` away, a tie with a distance found elsewhere, is found.
         let limit2 = limit * limit * (1.0 + 1e-12);
-        let ix = &*self.index;
-        let best = if ix.grid.is_single_cell() {
-            self.nearest_prim_scan(q, limit2)
-        } else {
-            // The scan's answer in any order: the nearest primitive, the last in index order
-            // among equally near ones (the scan replaces its best on a tie).
-            let mut best: Option<(usize, [f64; 3], f64)> = None;
-            let mut best2 = limit2;
-            ix.grid.search(q, &ix.prim_cells, limit2, |k| {
-                if box_dist2(&self.prim_bbox[k], q) <= best2 {
-                    let p = self.prims[k].nearest(q);
-                    let d2 = dist2(&p, &q);
-                    if d2 <= best2 && best.is_none_or(|(b, _, bd2)| d2 < bd2 || k > b) {
-                        best2 = d2;
-                        best = Some((k, p, d2));
-                    }
+        // The scan's answer in any order: the nearest primitive, the last in rank among equally
+        // near ones (the scan replaces its best on a tie).
+        let mut best: Option<(usize, [f64; 3], f64)> = None;
+        let mut best2 = limit2;
+        self.index.prims.search(q, limit2, |k| {
+            if box_dist2(&self.prim_bbox[k], q) <= best2 {
+                let p = self.prims[k].nearest(q);
+                let d2 = dist2(&p, &q);
+                let rank = self.prim_rank[k];
+                if d2 <= best2 && best.is_none_or(|(b, _, bd2)| d2 < bd2 || rank > b) {
+                    best2 = d2;
+                    best = Some((rank, p, d2));
                 }
-                Some(best2)
-            });
-            best.map(|(_, p, d2)| (p, d2.sqrt()))
-        };
+            }
+            best2
+        });
+        let best = best.map(|(_, p, d2)| (p, d2.sqrt()));
         best.filter(|&(_, d)| d <= limit)
-    }
-
-    /// The nearest primitive's nearest point and its distance, by a scan of every primitive
-    /// (the last among equally near ones), within squared distance `limit2`.
-    fn nearest_prim_scan(&self, q: [f64; 3], mut best2: f64) -> Option<([f64; 3], f64)> {
-        let mut best = None;
-        for (prim, b) in self.prims.iter().zip(&self.prim_bbox) {
-            if box_dist2(b, q) > best2 {
-                continue;
-            }
-            let p = prim.nearest(q);
-            let d2 = dist2(&p, &q);
-            if d2 <= best2 {
-                best2 = d2;
-                best = Some((p, d2.sqrt()));
-            }
-        }
-        best
     }
 }
 
@@ -402,7 +375,8 @@ mod tests {
         assert!(s.nearest_within([3.0, 0.5, 0.5], 1.0).is_none());
     }
 
-    /// What the grid replaces: every tetrahedron, then every primitive, in index order.
+    /// What the grid and the hierarchy replace: every tetrahedron, then every primitive, in
+    /// rank order.
     fn scan(s: &Solid, q: [f64; 3], limit: f64) -> Option<([f64; 3], f64)> {
         for (t, planes) in s.planes.iter().enumerate() {
             if box_dist2(&s.tet_bbox[t], q) <= 0.0
@@ -413,14 +387,28 @@ mod tests {
                 return Some((q, 0.0));
             }
         }
-        s.nearest_prim_scan(q, limit * limit * (1.0 + 1e-12))
-            .filter(|&(_, d)| d <= limit)
+        let mut best2 = limit * limit * (1.0 + 1e-12);
+        let mut best = None;
+        let mut by_rank: Vec<usize> = (0..s.prims.len()).collect();
+        by_rank.sort_unstable_by_key(|&k| s.prim_rank[k]);
+        for (prim, b) in by_rank.iter().map(|&k| (&s.prims[k], &s.prim_bbox[k])) {
+            if box_dist2(b, q) > best2 {
+                continue;
+            }
+            let p = prim.nearest(q);
+            let d2 = dist2(&p, &q);
+            if d2 <= best2 {
+                best2 = d2;
+                best = Some((p, d2.sqrt()));
+            }
+        }
+        best.filter(|&(_, d)| d <= limit)
     }
 
-    /// The grid's answers equal a scan's, bit for bit, on regions of many tetrahedra with holes
+    /// The index's answers equal a scan's, bit for bit, on regions of many tetrahedra with holes
     /// and lone points, a flat one among them, at queries inside, near, between and far.
     #[test]
-    fn the_grid_answers_as_a_scan_of_every_tetrahedron_and_face() {
+    fn indexed_answers_equal_a_scan_of_every_tetrahedron_and_face() {
         let mut rng = crate::rng::SplitMix64::new(41);
         for case in 0..12 {
             let n = [12, 40, 150, 400][case % 4];
@@ -446,9 +434,6 @@ mod tests {
             let tets: Vec<[usize; 4]> = all.into_iter().filter(|_| rng.uniform() < 0.65).collect();
             let points = PointSet::try_from_points(&pts).unwrap();
             let s = Solid::from_tetrahedra(&points, tets).unwrap();
-            if n >= 150 {
-                assert!(!s.index.grid.is_single_cell(), "case {case}");
-            }
             for _ in 0..400 {
                 let q = [
                     rng.uniform() * 16.0 - 3.0,
