@@ -13,7 +13,7 @@
 //! look at.
 
 /// Most items per leaf.
-const LEAF: usize = 4;
+const LEAF: usize = 8;
 
 /// An axis-aligned box in `D` dimensions, `[min, max]`.
 pub(crate) type Aabb<const D: usize> = [[f64; D]; 2];
