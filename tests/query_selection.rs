@@ -181,3 +181,69 @@ fn a_steady_state_query_allocates_nothing() {
         assert_eq!(allocations() - before, 0, "{validity:?}");
     }
 }
+
+/// A walk of 600 steps in `[0, 10]³` and a figure of its 3-D parameter: a ring of 24 points
+/// whose radius, squash and twist follow the three coordinates.
+fn walk_3d() -> ExampleSeq {
+    let mut p = [5.0_f64, 5.0, 5.0];
+    let mut v = [0.3_f64, 0.0, 0.1];
+    let examples = (0..600_u32)
+        .map(|i| {
+            // A deterministic wobble in place of a random generator.
+            let t = f64::from(i);
+            let push = [
+                (0.37 * t).sin(),
+                (0.23 * t + 1.0).sin(),
+                (0.31 * t + 2.0).cos(),
+            ];
+            for k in 0..3 {
+                v[k] = 0.9 * v[k] + 0.06 * push[k];
+                if !(1.0..9.0).contains(&(p[k] + v[k])) {
+                    v[k] = -v[k];
+                }
+                p[k] += v[k];
+            }
+            let shape = (0..24)
+                .map(|j| {
+                    let a = std::f64::consts::TAU * f64::from(j) / 24.0 + 0.2 * p[2];
+                    glam::DVec2::new(
+                        (10.0 + p[0]) * a.cos(),
+                        (10.0 + p[0]) * (1.0 + 0.05 * p[1]) * a.sin(),
+                    )
+                })
+                .collect();
+            exsets_core::Example::new(p.to_vec(), shape)
+        })
+        .collect();
+    ExampleSeq::new(examples).expect("examples")
+}
+
+#[test]
+fn a_steady_state_query_of_a_three_dimensional_parameter_allocates_nothing() {
+    let examples = walk_3d();
+    // Queries over a box wider than the walk's: most are clamped, and their bounds measure
+    // the lateral term in 3-D.
+    let qs: Vec<[f64; 3]> = (0..512_u32)
+        .map(|i| {
+            let c = |k: u32| -3.0 + 16.0 * f64::from((i >> (3 * k)) & 7) / 7.0;
+            [c(0), c(1), c(2)]
+        })
+        .collect();
+    for validity in [RegionRule::Validated, RegionRule::Support { max_edge: 1.5 }] {
+        let params = LearnParams::new(0.05)
+            .with_seeds(Seeds::Every(8))
+            .with_validity(validity);
+        let learned = learn_trajectory(&examples, params).expect("learn");
+        let model = SetModel::new(&examples, &learned).expect("model");
+        assert!(model.set_count() > 1, "{validity:?}");
+        let mut out = Synthesis::with_sizes(model.shape_len(), model.param_dim());
+        model.synthesize_into(&qs[0], &mut out).expect("query");
+        let (before, mut clamped) = (allocations(), 0);
+        for q in &qs {
+            model.synthesize_into(q, &mut out).expect("query");
+            clamped += usize::from(out.clamped);
+        }
+        assert_eq!(allocations() - before, 0, "{validity:?}");
+        assert!(clamped * 2 > qs.len(), "{clamped} of {} clamped", qs.len());
+    }
+}

@@ -1,12 +1,13 @@
 //! [`Hull`]: the convex hull of a point set in any dimension.
 
 use serde::{Deserialize, Serialize};
+use smallvec::SmallVec;
 
 use super::geometry::Geometry;
 use super::points::{PointSet, dist2};
 use super::polygon::Polygon;
 use super::span::AffineSpan;
-use super::wolfe::nearest_in_hull;
+use super::wolfe::{INLINE_DIM, nearest_in_hull_of_all};
 use super::{RegionError, Tolerance};
 
 mod vertices;
@@ -374,7 +375,7 @@ impl Hull {
     /// Fast path: when `q` or `out` has the wrong length (a `debug_assert` in debug builds),
     /// `out` is left alone and NaN is returned; a non-finite query gives NaN. Use
     /// [`try_nearest_point_into`](Self::try_nearest_point_into) for errors. Allocation-free
-    /// unless the span has dimension ≥ 3.
+    /// unless the span has dimension above 8.
     #[inline]
     pub fn nearest_point_into(&self, q: &[f64], out: &mut [f64]) -> f64 {
         debug_assert_eq!(q.len(), self.dim(), "query dimension");
@@ -451,11 +452,10 @@ impl Hull {
                 (off2 + d * d).sqrt()
             }
             Shape::Polytope { coords, .. } => {
-                let mut t = vec![0.0; k];
+                let mut t: SmallVec<[f64; INLINE_DIM]> = smallvec::smallvec![0.0; k];
                 let off2 = self.span.project(q, &mut t);
-                let members: Vec<usize> = (0..coords.len() / k).collect();
-                let mut near = vec![0.0; k];
-                let d = nearest_in_hull(coords, k, &members, None, &t, &mut near);
+                let mut near: SmallVec<[f64; INLINE_DIM]> = smallvec::smallvec![0.0; k];
+                let d = nearest_in_hull_of_all(coords, k, &t, &mut near);
                 if let Some(out) = out {
                     self.span.lift(&near, out);
                 }

@@ -40,4 +40,4 @@ pub use tolerance::Tolerance;
 
 pub(crate) use delaunay3::tetrahedralize;
 pub(crate) use points::{MAX_COORD, bbox_of, box_scale, lexicographic};
-pub(crate) use wolfe::nearest_in_hull;
+pub(crate) use wolfe::nearest_in_hull_of_all;

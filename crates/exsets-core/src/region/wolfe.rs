@@ -5,6 +5,15 @@
 //! set ("corral") stays affinely independent, so its size never exceeds `k + 1`; every minor
 //! cycle solves a small least-squares problem over the corral.
 
+use smallvec::SmallVec;
+
+/// The dimensions up to which the algorithm's buffers live on the stack (beyond, on the heap):
+/// the error bound's lateral term calls it at query time, which allocates nothing.
+pub(crate) const INLINE_DIM: usize = 8;
+
+/// A corral's worth (`k + 1`) of indices or weights.
+type Corral<T> = SmallVec<[T; INLINE_DIM + 1]>;
+
 /// Nearest point of `conv{pts[j] : j in members, j != skip}` to `q`, in dimension `k`.
 ///
 /// `pts` is row-major with rows of length `k`. Writes the nearest point into `out` (length `k`)
@@ -14,6 +23,25 @@ pub(crate) fn nearest_in_hull(
     k: usize,
     members: &[usize],
     skip: Option<usize>,
+    q: &[f64],
+    out: &mut [f64],
+) -> f64 {
+    let live = || members.iter().copied().filter(|&j| Some(j) != skip);
+    wolfe(pts, k, live, members.len(), q, out)
+}
+
+/// [`nearest_in_hull`] of every row of `pts`.
+pub(crate) fn nearest_in_hull_of_all(pts: &[f64], k: usize, q: &[f64], out: &mut [f64]) -> f64 {
+    let n = pts.len().checked_div(k).unwrap_or(0);
+    wolfe(pts, k, || 0..n, n, q, out)
+}
+
+/// Wolfe's algorithm over the rows `live()` of `pts`, of which there are at most `count`.
+fn wolfe<I: Iterator<Item = usize>>(
+    pts: &[f64],
+    k: usize,
+    live: impl Fn() -> I,
+    count: usize,
     q: &[f64],
     out: &mut [f64],
 ) -> f64 {
@@ -28,7 +56,6 @@ pub(crate) fn nearest_in_hull(
     };
     let norm2_shifted =
         |j: usize| -> f64 { row(j).iter().zip(q).map(|(p, q)| (p - q) * (p - q)).sum() };
-    let live = || members.iter().copied().filter(|&j| Some(j) != skip);
 
     // Start at the member nearest to q.
     let mut start = None;
@@ -44,14 +71,14 @@ pub(crate) fn nearest_in_hull(
         out.copy_from_slice(q);
         return f64::INFINITY;
     };
-    let mut corral: Vec<usize> = vec![j0];
-    let mut lambda: Vec<f64> = vec![1.0];
-    let mut x: Vec<f64> = row(j0).iter().zip(q).map(|(p, q)| p - q).collect();
-    let mut alpha: Vec<f64> = Vec::with_capacity(k + 1);
+    let mut corral: Corral<usize> = smallvec::smallvec![j0];
+    let mut lambda: Corral<f64> = smallvec::smallvec![1.0];
+    let mut x: SmallVec<[f64; INLINE_DIM]> = row(j0).iter().zip(q).map(|(p, q)| p - q).collect();
+    let mut alpha: Corral<f64> = SmallVec::new();
     let mut scratch = Scratch::new(k);
     let tiny = 1e-28 * max_norm2.max(f64::MIN_POSITIVE);
 
-    let max_major = 100 + 20 * members.len();
+    let max_major = 100 + 20 * count;
     for _ in 0..max_major {
         let xx: f64 = x.iter().map(|v| v * v).sum();
         if xx <= tiny {
@@ -81,7 +108,8 @@ pub(crate) fn nearest_in_hull(
                 return finish(&x, q, out);
             }
             if alpha.iter().all(|&a| a > 0.0) {
-                lambda.clone_from(&alpha);
+                lambda.clear();
+                lambda.extend_from_slice(&alpha);
                 break;
             }
             // Step from lambda towards alpha until the first weight reaches zero.
@@ -143,17 +171,19 @@ fn finish(x: &[f64], q: &[f64], out: &mut [f64]) -> f64 {
 
 /// Buffers for the corral's least-squares problem.
 struct Scratch {
-    diff: Vec<f64>,
-    gram: Vec<f64>,
-    rhs: Vec<f64>,
+    diff: SmallVec<[f64; INLINE_DIM * INLINE_DIM]>,
+    gram: SmallVec<[f64; INLINE_DIM * INLINE_DIM]>,
+    rhs: Corral<f64>,
 }
 
 impl Scratch {
     fn new(k: usize) -> Self {
+        // At most `k` difference vectors of `k` and a `k × k` system: the corral holds at most
+        // `k + 1` points.
         Self {
-            diff: Vec::with_capacity((k + 1) * k),
-            gram: Vec::with_capacity((k + 1) * (k + 1)),
-            rhs: Vec::with_capacity(k + 1),
+            diff: SmallVec::with_capacity(k * k),
+            gram: SmallVec::with_capacity(k * k),
+            rhs: SmallVec::with_capacity(k + 1),
         }
     }
 
@@ -165,7 +195,7 @@ impl Scratch {
         k: usize,
         corral: &[usize],
         q: &[f64],
-        alpha: &mut Vec<f64>,
+        alpha: &mut Corral<f64>,
     ) -> bool {
         let m = corral.len() - 1;
         let p0 = &pts[corral[0] * k..(corral[0] + 1) * k];

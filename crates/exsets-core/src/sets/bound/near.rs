@@ -216,16 +216,8 @@ fn outside_hull<'a>(centre: &impl Fn(usize) -> &'a [f64], count: usize, x: &[f64
             for j in 0..count {
                 pts[j * dim..(j + 1) * dim].copy_from_slice(centre(j));
             }
-            let members: [usize; MAX_HULL_CENTRES + 1] = std::array::from_fn(|j| j);
             let mut nearest = [0.0; 8];
-            crate::region::nearest_in_hull(
-                &pts[..count * dim],
-                dim,
-                &members[..count],
-                None,
-                x,
-                &mut nearest[..dim],
-            )
+            crate::region::nearest_in_hull_of_all(&pts[..count * dim], dim, x, &mut nearest[..dim])
         }
     }
 }
