@@ -1,5 +1,6 @@
 //! A bounding-volume hierarchy over items' axis-aligned boxes (crate-private), for the nearest
-//! item to a query: the boundary faces and lone points of a 3-D region.
+//! item to a query: the boundary primitives of a planar or 3-D region (edges or faces, and lone
+//! points).
 //!
 //! The tree splits the items at the median of their boxes' centres along the longest axis of
 //! those centres' spread, down to leaves of at most [`LEAF`] items. A search descends into
@@ -8,12 +9,17 @@
 //! around it.
 //!
 //! Exactness: a node's box is the exact union (componentwise minimum and maximum) of its
-//! items' boxes, grown by the caller's margin, and a box's squared distance ([`box_dist2`]) is
-//! monotone in the box, so no node is skipped whose items' boxes a scan would still have to
-//! look at.
+//! items' boxes, grown by a margin far above rounding error, and a box's squared distance
+//! ([`box_dist2`]) is monotone in the box, so no node is skipped whose items' boxes a scan
+//! would still have to look at, nor one holding an item whose computed nearest point strays
+//! from its box by rounding.
 
 /// Most items per leaf.
 const LEAF: usize = 8;
+
+/// The nodes' margin, relative to the largest coordinate of the items' boxes (rounding error
+/// is ~1e-16 of it).
+const MARGIN_REL: f64 = 1e-9;
 
 /// An axis-aligned box in `D` dimensions, `[min, max]`.
 pub(crate) type Aabb<const D: usize> = [[f64; D]; 2];
@@ -48,10 +54,14 @@ pub(crate) struct Bvh<const D: usize> {
 }
 
 impl<const D: usize> Bvh<D> {
-    /// The hierarchy over `boxes` (item `k` has box `boxes[k]`),
-    /// each grown by `margin` on every side: a caller whose items' computed nearest points
-    /// may stray from their boxes by rounding passes a margin above it.
-    pub(crate) fn new(boxes: &[Aabb<D>], margin: f64) -> Self {
+    /// The hierarchy over `boxes` (item `k` has box `boxes[k]`, finite).
+    pub(crate) fn new(boxes: &[Aabb<D>]) -> Self {
+        let size = boxes
+            .iter()
+            .flatten()
+            .flatten()
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
+        let margin = MARGIN_REL * size;
         let mut items: Vec<usize> = (0..boxes.len()).collect();
         let centre = |k: usize| -> [f64; D] {
             let b = &boxes[k];
@@ -200,7 +210,7 @@ mod tests {
     fn every_item_within_the_limit_is_offered_once() {
         for n in [0, 1, 3, 4, 5, 17, 200, 1000] {
             let b = boxes(n, n as u64 + 1);
-            let bvh = Bvh::new(&b, 0.0);
+            let bvh = Bvh::new(&b);
             let mut items = bvh.items.clone();
             items.sort_unstable();
             assert_eq!(items, (0..n).collect::<Vec<_>>());
@@ -230,7 +240,7 @@ mod tests {
     #[test]
     fn the_nearest_box_is_found_as_by_a_scan() {
         let b = boxes(500, 3);
-        let bvh = Bvh::new(&b, 0.0);
+        let bvh = Bvh::new(&b);
         let mut rng = crate::rng::SplitMix64::new(11);
         for _ in 0..200 {
             let q: [f64; 3] = std::array::from_fn(|_| rng.uniform() * 30.0 - 10.0);
@@ -262,7 +272,7 @@ mod tests {
                 [[x, 0.0], [x + 0.5, 1.0]]
             })
             .collect();
-        let bvh = Bvh::new(&b, 0.0);
+        let bvh = Bvh::new(&b);
         let mut offered = Vec::new();
         bvh.search([10.2, 0.5], 0.0, |position| {
             offered.push(bvh.order()[position]);

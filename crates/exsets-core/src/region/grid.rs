@@ -15,10 +15,6 @@ pub(crate) const CELLS_PER_ITEM: f64 = 0.25;
 /// Up to this many items, one cell: a scan of so few costs no more than finding a cell.
 pub(crate) const SINGLE_CELL_ITEMS: usize = 16;
 
-/// Relative safety margin on distance lower bounds (rounding error is ~1e-16), for the
-/// regions' hierarchies and the model's cells.
-pub(crate) const MARGIN_REL: f64 = 1e-9;
-
 /// The grid's geometry: `cols × rows` equal cells over `[lo, hi]`.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Grid {

@@ -5,7 +5,7 @@ use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 use super::RegionError;
 use super::bvh::Bvh;
-use super::grid::{Buckets, Grid, MARGIN_REL};
+use super::grid::{Buckets, Grid};
 use super::points::PointSet;
 
 /// The union of the members' Delaunay triangles whose three edges are all `≤ max_edge`, the
@@ -297,8 +297,7 @@ impl Planar {
             .chain(lone_points.iter().map(|&i| bbox_of(&[pts[i]])))
             .map(|b| [[b[0], b[1]], [b[2], b[3]]])
             .collect();
-        let size = bbox.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let hierarchy = Bvh::new(&prim_boxes, MARGIN_REL * size);
+        let hierarchy = Bvh::new(&prim_boxes);
         let all: Vec<Segment> = boundary
             .iter()
             .chain(&lone_edges)

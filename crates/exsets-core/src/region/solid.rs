@@ -4,7 +4,7 @@
 
 use super::RegionError;
 use super::bvh::{Bvh, box_dist2};
-use super::grid::{Buckets, MARGIN_REL};
+use super::grid::Buckets;
 use super::grid3::{Aabb, Grid3};
 use super::points::{PointSet, dist2};
 
@@ -242,8 +242,7 @@ impl Solid {
         }));
         let prim_bbox: Vec<Aabb> = prims.iter().map(|t| aabb(&[t.a, t.b, t.c])).collect();
         let (grid, tet_cells) = Grid3::with_buckets(aabb(&pts), &tet_bbox);
-        let size = pts.iter().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let prim_index = Bvh::new(&prim_bbox, MARGIN_REL * size);
+        let prim_index = Bvh::new(&prim_bbox);
         let prim_rank = prim_index.order().to_vec();
         let prims = prim_rank.iter().map(|&k| prims[k]).collect();
         let prim_bbox = prim_rank.iter().map(|&k| prim_bbox[k]).collect();
