@@ -7,7 +7,6 @@ use super::cells::Candidate;
 use super::error::{SelectError, check_query};
 use super::model::{SetModel, squared_distance};
 use super::synthesis::{Synthesis, Synthesizer};
-use crate::sets::Near;
 
 impl SetModel {
     /// [`SetModel::choose`] among every set: among the sets of `x`'s cell, where the model
@@ -158,25 +157,21 @@ impl SetModel {
         let centres = entry.net.fitted().centres();
         let dim = x.len();
         let eps = self.epsilon;
-        // Most clamp targets are vouched for already.
-        let near = entry.near(param_used);
-        let (nearest, outside) = Near::distances(near);
-        let here = bound.at_distances(nearest, outside);
-        if bound.at_distance(nearest) <= eps {
-            return (distance, Some(here));
-        }
-        let Some(near) = near else {
-            return (distance, Some(here));
+        // Most clamp targets are vouched for already. The bound's lateral term, the costly
+        // part, is computed only for the point the answer keeps.
+        let nearest = entry.nearest_centre(param_used);
+        let Some((near, d)) = nearest else {
+            return (distance, Some(entry.bound_from(param_used, None)));
         };
-        let (c, d) = (
-            &centres[near.centre * dim..(near.centre + 1) * dim],
-            near.distance,
-        );
+        if bound.at_distance(d) <= eps {
+            return (distance, Some(entry.bound_from(param_used, nearest)));
+        }
+        let c = &centres[near * dim..(near + 1) * dim];
         // Every point nearer a centre than this is within ε, whatever centre is nearest.
         let reach = bound.reach(eps);
         let mut moved = [0.0; 8];
         if dim > moved.len() {
-            return (distance, Some(here));
+            return (distance, Some(entry.bound_from(param_used, nearest)));
         }
         let moved = &mut moved[..dim];
         let point = |t: f64, moved: &mut [f64]| {
@@ -188,14 +183,13 @@ impl SetModel {
             point(t, moved);
             if entry.region.contains(moved) {
                 param_used.copy_from_slice(moved);
-                let (nearest, outside) = entry.nearest_and_outside(param_used);
                 return (
                     squared_distance(x, param_used).sqrt(),
-                    Some(bound.at_distances(nearest, outside)),
+                    Some(entry.bound_from(param_used, entry.nearest_centre(param_used))),
                 );
             }
         }
-        (distance, Some(here))
+        (distance, Some(entry.bound_from(param_used, nearest)))
     }
 
     /// Answers query `x` from set `set`, chosen with the clamping `distance` to

@@ -36,6 +36,23 @@ impl Entry {
         self.neighbourhoods.near(self.net.fitted().centres(), x)
     }
 
+    /// The nearest centre to `x` and its distance: the cheap part of [`Self::near`].
+    #[inline]
+    pub(super) fn nearest_centre(&self, x: &[f64]) -> Option<(usize, f64)> {
+        Neighbourhoods::nearest(self.net.fitted().centres(), x)
+    }
+
+    /// The bound at `x`, whose nearest centre [`Self::nearest_centre`] found.
+    #[inline]
+    pub(super) fn bound_from(&self, x: &[f64], nearest: Option<(usize, f64)>) -> f64 {
+        let near = nearest.map(|n| {
+            self.neighbourhoods
+                .near_from(self.net.fitted().centres(), x, n)
+        });
+        let (distance, outside) = Near::distances(near);
+        self.bound.at_distances(distance, outside)
+    }
+
     /// `(distance, outside)` of [`Self::near`].
     #[inline]
     pub(super) fn nearest_and_outside(&self, x: &[f64]) -> (f64, f64) {

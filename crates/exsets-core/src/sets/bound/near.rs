@@ -119,7 +119,20 @@ impl Neighbourhoods {
     /// [`Near`] for `x` among `centres`; `None` for no centre.
     #[inline]
     pub(crate) fn near(&self, centres: &[f64], x: &[f64]) -> Option<Near> {
-        let nearest = nearest_index(centres, x)?;
+        let nearest = Self::nearest(centres, x)?;
+        Some(self.near_from(centres, x, nearest))
+    }
+
+    /// The nearest of `centres` to `x` and its distance (the first of equally near ones), the
+    /// cheap part of [`Self::near`]; `None` for no centre.
+    #[inline]
+    pub(crate) fn nearest(centres: &[f64], x: &[f64]) -> Option<(usize, f64)> {
+        nearest_index(centres, x)
+    }
+
+    /// [`Self::near`], given what [`Self::nearest`] found for `x`.
+    #[inline]
+    pub(crate) fn near_from(&self, centres: &[f64], x: &[f64], nearest: (usize, f64)) -> Near {
         let row = self.row(nearest.0);
         let count = 1 + row.len();
         let member = |j: usize| {
@@ -129,7 +142,7 @@ impl Neighbourhoods {
                 row[j - 1] as usize
             }
         };
-        Some(near_with(centres, x, nearest, member, count))
+        near_with(centres, x, nearest, member, count)
     }
 }
 
