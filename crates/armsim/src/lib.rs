@@ -1,13 +1,13 @@
 //! The paper's synthetic arm world (Darrell 1998, Fig. 1): a planar two-link arm whose inverse
-//! kinematics switches between elbow-up and elbow-down to avoid obstacles, so its appearance is
-//! a discontinuous function of the hand position. It provides the arm ([`Arm`], forward and
-//! inverse kinematics for both [`Elbow`] solutions), obstacles and scenes with built-in
-//! [`Preset`]s, the arm's contour as a fixed number of corresponding points
-//! ([`ContourLayout`]), textured anti-aliased images ([`Scene::render`]), seeded example
-//! trajectories ([`Scene::random_walk`], [`Scene::lissajous`], [`Scene::grid`]), and ground
-//! truth for evaluation: the true pose and contour at any hand position ([`Scene::truth`]) and a
-//! validity metric for any contour ([`Scene::validity`]). Coordinates are image pixels, y down;
-//! an example's parameter is the hand position in those pixels.
+//! kinematics switches between elbow-up and elbow-down to avoid obstacles, so its appearance is a
+//! discontinuous function of the hand position. It provides the arm ([`Arm`], forward and inverse
+//! kinematics for both [`Elbow`] solutions), obstacles and scenes with built-in [`Preset`]s, the
+//! arm's contour as a fixed number of corresponding points ([`ContourLayout`]), textured
+//! anti-aliased images ([`Scene::render`]), seeded example trajectories ([`Scene::random_walk`],
+//! [`Scene::lissajous`], [`Scene::grid`]), a variant with a 3-D parameter ([`Rail`]: the shoulder
+//! on a rail), and ground truth for evaluation: the true pose and contour at any hand position
+//! ([`Scene::truth`]) and a validity metric for any contour ([`Scene::validity`]). Coordinates are
+//! image pixels, y down; an example's parameter is the hand position in those pixels.
 //!
 //! Dependencies point one way: armsim depends on nothing of exsets but `exsets-core`'s plain
 //! data types ([`exsets_core::Example`], [`exsets_core::ExampleSeq`], [`exsets_core::DataError`]),
@@ -39,6 +39,7 @@ mod contour;
 mod error;
 mod obstacle;
 mod quality;
+mod rail;
 mod render;
 mod scene;
 mod texture;
@@ -52,6 +53,7 @@ pub use contour::{
 pub use error::ArmError;
 pub use obstacle::Obstacle;
 pub use quality::{SSIM_WINDOW, WINDOW_MARGIN_PX, Window, composite, psnr, ssim};
+pub use rail::Rail;
 pub use render::MAX_CANVAS_SIDE;
 pub use scene::{Configuration, Preset, Scene, SceneSpec, Truth};
 pub use texture::{SLEEVE_HEIGHT, SLEEVE_WIDTH, sleeve_texture};

@@ -145,7 +145,7 @@ impl Default for GridSpec {
     }
 }
 
-fn at_least_one(field: &'static str, found: usize) -> Result<(), ArmError> {
+pub(crate) fn at_least_one(field: &'static str, found: usize) -> Result<(), ArmError> {
     if found == 0 {
         Err(ArmError::TooFew {
             field,

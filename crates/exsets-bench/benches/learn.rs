@@ -1,9 +1,10 @@
-//! Set learning speed on realistic arm trajectories (run with `RAYON_NUM_THREADS=1` for the
-//! one-core figure): `cargo bench -p exsets-bench --bench learn`
+//! Set learning speed on realistic arm trajectories, planar and with a 3-D parameter (the arm
+//! with its shoulder on a rail); run with `RAYON_NUM_THREADS=1` for the one-core figure:
+//! `cargo bench -p exsets-bench --bench learn`
 
 use std::hint::black_box;
 
-use armsim::{Preset, WalkSpec};
+use armsim::{Preset, Rail, WalkSpec};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use exsets_core::{LearnParams, RegionRule, learn_trajectory};
 
@@ -30,6 +31,22 @@ fn learn(c: &mut Criterion) {
                 b.iter(|| learn_trajectory(black_box(ex), params.clone()).expect("learn"));
             });
         }
+    }
+    group.finish();
+    // The bench's `rail_walk_3d` walk, at its ε.
+    let rail = Rail::new();
+    let mut group = c.benchmark_group("learn_trajectory_3d");
+    group.sample_size(10);
+    for samples in [500, 1000] {
+        let examples = rail.walk(samples, 11, 3.0).expect("rail walk");
+        let params = LearnParams::new(1.0);
+        group.bench_with_input(
+            BenchmarkId::new("rail, validated", samples),
+            &examples,
+            |b, ex| {
+                b.iter(|| learn_trajectory(black_box(ex), params.clone()).expect("learn"));
+            },
+        );
     }
     group.finish();
 }

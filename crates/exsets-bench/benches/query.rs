@@ -1,11 +1,12 @@
 //! Query-time speed on a paper-scale arm model: one query (selection + shape network), a
-//! session step, and a parallel batch.
+//! session step, and a parallel batch; and one query and a session step with a 3-D parameter
+//! (the arm with its shoulder on a rail, the bench's `rail_walk_3d`).
 //!
 //! `cargo bench -p exsets-bench --bench query`
 
 use std::hint::black_box;
 
-use armsim::{GridSpec, Preset, WalkSpec};
+use armsim::{GridSpec, Preset, Rail, WalkSpec};
 use criterion::{Criterion, criterion_group, criterion_main};
 use exsets_core::{
     LearnParams, RegionRule, Session, SetModel, Synthesis, Synthesizer, learn_trajectory,
@@ -74,5 +75,48 @@ fn query(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, query);
+/// The bench's `rail_walk_3d` at full size: 1,000 examples, its ε, and its query lattice
+/// (a 30 × 30 canvas grid at 5 shoulder positions), most of whose queries are clamped.
+fn query_3d(c: &mut Criterion) {
+    let rail = Rail::new();
+    let examples = rail.walk(1000, 11, 3.0).expect("rail walk");
+    let queries = rail.lattice(30, 5).expect("lattice");
+    let path: Vec<&[f64]> = examples
+        .examples()
+        .iter()
+        .map(|e| e.param.as_slice())
+        .collect();
+    let learned = learn_trajectory(&examples, LearnParams::new(1.0)).expect("learn");
+    let model = SetModel::new(&examples, &learned).expect("model");
+    eprintln!(
+        "rail: {} examples, {} sets, {} queries",
+        examples.len(),
+        model.set_count(),
+        queries.len()
+    );
+    let mut out = Synthesis::with_sizes(model.shape_len(), 3);
+    let mut group = c.benchmark_group("query_3d/rail, validated");
+    let mut i = 0;
+    group.bench_function("set model, one query", |b| {
+        b.iter(|| {
+            i = (i + 1) % queries.len();
+            model
+                .synthesize_into(black_box(&queries[i]), &mut out)
+                .expect("query");
+        });
+    });
+    let mut session = Session::new(&model);
+    let mut j = 0;
+    group.bench_function("session, one step along the trajectory", |b| {
+        b.iter(|| {
+            j = (j + 1) % path.len();
+            session
+                .synthesize_into(black_box(path[j]), &mut out)
+                .expect("query");
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, query, query_3d);
 criterion_main!(benches);

@@ -157,7 +157,7 @@ fn run_case(
     let (queries, judge): (Queries, &dyn Judge) = match &case.world {
         World::Arm(scene) => (query_grid(scene, seq, side)?, scene),
         World::Rail(rail) => (
-            rail.queries(seq, side / 2, if quick { 3 } else { 5 })?,
+            rail::queries(rail, seq, side / 2, if quick { 3 } else { 5 })?,
             rail,
         ),
         World::Recorded(arm) => (arm.queries(seq, side)?, arm),

@@ -3,10 +3,9 @@
 use std::time::Instant;
 
 use anyhow::Result;
-use armsim::Preset;
+use armsim::{Preset, Rail};
 use exsets_core::{LearnParams, RegionRule, learn_trajectory};
 
-use super::rail;
 use super::report::ScalingRow;
 use crate::TrajectoryKind;
 use crate::commands::trajectory;
@@ -20,7 +19,7 @@ pub(crate) fn scaling(quick: bool, bar: &indicatif::ProgressBar) -> Result<Vec<S
     } else {
         &[500, 1000, 2000, 5000, 10_000, 20_000]
     };
-    let rail = rail::Rail::new();
+    let rail = Rail::new();
     let rail_sizes: &[usize] = if quick { &[500] } else { &[500, 2000] };
     let walks = sizes
         .iter()

@@ -9,7 +9,7 @@ use exsets_core::ExampleSeq;
 use glam::DVec2;
 
 use super::mocap::Recorded;
-use super::rail::Rail;
+use armsim::Rail;
 
 /// Who may look at a scene's results when defaults are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
