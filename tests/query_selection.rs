@@ -218,17 +218,52 @@ fn walk_3d() -> ExampleSeq {
     ExampleSeq::new(examples).expect("examples")
 }
 
-#[test]
-fn a_steady_state_query_of_a_three_dimensional_parameter_allocates_nothing() {
-    let examples = walk_3d();
-    // Queries over a box wider than the walk's: most are clamped, and their bounds measure
-    // the lateral term in 3-D.
-    let qs: Vec<[f64; 3]> = (0..512_u32)
+/// 512 queries over a box wider than [`walk_3d`]'s: most are clamped, and their bounds
+/// measure the lateral term in 3-D.
+fn queries_3d() -> Vec<[f64; 3]> {
+    (0..512_u32)
         .map(|i| {
             let c = |k: u32| -3.0 + 16.0 * f64::from((i >> (3 * k)) & 7) / 7.0;
             [c(0), c(1), c(2)]
         })
-        .collect();
+        .collect()
+}
+
+#[test]
+fn every_three_dimensional_answer_carries_the_bound_at_the_parameter_it_used() {
+    let examples = walk_3d();
+    let params = LearnParams::new(0.05).with_seeds(Seeds::Every(8));
+    let learned = learn_trajectory(&examples, params).expect("learn");
+    let model = SetModel::new(&examples, &learned).expect("model");
+    let (mut clamped, mut moved) = (0, 0);
+    for q in queries_3d() {
+        let s = model.synthesize(&q).expect("query");
+        let set = s.set.expect("a set answers");
+        let bound = s.bound.expect("an answer has a bound");
+        // The whole bound, lateral term included, wherever the clamped point ended up.
+        assert_eq!(bound, model.bound_at(set, &s.param_used), "{q:?}");
+        assert!(
+            bound.is_finite() && bound >= model.bound(set).floor(),
+            "{q:?}"
+        );
+        if s.clamped {
+            clamped += 1;
+            // Moved towards a centre, the clamped point lies farther from the query than the
+            // region's nearest point.
+            let nearest = model.region(set).try_nearest_point(&q).expect("nearest").1;
+            moved += usize::from(s.clamp_distance > nearest + 1e-9);
+        }
+    }
+    assert!(
+        clamped > 256 && moved > 0,
+        "{clamped} clamped, {moved} moved"
+    );
+}
+
+#[test]
+fn a_steady_state_query_of_a_three_dimensional_parameter_allocates_nothing() {
+    let examples = walk_3d();
+    let qs = queries_3d();
     for validity in [RegionRule::Validated, RegionRule::Support { max_edge: 1.5 }] {
         let params = LearnParams::new(0.05)
             .with_seeds(Seeds::Every(8))

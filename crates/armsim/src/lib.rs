@@ -7,7 +7,8 @@
 //! [`Scene::lissajous`], [`Scene::grid`]), a variant with a 3-D parameter ([`Rail`]: the shoulder
 //! on a rail), and ground truth for evaluation: the true pose and contour at any hand position
 //! ([`Scene::truth`]) and a validity metric for any contour ([`Scene::validity`]). Coordinates are
-//! image pixels, y down; an example's parameter is the hand position in those pixels.
+//! image pixels, y down; an example's parameter is the hand position in those pixels (for
+//! [`Rail`], the hand's and the shoulder's x).
 //!
 //! Dependencies point one way: armsim depends on nothing of exsets but `exsets-core`'s plain
 //! data types ([`exsets_core::Example`], [`exsets_core::ExampleSeq`], [`exsets_core::DataError`]),

@@ -74,15 +74,15 @@ impl Rail {
     /// [`ArmError::NonFinite`] for a non-finite `x`.
     pub fn scene_at(&self, x: f64) -> Result<Scene, ArmError> {
         let mut spec = self.spec.clone();
-        spec.arm.base.x = finite("shoulder x", x)?;
+        spec.arm.base.x = finite("shoulder_x", x)?;
         spec.check()
     }
 
-    /// The true contour at parameter `p`; `None` where the shoulder is off the rail or the
-    /// hand is off the canvas (by an 8 px margin), out of reach or blocked.
+    /// The true contour at parameter `p`; `None` where the shoulder is off the rail (or not
+    /// finite) or the hand is off the canvas (by an 8 px margin), out of reach or blocked.
     ///
     /// # Errors
-    /// [`ArmError::NonFinite`] for a non-finite shoulder position.
+    /// Those of [`Rail::scene_at`], which a shoulder on the rail never gives.
     pub fn truth(&self, p: [f64; 3]) -> Result<Option<Vec<DVec2>>, ArmError> {
         if !(self.shoulder[0]..=self.shoulder[1]).contains(&p[2]) {
             return Ok(None);
@@ -102,13 +102,15 @@ impl Rail {
 
     /// A smooth seeded random walk of `samples` parameters with momentum (steps of about
     /// `step_px`, the shoulder moving a quarter as fast as the hand), turning back where the
-    /// hand leaves the canvas or reach or the arm is blocked. Each example is the true
-    /// contour at its parameter.
+    /// next step would leave the rail, the canvas or the arm's reach, or be blocked; where the
+    /// way back is closed too, the walk stays put for a step (a repeated example, as recorded
+    /// motion pauses). Each example is the true contour at its parameter. A seed gives the same
+    /// walk on every run; across platforms, to within their `ln` and `cos` rounding.
     ///
     /// # Errors
     /// [`ArmError::TooFew`] for no samples, [`ArmError::NonPositive`] or
-    /// [`ArmError::NonFinite`] for `step_px`, [`ArmError::NoReachableSample`] when no
-    /// reachable start is found.
+    /// [`ArmError::NonFinite`] for `step_px`, [`ArmError::NoReachableSample`] when none of
+    /// its random starts is reachable.
     pub fn walk(&self, samples: usize, seed: u64, step_px: f64) -> Result<ExampleSeq, ArmError> {
         at_least_one("samples", samples)?;
         let step_px = positive("step_px", step_px)?;
@@ -235,22 +237,87 @@ mod tests {
     }
 
     #[test]
-    fn bad_walks_and_lattices_are_errors() {
+    fn bad_walks_and_lattices_are_errors_naming_the_field() {
         let rail = Rail::new();
-        assert!(matches!(rail.walk(0, 1, 3.0), Err(ArmError::TooFew { .. })));
         assert!(matches!(
-            rail.walk(10, 1, 0.0),
-            Err(ArmError::NonPositive { .. })
+            rail.walk(0, 1, 3.0),
+            Err(ArmError::TooFew {
+                field: "samples",
+                min: 1,
+                found: 0
+            })
         ));
-        assert!(matches!(
-            rail.walk(10, 1, f64::NAN),
-            Err(ArmError::NonFinite { .. })
-        ));
+        for step in [0.0, -1.0] {
+            assert!(matches!(
+                rail.walk(10, 1, step),
+                Err(ArmError::NonPositive {
+                    field: "step_px",
+                    ..
+                })
+            ));
+        }
+        for step in [f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                rail.walk(10, 1, step),
+                Err(ArmError::NonFinite {
+                    field: "step_px",
+                    ..
+                })
+            ));
+        }
         assert!(matches!(
             rail.lattice(1, 3),
             Err(ArmError::TooFew { field: "side", .. })
         ));
+        assert!(matches!(
+            rail.lattice(3, 1),
+            Err(ArmError::TooFew {
+                field: "layers",
+                ..
+            })
+        ));
         let q = rail.lattice(8, 3).unwrap();
         assert!(!q.is_empty() && q.len() <= 8 * 8 * 3);
+        assert!(q.iter().all(|p| rail.truth(*p).unwrap().is_some()));
+    }
+
+    #[test]
+    fn the_walk_is_the_one_the_bench_has_always_scored() {
+        // `rail_walk_3d`'s walk, as the bench drew it before the rail moved here: its
+        // scores and figures depend on these examples.
+        let seq = Rail::new().walk(1000, 11, 3.0).unwrap();
+        let expected = [
+            (
+                0,
+                [
+                    80.958_564_587_752_5,
+                    67.165_478_854_071_86,
+                    70.626_032_416_880_73,
+                ],
+            ),
+            (
+                499,
+                [
+                    100.833_605_171_780_38,
+                    63.021_529_373_864_76,
+                    60.369_997_019_255_65,
+                ],
+            ),
+            (
+                999,
+                [
+                    185.141_142_270_707_2,
+                    135.050_755_185_073_54,
+                    83.200_389_534_482_64,
+                ],
+            ),
+        ];
+        for (i, p) in expected {
+            let got = &seq.examples()[i].param;
+            assert!(
+                got.iter().zip(p).all(|(a, b)| (a - b).abs() < 1e-9),
+                "example {i}: {got:?}"
+            );
+        }
     }
 }

@@ -76,7 +76,7 @@ fn query(c: &mut Criterion) {
 }
 
 /// The bench's `rail_walk_3d` at full size: 1,000 examples, its ε, and its query lattice
-/// (a 30 × 30 canvas grid at 5 shoulder positions), most of whose queries are clamped.
+/// (a 30 × 30 canvas grid at 5 shoulder positions), mostly outside the examples' hull.
 fn query_3d(c: &mut Criterion) {
     let rail = Rail::new();
     let examples = rail.walk(1000, 11, 3.0).expect("rail walk");

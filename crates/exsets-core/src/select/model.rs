@@ -42,9 +42,11 @@ impl Entry {
         Neighbourhoods::nearest(self.net.fitted().centres(), x)
     }
 
-    /// The bound at `x`, whose nearest centre [`Self::nearest_centre`] found.
+    /// The bound at `x`, given `nearest`, which must be [`Self::nearest_centre`] of `x`: the
+    /// same as [`SetModel::bound_at`], without finding the nearest centre again.
     #[inline]
     pub(super) fn bound_from(&self, x: &[f64], nearest: Option<(usize, f64)>) -> f64 {
+        debug_assert_eq!(nearest, self.nearest_centre(x));
         let near = nearest.map(|n| {
             self.neighbourhoods
                 .near_from(self.net.fitted().centres(), x, n)
