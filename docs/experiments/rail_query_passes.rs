@@ -7,13 +7,13 @@
 // `RAYON_NUM_THREADS=1 target/release/examples/rail_query_passes 150`. The printed sum of
 // the bounds tells two builds' answers apart.
 
-use armsim::Rail;
+use armsim::{Rail, RailWalkSpec};
 use exsets_core::{LearnParams, SetModel, Synthesis, Synthesizer, learn_trajectory};
 
 fn main() {
     let passes: usize = std::env::args().nth(1).map_or(100, |s| s.parse().unwrap());
     let rail = Rail::new();
-    let seq = rail.walk(1000, 11, 3.0).unwrap();
+    let seq = rail.walk(&RailWalkSpec { samples: 1000, seed: 11, ..RailWalkSpec::default() }).unwrap();
     let q = rail.lattice(30, 5).unwrap();
     let learned = learn_trajectory(&seq, LearnParams::new(1.0)).unwrap();
     let model = SetModel::new(&seq, &learned).unwrap();

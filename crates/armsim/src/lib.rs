@@ -54,7 +54,7 @@ pub use contour::{
 pub use error::ArmError;
 pub use obstacle::Obstacle;
 pub use quality::{SSIM_WINDOW, WINDOW_MARGIN_PX, Window, composite, psnr, ssim};
-pub use rail::Rail;
+pub use rail::{Rail, RailWalkSpec};
 pub use render::MAX_CANVAS_SIDE;
 pub use scene::{Configuration, Preset, Scene, SceneSpec, Truth};
 pub use texture::{SLEEVE_HEIGHT, SLEEVE_WIDTH, sleeve_texture};

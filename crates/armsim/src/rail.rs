@@ -16,6 +16,28 @@ const MARGIN_PX: f64 = 8.0;
 /// pixels.
 const SHOULDER_TRAVEL_PX: f64 = 24.0;
 
+/// A smooth random walk along the rail; see [`Rail::walk`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailWalkSpec {
+    /// Parameters to visit (≥ 1).
+    pub samples: usize,
+    /// RNG seed.
+    pub seed: u64,
+    /// Typical distance the hand moves between consecutive samples, pixels (> 0).
+    pub step_px: f64,
+}
+
+impl Default for RailWalkSpec {
+    /// 1,000 samples, seed 1, 3 px steps.
+    fn default() -> Self {
+        Self {
+            samples: 1_000,
+            seed: 1,
+            step_px: 3.0,
+        }
+    }
+}
+
 /// The paper's arm with its shoulder free along a horizontal rail.
 ///
 /// The parameter is `(hand x, hand y, shoulder x)` in pixels. At each parameter the arm is
@@ -24,8 +46,10 @@ const SHOULDER_TRAVEL_PX: f64 = 24.0;
 /// elbow switch is a surface in the 3-D parameter space.
 ///
 /// ```
-/// let rail = armsim::Rail::new();
-/// let walk = rail.walk(50, 1, 3.0)?;
+/// use armsim::{Rail, RailWalkSpec};
+///
+/// let rail = Rail::new();
+/// let walk = rail.walk(&RailWalkSpec { samples: 50, seed: 1, ..RailWalkSpec::default() })?;
 /// assert_eq!((walk.len(), walk.param_dim()), (50, 3));
 /// let queries = rail.lattice(6, 2)?;
 /// assert!(queries.iter().all(|q| rail.truth(*q).is_ok_and(|t| t.is_some())));
@@ -100,8 +124,8 @@ impl Rail {
         Ok(scene.truth(hand).ok().map(|t| t.contour))
     }
 
-    /// A smooth seeded random walk of `samples` parameters with momentum (steps of about
-    /// `step_px`, the shoulder moving a quarter as fast as the hand), turning back where the
+    /// A smooth seeded random walk of `spec.samples` parameters with momentum (steps of about
+    /// `spec.step_px`, the shoulder moving a quarter as fast as the hand), turning back where the
     /// next step would leave the rail, the canvas or the arm's reach, or be blocked; where the
     /// way back is closed too, the walk stays put for a step (a repeated example, as recorded
     /// motion pauses). Each example is the true contour at its parameter. A seed gives the same
@@ -111,10 +135,11 @@ impl Rail {
     /// [`ArmError::TooFew`] for no samples, [`ArmError::NonPositive`] or
     /// [`ArmError::NonFinite`] for `step_px`, [`ArmError::NoReachableSample`] when none of
     /// its random starts is reachable.
-    pub fn walk(&self, samples: usize, seed: u64, step_px: f64) -> Result<ExampleSeq, ArmError> {
+    pub fn walk(&self, spec: &RailWalkSpec) -> Result<ExampleSeq, ArmError> {
+        let samples = spec.samples;
         at_least_one("samples", samples)?;
-        let step_px = positive("step_px", step_px)?;
-        let mut rng = SplitMix64::new(seed);
+        let step_px = positive("step_px", spec.step_px)?;
+        let mut rng = SplitMix64::new(spec.seed);
         let (w, h) = (f64::from(self.spec.width), f64::from(self.spec.height));
         const TRIES: usize = 10_000;
         let mut start = None;
@@ -205,7 +230,13 @@ mod tests {
     #[test]
     fn the_walk_moves_the_shoulder_and_each_example_is_the_truth() {
         let rail = Rail::new();
-        let seq = rail.walk(300, 2, 3.0).unwrap();
+        let seq = rail
+            .walk(&RailWalkSpec {
+                samples: 300,
+                seed: 2,
+                ..RailWalkSpec::default()
+            })
+            .unwrap();
         assert_eq!(seq.len(), 300);
         let xs: Vec<f64> = seq.examples().iter().map(|e| e.param[2]).collect();
         let spread = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
@@ -216,7 +247,15 @@ mod tests {
             assert_eq!(rail.truth(p).unwrap().as_deref(), Some(e.shape.as_slice()));
         }
         // The same seed, the same walk.
-        assert_eq!(rail.walk(300, 2, 3.0).unwrap(), seq);
+        assert_eq!(
+            rail.walk(&RailWalkSpec {
+                samples: 300,
+                seed: 2,
+                ..RailWalkSpec::default()
+            })
+            .unwrap(),
+            seq
+        );
     }
 
     #[test]
@@ -240,7 +279,11 @@ mod tests {
     fn bad_walks_and_lattices_are_errors_naming_the_field() {
         let rail = Rail::new();
         assert!(matches!(
-            rail.walk(0, 1, 3.0),
+            rail.walk(&RailWalkSpec {
+                samples: 0,
+                seed: 1,
+                ..RailWalkSpec::default()
+            }),
             Err(ArmError::TooFew {
                 field: "samples",
                 min: 1,
@@ -249,7 +292,11 @@ mod tests {
         ));
         for step in [0.0, -1.0] {
             assert!(matches!(
-                rail.walk(10, 1, step),
+                rail.walk(&RailWalkSpec {
+                    samples: 10,
+                    seed: 1,
+                    step_px: step
+                }),
                 Err(ArmError::NonPositive {
                     field: "step_px",
                     ..
@@ -258,7 +305,11 @@ mod tests {
         }
         for step in [f64::NAN, f64::INFINITY] {
             assert!(matches!(
-                rail.walk(10, 1, step),
+                rail.walk(&RailWalkSpec {
+                    samples: 10,
+                    seed: 1,
+                    step_px: step
+                }),
                 Err(ArmError::NonFinite {
                     field: "step_px",
                     ..
@@ -285,7 +336,13 @@ mod tests {
     fn the_walk_is_the_one_the_bench_has_always_scored() {
         // `rail_walk_3d`'s walk, as the bench drew it before the rail moved here: its
         // scores and figures depend on these examples.
-        let seq = Rail::new().walk(1000, 11, 3.0).unwrap();
+        let seq = Rail::new()
+            .walk(&RailWalkSpec {
+                samples: 1000,
+                seed: 11,
+                ..RailWalkSpec::default()
+            })
+            .unwrap();
         let expected = [
             (
                 0,

@@ -4,7 +4,7 @@
 
 use std::hint::black_box;
 
-use armsim::{Preset, Rail, WalkSpec};
+use armsim::{Preset, Rail, RailWalkSpec, WalkSpec};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use exsets_core::{LearnParams, RegionRule, learn_trajectory};
 
@@ -38,7 +38,13 @@ fn learn(c: &mut Criterion) {
     let mut group = c.benchmark_group("learn_trajectory_3d");
     group.sample_size(10);
     for samples in [500, 1000] {
-        let examples = rail.walk(samples, 11, 3.0).expect("rail walk");
+        let examples = rail
+            .walk(&RailWalkSpec {
+                samples,
+                seed: 11,
+                ..RailWalkSpec::default()
+            })
+            .expect("rail walk");
         let params = LearnParams::new(1.0);
         group.bench_with_input(
             BenchmarkId::new("rail, validated", samples),

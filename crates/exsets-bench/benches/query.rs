@@ -6,7 +6,7 @@
 
 use std::hint::black_box;
 
-use armsim::{GridSpec, Preset, Rail, WalkSpec};
+use armsim::{GridSpec, Preset, Rail, RailWalkSpec, WalkSpec};
 use criterion::{Criterion, criterion_group, criterion_main};
 use exsets_core::{
     LearnParams, RegionRule, Session, SetModel, Synthesis, Synthesizer, learn_trajectory,
@@ -79,7 +79,13 @@ fn query(c: &mut Criterion) {
 /// (a 30 × 30 canvas grid at 5 shoulder positions), mostly outside the examples' hull.
 fn query_3d(c: &mut Criterion) {
     let rail = Rail::new();
-    let examples = rail.walk(1000, 11, 3.0).expect("rail walk");
+    let examples = rail
+        .walk(&RailWalkSpec {
+            samples: 1000,
+            seed: 11,
+            ..RailWalkSpec::default()
+        })
+        .expect("rail walk");
     let queries = rail.lattice(30, 5).expect("lattice");
     let path: Vec<&[f64]> = examples
         .examples()

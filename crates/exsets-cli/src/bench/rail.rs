@@ -105,11 +105,18 @@ impl Judge for Rail {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use armsim::RailWalkSpec;
 
     #[test]
     fn the_rail_walk_moves_the_shoulder_and_its_truth_is_answered() {
         let rail = Rail::new();
-        let seq = rail.walk(300, 2, 3.0).unwrap();
+        let seq = rail
+            .walk(&RailWalkSpec {
+                samples: 300,
+                seed: 2,
+                ..RailWalkSpec::default()
+            })
+            .unwrap();
         assert_eq!(seq.len(), 300);
         let xs: Vec<f64> = seq.examples().iter().map(|e| e.param[2]).collect();
         let spread = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)

@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use anyhow::Result;
-use armsim::{Preset, Rail};
+use armsim::{Preset, Rail, RailWalkSpec};
 use exsets_core::{LearnParams, RegionRule, learn_trajectory};
 
 use super::report::ScalingRow;
@@ -28,7 +28,11 @@ pub(crate) fn scaling(quick: bool, bar: &indicatif::ProgressBar) -> Result<Vec<S
     let mut rows = Vec::new();
     for (name, n) in walks {
         let seq = if name == "rail" {
-            rail.walk(n, 1, 3.0)?
+            rail.walk(&RailWalkSpec {
+                samples: n,
+                seed: 1,
+                ..RailWalkSpec::default()
+            })?
         } else {
             trajectory(&scene, TrajectoryKind::Walk, n, 1, armsim::ImageMode::None)?.seq
         };

@@ -9,7 +9,7 @@ use exsets_core::ExampleSeq;
 use glam::DVec2;
 
 use super::mocap::Recorded;
-use armsim::Rail;
+use armsim::{Rail, RailWalkSpec};
 
 /// Who may look at a scene's results when defaults are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -263,7 +263,11 @@ pub(crate) fn cases(quick: bool) -> Result<Vec<Case>> {
         {
             let rail = Rail::new();
             let examples = rail
-                .walk(if quick { 500 } else { 1000 }, 11, 3.0)
+                .walk(&RailWalkSpec {
+                    samples: if quick { 500 } else { 1000 },
+                    seed: 11,
+                    ..RailWalkSpec::default()
+                })
                 .context("scene rail_walk_3d")?;
             Case {
                 name: "rail_walk_3d",
