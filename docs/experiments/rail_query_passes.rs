@@ -2,7 +2,7 @@
 // hierarchy for every region, and the lateral term where it is kept"): the mean time of a
 // stateless default query over `rail_walk_3d`'s lattice, the median over PASSES passes.
 //
-// Run at 6483ca5 or later: copy to `crates/exsets-bench/examples/`, then
+// Run at bfe4853 or later: copy to `crates/exsets-bench/examples/`, then
 // `cargo build --release -p exsets-bench --example rail_query_passes` and
 // `RAYON_NUM_THREADS=1 target/release/examples/rail_query_passes 150`. The printed sum of
 // the bounds tells two builds' answers apart.

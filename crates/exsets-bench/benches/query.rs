@@ -7,11 +7,42 @@
 use std::hint::black_box;
 
 use armsim::{GridSpec, Preset, Rail, RailWalkSpec, WalkSpec};
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use exsets_core::{
     LearnParams, RegionRule, Session, SetModel, Synthesis, Synthesizer, learn_trajectory,
     sets::Seeds,
 };
+
+/// One stateless query of `model` (cycling through `queries`) and one session step (along
+/// `path`), into `group`.
+fn one_query_and_session<Q: AsRef<[f64]>>(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    model: &SetModel,
+    queries: &[Q],
+    path: &[&[f64]],
+) {
+    let mut out = Synthesis::with_sizes(model.shape_len(), model.param_dim());
+    let mut i = 0;
+    group.bench_function("set model, one query", |b| {
+        b.iter(|| {
+            i = (i + 1) % queries.len();
+            model
+                .synthesize_into(black_box(queries[i].as_ref()), &mut out)
+                .expect("query");
+        });
+    });
+    let mut session = Session::new(model);
+    let mut j = 0;
+    group.bench_function("session, one step along the trajectory", |b| {
+        b.iter(|| {
+            j = (j + 1) % path.len();
+            session
+                .synthesize_into(black_box(path[j]), &mut out)
+                .expect("query");
+        });
+    });
+}
 
 fn query(c: &mut Criterion) {
     let scene = Preset::Paper.scene();
@@ -47,27 +78,8 @@ fn query(c: &mut Criterion) {
             centres as f64 / model.set_count() as f64,
             model.shape_len()
         );
-        let mut out = Synthesis::with_sizes(model.shape_len(), 2);
         let mut group = c.benchmark_group(format!("query/{name}"));
-        let mut i = 0;
-        group.bench_function("set model, one query", |b| {
-            b.iter(|| {
-                i = (i + 1) % queries.len();
-                model
-                    .synthesize_into(black_box(&queries[i]), &mut out)
-                    .expect("query");
-            });
-        });
-        let mut session = Session::new(&model);
-        let mut j = 0;
-        group.bench_function("session, one step along the trajectory", |b| {
-            b.iter(|| {
-                j = (j + 1) % path.len();
-                session
-                    .synthesize_into(black_box(path[j]), &mut out)
-                    .expect("query");
-            });
-        });
+        one_query_and_session(&mut group, &model, &queries, &path);
         group.bench_function("set model, 1024-query batch (rayon)", |b| {
             b.iter(|| model.synthesize_batch(black_box(&queries)).expect("batch"));
         });
@@ -100,27 +112,8 @@ fn query_3d(c: &mut Criterion) {
         model.set_count(),
         queries.len()
     );
-    let mut out = Synthesis::with_sizes(model.shape_len(), 3);
     let mut group = c.benchmark_group("query_3d/rail, validated");
-    let mut i = 0;
-    group.bench_function("set model, one query", |b| {
-        b.iter(|| {
-            i = (i + 1) % queries.len();
-            model
-                .synthesize_into(black_box(&queries[i]), &mut out)
-                .expect("query");
-        });
-    });
-    let mut session = Session::new(&model);
-    let mut j = 0;
-    group.bench_function("session, one step along the trajectory", |b| {
-        b.iter(|| {
-            j = (j + 1) % path.len();
-            session
-                .synthesize_into(black_box(path[j]), &mut out)
-                .expect("query");
-        });
-    });
+    one_query_and_session(&mut group, &model, &queries, &path);
     group.finish();
 }
 

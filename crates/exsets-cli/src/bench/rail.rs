@@ -108,7 +108,7 @@ mod tests {
     use armsim::RailWalkSpec;
 
     #[test]
-    fn the_rail_walk_moves_the_shoulder_and_its_truth_is_answered() {
+    fn the_rail_walks_examples_are_answered_with_their_shoulder_read_back() {
         let rail = Rail::new();
         let seq = rail
             .walk(&RailWalkSpec {
@@ -117,12 +117,7 @@ mod tests {
                 ..RailWalkSpec::default()
             })
             .unwrap();
-        assert_eq!(seq.len(), 300);
-        let xs: Vec<f64> = seq.examples().iter().map(|e| e.param[2]).collect();
-        let spread = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-            - xs.iter().copied().fold(f64::INFINITY, f64::min);
-        assert!(spread > 5.0, "{spread}");
-        // Each example is the true arm at its parameter: answered, its shoulder read back;
+        // (That the walk moves the shoulder is armsim's test.) Each example is the true arm at its parameter: answered, its shoulder read back;
         // asked with the shoulder 6 px away, it is valid but off.
         for e in seq.examples().iter().step_by(37) {
             let v = rail.judge(&e.param, &e.shape).unwrap();

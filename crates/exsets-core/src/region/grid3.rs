@@ -14,8 +14,8 @@ use super::grid::{Buckets, CELLS_PER_ITEM, SINGLE_CELL_ITEMS};
 /// items (slivers) meet many cells, and memory stays linear in the items.
 const MAX_ENTRIES_PER_ITEM: usize = 16;
 
-/// An axis-aligned box, `[min, max]`.
-pub(crate) type Aabb = [[f64; 3]; 2];
+/// An axis-aligned box, `[min, max]`: the hierarchy's box in 3-D.
+pub(crate) type Aabb = super::bvh::Aabb<3>;
 
 /// The grid's geometry: `n[0] × n[1] × n[2]` equal cells over a box.
 #[derive(Debug, Clone, PartialEq)]

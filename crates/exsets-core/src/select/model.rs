@@ -29,21 +29,21 @@ pub(super) struct Entry {
 }
 
 impl Entry {
-    /// Distance from `x` to the nearest centre, and to the hull of its neighbourhood: what
-    /// the bound is of ([`ErrorBound::at`]).
-    #[inline]
-    pub(super) fn near(&self, x: &[f64]) -> Option<Near> {
-        self.neighbourhoods.near(self.net.fitted().centres(), x)
-    }
-
-    /// The nearest centre to `x` and its distance: the cheap part of [`Self::near`].
+    /// The nearest centre to `x` and its distance: the cheap part of the bound at `x`.
     #[inline]
     pub(super) fn nearest_centre(&self, x: &[f64]) -> Option<(usize, f64)> {
         Neighbourhoods::nearest(self.net.fitted().centres(), x)
     }
 
-    /// The bound at `x`, given `nearest`, which must be [`Self::nearest_centre`] of `x`: the
-    /// same as [`SetModel::bound_at`], without finding the nearest centre again.
+    /// The bound at `x` ([`ErrorBound::at`]: by the distance to the nearest centre and to the
+    /// hull of its neighbourhood).
+    #[inline]
+    pub(super) fn bound_at(&self, x: &[f64]) -> f64 {
+        self.bound_from(x, self.nearest_centre(x))
+    }
+
+    /// [`Self::bound_at`], given `nearest`, which must be [`Self::nearest_centre`] of `x`: the
+    /// nearest centre is not found again.
     #[inline]
     pub(super) fn bound_from(&self, x: &[f64], nearest: Option<(usize, f64)>) -> f64 {
         debug_assert_eq!(nearest, self.nearest_centre(x));
@@ -53,12 +53,6 @@ impl Entry {
         });
         let (distance, outside) = Near::distances(near);
         self.bound.at_distances(distance, outside)
-    }
-
-    /// `(distance, outside)` of [`Self::near`].
-    #[inline]
-    pub(super) fn nearest_and_outside(&self, x: &[f64]) -> (f64, f64) {
-        Near::distances(self.near(x))
     }
 
     #[inline]
@@ -256,9 +250,7 @@ impl SetModel {
     #[must_use]
     #[inline]
     pub fn bound_at(&self, i: usize, x: &[f64]) -> f64 {
-        let entry = &self.entries[i];
-        let (nearest, outside) = entry.nearest_and_outside(x);
-        entry.bound.at_distances(nearest, outside)
+        self.entries[i].bound_at(x)
     }
 
     /// The leave-out part of set `i`'s bound at `x` ([`ErrorBound::at_distance`] at the

@@ -116,21 +116,23 @@ impl Neighbourhoods {
         &row[..row.iter().take_while(|&&i| i != u32::MAX).count()]
     }
 
-    /// [`Near`] for `x` among `centres`; `None` for no centre.
-    #[inline]
+    /// [`Near`] for `x` among `centres`; `None` for no centre. (Queries find the nearest
+    /// centre first and the rest only where they need it: [`Self::nearest`], then
+    /// [`Self::near_from`].)
+    #[cfg(test)]
     pub(crate) fn near(&self, centres: &[f64], x: &[f64]) -> Option<Near> {
         let nearest = Self::nearest(centres, x)?;
         Some(self.near_from(centres, x, nearest))
     }
 
     /// The nearest of `centres` to `x` and its distance (the first of equally near ones), the
-    /// cheap part of [`Self::near`]; `None` for no centre.
+    /// cheap part of [`Near`]; `None` for no centre.
     #[inline]
     pub(crate) fn nearest(centres: &[f64], x: &[f64]) -> Option<(usize, f64)> {
         nearest_index(centres, x)
     }
 
-    /// [`Self::near`], given what [`Self::nearest`] found for `x`.
+    /// [`Near`] for `x`, given what [`Self::nearest`] found for it.
     #[inline]
     pub(crate) fn near_from(&self, centres: &[f64], x: &[f64], nearest: (usize, f64)) -> Near {
         let row = self.row(nearest.0);
