@@ -31,7 +31,7 @@ pub const BOUND_SAFETY: f64 = 2.0;
 /// leaves out at once, besides single centres: a trajectory leaves holes as long as a few of
 /// its steps between its passes, which no single leave-out opens. In a run of 4 the deepest
 /// centres lie 2 steps from the centres left, about as deep as regions are vouched for
-/// (3 median steps from a centre).
+/// (3 median steps from a centre, 4 where the figure's sizes are checked).
 pub const RUN_WIDTHS: [usize; 2] = [2, 4];
 
 /// The floor of every bound with a finite ceiling, as a fraction of it: below it, a difference

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::constants::FigureRanges;
 use super::error::SetError;
 use super::mesh::ExampleMesh;
 use super::params::{Centres, RegionRule, SUPPORT_STEP_MULTIPLE, ValidLearnParams};
@@ -40,6 +41,8 @@ pub(crate) struct RegionBuilder<'a> {
     pub(crate) median_step: f64,
     /// The examples' triangulation, for [`RegionRule::Validated`] in 2-D and 3-D.
     pub(crate) mesh: Option<&'a ExampleMesh>,
+    /// What the figure keeps across its examples, for validated regions.
+    pub(crate) figure: Option<&'a FigureRanges>,
 }
 
 impl ExampleSet {
@@ -75,8 +78,12 @@ impl ExampleSet {
                 Some(mesh) => {
                     let params = build.params.params();
                     let grown = validated::grow(
-                        problem,
-                        mesh,
+                        validated::Ground {
+                            problem,
+                            mesh,
+                            median_step: build.median_step,
+                            figure: build.figure,
+                        },
                         &params.rbf,
                         validated::Origin {
                             members: &members,
@@ -85,7 +92,6 @@ impl ExampleSet {
                         },
                         params.epsilon,
                         mode == RegionRule::Validated,
-                        build.median_step,
                     )?;
                     let coords: Vec<&[f64]> =
                         grown.examples.iter().map(|&i| problem.param(i)).collect();

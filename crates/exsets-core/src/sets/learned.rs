@@ -3,6 +3,7 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::constants::{CONSTANT_SLACK_OF_EPSILON, FigureRanges};
 use super::error::SetError;
 use super::example_set::{ExampleSet, RegionBuilder};
 use super::mesh::ExampleMesh;
@@ -178,10 +179,19 @@ impl LearnedSets {
         } else {
             None
         };
+        // What the figure keeps across its examples, which validated regions check.
+        let figure = mesh.is_some().then(|| {
+            FigureRanges::new(
+                problem,
+                problem.parts(),
+                CONSTANT_SLACK_OF_EPSILON * params.params().epsilon,
+            )
+        });
         let build = RegionBuilder {
             params,
             median_step: problem.median_step(),
             mesh: mesh.as_ref(),
+            figure: figure.as_ref(),
         };
         let mut all: Vec<Candidate> = grown.into_iter().flatten().collect();
         for c in &mut all {

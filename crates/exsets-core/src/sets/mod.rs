@@ -19,6 +19,7 @@
 //! the criterion (the paper learns on contours).
 
 mod bound;
+mod constants;
 mod error;
 mod example_set;
 mod incremental;

@@ -20,6 +20,8 @@ pub(crate) struct Problem {
     params: Vec<f64>,
     appearance: Vec<f64>,
     norm_scale: f64,
+    /// Points per part of the shapes, in draw order.
+    parts: Vec<usize>,
 }
 
 impl Problem {
@@ -38,6 +40,7 @@ impl Problem {
             params,
             appearance,
             norm_scale: 1.0 / (points as f64).sqrt(),
+            parts: examples.parts().to_vec(),
         }
     }
 
@@ -49,6 +52,7 @@ impl Problem {
             params: Vec::new(),
             appearance: Vec::new(),
             norm_scale: 1.0,
+            parts: Vec::new(),
         }
     }
 
@@ -62,6 +66,11 @@ impl Problem {
 
     pub(crate) fn width(&self) -> usize {
         self.width
+    }
+
+    /// Points per part of the shapes, in draw order.
+    pub(crate) fn parts(&self) -> &[usize] {
+        &self.parts
     }
 
     pub(crate) fn param(&self, i: usize) -> &[f64] {
@@ -121,6 +130,7 @@ impl Problem {
             params,
             appearance,
             norm_scale: self.norm_scale,
+            parts: self.parts.clone(),
         }
     }
 
@@ -197,17 +207,32 @@ impl Problem {
         at: impl Fn(usize) -> (&'a [f64], &'a [f64]),
         mut each: impl FnMut(usize, f64) -> ControlFlow<()>,
     ) -> Result<(), SetError> {
+        self.for_each_prediction(
+            net,
+            count,
+            |k| at(k).0,
+            |k, y| each(k, self.distance(y, at(k).1)),
+        )
+    }
+
+    /// `net`'s predictions at `count` parameters, `at(k)` giving parameter `k`, passed to
+    /// `each` in order until it breaks; evaluated as [`Self::for_each_error`] evaluates them.
+    pub(crate) fn for_each_prediction<'a>(
+        &self,
+        net: &Rbf,
+        count: usize,
+        at: impl Fn(usize) -> &'a [f64],
+        mut each: impl FnMut(usize, &[f64]) -> ControlFlow<()>,
+    ) -> Result<(), SetError> {
         let w = self.width;
         let mut out = vec![0.0; 4 * w];
         let mut k = 0;
         while k < count {
             if k + 4 <= count {
-                let points = [at(k), at(k + 1), at(k + 2), at(k + 3)];
-                let xs = points.map(|(x, _)| x);
+                let xs = [at(k), at(k + 1), at(k + 2), at(k + 3)];
                 if net.eval4_into(xs, &mut out).is_ok() {
-                    for (r, (_, target)) in points.iter().enumerate() {
-                        let e = self.distance(&out[r * w..(r + 1) * w], target);
-                        if each(k + r, e).is_break() {
+                    for r in 0..4 {
+                        if each(k + r, &out[r * w..(r + 1) * w]).is_break() {
                             return Ok(());
                         }
                     }
@@ -216,9 +241,8 @@ impl Problem {
                 }
             }
             // The last few, or a group with a failed evaluation: one at a time.
-            let (x, target) = at(k);
-            net.eval_into(x, &mut out[..w])?;
-            if each(k, self.distance(&out[..w], target)).is_break() {
+            net.eval_into(at(k), &mut out[..w])?;
+            if each(k, &out[..w]).is_break() {
                 return Ok(());
             }
             k += 1;

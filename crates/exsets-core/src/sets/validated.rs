@@ -5,6 +5,7 @@
 use std::ops::ControlFlow;
 
 use super::bound::ErrorBound;
+use super::constants::FigureRanges;
 use super::error::SetError;
 use super::mesh::ExampleMesh;
 use super::problem::Problem;
@@ -14,7 +15,7 @@ use crate::select::squared_distance;
 
 mod margin;
 
-use margin::{margin, vouched_margin};
+use margin::{keeping_figure, margin, vouched_margin};
 
 /// A set's validated region before it becomes a [`crate::region::SupportRegion`]: the examples it
 /// admitted (its network's centres) and its simplices over them.
@@ -47,6 +48,16 @@ pub(crate) struct Origin<'a> {
     pub(crate) net: Option<Rbf>,
 }
 
+/// What every set's region grows over: the examples, their triangulation, the median step
+/// between consecutive examples, and what the figure keeps across them (none: unchecked).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Ground<'a> {
+    pub(crate) problem: &'a Problem,
+    pub(crate) mesh: &'a ExampleMesh,
+    pub(crate) median_step: f64,
+    pub(crate) figure: Option<&'a FigureRanges>,
+}
+
 /// Most examples a validated region admits beyond the set's members: with
 /// [`MAX_INTERIOR_CENTRES`], bounds each set's network (its centres: the set's members and the
 /// admitted examples) and so the cost of fitting it and of a query.
@@ -64,19 +75,26 @@ pub(crate) const MAX_ADMITTED: usize = 96;
 ///
 /// An example on the other side of an appearance discontinuity is predicted far off and never
 /// joins, so no kept simplex straddles the discontinuity. With `with_margin`, the region's
-/// [`margin`] is built too.
+/// [`margin`] is built too. Where the figure is given, a simplex of the region or the margin is
+/// kept only where the network's figure at its centroid keeps the examples' distances
+/// ([`FigureRanges`]); regions then reach [`VOUCHED_STEPS_SIZED`] from their centres where
+/// every part of the figure has a size to check, else [`VOUCHED_STEPS`].
 ///
 /// # Errors
 /// [`SetError::Rbf`] when the network cannot be evaluated.
 pub(crate) fn grow(
-    problem: &Problem,
-    mesh: &ExampleMesh,
+    ground: Ground<'_>,
     rbf: &RbfParams,
     origin: Origin<'_>,
     epsilon: f64,
     with_margin: bool,
-    median_step: f64,
 ) -> Result<Validated, SetError> {
+    let Ground {
+        problem,
+        mesh,
+        median_step,
+        figure,
+    } = ground;
     let Origin {
         members,
         hull_members,
@@ -169,7 +187,8 @@ pub(crate) fn grow(
     // network agrees within ε with the plain blend of its vertices at its centroid, so the
     // appearance is near-linear over it. A simplex spanning a gap over which appearance bends
     // (a far pass, a fold of the figure) is dropped; a small one between near examples always
-    // passes.
+    // passes. The figure drawn there must also keep what every example keeps (`figure`): a
+    // blend of two configurations, linear or not, draws parts of sizes no example has.
     let (dim, width) = (problem.dim(), problem.width());
     let mut centroids = vec![0.0; candidates.len() * dim];
     let mut blends = vec![0.0; candidates.len() * width];
@@ -194,12 +213,17 @@ pub(crate) fn grow(
             &blends[k * width..(k + 1) * width],
         )
     };
-    problem.for_each_error(&net, candidates.len(), at, |k, e| {
-        if e < epsilon {
-            kept.push(candidates[k]);
-        }
-        ControlFlow::Continue(())
-    })?;
+    problem.for_each_prediction(
+        &net,
+        candidates.len(),
+        |k| at(k).0,
+        |k, y| {
+            if problem.distance(y, at(k).1) < epsilon && figure.is_none_or(|f| f.holds(y)) {
+                kept.push(candidates[k]);
+            }
+            ControlFlow::Continue(())
+        },
+    )?;
     // ...and only where the examples vouch for its inside: a simplex whose inside lies far
     // from every centre, compared with the gaps the leave-outs bridged, may hide what no
     // example shows, though its vertices and its centroid agree.
@@ -208,7 +232,12 @@ pub(crate) fn grow(
         bound: &bound,
         centres: net.centres(),
         within: epsilon * VOUCHED_BOUND_OF_EPSILON,
-        reach: median_step * VOUCHED_STEPS,
+        reach: median_step
+            * if figure.is_some_and(FigureRanges::sizes_every_part) {
+                VOUCHED_STEPS_SIZED
+            } else {
+                VOUCHED_STEPS
+            },
     };
     kept.retain(|&t| {
         corners.clear();
@@ -223,6 +252,10 @@ pub(crate) fn grow(
     let (margin_points, margin_simplices) = if with_margin {
         let known = if last_is_current { &last[..] } else { &[] };
         let (points, simplices) = margin(problem, mesh, &net, &within, known, epsilon)?;
+        let simplices = match figure {
+            Some(f) => keeping_figure(problem, &net, f, &points, simplices, mesh.arity())?,
+            None => simplices,
+        };
         vouched_margin(&vouch, points, &simplices, mesh.arity())
     } else {
         (Vec::new(), Vec::new())
@@ -295,6 +328,14 @@ impl Vouch<'_> {
 /// Chosen on the tuning scenes: the smallest of 2, 3 and 5 that keeps their dense walks'
 /// reach within 3 points of what it was without the rule.
 pub(crate) const VOUCHED_STEPS: f64 = 3.0;
+
+/// [`VOUCHED_STEPS`] for a figure whose every part has a size the examples keep
+/// ([`FigureRanges::sizes_every_part`]): there every kept simplex's figure is checked against
+/// those sizes, so a blend across a gap that breaks the figure is seen, and regions may reach
+/// farther from their centres. Chosen on the tuning scenes by the rule that chose
+/// [`VOUCHED_STEPS`], with the check: the smallest of 3, 4 and 5 that keeps their dense walks'
+/// reach within 3 points of what it was without either rule.
+pub(crate) const VOUCHED_STEPS_SIZED: f64 = 4.0;
 
 /// A simplex is kept where its set's error bound stays within this multiple of `ε`
 /// ([`Vouch`]; the bound is conservative: [`crate::sets::BOUND_SAFETY`] times the steepest
@@ -520,6 +561,95 @@ mod tests {
             }
         }
         assert!(interior > 0, "no member inside its set's hull");
+    }
+
+    /// A planar two-link arm (upper arm 3, forearm 2, shoulder at the origin) asked by its
+    /// hand, always elbow-up: each link is a part, the four corners of a bar 0.4 wide.
+    fn toy_arm(hand: [f64; 2]) -> Vec<glam::DVec2> {
+        use glam::DVec2;
+        let (l1, l2) = (3.0, 2.0);
+        let h = DVec2::from(hand);
+        let d = h.length().clamp(l1 - l2 + 1e-9, l1 + l2 - 1e-9);
+        let cos_elbow = (d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+        let elbow_angle = cos_elbow.clamp(-1.0, 1.0).acos();
+        let shoulder_angle =
+            h.y.atan2(h.x) - (l2 * elbow_angle.sin()).atan2(l1 + l2 * elbow_angle.cos());
+        let elbow = DVec2::from_angle(shoulder_angle) * l1;
+        let hand = elbow + DVec2::from_angle(shoulder_angle + elbow_angle) * l2;
+        let bar = |a: DVec2, b: DVec2| {
+            let n = (b - a).perp().normalize() * 0.2;
+            [a + n, b + n, b - n, a - n]
+        };
+        let mut shape = bar(DVec2::ZERO, elbow).to_vec();
+        shape.extend(bar(elbow, hand));
+        shape
+    }
+
+    /// A validated region keeps a simplex only where its set's figure keeps what every
+    /// example keeps: on the toy arm, whose links are rigid, every kept triangle's centroid
+    /// and every margin triangle's draws links of the examples' lengths, within the slack.
+    #[test]
+    fn regions_keep_only_simplices_whose_figure_keeps_the_examples_constants() {
+        use crate::sets::constants::CONSTANT_SLACK_OF_EPSILON;
+        // A walk over the arm's reach, hands 1.3 to 4.7 from the shoulder.
+        let hands: Vec<[f64; 2]> = crate::testutil::walk(900, 0.12, 7)
+            .into_iter()
+            .map(|[a, b]| {
+                let (r, t) = (1.3 + 0.34 * a, 0.35 * b);
+                [r * t.cos(), r * t.sin()]
+            })
+            .collect();
+        let examples = crate::ExampleSeq::new(
+            hands
+                .iter()
+                .map(|&h| crate::Example::new(h.to_vec(), toy_arm(h)))
+                .collect(),
+        )
+        .unwrap()
+        .with_parts(vec![4, 4])
+        .unwrap();
+        let epsilon = 0.02;
+        let learned = learn_trajectory(&examples, LearnParams::new(epsilon)).unwrap();
+        let model = SetModel::new(&examples, &learned).unwrap();
+        let lengths = |shape: &[glam::DVec2]| {
+            let mut out = Vec::new();
+            for part in shape.chunks_exact(4) {
+                for i in 0..4 {
+                    for j in i + 1..4 {
+                        out.push(part[i].distance(part[j]));
+                    }
+                }
+            }
+            out
+        };
+        let truth = lengths(&toy_arm([3.0, 2.0]));
+        let slack = CONSTANT_SLACK_OF_EPSILON * epsilon;
+        let mut checked = 0;
+        for (s, set) in learned.sets().iter().enumerate() {
+            let Region::Support(region) = set.region() else {
+                panic!("set {s}: not a validated region");
+            };
+            let margin = set.margin().map(|m| (m.triangles(), m));
+            for (triangles, points) in [(region.triangles(), region)].into_iter().chain(margin) {
+                for t in triangles {
+                    let corner = |k: usize| points.point(t[k]).unwrap();
+                    let centroid: Vec<f64> = (0..2)
+                        .map(|c| (corner(0)[c] + corner(1)[c] + corner(2)[c]) / 3.0)
+                        .collect();
+                    let mut out = crate::Synthesis::with_sizes(model.shape_len(), 2);
+                    out.param_used.copy_from_slice(&centroid);
+                    model.eval_set(s, &mut out).unwrap();
+                    for (d, want) in lengths(&out.shape).iter().zip(&truth) {
+                        assert!(
+                            (d - want).abs() <= slack + 1e-9,
+                            "set {s}, triangle {t:?} at {centroid:?}: {d} against {want}"
+                        );
+                    }
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1000, "{checked} triangles");
     }
 
     /// Two passes of a serpentine a long way apart, three rows each.

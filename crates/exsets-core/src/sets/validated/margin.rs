@@ -1,10 +1,12 @@
 //! The margin of a validated region: the parts of its edge simplices where the set's error
-//! bound stays below `ε`, kept where the examples vouch for them.
+//! bound stays below `ε`, kept where the examples vouch for them and where the figure keeps
+//! what they keep.
 
 use std::ops::ControlFlow;
 
 use super::Vouch;
 use crate::rbf::Rbf;
+use crate::sets::constants::FigureRanges;
 use crate::sets::error::SetError;
 use crate::sets::mesh::ExampleMesh;
 use crate::sets::problem::Problem;
@@ -40,6 +42,38 @@ pub(super) fn vouched_margin(
         .map(|&i| std::mem::take(&mut points[i]))
         .collect();
     (points, kept)
+}
+
+/// The simplices (flat, `arity` indices into `points` each) at whose centroid `net`'s figure
+/// keeps what the examples keep.
+pub(super) fn keeping_figure(
+    problem: &Problem,
+    net: &Rbf,
+    figure: &FigureRanges,
+    points: &[Vec<f64>],
+    simplices: Vec<usize>,
+    arity: usize,
+) -> Result<Vec<usize>, SetError> {
+    let dim = problem.dim();
+    let share = 1.0 / arity as f64;
+    let centroids: Vec<f64> = simplices
+        .chunks_exact(arity)
+        .flat_map(|t| (0..dim).map(move |k| t.iter().map(|&i| points[i][k]).sum::<f64>() * share))
+        .collect();
+    let mut kept = Vec::with_capacity(simplices.len());
+    let count = simplices.len() / arity.max(1);
+    problem.for_each_prediction(
+        net,
+        count,
+        |k| &centroids[k * dim..(k + 1) * dim],
+        |k, y| {
+            if figure.holds(y) {
+                kept.extend_from_slice(&simplices[k * arity..(k + 1) * arity]);
+            }
+            ControlFlow::Continue(())
+        },
+    )?;
+    Ok(kept)
 }
 
 /// The margin of a grown region: the part of every simplex with vertices on both sides of the
