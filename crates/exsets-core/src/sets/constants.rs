@@ -16,20 +16,20 @@ use super::problem::Problem;
 
 /// How far a distance may lie outside its examples' range, in multiples of `ε`. A figure
 /// within `ε` (RMS) of a valid one may still move a point by more than `ε`, so one `ε` would
-/// refuse valid figures. Chosen on the tuning scenes: the smallest whole multiple of `ε` that
-/// at most 0.2 % of their valid answers exceed.
+/// refuse valid figures. Chosen on the tuning scenes (`docs/measurements.md`).
 pub(crate) const CONSTANT_SLACK_OF_EPSILON: f64 = 2.0;
 
-/// Most point pairs a figure's check holds: a part of many points is sampled evenly, so the
-/// check's memory and its cost per point stay bounded.
+/// Most point pairs a figure's check holds, shared evenly between its parts: a part of many
+/// points is sampled evenly along its contour, so the check's memory and its cost per point
+/// stay bounded. Every part keeps at least [`crate::ExampleSeq::MIN_PART_POINTS`] points.
 pub(crate) const MAX_PAIRS: usize = 512;
 
 /// The range of one distance over the examples: between appearance coordinates `a` and `b`
 /// (each a point's `x`, its `y` next), as squared distances, the slack included once built.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct PairRange {
-    a: u32,
-    b: u32,
+    a: usize,
+    b: usize,
     lo2: f64,
     hi2: f64,
 }
@@ -38,7 +38,8 @@ struct PairRange {
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct FigureRanges {
     pairs: Vec<PairRange>,
-    /// Whether every part has a distance the same in every example, within the slack.
+    /// Whether every part has a size: a distance at least half the part's largest, the same
+    /// in every example within the slack.
     sizes_every_part: bool,
 }
 
@@ -46,33 +47,25 @@ impl FigureRanges {
     /// The ranges over `problem`'s examples, for parts of `parts` points each (draw order),
     /// allowing `slack` beyond each range.
     pub(crate) fn new(problem: &Problem, parts: &[usize], slack: f64) -> Self {
-        if problem.len() == 0 {
+        if problem.len() == 0 || parts.is_empty() {
             return Self {
                 pairs: Vec::new(),
                 sizes_every_part: false,
             };
         }
-        let stride = (1..)
-            .find(|&s| {
-                let pairs: usize = parts
-                    .iter()
-                    .map(|&n| {
-                        let m = n.div_ceil(s);
-                        m * m.saturating_sub(1) / 2
-                    })
-                    .sum();
-                pairs <= MAX_PAIRS
-            })
-            .unwrap_or(usize::MAX);
+        let budget = MAX_PAIRS / parts.len();
+        // Each part's sampled points, and where its pairs start.
         let mut pairs = Vec::new();
+        let mut firsts = Vec::with_capacity(parts.len() + 1);
         let mut start = 0;
         for &n in parts {
-            let points: Vec<usize> = (start..start + n).step_by(stride).collect();
+            firsts.push(pairs.len());
+            let points = sample(start, n, budget);
             for (k, &i) in points.iter().enumerate() {
                 for &j in &points[k + 1..] {
                     pairs.push(PairRange {
-                        a: (2 * i) as u32,
-                        b: (2 * j) as u32,
+                        a: 2 * i,
+                        b: 2 * j,
                         lo2: f64::INFINITY,
                         hi2: f64::NEG_INFINITY,
                     });
@@ -80,6 +73,7 @@ impl FigureRanges {
             }
             start += n;
         }
+        firsts.push(pairs.len());
         let widen = |mut acc: Vec<PairRange>, i: usize| {
             let y = problem.appearance(i);
             for p in &mut acc {
@@ -100,21 +94,20 @@ impl FigureRanges {
             .into_par_iter()
             .fold(|| pairs.clone(), widen)
             .reduce(|| pairs.clone(), merge);
-        let mut sizes_every_part = !parts.is_empty();
-        let mut first = 0;
-        for &n in parts {
-            let m = n.div_ceil(stride);
-            let count = m * m.saturating_sub(1) / 2;
-            let part = &mut pairs[first..first + count];
-            first += count;
-            let mut constant = false;
+        let mut sizes_every_part = true;
+        for w in firsts.windows(2) {
+            let part = &mut pairs[w[0]..w[1]];
+            // A size is a long distance that stays put: two points a short way apart along a
+            // contour (or one point twice) keep their distance however the part turns.
+            let longest = part.iter().map(|p| p.hi2).fold(0.0, f64::max).sqrt();
+            let mut sized = false;
             for p in part {
                 let (lo, hi) = (p.lo2.sqrt(), p.hi2.sqrt());
-                constant |= hi - lo <= slack;
+                sized |= hi - lo <= slack && lo >= 0.5 * longest;
                 p.lo2 = (lo - slack).max(0.0).powi(2);
                 p.hi2 = (hi + slack).powi(2);
             }
-            sizes_every_part &= constant;
+            sizes_every_part &= sized;
         }
         Self {
             pairs,
@@ -122,9 +115,10 @@ impl FigureRanges {
         }
     }
 
-    /// Whether every part has a distance that is the same in every example, within the
-    /// slack: a figure whose every part the check holds to its size, as a planar arm's rigid
-    /// links. A part that turns in depth or bends has none.
+    /// Whether every part has a size the examples keep (a distance at least half the part's
+    /// largest, the same in every example within the slack): a figure whose every part the
+    /// check holds to its size, as a planar arm's rigid links. A part that turns in depth,
+    /// foreshortens or bends has none.
     pub(crate) fn sizes_every_part(&self) -> bool {
         self.sizes_every_part
     }
@@ -138,9 +132,22 @@ impl FigureRanges {
     }
 }
 
+/// The points `start..start + n` of one part, every `s`-th for the smallest stride `s` that
+/// gives at most `budget` pairs (but at least [`crate::ExampleSeq::MIN_PART_POINTS`] points).
+fn sample(start: usize, n: usize, budget: usize) -> Vec<usize> {
+    let least = crate::ExampleSeq::MIN_PART_POINTS.min(n).max(1);
+    let stride = (1..n.max(1))
+        .find(|&s| {
+            let m = n.div_ceil(s);
+            m <= least || m * (m - 1) / 2 <= budget
+        })
+        .unwrap_or(1);
+    let stride = stride.min(n.div_ceil(least).max(1));
+    (start..start + n).step_by(stride).collect()
+}
+
 #[inline]
-fn squared_distance(y: &[f64], a: u32, b: u32) -> f64 {
-    let (a, b) = (a as usize, b as usize);
+fn squared_distance(y: &[f64], a: usize, b: usize) -> f64 {
     let (dx, dy) = (y[a] - y[b], y[a + 1] - y[b + 1]);
     dx * dx + dy * dy
 }
@@ -247,6 +254,43 @@ mod tests {
         let mut stretched = bar(0.0, 4.0, 3);
         stretched.extend(bar(0.0, 2.5, 3));
         assert!(!ranges.holds(&flat(&stretched)));
+    }
+
+    #[test]
+    fn a_short_distance_that_stays_put_is_not_a_size() {
+        // The bar grows from 5 to 10 long; only its width, 1, stays.
+        let shapes: Vec<_> = (0..6).map(|k| bar(0.0, 5.0 + k as f64, 4)).collect();
+        let p = problem(shapes, vec![8]);
+        let ranges = FigureRanges::new(&p, p.parts(), 0.2);
+        assert!(!ranges.sizes_every_part());
+        // The width is still held to its range.
+        let wide: Vec<DVec2> = bar(0.0, 7.0, 4)
+            .into_iter()
+            .map(|q| q * DVec2::new(1.0, 2.0))
+            .collect();
+        assert!(!ranges.holds(&flat(&wide)));
+    }
+
+    #[test]
+    fn a_small_part_beside_a_large_one_keeps_its_pairs() {
+        // A rigid bar of 120 points and a rigid triangle of 3, turning together.
+        let triangle = |a: f64| -> Vec<DVec2> {
+            [0.0, 2.0, 4.0]
+                .map(|t: f64| DVec2::new(20.0, 0.0) + DVec2::from_angle(a + t) * 3.0)
+                .to_vec()
+        };
+        let figure = |a: f64, stretch: f64| {
+            let mut s = bar(a, 10.0, 60);
+            s.extend(triangle(a).into_iter().map(|q| q * stretch));
+            s
+        };
+        let shapes: Vec<_> = (0..5).map(|k| figure(0.2 * k as f64, 1.0)).collect();
+        let p = problem(shapes, vec![120, 3]);
+        let ranges = FigureRanges::new(&p, p.parts(), 0.1);
+        assert!(ranges.pairs.len() <= MAX_PAIRS, "{}", ranges.pairs.len());
+        assert!(ranges.sizes_every_part());
+        assert!(ranges.holds(&flat(&figure(0.5, 1.0))));
+        assert!(!ranges.holds(&flat(&figure(0.5, 1.2))));
     }
 
     #[test]

@@ -35,7 +35,10 @@ pub enum Pushed {
 /// Sets that the latest example extended stay *open*; a set that cannot take an example is
 /// closed. An example no open set takes seeds a new set on the last `max_seed_len` examples
 /// around it. Redundant examples are kept in the sequence (so indices match the caller's) but
-/// join no set. [`Learner::finish`] removes subsets as batch learning does.
+/// join no set. [`Learner::finish`] removes subsets as batch learning does. A learner is given
+/// examples, not an [`ExampleSeq`](crate::ExampleSeq) with its parts, so validated regions
+/// check the figure's sizes ([`RegionRule::Validated`](super::RegionRule::Validated)) as if its
+/// shape were one part: across its parts too, where batch learning checks within each part.
 #[derive(Debug, Clone)]
 pub struct Learner {
     params: ValidLearnParams,

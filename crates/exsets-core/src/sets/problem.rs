@@ -197,9 +197,7 @@ impl Problem {
 
     /// The errors of `net`'s predictions at `count` points, `at(k)` giving point `k`'s
     /// parameter and the appearance to compare with, passed to `each` in order until it
-    /// breaks. Evaluated four at a time ([`Rbf::eval4_into`]), but each error is what one
-    /// evaluation gives, and an evaluation error is returned only where one at a time would
-    /// have reached it.
+    /// breaks; evaluated as [`Self::for_each_prediction`] evaluates them.
     pub(crate) fn for_each_error<'a>(
         &self,
         net: &Rbf,
@@ -216,7 +214,9 @@ impl Problem {
     }
 
     /// `net`'s predictions at `count` parameters, `at(k)` giving parameter `k`, passed to
-    /// `each` in order until it breaks; evaluated as [`Self::for_each_error`] evaluates them.
+    /// `each` in order until it breaks. Evaluated four at a time ([`Rbf::eval4_into`]), but
+    /// each prediction is what one evaluation gives, and an evaluation error is returned only
+    /// where one at a time would have reached it.
     pub(crate) fn for_each_prediction<'a>(
         &self,
         net: &Rbf,

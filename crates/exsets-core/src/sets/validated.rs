@@ -15,7 +15,7 @@ use crate::select::squared_distance;
 
 mod margin;
 
-use margin::{keeping_figure, margin, vouched_margin};
+use margin::{compact, keeping_figure, margin, vouched_margin};
 
 /// A set's validated region before it becomes a [`crate::region::SupportRegion`]: the examples it
 /// admitted (its network's centres) and its simplices over them.
@@ -252,11 +252,12 @@ pub(crate) fn grow(
     let (margin_points, margin_simplices) = if with_margin {
         let known = if last_is_current { &last[..] } else { &[] };
         let (points, simplices) = margin(problem, mesh, &net, &within, known, epsilon)?;
+        let simplices = vouched_margin(&vouch, &points, &simplices, mesh.arity());
         let simplices = match figure {
             Some(f) => keeping_figure(problem, &net, f, &points, simplices, mesh.arity())?,
             None => simplices,
         };
-        vouched_margin(&vouch, points, &simplices, mesh.arity())
+        compact(points, simplices)
     } else {
         (Vec::new(), Vec::new())
     };
@@ -330,9 +331,9 @@ impl Vouch<'_> {
 pub(crate) const VOUCHED_STEPS: f64 = 3.0;
 
 /// [`VOUCHED_STEPS`] for a figure whose every part has a size the examples keep
-/// ([`FigureRanges::sizes_every_part`]): there every kept simplex's figure is checked against
-/// those sizes, so a blend across a gap that breaks the figure is seen, and regions may reach
-/// farther from their centres. Chosen on the tuning scenes by the rule that chose
+/// ([`FigureRanges::sizes_every_part`]): there the figure at every kept simplex's centroid is
+/// held to those sizes, so a blend across a gap that breaks the figure there is seen, and
+/// regions may reach farther from their centres. Chosen on the tuning scenes by the rule that chose
 /// [`VOUCHED_STEPS`], with the check: the smallest of 3, 4 and 5 that keeps their dense walks'
 /// reach within 3 points of what it was without either rule.
 pub(crate) const VOUCHED_STEPS_SIZED: f64 = 4.0;

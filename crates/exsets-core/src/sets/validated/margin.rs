@@ -11,13 +11,14 @@ use crate::sets::error::SetError;
 use crate::sets::mesh::ExampleMesh;
 use crate::sets::problem::Problem;
 
-/// The margin simplices the examples vouch for ([`Vouch`]), with the points they use.
+/// The margin simplices (flat, `arity` indices into `points` each) the examples vouch for
+/// ([`Vouch`]), in their order.
 pub(super) fn vouched_margin(
     vouch: &Vouch<'_>,
-    mut points: Vec<Vec<f64>>,
+    points: &[Vec<f64>],
     simplices: &[usize],
     arity: usize,
-) -> (Vec<Vec<f64>>, Vec<usize>) {
+) -> Vec<usize> {
     let mut kept: Vec<usize> = Vec::with_capacity(simplices.len());
     let mut corners: Vec<&[f64]> = Vec::with_capacity(arity);
     for simplex in simplices.chunks_exact(arity) {
@@ -27,6 +28,15 @@ pub(super) fn vouched_margin(
             kept.extend_from_slice(simplex);
         }
     }
+    kept
+}
+
+/// The points the simplices `kept` use, in their first use's order, and the simplices over
+/// them.
+pub(super) fn compact(
+    mut points: Vec<Vec<f64>>,
+    mut kept: Vec<usize>,
+) -> (Vec<Vec<f64>>, Vec<usize>) {
     // Only the points a kept simplex uses, in their first use's order.
     let mut renumbered = vec![usize::MAX; points.len()];
     let mut used = Vec::new();
@@ -61,7 +71,7 @@ pub(super) fn keeping_figure(
         .flat_map(|t| (0..dim).map(move |k| t.iter().map(|&i| points[i][k]).sum::<f64>() * share))
         .collect();
     let mut kept = Vec::with_capacity(simplices.len());
-    let count = simplices.len() / arity.max(1);
+    let count = simplices.len() / arity;
     problem.for_each_prediction(
         net,
         count,
