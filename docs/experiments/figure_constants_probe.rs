@@ -1,4 +1,12 @@
 //! Scratch probe: do invalid answers break what the examples keep constant?
+//!
+//! For every default answer of the bench's scenes, the farthest distance between two points
+//! of one part outside the range the examples show, in ε, by outcome (valid or invalid,
+//! clamped or not). It ran at 91835c5 as an ignored test in `crates/exsets-cli/src/bench/`
+//! (`#[cfg(test)] mod probe;` in `bench/mod.rs`), with `VOUCHED_STEPS` in
+//! `crates/exsets-core/src/sets/validated.rs` temporarily read from `PROBE_STEPS`:
+//! `PROBE_STEPS=4 PROBE_SCENES=paper_walk,long_forearm_walk <test binary> --ignored
+//! --nocapture invariant_probe`. Results: `docs/measurements.md`, "What the figure keeps".
 use super::*;
 use exsets_core::Synthesis;
 
@@ -67,8 +75,6 @@ fn invariant_probe() -> Result<()> {
             let v = judge.judge(x, &out.shape)?;
             rows.push((v.valid, out.clamped, deviation(&ranges, &out.shape) / case.epsilon, h));
         }
-        let ex: Vec<f64> = Vec::new();
-        let _ = ex;
         println!(
             "{}: {} pairs, {} within 2 eps; queries {}",
             case.name,
