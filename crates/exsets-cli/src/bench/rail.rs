@@ -117,8 +117,9 @@ mod tests {
                 ..RailWalkSpec::default()
             })
             .unwrap();
-        // (That the walk moves the shoulder is armsim's test.) Each example is the true arm at its parameter: answered, its shoulder read back;
-        // asked with the shoulder 6 px away, it is valid but off.
+        // (That the walk moves the shoulder is armsim's test.) Each example is the true arm at
+        // its parameter: answered, its shoulder read back; asked with the shoulder 6 px away,
+        // it is valid but off.
         for e in seq.examples().iter().step_by(37) {
             let v = rail.judge(&e.param, &e.shape).unwrap();
             assert!(v.valid && v.off_px < 0.05, "{v:?}");

@@ -44,9 +44,9 @@ pub(crate) struct FigureRanges {
 }
 
 impl FigureRanges {
-    /// The ranges over `problem`'s examples, for parts of `parts` points each (draw order),
-    /// allowing `slack` beyond each range.
-    pub(crate) fn new(problem: &Problem, parts: &[usize], slack: f64) -> Self {
+    /// The ranges over `problem`'s examples, part by part, allowing `slack` beyond each.
+    pub(crate) fn new(problem: &Problem, slack: f64) -> Self {
+        let parts = problem.parts();
         if problem.len() == 0 || parts.is_empty() {
             return Self {
                 pairs: Vec::new(),
@@ -194,7 +194,7 @@ mod tests {
     fn a_rigid_part_keeps_its_size_and_a_blend_of_two_turns_does_not() {
         let shapes: Vec<_> = (0..10).map(|k| bar(0.15 * k as f64, 10.0, 6)).collect();
         let p = problem(shapes.clone(), vec![12]);
-        let ranges = FigureRanges::new(&p, p.parts(), 0.2);
+        let ranges = FigureRanges::new(&p, 0.2);
         assert!(ranges.sizes_every_part());
         for s in &shapes {
             assert!(ranges.holds(&flat(s)));
@@ -218,7 +218,7 @@ mod tests {
         };
         let shapes: Vec<_> = (0..6).map(|k| scaled(0.0, 1.0 + 0.2 * k as f64)).collect();
         let p = problem(shapes, vec![8]);
-        let ranges = FigureRanges::new(&p, p.parts(), 0.2);
+        let ranges = FigureRanges::new(&p, 0.2);
         assert!(!ranges.sizes_every_part());
         assert!(ranges.holds(&flat(&scaled(1.0, 1.5))));
         assert!(!ranges.holds(&flat(&scaled(0.0, 2.2))));
@@ -241,7 +241,7 @@ mod tests {
             })
             .collect();
         let p = problem(shapes, vec![6, 6]);
-        let ranges = FigureRanges::new(&p, p.parts(), 0.1);
+        let ranges = FigureRanges::new(&p, 0.1);
         assert!(ranges.sizes_every_part());
         let mut far = bar(0.0, 4.0, 3);
         far.extend(
@@ -261,7 +261,7 @@ mod tests {
         // The bar grows from 5 to 10 long; only its width, 1, stays.
         let shapes: Vec<_> = (0..6).map(|k| bar(0.0, 5.0 + k as f64, 4)).collect();
         let p = problem(shapes, vec![8]);
-        let ranges = FigureRanges::new(&p, p.parts(), 0.2);
+        let ranges = FigureRanges::new(&p, 0.2);
         assert!(!ranges.sizes_every_part());
         // The width is still held to its range.
         let wide: Vec<DVec2> = bar(0.0, 7.0, 4)
@@ -286,7 +286,7 @@ mod tests {
         };
         let shapes: Vec<_> = (0..5).map(|k| figure(0.2 * k as f64, 1.0)).collect();
         let p = problem(shapes, vec![120, 3]);
-        let ranges = FigureRanges::new(&p, p.parts(), 0.1);
+        let ranges = FigureRanges::new(&p, 0.1);
         assert!(ranges.pairs.len() <= MAX_PAIRS, "{}", ranges.pairs.len());
         assert!(ranges.sizes_every_part());
         assert!(ranges.holds(&flat(&figure(0.5, 1.0))));
@@ -297,7 +297,7 @@ mod tests {
     fn a_part_of_many_points_is_sampled_to_a_bounded_number_of_pairs() {
         let shapes: Vec<_> = (0..3).map(|k| bar(0.1 * k as f64, 10.0, 200)).collect();
         let p = problem(shapes, vec![400]);
-        let ranges = FigureRanges::new(&p, p.parts(), 0.2);
+        let ranges = FigureRanges::new(&p, 0.2);
         assert!(ranges.pairs.len() <= MAX_PAIRS, "{}", ranges.pairs.len());
         assert!(ranges.pairs.len() > MAX_PAIRS / 4, "{}", ranges.pairs.len());
         assert!(ranges.sizes_every_part());

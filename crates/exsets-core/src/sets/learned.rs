@@ -181,11 +181,7 @@ impl LearnedSets {
         };
         // What the figure keeps across its examples, which validated regions check.
         let figure = mesh.is_some().then(|| {
-            FigureRanges::new(
-                problem,
-                problem.parts(),
-                CONSTANT_SLACK_OF_EPSILON * params.params().epsilon,
-            )
+            FigureRanges::new(problem, CONSTANT_SLACK_OF_EPSILON * params.params().epsilon)
         });
         let build = RegionBuilder {
             params,

@@ -129,7 +129,28 @@ impl Neighbourhoods {
     /// cheap part of [`Near`]; `None` for no centre.
     #[inline]
     pub(crate) fn nearest(centres: &[f64], x: &[f64]) -> Option<(usize, f64)> {
-        nearest_index(centres, x)
+        let dim = x.len();
+        if dim == 0 {
+            return None;
+        }
+        let mut best = (usize::MAX, f64::INFINITY);
+        if let &[x0, x1] = x {
+            for (i, c) in centres.chunks_exact(2).enumerate() {
+                let (dx, dy) = (c[0] - x0, c[1] - x1);
+                let d2 = dx * dx + dy * dy;
+                if d2 < best.1 {
+                    best = (i, d2);
+                }
+            }
+        } else {
+            for (i, c) in centres.chunks_exact(dim).enumerate() {
+                let d2 = squared_distance(c, x);
+                if d2 < best.1 {
+                    best = (i, d2);
+                }
+            }
+        }
+        (best.0 != usize::MAX).then(|| (best.0, best.1.sqrt()))
     }
 
     /// [`Near`] for `x`, given what [`Self::nearest`] found for it.
@@ -152,7 +173,7 @@ impl Neighbourhoods {
 /// nearest others ([`Neighbourhoods`], the one row found by a scan: for one query).
 pub(crate) fn nearest_and_outside(centres: &[f64], x: &[f64]) -> (f64, f64) {
     let dim = x.len();
-    let near = nearest_index(centres, x).map(|nearest| {
+    let near = Neighbourhoods::nearest(centres, x).map(|nearest| {
         let mut members = [nearest.0; MAX_HULL_CENTRES + 1];
         let mut count = 1;
         for i in neighbours_of(centres, dim, nearest.0, neighbours_per_centre(dim)) {
@@ -182,33 +203,6 @@ fn k_nearest(centres: &[f64], x: &[f64], k: usize) -> [(f64, usize); MAX_HULL_CE
         }
     }
     near
-}
-
-/// The nearest of `centres` to `x`, and its distance; `None` for no centre.
-#[inline]
-fn nearest_index(centres: &[f64], x: &[f64]) -> Option<(usize, f64)> {
-    let dim = x.len();
-    if dim == 0 {
-        return None;
-    }
-    let mut best = (usize::MAX, f64::INFINITY);
-    if let &[x0, x1] = x {
-        for (i, c) in centres.chunks_exact(2).enumerate() {
-            let (dx, dy) = (c[0] - x0, c[1] - x1);
-            let d2 = dx * dx + dy * dy;
-            if d2 < best.1 {
-                best = (i, d2);
-            }
-        }
-    } else {
-        for (i, c) in centres.chunks_exact(dim).enumerate() {
-            let d2 = squared_distance(c, x);
-            if d2 < best.1 {
-                best = (i, d2);
-            }
-        }
-    }
-    (best.0 != usize::MAX).then(|| (best.0, best.1.sqrt()))
 }
 
 /// Distance from `x` to the convex hull of the `count` points `centre(j)`: exact in 1-D and
