@@ -7,8 +7,9 @@
 //!
 //! Measured (paper preset, 256 × 256, 500-example rendered walk, ε = 1, two parts, canonical
 //! textures of 2 texels per pixel): 30.9 dB mean (worst 22.1) at the textured examples' own
-//! parameters; 26.7 dB mean (worst 22.4) at held-out hands inside regions and 24.1 dB in
-//! margins; 12.9 dB at the elbow switch, where the sets clamp to the nearest region (2–3 px
+//! parameters; 26.7 dB mean (worst 22.4) at held-out hands inside regions and 24.5 dB in
+//! margins; 22.2 dB beyond every region, where the figure a set draws keeps what every example
+//! keeps, against 13.0 dB for the held-out hands clamped; 12.9 dB at the elbow switch, where the sets clamp to the nearest region (2–3 px
 //! away; for two of the three queries, in the other configuration) and the global network
 //! blends both configurations (10.5 dB). When validated sets interpolated from their hull
 //! members only (not every member), the same queries gave 28.6 dB at the examples — 31.0 dB
@@ -104,24 +105,29 @@ fn set_images_match_the_true_render_inside_set_regions() {
     let world = world();
     let held_out = walk(&world.scene, 400, 2, ImageMode::None);
     let mut out = ImageSynthesis::new();
-    // Inside the answering set's region, and in its margin only (where its error bound, not
-    // an example, vouches for it).
-    let (mut region, mut margin) = (Vec::new(), Vec::new());
+    // Inside the answering set's region; in its margin only (where its error bound, not an
+    // example, vouches for it); beyond both (where the figure vouches for it); clamped.
+    let (mut region, mut margin, mut beyond) = (Vec::new(), Vec::new(), Vec::new());
+    let mut clamped = Vec::new();
     for ex in held_out.seq.examples() {
         world
             .model
             .synthesize_into(&ex.param, &mut out)
             .expect("query");
         let s = out.synthesis();
+        let value = truth_psnr(world, &out, hand(&ex.param));
         if s.clamped {
+            clamped.push(value);
             continue;
         }
         let set = s.set.expect("a set answers");
-        let value = truth_psnr(world, &out, hand(&ex.param));
-        if world.model.set_model().region(set).contains(&ex.param) {
+        let sets = world.model.set_model();
+        if sets.region(set).contains(&ex.param) {
             region.push(value);
-        } else {
+        } else if sets.covers(set, &ex.param) {
             margin.push(value);
+        } else {
+            beyond.push(value);
         }
     }
     let stats = |v: &[f64]| {
@@ -129,11 +135,17 @@ fn set_images_match_the_true_render_inside_set_regions() {
         (mean, v.iter().copied().fold(f64::INFINITY, f64::min))
     };
     let ((mean, worst), (margin_mean, margin_worst)) = (stats(&region), stats(&margin));
+    let (beyond_mean, beyond_worst) = stats(&beyond);
+    let (clamped_mean, _) = stats(&clamped);
     eprintln!(
         "held-out inside regions: {} queries, PSNR mean {mean:.2} dB, worst {worst:.2} dB; \
-         in margins: {} queries, mean {margin_mean:.2} dB, worst {margin_worst:.2} dB",
+         in margins: {} queries, mean {margin_mean:.2} dB, worst {margin_worst:.2} dB; \
+         beyond: {} queries, mean {beyond_mean:.2} dB, worst {beyond_worst:.2} dB; \
+         clamped: {} queries, mean {clamped_mean:.2} dB",
         region.len(),
-        margin.len()
+        margin.len(),
+        beyond.len(),
+        clamped.len()
     );
     assert!(
         region.len() >= 10,
@@ -146,6 +158,16 @@ fn set_images_match_the_true_render_inside_set_regions() {
     assert!(
         margin_mean > 23.0,
         "mean PSNR in margins {margin_mean:.2} dB"
+    );
+    // Beyond the regions, answered where asked, the figure is far nearer the truth there than
+    // a clamped one.
+    assert!(
+        !beyond.is_empty(),
+        "no held-out query answered beyond a region"
+    );
+    assert!(
+        beyond_mean > 21.0 && beyond_mean > clamped_mean + 6.0,
+        "mean PSNR beyond the regions {beyond_mean:.2} dB, clamped {clamped_mean:.2} dB"
     );
 }
 

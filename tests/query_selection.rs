@@ -132,7 +132,7 @@ fn selection_equals_the_brute_force_search_over_every_set() {
     ] {
         let (_, learned, model) = model(&scene, validity);
         assert!(model.set_count() > 10, "{} sets", model.set_count());
-        let mut clamped = 0;
+        let mut outside = 0;
         for q in &qs {
             let s = model.synthesize(q).expect("query");
             let (set, param, distance) = brute_force(&learned, &model, q);
@@ -141,7 +141,13 @@ fn selection_equals_the_brute_force_search_over_every_set() {
             // nearest centre, inside its region (SetModel's clamping); every other answer
             // is the brute-force one.
             let epsilon = learned.params().epsilon;
-            if s.clamped && model.bound_at(set, &param) > epsilon {
+            if !s.clamped && distance > 0.0 {
+                // Outside every region, answered where it is: where the figure the set draws
+                // keeps what every example keeps (validated sets only).
+                assert_eq!(validity, RegionRule::Validated, "{q:?}");
+                assert_eq!(&s.param_used, q, "{validity:?} {q:?}");
+                assert_eq!(s.clamp_distance, 0.0, "{validity:?} {q:?}");
+            } else if s.clamped && model.bound_at(set, &param) > epsilon {
                 assert!(
                     model.region(set).contains(&s.param_used),
                     "{validity:?} {q:?}"
@@ -151,10 +157,10 @@ fn selection_equals_the_brute_force_search_over_every_set() {
                 assert_eq!(s.param_used, param, "{validity:?} {q:?}");
                 assert_eq!(s.clamp_distance, distance, "{validity:?} {q:?}");
             }
-            clamped += usize::from(s.clamped);
+            outside += usize::from(distance > 0.0);
         }
         // Most queries lie outside every region: the clamping search is what is tested.
-        assert!(clamped * 2 > qs.len(), "{clamped} of {} clamped", qs.len());
+        assert!(outside * 2 > qs.len(), "{outside} of {} outside", qs.len());
     }
 }
 

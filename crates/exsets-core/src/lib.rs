@@ -52,7 +52,7 @@
 //! // Every answer says how far it may be off, estimated from the set's own examples.
 //! let bound = out.bound.expect("a set's answer has an error bound");
 //! assert!(bound.is_finite() && bound >= 0.0);
-//! // Outside every set: clamped to the nearest valid parameter, never extrapolated.
+//! // Far outside every set: clamped to the nearest valid parameter, never extrapolated.
 //! let out = model.synthesize(&[2.0, 9.0])?;
 //! assert!(out.clamped && (out.param_used[1] - 4.0).abs() < 1e-9);
 //!

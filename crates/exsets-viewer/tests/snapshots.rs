@@ -115,7 +115,8 @@ fn inside_hand(state: &ViewerState) -> DVec2 {
         .iter()
         .all(|&(dx, dy)| {
             let q = [p.x + dx, p.y + dy];
-            !state.model().synthesize(&q).expect("query").clamped
+            let s = state.model().synthesize(&q).expect("query");
+            !s.clamped && s.set.is_some_and(|set| state.model().covers(set, &q))
         })
     };
     hands

@@ -315,6 +315,45 @@ fn a_far_drag_is_clamped_and_the_panel_controls_work() {
 }
 
 #[test]
+fn an_answer_beyond_the_regions_says_so_with_its_bound() {
+    let mut h = harness();
+    // Hands near the examples but outside every region and margin, where a set answers at
+    // the query because the arm it draws keeps its links' sizes.
+    let candidates: Vec<DVec2> = {
+        let v = viewer(&h);
+        let model = v.model();
+        (0..60)
+            .flat_map(|i| (0..60).map(move |j| DVec2::new(4.0 * f64::from(i), 4.0 * f64::from(j))))
+            .filter(|p| {
+                let s = model.synthesize(&[p.x, p.y]).expect("query");
+                !s.clamped && s.set.is_some_and(|set| !model.covers(set, &[p.x, p.y]))
+            })
+            .collect()
+    };
+    assert!(
+        candidates.len() > 10,
+        "{} hands beyond the regions",
+        candidates.len()
+    );
+    let mut shown = 0;
+    for p in candidates.iter().step_by(candidates.len() / 10) {
+        click_canvas(&mut h, *p);
+        let f = viewer(&h).frame().unwrap();
+        let set = f.synthesis.set.expect("a set answers");
+        if f.synthesis.clamped || viewer(&h).model().covers(set, &f.synthesis.param_used) {
+            continue;
+        }
+        assert_eq!(f.synthesis.param_used, vec![f.hand.x, f.hand.y]);
+        assert!(
+            h.query_by_label_contains("beyond the regions, the figure kept; error bound")
+                .is_some()
+        );
+        shown += 1;
+    }
+    assert!(shown > 0, "no click was answered beyond the regions");
+}
+
+#[test]
 fn the_window_learns_in_the_background_then_relearns_from_the_panel() {
     let config = LearnConfig {
         samples: 400,

@@ -195,6 +195,11 @@ impl SetModel {
     /// Answers query `x` from set `set`, chosen with the clamping `distance` to
     /// `out.param_used` (0 where the set covers `x`): a clamped answer first moves to where
     /// the set vouches for it ([`Self::vouch_clamp`]), then the set's network answers there.
+    ///
+    /// Where the model checks its figure ([`SetModel::figure`]), a query outside every region
+    /// but within reach of the set's region and nearest centre is first answered where it is,
+    /// if the figure the set draws there keeps what every example keeps: the examples vouch
+    /// for it so, and the answer carries the set's bound there.
     #[inline]
     pub(crate) fn answer(
         &self,
@@ -203,6 +208,9 @@ impl SetModel {
         distance: f64,
         out: &mut Synthesis,
     ) -> Result<(), SelectError> {
+        if distance > 0.0 && self.answer_keeping_figure(set, x, distance, out)? {
+            return Ok(());
+        }
         let (distance, bound) = if distance > 0.0 {
             self.vouch_clamp(set, x, &mut out.param_used, distance)
         } else {
@@ -212,6 +220,40 @@ impl SetModel {
         out.clamped = distance > 0.0;
         out.clamp_distance = distance;
         self.eval_set_bounded(set, out, bound)
+    }
+
+    /// Answers `x`, which lies `distance` from set `set`'s region, from that set where it is,
+    /// when the model checks its figure, `x` lies within reach of the region and of the set's
+    /// nearest centre, and the figure there keeps what every example keeps. Returns whether it
+    /// did; when not, `out`'s shape is scratch.
+    fn answer_keeping_figure(
+        &self,
+        set: usize,
+        x: &[f64],
+        distance: f64,
+        out: &mut Synthesis,
+    ) -> Result<bool, SelectError> {
+        let Some((figure, reach)) = &self.figure else {
+            return Ok(false);
+        };
+        if distance > *reach {
+            return Ok(false);
+        }
+        let entry = &self.entries[set];
+        let nearest = entry.nearest_centre(x);
+        if nearest.is_none_or(|(_, d)| d > *reach) {
+            return Ok(false);
+        }
+        entry.net.eval_into(x, out.shape_flat_mut())?;
+        if !figure.holds(out.shape_flat_mut()) {
+            return Ok(false);
+        }
+        out.param_used.copy_from_slice(x);
+        out.set = Some(set);
+        out.clamped = false;
+        out.clamp_distance = 0.0;
+        out.bound = Some(entry.bound_from(x, nearest));
+        Ok(true)
     }
 
     /// Set `set`'s network at `out.param_used`, with its bound there.
@@ -380,6 +422,101 @@ mod tests {
         }
     }
 
+    /// Hands of the toy arm (`testutil::toy_arm`) along a sparse walk over its reach, 1.3 to
+    /// 4.7 from the shoulder: its sets' regions are thin, and most queries lie outside them.
+    fn sparse_arm() -> (crate::ExampleSeq, SetModel) {
+        let examples = crate::testutil::toy_arm_walk(160, 0.45, 5);
+        let learned = crate::learn_trajectory(&examples, crate::LearnParams::new(0.02)).unwrap();
+        let model = SetModel::new(&examples, &learned).unwrap();
+        (examples, model)
+    }
+
+    /// Outside every region, a query within reach of its set's region and nearest centre is
+    /// answered where it is exactly when the figure the set draws there keeps what every
+    /// example keeps; every other one is clamped. The answers beyond the regions draw links of the
+    /// arm's own sizes, within the slack, with the set's bound at the query.
+    #[test]
+    fn beyond_the_regions_the_figure_vouches_for_an_answer_near_a_centre() {
+        use crate::select::model::ANSWER_SLACK_OF_EPSILON;
+        use crate::testutil::{toy_arm, toy_arm_sizes};
+        let (_, model) = sparse_arm();
+        let (figure, reach) = model
+            .figure
+            .as_ref()
+            .expect("the arm's links keep their sizes");
+        let truth = toy_arm_sizes(&toy_arm([3.0, 2.0]));
+        let slack = ANSWER_SLACK_OF_EPSILON * 0.02;
+        let (mut beyond, mut clamped_near) = (0, 0);
+        let mut scratch = Synthesis::with_sizes(model.shape_len(), 2);
+        for i in 0..60 {
+            for j in 0..60 {
+                let (r, t) = (1.3 + 3.4 * f64::from(i) / 59.0, 3.5 * f64::from(j) / 59.0);
+                let q = [r * t.cos(), r * t.sin()];
+                let s = model.synthesize(&q).unwrap();
+                let set = s.set.unwrap();
+                if !s.clamped && !model.covers(set, &q) {
+                    beyond += 1;
+                    assert_eq!(s.param_used, q);
+                    assert_eq!(s.bound, Some(model.bound_at(set, &q)));
+                    let near = model.entries[set].nearest_centre(&q).unwrap();
+                    assert!(near.1 <= *reach, "{q:?}: {} from a centre", near.1);
+                    for (d, want) in toy_arm_sizes(&s.shape).iter().zip(&truth) {
+                        assert!(
+                            (d - want).abs() <= slack + 1e-9,
+                            "{q:?}: {d} against {want}"
+                        );
+                    }
+                } else if s.clamped {
+                    // The set clamped to: had its figure at the query kept the sizes within
+                    // reach of its region (at most the clamping distance away) and of a
+                    // centre, it would have answered there.
+                    let near = model.entries[set].nearest_centre(&q).unwrap();
+                    if near.1 <= *reach && s.clamp_distance <= *reach {
+                        clamped_near += 1;
+                        scratch.param_used.copy_from_slice(&q);
+                        model.eval_set(set, &mut scratch).unwrap();
+                        assert!(!figure.holds(scratch.shape_flat_mut()), "{q:?}");
+                    }
+                }
+            }
+        }
+        assert!(beyond > 50, "{beyond} answered beyond the regions");
+        assert!(
+            clamped_near > 0,
+            "no query near a centre was refused by the figure"
+        );
+    }
+
+    /// Only validated sets of a figure whose every part keeps a size answer beyond their
+    /// regions: not the paper's hull regions, and not a figure that changes size.
+    #[test]
+    fn only_a_figure_that_keeps_its_sizes_is_answered_beyond_the_regions() {
+        let (examples, model) = sparse_arm();
+        assert!(model.figure.is_some());
+        let hulls = crate::learn_trajectory(
+            &examples,
+            crate::LearnParams::new(0.02).with_validity(crate::RegionRule::ConvexHull),
+        )
+        .unwrap();
+        assert!(SetModel::new(&examples, &hulls).unwrap().figure.is_none());
+        // The same arm, every link growing with the hand's distance from the shoulder.
+        let growing = crate::ExampleSeq::new(
+            examples
+                .examples()
+                .iter()
+                .map(|e| {
+                    let scale = 1.0 + 0.3 * e.param[0].hypot(e.param[1]);
+                    let shape = e.shape.iter().map(|p| *p * scale).collect();
+                    crate::Example::new(e.param.clone(), shape)
+                })
+                .collect(),
+        )
+        .and_then(|seq| seq.with_parts(vec![4, 4]))
+        .unwrap();
+        let learned = crate::learn_trajectory(&growing, crate::LearnParams::new(0.02)).unwrap();
+        assert!(SetModel::new(&growing, &learned).unwrap().figure.is_none());
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
         #[test]
@@ -391,8 +528,12 @@ mod tests {
             let set = s.set.unwrap();
             if s.clamped {
                 prop_assert!(model.region(set).contains(&s.param_used));
-            } else {
-                prop_assert!(model.covers(set, &s.param_used));
+            } else if !model.covers(set, &s.param_used) {
+                // Answered beyond the regions, where the figure vouches for it.
+                let (_, reach) = model.figure.as_ref().expect("a figure check");
+                prop_assert_eq!(&s.param_used, &vec![x, y]);
+                let near = model.entries[set].nearest_centre(&s.param_used).unwrap();
+                prop_assert!(near.1 <= *reach);
             }
             let again = model.synthesize(&s.param_used).unwrap();
             prop_assert!(!again.clamped || again.clamp_distance < 1e-9);

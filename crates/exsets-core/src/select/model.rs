@@ -9,6 +9,7 @@ use crate::example::ExampleSeq;
 use crate::rbf::Rbf;
 use crate::rbf::query::QueryRbf;
 use crate::region::Region;
+use crate::sets::constants::FigureRanges;
 use crate::sets::{
     ErrorBound, LearnedSets, Near, Neighbourhoods, appearance_diameter, nearest_distance,
 };
@@ -66,9 +67,13 @@ impl Entry {
 /// Selection (paper §4): among the sets whose valid region contains the query (or its margin,
 /// [`crate::sets::ExampleSet::margin`]: where the set's error bound is still below `ε`), the one
 /// whose median parameter ([`crate::sets::ExampleSet::median_param`]) is closest to it (the lower
-/// index on a tie); if none contains it, the query is *clamped* to the nearest point of any
-/// set's region — not of a margin — and that set answers: never extrapolation beyond the
-/// bound. The set interpolates from its hull members or from all its members, as
+/// index on a tie); if none contains it, the set of the nearest point of any set's region —
+/// not of a margin — answers. It answers at the query itself where the examples vouch for that
+/// by what the figure keeps: with validated regions, a figure whose every part has a size the
+/// examples keep (a planar arm's rigid links), a query near one of the set's centres whose
+/// figure there keeps every distance the examples keep. Otherwise the query is *clamped* to
+/// that nearest point. Every answer carries the set's bound at the parameter it used. The set
+/// interpolates from its hull members or from all its members, as
 /// [`crate::LearnParams::centres`] says.
 #[derive(Debug, Clone)]
 pub struct SetModel {
@@ -87,6 +92,11 @@ pub struct SetModel {
     pub(super) epsilon: f64,
     /// For planar and 3-D parameters, the sets that may answer a query, per cell of a grid.
     pub(super) cells: Option<Cells>,
+    /// Where validated sets learned a figure whose every part has a size: what the figure
+    /// keeps across the examples, and how far from its set's nearest centre a query outside
+    /// every region may be answered where the set's figure there keeps it
+    /// ([`SetModel::answer`]).
+    pub(super) figure: Option<(FigureRanges, f64)>,
 }
 
 impl SetModel {
@@ -183,7 +193,19 @@ impl SetModel {
             spacing: spacing(examples),
             epsilon,
             cells: None,
+            figure: None,
         };
+        if learned.params().validity.is_validated() {
+            let figure = FigureRanges::over(
+                examples.parts(),
+                examples.len(),
+                |i| bytemuck::cast_slice(examples.examples()[i].shape.as_slice()),
+                ANSWER_SLACK_OF_EPSILON * epsilon,
+            );
+            if figure.sizes_every_part() && model.spacing.is_finite() {
+                model.figure = Some((figure, FIGURE_REACH_STEPS * model.spacing));
+            }
+        }
         model.cells = Cells::new(&model, model.dim, &model.bboxes);
         Ok(model)
     }
@@ -310,6 +332,23 @@ impl SetModel {
         self.spacing
     }
 }
+
+/// How far, in [`SetModel::spacing`]s from its set's region and nearest centre, a query
+/// outside every region is answered where it is when the figure the set draws there keeps what every
+/// example keeps, within [`ANSWER_SLACK_OF_EPSILON`] (a figure whose every part has a size:
+/// [`SetModel::answer`]). No farther than a validated region's simplices reach from their
+/// centres (`VOUCHED_STEPS` in `sets/validated.rs`).
+///
+/// Chosen with [`ANSWER_SLACK_OF_EPSILON`] on the tuning scenes (`docs/measurements.md`): of
+/// 0.5, 1, 1.5, 2 and 3 steps and slacks of 1 and 2 `ε`, the pair that answers the most of
+/// them while each stays at most 0.5 % invalid, inside the examples' hull and over all queries.
+pub(crate) const FIGURE_REACH_STEPS: f64 = 3.0;
+
+/// How far, in multiples of `ε`, a distance of an answer beyond the regions may lie outside
+/// the examples' range ([`FIGURE_REACH_STEPS`]). Tighter than a region's check
+/// ([`crate::sets::constants::CONSTANT_SLACK_OF_EPSILON`]): an answer refused here is
+/// clamped, not lost.
+pub(crate) const ANSWER_SLACK_OF_EPSILON: f64 = 1.0;
 
 /// [`SetModel::spacing`] of `examples`.
 fn spacing(examples: &ExampleSeq) -> f64 {

@@ -14,7 +14,9 @@ pub struct Synthesis {
     pub param_used: Vec<f64>,
     /// The set that answered (`None` for the baselines, which have no sets).
     pub set: Option<usize>,
-    /// Whether the query lay outside every valid region and was clamped.
+    /// Whether the query lay outside every valid region and was clamped. A query outside
+    /// every region that a set answers where it is, because the figure there keeps what every
+    /// example keeps ([`crate::SetModel`]), is not clamped.
     pub clamped: bool,
     /// Distance from the query to [`Synthesis::param_used`] (0 when not clamped).
     pub clamp_distance: f64,

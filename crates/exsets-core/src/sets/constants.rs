@@ -46,8 +46,23 @@ pub(crate) struct FigureRanges {
 impl FigureRanges {
     /// The ranges over `problem`'s examples, part by part, allowing `slack` beyond each.
     pub(crate) fn new(problem: &Problem, slack: f64) -> Self {
-        let parts = problem.parts();
-        if problem.len() == 0 || parts.is_empty() {
+        Self::over(
+            problem.parts(),
+            problem.len(),
+            |i| problem.appearance(i),
+            slack,
+        )
+    }
+
+    /// The ranges over `count` appearances (`appearance(i)`: `[x0, y0, x1, y1, …]`) of a figure
+    /// of `parts`, allowing `slack` beyond each.
+    pub(crate) fn over<'a>(
+        parts: &[usize],
+        count: usize,
+        appearance: impl Fn(usize) -> &'a [f64] + Sync,
+        slack: f64,
+    ) -> Self {
+        if count == 0 || parts.is_empty() {
             return Self {
                 pairs: Vec::new(),
                 sizes_every_part: false,
@@ -75,7 +90,7 @@ impl FigureRanges {
         }
         firsts.push(pairs.len());
         let widen = |mut acc: Vec<PairRange>, i: usize| {
-            let y = problem.appearance(i);
+            let y = appearance(i);
             for p in &mut acc {
                 let d2 = squared_distance(y, p.a, p.b);
                 p.lo2 = p.lo2.min(d2);
@@ -90,7 +105,7 @@ impl FigureRanges {
             }
             a
         };
-        let mut pairs = (0..problem.len())
+        let mut pairs = (0..count)
             .into_par_iter()
             .fold(|| pairs.clone(), widen)
             .reduce(|| pairs.clone(), merge);
@@ -109,6 +124,9 @@ impl FigureRanges {
             }
             sizes_every_part &= sized;
         }
+        // The narrowest ranges first, relative to their distance: a figure that breaks one
+        // breaks these soonest, and `holds` stops at the first broken.
+        pairs.sort_by(|p, q| relative_width(p).total_cmp(&relative_width(q)));
         Self {
             pairs,
             sizes_every_part,
@@ -129,6 +147,16 @@ impl FigureRanges {
             let d2 = squared_distance(appearance, p.a, p.b);
             d2 >= p.lo2 && d2 <= p.hi2
         })
+    }
+}
+
+/// A range's width relative to its upper end (squared distances): 0 for a distance the
+/// examples keep exactly, apart from the slack.
+fn relative_width(p: &PairRange) -> f64 {
+    if p.hi2 > 0.0 {
+        (p.hi2 - p.lo2) / p.hi2
+    } else {
+        0.0
     }
 }
 

@@ -19,7 +19,7 @@
 //! the criterion (the paper learns on contours).
 
 mod bound;
-mod constants;
+pub(crate) mod constants;
 mod error;
 mod example_set;
 mod incremental;

@@ -564,66 +564,19 @@ mod tests {
         assert!(interior > 0, "no member inside its set's hull");
     }
 
-    /// A planar two-link arm (upper arm 3, forearm 2, shoulder at the origin) asked by its
-    /// hand, always elbow-up: each link is a part, the four corners of a bar 0.4 wide.
-    fn toy_arm(hand: [f64; 2]) -> Vec<glam::DVec2> {
-        use glam::DVec2;
-        let (l1, l2) = (3.0, 2.0);
-        let h = DVec2::from(hand);
-        let d = h.length().clamp(l1 - l2 + 1e-9, l1 + l2 - 1e-9);
-        let cos_elbow = (d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
-        let elbow_angle = cos_elbow.clamp(-1.0, 1.0).acos();
-        let shoulder_angle =
-            h.y.atan2(h.x) - (l2 * elbow_angle.sin()).atan2(l1 + l2 * elbow_angle.cos());
-        let elbow = DVec2::from_angle(shoulder_angle) * l1;
-        let hand = elbow + DVec2::from_angle(shoulder_angle + elbow_angle) * l2;
-        let bar = |a: DVec2, b: DVec2| {
-            let n = (b - a).perp().normalize() * 0.2;
-            [a + n, b + n, b - n, a - n]
-        };
-        let mut shape = bar(DVec2::ZERO, elbow).to_vec();
-        shape.extend(bar(elbow, hand));
-        shape
-    }
-
     /// A validated region keeps a simplex only where its set's figure keeps what every
     /// example keeps: on the toy arm, whose links are rigid, every kept triangle's centroid
     /// and every margin triangle's draws links of the examples' lengths, within the slack.
     #[test]
     fn regions_keep_only_simplices_whose_figure_keeps_the_examples_constants() {
         use crate::sets::constants::CONSTANT_SLACK_OF_EPSILON;
+        use crate::testutil::{toy_arm, toy_arm_sizes};
         // A walk over the arm's reach, hands 1.3 to 4.7 from the shoulder.
-        let hands: Vec<[f64; 2]> = crate::testutil::walk(900, 0.12, 7)
-            .into_iter()
-            .map(|[a, b]| {
-                let (r, t) = (1.3 + 0.34 * a, 0.35 * b);
-                [r * t.cos(), r * t.sin()]
-            })
-            .collect();
-        let examples = crate::ExampleSeq::new(
-            hands
-                .iter()
-                .map(|&h| crate::Example::new(h.to_vec(), toy_arm(h)))
-                .collect(),
-        )
-        .unwrap()
-        .with_parts(vec![4, 4])
-        .unwrap();
+        let examples = crate::testutil::toy_arm_walk(900, 0.12, 7);
         let epsilon = 0.02;
         let learned = learn_trajectory(&examples, LearnParams::new(epsilon)).unwrap();
         let model = SetModel::new(&examples, &learned).unwrap();
-        let lengths = |shape: &[glam::DVec2]| {
-            let mut out = Vec::new();
-            for part in shape.chunks_exact(4) {
-                for i in 0..4 {
-                    for j in i + 1..4 {
-                        out.push(part[i].distance(part[j]));
-                    }
-                }
-            }
-            out
-        };
-        let truth = lengths(&toy_arm([3.0, 2.0]));
+        let truth = toy_arm_sizes(&toy_arm([3.0, 2.0]));
         let slack = CONSTANT_SLACK_OF_EPSILON * epsilon;
         let mut checked = 0;
         for (s, set) in learned.sets().iter().enumerate() {
@@ -640,7 +593,7 @@ mod tests {
                     let mut out = crate::Synthesis::with_sizes(model.shape_len(), 2);
                     out.param_used.copy_from_slice(&centroid);
                     model.eval_set(s, &mut out).unwrap();
-                    for (d, want) in lengths(&out.shape).iter().zip(&truth) {
+                    for (d, want) in toy_arm_sizes(&out.shape).iter().zip(&truth) {
                         assert!(
                             (d - want).abs() <= slack + 1e-9,
                             "set {s}, triangle {t:?} at {centroid:?}: {d} against {want}"
@@ -757,13 +710,29 @@ mod tests {
             .sqrt();
         assert!(rms < 0.3, "{rms}");
         let core_model = SetModel::new(&examples, &core).unwrap();
-        assert!(core_model.synthesize(&q).unwrap().clamped);
-        // On the switch itself nothing answers unclamped, and clamping goes to a region, not
-        // a margin.
+        assert!((0..core_model.set_count()).all(|s| !core_model.covers(s, &q)));
+        // On the switch itself no region or margin answers. Clamping goes to a region, not a
+        // margin; or, beyond the regions, a set answers with the figure of its own side,
+        // whose sizes every example keeps, never a blend of the two sides.
         let q = [split, 1.5];
         let out = model.synthesize(&q).unwrap();
-        assert!(out.clamped);
-        assert!(model.region(out.set.unwrap()).contains(&out.param_used));
+        let set = out.set.unwrap();
+        assert!((0..model.set_count()).all(|s| !model.covers(s, &q)));
+        if out.clamped {
+            assert!(model.region(set).contains(&out.param_used));
+        } else {
+            let left = params[learned.sets()[set].members()[0]][0] < split;
+            let own = toy_shape(
+                q,
+                if left {
+                    f64::INFINITY
+                } else {
+                    f64::NEG_INFINITY
+                },
+            );
+            let rms = crate::testutil::rms_distance(&out.shape, &own);
+            assert!(rms < 0.3, "{rms} from its own side's figure");
+        }
     }
 
     /// A figure over a 3-D parameter: the toy figure at `(x₀, x₁)`, shifted and stretched with

@@ -73,3 +73,55 @@ pub(crate) fn two_blocks() -> ExampleSeq {
     }
     ExampleSeq::new(examples).expect("valid")
 }
+
+/// A planar two-link arm (upper arm 3, forearm 2, shoulder at the origin) asked by its hand,
+/// always elbow-up: each link is a part, the four corners of a bar 0.4 wide.
+pub(crate) fn toy_arm(hand: [f64; 2]) -> Vec<DVec2> {
+    let (l1, l2) = (3.0, 2.0);
+    let h = DVec2::from(hand);
+    let d = h.length().clamp(l1 - l2 + 1e-9, l1 + l2 - 1e-9);
+    let cos_elbow = (d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    let elbow_angle = cos_elbow.clamp(-1.0, 1.0).acos();
+    let shoulder_angle =
+        h.y.atan2(h.x) - (l2 * elbow_angle.sin()).atan2(l1 + l2 * elbow_angle.cos());
+    let elbow = DVec2::from_angle(shoulder_angle) * l1;
+    let hand = elbow + DVec2::from_angle(shoulder_angle + elbow_angle) * l2;
+    let bar = |a: DVec2, b: DVec2| {
+        let n = (b - a).perp().normalize() * 0.2;
+        [a + n, b + n, b - n, a - n]
+    };
+    let mut shape = bar(DVec2::ZERO, elbow).to_vec();
+    shape.extend(bar(elbow, hand));
+    shape
+}
+
+/// Examples of [`toy_arm`], a part per link, along a [`walk`] of `n` steps of about `step` (in
+/// the walk's square) mapped over the arm's reach: hands 1.3 to 4.7 from the shoulder, at
+/// angles 0 to 3.5 radians.
+pub(crate) fn toy_arm_walk(n: usize, step: f64, seed: u64) -> ExampleSeq {
+    let examples = walk(n, step, seed)
+        .into_iter()
+        .map(|[a, b]| {
+            let (r, t) = (1.3 + 0.34 * a, 0.35 * b);
+            let hand = [r * t.cos(), r * t.sin()];
+            Example::new(hand.to_vec(), toy_arm(hand))
+        })
+        .collect();
+    ExampleSeq::new(examples)
+        .and_then(|seq| seq.with_parts(vec![4, 4]))
+        .expect("toy arm examples are valid")
+}
+
+/// The distances between the corners of each link of a [`toy_arm`] contour, link by link:
+/// the same for every arm.
+pub(crate) fn toy_arm_sizes(shape: &[DVec2]) -> Vec<f64> {
+    let mut out = Vec::new();
+    for part in shape.chunks_exact(4) {
+        for i in 0..4 {
+            for j in i + 1..4 {
+                out.push(part[i].distance(part[j]));
+            }
+        }
+    }
+    out
+}
