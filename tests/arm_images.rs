@@ -9,13 +9,14 @@
 //! textures of 2 texels per pixel): 30.9 dB mean (worst 22.1) at the textured examples' own
 //! parameters; 26.7 dB mean (worst 22.4) at held-out hands inside regions and 24.5 dB in
 //! margins; 22.2 dB beyond every region, where the figure a set draws keeps what every example
-//! keeps, against 13.0 dB for the held-out hands clamped; 12.9 dB at the elbow switch, where the sets clamp to the nearest region (2–3 px
-//! away; for two of the three queries, in the other configuration) and the global network
-//! blends both configurations (10.5 dB). When validated sets interpolated from their hull
-//! members only (not every member), the same queries gave 28.6 dB at the examples — 31.0 dB
-//! where the answering set interpolated from that example, 25.2 dB where it did not — and
-//! 25.7 dB held out. The floors below are issue #17's bars at the examples and held out (30
-//! and 26 dB), about 1 dB under the measured values elsewhere.
+//! keeps, against 13.0 dB for the held-out hands clamped; 15.3 dB at the elbow switch, where
+//! the global network blends both configurations (10.5 dB). There the sets gave 12.9 dB when
+//! they only clamped to the nearest region (2–3 px away; for two of the three queries, in the
+//! other configuration). When validated sets interpolated from their hull members only (not
+//! every member), the same queries gave 28.6 dB at the examples — 31.0 dB where the answering
+//! set interpolated from that example, 25.2 dB where it did not — and 25.7 dB held out. The
+//! floors below are issue #17's bars at the examples and held out (30 and 26 dB), about 1 dB
+//! under the measured values elsewhere.
 
 use armsim::{ImageMode, Preset, Scene, WalkSpec};
 use exsets_core::{

@@ -132,7 +132,7 @@ fn selection_equals_the_brute_force_search_over_every_set() {
     ] {
         let (_, learned, model) = model(&scene, validity);
         assert!(model.set_count() > 10, "{} sets", model.set_count());
-        let mut outside = 0;
+        let (mut outside, mut beyond) = (0, 0);
         for q in &qs {
             let s = model.synthesize(q).expect("query");
             let (set, param, distance) = brute_force(&learned, &model, q);
@@ -144,6 +144,7 @@ fn selection_equals_the_brute_force_search_over_every_set() {
             if !s.clamped && distance > 0.0 {
                 // Outside every region, answered where it is: where the figure the set draws
                 // keeps what every example keeps (validated sets only).
+                beyond += 1;
                 assert_eq!(validity, RegionRule::Validated, "{q:?}");
                 assert_eq!(&s.param_used, q, "{validity:?} {q:?}");
                 assert_eq!(s.clamp_distance, 0.0, "{validity:?} {q:?}");
@@ -161,6 +162,13 @@ fn selection_equals_the_brute_force_search_over_every_set() {
         }
         // Most queries lie outside every region: the clamping search is what is tested.
         assert!(outside * 2 > qs.len(), "{outside} of {} outside", qs.len());
+        // ...and, for validated sets of the arm, whose links keep their sizes, some of those
+        // are answered where they are.
+        assert_eq!(
+            beyond > 0,
+            validity == RegionRule::Validated,
+            "{validity:?}: {beyond}"
+        );
     }
 }
 

@@ -11,7 +11,6 @@
 //! one step and 2 ε.
 use super::*;
 use exsets_core::Synthesis;
-use exsets_core::Synthesis;
 
 #[test]
 #[ignore]

@@ -196,10 +196,11 @@ impl SetModel {
     /// `out.param_used` (0 where the set covers `x`): a clamped answer first moves to where
     /// the set vouches for it ([`Self::vouch_clamp`]), then the set's network answers there.
     ///
-    /// Where the model checks its figure ([`SetModel::figure`]), a query outside every region
-    /// but within reach of the set's region and nearest centre is first answered where it is,
-    /// if the figure the set draws there keeps what every example keeps: the examples vouch
-    /// for it so, and the answer carries the set's bound there.
+    /// Where the model checks its figure ([`SetModel::figure`]), a query outside the regions
+    /// it was chosen among (every region for a stateless query, a session's candidates for
+    /// it) but within reach of the set's region and nearest centre is first answered where it
+    /// is, if the figure the set draws there keeps what every example keeps: the examples
+    /// vouch for it so, and the answer carries the set's bound there.
     #[inline]
     pub(crate) fn answer(
         &self,
@@ -208,7 +209,7 @@ impl SetModel {
         distance: f64,
         out: &mut Synthesis,
     ) -> Result<(), SelectError> {
-        if distance > 0.0 && self.answer_keeping_figure(set, x, distance, out)? {
+        if distance > 0.0 && self.answer_keeping_figure(set, x, distance, out) {
             return Ok(());
         }
         let (distance, bound) = if distance > 0.0 {
@@ -225,35 +226,38 @@ impl SetModel {
     /// Answers `x`, which lies `distance` from set `set`'s region, from that set where it is,
     /// when the model checks its figure, `x` lies within reach of the region and of the set's
     /// nearest centre, and the figure there keeps what every example keeps. Returns whether it
-    /// did; when not, `out`'s shape is scratch.
+    /// did; when not, `out`'s shape is scratch (and its parameter untouched).
     fn answer_keeping_figure(
         &self,
         set: usize,
         x: &[f64],
         distance: f64,
         out: &mut Synthesis,
-    ) -> Result<bool, SelectError> {
+    ) -> bool {
         let Some((figure, reach)) = &self.figure else {
-            return Ok(false);
+            return false;
         };
         if distance > *reach {
-            return Ok(false);
+            return false;
         }
         let entry = &self.entries[set];
         let nearest = entry.nearest_centre(x);
         if nearest.is_none_or(|(_, d)| d > *reach) {
-            return Ok(false);
+            return false;
         }
-        entry.net.eval_into(x, out.shape_flat_mut())?;
-        if !figure.holds(out.shape_flat_mut()) {
-            return Ok(false);
+        // A network that cannot be evaluated at the query (its output not finite) leaves the
+        // query to the clamp, as does a figure that breaks the examples' ranges.
+        if entry.net.eval_into(x, out.shape_flat_mut()).is_err()
+            || !figure.holds(out.shape_flat_mut())
+        {
+            return false;
         }
         out.param_used.copy_from_slice(x);
         out.set = Some(set);
         out.clamped = false;
         out.clamp_distance = 0.0;
         out.bound = Some(entry.bound_from(x, nearest));
-        Ok(true)
+        true
     }
 
     /// Set `set`'s network at `out.param_used`, with its bound there.
@@ -424,11 +428,26 @@ mod tests {
 
     /// Hands of the toy arm (`testutil::toy_arm`) along a sparse walk over its reach, 1.3 to
     /// 4.7 from the shoulder: its sets' regions are thin, and most queries lie outside them.
-    fn sparse_arm() -> (crate::ExampleSeq, SetModel) {
-        let examples = crate::testutil::toy_arm_walk(160, 0.45, 5);
-        let learned = crate::learn_trajectory(&examples, crate::LearnParams::new(0.02)).unwrap();
-        let model = SetModel::new(&examples, &learned).unwrap();
-        (examples, model)
+    fn sparse_arm() -> &'static (crate::ExampleSeq, SetModel) {
+        static ARM: std::sync::OnceLock<(crate::ExampleSeq, SetModel)> = std::sync::OnceLock::new();
+        ARM.get_or_init(|| {
+            let examples = crate::testutil::toy_arm_walk(160, 0.45, 5);
+            let learned =
+                crate::learn_trajectory(&examples, crate::LearnParams::new(0.02)).unwrap();
+            let model = SetModel::new(&examples, &learned).unwrap();
+            (examples, model)
+        })
+    }
+
+    /// Queries over the toy arm's reach: `n` radii by `n` angles.
+    fn arm_queries(n: u32) -> impl Iterator<Item = [f64; 2]> {
+        let last = f64::from(n - 1);
+        (0..n).flat_map(move |i| {
+            (0..n).map(move |j| {
+                let (r, t) = (1.3 + 3.4 * f64::from(i) / last, 3.5 * f64::from(j) / last);
+                [r * t.cos(), r * t.sin()]
+            })
+        })
     }
 
     /// Outside every region, a query within reach of its set's region and nearest centre is
@@ -448,35 +467,31 @@ mod tests {
         let slack = ANSWER_SLACK_OF_EPSILON * 0.02;
         let (mut beyond, mut clamped_near) = (0, 0);
         let mut scratch = Synthesis::with_sizes(model.shape_len(), 2);
-        for i in 0..60 {
-            for j in 0..60 {
-                let (r, t) = (1.3 + 3.4 * f64::from(i) / 59.0, 3.5 * f64::from(j) / 59.0);
-                let q = [r * t.cos(), r * t.sin()];
-                let s = model.synthesize(&q).unwrap();
-                let set = s.set.unwrap();
-                if !s.clamped && !model.covers(set, &q) {
-                    beyond += 1;
-                    assert_eq!(s.param_used, q);
-                    assert_eq!(s.bound, Some(model.bound_at(set, &q)));
-                    let near = model.entries[set].nearest_centre(&q).unwrap();
-                    assert!(near.1 <= *reach, "{q:?}: {} from a centre", near.1);
-                    for (d, want) in toy_arm_sizes(&s.shape).iter().zip(&truth) {
-                        assert!(
-                            (d - want).abs() <= slack + 1e-9,
-                            "{q:?}: {d} against {want}"
-                        );
-                    }
-                } else if s.clamped {
-                    // The set clamped to: had its figure at the query kept the sizes within
-                    // reach of its region (at most the clamping distance away) and of a
-                    // centre, it would have answered there.
-                    let near = model.entries[set].nearest_centre(&q).unwrap();
-                    if near.1 <= *reach && s.clamp_distance <= *reach {
-                        clamped_near += 1;
-                        scratch.param_used.copy_from_slice(&q);
-                        model.eval_set(set, &mut scratch).unwrap();
-                        assert!(!figure.holds(scratch.shape_flat_mut()), "{q:?}");
-                    }
+        for q in arm_queries(60) {
+            let s = model.synthesize(&q).unwrap();
+            let set = s.set.unwrap();
+            if !s.clamped && !model.covers(set, &q) {
+                beyond += 1;
+                assert_eq!(s.param_used, q);
+                assert_eq!(s.bound, Some(model.bound_at(set, &q)));
+                let near = model.entries[set].nearest_centre(&q).unwrap();
+                assert!(near.1 <= *reach, "{q:?}: {} from a centre", near.1);
+                for (d, want) in toy_arm_sizes(&s.shape).iter().zip(&truth) {
+                    assert!(
+                        (d - want).abs() <= slack + 1e-9,
+                        "{q:?}: {d} against {want}"
+                    );
+                }
+            } else if s.clamped {
+                // The set clamped to: had its figure at the query kept the sizes within
+                // reach of its region (at most the clamping distance away) and of a
+                // centre, it would have answered there.
+                let near = model.entries[set].nearest_centre(&q).unwrap();
+                if near.1 <= *reach && s.clamp_distance <= *reach {
+                    clamped_near += 1;
+                    scratch.param_used.copy_from_slice(&q);
+                    model.eval_set(set, &mut scratch).unwrap();
+                    assert!(!figure.holds(scratch.shape_flat_mut()), "{q:?}");
                 }
             }
         }
@@ -493,12 +508,22 @@ mod tests {
     fn only_a_figure_that_keeps_its_sizes_is_answered_beyond_the_regions() {
         let (examples, model) = sparse_arm();
         assert!(model.figure.is_some());
+        // Every query outside the regions of such a model is clamped.
+        let clamps_outside = |model: &SetModel| {
+            arm_queries(30).all(|q| {
+                let s = model.synthesize(&q).unwrap();
+                s.clamped || model.covers(s.set.unwrap(), &q)
+            })
+        };
+        assert!(!clamps_outside(model));
         let hulls = crate::learn_trajectory(
-            &examples,
+            examples,
             crate::LearnParams::new(0.02).with_validity(crate::RegionRule::ConvexHull),
         )
         .unwrap();
-        assert!(SetModel::new(&examples, &hulls).unwrap().figure.is_none());
+        let hulls = SetModel::new(examples, &hulls).unwrap();
+        assert!(hulls.figure.is_none());
+        assert!(clamps_outside(&hulls));
         // The same arm, every link growing with the hand's distance from the shoulder.
         let growing = crate::ExampleSeq::new(
             examples
@@ -514,7 +539,9 @@ mod tests {
         .and_then(|seq| seq.with_parts(vec![4, 4]))
         .unwrap();
         let learned = crate::learn_trajectory(&growing, crate::LearnParams::new(0.02)).unwrap();
-        assert!(SetModel::new(&growing, &learned).unwrap().figure.is_none());
+        let growing = SetModel::new(&growing, &learned).unwrap();
+        assert!(growing.figure.is_none());
+        assert!(clamps_outside(&growing));
     }
 
     proptest! {
@@ -539,6 +566,27 @@ mod tests {
             prop_assert!(!again.clamped || again.clamp_distance < 1e-9);
             for (a, b) in again.param_used.iter().zip(&s.param_used) {
                 prop_assert!((a - b).abs() < 1e-9);
+            }
+        }
+
+        /// The same on the sparse toy arm, whose sets answer beyond their regions.
+        #[test]
+        fn beyond_the_regions_the_query_is_the_parameter_used_and_answers_again(
+            r in 1.0..5.0f64, t in -0.3..3.8f64,
+        ) {
+            let (_, model) = sparse_arm();
+            let q = [r * t.cos(), r * t.sin()];
+            let s = model.synthesize(&q).unwrap();
+            let set = s.set.unwrap();
+            if s.clamped {
+                prop_assert!(model.region(set).contains(&s.param_used));
+            } else if !model.covers(set, &q) {
+                let (_, reach) = model.figure.as_ref().expect("a figure check");
+                prop_assert_eq!(&s.param_used, &q.to_vec());
+                prop_assert_eq!(s.clamp_distance, 0.0);
+                let near = model.entries[set].nearest_centre(&q).unwrap();
+                prop_assert!(near.1 <= *reach);
+                prop_assert_eq!(&model.synthesize(&q).unwrap(), &s);
             }
         }
     }

@@ -1,5 +1,6 @@
-//! Query-time synthesis (paper §4): one set per query, clamping instead of extrapolation, and
-//! temporal consistency across frames. [`crate::SetModel`], [`crate::Session`] and their
+//! Query-time synthesis (paper §4): one set per query, clamping instead of extrapolation
+//! (except near the examples, where the figure a set draws keeps what every example keeps),
+//! and temporal consistency across frames. [`crate::SetModel`], [`crate::Session`] and their
 //! outputs are re-exported at the crate root; the baselines the paper compares against are in
 //! [`crate::baseline`].
 

@@ -334,10 +334,10 @@ impl SetModel {
 }
 
 /// How far, in [`SetModel::spacing`]s from its set's region and nearest centre, a query
-/// outside every region is answered where it is when the figure the set draws there keeps what every
-/// example keeps, within [`ANSWER_SLACK_OF_EPSILON`] (a figure whose every part has a size:
-/// [`SetModel::answer`]). No farther than a validated region's simplices reach from their
-/// centres (`VOUCHED_STEPS` in `sets/validated.rs`).
+/// outside every region is answered where it is when the figure the set draws there keeps what
+/// every example keeps, within [`ANSWER_SLACK_OF_EPSILON`] (a figure whose every part has a
+/// size: [`SetModel::answer`]). Less than a validated region's simplices reach from their
+/// centres for such a figure (`VOUCHED_STEPS_SIZED` in `sets/validated.rs`).
 ///
 /// Chosen with [`ANSWER_SLACK_OF_EPSILON`] on the tuning scenes (`docs/measurements.md`): of
 /// 0.5, 1, 1.5, 2 and 3 steps and slacks of 1 and 2 `ε`, the pair that answers the most of

@@ -56,6 +56,10 @@ pub struct Transition {
 /// some other set's region contains it or lies nearer, the session re-chooses among all sets
 /// ([`TransitionReason::Jump`]): it never stays frozen on a set while a nearer answer exists, and a
 /// fast drag does not leave the figure behind for the whole patience.
+/// Outside every region it chose among, the chosen set answers as a stateless query's set
+/// does ([`SetModel`]): at the query itself where the figure it draws there keeps what every
+/// example keeps, else clamped. Such a frame counts as clamped here, for the patience and the
+/// transitions, though the answer is not marked clamped.
 /// [`Session::reset`] forgets the active set; the next query is chosen among all sets.
 /// Every change of set is recorded as a [`Transition`]. Here a set's region includes its
 /// margin ([`crate::sets::ExampleSet::margin`]) wherever containment is asked; clamping goes to

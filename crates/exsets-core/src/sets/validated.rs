@@ -709,8 +709,20 @@ mod tests {
             / truth.len() as f64)
             .sqrt();
         assert!(rms < 0.3, "{rms}");
+        // Without the margin no region covers it; a set answers there only beyond its
+        // region, where its figure keeps the examples' sizes, or clamped.
         let core_model = SetModel::new(&examples, &core).unwrap();
         assert!((0..core_model.set_count()).all(|s| !core_model.covers(s, &q)));
+        let out = core_model.synthesize(&q).unwrap();
+        if out.clamped {
+            assert!(
+                core_model
+                    .region(out.set.unwrap())
+                    .contains(&out.param_used)
+            );
+        } else {
+            assert!(crate::testutil::rms_distance(&out.shape, &truth) < 0.3);
+        }
         // On the switch itself no region or margin answers. Clamping goes to a region, not a
         // margin; or, beyond the regions, a set answers with the figure of its own side,
         // whose sizes every example keeps, never a blend of the two sides.
