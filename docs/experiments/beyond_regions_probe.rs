@@ -12,21 +12,31 @@
 use super::*;
 use exsets_core::Synthesis;
 
+/// The bench's scenes named in `PROBE_SCENES` (all of them when it is unset).
+fn probed() -> Result<Vec<Case>> {
+    let only = std::env::var("PROBE_SCENES").unwrap_or_default();
+    Ok(scenes::cases(false)?
+        .into_iter()
+        .filter(|c| only.is_empty() || only.split(',').any(|s| s == c.name))
+        .collect())
+}
+
+/// A scene's queries, as the full bench asks them, and its judge.
+fn lattice(case: &Case) -> Result<(Queries, &dyn Judge)> {
+    let seq = &case.examples;
+    Ok(match &case.world {
+        World::Arm(scene) => (query_grid(scene, seq, 60)?, scene),
+        World::Rail(r) => (rail::queries(r, seq, 30, 5)?, r),
+        World::Recorded(arm) => (arm.queries(seq, 60)?, arm),
+    })
+}
+
 #[test]
 #[ignore]
 fn reach_probe() -> Result<()> {
-    let only = std::env::var("PROBE_SCENES").unwrap_or_default();
-    for case in scenes::cases(false)? {
-        if !only.is_empty() && !only.split(',').any(|s| s == case.name) {
-            continue;
-        }
+    for case in probed()? {
         let seq = &case.examples;
-        let side = 60;
-        let (queries, judge): (Queries, &dyn Judge) = match &case.world {
-            World::Arm(scene) => (query_grid(scene, seq, side)?, scene),
-            World::Rail(r) => (rail::queries(r, seq, side / 2, 5)?, r),
-            World::Recorded(arm) => (arm.queries(seq, side)?, arm),
-        };
+        let (queries, judge) = lattice(&case)?;
         let step = seq.median_step();
         let learned = learn_trajectory(seq, LearnParams::new(case.epsilon))?;
         let model = SetModel::new(seq, &learned)?;
@@ -84,17 +94,9 @@ fn reach_probe() -> Result<()> {
 #[test]
 #[ignore]
 fn extrapolation_probe() -> Result<()> {
-    let only = std::env::var("PROBE_SCENES").unwrap_or_default();
-    for case in scenes::cases(false)? {
-        if !only.is_empty() && !only.split(',').any(|s| s == case.name) {
-            continue;
-        }
+    for case in probed()? {
         let seq = &case.examples;
-        let (queries, judge): (Queries, &dyn Judge) = match &case.world {
-            World::Arm(scene) => (query_grid(scene, seq, 60)?, scene),
-            World::Rail(r) => (rail::queries(r, seq, 30, 5)?, r),
-            World::Recorded(arm) => (arm.queries(seq, 60)?, arm),
-        };
+        let (queries, judge) = lattice(&case)?;
         let step = seq.median_step();
         let learned = learn_trajectory(seq, LearnParams::new(case.epsilon))?;
         let model = SetModel::new(seq, &learned)?;
@@ -162,17 +164,9 @@ fn deviation(r: &[(usize, usize, f64, f64)], shape: &[DVec2]) -> f64 {
 #[test]
 #[ignore]
 fn tube_probe() -> Result<()> {
-    let only = std::env::var("PROBE_SCENES").unwrap_or_default();
-    for case in scenes::cases(false)? {
-        if !only.is_empty() && !only.split(',').any(|s| s == case.name) {
-            continue;
-        }
+    for case in probed()? {
         let seq = &case.examples;
-        let (queries, judge): (Queries, &dyn Judge) = match &case.world {
-            World::Arm(scene) => (query_grid(scene, seq, 60)?, scene),
-            World::Rail(r) => (rail::queries(r, seq, 30, 5)?, r),
-            World::Recorded(arm) => (arm.queries(seq, 60)?, arm),
-        };
+        let (queries, judge) = lattice(&case)?;
         let step = seq.median_step();
         let eps = case.epsilon;
         let ranges = pair_ranges(seq);
@@ -261,17 +255,9 @@ fn all_pair_ranges(seq: &ExampleSeq) -> Vec<(usize, usize, f64, f64)> {
 #[test]
 #[ignore]
 fn beyond_probe() -> Result<()> {
-    let only = std::env::var("PROBE_SCENES").unwrap_or_default();
-    for case in scenes::cases(false)? {
-        if !only.is_empty() && !only.split(',').any(|s| s == case.name) {
-            continue;
-        }
+    for case in probed()? {
         let seq = &case.examples;
-        let (queries, judge): (Queries, &dyn Judge) = match &case.world {
-            World::Arm(scene) => (query_grid(scene, seq, 60)?, scene),
-            World::Rail(r) => (rail::queries(r, seq, 30, 5)?, r),
-            World::Recorded(arm) => (arm.queries(seq, 60)?, arm),
-        };
+        let (queries, judge) = lattice(&case)?;
         let eps = case.epsilon;
         let within = pair_ranges(seq);
         let all = all_pair_ranges(seq);

@@ -322,13 +322,15 @@ fn frame_info_ui(ui: &mut egui::Ui, state: &ViewerState) {
         .synthesis
         .bound
         .map_or_else(String::new, |b| format!("; error bound: {}", bound_text(b)));
-    // Outside every region and margin, a set answers at the query only where the figure it
-    // draws there keeps what every example keeps.
-    let beyond =
-        |set: Option<usize>| set.is_some_and(|s| !state.model().covers(s, &f.synthesis.param_used));
+    // An unclamped answer outside every region and margin: where the figure the set draws
+    // there keeps what every example keeps.
     let clamping = if f.synthesis.clamped {
         format!("clamped by {:.2}{units}{bound}", f.synthesis.clamp_distance)
-    } else if beyond(f.synthesis.set) {
+    } else if f
+        .synthesis
+        .set
+        .is_some_and(|s| !state.model().covers(s, &f.synthesis.param_used))
+    {
         format!("beyond the regions, the figure kept{bound}")
     } else {
         format!("not clamped{bound}")

@@ -700,14 +700,7 @@ mod tests {
         let out = model.synthesize(&q).unwrap();
         assert!(!out.clamped, "clamped by {}", out.clamp_distance);
         let truth = toy_shape(q, split);
-        let rms = (out
-            .shape
-            .iter()
-            .zip(&truth)
-            .map(|(a, b)| a.distance_squared(*b))
-            .sum::<f64>()
-            / truth.len() as f64)
-            .sqrt();
+        let rms = crate::testutil::rms_distance(&out.shape, &truth);
         assert!(rms < 0.3, "{rms}");
         // Without the margin no region covers it; a set answers there only beyond its
         // region, where its figure keeps the examples' sizes, or clamped.
@@ -875,14 +868,7 @@ mod tests {
                 let mut out = crate::Synthesis::with_sizes(model.shape_len(), 2);
                 out.param_used.copy_from_slice(&ex.param);
                 model.eval_set(s, &mut out).unwrap();
-                let rms = (out
-                    .shape
-                    .iter()
-                    .zip(&ex.shape)
-                    .map(|(a, b)| a.distance_squared(*b))
-                    .sum::<f64>()
-                    / ex.shape.len() as f64)
-                    .sqrt();
+                let rms = crate::testutil::rms_distance(&out.shape, &ex.shape);
                 assert!(rms < 0.5, "set {s}, example {i}: {rms}");
             }
         }
