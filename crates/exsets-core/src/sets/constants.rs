@@ -9,6 +9,15 @@
 //! its range by more than the slack ([`CONSTANT_SLACK_OF_EPSILON`] · ε) is a figure the
 //! examples do not vouch for. The check sees only the examples, and is necessary, not
 //! sufficient, for validity: a figure of the right sizes in the wrong pose passes it.
+//!
+//! A part drawn in several views (a bone's outline seen from the front and from the side)
+//! has no size in any one of them: it foreshortens as it turns. Its size lives across the
+//! views, in a sum of squared coordinate differences such as `dx_front² + dy_front² +
+//! dx_side²`. So for parts that have no size of their own, and as many points as another
+//! such part, the check also looks for quadratic forms over a pair of points seen in both
+//! parts (the same pair of positions along each) that every example keeps, and holds
+//! figures to them ([`FormRange`]). A part sized by such a form has a size as a rigid one
+//! does.
 
 use rayon::prelude::*;
 
@@ -24,6 +33,12 @@ pub(crate) const CONSTANT_SLACK_OF_EPSILON: f64 = 2.0;
 /// stay bounded. Every part keeps at least [`crate::ExampleSeq::MIN_PART_POINTS`] points.
 pub(crate) const MAX_PAIRS: usize = 512;
 
+/// Most quadratic forms across parts a figure's check holds: the longest are kept.
+pub(crate) const MAX_FORMS: usize = 256;
+
+/// Most point pairs searched for forms across parts, over all pairs of parts.
+const MAX_FORM_CANDIDATES: usize = 4 * MAX_PAIRS;
+
 /// The range of one distance over the examples: between appearance coordinates `a` and `b`
 /// (each a point's `x`, its `y` next), as squared distances, the slack included once built.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,10 +49,32 @@ struct PairRange {
     hi2: f64,
 }
 
-/// The ranges of the distances between points of one part, over all examples.
+/// A quadratic form the examples keep across two parts of as many points: with `f` the
+/// squared coordinate differences `(dx², dy²)` of one pair of points in the first part, then
+/// of the pair at the same positions in the second, `w · f` lies within `lo..=hi` in every
+/// example, the slack included once built. `coords` are the appearance coordinates of the
+/// four points (each a point's `x`, its `y` next): the first part's pair, then the second's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FormRange {
+    coords: [usize; 4],
+    w: [f64; 4],
+    lo: f64,
+    hi: f64,
+}
+
+impl FormRange {
+    fn value(&self, y: &[f64]) -> f64 {
+        let f = form_features(y, &self.coords);
+        (0..4).map(|k| self.w[k] * f[k]).sum()
+    }
+}
+
+/// The ranges of the distances between points of one part, and of the forms kept across
+/// parts, over all examples.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct FigureRanges {
     pairs: Vec<PairRange>,
+    forms: Vec<FormRange>,
     /// Whether every part has a size: a distance at least half the part's largest, the same
     /// in every example within the slack.
     sizes_every_part: bool,
@@ -65,6 +102,7 @@ impl FigureRanges {
         if count == 0 || parts.is_empty() {
             return Self {
                 pairs: Vec::new(),
+                forms: Vec::new(),
                 sizes_every_part: false,
             };
         }
@@ -89,46 +127,49 @@ impl FigureRanges {
             start += n;
         }
         firsts.push(pairs.len());
-        let widen = |mut acc: Vec<PairRange>, i: usize| {
-            let y = appearance(i);
-            for p in &mut acc {
-                let d2 = squared_distance(y, p.a, p.b);
-                p.lo2 = p.lo2.min(d2);
-                p.hi2 = p.hi2.max(d2);
-            }
-            acc
-        };
-        let merge = |mut a: Vec<PairRange>, b: Vec<PairRange>| {
-            for (p, q) in a.iter_mut().zip(&b) {
-                p.lo2 = p.lo2.min(q.lo2);
-                p.hi2 = p.hi2.max(q.hi2);
-            }
-            a
-        };
-        let mut pairs = (0..count)
-            .into_par_iter()
-            .fold(|| pairs.clone(), widen)
-            .reduce(|| pairs.clone(), merge);
-        let mut sizes_every_part = true;
+        let mut pairs = over_examples(
+            count,
+            &appearance,
+            pairs,
+            |acc, y| {
+                for p in acc.iter_mut() {
+                    let d2 = squared_distance(y, p.a, p.b);
+                    p.lo2 = p.lo2.min(d2);
+                    p.hi2 = p.hi2.max(d2);
+                }
+            },
+            |a, b| {
+                for (p, q) in a.iter_mut().zip(b) {
+                    p.lo2 = p.lo2.min(q.lo2);
+                    p.hi2 = p.hi2.max(q.hi2);
+                }
+            },
+        );
+        let mut sized = Vec::with_capacity(parts.len());
+        let mut longest = Vec::with_capacity(parts.len());
         for w in firsts.windows(2) {
             let part = &mut pairs[w[0]..w[1]];
             // A size is a long distance that stays put: two points a short way apart along a
             // contour (or one point twice) keep their distance however the part turns.
-            let longest = part.iter().map(|p| p.hi2).fold(0.0, f64::max).sqrt();
-            let mut sized = false;
+            let long = part.iter().map(|p| p.hi2).fold(0.0, f64::max).sqrt();
+            let mut has_size = false;
             for p in part {
                 let (lo, hi) = (p.lo2.sqrt(), p.hi2.sqrt());
-                sized |= hi - lo <= slack && lo >= 0.5 * longest;
+                has_size |= hi - lo <= slack && lo >= 0.5 * long;
                 p.lo2 = (lo - slack).max(0.0).powi(2);
                 p.hi2 = (hi + slack).powi(2);
             }
-            sizes_every_part &= sized;
+            sized.push(has_size);
+            longest.push(long);
         }
+        let forms = forms_across_parts(parts, count, &appearance, slack, &longest, &mut sized);
+        let sizes_every_part = sized.iter().all(|&s| s);
         // The narrowest ranges first, relative to their distance: a figure that breaks one
         // breaks these soonest, and `holds` stops at the first broken.
         pairs.sort_by(|p, q| relative_width(p).total_cmp(&relative_width(q)));
         Self {
             pairs,
+            forms,
             sizes_every_part,
         }
     }
@@ -141,12 +182,240 @@ impl FigureRanges {
         self.sizes_every_part
     }
 
-    /// Whether every distance of `appearance` lies within its range and the slack.
+    /// Whether every form across parts, then every distance of `appearance`, lies within its
+    /// range and the slack.
     pub(crate) fn holds(&self, appearance: &[f64]) -> bool {
-        self.pairs.iter().all(|p| {
+        self.forms.iter().all(|f| {
+            let v = f.value(appearance);
+            v >= f.lo && v <= f.hi
+        }) && self.pairs.iter().all(|p| {
             let d2 = squared_distance(appearance, p.a, p.b);
             d2 >= p.lo2 && d2 <= p.hi2
         })
+    }
+}
+
+/// The quadratic forms every example keeps across two parts that have no size of their own
+/// and as many points each ([`FormRange`]), allowing `slack` (a distance) beyond each; marks
+/// in `sized` the parts that such a form gives a size: a form whose kept value is the square
+/// of a length at least half the part's `longest` distance.
+///
+/// For each pair of points, the covariance of its four squared differences over the examples
+/// is decomposed; a direction along which they barely vary is a form, kept when its exact
+/// range over the examples is within its allowance ([`allowance`]).
+fn forms_across_parts<'a>(
+    parts: &[usize],
+    count: usize,
+    appearance: &(impl Fn(usize) -> &'a [f64] + Sync),
+    slack: f64,
+    longest: &[f64],
+    sized: &mut [bool],
+) -> Vec<FormRange> {
+    let mut starts = Vec::with_capacity(parts.len());
+    let mut start = 0;
+    for &n in parts {
+        starts.push(start);
+        start += n;
+    }
+    // The candidate pairs, each with the two parts it spans.
+    let mut candidates: Vec<([usize; 4], [usize; 2])> = Vec::new();
+    'parts: for p in (0..parts.len()).filter(|&p| !sized[p]) {
+        for q in (p + 1..parts.len()).filter(|&q| !sized[q] && parts[q] == parts[p]) {
+            let local = sample(0, parts[p], MAX_PAIRS / parts.len());
+            let at = |part: usize, i: usize| 2 * (starts[part] + i);
+            for (k, &i) in local.iter().enumerate() {
+                for &j in &local[k + 1..] {
+                    if candidates.len() == MAX_FORM_CANDIDATES {
+                        break 'parts;
+                    }
+                    candidates.push(([at(p, i), at(p, j), at(q, i), at(q, j)], [p, q]));
+                }
+            }
+        }
+    }
+    if candidates.is_empty() {
+        return Vec::new();
+    }
+    // Per candidate, moments of its features about the first example's, and their maxima.
+    let first = appearance(0);
+    let shifts: Vec<[f64; 4]> = candidates
+        .iter()
+        .map(|(c, _)| form_features(first, c))
+        .collect();
+    let moments = over_examples(
+        count,
+        appearance,
+        vec![Moments::default(); candidates.len()],
+        |acc, y| {
+            for ((m, (c, _)), shift) in acc.iter_mut().zip(&candidates).zip(&shifts) {
+                m.add(&form_features(y, c), shift);
+            }
+        },
+        |a, b| {
+            for (x, y) in a.iter_mut().zip(b) {
+                x.merge(y);
+            }
+        },
+    );
+    let mut forms: Vec<(FormRange, [usize; 2])> = Vec::new();
+    for ((coords, between), m) in candidates.iter().zip(&moments) {
+        for w in m.still_directions(count, slack) {
+            let form = FormRange {
+                coords: *coords,
+                w,
+                lo: f64::INFINITY,
+                hi: f64::NEG_INFINITY,
+            };
+            forms.push((form, *between));
+        }
+    }
+    // Their exact ranges over the examples, and the largest weighted length each sees.
+    let ranges = over_examples(
+        count,
+        appearance,
+        vec![(f64::INFINITY, f64::NEG_INFINITY, 0.0_f64); forms.len()],
+        |acc, y| {
+            for (r, (f, _)) in acc.iter_mut().zip(&forms) {
+                let features = form_features(y, &f.coords);
+                let v: f64 = (0..4).map(|k| f.w[k] * features[k]).sum();
+                let reach: f64 = (0..4).map(|k| f.w[k].abs() * features[k]).sum();
+                *r = (r.0.min(v), r.1.max(v), r.2.max(reach));
+            }
+        },
+        |a, b| {
+            for (x, y) in a.iter_mut().zip(b) {
+                *x = (x.0.min(y.0), x.1.max(y.1), x.2.max(y.2));
+            }
+        },
+    );
+    let mut kept: Vec<(FormRange, [usize; 2], f64)> = Vec::new();
+    for ((mut form, between), (lo, hi, reach)) in forms.into_iter().zip(ranges) {
+        let allow = allowance(&form.w, reach, slack);
+        // Not finite, or not kept within its allowance: no form.
+        let kept_within = hi - lo <= allow;
+        if !kept_within {
+            continue;
+        }
+        // The kept value as the square of a length, in the units of the largest weight.
+        let length = (0.5 * (lo + hi) / largest_weight(&form.w)).max(0.0).sqrt();
+        form.lo = lo - allow;
+        form.hi = hi + allow;
+        kept.push((form, between, length));
+    }
+    // The longest first: they are the sizes, and the first to break.
+    kept.sort_by(|a, b| b.2.total_cmp(&a.2));
+    kept.truncate(MAX_FORMS);
+    for (_, between, length) in &kept {
+        for &part in between {
+            sized[part] |= *length >= 0.5 * longest[part];
+        }
+    }
+    kept.into_iter().map(|(f, ..)| f).collect()
+}
+
+/// `empty` with every one of `count` appearances added (`add`), in parallel: partial results
+/// are merged (`merge`).
+fn over_examples<'a, T: Clone + Send + Sync>(
+    count: usize,
+    appearance: &(impl Fn(usize) -> &'a [f64] + Sync),
+    empty: T,
+    add: impl Fn(&mut T, &[f64]) + Sync,
+    merge: impl Fn(&mut T, &T) + Sync,
+) -> T {
+    (0..count)
+        .into_par_iter()
+        .fold(
+            || empty.clone(),
+            |mut acc, i| {
+                add(&mut acc, appearance(i));
+                acc
+            },
+        )
+        .reduce(
+            || empty.clone(),
+            |mut a, b| {
+                merge(&mut a, &b);
+                a
+            },
+        )
+}
+
+/// How far `w · f` may move for a form whose weighted squared length `Σ |w_k| f_k` reaches
+/// `reach` over the examples: what a length it sums, measured in the units of its largest
+/// weight, gains when it grows by `slack`. For a form that is one length squared, that is the
+/// length allowed to be `slack` off, as a distance is.
+fn allowance(w: &[f64; 4], reach: f64, slack: f64) -> f64 {
+    let largest = largest_weight(w);
+    2.0 * slack * (largest * reach.max(0.0)).sqrt() + largest * slack * slack
+}
+
+fn largest_weight(w: &[f64; 4]) -> f64 {
+    w.iter().fold(0.0, |a: f64, v| a.max(v.abs()))
+}
+
+/// The squared coordinate differences of a form's two pairs: `(dx², dy²)` of the first, then
+/// of the second.
+#[inline]
+fn form_features(y: &[f64], c: &[usize; 4]) -> [f64; 4] {
+    let (px, py) = (y[c[0]] - y[c[1]], y[c[0] + 1] - y[c[1] + 1]);
+    let (qx, qy) = (y[c[2]] - y[c[3]], y[c[2] + 1] - y[c[3] + 1]);
+    [px * px, py * py, qx * qx, qy * qy]
+}
+
+/// Sums of one candidate's features about a shift, of their products, and their maxima.
+#[derive(Debug, Clone, Copy, Default)]
+struct Moments {
+    sum: [f64; 4],
+    products: [[f64; 4]; 4],
+    max: [f64; 4],
+}
+
+impl Moments {
+    fn add(&mut self, f: &[f64; 4], shift: &[f64; 4]) {
+        let d: [f64; 4] = std::array::from_fn(|k| f[k] - shift[k]);
+        for k in 0..4 {
+            self.sum[k] += d[k];
+            self.max[k] = self.max[k].max(f[k]);
+            for l in 0..4 {
+                self.products[k][l] += d[k] * d[l];
+            }
+        }
+    }
+
+    fn merge(&mut self, other: &Self) {
+        for k in 0..4 {
+            self.sum[k] += other.sum[k];
+            self.max[k] = self.max[k].max(other.max[k]);
+            for l in 0..4 {
+                self.products[k][l] += other.products[k][l];
+            }
+        }
+    }
+
+    /// The unit directions `w` along which the features of `count` examples vary by a
+    /// standard deviation within half the [`allowance`] the largest features give: those
+    /// worth ranging exactly; none when the moments are not finite or do not decompose.
+    fn still_directions(&self, count: usize, slack: f64) -> Vec<[f64; 4]> {
+        let n = count as f64;
+        let covariance = faer::Mat::from_fn(4, 4, |k, l| {
+            self.products[k][l] / n - (self.sum[k] / n) * (self.sum[l] / n)
+        });
+        let finite = (0..4).all(|k| (0..4).all(|l| covariance[(k, l)].is_finite()));
+        let Some(eigen) = finite
+            .then(|| covariance.self_adjoint_eigen(faer::Side::Lower).ok())
+            .flatten()
+        else {
+            return Vec::new();
+        };
+        let (u, s) = (eigen.U(), eigen.S());
+        (0..4)
+            .filter_map(|k| {
+                let w: [f64; 4] = std::array::from_fn(|i| u[(i, k)]);
+                let reach = (0..4).map(|i| w[i].abs() * self.max[i]).sum::<f64>();
+                let still = s[k].max(0.0).sqrt() <= 0.5 * allowance(&w, reach, slack);
+                (still && w.iter().all(|v| v.is_finite())).then_some(w)
+            })
+            .collect()
     }
 }
 
@@ -182,7 +451,7 @@ fn squared_distance(y: &[f64], a: usize, b: usize) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use glam::DVec2;
+    use glam::{DVec2, DVec3};
 
     use super::*;
     use crate::{Example, ExampleSeq};
@@ -224,6 +493,8 @@ mod tests {
         let p = problem(shapes.clone(), vec![12]);
         let ranges = FigureRanges::new(&p, 0.2);
         assert!(ranges.sizes_every_part());
+        // A part with a size of its own is not searched for forms across parts.
+        assert!(ranges.forms.is_empty());
         for s in &shapes {
             assert!(ranges.holds(&flat(s)));
         }
@@ -330,5 +601,93 @@ mod tests {
         assert!(ranges.pairs.len() > MAX_PAIRS / 4, "{}", ranges.pairs.len());
         assert!(ranges.sizes_every_part());
         assert!(!ranges.holds(&flat(&bar(0.0, 10.5, 200))));
+    }
+
+    /// A bar of `n` points a side, 1 wide, from the origin along `direction` (a unit vector),
+    /// `length` long: its outline seen from the front (`x`, `y`), then from the side (`z`,
+    /// `y`), as two parts.
+    fn bar_in_views(direction: DVec3, length: f64, n: usize) -> Vec<DVec2> {
+        let along = |k: usize| direction * (length * k as f64 / (n - 1) as f64);
+        let side = |view: fn(DVec3) -> DVec2| {
+            let mut out: Vec<DVec2> = (0..n).map(|k| view(along(k)) + DVec2::Y * 0.5).collect();
+            out.extend((0..n).rev().map(|k| view(along(k)) - DVec2::Y * 0.5));
+            out
+        };
+        let mut out = side(|p| DVec2::new(p.x, p.y));
+        out.extend(side(|p| DVec2::new(p.z, p.y)));
+        out
+    }
+
+    fn direction(azimuth: f64, elevation: f64) -> DVec3 {
+        DVec3::new(
+            elevation.cos() * azimuth.cos(),
+            elevation.sin(),
+            elevation.cos() * azimuth.sin(),
+        )
+    }
+
+    #[test]
+    fn a_part_seen_in_two_views_keeps_its_size_across_them() {
+        let shapes: Vec<_> = (0..40)
+            .map(|k| {
+                let d = direction(0.17 * k as f64, 0.6 * (0.31 * k as f64).sin());
+                bar_in_views(d, 10.0, 5)
+            })
+            .collect();
+        let p = problem(shapes.clone(), vec![10, 10]);
+        let slack = 0.1;
+        let ranges = FigureRanges::new(&p, slack);
+        // Neither view keeps the bar's length: it foreshortens as the bar turns...
+        assert!(
+            ranges
+                .pairs
+                .iter()
+                .any(|q| q.hi2.sqrt() - q.lo2.sqrt() > 2.0)
+        );
+        // ...but the two views together do.
+        assert!(!ranges.forms.is_empty() && ranges.forms.len() <= MAX_FORMS);
+        assert!(ranges.sizes_every_part());
+        for s in &shapes {
+            assert!(ranges.holds(&flat(s)));
+        }
+        // A turn between two examples', and one a little longer within the slack, still
+        // hold...
+        let between = direction(0.17 * 7.5, 0.6 * (0.31 * 7.5_f64).sin() + 0.05);
+        assert!(ranges.holds(&flat(&bar_in_views(between, 10.0, 5))));
+        assert!(ranges.holds(&flat(&bar_in_views(between, 10.05, 5))));
+        // ...while a bar 3 % longer, or the blend of two turns far apart, does not.
+        assert!(!ranges.holds(&flat(&bar_in_views(between, 10.3, 5))));
+        let (a, b) = (
+            bar_in_views(direction(0.0, 0.0), 10.0, 5),
+            bar_in_views(direction(1.5, 0.3), 10.0, 5),
+        );
+        let blend: Vec<DVec2> = a.iter().zip(&b).map(|(p, q)| (*p + *q) * 0.5).collect();
+        assert!(!ranges.holds(&flat(&blend)));
+        // Each view alone, drawn shorter in it, could be a turn; the two views disagreeing on
+        // the height of the bar's end cannot.
+        let mut skewed = flat(&bar_in_views(between, 10.0, 5));
+        for k in (20..40).step_by(2) {
+            skewed[k + 1] *= 1.1;
+        }
+        let mut views_alone = ranges.clone();
+        views_alone.forms.clear();
+        assert!(views_alone.holds(&skewed));
+        assert!(!ranges.holds(&skewed));
+    }
+
+    #[test]
+    fn parts_of_other_point_counts_or_with_sizes_of_their_own_have_no_forms() {
+        // The front view of a turning bar beside a side view sampled more finely.
+        let shapes: Vec<_> = (0..20)
+            .map(|k| {
+                let d = direction(0.3 * k as f64, 0.5 * (0.7 * k as f64).sin());
+                let mut s = bar_in_views(d, 10.0, 5)[..10].to_vec();
+                s.extend_from_slice(&bar_in_views(d, 10.0, 6)[12..]);
+                s
+            })
+            .collect();
+        let ranges = FigureRanges::new(&problem(shapes, vec![10, 12]), 0.1);
+        assert!(ranges.forms.is_empty());
+        assert!(!ranges.sizes_every_part());
     }
 }
