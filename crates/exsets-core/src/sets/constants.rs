@@ -76,7 +76,7 @@ pub(crate) struct FigureRanges {
     pairs: Vec<PairRange>,
     forms: Vec<FormRange>,
     /// Whether every part has a size: a distance at least half the part's largest, the same
-    /// in every example within the slack.
+    /// in every example within the slack, or a length a form across parts keeps.
     sizes_every_part: bool,
 }
 
@@ -175,9 +175,10 @@ impl FigureRanges {
     }
 
     /// Whether every part has a size the examples keep (a distance at least half the part's
-    /// largest, the same in every example within the slack): a figure whose every part the
-    /// check holds to its size, as a planar arm's rigid links. A part that turns in depth,
-    /// foreshortens or bends has none.
+    /// largest, the same in every example within the slack, or such a length kept across
+    /// two views of it): a figure whose every part the check holds to its size, as a planar
+    /// arm's rigid links or a bone drawn from the front and the side. A part that bends, or
+    /// that turns in depth in its only view, has none.
     pub(crate) fn sizes_every_part(&self) -> bool {
         self.sizes_every_part
     }
