@@ -39,6 +39,9 @@ pub(crate) const MAX_FORMS: usize = 256;
 /// Most point pairs searched for forms across parts, over all pairs of parts.
 const MAX_FORM_CANDIDATES: usize = 4 * MAX_PAIRS;
 
+/// Most examples whose moments propose the forms across parts (every example ranges them).
+const MOMENT_EXAMPLES: usize = 2048;
+
 /// The range of one distance over the examples: between appearance coordinates `a` and `b`
 /// (each a point's `x`, its `y` next), as squared distances, the slack included once built.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -237,15 +240,20 @@ fn forms_across_parts<'a>(
     if candidates.is_empty() {
         return Vec::new();
     }
-    // Per candidate, moments of its features about the first example's, and their maxima.
+    // Per candidate, moments of its features about the first example's, and their maxima,
+    // over at most `MOMENT_EXAMPLES` examples spread evenly: they only propose the directions,
+    // which are then ranged over every example, so a sample can miss a form (a weaker check)
+    // but never keep one the examples break.
     let first = appearance(0);
     let shifts: Vec<[f64; 4]> = candidates
         .iter()
         .map(|(c, _)| form_features(first, c))
         .collect();
+    let stride = count.div_ceil(MOMENT_EXAMPLES).max(1);
+    let sampled = count.div_ceil(stride);
     let moments = over_examples(
-        count,
-        appearance,
+        sampled,
+        &|i| appearance(i * stride),
         vec![Moments::default(); candidates.len()],
         |acc, y| {
             for ((m, (c, _)), shift) in acc.iter_mut().zip(&candidates).zip(&shifts) {
@@ -260,7 +268,7 @@ fn forms_across_parts<'a>(
     );
     let mut forms: Vec<(FormRange, [usize; 2])> = Vec::new();
     for ((coords, between), m) in candidates.iter().zip(&moments) {
-        for w in m.still_directions(count, slack) {
+        for w in m.still_directions(sampled, slack) {
             let form = FormRange {
                 coords: *coords,
                 w,
@@ -297,7 +305,15 @@ fn forms_across_parts<'a>(
         if !kept_within {
             continue;
         }
-        // The kept value as the square of a length, in the units of the largest weight.
+        // A direction's sign is the decomposition's choice: the form is taken with the sign
+        // that makes its kept value positive, which is then the square of a length in the
+        // units of the largest weight.
+        let (lo, hi) = if lo + hi < 0.0 {
+            form.w = form.w.map(|v| -v);
+            (-hi, -lo)
+        } else {
+            (lo, hi)
+        };
         let length = (0.5 * (lo + hi) / largest_weight(&form.w)).max(0.0).sqrt();
         form.lo = lo - allow;
         form.hi = hi + allow;
@@ -674,6 +690,26 @@ mod tests {
         views_alone.forms.clear();
         assert!(views_alone.holds(&skewed));
         assert!(!ranges.holds(&skewed));
+    }
+
+    #[test]
+    fn a_long_recording_proposes_forms_from_a_sample_and_ranges_them_over_every_example() {
+        let n = 3 * MOMENT_EXAMPLES;
+        let length = |k: usize| if k % 3 == 1 { 10.06 } else { 10.0 };
+        let shapes: Vec<_> = (0..n)
+            .map(|k| {
+                let d = direction(0.013 * k as f64, 0.6 * (0.007 * k as f64).sin());
+                bar_in_views(d, length(k), 5)
+            })
+            .collect();
+        let ranges = FigureRanges::new(&problem(shapes.clone(), vec![10, 10]), 0.1);
+        assert!(ranges.sizes_every_part() && !ranges.forms.is_empty());
+        // The longer bars lie only between the sampled examples, and still hold.
+        for s in shapes.iter().skip(1).step_by(3) {
+            assert!(ranges.holds(&flat(s)));
+        }
+        let d = direction(0.5, 0.2);
+        assert!(!ranges.holds(&flat(&bar_in_views(d, 10.4, 5))));
     }
 
     #[test]
