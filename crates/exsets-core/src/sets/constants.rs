@@ -42,6 +42,11 @@ const MAX_FORM_CANDIDATES: usize = 4 * MAX_PAIRS;
 /// Most examples whose moments propose the forms across parts (every example ranges them).
 const MOMENT_EXAMPLES: usize = 2048;
 
+/// Fewest examples searched for forms across parts: four times the features a form weighs.
+/// Fewer examples than features always leave a direction that does not vary, whatever the
+/// figure; a form must be an observation.
+const MIN_FORM_EXAMPLES: usize = 16;
+
 /// The range of one distance over the examples: between appearance coordinates `a` and `b`
 /// (each a point's `x`, its `y` next), as squared distances, the slack included once built.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -201,8 +206,10 @@ impl FigureRanges {
 
 /// The quadratic forms every example keeps across two parts that have no size of their own
 /// and as many points each ([`FormRange`]), allowing `slack` (a distance) beyond each; marks
-/// in `sized` the parts that such a form gives a size: a form whose kept value is the square
-/// of a length at least half the part's `longest` distance.
+/// in `sized` the parts that such a form gives a size: a form that weighs the part, whose kept
+/// value is the square of a length (in the units of its largest weight) at least half the
+/// part's `longest` distance. Within a space of kept directions of two or more dimensions the
+/// decomposition's basis is arbitrary, and so is which of them sizes a part.
 ///
 /// For each pair of points, the covariance of its four squared differences over the examples
 /// is decomposed; a direction along which they barely vary is a form, kept when its exact
@@ -221,19 +228,28 @@ fn forms_across_parts<'a>(
         starts.push(start);
         start += n;
     }
-    // The candidate pairs, each with the two parts it spans.
-    let mut candidates: Vec<([usize; 4], [usize; 2])> = Vec::new();
-    'parts: for p in (0..parts.len()).filter(|&p| !sized[p]) {
+    if count < MIN_FORM_EXAMPLES {
+        return Vec::new();
+    }
+    // The parts searched together, and the candidate pairs of points, shared evenly between
+    // them, each with the two parts it spans.
+    let mut part_pairs = Vec::new();
+    for p in (0..parts.len()).filter(|&p| !sized[p]) {
         for q in (p + 1..parts.len()).filter(|&q| !sized[q] && parts[q] == parts[p]) {
-            let local = sample(0, parts[p], MAX_PAIRS / parts.len());
-            let at = |part: usize, i: usize| 2 * (starts[part] + i);
-            for (k, &i) in local.iter().enumerate() {
-                for &j in &local[k + 1..] {
-                    if candidates.len() == MAX_FORM_CANDIDATES {
-                        break 'parts;
-                    }
-                    candidates.push(([at(p, i), at(p, j), at(q, i), at(q, j)], [p, q]));
+            part_pairs.push([p, q]);
+        }
+    }
+    let budget = MAX_FORM_CANDIDATES / part_pairs.len().max(1);
+    let mut candidates: Vec<([usize; 4], [usize; 2])> = Vec::new();
+    'parts: for &[p, q] in &part_pairs {
+        let local = sample(0, parts[p], budget);
+        let at = |part: usize, i: usize| 2 * (starts[part] + i);
+        for (k, &i) in local.iter().enumerate() {
+            for &j in &local[k + 1..] {
+                if candidates.len() == MAX_FORM_CANDIDATES {
+                    break 'parts;
                 }
+                candidates.push(([at(p, i), at(p, j), at(q, i), at(q, j)], [p, q]));
             }
         }
     }
@@ -251,21 +267,20 @@ fn forms_across_parts<'a>(
         .collect();
     let stride = count.div_ceil(MOMENT_EXAMPLES).max(1);
     let sampled = count.div_ceil(stride);
-    let moments = over_examples(
-        sampled,
-        &|i| appearance(i * stride),
-        vec![Moments::default(); candidates.len()],
-        |acc, y| {
-            for ((m, (c, _)), shift) in acc.iter_mut().zip(&candidates).zip(&shifts) {
-                m.add(&form_features(y, c), shift);
+    // Each candidate's sums run over the examples in order, one candidate per task, so that
+    // they do not depend on how the work was split: the directions a decomposition returns
+    // within a space that does not vary at all are its choice, and must be the same each time.
+    let moments: Vec<Moments> = candidates
+        .par_iter()
+        .zip(&shifts)
+        .map(|((c, _), shift)| {
+            let mut m = Moments::default();
+            for i in 0..sampled {
+                m.add(&form_features(appearance(i * stride), c), shift);
             }
-        },
-        |a, b| {
-            for (x, y) in a.iter_mut().zip(b) {
-                x.merge(y);
-            }
-        },
-    );
+            m
+        })
+        .collect();
     let mut forms: Vec<(FormRange, [usize; 2])> = Vec::new();
     for ((coords, between), m) in candidates.iter().zip(&moments) {
         for w in m.still_directions(sampled, slack) {
@@ -300,8 +315,8 @@ fn forms_across_parts<'a>(
     let mut kept: Vec<(FormRange, [usize; 2], f64)> = Vec::new();
     for ((mut form, between), (lo, hi, reach)) in forms.into_iter().zip(ranges) {
         let allow = allowance(&form.w, reach, slack);
-        // Not finite, or not kept within its allowance: no form.
-        let kept_within = hi - lo <= allow;
+        // Not finite (an overflowing feature), or not kept within its allowance: no form.
+        let kept_within = lo.is_finite() && hi.is_finite() && allow.is_finite() && hi - lo <= allow;
         if !kept_within {
             continue;
         }
@@ -319,15 +334,29 @@ fn forms_across_parts<'a>(
         form.hi = hi + allow;
         kept.push((form, between, length));
     }
-    // The longest first: they are the sizes, and the first to break.
-    kept.sort_by(|a, b| b.2.total_cmp(&a.2));
-    kept.truncate(MAX_FORMS);
-    for (_, between, length) in &kept {
-        for &part in between {
-            sized[part] |= *length >= 0.5 * longest[part];
+    // The longest first, as they are the sizes and the first to break, and every pair of parts
+    // in turn: each pair's longest, then each pair's second longest, so that no pair (a short
+    // bone's views beside a long one's) loses all its forms to the others.
+    kept.sort_by(|a, b| a.1.cmp(&b.1).then(b.2.total_cmp(&a.2)));
+    let mut ranked: Vec<(usize, FormRange, [usize; 2], f64)> = Vec::with_capacity(kept.len());
+    let mut rank = 0;
+    for (k, (form, between, length)) in kept.into_iter().enumerate() {
+        let same_parts = k > 0 && ranked[k - 1].2 == between;
+        rank = if same_parts { rank + 1 } else { 0 };
+        ranked.push((rank, form, between, length));
+    }
+    ranked.sort_by(|a, b| a.0.cmp(&b.0).then(b.3.total_cmp(&a.3)));
+    ranked.truncate(MAX_FORMS);
+    for (_, form, between, length) in &ranked {
+        // A form sizes the parts it weighs: one whose weights on a part are all small says
+        // little of that part.
+        let largest = largest_weight(&form.w);
+        for (side, &part) in between.iter().enumerate() {
+            let weight = form.w[2 * side].abs().max(form.w[2 * side + 1].abs());
+            sized[part] |= weight >= 0.25 * largest && *length >= 0.5 * longest[part];
         }
     }
-    kept.into_iter().map(|(f, ..)| f).collect()
+    ranked.into_iter().map(|(_, f, ..)| f).collect()
 }
 
 /// `empty` with every one of `count` appearances added (`add`), in parallel: partial results
@@ -358,9 +387,9 @@ fn over_examples<'a, T: Clone + Send + Sync>(
 }
 
 /// How far `w · f` may move for a form whose weighted squared length `Σ |w_k| f_k` reaches
-/// `reach` over the examples: what a length it sums, measured in the units of its largest
-/// weight, gains when it grows by `slack`. For a form that is one length squared, that is the
-/// length allowed to be `slack` off, as a distance is.
+/// `reach` over the examples: with `a` the largest weight and `R² = reach / a` (a length in
+/// the units of that weight), `a · ((R + slack)² − R²)`. For a form that is one length
+/// squared, that is the length allowed to be `slack` off, as a distance is.
 fn allowance(w: &[f64; 4], reach: f64, slack: f64) -> f64 {
     let largest = largest_weight(w);
     2.0 * slack * (largest * reach.max(0.0)).sqrt() + largest * slack * slack
@@ -395,16 +424,6 @@ impl Moments {
             self.max[k] = self.max[k].max(f[k]);
             for l in 0..4 {
                 self.products[k][l] += d[k] * d[l];
-            }
-        }
-    }
-
-    fn merge(&mut self, other: &Self) {
-        for k in 0..4 {
-            self.sum[k] += other.sum[k];
-            self.max[k] = self.max[k].max(other.max[k]);
-            for l in 0..4 {
-                self.products[k][l] += other.products[k][l];
             }
         }
     }
@@ -624,14 +643,24 @@ mod tests {
     /// `length` long: its outline seen from the front (`x`, `y`), then from the side (`z`,
     /// `y`), as two parts.
     fn bar_in_views(direction: DVec3, length: f64, n: usize) -> Vec<DVec2> {
+        bar_in_views_with_side_heights(direction, length, n, 1.0)
+    }
+
+    /// [`bar_in_views`] with the side view's heights along the bar scaled by `heights`.
+    fn bar_in_views_with_side_heights(
+        direction: DVec3,
+        length: f64,
+        n: usize,
+        heights: f64,
+    ) -> Vec<DVec2> {
         let along = |k: usize| direction * (length * k as f64 / (n - 1) as f64);
-        let side = |view: fn(DVec3) -> DVec2| {
+        let side = |view: &dyn Fn(DVec3) -> DVec2| {
             let mut out: Vec<DVec2> = (0..n).map(|k| view(along(k)) + DVec2::Y * 0.5).collect();
             out.extend((0..n).rev().map(|k| view(along(k)) - DVec2::Y * 0.5));
             out
         };
-        let mut out = side(|p| DVec2::new(p.x, p.y));
-        out.extend(side(|p| DVec2::new(p.z, p.y)));
+        let mut out = side(&|p| DVec2::new(p.x, p.y));
+        out.extend(side(&|p| DVec2::new(p.z, heights * p.y)));
         out
     }
 
@@ -680,12 +709,9 @@ mod tests {
         );
         let blend: Vec<DVec2> = a.iter().zip(&b).map(|(p, q)| (*p + *q) * 0.5).collect();
         assert!(!ranges.holds(&flat(&blend)));
-        // Each view alone, drawn shorter in it, could be a turn; the two views disagreeing on
-        // the height of the bar's end cannot.
-        let mut skewed = flat(&bar_in_views(between, 10.0, 5));
-        for k in (20..40).step_by(2) {
-            skewed[k + 1] *= 1.1;
-        }
+        // Each view alone could be a turn; the two views disagreeing on the heights along the
+        // bar cannot.
+        let skewed = flat(&bar_in_views_with_side_heights(between, 10.0, 5, 1.1));
         let mut views_alone = ranges.clone();
         views_alone.forms.clear();
         assert!(views_alone.holds(&skewed));
@@ -710,6 +736,50 @@ mod tests {
         }
         let d = direction(0.5, 0.2);
         assert!(!ranges.holds(&flat(&bar_in_views(d, 10.4, 5))));
+        // Bars 3 % longer between the sampled frames, which a form ranged over the sample
+        // alone would refuse: every frame still holds, as the forms are ranged over every
+        // frame.
+        let shapes: Vec<_> = (0..n)
+            .map(|k| {
+                let d = direction(0.013 * k as f64, 0.6 * (0.007 * k as f64).sin());
+                bar_in_views(d, if k % 3 == 1 { 10.3 } else { 10.0 }, 5)
+            })
+            .collect();
+        let ranges = FigureRanges::new(&problem(shapes.clone(), vec![10, 10]), 0.1);
+        assert!(shapes.iter().all(|s| ranges.holds(&flat(s))));
+    }
+
+    #[test]
+    fn a_few_examples_are_not_searched_for_forms() {
+        let shapes: Vec<_> = (0..MIN_FORM_EXAMPLES - 1)
+            .map(|k| bar_in_views(direction(0.4 * k as f64, 0.1 * k as f64), 10.0, 5))
+            .collect();
+        let ranges = FigureRanges::new(&problem(shapes, vec![10, 10]), 0.1);
+        assert!(ranges.forms.is_empty() && !ranges.sizes_every_part());
+    }
+
+    #[test]
+    fn a_form_sizes_only_the_parts_it_weighs() {
+        // A bar filmed tilted, so that it keeps `dx² + dy² / 0.64`, beside one that grows and
+        // shrinks: the first's length is a form that weighs it alone, and the second, whose
+        // only kept distance is its width, has no size.
+        let shapes: Vec<_> = (0..40)
+            .map(|k| {
+                let mut s: Vec<DVec2> = bar(0.37 * k as f64, 10.0, 5)
+                    .into_iter()
+                    .map(|p| p * DVec2::new(1.0, 0.8))
+                    .collect();
+                s.extend(bar(0.3 * k as f64, 5.0 + (k % 7) as f64, 5));
+                s
+            })
+            .collect();
+        let ranges = FigureRanges::new(&problem(shapes, vec![10, 10]), 0.1);
+        assert!(!ranges.forms.is_empty());
+        let weighs_the_first_only = |f: &FormRange| {
+            f.w[2].abs().max(f.w[3].abs()) < 1e-6 && f.w[0].abs().max(f.w[1].abs()) > 0.5
+        };
+        assert!(ranges.forms.iter().any(weighs_the_first_only));
+        assert!(!ranges.sizes_every_part());
     }
 
     #[test]
