@@ -336,13 +336,15 @@ impl SetModel {
 /// How far, in [`SetModel::spacing`]s from its set's region and nearest centre, a query
 /// outside every region is answered where it is when the figure the set draws there keeps what
 /// every example keeps, within [`ANSWER_SLACK_OF_EPSILON`] (a figure whose every part has a
-/// size: [`SetModel::answer`]). Less than a validated region's simplices reach from their
-/// centres for such a figure (`VOUCHED_STEPS_SIZED` in `sets/validated.rs`).
+/// size: [`SetModel::answer`]). No farther than a validated region's simplices reach from
+/// their centres for such a figure (`VOUCHED_STEPS_SIZED` in `sets/validated.rs`): an answer
+/// beyond the regions lies no farther from the examples than an answer inside one may.
 ///
 /// Chosen with [`ANSWER_SLACK_OF_EPSILON`] on the tuning scenes (`docs/measurements.md`): of
-/// 0.5, 1, 1.5, 2 and 3 steps and slacks of 1 and 2 `ε`, the pair that answers the most of
-/// them while each stays at most 0.5 % invalid, inside the examples' hull and over all queries.
-pub(crate) const FIGURE_REACH_STEPS: f64 = 3.0;
+/// 0.5, 1, 1.5, 2, 3, 4 and 5 steps and slacks of 1 and 2 `ε`, the pair within that limit
+/// that answers the most of them while each stays at most 0.5 % invalid, inside the examples'
+/// hull and over all queries.
+pub(crate) const FIGURE_REACH_STEPS: f64 = 4.0;
 
 /// How far, in multiples of `ε`, a distance of an answer beyond the regions may lie outside
 /// the examples' range ([`FIGURE_REACH_STEPS`]). Tighter than a region's check
