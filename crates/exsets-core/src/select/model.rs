@@ -70,10 +70,10 @@ impl Entry {
 /// index on a tie); if none contains it, the set of the nearest point of any set's region —
 /// not of a margin — answers. It answers at the query itself where the examples vouch for that
 /// by what the figure keeps: with validated regions, a figure whose every part has a size the
-/// examples keep (a planar arm's rigid links, a bone drawn in two views), a query near one of the set's centres whose
-/// figure there keeps every distance the examples keep. Otherwise the query is *clamped* to
-/// that nearest point. Every answer carries the set's bound at the parameter it used. The set
-/// interpolates from its hull members or from all its members, as
+/// examples keep (a planar arm's rigid links, a bone drawn in two views), a query near one of
+/// the set's centres whose figure there keeps every distance the examples keep. Otherwise the
+/// query is *clamped* to that nearest point. Every answer carries the set's bound at the
+/// parameter it used. The set interpolates from its hull members or from all its members, as
 /// [`crate::LearnParams::centres`] says.
 #[derive(Debug, Clone)]
 pub struct SetModel {
