@@ -164,7 +164,9 @@ fn stepped(
     let (mut flips, mut last) = (0_usize, None);
     for e in walk.seq.examples() {
         let s = answer(&e.param);
-        clamped += usize::from(s.clamped);
+        // Not answered by a set at the query: clamped, or (stateless only) answered by the
+        // network on the examples nearest it, which a session never takes.
+        clamped += usize::from(s.clamped || s.from_nearest);
         let v = scene.validity(&s.shape).expect("validity");
         let hand = glam::DVec2::new(e.param[0], e.param[1]);
         let reached = scene.arm().forward(&v.fitted).hand.distance(hand) <= 1.5;

@@ -49,6 +49,13 @@ fn a_version_1_model_gives_the_answers_it_gave() {
         let bound = out.bound.expect("a bound");
         assert!(bound.is_finite() && bound >= 0.0, "{q:?}: {bound}");
         assert_eq!(Some(out.set), r["set"].as_u64().map(|s| Some(s as usize)));
+        if out.from_nearest {
+            // Answered since from the network on the examples nearest the query, at the
+            // query: only where the file's answer was clamped.
+            assert_eq!(r["clamped"].as_bool(), Some(true), "{q:?}");
+            assert!(!out.clamped && out.param_used == *q, "{q:?}");
+            continue;
+        }
         assert_eq!(Some(out.clamped), r["clamped"].as_bool());
         let shape = r["shape"].as_array().expect("shape");
         assert_eq!(shape.len(), out.shape.len());

@@ -67,11 +67,12 @@ proptest! {
             let q = [x, y];
             for out in [model.synthesize(&q).expect("query"), session.synthesize(&q).expect("query")] {
                 let set = out.set.expect("a set answers");
-                // Clamping goes to a region, never to a margin.
+                // Clamping goes to a region, never to a margin; the nearest examples'
+                // network answers outside every region, at the query.
                 let inside = if out.clamped {
                     model.region(set).contains(&out.param_used)
                 } else {
-                    model.covers(set, &out.param_used)
+                    out.from_nearest || model.covers(set, &out.param_used)
                 };
                 prop_assert!(inside, "{q:?} → {:?} is outside set {set}'s region", out.param_used);
                 prop_assert_eq!(out.clamped, out.clamp_distance > 0.0);

@@ -216,6 +216,7 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
             param_used: synthesis.param_used.clone(),
             clamped: synthesis.clamped,
             clamp_distance: synthesis.clamp_distance,
+            from_nearest: synthesis.from_nearest,
             bound: synthesis.bound,
             textures,
         };

@@ -786,6 +786,9 @@ fn imported_frames_and_masks_give_contours_and_images_close_to_the_truth() {
     }
     args.extend(["--background".to_owned(), background]);
     let mut mean = Vec::new();
+    // The queries the true contours answer from the nearest examples' network (outside every
+    // region): one part of no size has no such answers, so they are compared without them.
+    let mut left_out = Vec::new();
     for which in ["truth", "mine", "parts", "soft"] {
         args[1] = format!("{which}-model.json");
         let mut run = args.clone();
@@ -796,9 +799,18 @@ fn imported_frames_and_masks_give_contours_and_images_close_to_the_truth() {
             format!("{which}-out.json"),
         ]);
         ok(&run.iter().map(String::as_str).collect::<Vec<_>>(), d);
+        if which == "truth" {
+            let answers =
+                exsets_format::load_synthesis(&d.join("truth-out.json")).expect("truth's answers");
+            left_out = (0..answers.len())
+                .filter(|&k| answers[k].from_nearest)
+                .collect();
+        }
+        let compared = picked.len() - left_out.len();
         let total: f64 = picked
             .iter()
             .enumerate()
+            .filter(|(k, _)| !left_out.contains(k))
             .map(|(k, &i)| {
                 let pose = &walk.poses[i];
                 let cut = scene.render_cut_out(pose);
@@ -818,13 +830,13 @@ fn imported_frames_and_masks_give_contours_and_images_close_to_the_truth() {
                 armsim::psnr(&expected, &image, window).expect("psnr")
             })
             .sum();
-        mean.push(total / picked.len() as f64);
+        mean.push(total / compared as f64);
     }
     println!(
         "PSNR at {} examples' hands: {:.2} dB from the true contours; from the imported \
          silhouettes {:.2} dB, the imported links {:.2} dB, the silhouettes traced at level \
          0.05 with uncut frames {:.2} dB",
-        picked.len(),
+        picked.len() - left_out.len(),
         mean[0],
         mean[1],
         mean[2],

@@ -29,6 +29,11 @@ pub struct SynthesisRecord {
     pub clamped: bool,
     /// How far it was clamped, in the parameter's units.
     pub clamp_distance: f64,
+    /// Whether, outside every region, a network on the examples nearest the query answered
+    /// rather than the set's own (`exsets_core::Synthesis::from_nearest`). Absent in files
+    /// written before it: `false`.
+    #[serde(default)]
+    pub from_nearest: bool,
     /// How far `shape` may be off the figure at `param_used`, in the contour's units.
     pub bound: Option<f64>,
     /// With `--images`: the examples whose textures were blended, and their weights.

@@ -771,6 +771,17 @@ fn sniff_tells_each_kind_from_its_format_field() {
 }
 
 #[test]
+fn a_synthesis_file_written_before_answers_from_the_nearest_examples_reads_them_as_not() {
+    let text = r#"{"format": "exsets-synthesis", "version": 1, "results": [{"query": [1.0, 2.0],
+        "shape": [[0.0, 1.0]], "set": 0, "param_used": [1.0, 2.0], "clamped": false,
+        "clamp_distance": 0.0, "bound": 0.5}]}"#;
+    let back = synthesis_from_str(Path::new("old.json"), text).unwrap();
+    assert_eq!(back.len(), 1);
+    assert!(!back[0].from_nearest);
+    assert_eq!(back[0].bound, Some(0.5));
+}
+
+#[test]
 fn synthesis_and_external_files_round_trip() {
     let dir = tempfile::tempdir().unwrap();
     let record = |i: usize| SynthesisRecord {
@@ -780,6 +791,7 @@ fn synthesis_and_external_files_round_trip() {
         param_used: vec![i as f64, 1.0],
         clamped: i == 2,
         clamp_distance: 0.25,
+        from_nearest: i == 1,
         bound: None,
         textures: vec![TextureWeight {
             example: i,

@@ -242,7 +242,11 @@ fn a_dragged_loop_through_the_examples_is_answered_as_often_as_stateless_queries
             f.hand,
         ));
         let fresh = v.model().synthesize(&q).expect("query");
-        stateless += usize::from(answered(v.scene().expect("arm"), &fresh.shape, f.hand));
+        // A session never takes the nearest examples' network's answers, which stateless
+        // queries add where the sets' own networks stop: compared without them.
+        stateless += usize::from(
+            !fresh.from_nearest && answered(v.scene().expect("arm"), &fresh.shape, f.hand),
+        );
     }
     h.drop_at(*screen.last().unwrap());
     h.run();

@@ -51,6 +51,7 @@ impl Synthesizer for GlobalRbf {
         out.param_used.copy_from_slice(x);
         out.set = None;
         out.clamped = false;
+        out.from_nearest = false;
         out.clamp_distance = 0.0;
         out.bound = None;
         self.net.eval_into(x, out.shape_flat_mut())?;
@@ -131,6 +132,7 @@ impl Synthesizer for LocalRbf {
         out.param_used.copy_from_slice(x);
         out.set = None;
         out.clamped = false;
+        out.from_nearest = false;
         out.clamp_distance = 0.0;
         out.bound = None;
         net.eval_into(x, out.shape_flat_mut())?;

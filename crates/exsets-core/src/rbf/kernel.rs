@@ -116,6 +116,17 @@ impl Kernel {
         }
     }
 
+    /// [`Self::phi_sq`] of every squared distance in `v`, in place: one loop per kernel, without
+    /// a branch, so that it vectorises.
+    #[inline(always)]
+    pub(crate) fn phi_sq_in_place(self, v: &mut [f64]) {
+        match self {
+            Self::Linear => v.iter_mut().for_each(|r2| *r2 = -r2.sqrt()),
+            Self::Cubic => v.iter_mut().for_each(|r2| *r2 *= r2.sqrt()),
+            _ => v.iter_mut().for_each(|r2| *r2 = self.phi_sq(*r2)),
+        }
+    }
+
     /// The largest `|φ|` over the squared distances `0 ..= r2_max` (+∞ for a non-finite
     /// `r2_max`). Every kernel's `|φ|` is monotone in the distance but the thin-plate spline's,
     /// which dips to `−1/(2e)` at `r = e^(−1/2)` between its zeros at 0 and 1.

@@ -17,7 +17,7 @@ mod network;
 mod params;
 mod projected;
 pub(crate) mod query;
-mod simd;
+pub(crate) mod simd;
 mod solve;
 
 pub use cardinal::CardinalRbf;

@@ -6,6 +6,18 @@ use rayon::prelude::*;
 use super::cells::Candidate;
 use super::error::{SelectError, check_query};
 use super::model::{SetModel, squared_distance};
+use super::nearest::NEAREST_EXAMPLES;
+
+/// Who may answer a query outside the regions it was chosen among, where the model checks its
+/// figure ([`SetModel::answer`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Beyond {
+    /// The chosen set's own network only: a session's frames come from its set until a logged
+    /// hand-over.
+    SetOnly,
+    /// Then the network on the examples nearest the query: a stateless query.
+    NearestToo,
+}
 use super::synthesis::{Synthesis, Synthesizer};
 
 impl SetModel {
@@ -200,16 +212,22 @@ impl SetModel {
     /// it was chosen among (every region for a stateless query, a session's candidates for
     /// it) but within reach of the set's region and nearest centre is first answered where it
     /// is, if the figure the set draws there keeps what every example keeps: the examples
-    /// vouch for it so, and the answer carries the set's bound there.
+    /// vouch for it so, and the answer carries the set's bound there. With
+    /// [`Beyond::NearestToo`], where the set's figure does not, the network on the examples
+    /// nearest `x` may answer there instead ([`Self::answer_from_nearest`]).
     #[inline]
     pub(crate) fn answer(
         &self,
         set: usize,
         x: &[f64],
         distance: f64,
+        beyond: Beyond,
         out: &mut Synthesis,
     ) -> Result<(), SelectError> {
-        if distance > 0.0 && self.answer_keeping_figure(set, x, distance, out) {
+        if distance > 0.0
+            && (self.answer_keeping_figure(set, x, distance, out)
+                || (beyond == Beyond::NearestToo && self.answer_from_nearest(set, x, out)))
+        {
             return Ok(());
         }
         let (distance, bound) = if distance > 0.0 {
@@ -219,6 +237,7 @@ impl SetModel {
         };
         out.set = Some(set);
         out.clamped = distance > 0.0;
+        out.from_nearest = false;
         out.clamp_distance = distance;
         self.eval_set_bounded(set, out, bound)
     }
@@ -255,8 +274,37 @@ impl SetModel {
         out.param_used.copy_from_slice(x);
         out.set = Some(set);
         out.clamped = false;
+        out.from_nearest = false;
         out.clamp_distance = 0.0;
         out.bound = Some(entry.bound_from(x, nearest));
+        true
+    }
+
+    /// Answers `x`, outside the regions of set `set`, chosen for it, from the network on the
+    /// examples nearest `x` ([`NEAREST_EXAMPLES`] of them, of every set), when the model checks
+    /// its figure, the nearest example lies within reach, and the figure that network draws
+    /// at `x` keeps what every example keeps. The answer carries set `set`'s bound at `x`:
+    /// its distance term is at that set's nearest centre, no nearer than the nearest example.
+    /// Returns whether it did; when not, `out`'s shape is scratch (and its parameter
+    /// untouched).
+    fn answer_from_nearest(&self, set: usize, x: &[f64], out: &mut Synthesis) -> bool {
+        let (Some((figure, reach)), Some(nearest)) = (&self.figure, &self.nearest) else {
+            return false;
+        };
+        let mut chosen = [(0.0, 0); NEAREST_EXAMPLES];
+        let found = nearest.nearest_into(x, *reach, &mut chosen);
+        if found < self.dim + 2
+            || !nearest.answer_into(x, &chosen[..found], out.shape_flat_mut())
+            || !figure.holds(out.shape_flat_mut())
+        {
+            return false;
+        }
+        out.param_used.copy_from_slice(x);
+        out.set = Some(set);
+        out.clamped = false;
+        out.clamp_distance = 0.0;
+        out.from_nearest = true;
+        out.bound = Some(self.entries[set].bound_at(x));
         true
     }
 
@@ -314,7 +362,7 @@ impl Synthesizer for SetModel {
         check_query(x, self.dim)?;
         out.prepare(self.points, self.dim);
         let (set, distance) = self.choose_any(x, &mut out.param_used);
-        self.answer(set, x, distance, out)
+        self.answer(set, x, distance, Beyond::NearestToo, out)
     }
 }
 
@@ -458,14 +506,21 @@ mod tests {
     fn beyond_the_regions_the_figure_vouches_for_an_answer_near_a_centre() {
         use crate::select::model::ANSWER_SLACK_OF_EPSILON;
         use crate::testutil::{toy_arm, toy_arm_sizes};
-        let (_, model) = sparse_arm();
+        let (examples, model) = sparse_arm();
         let (figure, reach) = model
             .figure
             .as_ref()
             .expect("the arm's links keep their sizes");
         let truth = toy_arm_sizes(&toy_arm([3.0, 2.0]));
         let slack = ANSWER_SLACK_OF_EPSILON * 0.02;
-        let (mut beyond, mut clamped_near) = (0, 0);
+        let nearest_example = |q: &[f64]| {
+            examples
+                .examples()
+                .iter()
+                .map(|e| squared_distance(&e.param, q).sqrt())
+                .fold(f64::INFINITY, f64::min)
+        };
+        let (mut beyond, mut from_nearest, mut clamped_near) = (0, 0, 0);
         let mut scratch = Synthesis::with_sizes(model.shape_len(), 2);
         for q in arm_queries(60) {
             let s = model.synthesize(&q).unwrap();
@@ -474,8 +529,13 @@ mod tests {
                 beyond += 1;
                 assert_eq!(s.param_used, q);
                 assert_eq!(s.bound, Some(model.bound_at(set, &q)));
-                let near = model.entries[set].nearest_centre(&q).unwrap();
-                assert!(near.1 <= *reach, "{q:?}: {} from a centre", near.1);
+                if s.from_nearest {
+                    from_nearest += 1;
+                    assert!(nearest_example(&q) <= *reach, "{q:?}");
+                } else {
+                    let near = model.entries[set].nearest_centre(&q).unwrap();
+                    assert!(near.1 <= *reach, "{q:?}: {} from a centre", near.1);
+                }
                 for (d, want) in toy_arm_sizes(&s.shape).iter().zip(&truth) {
                     assert!(
                         (d - want).abs() <= slack + 1e-9,
@@ -483,19 +543,23 @@ mod tests {
                     );
                 }
             } else if s.clamped {
+                assert!(!s.from_nearest);
                 // The set clamped to: had its figure at the query kept the sizes within
                 // reach of its region (at most the clamping distance away) and of a
-                // centre, it would have answered there.
+                // centre, it would have answered there; and so would the nearest examples'
+                // network, had its figure kept them.
                 let near = model.entries[set].nearest_centre(&q).unwrap();
                 if near.1 <= *reach && s.clamp_distance <= *reach {
                     clamped_near += 1;
                     scratch.param_used.copy_from_slice(&q);
                     model.eval_set(set, &mut scratch).unwrap();
                     assert!(!figure.holds(scratch.shape_flat_mut()), "{q:?}");
+                    assert!(!model.answer_from_nearest(set, &q, &mut scratch), "{q:?}");
                 }
             }
         }
         assert!(beyond > 50, "{beyond} answered beyond the regions");
+        assert!(from_nearest > 0, "no answer came from the nearest examples");
         assert!(
             clamped_near > 0,
             "no query near a centre was refused by the figure"

@@ -1,5 +1,6 @@
 //! Query-time synthesis (paper §4): one set per query, clamping instead of extrapolation
-//! (except near the examples, where the figure a set draws keeps what every example keeps),
+//! (except near the examples, where the figure a set, or a network on the examples nearest the
+//! query, draws keeps what every example keeps),
 //! and temporal consistency across frames. [`crate::SetModel`], [`crate::Session`] and their
 //! outputs are re-exported at the crate root; the baselines the paper compares against are in
 //! [`crate::baseline`].
@@ -9,6 +10,7 @@ mod check;
 mod choose;
 mod error;
 mod model;
+mod nearest;
 mod session;
 mod synthesis;
 

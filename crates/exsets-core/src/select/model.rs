@@ -5,6 +5,7 @@ use rayon::prelude::*;
 use super::cells::Cells;
 use super::check::{ROUNDING_OF_EPSILON, check_reproduces, check_sets, witnesses};
 use super::error::SelectError;
+use super::nearest::NearestExamples;
 use crate::example::ExampleSeq;
 use crate::rbf::Rbf;
 use crate::rbf::query::QueryRbf;
@@ -71,8 +72,10 @@ impl Entry {
 /// not of a margin — answers. It answers at the query itself where the examples vouch for that
 /// by what the figure keeps: with validated regions, a figure whose every part has a size the
 /// examples keep (a planar arm's rigid links, a bone drawn in two views), a query near one of
-/// the set's centres whose figure there keeps every distance the examples keep. Otherwise the
-/// query is *clamped* to that nearest point. Every answer carries the set's bound at the
+/// the set's centres whose figure there keeps every distance the examples keep, or else near
+/// an example, where the figure a network on the examples nearest the query draws keeps them
+/// ([`crate::Synthesis::from_nearest`]). Otherwise the query is *clamped* to that nearest
+/// point. Every answer carries the set's bound at the
 /// parameter it used. The set interpolates from its hull members or from all its members, as
 /// [`crate::LearnParams::centres`] says.
 #[derive(Debug, Clone)]
@@ -97,6 +100,9 @@ pub struct SetModel {
     /// every region may be answered where the set's figure there keeps it
     /// ([`SetModel::answer`]).
     pub(super) figure: Option<(FigureRanges, f64)>,
+    /// Where the model checks its figure: every example, for the networks beyond the regions
+    /// fitted on the examples nearest a query ([`SetModel::answer`]).
+    pub(super) nearest: Option<NearestExamples>,
 }
 
 impl SetModel {
@@ -194,6 +200,7 @@ impl SetModel {
             epsilon,
             cells: None,
             figure: None,
+            nearest: None,
         };
         if learned.params().validity.is_validated() {
             let figure = FigureRanges::over(
@@ -204,6 +211,7 @@ impl SetModel {
             );
             if figure.sizes_every_part() && model.spacing.is_finite() {
                 model.figure = Some((figure, FIGURE_REACH_STEPS * model.spacing));
+                model.nearest = NearestExamples::new(examples, rbf);
             }
         }
         model.cells = Cells::new(&model, model.dim, &model.bboxes);

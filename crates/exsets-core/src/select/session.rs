@@ -5,6 +5,7 @@ use std::borrow::Borrow;
 use serde::{Deserialize, Serialize};
 
 use super::cells::Candidate;
+use super::choose::Beyond;
 use super::error::{SelectError, check_query};
 use super::model::SetModel;
 use super::synthesis::{Synthesis, Synthesizer};
@@ -224,7 +225,9 @@ impl<M: Borrow<SetModel>> Session<M> {
             self.active = Some(set);
         }
         self.frame += 1;
-        model.answer(set, x, distance, out)
+        // Never from the nearest examples: they may draw the other side of an appearance jump
+        // the session has not handed over across.
+        model.answer(set, x, distance, Beyond::SetOnly, out)
     }
 
     /// Allocating convenience for [`Session::synthesize_into`].

@@ -12,16 +12,23 @@ pub struct Synthesis {
     pub shape: Vec<DVec2>,
     /// The parameter actually used: the query, or its clamped version.
     pub param_used: Vec<f64>,
-    /// The set that answered (`None` for the baselines, which have no sets).
+    /// The set that answered, or the one chosen for the query where
+    /// [`Synthesis::from_nearest`] (`None` for the baselines, which have no sets).
     pub set: Option<usize>,
     /// Whether the query lay outside every valid region and was clamped. A query outside
     /// every region that a set answers where it is, because the figure there keeps what every
     /// example keeps ([`crate::SetModel`]), is not clamped.
     pub clamped: bool,
+    /// Whether, outside every region, the answer came from a network on the examples nearest
+    /// the query, of every set, rather than from [`Synthesis::set`]'s own: where the
+    /// trajectory's passes near the query belong to different sets, and the figure that
+    /// network draws keeps what every example keeps ([`crate::SetModel`]). Stateless queries
+    /// only: a [`crate::Session`] keeps to its set.
+    pub from_nearest: bool,
     /// Distance from the query to [`Synthesis::param_used`] (0 when not clamped).
     pub clamp_distance: f64,
     /// How far [`Synthesis::shape`] may be off the figure at [`Synthesis::param_used`], in
-    /// the contour's units (RMS over points, as `ε`): the answering set's
+    /// the contour's units (RMS over points, as `ε`): the answering (or chosen) set's
     /// [`crate::sets::ErrorBound`]. `None` for the baselines, which estimate none.
     pub bound: Option<f64>,
 }

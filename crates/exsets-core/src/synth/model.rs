@@ -242,6 +242,7 @@ impl ImageModel {
         s.param_used.copy_from_slice(param);
         s.set = Some(set);
         s.clamped = false;
+        s.from_nearest = false;
         s.clamp_distance = 0.0;
         self.sets.eval_set(set, s)?;
         self.render(out)

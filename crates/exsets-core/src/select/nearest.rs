@@ -1,0 +1,603 @@
+//! Answers from the examples nearest a query (crate-private): a network fitted, at query time,
+//! on the [`NEAREST_EXAMPLES`] examples nearest the query, whatever set they belong to.
+//!
+//! A set's own network, beyond its region, extrapolates from its members alone. Where a
+//! trajectory passes a point several times, the passes between which a query falls may belong
+//! to different sets, and only a network on the examples of both can interpolate between them.
+//! Such a network may blend two configurations into an impossible figure, so
+//! [`crate::SetModel`] keeps its answer only where the figure it draws keeps what every example
+//! keeps, as it does for a set's own answers beyond the regions.
+//!
+//! The examples are kept in a grid of cells about one example each, in cell order, so that the
+//! nearest are found ring by ring around the query's cell; the network's cardinal weights at
+//! the query come from one dense solve on the stack, so a query allocates nothing.
+
+use crate::example::ExampleSeq;
+use crate::rbf::{Kernel, RbfParams, Tail};
+
+/// How many examples a network beyond the regions is fitted on: the nearest to the query with
+/// distinct parameters.
+///
+/// Chosen on the tuning scenes (`docs/measurements.md`): of 8, 16, 32 and 48, the smallest
+/// that answers within half a point of the most answered on each of them, with each at most
+/// 0.5 % invalid. The solve grows with the cube of the count.
+pub(crate) const NEAREST_EXAMPLES: usize = 32;
+
+/// Most parameter dimensions the grid has: answers beyond the regions need validated regions,
+/// which are planar or 3-D.
+const MAX_DIM: usize = 3;
+
+/// The largest system: the examples and an affine tail's terms.
+const MAX_SIZE: usize = NEAREST_EXAMPLES + MAX_DIM + 1;
+
+/// At most this many cells per example, and at most [`MAX_CELLS`] in all: memory stays within a
+/// few words per example.
+const CELLS_PER_EXAMPLE: usize = 2;
+
+/// See [`CELLS_PER_EXAMPLE`].
+const MAX_CELLS: usize = 1 << 22;
+
+/// A pivot below this fraction of the system's largest entry makes the system singular: the
+/// examples are (nearly) repeated or, with an affine tail, (nearly) in one hyperplane.
+const PIVOT_REL: f64 = 1e-12;
+
+/// Every example's parameter and contour, in a grid for the nearest-neighbour search, and the
+/// network parameters the sets were learned with.
+#[derive(Debug, Clone)]
+pub(crate) struct NearestExamples {
+    dim: usize,
+    /// Numbers per contour (two per point).
+    values: usize,
+    /// Parameters, `dim` per example, in cell order.
+    params: Vec<f64>,
+    /// Contours, `values` per example, in the same order.
+    shapes: Vec<f64>,
+    lo: [f64; MAX_DIM],
+    /// A cell's side (the same on every axis).
+    side: f64,
+    /// Cells along each axis (1 past `dim`).
+    counts: [usize; MAX_DIM],
+    /// Cell `k` (`Σ index_a · stride_a`, the first axis fastest) holds the examples
+    /// `start[k]..start[k + 1]`.
+    start: Vec<u32>,
+    kernel: Kernel,
+    tail: Tail,
+    smoothing: f64,
+    /// Two parameters nearer than this (squared) are the same: only the first is used.
+    same2: f64,
+}
+
+impl NearestExamples {
+    /// The grid over `examples`, for networks of `rbf`; `None` for parameters of more than
+    /// three dimensions, too few examples to fit a network, non-finite parameters, or more
+    /// examples than a cell index holds.
+    pub(crate) fn new(examples: &ExampleSeq, rbf: &RbfParams) -> Option<Self> {
+        let dim = examples.param_dim();
+        let n = examples.len();
+        if !(1..=MAX_DIM).contains(&dim) || n < dim + 2 || u32::try_from(n).is_err() {
+            return None;
+        }
+        let ex = examples.examples();
+        let mut lo = [0.0; MAX_DIM];
+        let mut hi = [0.0; MAX_DIM];
+        for a in 0..dim {
+            lo[a] = ex.iter().map(|e| e.param[a]).fold(f64::INFINITY, f64::min);
+            hi[a] = ex
+                .iter()
+                .map(|e| e.param[a])
+                .fold(f64::NEG_INFINITY, f64::max);
+        }
+        if !lo[..dim].iter().chain(&hi[..dim]).all(|v| v.is_finite()) {
+            return None;
+        }
+        let extent: Vec<f64> = (0..dim).map(|a| hi[a] - lo[a]).collect();
+        let longest = extent.iter().copied().fold(0.0, f64::max);
+        if longest <= 0.0 {
+            return None;
+        }
+        // About one example per cell over the box, but no axis of more cells than examples
+        // (a box flat along an axis has no volume to share).
+        let volume: f64 = extent.iter().map(|&e| e.max(longest / n as f64)).product();
+        let mut side = (volume / n as f64).powf(1.0 / dim as f64);
+        let limit = (CELLS_PER_EXAMPLE * n).min(MAX_CELLS);
+        let cells_along = |side: f64| -> [usize; MAX_DIM] {
+            let mut counts = [1; MAX_DIM];
+            for a in 0..dim {
+                // Finite and at most `longest / side + 1`, which the loop below bounds.
+                counts[a] = (extent[a] / side).floor().min(1e12) as usize + 1;
+            }
+            counts
+        };
+        let mut counts = cells_along(side);
+        while counts.iter().product::<usize>() > limit {
+            side *= 1.5;
+            counts = cells_along(side);
+        }
+        let cells: usize = counts.iter().product();
+        let cell_of = |p: &[f64]| -> usize {
+            let mut k = 0;
+            let mut stride = 1;
+            for a in 0..dim {
+                let i = (((p[a] - lo[a]) / side).floor().max(0.0) as usize).min(counts[a] - 1);
+                k += i * stride;
+                stride *= counts[a];
+            }
+            k
+        };
+        let of: Vec<usize> = ex.iter().map(|e| cell_of(&e.param)).collect();
+        let mut start = vec![0_u32; cells + 1];
+        for &k in &of {
+            start[k + 1] += 1;
+        }
+        for k in 0..cells {
+            start[k + 1] += start[k];
+        }
+        let mut next: Vec<u32> = start[..cells].to_vec();
+        let mut order = vec![0_usize; n];
+        for (i, &k) in of.iter().enumerate() {
+            order[next[k] as usize] = i;
+            next[k] += 1;
+        }
+        let values = 2 * examples.shape_len();
+        let mut params = Vec::with_capacity(n * dim);
+        let mut shapes = Vec::with_capacity(n * values);
+        for &i in &order {
+            params.extend_from_slice(&ex[i].param);
+            shapes.extend_from_slice(bytemuck::cast_slice::<_, f64>(ex[i].shape.as_slice()));
+        }
+        let diagonal = extent.iter().map(|e| e * e).sum::<f64>().sqrt();
+        let same = crate::sets::SAME_PARAM_RELATIVE * diagonal;
+        Some(Self {
+            dim,
+            values,
+            params,
+            shapes,
+            lo,
+            side,
+            counts,
+            start,
+            kernel: rbf.kernel(),
+            tail: rbf.tail(),
+            smoothing: rbf.smoothing(),
+            same2: same * same,
+        })
+    }
+
+    /// The parameter of the example at position `i` (cell order).
+    #[inline]
+    fn param(&self, i: usize) -> &[f64] {
+        &self.params[i * self.dim..(i + 1) * self.dim]
+    }
+
+    /// Writes into `best` the positions of the examples nearest `x` (up to `best.len()` of
+    /// them, nearest first, only the first of those with the same parameter), and returns how
+    /// many — 0 when the nearest lies farther than `reach`.
+    pub(crate) fn nearest_into(&self, x: &[f64], reach: f64, best: &mut [(f64, u32)]) -> usize {
+        let dim = self.dim;
+        let k = best.len();
+        if k == 0 || x.len() != dim {
+            return 0;
+        }
+        let mut q = [0_i64; MAX_DIM];
+        for a in 0..dim {
+            // Far outside the grid a cell index saturates; the rings still start there.
+            q[a] = ((x[a] - self.lo[a]) / self.side).floor().clamp(-1e15, 1e15) as i64;
+        }
+        // The farthest ring with a cell of the grid in it.
+        let last = (0..dim)
+            .map(|a| q[a].abs().max((q[a] - self.counts[a] as i64 + 1).abs()))
+            .max()
+            .unwrap_or(0);
+        let mut found = 0;
+        let reach2 = reach * reach;
+        for r in 0..=last {
+            self.visit_ring(&q, r, |i| {
+                let d2 = squared(self.param(i), x);
+                if found == k && d2 >= best[k - 1].0 {
+                    return;
+                }
+                if found > 0 {
+                    // Parameters within `same` of each other lie within `same` in distance
+                    // from `x` too: only those near `d2` in the sorted list can repeat it.
+                    let same = self.same2.sqrt();
+                    let d = d2.sqrt();
+                    let (lo, hi) = ((d - same).max(0.0), d + same);
+                    let (lo2, hi2) = (lo * lo, hi * hi);
+                    let from = best[..found].partition_point(|b| b.0 < lo2);
+                    if best[from..found]
+                        .iter()
+                        .take_while(|b| b.0 <= hi2)
+                        .any(|&(_, j)| squared(self.param(j as usize), self.param(i)) <= self.same2)
+                    {
+                        return;
+                    }
+                }
+                let mut at = found.min(k - 1);
+                while at > 0 && best[at - 1].0 > d2 {
+                    best[at] = best[at - 1];
+                    at -= 1;
+                }
+                best[at] = (d2, i as u32);
+                found = (found + 1).min(k);
+            });
+            // Every example of a farther ring lies at least `r` cells' sides from `x`.
+            let beyond = r as f64 * self.side;
+            let beyond2 = beyond * beyond;
+            if found == k && best[k - 1].0 <= beyond2 {
+                break;
+            }
+            if beyond > reach && (found == 0 || best[0].0 > reach2) {
+                return 0;
+            }
+        }
+        if found == 0 || best[0].0 > reach2 {
+            return 0;
+        }
+        found
+    }
+
+    /// Calls `f` with the position of every example in the cells at Chebyshev distance `r`
+    /// from cell `q` (which may lie outside the grid), cell by cell in index order.
+    fn visit_ring(&self, q: &[i64; MAX_DIM], r: i64, mut f: impl FnMut(usize)) {
+        let dim = self.dim;
+        let mut from = [0_i64; MAX_DIM];
+        let mut to = [0_i64; MAX_DIM];
+        for a in 0..MAX_DIM {
+            if a < dim {
+                from[a] = (q[a] - r).max(0);
+                to[a] = (q[a] + r).min(self.counts[a] as i64 - 1);
+                if from[a] > to[a] {
+                    return;
+                }
+            }
+        }
+        let stride = [1, self.counts[0], self.counts[0] * self.counts[1]];
+        let mut cell = |i: i64, j: i64, k: i64| {
+            let index = i as usize * stride[0] + j as usize * stride[1] + k as usize * stride[2];
+            for e in self.start[index]..self.start[index + 1] {
+                f(e as usize);
+            }
+        };
+        for k in from[2]..=to[2] {
+            for j in from[1]..=to[1] {
+                // Off the ring along the other axes, a row meets it at its two ends only.
+                let inside = (dim < 2 || (j - q[1]).abs() < r) && (dim < 3 || (k - q[2]).abs() < r);
+                if inside {
+                    for i in [q[0] - r, q[0] + r] {
+                        if (from[0]..=to[0]).contains(&i) && (r > 0 || i == q[0] - r) {
+                            cell(i, j, k);
+                        }
+                    }
+                } else {
+                    for i in from[0]..=to[0] {
+                        cell(i, j, k);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The network on the examples at positions `chosen` (from [`Self::nearest_into`]),
+    /// evaluated at `x`, into `out` (one contour). Returns `false`, leaving `out` as scratch,
+    /// when the system is singular or the contour is not finite.
+    pub(crate) fn answer_into(&self, x: &[f64], chosen: &[(f64, u32)], out: &mut [f64]) -> bool {
+        let n = chosen.len();
+        let dim = self.dim;
+        if n == 0 || n > NEAREST_EXAMPLES || out.len() != self.values || x.len() != dim {
+            return false;
+        }
+        // Compiled for the CPU's vector instructions, chosen at run time.
+        pulp::Arch::new().dispatch(Answer {
+            near: self,
+            x,
+            chosen,
+            out,
+        })
+    }
+
+    #[inline(always)]
+    fn answer_dispatched(&self, x: &[f64], chosen: &[(f64, u32)], out: &mut [f64]) -> bool {
+        let n = chosen.len();
+        let dim = self.dim;
+        let terms = self.tail.terms(dim);
+        let size = n + terms;
+        // The system `[Φ + λI, P; Pᵀ, 0]`, with parameters relative to the query and the
+        // tail's coordinates scaled by the farthest example: the interpolant is the same, and
+        // the system better conditioned. Its right-hand side is the features at the query,
+        // and its solution, the system being symmetric, the cardinal weights there.
+        let mut u = [[0.0; NEAREST_EXAMPLES]; MAX_DIM];
+        for (i, &(_, e)) in chosen.iter().enumerate() {
+            for (a, (p, q)) in self.param(e as usize).iter().zip(x).enumerate() {
+                u[a][i] = p - q;
+            }
+        }
+        let scale = chosen
+            .last()
+            .map_or(1.0, |&(d2, _)| d2.sqrt())
+            .max(f64::MIN_POSITIVE);
+        let mut a = [0.0; MAX_SIZE * MAX_SIZE];
+        let mut w = [0.0; MAX_SIZE];
+        for i in 0..n {
+            let row = &mut a[i * size..i * size + n];
+            row.fill(0.0);
+            for axis in &u[..dim] {
+                let ui = axis[i];
+                for (r, &uj) in row.iter_mut().zip(&axis[..n]) {
+                    *r += (ui - uj) * (ui - uj);
+                }
+            }
+            self.kernel.phi_sq_in_place(row);
+            row[i] += self.smoothing;
+            for t in 0..terms {
+                let p = if t == 0 { 1.0 } else { u[t - 1][i] / scale };
+                a[i * size + n + t] = p;
+                a[(n + t) * size + i] = p;
+            }
+        }
+        for t in 0..terms {
+            a[(n + t) * size + n..(n + t + 1) * size].fill(0.0);
+        }
+        for (wi, &(d2, _)) in w.iter_mut().zip(chosen) {
+            *wi = d2;
+        }
+        self.kernel.phi_sq_in_place(&mut w[..n]);
+        if terms > 0 {
+            // The tail at the query (the origin): 1, then zeros.
+            w[n] = 1.0;
+            w[n + 1..size].fill(0.0);
+        }
+        if !solve_in_place(&mut a[..size * size], &mut w[..size], size) {
+            return false;
+        }
+        out.fill(0.0);
+        for (&wi, &(_, e)) in w[..n].iter().zip(chosen) {
+            let e = e as usize;
+            let y = &self.shapes[e * self.values..(e + 1) * self.values];
+            for (o, &v) in out.iter_mut().zip(y) {
+                *o += wi * v;
+            }
+        }
+        crate::rbf::simd::all_finite(out)
+    }
+}
+
+/// [`NearestExamples::answer_into`] under `pulp`'s dispatch, every step inlined into it.
+struct Answer<'a> {
+    near: &'a NearestExamples,
+    x: &'a [f64],
+    chosen: &'a [(f64, u32)],
+    out: &'a mut [f64],
+}
+
+impl pulp::WithSimd for Answer<'_> {
+    type Output = bool;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> bool {
+        self.near.answer_dispatched(self.x, self.chosen, self.out)
+    }
+}
+
+fn squared(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+/// Solves `a · w = b` (`a` row-major `size × size`, overwritten; `b` becomes `w`) by Gaussian
+/// elimination with partial pivoting. `false` when a pivot falls below [`PIVOT_REL`] of the
+/// largest entry, or the solution is not finite.
+#[inline(always)]
+fn solve_in_place(a: &mut [f64], b: &mut [f64], size: usize) -> bool {
+    let largest = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if !(largest.is_finite() && largest > 0.0) {
+        return false;
+    }
+    let tiny = PIVOT_REL * largest;
+    for c in 0..size {
+        let (mut p, mut pivot) = (c, a[c * size + c].abs());
+        for r in c + 1..size {
+            let v = a[r * size + c].abs();
+            if v > pivot {
+                (p, pivot) = (r, v);
+            }
+        }
+        if pivot.is_nan() || pivot <= tiny {
+            return false;
+        }
+        if p != c {
+            let (top, bottom) = a.split_at_mut(p * size);
+            top[c * size..(c + 1) * size].swap_with_slice(&mut bottom[..size]);
+            b.swap(c, p);
+        }
+        let (upper, lower) = a.split_at_mut((c + 1) * size);
+        let row = &upper[c * size + c..(c + 1) * size];
+        let (bc, below_b) = b[c..]
+            .split_first_mut()
+            .map_or((0.0, &mut [][..]), |(h, t)| (*h, t));
+        let inverse = 1.0 / row[0];
+        for (below, br) in lower.chunks_exact_mut(size).zip(below_b.iter_mut()) {
+            let f = below[c] * inverse;
+            for (x, &y) in below[c..].iter_mut().zip(row) {
+                *x -= f * y;
+            }
+            *br -= f * bc;
+        }
+    }
+    for c in (0..size).rev() {
+        let row = &a[c * size..(c + 1) * size];
+        let s: f64 = row[c + 1..]
+            .iter()
+            .zip(&b[c + 1..])
+            .map(|(x, y)| x * y)
+            .sum();
+        b[c] = (b[c] - s) / row[c];
+    }
+    crate::rbf::simd::all_finite(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::example::Example;
+    use crate::rbf::Rbf;
+    use glam::DVec2;
+
+    /// Examples on a jittered lattice, each contour a function of its parameter.
+    fn lattice(dim: usize, side: usize) -> ExampleSeq {
+        let mut rng = crate::rng::SplitMix64::new(7);
+        let total = side.pow(dim as u32);
+        let examples = (0..total)
+            .map(|mut i| {
+                let param: Vec<f64> = (0..dim)
+                    .map(|_| {
+                        let c = i % side;
+                        i /= side;
+                        c as f64 + 0.3 * (rng.uniform() - 0.5)
+                    })
+                    .collect();
+                let s: f64 = param.iter().sum();
+                let shape = vec![DVec2::new(s.sin(), param[0]), DVec2::new(s * s, 1.0)];
+                Example::new(param, shape)
+            })
+            .collect();
+        ExampleSeq::new(examples).unwrap()
+    }
+
+    fn brute(examples: &ExampleSeq, x: &[f64], k: usize) -> Vec<f64> {
+        let mut d: Vec<f64> = examples
+            .examples()
+            .iter()
+            .map(|e| squared(&e.param, x))
+            .collect();
+        d.sort_by(f64::total_cmp);
+        d.truncate(k);
+        d
+    }
+
+    #[test]
+    fn the_grid_finds_the_nearest_examples_a_full_scan_finds() {
+        for dim in [1, 2, 3] {
+            let side = [200, 20, 7][dim - 1];
+            let examples = lattice(dim, side);
+            let near = NearestExamples::new(&examples, &RbfParams::default()).unwrap();
+            let mut rng = crate::rng::SplitMix64::new(11);
+            for _ in 0..200 {
+                // Inside the lattice and up to a few cells beyond it.
+                let x: Vec<f64> = (0..dim)
+                    .map(|_| (rng.uniform() * 1.4 - 0.2) * side as f64)
+                    .collect();
+                let mut best = [(0.0, 0); NEAREST_EXAMPLES];
+                let found = near.nearest_into(&x, f64::INFINITY, &mut best);
+                let expected = brute(&examples, &x, NEAREST_EXAMPLES);
+                assert_eq!(found, NEAREST_EXAMPLES, "dim {dim}, x {x:?}");
+                for (got, want) in best.iter().zip(&expected) {
+                    assert!((got.0 - want).abs() <= 1e-12 * want.max(1.0), "dim {dim}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_query_beyond_reach_of_every_example_finds_none() {
+        let examples = lattice(2, 10);
+        let near = NearestExamples::new(&examples, &RbfParams::default()).unwrap();
+        let mut best = [(0.0, 0); 8];
+        assert_eq!(near.nearest_into(&[30.0, 4.0], 5.0, &mut best), 0);
+        assert_eq!(near.nearest_into(&[12.0, 4.0], 5.0, &mut best), 8);
+    }
+
+    #[test]
+    fn repeated_parameters_count_once() {
+        let mut list: Vec<Example> = lattice(2, 6).examples().to_vec();
+        let copies: Vec<Example> = list.iter().take(10).cloned().collect();
+        list.extend(copies);
+        let examples = ExampleSeq::new(list).unwrap();
+        let near = NearestExamples::new(&examples, &RbfParams::default()).unwrap();
+        let mut best = [(0.0, 0); NEAREST_EXAMPLES];
+        let found = near.nearest_into(&[1.0, 1.0], f64::INFINITY, &mut best);
+        assert_eq!(found, NEAREST_EXAMPLES);
+        for (i, a) in best.iter().enumerate() {
+            for b in &best[..i] {
+                assert!(squared(near.param(a.1 as usize), near.param(b.1 as usize)) > 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn the_answer_is_the_network_fitted_on_the_nearest_examples() {
+        let examples = lattice(2, 12);
+        for rbf in [
+            RbfParams::default(),
+            RbfParams::new(Kernel::ThinPlate).with_tail(Tail::Affine),
+            RbfParams::new(Kernel::Gaussian { epsilon: 0.7 }).with_tail(Tail::Constant),
+        ] {
+            let near = NearestExamples::new(&examples, &rbf).unwrap();
+            for x in [[3.3, 4.1], [0.2, 11.5], [-1.0, 5.0]] {
+                let mut best = [(0.0, 0); NEAREST_EXAMPLES];
+                let found = near.nearest_into(&x, f64::INFINITY, &mut best);
+                let chosen = &best[..found];
+                let mut got = vec![0.0; 4];
+                assert!(near.answer_into(&x, chosen, &mut got));
+                let params: Vec<&[f64]> = chosen
+                    .iter()
+                    .map(|&(_, e)| near.param(e as usize))
+                    .collect();
+                let values: Vec<&[f64]> = chosen
+                    .iter()
+                    .map(|&(_, e)| &near.shapes[e as usize * 4..(e as usize + 1) * 4])
+                    .collect();
+                let want = Rbf::fit(&rbf, &params, &values).unwrap().eval(&x).unwrap();
+                for (g, w) in got.iter().zip(&want) {
+                    assert!((g - w).abs() <= 1e-8 * w.abs().max(1.0), "{rbf:?} at {x:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn at_an_example_the_answer_is_its_contour() {
+        let examples = lattice(3, 5);
+        let near = NearestExamples::new(&examples, &RbfParams::default()).unwrap();
+        let e = &examples.examples()[37];
+        let mut best = [(0.0, 0); NEAREST_EXAMPLES];
+        let found = near.nearest_into(&e.param, 1.0, &mut best);
+        let mut got = vec![0.0; 4];
+        assert!(near.answer_into(&e.param, &best[..found], &mut got));
+        let want: &[f64] = bytemuck::cast_slice(e.shape.as_slice());
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() <= 1e-9, "{got:?} against {want:?}");
+        }
+    }
+
+    #[test]
+    fn examples_in_one_line_have_no_affine_network() {
+        let examples: Vec<Example> = (0..40)
+            .map(|i| {
+                let t = f64::from(i);
+                Example::new(vec![t, 2.0 * t], vec![DVec2::new(t, 0.0)])
+            })
+            .collect();
+        let examples = ExampleSeq::new(examples).unwrap();
+        let affine = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
+        let near = NearestExamples::new(&examples, &affine).unwrap();
+        let mut best = [(0.0, 0); NEAREST_EXAMPLES];
+        let found = near.nearest_into(&[3.0, 6.5], f64::INFINITY, &mut best);
+        let mut out = vec![0.0; 2];
+        assert!(!near.answer_into(&[3.0, 6.5], &best[..found], &mut out));
+        // Without a tail the same examples interpolate.
+        let near = NearestExamples::new(&examples, &RbfParams::default()).unwrap();
+        assert!(near.answer_into(&[3.0, 6.5], &best[..found], &mut out));
+    }
+
+    #[test]
+    fn too_few_examples_or_too_many_dimensions_have_no_grid() {
+        let one = |dim: usize, n: usize| {
+            let examples: Vec<Example> = (0..n)
+                .map(|i| Example::new(vec![i as f64; dim], vec![DVec2::ZERO]))
+                .collect();
+            NearestExamples::new(&ExampleSeq::new(examples).unwrap(), &RbfParams::default())
+        };
+        assert!(one(2, 3).is_none());
+        assert!(one(4, 50).is_none());
+        assert!(one(2, 4).is_some());
+    }
+}
