@@ -65,14 +65,18 @@ proptest! {
         let mut session = Session::new(&model);
         for (x, y) in queries {
             let q = [x, y];
-            for out in [model.synthesize(&q).expect("query"), session.synthesize(&q).expect("query")] {
+            let stepped = session.synthesize(&q).expect("query");
+            prop_assert!(!stepped.from_nearest, "a session answered {q:?} from the nearest examples");
+            for out in [model.synthesize(&q).expect("query"), stepped] {
                 let set = out.set.expect("a set answers");
                 // Clamping goes to a region, never to a margin; the nearest examples'
-                // network answers outside every region, at the query.
+                // network answers a stateless query outside every region, at the query.
                 let inside = if out.clamped {
                     model.region(set).contains(&out.param_used)
+                } else if out.from_nearest {
+                    (0..model.set_count()).all(|i| !model.covers(i, &q))
                 } else {
-                    out.from_nearest || model.covers(set, &out.param_used)
+                    model.covers(set, &out.param_used)
                 };
                 prop_assert!(inside, "{q:?} → {:?} is outside set {set}'s region", out.param_used);
                 prop_assert_eq!(out.clamped, out.clamp_distance > 0.0);

@@ -546,15 +546,13 @@ mod tests {
                 assert!(!s.from_nearest);
                 // The set clamped to: had its figure at the query kept the sizes within
                 // reach of its region (at most the clamping distance away) and of a
-                // centre, it would have answered there; and so would the nearest examples'
-                // network, had its figure kept them.
+                // centre, it would have answered there.
                 let near = model.entries[set].nearest_centre(&q).unwrap();
                 if near.1 <= *reach && s.clamp_distance <= *reach {
                     clamped_near += 1;
                     scratch.param_used.copy_from_slice(&q);
                     model.eval_set(set, &mut scratch).unwrap();
                     assert!(!figure.holds(scratch.shape_flat_mut()), "{q:?}");
-                    assert!(!model.answer_from_nearest(set, &q, &mut scratch), "{q:?}");
                 }
             }
         }

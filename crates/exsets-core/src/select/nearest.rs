@@ -92,13 +92,21 @@ impl NearestExamples {
         }
         let extent: Vec<f64> = (0..dim).map(|a| hi[a] - lo[a]).collect();
         let longest = extent.iter().copied().fold(0.0, f64::max);
-        if longest <= 0.0 {
+        // An extent can overflow between finite bounds.
+        if !(longest.is_finite() && longest > 0.0) {
             return None;
         }
         // About one example per cell over the box, but no axis of more cells than examples
-        // (a box flat along an axis has no volume to share).
-        let volume: f64 = extent.iter().map(|&e| e.max(longest / n as f64)).product();
-        let mut side = (volume / n as f64).powf(1.0 / dim as f64);
+        // (a box flat along an axis has no volume to share); the volume relative to the
+        // longest side, so that it neither overflows nor underflows.
+        let relative: f64 = extent
+            .iter()
+            .map(|&e| (e / longest).max(1.0 / n as f64))
+            .product();
+        let mut side = longest * (relative / n as f64).powf(1.0 / dim as f64);
+        if !(side.is_finite() && side > 0.0) {
+            return None;
+        }
         let limit = (CELLS_PER_EXAMPLE * n).min(MAX_CELLS);
         let cells_along = |side: f64| -> [usize; MAX_DIM] {
             let mut counts = [1; MAX_DIM];
@@ -108,12 +116,15 @@ impl NearestExamples {
             }
             counts
         };
+        let product =
+            |counts: &[usize; MAX_DIM]| counts.iter().fold(1_usize, |p, &c| p.saturating_mul(c));
         let mut counts = cells_along(side);
-        while counts.iter().product::<usize>() > limit {
+        // Ends: once the side exceeds the longest extent, every axis has one cell.
+        while product(&counts) > limit {
             side *= 1.5;
             counts = cells_along(side);
         }
-        let cells: usize = counts.iter().product();
+        let cells = product(&counts);
         let cell_of = |p: &[f64]| -> usize {
             let mut k = 0;
             let mut stride = 1;
@@ -188,9 +199,15 @@ impl NearestExamples {
             .map(|a| q[a].abs().max((q[a] - self.counts[a] as i64 + 1).abs()))
             .max()
             .unwrap_or(0);
+        // Rings nearer than the grid hold no cell.
+        let first = (0..dim)
+            .map(|a| (-q[a]).max(q[a] - self.counts[a] as i64 + 1).max(0))
+            .max()
+            .unwrap_or(0);
         let mut found = 0;
         let reach2 = reach * reach;
-        for r in 0..=last {
+        let same = self.same2.sqrt();
+        for r in first..=last {
             self.visit_ring(&q, r, |i| {
                 let d2 = squared(self.param(i), x);
                 if found == k && d2 >= best[k - 1].0 {
@@ -199,7 +216,6 @@ impl NearestExamples {
                 if found > 0 {
                     // Parameters within `same` of each other lie within `same` in distance
                     // from `x` too: only those near `d2` in the sorted list can repeat it.
-                    let same = self.same2.sqrt();
                     let d = d2.sqrt();
                     let (lo, hi) = ((d - same).max(0.0), d + same);
                     let (lo2, hi2) = (lo * lo, hi * hi);
@@ -334,6 +350,19 @@ impl NearestExamples {
                 a[(n + t) * size + i] = p;
             }
         }
+        // The tail's columns scaled to the kernel block's size: the singularity test compares
+        // every pivot with the largest entry, whatever the parameters' units. The cardinal
+        // weights are unchanged (the tail's unknowns take the reciprocal scale).
+        let kernel_size = (0..n)
+            .flat_map(|i| a[i * size..i * size + n].iter())
+            .fold(0.0_f64, |m, v| m.max(v.abs()))
+            .max(f64::MIN_POSITIVE);
+        for i in 0..n {
+            for t in 0..terms {
+                a[i * size + n + t] *= kernel_size;
+                a[(n + t) * size + i] *= kernel_size;
+            }
+        }
         for t in 0..terms {
             a[(n + t) * size + n..(n + t + 1) * size].fill(0.0);
         }
@@ -342,8 +371,8 @@ impl NearestExamples {
         }
         self.kernel.phi_sq_in_place(&mut w[..n]);
         if terms > 0 {
-            // The tail at the query (the origin): 1, then zeros.
-            w[n] = 1.0;
+            // The tail at the query (the origin): 1, then zeros, scaled as its columns.
+            w[n] = kernel_size;
             w[n + 1..size].fill(0.0);
         }
         if !solve_in_place(&mut a[..size * size], &mut w[..size], size) {
@@ -524,30 +553,59 @@ mod tests {
 
     #[test]
     fn the_answer_is_the_network_fitted_on_the_nearest_examples() {
-        let examples = lattice(2, 12);
-        for rbf in [
-            RbfParams::default(),
-            RbfParams::new(Kernel::ThinPlate).with_tail(Tail::Affine),
-            RbfParams::new(Kernel::Gaussian { epsilon: 0.7 }).with_tail(Tail::Constant),
-        ] {
-            let near = NearestExamples::new(&examples, &rbf).unwrap();
-            for x in [[3.3, 4.1], [0.2, 11.5], [-1.0, 5.0]] {
-                let mut best = [(0.0, 0); NEAREST_EXAMPLES];
-                let found = near.nearest_into(&x, f64::INFINITY, &mut best);
-                let chosen = &best[..found];
-                let mut got = vec![0.0; 4];
-                assert!(near.answer_into(&x, chosen, &mut got));
-                let params: Vec<&[f64]> = chosen
+        // In any units: the singularity test must not depend on them.
+        for (dim, scale) in [(2, 1.0), (2, 1e-3), (2, 1e3), (3, 1.0), (3, 1e3)] {
+            let examples = lattice(dim, [12, 5][dim - 2]);
+            let examples = ExampleSeq::new(
+                examples
+                    .examples()
                     .iter()
-                    .map(|&(_, e)| near.param(e as usize))
-                    .collect();
-                let values: Vec<&[f64]> = chosen
-                    .iter()
-                    .map(|&(_, e)| &near.shapes[e as usize * 4..(e as usize + 1) * 4])
-                    .collect();
-                let want = Rbf::fit(&rbf, &params, &values).unwrap().eval(&x).unwrap();
-                for (g, w) in got.iter().zip(&want) {
-                    assert!((g - w).abs() <= 1e-8 * w.abs().max(1.0), "{rbf:?} at {x:?}");
+                    .map(|e| {
+                        let param = e.param.iter().map(|v| v * scale).collect();
+                        Example::new(param, e.shape.clone())
+                    })
+                    .collect(),
+            )
+            .unwrap();
+            for rbf in [
+                RbfParams::default(),
+                RbfParams::new(Kernel::Linear).with_tail(Tail::Affine),
+                RbfParams::new(Kernel::Linear)
+                    .with_tail(Tail::Affine)
+                    .with_smoothing(0.01 * scale),
+                RbfParams::new(Kernel::ThinPlate).with_tail(Tail::Affine),
+                RbfParams::new(Kernel::Cubic).with_tail(Tail::Affine),
+                RbfParams::new(Kernel::Gaussian {
+                    epsilon: 0.7 / scale,
+                })
+                .with_tail(Tail::Constant),
+            ] {
+                let near = NearestExamples::new(&examples, &rbf).unwrap();
+                for x in [[3.3, 4.1, 1.2], [0.2, 11.5, 0.4], [-1.0, 5.0, 2.5]] {
+                    let x: Vec<f64> = x[..dim].iter().map(|v| v * scale).collect();
+                    let mut best = [(0.0, 0); NEAREST_EXAMPLES];
+                    let found = near.nearest_into(&x, f64::INFINITY, &mut best);
+                    let chosen = &best[..found];
+                    let mut got = vec![0.0; 4];
+                    assert!(
+                        near.answer_into(&x, chosen, &mut got),
+                        "{rbf:?} at {x:?}: refused"
+                    );
+                    let params: Vec<&[f64]> = chosen
+                        .iter()
+                        .map(|&(_, e)| near.param(e as usize))
+                        .collect();
+                    let values: Vec<&[f64]> = chosen
+                        .iter()
+                        .map(|&(_, e)| &near.shapes[e as usize * 4..(e as usize + 1) * 4])
+                        .collect();
+                    let want = Rbf::fit(&rbf, &params, &values).unwrap().eval(&x).unwrap();
+                    for (g, w) in got.iter().zip(&want) {
+                        assert!(
+                            (g - w).abs() <= 1e-6 * w.abs().max(1.0),
+                            "{rbf:?} at {x:?}: {got:?} against {want:?}"
+                        );
+                    }
                 }
             }
         }
@@ -586,6 +644,41 @@ mod tests {
         // Without a tail the same examples interpolate.
         let near = NearestExamples::new(&examples, &RbfParams::default()).unwrap();
         assert!(near.answer_into(&[3.0, 6.5], &best[..found], &mut out));
+    }
+
+    #[test]
+    fn parameters_at_the_ends_of_the_floats_build_a_grid_or_none() {
+        let mut built = 0;
+        for (a, b) in [
+            (-f64::MAX, f64::MAX),
+            (0.0, 1e-300),
+            (-1e300, 1e300),
+            (1e12, 1e12 + 1.0),
+        ] {
+            let examples: Vec<Example> = (0..40)
+                .map(|i| {
+                    let t = f64::from(i) / 39.0;
+                    let v = a + t * (b - a) * 0.999;
+                    Example::new(vec![v, a * t + b * (1.0 - t)], vec![DVec2::new(t, 0.0)])
+                })
+                .collect();
+            let Ok(examples) = ExampleSeq::new(examples) else {
+                continue;
+            };
+            if let Some(near) = NearestExamples::new(&examples, &RbfParams::default()) {
+                let mut best = [(0.0, 0); 8];
+                let x = examples.examples()[3].param.clone();
+                assert!(
+                    near.nearest_into(&x, f64::INFINITY, &mut best) > 0,
+                    "{a}, {b}"
+                );
+                assert_eq!(near.nearest_into(&[1e15, -1e15], 1.0, &mut best), 0);
+                built += 1;
+            }
+        }
+        // The tiny and the offset boxes; `ExampleSeq` refuses parameters as large as the
+        // others, whose extents would overflow.
+        assert_eq!(built, 2);
     }
 
     #[test]

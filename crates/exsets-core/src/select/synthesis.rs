@@ -20,10 +20,10 @@ pub struct Synthesis {
     /// example keeps ([`crate::SetModel`]), is not clamped.
     pub clamped: bool,
     /// Whether, outside every region, the answer came from a network on the examples nearest
-    /// the query, of every set, rather than from [`Synthesis::set`]'s own: where the
-    /// trajectory's passes near the query belong to different sets, and the figure that
-    /// network draws keeps what every example keeps ([`crate::SetModel`]). Stateless queries
-    /// only: a [`crate::Session`] keeps to its set.
+    /// the query, of every set, rather than from [`Synthesis::set`]'s own, because the figure
+    /// that network draws keeps what every example keeps ([`crate::SetModel`]): it
+    /// interpolates between passes of a trajectory that belong to different sets. Stateless
+    /// queries only: a [`crate::Session`] keeps to its set.
     pub from_nearest: bool,
     /// Distance from the query to [`Synthesis::param_used`] (0 when not clamped).
     pub clamp_distance: f64,
