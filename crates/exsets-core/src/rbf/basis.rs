@@ -183,48 +183,24 @@ impl Basis {
     /// `φ(|x − x_i|)` for the centres in `centres` (a row-major block) into `out`.
     #[inline(always)]
     fn radial_into(&self, x: &[f64], centres: &[f64], out: &mut [f64]) {
-        // One loop per kernel, so that the loop has no branch and vectorises: the squared
-        // distances first, then the kernel over them in place, so that a kernel built on a
-        // square root runs on full vectors (the values are those of one pass).
-        #[inline(always)]
-        fn fill(dim: usize, x: &[f64], centres: &[f64], out: &mut [f64], phi: impl Fn(f64) -> f64) {
-            let count = out.len().min(centres.len() / dim);
-            let out = &mut out[..count];
-            // The planar case with a width known at compile time: faster than `dist_sq` per
-            // centre over runtime-width chunks, for the same values.
-            if let &[x0, x1] = x {
-                for (o, c) in out.iter_mut().zip(centres.chunks_exact(2)) {
-                    let (a, b) = (x0 - c[0], x1 - c[1]);
-                    *o = a * a + b * b;
-                }
-            } else {
-                for (o, c) in out.iter_mut().zip(centres.chunks_exact(dim)) {
-                    *o = Basis::dist_sq(x, c);
-                }
-            }
-            for o in out.iter_mut() {
-                *o = phi(*o);
-            }
-        }
+        // The squared distances first, then the kernel over them in place
+        // ([`Kernel::phi_sq_in_place`]), so that both loops vectorise.
         let dim = self.dim;
-        match self.kernel {
-            Kernel::Linear => fill(dim, x, centres, out, |r2| Kernel::Linear.phi_sq(r2)),
-            Kernel::ThinPlate => fill(dim, x, centres, out, |r2| Kernel::ThinPlate.phi_sq(r2)),
-            Kernel::Cubic => fill(dim, x, centres, out, |r2| Kernel::Cubic.phi_sq(r2)),
-            Kernel::Gaussian { epsilon } => fill(dim, x, centres, out, |r2| {
-                Kernel::Gaussian { epsilon }.phi_sq(r2)
-            }),
-            Kernel::Multiquadric { epsilon } => {
-                fill(dim, x, centres, out, |r2| {
-                    Kernel::Multiquadric { epsilon }.phi_sq(r2)
-                });
+        let count = out.len().min(centres.len() / dim);
+        let out = &mut out[..count];
+        // The planar case with a width known at compile time: faster than `dist_sq` per
+        // centre over runtime-width chunks, for the same values.
+        if let &[x0, x1] = x {
+            for (o, c) in out.iter_mut().zip(centres.chunks_exact(2)) {
+                let (a, b) = (x0 - c[0], x1 - c[1]);
+                *o = a * a + b * b;
             }
-            Kernel::InverseMultiquadric { epsilon } => {
-                fill(dim, x, centres, out, |r2| {
-                    Kernel::InverseMultiquadric { epsilon }.phi_sq(r2)
-                });
+        } else {
+            for (o, c) in out.iter_mut().zip(centres.chunks_exact(dim)) {
+                *o = Basis::dist_sq(x, c);
             }
         }
+        self.kernel.phi_sq_in_place(out);
     }
 
     /// `φ(|x_j − x_i|)` for every centre `i` after `j` into `out` (centre `j + 1 + k` into

@@ -117,13 +117,27 @@ impl Kernel {
     }
 
     /// [`Self::phi_sq`] of every squared distance in `v`, in place: one loop per kernel, without
-    /// a branch, so that it vectorises.
+    /// a branch, so that it vectorises (a kernel built on a square root runs on full vectors),
+    /// with the values of [`Self::phi_sq`] one by one.
     #[inline(always)]
     pub(crate) fn phi_sq_in_place(self, v: &mut [f64]) {
+        #[inline(always)]
+        fn each(v: &mut [f64], phi: impl Fn(f64) -> f64) {
+            for r2 in v.iter_mut() {
+                *r2 = phi(*r2);
+            }
+        }
         match self {
-            Self::Linear => v.iter_mut().for_each(|r2| *r2 = -r2.sqrt()),
-            Self::Cubic => v.iter_mut().for_each(|r2| *r2 *= r2.sqrt()),
-            _ => v.iter_mut().for_each(|r2| *r2 = self.phi_sq(*r2)),
+            Self::Linear => each(v, |r2| Self::Linear.phi_sq(r2)),
+            Self::ThinPlate => each(v, |r2| Self::ThinPlate.phi_sq(r2)),
+            Self::Cubic => each(v, |r2| Self::Cubic.phi_sq(r2)),
+            Self::Gaussian { epsilon } => each(v, |r2| Self::Gaussian { epsilon }.phi_sq(r2)),
+            Self::Multiquadric { epsilon } => {
+                each(v, |r2| Self::Multiquadric { epsilon }.phi_sq(r2));
+            }
+            Self::InverseMultiquadric { epsilon } => {
+                each(v, |r2| Self::InverseMultiquadric { epsilon }.phi_sq(r2));
+            }
         }
     }
 

@@ -7,6 +7,7 @@ use super::cells::Candidate;
 use super::error::{SelectError, check_query};
 use super::model::{SetModel, squared_distance};
 use super::nearest::NEAREST_EXAMPLES;
+use super::synthesis::{Synthesis, Synthesizer};
 
 /// Who may answer a query outside the regions it was chosen among, where the model checks its
 /// figure ([`SetModel::answer`]).
@@ -18,7 +19,6 @@ pub(crate) enum Beyond {
     /// Then the network on the examples nearest the query: a stateless query.
     NearestToo,
 }
-use super::synthesis::{Synthesis, Synthesizer};
 
 impl SetModel {
     /// [`SetModel::choose`] among every set: among the sets of `x`'s cell, where the model
@@ -271,12 +271,7 @@ impl SetModel {
         {
             return false;
         }
-        out.param_used.copy_from_slice(x);
-        out.set = Some(set);
-        out.clamped = false;
-        out.from_nearest = false;
-        out.clamp_distance = 0.0;
-        out.bound = Some(entry.bound_from(x, nearest));
+        out.answered_at_query(x, set, entry.bound_from(x, nearest), false);
         true
     }
 
@@ -299,12 +294,7 @@ impl SetModel {
         {
             return false;
         }
-        out.param_used.copy_from_slice(x);
-        out.set = Some(set);
-        out.clamped = false;
-        out.clamp_distance = 0.0;
-        out.from_nearest = true;
-        out.bound = Some(self.entries[set].bound_at(x));
+        out.answered_at_query(x, set, self.entries[set].bound_at(x), true);
         true
     }
 

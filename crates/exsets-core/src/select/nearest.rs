@@ -12,6 +12,7 @@
 //! nearest are found ring by ring around the query's cell; the network's cardinal weights at
 //! the query come from one dense solve on the stack, so a query allocates nothing.
 
+use super::model::squared_distance;
 use crate::example::ExampleSeq;
 use crate::rbf::{Kernel, RbfParams, Tail};
 
@@ -209,7 +210,7 @@ impl NearestExamples {
         let same = self.same2.sqrt();
         for r in first..=last {
             self.visit_ring(&q, r, |i| {
-                let d2 = squared(self.param(i), x);
+                let d2 = squared_distance(self.param(i), x);
                 if found == k && d2 >= best[k - 1].0 {
                     return;
                 }
@@ -223,7 +224,9 @@ impl NearestExamples {
                     if best[from..found]
                         .iter()
                         .take_while(|b| b.0 <= hi2)
-                        .any(|&(_, j)| squared(self.param(j as usize), self.param(i)) <= self.same2)
+                        .any(|&(_, j)| {
+                            squared_distance(self.param(j as usize), self.param(i)) <= self.same2
+                        })
                     {
                         return;
                     }
@@ -407,10 +410,6 @@ impl pulp::WithSimd for Answer<'_> {
     }
 }
 
-fn squared(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
-}
-
 /// Solves `a · w = b` (`a` row-major `size × size`, overwritten; `b` becomes `w`) by Gaussian
 /// elimination with partial pivoting. `false` when a pivot falls below [`PIVOT_REL`] of the
 /// largest entry, or the solution is not finite.
@@ -495,7 +494,7 @@ mod tests {
         let mut d: Vec<f64> = examples
             .examples()
             .iter()
-            .map(|e| squared(&e.param, x))
+            .map(|e| squared_distance(&e.param, x))
             .collect();
         d.sort_by(f64::total_cmp);
         d.truncate(k);
@@ -546,7 +545,7 @@ mod tests {
         assert_eq!(found, NEAREST_EXAMPLES);
         for (i, a) in best.iter().enumerate() {
             for b in &best[..i] {
-                assert!(squared(near.param(a.1 as usize), near.param(b.1 as usize)) > 0.0);
+                assert!(squared_distance(near.param(a.1 as usize), near.param(b.1 as usize)) > 0.0);
             }
         }
     }

@@ -50,6 +50,24 @@ impl Synthesis {
         self.param_used.resize(dim, 0.0);
     }
 
+    /// Marks the contour in [`Synthesis::shape`] as set `set`'s answer at query `x` itself,
+    /// outside every region, with its `bound` there (from the nearest examples' network when
+    /// `from_nearest`).
+    pub(crate) fn answered_at_query(
+        &mut self,
+        x: &[f64],
+        set: usize,
+        bound: f64,
+        from_nearest: bool,
+    ) {
+        self.param_used.copy_from_slice(x);
+        self.set = Some(set);
+        self.clamped = false;
+        self.from_nearest = from_nearest;
+        self.clamp_distance = 0.0;
+        self.bound = Some(bound);
+    }
+
     /// The contour as a flat `[x0, y0, x1, y1, …]` slice.
     pub(crate) fn shape_flat_mut(&mut self) -> &mut [f64] {
         bytemuck::cast_slice_mut(self.shape.as_mut_slice())
