@@ -5,18 +5,12 @@
 //! ([`armsim::Window::around`]), the synthesized arm composited over the scene without arm:
 //! the bench's measure.
 //!
-//! Measured (paper preset, 256 × 256, 500-example rendered walk, ε = 1, two parts, canonical
-//! textures of 2 texels per pixel): 30.9 dB mean (worst 22.1) at the textured examples' own
-//! parameters; 26.7 dB mean (worst 22.4) at held-out hands inside regions and 24.5 dB in
-//! margins; 22.2 dB beyond every region, where the figure a set draws keeps what every example
-//! keeps, against 13.0 dB for the held-out hands clamped; 15.3 dB at the elbow switch, where
-//! the global network blends both configurations (10.5 dB). There the sets gave 12.9 dB when
-//! they only clamped to the nearest region (2–3 px away; for two of the three queries, in the
-//! other configuration). When validated sets interpolated from their hull members only (not
-//! every member), the same queries gave 28.6 dB at the examples — 31.0 dB where the answering
-//! set interpolated from that example, 25.2 dB where it did not — and 25.7 dB held out. The
-//! floors below are issue #17's bars at the examples and held out (30 and 26 dB), about 1 dB
-//! under the measured values elsewhere.
+//! The scene: the paper preset, 256 × 256, a 500-example rendered walk, ε = 1, two parts,
+//! canonical textures of 2 texels per pixel. The floors are issue #17's bars at the examples'
+//! own parameters and at held-out hands inside regions (30 and 26 dB) and issue #31's in the
+//! margins (26 dB); beyond the regions, answers where asked must beat clamped ones by far, and
+//! at the elbow switch the sets must beat the global network, which blends both
+//! configurations. What each measured: `docs/measurements.md` ("Images of the arm").
 
 use armsim::{ImageMode, Preset, Scene, WalkSpec};
 use exsets_core::{
@@ -157,7 +151,7 @@ fn set_images_match_the_true_render_inside_set_regions() {
     assert!(worst > 21.0, "worst PSNR {worst:.2} dB");
     assert!(!margin.is_empty(), "no held-out query in a margin");
     assert!(
-        margin_mean > 23.0,
+        margin_mean > 26.0,
         "mean PSNR in margins {margin_mean:.2} dB"
     );
     // Beyond the regions, answered where asked, the figure is far nearer the truth there than

@@ -70,11 +70,13 @@ proptest! {
             for out in [model.synthesize(&q).expect("query"), stepped] {
                 let set = out.set.expect("a set answers");
                 // Clamping goes to a region, never to a margin; the nearest examples'
-                // network answers a stateless query outside every region, at the query.
+                // network answers a stateless query outside its set's region (in its margin,
+                // or beyond every margin, when no set covers it), at the query.
                 let inside = if out.clamped {
                     model.region(set).contains(&out.param_used)
                 } else if out.from_nearest {
-                    (0..model.set_count()).all(|i| !model.covers(i, &q))
+                    !model.region(set).contains(&q)
+                        && (model.covers(set, &q) || (0..model.set_count()).all(|i| !model.covers(i, &q)))
                 } else {
                     model.covers(set, &out.param_used)
                 };

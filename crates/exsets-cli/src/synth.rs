@@ -101,7 +101,8 @@ pub(crate) fn synth(a: &SynthArgs) -> Result<()> {
         format::check_output(path).context("--out")?;
     }
     // The images are checked now (and their budget), and decoded only with `--images`, when
-    // the image model asks for them: its textured examples' (the sets' centres).
+    // the image model asks for them: its textured examples' (the sets' centres, or every
+    // example where answers may come from the nearest examples).
     let format::ModelFile {
         seq,
         learned,

@@ -29,7 +29,7 @@ pub struct SynthesisRecord {
     pub clamped: bool,
     /// How far it was clamped, in the parameter's units.
     pub clamp_distance: f64,
-    /// Whether, outside every region, a network on the examples nearest the query answered
+    /// Whether, outside its set's region, a network on the examples nearest the query answered
     /// rather than the set's own (`exsets_core::Synthesis::from_nearest`). Absent in files
     /// written before it: `false`.
     #[serde(default)]

@@ -242,11 +242,15 @@ fn a_dragged_loop_through_the_examples_is_answered_as_often_as_stateless_queries
             f.hand,
         ));
         let fresh = v.model().synthesize(&q).expect("query");
-        // A session never takes the nearest examples' network's answers, which stateless
-        // queries add where the sets' own networks stop: compared without them.
-        stateless += usize::from(
-            !fresh.from_nearest && answered(v.scene().expect("arm"), &fresh.shape, f.hand),
-        );
+        // A session never takes the nearest examples' network's answers. A stateless query
+        // takes them first in a margin, where a session answers from the set, and beyond the
+        // margins, where the sets' own networks stop: compared without the latter.
+        let set_answers = !fresh.from_nearest
+            || fresh
+                .set
+                .is_some_and(|s| v.model().covers(s, &fresh.param_used));
+        stateless +=
+            usize::from(set_answers && answered(v.scene().expect("arm"), &fresh.shape, f.hand));
     }
     h.drop_at(*screen.last().unwrap());
     h.run();

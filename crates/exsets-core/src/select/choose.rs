@@ -5,8 +5,7 @@ use rayon::prelude::*;
 
 use super::cells::Candidate;
 use super::error::{SelectError, check_query};
-use super::model::{SetModel, squared_distance};
-use super::nearest::NEAREST_EXAMPLES;
+use super::model::{Cover, SetModel, squared_distance};
 use super::synthesis::{Synthesis, Synthesizer};
 
 /// Who may answer a query outside the regions it was chosen among, where the model checks its
@@ -16,15 +15,37 @@ pub(crate) enum Beyond {
     /// The chosen set's own network only: a session's frames come from its set until a logged
     /// hand-over.
     SetOnly,
-    /// Then the network on the examples nearest the query: a stateless query.
+    /// First the network on the examples around the one nearest the query, in a margin or
+    /// beyond: a stateless query.
     NearestToo,
+}
+
+/// The set chosen for a query ([`SetModel::choose`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Choice {
+    pub(crate) set: usize,
+    /// The clamping distance to the parameter used: 0 where the set covers the query.
+    pub(crate) distance: f64,
+    /// Where the set covers the query; `None` when it is clamped.
+    pub(crate) cover: Option<Cover>,
+}
+
+impl Choice {
+    /// The set as given: it covers the query there.
+    pub(crate) fn covering(set: usize, cover: Cover) -> Self {
+        Self {
+            set,
+            distance: 0.0,
+            cover: Some(cover),
+        }
+    }
 }
 
 impl SetModel {
     /// [`SetModel::choose`] among every set: among the sets of `x`'s cell, where the model
     /// has cells ([`Cells`]), which give the same answer.
     #[inline]
-    pub(crate) fn choose_any(&self, x: &[f64], param_used: &mut [f64]) -> (usize, f64) {
+    pub(crate) fn choose_any(&self, x: &[f64], param_used: &mut [f64]) -> Choice {
         match self.cells.as_ref().and_then(|c| c.get(x)) {
             Some(candidates) => self.choose(x, candidates.iter().copied(), param_used),
             None => self.choose(x, (0..self.entries.len()).map(Candidate::any), param_used),
@@ -32,15 +53,15 @@ impl SetModel {
     }
 
     /// Picks the set for `x` among `candidates` by the paper's rule and writes the parameter
-    /// to use into `param_used`. Returns the set and the clamping distance (0 when a region
-    /// contains `x`). `candidates` must not be empty; what they say of `x` ([`Candidate`]) must
+    /// to use into `param_used`. Returns the set, the clamping distance (0 when its region or
+    /// margin covers `x`) and which covers it. `candidates` must not be empty; what they say of `x` ([`Candidate`]) must
     /// hold, and only spares work.
     pub(crate) fn choose(
         &self,
         x: &[f64],
         candidates: impl Iterator<Item = Candidate> + Clone,
         param_used: &mut [f64],
-    ) -> (usize, f64) {
+    ) -> Choice {
         // One pass: the containing regions (only where the box contains `x`, and the
         // candidate may contain it) compete by median; meanwhile the candidate with the
         // lowest bound on its region's distance (lowest index on a tie) is noted to start the
@@ -77,32 +98,37 @@ impl SetModel {
             boxed.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
             boxed
                 .iter()
-                .find(|&&(_, _, i)| self.entries[i].covers(x))
-                .map(|&(_, _, i)| i)
+                .find_map(|&(_, _, i)| self.entries[i].cover(x).map(|c| (i, c)))
         } else {
-            let mut best: Option<(usize, f64)> = None;
+            let mut best: Option<(usize, f64, Cover)> = None;
             for c in candidates.clone() {
                 let i = c.set;
-                if c.may_contain && self.bbox_distance_sq(i, x) == 0.0 && self.entries[i].covers(x)
-                {
+                if !(c.may_contain && self.bbox_distance_sq(i, x) == 0.0) {
+                    continue;
+                }
+                if let Some(cover) = self.entries[i].cover(x) {
                     let d = squared_distance(&self.entries[i].median, x);
-                    if best.is_none_or(|(_, bd)| d < bd) {
-                        best = Some((i, d));
+                    if best.is_none_or(|(_, bd, _)| d < bd) {
+                        best = Some((i, d, cover));
                     }
                 }
             }
-            best.map(|(i, _)| i)
+            best.map(|(i, _, cover)| (i, cover))
         };
-        if let Some(i) = winner {
+        if let Some((i, cover)) = winner {
             param_used.copy_from_slice(x);
-            return (i, 0.0);
+            return Choice::covering(i, cover);
         }
         // Clamp: the nearest region. The lower bounds (boxes, and the candidates' own) prune:
         // the candidate with the lowest goes first so that most others are pruned without a
         // region query, and the regions queried after it give up once they are provably
         // farther than the best.
         let Some((first, _)) = nearest else {
-            return (usize::MAX, f64::INFINITY);
+            return Choice {
+                set: usize::MAX,
+                distance: f64::INFINITY,
+                cover: None,
+            };
         };
         // The output is the scratch; the winner's point is kept aside (up to 8 dimensions,
         // else recomputed) so the winner never costs a second region query.
@@ -142,7 +168,11 @@ impl SetModel {
                 .region
                 .nearest_point_outside(x, param_used, f64::INFINITY);
         }
-        (set, distance)
+        Choice {
+            set,
+            distance,
+            cover: None,
+        }
     }
 
     /// Moves a clamped answer's parameter `param_used`, a point of set `set`'s region that
@@ -204,30 +234,43 @@ impl SetModel {
         (distance, Some(entry.bound_from(param_used, nearest)))
     }
 
-    /// Answers query `x` from set `set`, chosen with the clamping `distance` to
-    /// `out.param_used` (0 where the set covers `x`): a clamped answer first moves to where
-    /// the set vouches for it ([`Self::vouch_clamp`]), then the set's network answers there.
+    /// Answers query `x` from the set chosen for it, `choice` (with its clamping distance to
+    /// `out.param_used`): a clamped answer first moves to where the set vouches for it
+    /// ([`Self::vouch_clamp`]), then the set's network answers there.
     ///
-    /// Where the model checks its figure ([`SetModel::figure`]), a query outside the regions
-    /// it was chosen among (every region for a stateless query, a session's candidates for
-    /// it) but within reach of the set's region and nearest centre is first answered where it
-    /// is, if the figure the set draws there keeps what every example keeps: the examples
-    /// vouch for it so, and the answer carries the set's bound there. With
-    /// [`Beyond::NearestToo`], where the set's figure does not, the network on the examples
-    /// nearest `x` may answer there instead ([`Self::answer_from_nearest`]).
+    /// Where the model checks its figure ([`SetModel::figure`]), the examples may vouch for an
+    /// answer at the query itself by what the figure keeps, and it carries the set's bound
+    /// there:
+    /// - with [`Beyond::NearestToo`] (a stateless query), a query outside the chosen set's
+    ///   region (in its margin, or beyond every margin) is first answered by the network on
+    ///   the neighbourhood of the example nearest it, where the figure that network draws
+    ///   keeps what every example keeps ([`Self::answer_from_nearest`]): it interpolates
+    ///   between the examples around the query, where a set's network, past its examples,
+    ///   extrapolates from its own;
+    /// - a query outside the regions it was chosen among (every region for a stateless query,
+    ///   a session's candidates for it) but within reach of the set's region and nearest
+    ///   centre is then answered by the set where it is, if the figure the set draws there
+    ///   keeps what every example keeps.
     #[inline]
     pub(crate) fn answer(
         &self,
-        set: usize,
+        choice: Choice,
         x: &[f64],
-        distance: f64,
         beyond: Beyond,
         out: &mut Synthesis,
     ) -> Result<(), SelectError> {
-        if distance > 0.0
-            && (self.answer_keeping_figure(set, x, distance, out)
-                || (beyond == Beyond::NearestToo && self.answer_from_nearest(set, x, out)))
+        let Choice {
+            set,
+            distance,
+            cover,
+        } = choice;
+        if beyond == Beyond::NearestToo
+            && cover != Some(Cover::Region)
+            && self.answer_from_nearest(set, x, out)
         {
+            return Ok(());
+        }
+        if distance > 0.0 && self.answer_keeping_figure(set, x, distance, out) {
             return Ok(());
         }
         let (distance, bound) = if distance > 0.0 {
@@ -276,9 +319,10 @@ impl SetModel {
     }
 
     /// Answers `x`, outside the regions of set `set`, chosen for it, from the network on the
-    /// examples nearest `x` ([`NEAREST_EXAMPLES`] of them, of every set), when the model checks
-    /// its figure, the nearest example lies within reach, and the figure that network draws
-    /// at `x` keeps what every example keeps. The answer carries set `set`'s bound at `x`:
+    /// neighbourhood of the example nearest `x` (that example and those nearest it,
+    /// [`super::nearest::NEAREST_EXAMPLES`] in all, of every set), when the model checks its
+    /// figure, that example lies within reach, and the figure that network draws at `x` keeps
+    /// what every example keeps. The answer carries set `set`'s bound at `x`:
     /// its distance term is at that set's nearest centre, no nearer than the nearest example.
     /// Returns whether it did; when not, `out`'s shape is scratch (and its parameter
     /// untouched).
@@ -286,16 +330,39 @@ impl SetModel {
         let (Some((figure, reach)), Some(nearest)) = (&self.figure, &self.nearest) else {
             return false;
         };
-        let mut chosen = [(0.0, 0); NEAREST_EXAMPLES];
-        let found = nearest.nearest_into(x, *reach, &mut chosen);
-        if found < self.dim + 2
-            || !nearest.answer_into(x, &chosen[..found], out.shape_flat_mut())
+        if !nearest.answer_into(x, *reach, out.shape_flat_mut())
             || !figure.holds(out.shape_flat_mut())
         {
             return false;
         }
         out.answered_at_query(x, set, self.entries[set].bound_at(x), true);
         true
+    }
+
+    /// Whether a stateless answer may come from the network on the examples nearest the query
+    /// ([`Synthesis::from_nearest`]): where the model checks its figure.
+    pub(crate) fn answers_from_nearest(&self) -> bool {
+        self.figure.is_some() && self.nearest.is_some()
+    }
+
+    /// The blend an answer from the nearest examples at `x` makes
+    /// ([`Synthesis::from_nearest`]): the examples, by index, into `examples`, and their
+    /// cardinal weights into `weights`. Returns `false`, with both empty, where no such
+    /// network is fitted at `x` (no example within reach, too few, or a singular system).
+    pub(crate) fn nearest_weights_into(
+        &self,
+        x: &[f64],
+        examples: &mut Vec<usize>,
+        weights: &mut Vec<f64>,
+    ) -> bool {
+        match (&self.figure, &self.nearest) {
+            (Some((_, reach)), Some(nearest)) => nearest.weights_into(x, *reach, examples, weights),
+            _ => {
+                examples.clear();
+                weights.clear();
+                false
+            }
+        }
     }
 
     /// Set `set`'s network at `out.param_used`, with its bound there.
@@ -351,8 +418,8 @@ impl Synthesizer for SetModel {
     fn synthesize_into(&self, x: &[f64], out: &mut Synthesis) -> Result<(), SelectError> {
         check_query(x, self.dim)?;
         out.prepare(self.points, self.dim);
-        let (set, distance) = self.choose_any(x, &mut out.param_used);
-        self.answer(set, x, distance, Beyond::NearestToo, out)
+        let choice = self.choose_any(x, &mut out.param_used);
+        self.answer(choice, x, Beyond::NearestToo, out)
     }
 }
 

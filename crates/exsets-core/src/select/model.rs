@@ -59,8 +59,29 @@ impl Entry {
 
     #[inline]
     pub(super) fn covers(&self, x: &[f64]) -> bool {
-        self.region.contains(x) || self.margin.as_ref().is_some_and(|m| m.contains(x))
+        self.cover(x).is_some()
     }
+
+    /// Where the set covers `x`: its region, else its margin.
+    #[inline]
+    pub(super) fn cover(&self, x: &[f64]) -> Option<Cover> {
+        if self.region.contains(x) {
+            Some(Cover::Region)
+        } else if self.margin.as_ref().is_some_and(|m| m.contains(x)) {
+            Some(Cover::Margin)
+        } else {
+            None
+        }
+    }
+}
+
+/// Where a set covers a query.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Cover {
+    /// Its region: among its examples.
+    Region,
+    /// Its margin only: past its examples, where its bound vouches for it.
+    Margin,
 }
 
 /// Learned example sets that answer queries: each query is answered by one set only.
@@ -69,14 +90,15 @@ impl Entry {
 /// [`crate::sets::ExampleSet::margin`]: where the set's error bound is still below `ε`), the one
 /// whose median parameter ([`crate::sets::ExampleSet::median_param`]) is closest to it (the lower
 /// index on a tie); if none contains it, the set of the nearest point of any set's region —
-/// not of a margin — answers. It answers at the query itself where the examples vouch for that
-/// by what the figure keeps: with validated regions, a figure whose every part has a size the
-/// examples keep (a planar arm's rigid links, a bone drawn in two views), a query near one of
-/// the set's centres whose figure there keeps every distance the examples keep, or else near
-/// an example, where the figure a network on the examples nearest the query draws keeps them
-/// ([`crate::Synthesis::from_nearest`]). Otherwise the query is *clamped* to that nearest
-/// point. Every answer carries the set's bound at the
-/// parameter it used. The set interpolates from its hull members or from all its members, as
+/// not of a margin — answers. Outside the regions the examples may vouch for an answer at the
+/// query itself by what the figure keeps: with validated regions and a figure whose every part
+/// has a size the examples keep (a planar arm's rigid links, a bone drawn in two views), a
+/// stateless query in a margin or beyond, near an example, is answered first by the network on
+/// the examples around the nearest one where the figure it draws keeps every distance the
+/// examples keep ([`crate::Synthesis::from_nearest`]); beyond the margins, then by the set
+/// itself, near one of its centres, where its figure there keeps them. Otherwise the query is
+/// *clamped* to that nearest point. Every answer carries the set's bound at the parameter it
+/// used. The set interpolates from its hull members or from all its members, as
 /// [`crate::LearnParams::centres`] says.
 #[derive(Debug, Clone)]
 pub struct SetModel {
@@ -251,6 +273,11 @@ impl SetModel {
     #[inline]
     pub fn covers(&self, i: usize, x: &[f64]) -> bool {
         self.entries[i].covers(x)
+    }
+
+    /// Where set `i` covers `x`, as [`Self::covers`].
+    pub(crate) fn cover(&self, i: usize, x: &[f64]) -> Option<Cover> {
+        self.entries[i].cover(x)
     }
 
     /// The examples set `i` interpolates from (indices into the learned sequence).

@@ -8,13 +8,19 @@
 //! [`crate::SetModel`] keeps its answer only where the figure it draws keeps what every example
 //! keeps, as it does for a set's own answers beyond the regions.
 //!
-//! The examples are kept in a grid of cells about one example each, in cell order, so that the
-//! nearest are found ring by ring around the query's cell; the network's cardinal weights at
-//! the query come from one dense solve on the stack, so a query allocates nothing.
+//! The network that answers a query is the one on the neighbourhood of the example nearest it:
+//! that example and the examples nearest it. The examples are kept in a grid of cells about one
+//! example each, in cell order, so that the nearest are found ring by ring around a cell. Each
+//! example's neighbourhood, and the columns of its system's inverse that give the cardinal
+//! weights, are computed when the model is built, so a query finds one example, evaluates the
+//! kernel at its neighbours and multiplies: it allocates nothing. Past [`CACHE_BYTES`] of such
+//! columns, each query solves its neighbourhood's system on the stack instead, to the same
+//! weights.
 
 use super::model::squared_distance;
 use crate::example::ExampleSeq;
 use crate::rbf::{Kernel, RbfParams, Tail};
+use rayon::prelude::*;
 
 /// How many examples a network beyond the regions is fitted on: the nearest to the query with
 /// distinct parameters.
@@ -23,6 +29,9 @@ use crate::rbf::{Kernel, RbfParams, Tail};
 /// that answers within half a point of the most answered on each of them, with each at most
 /// 0.5 % invalid. The solve grows with the cube of the count.
 pub(crate) const NEAREST_EXAMPLES: usize = 32;
+
+// A neighbourhood's count is kept in a byte.
+const _: () = assert!(NEAREST_EXAMPLES <= u8::MAX as usize);
 
 /// Most parameter dimensions the grid has: answers beyond the regions need validated regions,
 /// which are planar or 3-D.
@@ -38,12 +47,31 @@ const CELLS_PER_EXAMPLE: usize = 2;
 /// See [`CELLS_PER_EXAMPLE`].
 const MAX_CELLS: usize = 1 << 22;
 
+/// At most this many bytes of inverse columns are kept, about 9 KB an example; a larger model
+/// solves each query's system instead.
+const CACHE_BYTES: usize = 256 << 20;
+
 /// A pivot below this fraction of the system's largest entry makes the system singular: the
 /// examples are (nearly) repeated or, with an affine tail, (nearly) in one hyperplane.
 const PIVOT_REL: f64 = 1e-12;
 
-/// Every example's parameter and contour, in a grid for the nearest-neighbour search, and the
-/// network parameters the sets were learned with.
+/// One position's neighbourhood network, but for its inverse's columns.
+#[derive(Debug, Clone, Copy, Default)]
+struct Local {
+    /// Neighbours used; 0 where there is no network (too few neighbours, or a singular
+    /// system).
+    count: u8,
+    /// The tail's coordinate scale: the farthest neighbour's distance.
+    scale: f64,
+    /// The kernel block's largest entry: the tail's columns are scaled to it, so that the
+    /// singularity test compares every pivot with the largest entry, whatever the parameters'
+    /// units. The cardinal weights are unchanged (the tail's unknowns take the reciprocal
+    /// scale).
+    kernel_size: f64,
+}
+
+/// Every example's parameter and contour, in a grid for the nearest-neighbour search, each
+/// example's neighbourhood network, and the network parameters the sets were learned with.
 #[derive(Debug, Clone)]
 pub(crate) struct NearestExamples {
     dim: usize,
@@ -53,6 +81,18 @@ pub(crate) struct NearestExamples {
     params: Vec<f64>,
     /// Contours, `values` per example, in the same order.
     shapes: Vec<f64>,
+    /// The example at each position.
+    index: Vec<u32>,
+    /// Each position's neighbourhood network.
+    locals: Vec<Local>,
+    /// [`NEAREST_EXAMPLES`] positions per position: its neighbours, nearest first (itself first),
+    /// `locals[p].count` of them used.
+    neighbours: Vec<u32>,
+    /// Per position, [`Self::stride`] rows of [`NEAREST_EXAMPLES`] numbers: the first columns
+    /// of its system's inverse, those of the neighbours' weights, row by row (the weights at a
+    /// query are the rows' sum, each weighed by its feature there). `None` past
+    /// [`CACHE_BYTES`].
+    columns: Option<Vec<f64>>,
     lo: [f64; MAX_DIM],
     /// A cell's side (the same on every axis).
     side: f64,
@@ -73,6 +113,11 @@ impl NearestExamples {
     /// three dimensions, too few examples to fit a network, non-finite parameters, or more
     /// examples than a cell index holds.
     pub(crate) fn new(examples: &ExampleSeq, rbf: &RbfParams) -> Option<Self> {
+        Self::with_cache(examples, rbf, CACHE_BYTES)
+    }
+
+    /// [`Self::new`], keeping inverse columns within `cache_bytes`.
+    fn with_cache(examples: &ExampleSeq, rbf: &RbfParams, cache_bytes: usize) -> Option<Self> {
         let dim = examples.param_dim();
         let n = examples.len();
         if !(1..=MAX_DIM).contains(&dim) || n < dim + 2 || u32::try_from(n).is_err() {
@@ -157,13 +202,19 @@ impl NearestExamples {
             params.extend_from_slice(&ex[i].param);
             shapes.extend_from_slice(bytemuck::cast_slice::<_, f64>(ex[i].shape.as_slice()));
         }
+        // `n` fits a `u32` (checked above).
+        let index = order.iter().map(|&i| i as u32).collect();
         let diagonal = extent.iter().map(|e| e * e).sum::<f64>().sqrt();
         let same = crate::sets::SAME_PARAM_RELATIVE * diagonal;
-        Some(Self {
+        let mut near = Self {
             dim,
             values,
             params,
             shapes,
+            index,
+            locals: Vec::new(),
+            neighbours: Vec::new(),
+            columns: None,
             lo,
             side,
             counts,
@@ -172,7 +223,148 @@ impl NearestExamples {
             tail: rbf.tail(),
             smoothing: rbf.smoothing(),
             same2: same * same,
-        })
+        };
+        near.build_locals(cache_bytes);
+        Some(near)
+    }
+
+    /// Rows of a position's inverse columns: the largest system's size.
+    fn stride(&self) -> usize {
+        NEAREST_EXAMPLES + self.tail.terms(self.dim)
+    }
+
+    /// Finds every position's neighbours and, within `cache_bytes`, its inverse columns.
+    fn build_locals(&mut self, cache_bytes: usize) {
+        let n = self.index.len();
+        let stride = self.stride();
+        let per = NEAREST_EXAMPLES * stride;
+        let mut neighbours = vec![0_u32; n * NEAREST_EXAMPLES];
+        let mut locals = vec![Local::default(); n];
+        // Checked before anything is allocated for them.
+        let mut columns = n
+            .checked_mul(per * size_of::<f64>())
+            .is_some_and(|bytes| bytes <= cache_bytes)
+            .then(|| vec![0.0; n * per]);
+        let this = &*self;
+        let each = |p: usize, nb: &mut [u32], local: &mut Local, columns: Option<&mut [f64]>| {
+            let mut best = [(0.0, 0); NEAREST_EXAMPLES];
+            let found = this.nearest_into(this.param(p), f64::INFINITY, &mut best);
+            for (slot, &(_, e)) in nb.iter_mut().zip(&best[..found]) {
+                *slot = e;
+            }
+            // Compiled for the CPU's vector instructions, chosen at run time.
+            *local = pulp::Arch::new().dispatch(|| this.local(p, &best[..found], columns));
+        };
+        match columns.as_mut() {
+            Some(columns) => neighbours
+                .par_chunks_mut(NEAREST_EXAMPLES)
+                .zip(locals.par_iter_mut())
+                .zip(columns.par_chunks_mut(per))
+                .enumerate()
+                .for_each(|(p, ((nb, local), r))| each(p, nb, local, Some(r))),
+            None => neighbours
+                .par_chunks_mut(NEAREST_EXAMPLES)
+                .zip(locals.par_iter_mut())
+                .enumerate()
+                .for_each(|(p, (nb, local))| each(p, nb, local, None)),
+        }
+        self.neighbours = neighbours;
+        self.locals = locals;
+        self.columns = columns;
+    }
+
+    /// Position `p`'s network on `chosen` (its neighbours, itself first): its scales and, into
+    /// `columns` where given, the first `chosen.len()` columns of its system's inverse. A count
+    /// of 0 where it has too few neighbours or its system is singular.
+    #[inline(always)]
+    fn local(&self, p: usize, chosen: &[(f64, u32)], columns: Option<&mut [f64]>) -> Local {
+        let none = Local::default();
+        let n = chosen.len();
+        if n < self.dim + 2 {
+            return none;
+        }
+        let mut a = [0.0; MAX_SIZE * MAX_SIZE];
+        let local = self.system(self.param(p), chosen, &mut a);
+        let Some(columns) = columns else {
+            // Solvable: tried once here, so that a query's solve fails only where this did.
+            let mut b = [0.0; MAX_SIZE];
+            b[0] = 1.0;
+            let size = n + self.tail.terms(self.dim);
+            return if solve_in_place(&mut a[..size * size], &mut b[..size], size) {
+                local
+            } else {
+                none
+            };
+        };
+        let size = n + self.tail.terms(self.dim);
+        let mut perm = [0_usize; MAX_SIZE];
+        if !factor_in_place(&mut a[..size * size], size, &mut perm[..size]) {
+            return none;
+        }
+        // The solutions for the first `n` unit vectors, side by side.
+        let columns = &mut columns[..size * NEAREST_EXAMPLES];
+        columns.fill(0.0);
+        for i in 0..n {
+            columns[i * NEAREST_EXAMPLES + i] = 1.0;
+        }
+        solve_factored_columns(&a[..size * size], size, &perm[..size], columns);
+        if crate::rbf::simd::all_finite(columns) {
+            local
+        } else {
+            none
+        }
+    }
+
+    /// Writes into `a` (row-major, its size `chosen.len()` plus the tail's terms) the system
+    /// `[Φ + λI, P; Pᵀ, 0]` of the network on `chosen`, with parameters relative to `origin`
+    /// and the tail's coordinates scaled by the farthest of them, and returns its scales.
+    fn system(&self, origin: &[f64], chosen: &[(f64, u32)], a: &mut [f64]) -> Local {
+        let n = chosen.len();
+        let dim = self.dim;
+        let terms = self.tail.terms(dim);
+        let size = n + terms;
+        let mut u = [[0.0; NEAREST_EXAMPLES]; MAX_DIM];
+        for (i, &(_, e)) in chosen.iter().enumerate() {
+            for (a, (p, q)) in self.param(e as usize).iter().zip(origin).enumerate() {
+                u[a][i] = p - q;
+            }
+        }
+        let scale = chosen
+            .iter()
+            .fold(0.0_f64, |m, &(d2, _)| m.max(d2))
+            .sqrt()
+            .max(f64::MIN_POSITIVE);
+        for i in 0..n {
+            let row = &mut a[i * size..i * size + n];
+            row.fill(0.0);
+            for axis in &u[..dim] {
+                let ui = axis[i];
+                for (r, &uj) in row.iter_mut().zip(&axis[..n]) {
+                    *r += (ui - uj) * (ui - uj);
+                }
+            }
+            self.kernel.phi_sq_in_place(row);
+            row[i] += self.smoothing;
+        }
+        let kernel_size = (0..n)
+            .flat_map(|i| a[i * size..i * size + n].iter())
+            .fold(0.0_f64, |m, v| m.max(v.abs()))
+            .max(f64::MIN_POSITIVE);
+        for i in 0..n {
+            for t in 0..terms {
+                let p = if t == 0 { 1.0 } else { u[t - 1][i] / scale };
+                a[i * size + n + t] = p * kernel_size;
+                a[(n + t) * size + i] = p * kernel_size;
+            }
+        }
+        for t in 0..terms {
+            a[(n + t) * size + n..(n + t + 1) * size].fill(0.0);
+        }
+        Local {
+            count: n as u8,
+            scale,
+            kernel_size,
+        }
     }
 
     /// The parameter of the example at position `i` (cell order).
@@ -296,93 +488,52 @@ impl NearestExamples {
         }
     }
 
-    /// The network on the examples at positions `chosen` (from [`Self::nearest_into`]),
-    /// evaluated at `x`, into `out` (one contour). Returns `false`, leaving `out` as scratch,
-    /// when the system is singular or the contour is not finite.
-    pub(crate) fn answer_into(&self, x: &[f64], chosen: &[(f64, u32)], out: &mut [f64]) -> bool {
-        let n = chosen.len();
-        let dim = self.dim;
-        if n == 0 || n > NEAREST_EXAMPLES || out.len() != self.values || x.len() != dim {
+    /// The position of the example nearest `x`, if it lies within `reach` and its
+    /// neighbourhood has a network.
+    fn local_at(&self, x: &[f64], reach: f64) -> Option<usize> {
+        let mut best = [(0.0, 0)];
+        if self.nearest_into(x, reach, &mut best) == 0 {
+            return None;
+        }
+        let p = best[0].1 as usize;
+        (self.locals[p].count > 0).then_some(p)
+    }
+
+    /// Position `p`'s neighbours.
+    fn neighbours_of(&self, p: usize) -> &[u32] {
+        let from = p * NEAREST_EXAMPLES;
+        &self.neighbours[from..from + usize::from(self.locals[p].count)]
+    }
+
+    /// The network on the neighbourhood of the example nearest `x`, evaluated at `x`, into
+    /// `out` (one contour). Returns `false`, leaving `out` as scratch, when that example lies
+    /// beyond `reach`, its neighbourhood has no network, or the contour is not finite.
+    pub(crate) fn answer_into(&self, x: &[f64], reach: f64, out: &mut [f64]) -> bool {
+        if out.len() != self.values || x.len() != self.dim {
             return false;
         }
+        let Some(p) = self.local_at(x, reach) else {
+            return false;
+        };
         // Compiled for the CPU's vector instructions, chosen at run time.
         pulp::Arch::new().dispatch(Answer {
             near: self,
+            p,
             x,
-            chosen,
             out,
         })
     }
 
     #[inline(always)]
-    fn answer_dispatched(&self, x: &[f64], chosen: &[(f64, u32)], out: &mut [f64]) -> bool {
-        let n = chosen.len();
-        let dim = self.dim;
-        let terms = self.tail.terms(dim);
-        let size = n + terms;
-        // The system `[Φ + λI, P; Pᵀ, 0]`, with parameters relative to the query and the
-        // tail's coordinates scaled by the farthest example: the interpolant is the same, and
-        // the system better conditioned. Its right-hand side is the features at the query,
-        // and its solution, the system being symmetric, the cardinal weights there.
-        let mut u = [[0.0; NEAREST_EXAMPLES]; MAX_DIM];
-        for (i, &(_, e)) in chosen.iter().enumerate() {
-            for (a, (p, q)) in self.param(e as usize).iter().zip(x).enumerate() {
-                u[a][i] = p - q;
-            }
-        }
-        let scale = chosen
-            .last()
-            .map_or(1.0, |&(d2, _)| d2.sqrt())
-            .max(f64::MIN_POSITIVE);
-        let mut a = [0.0; MAX_SIZE * MAX_SIZE];
-        let mut w = [0.0; MAX_SIZE];
-        for i in 0..n {
-            let row = &mut a[i * size..i * size + n];
-            row.fill(0.0);
-            for axis in &u[..dim] {
-                let ui = axis[i];
-                for (r, &uj) in row.iter_mut().zip(&axis[..n]) {
-                    *r += (ui - uj) * (ui - uj);
-                }
-            }
-            self.kernel.phi_sq_in_place(row);
-            row[i] += self.smoothing;
-            for t in 0..terms {
-                let p = if t == 0 { 1.0 } else { u[t - 1][i] / scale };
-                a[i * size + n + t] = p;
-                a[(n + t) * size + i] = p;
-            }
-        }
-        // The tail's columns scaled to the kernel block's size: the singularity test compares
-        // every pivot with the largest entry, whatever the parameters' units. The cardinal
-        // weights are unchanged (the tail's unknowns take the reciprocal scale).
-        let kernel_size = (0..n)
-            .flat_map(|i| a[i * size..i * size + n].iter())
-            .fold(0.0_f64, |m, v| m.max(v.abs()))
-            .max(f64::MIN_POSITIVE);
-        for i in 0..n {
-            for t in 0..terms {
-                a[i * size + n + t] *= kernel_size;
-                a[(n + t) * size + i] *= kernel_size;
-            }
-        }
-        for t in 0..terms {
-            a[(n + t) * size + n..(n + t + 1) * size].fill(0.0);
-        }
-        for (wi, &(d2, _)) in w.iter_mut().zip(chosen) {
-            *wi = d2;
-        }
-        self.kernel.phi_sq_in_place(&mut w[..n]);
-        if terms > 0 {
-            // The tail at the query (the origin): 1, then zeros, scaled as its columns.
-            w[n] = kernel_size;
-            w[n + 1..size].fill(0.0);
-        }
-        if !solve_in_place(&mut a[..size * size], &mut w[..size], size) {
+    fn answer_dispatched(&self, p: usize, x: &[f64], out: &mut [f64]) -> bool {
+        let mut w = [0.0; NEAREST_EXAMPLES];
+        let neighbours = self.neighbours_of(p);
+        let w = &mut w[..neighbours.len()];
+        if !self.weights_dispatched(p, x, w) {
             return false;
         }
         out.fill(0.0);
-        for (&wi, &(_, e)) in w[..n].iter().zip(chosen) {
+        for (&wi, &e) in w.iter().zip(neighbours) {
             let e = e as usize;
             let y = &self.shapes[e * self.values..(e + 1) * self.values];
             for (o, &v) in out.iter_mut().zip(y) {
@@ -391,13 +542,97 @@ impl NearestExamples {
         }
         crate::rbf::simd::all_finite(out)
     }
+
+    /// The blend [`Self::answer_into`] makes at `x`: the examples, by their index in the
+    /// examples given to [`Self::new`], into `examples`, and their cardinal weights into
+    /// `weights`. Returns `false`, with both empty, where it makes none.
+    pub(crate) fn weights_into(
+        &self,
+        x: &[f64],
+        reach: f64,
+        examples: &mut Vec<usize>,
+        weights: &mut Vec<f64>,
+    ) -> bool {
+        examples.clear();
+        weights.clear();
+        let Some(p) = self.local_at(x, reach).filter(|_| x.len() == self.dim) else {
+            return false;
+        };
+        let neighbours = self.neighbours_of(p);
+        weights.resize(neighbours.len(), 0.0);
+        if !pulp::Arch::new().dispatch(Weights {
+            near: self,
+            p,
+            x,
+            weights,
+        }) {
+            weights.clear();
+            return false;
+        }
+        examples.extend(neighbours.iter().map(|&e| self.index[e as usize] as usize));
+        true
+    }
+
+    /// The cardinal weights at `x` of position `p`'s network, into `weights` (one per
+    /// neighbour): from its inverse's columns where kept, else from a solve of its system.
+    #[inline(always)]
+    fn weights_dispatched(&self, p: usize, x: &[f64], weights: &mut [f64]) -> bool {
+        let local = self.locals[p];
+        let neighbours = self.neighbours_of(p);
+        let n = neighbours.len();
+        let dim = self.dim;
+        let terms = self.tail.terms(dim);
+        let size = n + terms;
+        // The right-hand side: the features at `x`, the kernel at each neighbour and the tail
+        // (relative to the origin, scaled as its columns).
+        let origin = self.param(p);
+        let mut b = [0.0; MAX_SIZE];
+        for (v, &e) in b.iter_mut().zip(neighbours) {
+            *v = squared_distance(self.param(e as usize), x);
+        }
+        self.kernel.phi_sq_in_place(&mut b[..n]);
+        if terms > 0 {
+            b[n] = local.kernel_size;
+            for a in 0..terms - 1 {
+                b[n + 1 + a] = local.kernel_size * (x[a] - origin[a]) / local.scale;
+            }
+        }
+        match &self.columns {
+            Some(columns) => {
+                // The system being symmetric, so is its inverse: the weights are the features
+                // times its first columns.
+                let per = NEAREST_EXAMPLES * self.stride();
+                let columns = &columns[p * per..p * per + size * NEAREST_EXAMPLES];
+                let mut w = [0.0; NEAREST_EXAMPLES];
+                for (row, &v) in columns.chunks_exact(NEAREST_EXAMPLES).zip(&b[..size]) {
+                    for (w, &r) in w.iter_mut().zip(row) {
+                        *w += v * r;
+                    }
+                }
+                weights.copy_from_slice(&w[..n]);
+            }
+            None => {
+                let chosen: [(f64, u32); NEAREST_EXAMPLES] = std::array::from_fn(|i| {
+                    let e = neighbours.get(i).copied().unwrap_or_default();
+                    (squared_distance(self.param(e as usize), origin), e)
+                });
+                let mut a = [0.0; MAX_SIZE * MAX_SIZE];
+                self.system(origin, &chosen[..n], &mut a);
+                if !solve_in_place(&mut a[..size * size], &mut b[..size], size) {
+                    return false;
+                }
+                weights.copy_from_slice(&b[..n]);
+            }
+        }
+        crate::rbf::simd::all_finite(weights)
+    }
 }
 
 /// [`NearestExamples::answer_into`] under `pulp`'s dispatch, every step inlined into it.
 struct Answer<'a> {
     near: &'a NearestExamples,
+    p: usize,
     x: &'a [f64],
-    chosen: &'a [(f64, u32)],
     out: &'a mut [f64],
 }
 
@@ -406,7 +641,24 @@ impl pulp::WithSimd for Answer<'_> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> bool {
-        self.near.answer_dispatched(self.x, self.chosen, self.out)
+        self.near.answer_dispatched(self.p, self.x, self.out)
+    }
+}
+
+/// [`NearestExamples::weights_into`] under `pulp`'s dispatch, as [`Answer`].
+struct Weights<'a> {
+    near: &'a NearestExamples,
+    p: usize,
+    x: &'a [f64],
+    weights: &'a mut [f64],
+}
+
+impl pulp::WithSimd for Weights<'_> {
+    type Output = bool;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> bool {
+        self.near.weights_dispatched(self.p, self.x, self.weights)
     }
 }
 
@@ -415,6 +667,20 @@ impl pulp::WithSimd for Answer<'_> {
 /// largest entry, or the solution is not finite.
 #[inline(always)]
 fn solve_in_place(a: &mut [f64], b: &mut [f64], size: usize) -> bool {
+    let mut perm = [0_usize; MAX_SIZE];
+    if size > MAX_SIZE || !factor_in_place(a, size, &mut perm[..size]) {
+        return false;
+    }
+    solve_factored(a, size, &perm[..size], b);
+    crate::rbf::simd::all_finite(b)
+}
+
+/// Factors `a` (row-major `size × size`) in place into `L·U` of its rows permuted, by Gaussian
+/// elimination with partial pivoting: `U` on and above the diagonal, `L`'s multipliers below
+/// it (its unit diagonal implied), and in `perm[c]` the row swapped with row `c` at step `c`.
+/// `false` when a pivot falls below [`PIVOT_REL`] of the largest entry.
+#[inline(always)]
+fn factor_in_place(a: &mut [f64], size: usize, perm: &mut [usize]) -> bool {
     let largest = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     if !(largest.is_finite() && largest > 0.0) {
         return false;
@@ -431,35 +697,85 @@ fn solve_in_place(a: &mut [f64], b: &mut [f64], size: usize) -> bool {
         if pivot.is_nan() || pivot <= tiny {
             return false;
         }
+        perm[c] = p;
         if p != c {
             let (top, bottom) = a.split_at_mut(p * size);
             top[c * size..(c + 1) * size].swap_with_slice(&mut bottom[..size]);
-            b.swap(c, p);
         }
         let (upper, lower) = a.split_at_mut((c + 1) * size);
         let row = &upper[c * size + c..(c + 1) * size];
-        let (bc, below_b) = b[c..]
-            .split_first_mut()
-            .map_or((0.0, &mut [][..]), |(h, t)| (*h, t));
         let inverse = 1.0 / row[0];
-        for (below, br) in lower.chunks_exact_mut(size).zip(below_b.iter_mut()) {
+        for below in lower.chunks_exact_mut(size) {
             let f = below[c] * inverse;
-            for (x, &y) in below[c..].iter_mut().zip(row) {
+            below[c] = f;
+            for (x, &y) in below[c + 1..].iter_mut().zip(&row[1..]) {
                 *x -= f * y;
             }
-            *br -= f * bc;
+        }
+    }
+    true
+}
+
+/// Solves `a · w = b` in place of `b`, given `a` and `perm` from [`factor_in_place`].
+#[inline(always)]
+fn solve_factored(a: &[f64], size: usize, perm: &[usize], b: &mut [f64]) {
+    // The rows were swapped whole, multipliers too: `P·a = L·U` for all the swaps in order.
+    for (c, &p) in perm.iter().enumerate().take(size) {
+        b.swap(c, p);
+    }
+    for c in 0..size {
+        let bc = b[c];
+        for (r, br) in b.iter_mut().enumerate().take(size).skip(c + 1) {
+            *br -= a[r * size + c] * bc;
         }
     }
     for c in (0..size).rev() {
         let row = &a[c * size..(c + 1) * size];
         let s: f64 = row[c + 1..]
             .iter()
-            .zip(&b[c + 1..])
+            .zip(&b[c + 1..size])
             .map(|(x, y)| x * y)
             .sum();
         b[c] = (b[c] - s) / row[c];
     }
-    crate::rbf::simd::all_finite(b)
+}
+
+/// [`solve_factored`] for many right-hand sides at once: `x` holds them as its columns, row
+/// `r` of every one in `x[r * NEAREST_EXAMPLES..][..NEAREST_EXAMPLES]`, and becomes the
+/// solutions.
+#[inline(always)]
+fn solve_factored_columns(a: &[f64], size: usize, perm: &[usize], x: &mut [f64]) {
+    const W: usize = NEAREST_EXAMPLES;
+    for (c, &p) in perm.iter().enumerate().take(size) {
+        if p != c {
+            let (top, bottom) = x.split_at_mut(p * W);
+            top[c * W..(c + 1) * W].swap_with_slice(&mut bottom[..W]);
+        }
+    }
+    for c in 0..size {
+        let (top, below) = x.split_at_mut((c + 1) * W);
+        let xc = &top[c * W..];
+        for (r, row) in below.chunks_exact_mut(W).take(size - c - 1).enumerate() {
+            let l = a[(c + 1 + r) * size + c];
+            for (v, &u) in row.iter_mut().zip(xc) {
+                *v -= l * u;
+            }
+        }
+    }
+    for c in (0..size).rev() {
+        let (top, below) = x.split_at_mut((c + 1) * W);
+        let xc = &mut top[c * W..];
+        for (k, row) in below.chunks_exact(W).take(size - c - 1).enumerate() {
+            let u = a[c * size + c + 1 + k];
+            for (v, &r) in xc.iter_mut().zip(row) {
+                *v -= u * r;
+            }
+        }
+        let inverse = 1.0 / a[c * size + c];
+        for v in xc.iter_mut() {
+            *v *= inverse;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -551,7 +867,7 @@ mod tests {
     }
 
     #[test]
-    fn the_answer_is_the_network_fitted_on_the_nearest_examples() {
+    fn the_answer_is_the_network_fitted_on_the_nearest_examples_neighbourhood() {
         // In any units: the singularity test must not depend on them.
         for (dim, scale) in [(2, 1.0), (2, 1e-3), (2, 1e3), (3, 1.0), (3, 1e3)] {
             let examples = lattice(dim, [12, 5][dim - 2]);
@@ -579,31 +895,34 @@ mod tests {
                 })
                 .with_tail(Tail::Constant),
             ] {
-                let near = NearestExamples::new(&examples, &rbf).unwrap();
-                for x in [[3.3, 4.1, 1.2], [0.2, 11.5, 0.4], [-1.0, 5.0, 2.5]] {
-                    let x: Vec<f64> = x[..dim].iter().map(|v| v * scale).collect();
-                    let mut best = [(0.0, 0); NEAREST_EXAMPLES];
-                    let found = near.nearest_into(&x, f64::INFINITY, &mut best);
-                    let chosen = &best[..found];
-                    let mut got = vec![0.0; 4];
-                    assert!(
-                        near.answer_into(&x, chosen, &mut got),
-                        "{rbf:?} at {x:?}: refused"
-                    );
-                    let params: Vec<&[f64]> = chosen
-                        .iter()
-                        .map(|&(_, e)| near.param(e as usize))
-                        .collect();
-                    let values: Vec<&[f64]> = chosen
-                        .iter()
-                        .map(|&(_, e)| &near.shapes[e as usize * 4..(e as usize + 1) * 4])
-                        .collect();
-                    let want = Rbf::fit(&rbf, &params, &values).unwrap().eval(&x).unwrap();
-                    for (g, w) in got.iter().zip(&want) {
+                // With every example's inverse columns kept, and with none (a solve a query).
+                for cache in [CACHE_BYTES, 0] {
+                    let near = NearestExamples::with_cache(&examples, &rbf, cache).unwrap();
+                    assert_eq!(near.columns.is_some(), cache > 0);
+                    for x in [[3.3, 4.1, 1.2], [0.2, 11.5, 0.4], [-1.0, 5.0, 2.5]] {
+                        let x: Vec<f64> = x[..dim].iter().map(|v| v * scale).collect();
+                        let mut got = vec![0.0; 4];
                         assert!(
-                            (g - w).abs() <= 1e-6 * w.abs().max(1.0),
-                            "{rbf:?} at {x:?}: {got:?} against {want:?}"
+                            near.answer_into(&x, f64::INFINITY, &mut got),
+                            "{rbf:?} at {x:?}: refused"
                         );
+                        let p = near.local_at(&x, f64::INFINITY).unwrap();
+                        let neighbours = near.neighbours_of(p);
+                        assert_eq!(neighbours.len(), NEAREST_EXAMPLES);
+                        assert_eq!(neighbours[0] as usize, p);
+                        let params: Vec<&[f64]> =
+                            neighbours.iter().map(|&e| near.param(e as usize)).collect();
+                        let values: Vec<&[f64]> = neighbours
+                            .iter()
+                            .map(|&e| &near.shapes[e as usize * 4..(e as usize + 1) * 4])
+                            .collect();
+                        let want = Rbf::fit(&rbf, &params, &values).unwrap().eval(&x).unwrap();
+                        for (g, w) in got.iter().zip(&want) {
+                            assert!(
+                                (g - w).abs() <= 1e-6 * w.abs().max(1.0),
+                                "{rbf:?} at {x:?}: {got:?} against {want:?}"
+                            );
+                        }
                     }
                 }
             }
@@ -611,14 +930,43 @@ mod tests {
     }
 
     #[test]
+    fn the_weights_blend_the_answer_from_the_examples_by_index() {
+        let examples = lattice(2, 12);
+        let near = NearestExamples::new(&examples, &RbfParams::default()).unwrap();
+        let solved = NearestExamples::with_cache(&examples, &RbfParams::default(), 0).unwrap();
+        let (mut chosen, mut weights) = (vec![7], Vec::new());
+        let (mut again, mut solved_weights) = (Vec::new(), Vec::new());
+        for x in [[3.3, 4.1], [0.2, 11.5], [-1.0, 5.0]] {
+            assert!(near.weights_into(&x, f64::INFINITY, &mut chosen, &mut weights));
+            assert_eq!(chosen.len(), NEAREST_EXAMPLES);
+            assert!(solved.weights_into(&x, f64::INFINITY, &mut again, &mut solved_weights));
+            assert_eq!(chosen, again);
+            let mut blend = vec![0.0; 4];
+            for ((&e, &w), &v) in chosen.iter().zip(&weights).zip(&solved_weights) {
+                assert!((w - v).abs() <= 1e-9, "{w} against {v}");
+                let y: &[f64] = bytemuck::cast_slice(examples.examples()[e].shape.as_slice());
+                for (b, y) in blend.iter_mut().zip(y) {
+                    *b += w * y;
+                }
+            }
+            let mut got = vec![0.0; 4];
+            assert!(near.answer_into(&x, f64::INFINITY, &mut got));
+            for (g, b) in got.iter().zip(&blend) {
+                assert!((g - b).abs() <= 1e-9, "{got:?} against {blend:?}");
+            }
+        }
+        // Beyond reach: no blend, and the buffers say so.
+        assert!(!near.weights_into(&[40.0, 4.0], 5.0, &mut chosen, &mut weights));
+        assert!(chosen.is_empty() && weights.is_empty());
+    }
+
+    #[test]
     fn at_an_example_the_answer_is_its_contour() {
         let examples = lattice(3, 5);
         let near = NearestExamples::new(&examples, &RbfParams::default()).unwrap();
         let e = &examples.examples()[37];
-        let mut best = [(0.0, 0); NEAREST_EXAMPLES];
-        let found = near.nearest_into(&e.param, 1.0, &mut best);
         let mut got = vec![0.0; 4];
-        assert!(near.answer_into(&e.param, &best[..found], &mut got));
+        assert!(near.answer_into(&e.param, 1.0, &mut got));
         let want: &[f64] = bytemuck::cast_slice(e.shape.as_slice());
         for (g, w) in got.iter().zip(want) {
             assert!((g - w).abs() <= 1e-9, "{got:?} against {want:?}");
@@ -635,14 +983,15 @@ mod tests {
             .collect();
         let examples = ExampleSeq::new(examples).unwrap();
         let affine = RbfParams::new(Kernel::Linear).with_tail(Tail::Affine);
-        let near = NearestExamples::new(&examples, &affine).unwrap();
-        let mut best = [(0.0, 0); NEAREST_EXAMPLES];
-        let found = near.nearest_into(&[3.0, 6.5], f64::INFINITY, &mut best);
         let mut out = vec![0.0; 2];
-        assert!(!near.answer_into(&[3.0, 6.5], &best[..found], &mut out));
-        // Without a tail the same examples interpolate.
-        let near = NearestExamples::new(&examples, &RbfParams::default()).unwrap();
-        assert!(near.answer_into(&[3.0, 6.5], &best[..found], &mut out));
+        for cache in [CACHE_BYTES, 0] {
+            let near = NearestExamples::with_cache(&examples, &affine, cache).unwrap();
+            assert!(!near.answer_into(&[3.0, 6.5], f64::INFINITY, &mut out));
+            // Without a tail the same examples interpolate.
+            let near =
+                NearestExamples::with_cache(&examples, &RbfParams::default(), cache).unwrap();
+            assert!(near.answer_into(&[3.0, 6.5], f64::INFINITY, &mut out));
+        }
     }
 
     #[test]

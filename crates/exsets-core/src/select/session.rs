@@ -5,7 +5,7 @@ use std::borrow::Borrow;
 use serde::{Deserialize, Serialize};
 
 use super::cells::Candidate;
-use super::choose::Beyond;
+use super::choose::{Beyond, Choice};
 use super::error::{SelectError, check_query};
 use super::model::SetModel;
 use super::synthesis::{Synthesis, Synthesizer};
@@ -174,42 +174,45 @@ impl<M: Borrow<SetModel>> Session<M> {
         let model: &SetModel = self.model.borrow();
         check_query(x, model.param_dim())?;
         out.prepare(model.shape_len(), model.param_dim());
-        let (set, distance, reason) = match self.active {
-            None => {
-                let (s, d) = model.choose_any(x, &mut out.param_used);
-                (s, d, TransitionReason::Initial)
-            }
-            Some(a) if model.covers(a, x) => {
+        let held = self
+            .active
+            .and_then(|a| model.cover(a, x).map(|cover| Choice::covering(a, cover)));
+        let (choice, reason) = match (self.active, held) {
+            (_, Some(held)) => {
                 out.param_used.copy_from_slice(x);
-                (a, 0.0, TransitionReason::LeftRegion)
+                (held, TransitionReason::LeftRegion)
             }
-            Some(a) => {
+            (None, None) => (
+                model.choose_any(x, &mut out.param_used),
+                TransitionReason::Initial,
+            ),
+            (Some(a), None) => {
                 let neighbours = std::iter::once(a)
                     .chain(model.adjacent(a).iter().copied())
                     .map(Candidate::any);
-                let (s, d) = model.choose(x, neighbours, &mut out.param_used);
+                let near = model.choose(x, neighbours, &mut out.param_used);
+                let d = near.distance;
                 let lagging = d > self.lag * model.spacing();
                 if d > 0.0 && (self.clamped_frames >= self.patience || lagging) {
-                    let (g, gd) = model.choose_any(x, &mut out.param_used);
-                    if gd < d {
-                        (g, gd, TransitionReason::Jump)
+                    let global = model.choose_any(x, &mut out.param_used);
+                    if global.distance < d {
+                        (global, TransitionReason::Jump)
                     } else {
+                        let s = near.set;
                         model.choose(x, std::iter::once(Candidate::any(s)), &mut out.param_used);
-                        (s, d, TransitionReason::Clamped)
+                        (near, TransitionReason::Clamped)
                     }
                 } else {
-                    (
-                        s,
-                        d,
-                        if d > 0.0 {
-                            TransitionReason::Clamped
-                        } else {
-                            TransitionReason::LeftRegion
-                        },
-                    )
+                    let reason = if d > 0.0 {
+                        TransitionReason::Clamped
+                    } else {
+                        TransitionReason::LeftRegion
+                    };
+                    (near, reason)
                 }
             }
         };
+        let (set, distance) = (choice.set, choice.distance);
         self.clamped_frames = if distance > 0.0 {
             self.clamped_frames.saturating_add(1)
         } else {
@@ -227,7 +230,7 @@ impl<M: Borrow<SetModel>> Session<M> {
         self.frame += 1;
         // Never from the nearest examples: they may draw the other side of an appearance jump
         // the session has not handed over across.
-        model.answer(set, x, distance, Beyond::SetOnly, out)
+        model.answer(choice, x, Beyond::SetOnly, out)
     }
 
     /// Allocating convenience for [`Session::synthesize_into`].

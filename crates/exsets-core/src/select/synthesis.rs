@@ -19,11 +19,14 @@ pub struct Synthesis {
     /// every region that a set answers where it is, because the figure there keeps what every
     /// example keeps ([`crate::SetModel`]), is not clamped.
     pub clamped: bool,
-    /// Whether, outside every region, the answer came from a network on the examples nearest
-    /// the query, of every set, rather than from [`Synthesis::set`]'s own, because the figure
-    /// that network draws keeps what every example keeps ([`crate::SetModel`]): it
-    /// interpolates between passes of a trajectory that belong to different sets. Stateless
-    /// queries only: a [`crate::Session`] keeps to its set.
+    /// Whether, outside its set's region (in its margin, or beyond every margin), the answer
+    /// came from a network on the examples around the one nearest the query, of every set,
+    /// rather than from [`Synthesis::set`]'s own, because the figure that network draws keeps
+    /// what every example keeps ([`crate::SetModel`]): it interpolates between the examples
+    /// around the query, where a set's network, past its examples, extrapolates from its own,
+    /// and between passes of a trajectory that belong to different sets. Stateless queries
+    /// only: a [`crate::Session`] keeps to its set. An [`crate::ImageModel`] blends those
+    /// examples' textures for it.
     pub from_nearest: bool,
     /// Distance from the query to [`Synthesis::param_used`] (0 when not clamped).
     pub clamp_distance: f64,
@@ -51,7 +54,7 @@ impl Synthesis {
     }
 
     /// Marks the contour in [`Synthesis::shape`] as set `set`'s answer at query `x` itself,
-    /// outside every region, with its `bound` there (from the nearest examples' network when
+    /// outside its region, with its `bound` there (from the nearest examples' network when
     /// `from_nearest`).
     pub(crate) fn answered_at_query(
         &mut self,

@@ -164,9 +164,14 @@ impl ImageModel {
         }
         let (canonical, meshes) = canonical_meshes(examples, &options)?;
 
-        let mut textured: Vec<usize> = (0..sets.set_count())
-            .flat_map(|s| sets.centres(s).iter().copied())
-            .collect();
+        // Answers from the nearest examples blend any example's texture.
+        let mut textured: Vec<usize> = if sets.answers_from_nearest() {
+            (0..examples.len()).collect()
+        } else {
+            (0..sets.set_count())
+                .flat_map(|s| sets.centres(s).iter().copied())
+                .collect()
+        };
         textured.sort_unstable();
         textured.dedup();
         if let Some(&bad) = textured.iter().find(|&&i| i >= examples.len()) {
@@ -267,15 +272,30 @@ impl ImageModel {
         }
     }
 
-    /// Texture weights of `out`'s set at its parameter used, then the blend and warp.
+    /// Texture weights of `out`'s set at its parameter used, then the blend and warp. An
+    /// answer from the nearest examples ([`crate::Synthesis::from_nearest`]) blends their
+    /// textures by the weights that blended its contour.
     pub(super) fn render(&self, out: &mut ImageSynthesis) -> Result<(), SynthError> {
         let set = out.shape.set.unwrap_or(usize::MAX);
         self.check_set(set)?;
-        let (card, slots) = &self.nets[set];
-        out.weights.resize(slots.len(), 0.0);
-        card.weights_into(&out.shape.param_used, &mut out.weights)?;
-        out.chosen.clear();
-        out.chosen.extend_from_slice(slots);
+        let from_nearest = out.shape.from_nearest
+            && self.sets.nearest_weights_into(
+                &out.shape.param_used,
+                &mut out.chosen,
+                &mut out.weights,
+            );
+        if from_nearest {
+            // Every example is textured where such answers come, in index order.
+            for e in &mut out.chosen {
+                *e = self.textured.binary_search(e).unwrap_or_default();
+            }
+        } else {
+            let (card, slots) = &self.nets[set];
+            out.weights.resize(slots.len(), 0.0);
+            card.weights_into(&out.shape.param_used, &mut out.weights)?;
+            out.chosen.clear();
+            out.chosen.extend_from_slice(slots);
+        }
         out.render(&self.parts, self.size)?;
         Ok(())
     }
