@@ -104,12 +104,23 @@ fn set_images_match_the_true_render_inside_set_regions() {
     // example, vouches for it); beyond both (where the figure vouches for it); clamped.
     let (mut region, mut margin, mut beyond) = (Vec::new(), Vec::new(), Vec::new());
     let mut clamped = Vec::new();
+    let (mut textures, mut weights, mut from_nearest) = (Vec::new(), Vec::new(), 0);
     for ex in held_out.seq.examples() {
         world
             .model
             .synthesize_into(&ex.param, &mut out)
             .expect("query");
         let s = out.synthesis();
+        // The blend a caller that warps on its own asks for is the one the image blended.
+        world
+            .model
+            .texture_blend_into(s, &mut textures, &mut weights)
+            .expect("blend");
+        assert_eq!(
+            (&textures[..], &weights[..]),
+            (out.texture_indices(), out.weights())
+        );
+        from_nearest += usize::from(s.from_nearest);
         let value = truth_psnr(world, &out, hand(&ex.param));
         if s.clamped {
             clamped.push(value);
@@ -142,6 +153,7 @@ fn set_images_match_the_true_render_inside_set_regions() {
         beyond.len(),
         clamped.len()
     );
+    assert!(from_nearest > 0, "no answer from the nearest examples");
     assert!(
         region.len() >= 10,
         "{} held-out queries in regions",

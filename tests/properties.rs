@@ -75,8 +75,8 @@ proptest! {
                 let inside = if out.clamped {
                     model.region(set).contains(&out.param_used)
                 } else if out.from_nearest {
-                    !model.region(set).contains(&q)
-                        && (model.covers(set, &q) || (0..model.set_count()).all(|i| !model.covers(i, &q)))
+                    let covered = (0..model.set_count()).any(|i| model.covers(i, &q));
+                    !model.region(set).contains(&q) && (model.covers(set, &q) || !covered)
                 } else {
                     model.covers(set, &out.param_used)
                 };

@@ -8,8 +8,8 @@ use super::error::{SelectError, check_query};
 use super::model::{Cover, SetModel, squared_distance};
 use super::synthesis::{Synthesis, Synthesizer};
 
-/// Who may answer a query outside the regions it was chosen among, where the model checks its
-/// figure ([`SetModel::answer`]).
+/// Who may answer a query outside the region of the set chosen for it, where the model checks
+/// its figure ([`SetModel::answer`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Beyond {
     /// The chosen set's own network only: a session's frames come from its set until a logged
@@ -54,8 +54,8 @@ impl SetModel {
 
     /// Picks the set for `x` among `candidates` by the paper's rule and writes the parameter
     /// to use into `param_used`. Returns the set, the clamping distance (0 when its region or
-    /// margin covers `x`) and which covers it. `candidates` must not be empty; what they say of `x` ([`Candidate`]) must
-    /// hold, and only spares work.
+    /// margin covers `x`) and which covers it. `candidates` must not be empty; what they say
+    /// of `x` ([`Candidate`]) must hold, and only spares work.
     pub(crate) fn choose(
         &self,
         x: &[f64],
@@ -264,6 +264,7 @@ impl SetModel {
             distance,
             cover,
         } = choice;
+        debug_assert!(set < self.entries.len(), "no set was chosen");
         if beyond == Beyond::NearestToo
             && cover != Some(Cover::Region)
             && self.answer_from_nearest(set, x, out)
@@ -553,6 +554,50 @@ mod tests {
                 [r * t.cos(), r * t.sin()]
             })
         })
+    }
+
+    /// In a margin (its set's, not its region), a stateless query is answered by the nearest
+    /// examples' network wherever that network's figure keeps what every example keeps, and by
+    /// the set's own network elsewhere; a session there answers from the set.
+    #[test]
+    fn in_a_margin_the_nearest_examples_answer_first() {
+        let (_, model) = sparse_arm();
+        let (figure, reach) = model
+            .figure
+            .as_ref()
+            .expect("the arm's links keep their sizes");
+        let nearest = model.nearest.as_ref().expect("every example");
+        let (mut from_nearest, mut from_set) = (0, 0);
+        let mut scratch = vec![0.0; 2 * model.shape_len()];
+        for q in arm_queries(60) {
+            let s = model.synthesize(&q).unwrap();
+            let set = s.set.unwrap();
+            if s.clamped || model.cover(set, &q) != Some(Cover::Margin) {
+                continue;
+            }
+            assert_eq!(s.param_used, q);
+            let holds = nearest.answer_into(&q, *reach, &mut scratch) && figure.holds(&scratch);
+            assert_eq!(s.from_nearest, holds, "{q:?}");
+            if holds {
+                from_nearest += 1;
+                let flat: &[f64] = bytemuck::cast_slice(s.shape.as_slice());
+                assert_eq!(flat, &scratch[..], "{q:?}");
+            } else {
+                from_set += 1;
+                let mut own = Synthesis::with_sizes(model.shape_len(), 2);
+                own.param_used.copy_from_slice(&q);
+                model.eval_set(set, &mut own).unwrap();
+                assert_eq!(own.shape, s.shape, "{q:?}");
+            }
+            assert_eq!(s.bound, Some(model.bound_at(set, &q)));
+            let mut session = crate::Session::new(model);
+            assert!(!session.synthesize(&q).unwrap().from_nearest);
+        }
+        assert!(
+            from_nearest > 0,
+            "no margin query answered by the nearest examples"
+        );
+        eprintln!("margins: {from_nearest} from the nearest examples, {from_set} from the set");
     }
 
     /// Outside every region, a query within reach of its set's region and nearest centre is

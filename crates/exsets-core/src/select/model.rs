@@ -80,7 +80,9 @@ impl Entry {
 pub(crate) enum Cover {
     /// Its region: among its examples.
     Region,
-    /// Its margin only: past its examples, where its bound vouches for it.
+    /// Its margin only: past its examples, where its bound vouches for its network (a
+    /// stateless query there may be answered by the nearest examples' network instead,
+    /// [`crate::Synthesis::from_nearest`]).
     Margin,
 }
 
@@ -122,8 +124,9 @@ pub struct SetModel {
     /// every region may be answered where the set's figure there keeps it
     /// ([`SetModel::answer`]).
     pub(super) figure: Option<(FigureRanges, f64)>,
-    /// Where the model checks its figure: every example, for the networks beyond the regions
-    /// fitted on the examples nearest a query ([`SetModel::answer`]).
+    /// Where the model checks its figure: every example, with each one's neighbourhood
+    /// network, for the answers outside the regions from the examples around the one nearest
+    /// a query ([`SetModel::answer`]).
     pub(super) nearest: Option<NearestExamples>,
 }
 

@@ -1,5 +1,6 @@
-//! Answers from the examples nearest a query (crate-private): a network fitted, at query time,
-//! on the [`NEAREST_EXAMPLES`] examples nearest the query, whatever set they belong to.
+//! Answers from the examples nearest a query (crate-private): the network on the neighbourhood
+//! of the example nearest the query, [`NEAREST_EXAMPLES`] examples whatever set they belong
+//! to.
 //!
 //! A set's own network, beyond its region, extrapolates from its members alone. Where a
 //! trajectory passes a point several times, the passes between which a query falls may belong
@@ -22,12 +23,13 @@ use crate::example::ExampleSeq;
 use crate::rbf::{Kernel, RbfParams, Tail};
 use rayon::prelude::*;
 
-/// How many examples a network beyond the regions is fitted on: the nearest to the query with
+/// How many examples a neighbourhood network holds: an example and those nearest it, with
 /// distinct parameters.
 ///
-/// Chosen on the tuning scenes (`docs/measurements.md`): of 8, 16, 32 and 48, the smallest
-/// that answers within half a point of the most answered on each of them, with each at most
-/// 0.5 % invalid. The solve grows with the cube of the count.
+/// Chosen on the tuning scenes (`docs/measurements.md`), for networks on the examples nearest
+/// the query itself: of 8, 16, 32 and 48, the smallest that answers within half a point of
+/// the most answered on each of them, with each at most 0.5 % invalid. A model's build grows
+/// with the cube of the count, and its memory with the square.
 pub(crate) const NEAREST_EXAMPLES: usize = 32;
 
 // A neighbourhood's count is kept in a byte.
@@ -85,8 +87,8 @@ pub(crate) struct NearestExamples {
     index: Vec<u32>,
     /// Each position's neighbourhood network.
     locals: Vec<Local>,
-    /// [`NEAREST_EXAMPLES`] positions per position: its neighbours, nearest first (itself first),
-    /// `locals[p].count` of them used.
+    /// [`NEAREST_EXAMPLES`] positions per position: its neighbours, nearest first (itself, or
+    /// an example at the same parameter, first), `locals[p].count` of them used.
     neighbours: Vec<u32>,
     /// Per position, [`Self::stride`] rows of [`NEAREST_EXAMPLES`] numbers: the first columns
     /// of its system's inverse, those of the neighbours' weights, row by row (the weights at a
@@ -273,7 +275,7 @@ impl NearestExamples {
         self.columns = columns;
     }
 
-    /// Position `p`'s network on `chosen` (its neighbours, itself first): its scales and, into
+    /// Position `p`'s network on `chosen` (its neighbours, nearest first): its scales and, into
     /// `columns` where given, the first `chosen.len()` columns of its system's inverse. A count
     /// of 0 where it has too few neighbours or its system is singular.
     #[inline(always)]
@@ -285,22 +287,16 @@ impl NearestExamples {
         }
         let mut a = [0.0; MAX_SIZE * MAX_SIZE];
         let local = self.system(self.param(p), chosen, &mut a);
-        let Some(columns) = columns else {
-            // Solvable: tried once here, so that a query's solve fails only where this did.
-            let mut b = [0.0; MAX_SIZE];
-            b[0] = 1.0;
-            let size = n + self.tail.terms(self.dim);
-            return if solve_in_place(&mut a[..size * size], &mut b[..size], size) {
-                local
-            } else {
-                none
-            };
-        };
         let size = n + self.tail.terms(self.dim);
         let mut perm = [0_usize; MAX_SIZE];
+        // Without columns, a query factors the same system again: it fails only where this
+        // did, and refuses weights that are not finite, as the kept columns are refused here.
         if !factor_in_place(&mut a[..size * size], size, &mut perm[..size]) {
             return none;
         }
+        let Some(columns) = columns else {
+            return local;
+        };
         // The solutions for the first `n` unit vectors, side by side.
         let columns = &mut columns[..size * NEAREST_EXAMPLES];
         columns.fill(0.0);
@@ -376,7 +372,7 @@ impl NearestExamples {
     /// Writes into `best` the positions of the examples nearest `x` (up to `best.len()` of
     /// them, nearest first, only the first of those with the same parameter), and returns how
     /// many — 0 when the nearest lies farther than `reach`.
-    pub(crate) fn nearest_into(&self, x: &[f64], reach: f64, best: &mut [(f64, u32)]) -> usize {
+    fn nearest_into(&self, x: &[f64], reach: f64, best: &mut [(f64, u32)]) -> usize {
         let dim = self.dim;
         let k = best.len();
         if k == 0 || x.len() != dim {
@@ -555,7 +551,7 @@ impl NearestExamples {
     ) -> bool {
         examples.clear();
         weights.clear();
-        let Some(p) = self.local_at(x, reach).filter(|_| x.len() == self.dim) else {
+        let Some(p) = self.local_at(x, reach) else {
             return false;
         };
         let neighbours = self.neighbours_of(p);
@@ -599,8 +595,7 @@ impl NearestExamples {
         }
         match &self.columns {
             Some(columns) => {
-                // The system being symmetric, so is its inverse: the weights are the features
-                // times its first columns.
+                // Each weight is the features times its column of the inverse.
                 let per = NEAREST_EXAMPLES * self.stride();
                 let columns = &columns[p * per..p * per + size * NEAREST_EXAMPLES];
                 let mut w = [0.0; NEAREST_EXAMPLES];
@@ -612,6 +607,7 @@ impl NearestExamples {
                 weights.copy_from_slice(&w[..n]);
             }
             None => {
+                // The system being symmetric, the solution for the features is the weights.
                 let chosen: [(f64, u32); NEAREST_EXAMPLES] = std::array::from_fn(|i| {
                     let e = neighbours.get(i).copied().unwrap_or_default();
                     (squared_distance(self.param(e as usize), origin), e)

@@ -8,7 +8,7 @@ use super::canonical::{canonical_meshes, example_image, image_parts, premultipli
 use super::{ImageOptions, ImagePart, ImageSession, ImageSynthesis, SynthError};
 use crate::example::ExampleSeq;
 use crate::rbf::CardinalRbf;
-use crate::select::{SetModel, Synthesizer, check_query};
+use crate::select::{SetModel, Synthesis, Synthesizer, check_query};
 use crate::sets::LearnedSets;
 use crate::warp::PremulImage;
 
@@ -101,10 +101,11 @@ impl ImageModel {
     }
 
     /// Like [`Self::from_set_model`] for examples that carry no images: `image_of(i)` gives
-    /// example `i`'s image, and is asked only for the examples that get a texture (the
-    /// centres of some set, [`Self::textured_examples`]) — usually a small fraction, so a
-    /// caller that renders or loads images on demand never holds the others. It is called
-    /// from several threads at once.
+    /// example `i`'s image, and is asked only for the examples that get a texture
+    /// ([`Self::textured_examples`]): the centres of some set, so that a caller that renders
+    /// or loads images on demand never holds the others — but every example where the set
+    /// model may answer from the nearest examples ([`crate::Synthesis::from_nearest`]), whose
+    /// images blend those examples' textures. It is called from several threads at once.
     ///
     /// # Errors
     /// As [`Self::from_set_model`]; an error `image_of` returns (use [`SynthError::NoImages`]
@@ -272,31 +273,54 @@ impl ImageModel {
         }
     }
 
-    /// Texture weights of `out`'s set at its parameter used, then the blend and warp. An
-    /// answer from the nearest examples ([`crate::Synthesis::from_nearest`]) blends their
-    /// textures by the weights that blended its contour.
+    /// The texture blend of `out`'s answer ([`Self::texture_blend_into`]), then the blend and
+    /// warp.
     pub(super) fn render(&self, out: &mut ImageSynthesis) -> Result<(), SynthError> {
-        let set = out.shape.set.unwrap_or(usize::MAX);
-        self.check_set(set)?;
-        let from_nearest = out.shape.from_nearest
-            && self.sets.nearest_weights_into(
-                &out.shape.param_used,
-                &mut out.chosen,
-                &mut out.weights,
-            );
-        if from_nearest {
-            // Every example is textured where such answers come, in index order.
-            for e in &mut out.chosen {
-                *e = self.textured.binary_search(e).unwrap_or_default();
-            }
-        } else {
-            let (card, slots) = &self.nets[set];
-            out.weights.resize(slots.len(), 0.0);
-            card.weights_into(&out.shape.param_used, &mut out.weights)?;
-            out.chosen.clear();
-            out.chosen.extend_from_slice(slots);
-        }
+        self.texture_blend_into(&out.shape, &mut out.chosen, &mut out.weights)?;
         out.render(&self.parts, self.size)?;
+        Ok(())
+    }
+
+    /// The texture blend of `synthesis`, an answer of this model's [`SetModel`], without
+    /// rendering: `textures` receives indices into every part's [`ImagePart::textures`] and
+    /// `weights` their weights (the same for every part), as its image blends them. That is
+    /// the cardinal weights of its set at its parameter used, or, for an answer from the
+    /// nearest examples ([`crate::Synthesis::from_nearest`]), the weights that blended its
+    /// contour, on those examples' textures.
+    ///
+    /// # Errors
+    /// [`SynthError::SetIndex`] for a synthesis without a set of this model,
+    /// [`SynthError::Select`] for a parameter of the wrong dimension or not finite.
+    pub fn texture_blend_into(
+        &self,
+        synthesis: &Synthesis,
+        textures: &mut Vec<usize>,
+        weights: &mut Vec<f64>,
+    ) -> Result<(), SynthError> {
+        let set = synthesis.set.unwrap_or(usize::MAX);
+        self.check_set(set)?;
+        let param = &synthesis.param_used;
+        check_query(param, self.sets.param_dim())?;
+        if synthesis.from_nearest && self.sets.nearest_weights_into(param, textures, weights) {
+            // Every example is textured where such answers come, in index order.
+            for e in textures.iter_mut() {
+                let slot = self.textured.binary_search(e);
+                debug_assert!(slot.is_ok(), "example {e} has no texture");
+                *e = slot.unwrap_or_default();
+            }
+            return Ok(());
+        }
+        // An answer from the nearest examples whose blend cannot be made again would be drawn
+        // with its set's texture; the blend is the same computation as its contour's.
+        debug_assert!(
+            !synthesis.from_nearest,
+            "no blend for an answer from the nearest"
+        );
+        let (card, slots) = &self.nets[set];
+        weights.resize(slots.len(), 0.0);
+        card.weights_into(param, weights)?;
+        textures.clear();
+        textures.extend_from_slice(slots);
         Ok(())
     }
 
@@ -319,8 +343,8 @@ impl ImageModel {
         &self.parts
     }
 
-    /// The examples that have a canonical texture (those some set interpolates from),
-    /// ascending.
+    /// The examples that have a canonical texture (those some set interpolates from, or every
+    /// example where the set model may answer from the nearest examples), ascending.
     #[must_use]
     pub fn textured_examples(&self) -> &[usize] {
         &self.textured
@@ -332,8 +356,11 @@ impl ImageModel {
         self.size
     }
 
-    /// The texture blend of set `set` at `param`, without rendering: `textures` receives the
-    /// indices into every part's [`ImagePart::textures`] of the set's centres and `weights` their cardinal
+    /// The texture blend of set `set` at `param`, without rendering (for an answer in hand,
+    /// [`Self::texture_blend_into`], which also knows answers from the nearest examples):
+    /// `textures` receives the
+    /// indices into every part's [`ImagePart::textures`] of the set's centres and `weights`
+    /// their cardinal
     /// weights, as [`Self::synthesize_with_set_into`] would blend them (the same weights for
     /// every part). For callers that warp on their own (the viewer draws each part's blend as
     /// a textured mesh on the GPU); together with [`crate::warp::CanonicalMesh::vertices_for_into`]

@@ -80,9 +80,9 @@ pub(super) struct BlendScratch {
     warper: BlendWarper,
 }
 
-/// The sets' textured arm for `synthesis`: blend weights of its set at the parameter used,
-/// then for each part the blend over its canonical frame and its mesh vertices for the
-/// contour.
+/// The sets' textured arm for `synthesis`: its texture blend (its set's weights at the
+/// parameter used), then for each part the blend over its canonical frame and its mesh
+/// vertices for the contour.
 pub(super) fn textured_arm(
     images: &Images,
     synthesis: &Synthesis,
@@ -90,13 +90,10 @@ pub(super) fn textured_arm(
     out: &mut FrameTexture,
 ) -> Result<(), ViewerError> {
     let model = &images.model;
-    let set = synthesis.set.ok_or(ViewerError::NoFrame)?;
-    model.texture_weights_into(
-        set,
-        &synthesis.param_used,
-        &mut scratch.textures,
-        &mut scratch.weights,
-    )?;
+    if synthesis.set.is_none() {
+        return Err(ViewerError::NoFrame);
+    }
+    model.texture_blend_into(synthesis, &mut scratch.textures, &mut scratch.weights)?;
     scratch
         .pruner
         .prune(&mut scratch.textures, &mut scratch.weights, BLEND_LEVELS);
