@@ -102,6 +102,54 @@ pub(crate) fn combine_rows_with<S: Simd>(
     }
 }
 
+/// `out = Σ_k w[k] · row(k)` over rows of `out.len()` values each, wherever they lie, inside
+/// an already dispatched SIMD context: each product rounded before it is added, over `k`
+/// ascending, so that every output is bit for bit what the plain loop `out[j] += w[k] *
+/// row(k)[j]` from zero gives it; register-blocked as [`combine_rows_with`].
+#[inline(always)]
+pub(crate) fn blend_rows_with<'r, S: Simd>(
+    simd: S,
+    w: &[f64],
+    row: impl Fn(usize) -> &'r [f64],
+    out: &mut [f64],
+) {
+    let m = out.len();
+    let lanes = size_of::<S::f64s>() / size_of::<f64>();
+    let zero = simd.splat_f64s(0.0);
+    let mut j0 = 0;
+    while j0 + BLOCK * lanes <= m {
+        let width = BLOCK * lanes;
+        let mut acc = [zero; BLOCK];
+        for (k, &wk) in w.iter().enumerate() {
+            let ws = simd.splat_f64s(wk);
+            let (r, _) = S::as_simd_f64s(&row(k)[j0..j0 + width]);
+            for (a, &rv) in acc.iter_mut().zip(r) {
+                *a = simd.add_f64s(*a, simd.mul_f64s(ws, rv));
+            }
+        }
+        let (o, _) = S::as_mut_simd_f64s(&mut out[j0..j0 + width]);
+        o.copy_from_slice(&acc);
+        j0 += width;
+    }
+    while j0 + lanes <= m {
+        let mut acc = zero;
+        for (k, &wk) in w.iter().enumerate() {
+            let ws = simd.splat_f64s(wk);
+            let rv = S::as_simd_f64s(&row(k)[j0..j0 + lanes]).0[0];
+            acc = simd.add_f64s(acc, simd.mul_f64s(ws, rv));
+        }
+        S::as_mut_simd_f64s(&mut out[j0..j0 + lanes]).0[0] = acc;
+        j0 += lanes;
+    }
+    for (j, o) in out.iter_mut().enumerate().skip(j0) {
+        let mut acc = 0.0;
+        for (k, &wk) in w.iter().enumerate() {
+            acc += wk * row(k)[j];
+        }
+        *o = acc;
+    }
+}
+
 /// How a network's coefficients are stored: double precision as fitted, or rounded to single
 /// precision for queries ([`crate::rbf::query`]). Either way the sums are in double precision.
 pub(crate) trait Coefficient: Copy {
@@ -450,6 +498,49 @@ mod tests {
                         (acc[j] - base[j] - naive[j]).abs() <= 1e-12,
                         "m={m} k={k} j={j}"
                     );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_blend_is_bit_for_bit_the_plain_loop_for_all_widths() {
+        struct Blend<'a> {
+            w: &'a [f64],
+            rows: &'a [Vec<f64>],
+            out: &'a mut [f64],
+        }
+        impl WithSimd for Blend<'_> {
+            type Output = ();
+            fn with_simd<S: Simd>(self, simd: S) {
+                blend_rows_with(simd, self.w, |k| &self.rows[k], self.out);
+            }
+        }
+        for m in [1, 3, 4, 7, 16, 31, 32, 33, 64, 100, 129] {
+            for k in [0, 1, 2, 5, 33] {
+                // Products that round, and sums that cancel.
+                let w: Vec<f64> = (0..k).map(|i| 0.3 - 0.1 * i as f64 / 3.0).collect();
+                let rows: Vec<Vec<f64>> = (0..k)
+                    .map(|r| {
+                        (0..m)
+                            .map(|j| (((r * m + j) * 7919) % 101) as f64 / 17.0 - 2.9)
+                            .collect()
+                    })
+                    .collect();
+                let mut plain = vec![0.0; m];
+                for (row, &wk) in rows.iter().zip(&w) {
+                    for (o, &v) in plain.iter_mut().zip(row) {
+                        *o += wk * v;
+                    }
+                }
+                let mut out = vec![f64::NAN; m];
+                Arch::new().dispatch(Blend {
+                    w: &w,
+                    rows: &rows,
+                    out: &mut out,
+                });
+                for j in 0..m {
+                    assert_eq!(out[j].to_bits(), plain[j].to_bits(), "m={m} k={k} j={j}");
                 }
             }
         }

@@ -20,6 +20,7 @@
 
 use super::model::squared_distance;
 use crate::example::ExampleSeq;
+use crate::rbf::simd::blend_rows_with;
 use crate::rbf::{Kernel, RbfParams, Tail};
 use rayon::prelude::*;
 
@@ -521,21 +522,29 @@ impl NearestExamples {
     }
 
     #[inline(always)]
-    fn answer_dispatched(&self, p: usize, x: &[f64], out: &mut [f64]) -> bool {
+    fn answer_dispatched<S: pulp::Simd>(
+        &self,
+        simd: S,
+        p: usize,
+        x: &[f64],
+        out: &mut [f64],
+    ) -> bool {
         let mut w = [0.0; NEAREST_EXAMPLES];
         let neighbours = self.neighbours_of(p);
         let w = &mut w[..neighbours.len()];
         if !self.weights_dispatched(p, x, w) {
             return false;
         }
-        out.fill(0.0);
-        for (&wi, &e) in w.iter().zip(neighbours) {
-            let e = e as usize;
-            let y = &self.shapes[e * self.values..(e + 1) * self.values];
-            for (o, &v) in out.iter_mut().zip(y) {
-                *o += wi * v;
-            }
-        }
+        let values = self.values;
+        blend_rows_with(
+            simd,
+            w,
+            |k| {
+                let e = neighbours[k] as usize;
+                &self.shapes[e * values..(e + 1) * values]
+            },
+            out,
+        );
         crate::rbf::simd::all_finite(out)
     }
 
@@ -636,8 +645,8 @@ impl pulp::WithSimd for Answer<'_> {
     type Output = bool;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> bool {
-        self.near.answer_dispatched(self.p, self.x, self.out)
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> bool {
+        self.near.answer_dispatched(simd, self.p, self.x, self.out)
     }
 }
 
