@@ -56,6 +56,46 @@ pub(crate) fn combine_rows_with<S: Simd>(
     accumulate: bool,
 ) {
     let m = out.len();
+    if m == 0 {
+        return;
+    }
+    sum_rows_with::<S, true>(simd, w, rows.chunks_exact(m), out, accumulate);
+}
+
+/// `out = Σ_k w[k] · rows[k]` over `rows` of `out.len()` values each, wherever they lie,
+/// inside an already dispatched SIMD context: each product rounded before it is added, over
+/// `k` ascending, so that every output is bit for bit what the plain loop `out[j] += w[k] *
+/// rows[k][j]` from zero gives it; register-blocked as [`combine_rows_with`].
+#[inline(always)]
+pub(crate) fn blend_rows_with<'r, S: Simd>(
+    simd: S,
+    w: &[f64],
+    rows: impl Iterator<Item = &'r [f64]> + Clone,
+    out: &mut [f64],
+) {
+    sum_rows_with::<S, false>(simd, w, rows, out, false);
+}
+
+/// `out (+)= Σ_k w[k] · rows[k]` (each row at least `out.len()` long, as many terms as
+/// both `w` and `rows` have), `k` ascending, in register blocks of [`BLOCK`] vectors, then
+/// single vectors, then single values: with `FUSED`, each term a multiply-add (fused on CPUs
+/// with FMA, the scalar remainder always), else a product rounded, then added.
+#[inline(always)]
+fn sum_rows_with<'r, S: Simd, const FUSED: bool>(
+    simd: S,
+    w: &[f64],
+    rows: impl Iterator<Item = &'r [f64]> + Clone,
+    out: &mut [f64],
+    accumulate: bool,
+) {
+    let term = |ws: S::f64s, rv: S::f64s, acc: S::f64s| {
+        if FUSED {
+            simd.mul_add_e_f64s(ws, rv, acc)
+        } else {
+            simd.add_f64s(acc, simd.mul_f64s(ws, rv))
+        }
+    };
+    let m = out.len();
     let lanes = size_of::<S::f64s>() / size_of::<f64>();
     let zero = simd.splat_f64s(0.0);
     let mut j0 = 0;
@@ -67,11 +107,11 @@ pub(crate) fn combine_rows_with<S: Simd>(
             let (o, _) = S::as_simd_f64s(&out[j0..j0 + width]);
             acc.copy_from_slice(o);
         }
-        for (row, &wk) in rows.chunks_exact(m).zip(w) {
+        for (row, &wk) in rows.clone().zip(w) {
             let ws = simd.splat_f64s(wk);
             let (r, _) = S::as_simd_f64s(&row[j0..j0 + width]);
             for (a, &rv) in acc.iter_mut().zip(r) {
-                *a = simd.mul_add_e_f64s(ws, rv, *a);
+                *a = term(ws, rv, *a);
             }
         }
         let (o, _) = S::as_mut_simd_f64s(&mut out[j0..j0 + width]);
@@ -85,66 +125,23 @@ pub(crate) fn combine_rows_with<S: Simd>(
         } else {
             zero
         };
-        for (row, &wk) in rows.chunks_exact(m).zip(w) {
+        for (row, &wk) in rows.clone().zip(w) {
             let ws = simd.splat_f64s(wk);
-            acc = simd.mul_add_e_f64s(ws, S::as_simd_f64s(&row[j0..j0 + lanes]).0[0], acc);
+            acc = term(ws, S::as_simd_f64s(&row[j0..j0 + lanes]).0[0], acc);
         }
         S::as_mut_simd_f64s(&mut out[j0..j0 + lanes]).0[0] = acc;
         j0 += lanes;
     }
-    // Scalar remainder (fused like the vector body on CPUs with FMA).
-    for j in j0..m {
-        let mut acc = if accumulate { out[j] } else { 0.0 };
-        for (row, &wk) in rows.chunks_exact(m).zip(w) {
-            acc = wk.mul_add(row[j], acc);
-        }
-        out[j] = acc;
-    }
-}
-
-/// `out = Σ_k w[k] · row(k)` over rows of `out.len()` values each, wherever they lie, inside
-/// an already dispatched SIMD context: each product rounded before it is added, over `k`
-/// ascending, so that every output is bit for bit what the plain loop `out[j] += w[k] *
-/// row(k)[j]` from zero gives it; register-blocked as [`combine_rows_with`].
-#[inline(always)]
-pub(crate) fn blend_rows_with<'r, S: Simd>(
-    simd: S,
-    w: &[f64],
-    row: impl Fn(usize) -> &'r [f64],
-    out: &mut [f64],
-) {
-    let m = out.len();
-    let lanes = size_of::<S::f64s>() / size_of::<f64>();
-    let zero = simd.splat_f64s(0.0);
-    let mut j0 = 0;
-    while j0 + BLOCK * lanes <= m {
-        let width = BLOCK * lanes;
-        let mut acc = [zero; BLOCK];
-        for (k, &wk) in w.iter().enumerate() {
-            let ws = simd.splat_f64s(wk);
-            let (r, _) = S::as_simd_f64s(&row(k)[j0..j0 + width]);
-            for (a, &rv) in acc.iter_mut().zip(r) {
-                *a = simd.add_f64s(*a, simd.mul_f64s(ws, rv));
-            }
-        }
-        let (o, _) = S::as_mut_simd_f64s(&mut out[j0..j0 + width]);
-        o.copy_from_slice(&acc);
-        j0 += width;
-    }
-    while j0 + lanes <= m {
-        let mut acc = zero;
-        for (k, &wk) in w.iter().enumerate() {
-            let ws = simd.splat_f64s(wk);
-            let rv = S::as_simd_f64s(&row(k)[j0..j0 + lanes]).0[0];
-            acc = simd.add_f64s(acc, simd.mul_f64s(ws, rv));
-        }
-        S::as_mut_simd_f64s(&mut out[j0..j0 + lanes]).0[0] = acc;
-        j0 += lanes;
-    }
+    // Single values.
     for (j, o) in out.iter_mut().enumerate().skip(j0) {
-        let mut acc = 0.0;
-        for (k, &wk) in w.iter().enumerate() {
-            acc += wk * row(k)[j];
+        let mut acc = if accumulate { *o } else { 0.0 };
+        for (row, &wk) in rows.clone().zip(w) {
+            let r = row[j];
+            acc = if FUSED {
+                wk.mul_add(r, acc)
+            } else {
+                acc + wk * r
+            };
         }
         *o = acc;
     }
@@ -513,7 +510,7 @@ mod tests {
         impl WithSimd for Blend<'_> {
             type Output = ();
             fn with_simd<S: Simd>(self, simd: S) {
-                blend_rows_with(simd, self.w, |k| &self.rows[k], self.out);
+                blend_rows_with(simd, self.w, self.rows.iter().map(Vec::as_slice), self.out);
             }
         }
         for m in [1, 3, 4, 7, 16, 31, 32, 33, 64, 100, 129] {

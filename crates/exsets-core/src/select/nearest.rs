@@ -536,15 +536,11 @@ impl NearestExamples {
             return false;
         }
         let values = self.values;
-        blend_rows_with(
-            simd,
-            w,
-            |k| {
-                let e = neighbours[k] as usize;
-                &self.shapes[e * values..(e + 1) * values]
-            },
-            out,
-        );
+        let rows = neighbours.iter().map(|&e| {
+            let e = e as usize;
+            &self.shapes[e * values..(e + 1) * values]
+        });
+        blend_rows_with(simd, w, rows, out);
         crate::rbf::simd::all_finite(out)
     }
 
