@@ -57,11 +57,6 @@ impl Entry {
         self.bound.at_distances(distance, outside)
     }
 
-    #[inline]
-    pub(super) fn covers(&self, x: &[f64]) -> bool {
-        self.cover(x).is_some()
-    }
-
     /// Where the set covers `x`: its region, else its margin.
     #[inline]
     pub(super) fn cover(&self, x: &[f64]) -> Option<Cover> {
@@ -275,7 +270,7 @@ impl SetModel {
     #[must_use]
     #[inline]
     pub fn covers(&self, i: usize, x: &[f64]) -> bool {
-        self.entries[i].covers(x)
+        self.entries[i].cover(x).is_some()
     }
 
     /// Where set `i` covers `x`, as [`Self::covers`].

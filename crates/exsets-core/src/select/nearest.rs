@@ -561,12 +561,8 @@ impl NearestExamples {
         };
         let neighbours = self.neighbours_of(p);
         weights.resize(neighbours.len(), 0.0);
-        if !pulp::Arch::new().dispatch(Weights {
-            near: self,
-            p,
-            x,
-            weights,
-        }) {
+        // Compiled for the CPU's vector instructions, chosen at run time.
+        if !pulp::Arch::new().dispatch(|| self.weights_dispatched(p, x, weights)) {
             weights.clear();
             return false;
         }
@@ -643,23 +639,6 @@ impl pulp::WithSimd for Answer<'_> {
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, simd: S) -> bool {
         self.near.answer_dispatched(simd, self.p, self.x, self.out)
-    }
-}
-
-/// [`NearestExamples::weights_into`] under `pulp`'s dispatch, as [`Answer`].
-struct Weights<'a> {
-    near: &'a NearestExamples,
-    p: usize,
-    x: &'a [f64],
-    weights: &'a mut [f64],
-}
-
-impl pulp::WithSimd for Weights<'_> {
-    type Output = bool;
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> bool {
-        self.near.weights_dispatched(self.p, self.x, self.weights)
     }
 }
 

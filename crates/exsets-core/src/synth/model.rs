@@ -316,12 +316,7 @@ impl ImageModel {
             !synthesis.from_nearest,
             "no blend for an answer from the nearest"
         );
-        let (card, slots) = &self.nets[set];
-        weights.resize(slots.len(), 0.0);
-        card.weights_into(param, weights)?;
-        textures.clear();
-        textures.extend_from_slice(slots);
-        Ok(())
+        self.texture_weights_into(set, param, textures, weights)
     }
 
     /// The set model that selects sets and shapes, shared (clone the `Arc` to hold it).
