@@ -56,6 +56,7 @@ pub(crate) fn combine_rows_with<S: Simd>(
     accumulate: bool,
 ) {
     let m = out.len();
+    // No outputs, nothing to sum (and rows of width 0 cannot be chunked).
     if m == 0 {
         return;
     }
