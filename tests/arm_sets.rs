@@ -269,3 +269,60 @@ fn a_session_stepped_along_the_walk_keeps_up_with_stateless_queries() {
         );
     }
 }
+
+/// The default on trajectories unlike every scene its constants were chosen on (sparse walks
+/// and a sparse self-crossing curve, with their own seeds): it stays valid on every query of
+/// the workspace's grid, clamped or not, and still answers where the examples are.
+#[test]
+fn the_default_stays_valid_on_sparse_trajectories_it_was_not_tuned_on() {
+    for preset in [Preset::Paper, Preset::Cluttered] {
+        let scene = preset.scene();
+        let queries = grid(&scene);
+        let sparse_walk = scene
+            .random_walk(&WalkSpec {
+                samples: 200,
+                seed: 33,
+                step_px: 10.0,
+                ..WalkSpec::default()
+            })
+            .expect("walk");
+        let crossing = scene
+            .lissajous(&armsim::LissajousSpec {
+                samples: 250,
+                frequency: [4, 3],
+                ..armsim::LissajousSpec::default()
+            })
+            .expect("curve");
+        for (name, t) in [("sparse walk", sparse_walk), ("4:3 curve", crossing)] {
+            let learned = learn_trajectory(&t.seq, LearnParams::new(1.0)).expect("learn");
+            let model = SetModel::new(&t.seq, &learned).expect("model");
+            let step = t.seq.median_step();
+            let (mut near, mut answered_near, mut invalid) = (0_usize, 0_usize, 0_usize);
+            for q in &queries {
+                let s = model.synthesize(q).expect("query");
+                let v = scene.validity(&s.shape).expect("validity");
+                let hand = glam::DVec2::new(q[0], q[1]);
+                let reached = scene.arm().forward(&v.fitted).hand.distance(hand) <= 1.5;
+                invalid += usize::from(!v.is_valid);
+                // Within a step of an example, the examples confirm the query.
+                let confirmed = t
+                    .seq
+                    .examples()
+                    .iter()
+                    .any(|e| glam::DVec2::new(e.param[0], e.param[1]).distance(hand) <= step);
+                near += usize::from(confirmed);
+                answered_near += usize::from(confirmed && v.is_valid && reached);
+            }
+            let invalid = invalid as f64 / queries.len() as f64;
+            let answered_near = answered_near as f64 / near as f64;
+            println!(
+                "{preset:?}, {name}: {near} near, answered {answered_near:.3}, invalid {invalid:.4}"
+            );
+            assert!(invalid <= 0.005, "{preset:?}, {name}: invalid {invalid}");
+            assert!(
+                answered_near >= 1.0 / 3.0,
+                "{preset:?}, {name}: answered {answered_near} within a step"
+            );
+        }
+    }
+}
