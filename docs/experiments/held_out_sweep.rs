@@ -114,6 +114,35 @@ fn sweep_cases() -> Result<Vec<(String, World, ExampleSeq, f64)>> {
             v.push((format!("{name}_lissajous_{}_{}_{samples}", f[0], f[1]), World::Arm(scene.clone()), t.seq, 1.0));
         }
     }
+    // Real-data quirks: pauses (each 10th frame held for 6 frames), near-repeats (a held
+    // frame jittered by 1e-9 px), and a recording that stops and resumes elsewhere (the
+    // walk's middle third left out).
+    for (name, scene) in &scenes[..2] {
+        let t = scene.random_walk(&WalkSpec { samples: 400, seed: 41, step_px: 7.0, images: ImageMode::None, ..WalkSpec::default() })?;
+        let parts = t.seq.parts().to_vec();
+        let ex = t.seq.into_examples();
+        let mut paused = Vec::new();
+        let mut jittered = Vec::new();
+        for (i, e) in ex.iter().enumerate() {
+            paused.push(e.clone());
+            jittered.push(e.clone());
+            if i % 10 == 0 {
+                for k in 1..6 {
+                    paused.push(e.clone());
+                    let mut j = e.clone();
+                    for v in &mut j.param { *v += 1e-9 * k as f64; }
+                    for p in &mut j.shape { p.x += 1e-9 * k as f64; }
+                    jittered.push(j);
+                }
+            }
+        }
+        let n = ex.len();
+        let resumed: Vec<_> = ex.iter().enumerate().filter(|(i, _)| *i < n / 3 || *i >= 2 * n / 3).map(|(_, e)| e.clone()).collect();
+        for (kind, list) in [("paused", paused), ("jittered", jittered), ("resumed", resumed)] {
+            let seq = ExampleSeq::new(list)?.with_parts(parts.clone())?;
+            v.push((format!("{name}_walk_400_{kind}"), World::Arm(scene.clone()), seq, 1.0));
+        }
+    }
     for seed in [21u64, 22] {
         let rail = Rail::new();
         let ex = rail.walk(&RailWalkSpec { samples: 600, seed, ..RailWalkSpec::default() })?;
