@@ -33,9 +33,21 @@ pub(crate) fn tetrahedralize(points: &[[f64; 3]]) -> Vec<[usize; 4]> {
     }
     let (lo, hi) = bounds(order.iter().map(|&i| points[i]));
     let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
-    if extent <= 0.0 {
+    if !(extent > 0.0 && extent.is_finite()) {
         return Vec::new();
     }
+    // The predicates are exact only while their products of five coordinate differences
+    // (the enclosing tetrahedron's included) neither overflow nor underflow. Scaled by a
+    // power of two, which is exact, every predicate has the sign it has unscaled: the
+    // points are scaled so that their extent is about 1, with no coordinate beyond 2^200.
+    let magnitude = lo.iter().chain(&hi).fold(0.0_f64, |m, v| m.max(v.abs()));
+    let mut exponent = extent.log2().floor() as i32;
+    exponent = exponent.max(magnitude.log2().floor() as i32 - 200);
+    let scale = 2.0_f64.powi(-exponent.clamp(-1000, 1000));
+    let scaled: Vec<[f64; 3]> = points.iter().map(|p| p.map(|v| v * scale)).collect();
+    let points = &scaled[..];
+    let (lo, hi) = (lo.map(|v| v * scale), hi.map(|v| v * scale));
+    let extent = extent * scale;
     // Morton order of the distinct points keeps each walk short.
     let cell = |v: f64, k: usize| (((v - lo[k]) / extent) * 1023.0).clamp(0.0, 1023.0) as u32;
     order.sort_by_key(|&i| {
@@ -386,6 +398,44 @@ mod tests {
                     && orient3d(a, b, c, qc) >= 0.0
             });
             assert_eq!(in_tets, hull.contains(&q), "{q:?}");
+        }
+    }
+
+    #[test]
+    fn points_at_any_scale_give_the_tetrahedra_they_give_at_one() {
+        let mut h = 3_u64;
+        let mut next = || {
+            h = splitmix(h);
+            (h >> 11) as f64 / (1_u64 << 53) as f64
+        };
+        let pts: Vec<[f64; 3]> = (0..200).map(|_| [next(), next(), next()]).collect();
+        let want = tetrahedralize(&pts);
+        assert!(!want.is_empty());
+        // Far beyond where a predicate's products of unscaled coordinates overflow (2^205 and
+        // up) or underflow, and off the origin.
+        for (exponent, offset) in [
+            (-900, 0.0),
+            (-200, 3.0),
+            (205, 0.0),
+            (400, -2.0),
+            (900, 0.0),
+        ] {
+            let scale = 2.0_f64.powi(exponent);
+            let shifted: Vec<[f64; 3]> = pts.iter().map(|p| p.map(|v| v + offset)).collect();
+            let moved: Vec<[f64; 3]> = shifted.iter().map(|p| p.map(|v| v * scale)).collect();
+            let got = tetrahedralize(&moved);
+            if offset == 0.0 {
+                assert_eq!(got, want, "2^{exponent}");
+            } else {
+                // Moved off the origin the coordinates round anew: still a tetrahedralization
+                // of the same hull.
+                let total: f64 = got.iter().map(|&t| volume(&shifted, t)).sum();
+                let expected: f64 = want.iter().map(|&t| volume(&shifted, t)).sum();
+                assert!(
+                    (total / expected - 1.0).abs() < 1e-9,
+                    "2^{exponent}: {total} vs {expected}"
+                );
+            }
         }
     }
 
