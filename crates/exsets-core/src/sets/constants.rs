@@ -231,17 +231,31 @@ fn forms_across_parts<'a>(
     if count < MIN_FORM_EXAMPLES {
         return Vec::new();
     }
-    // The parts searched together, and the candidate pairs of points, shared evenly between
-    // them, each with the two parts it spans.
-    let mut part_pairs = Vec::new();
+    // The parts searched together: every two without a size and of as many points, `p`
+    // before `q`, in order of `p` then `q`. They are counted, not listed (a figure of many
+    // parts has about their square of them), and the candidate pairs of points are shared
+    // evenly between them, each with the two parts it spans; every part pair gives a few at
+    // least, so only the first few part pairs are ever visited.
+    let mut groups: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+    let mut place = vec![0; parts.len()];
     for p in (0..parts.len()).filter(|&p| !sized[p]) {
-        for q in (p + 1..parts.len()).filter(|&q| !sized[q] && parts[q] == parts[p]) {
-            part_pairs.push([p, q]);
-        }
+        let group = groups.entry(parts[p]).or_default();
+        place[p] = group.len();
+        group.push(p);
     }
-    let budget = MAX_FORM_CANDIDATES / part_pairs.len().max(1);
+    let part_pairs = groups
+        .values()
+        .map(|g| g.len() * (g.len() - 1) / 2)
+        .fold(0_usize, usize::saturating_add);
+    let budget = MAX_FORM_CANDIDATES / part_pairs.max(1);
     let mut candidates: Vec<([usize; 4], [usize; 2])> = Vec::new();
-    'parts: for &[p, q] in &part_pairs {
+    let later = |p: usize| {
+        groups[&parts[p]][place[p] + 1..]
+            .iter()
+            .map(move |&q| [p, q])
+    };
+    let in_order = (0..parts.len()).filter(|&p| !sized[p]).flat_map(later);
+    'parts: for [p, q] in in_order {
         let local = sample(0, parts[p], budget);
         let at = |part: usize, i: usize| 2 * (starts[part] + i);
         for (k, &i) in local.iter().enumerate() {
