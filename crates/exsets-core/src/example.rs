@@ -68,6 +68,19 @@ pub enum DataError {
         /// The limit ([`ExampleSeq::MAX_PARAM_MAGNITUDE`]).
         limit: f64,
     },
+    /// A contour coordinate is beyond ±[`ExampleSeq::MAX_SHAPE_MAGNITUDE`], where the squared
+    /// differences between contours, summed over their points, would overflow.
+    #[error("example {index}: shape[{component}] is {value:e}, beyond ±{limit:e}")]
+    ShapeTooLarge {
+        /// Index of the example at fault.
+        index: usize,
+        /// Component index inside the shape (`2 * point + axis`).
+        component: usize,
+        /// The offending value.
+        value: f64,
+        /// The limit ([`ExampleSeq::MAX_SHAPE_MAGNITUDE`]).
+        limit: f64,
+    },
     /// Some examples carry an image and others do not.
     #[error("example {index}: has {} image but example 0 {}", if *.has_image { "an" } else { "no" }, if *.has_image { "has none" } else { "has one" })]
     ImagePresence {
@@ -179,31 +192,55 @@ pub struct ExampleSeq {
     parts: Vec<usize>,
 }
 
-/// Distances between consecutive points of `params`, in order.
-pub(crate) fn steps<'a>(params: impl Iterator<Item = &'a [f64]>) -> Vec<f64> {
+/// Distances between consecutive points of `params`, in order, pauses left out: steps no
+/// longer than [`crate::sets::SAME_PARAM_RELATIVE`] of the diagonal of the parameters' box,
+/// within which learning takes two parameters for one (a figure held still, or a recording's
+/// repeated frame, rounded).
+pub(crate) fn moving_steps<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> Vec<f64> {
+    let (mut lo, mut hi) = (Vec::new(), Vec::new());
+    for p in params.clone() {
+        if lo.is_empty() {
+            (lo, hi) = (p.to_vec(), p.to_vec());
+        }
+        for ((l, h), &v) in lo.iter_mut().zip(&mut hi).zip(p) {
+            (*l, *h) = (l.min(v), h.max(v));
+        }
+    }
+    let diagonal = lo
+        .iter()
+        .zip(&hi)
+        .map(|(l, h)| (h - l) * (h - l))
+        .sum::<f64>()
+        .sqrt();
+    let same = if diagonal.is_finite() {
+        crate::sets::SAME_PARAM_RELATIVE * diagonal
+    } else {
+        0.0
+    };
     let mut previous: Option<&[f64]> = None;
     let mut steps = Vec::new();
     for p in params {
         if let Some(q) = previous {
-            steps.push(
-                p.iter()
-                    .zip(q)
-                    .map(|(x, y)| (x - y) * (x - y))
-                    .sum::<f64>()
-                    .sqrt(),
-            );
+            let d = p
+                .iter()
+                .zip(q)
+                .map(|(x, y)| (x - y) * (x - y))
+                .sum::<f64>()
+                .sqrt();
+            if d > same {
+                steps.push(d);
+            }
         }
         previous = Some(p);
     }
     steps
 }
 
-/// Median distance between consecutive points of `params`, pauses (steps of zero) left out
-/// (1 for fewer than two points, or when every step is zero); see
+/// Median distance between consecutive points of `params`, pauses left out
+/// ([`moving_steps`]; 1 for fewer than two points, or when every step is a pause); see
 /// [`ExampleSeq::median_step`].
-pub(crate) fn median_step<'a>(params: impl Iterator<Item = &'a [f64]>) -> f64 {
-    let mut steps = steps(params);
-    steps.retain(|&d| d > 0.0);
+pub(crate) fn median_step<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> f64 {
+    let mut steps = moving_steps(params);
     if steps.is_empty() {
         return 1.0;
     }
@@ -218,6 +255,9 @@ impl ExampleSeq {
     /// The largest parameter component, in magnitude: beyond it the squared distances of the
     /// regions' geometry would overflow.
     pub const MAX_PARAM_MAGNITUDE: f64 = crate::region::MAX_COORD;
+    /// The largest contour coordinate, in magnitude: beyond it the squared differences between
+    /// contours, which the sets' errors and bounds sum over the points, would overflow.
+    pub const MAX_SHAPE_MAGNITUDE: f64 = 1e150;
 
     /// Validates and wraps `examples`.
     ///
@@ -280,6 +320,17 @@ impl ExampleSeq {
                     field: "shape",
                     component,
                     value,
+                });
+            }
+            let mut shape_values = ex.shape.iter().flat_map(|p| [p.x, p.y]).enumerate();
+            if let Some((component, value)) =
+                shape_values.find(|(_, v)| v.abs() > Self::MAX_SHAPE_MAGNITUDE)
+            {
+                return Err(DataError::ShapeTooLarge {
+                    index,
+                    component,
+                    value,
+                    limit: Self::MAX_SHAPE_MAGNITUDE,
                 });
             }
             match (image_size, ex.image.as_ref().map(RgbaImage::dimensions)) {
@@ -369,8 +420,9 @@ impl ExampleSeq {
         self.examples.is_empty()
     }
 
-    /// Median parameter distance between consecutive examples, pauses (steps of zero) left
-    /// out: the trajectory's typical step, the unit of
+    /// Median parameter distance between consecutive examples, pauses (steps of at most
+    /// 10⁻⁹ of the diagonal of the parameters' box, within which learning takes two
+    /// parameters for one) left out: the trajectory's typical step, the unit of
     /// [`crate::RegionRule::SupportRelative`] and of the validated regions' reach. 1 when
     /// there is only one example or every step is zero, so that a multiple of it is always a
     /// usable length.
@@ -447,6 +499,26 @@ mod tests {
         // step is the motion's, not 0 (nor the fallback unit).
         let paused = [0.0, 0.0, 2.0, 2.0, 2.0, 4.0, 4.0, 6.0].map(|x| [x, 0.0]);
         assert_eq!(seq(&paused).median_step(), 2.0);
+        // The same pauses as rounding leaves a repeated frame, up to a billionth of the
+        // box's diagonal (6) off: pauses still. Farther off, they are motion.
+        for (jitter, pause) in [(1e-15, true), (3e-9, true), (1.2e-8, false)] {
+            let near = [
+                0.0,
+                jitter,
+                2.0,
+                2.0 + jitter,
+                2.0 + 2.0 * jitter,
+                4.0,
+                4.0 + jitter,
+                6.0,
+            ];
+            let step = seq(&near.map(|x| [x, 0.0])).median_step();
+            if pause {
+                assert!((step - 2.0).abs() <= 1e-6, "{jitter}: {step}");
+            } else {
+                assert!((step - jitter).abs() <= 1e-15, "{jitter}: {step}");
+            }
+        }
     }
 
     #[test]
@@ -528,6 +600,26 @@ mod tests {
         assert_eq!(
             err.to_string(),
             "example 1: param[1] is 1e308, beyond ±1e150"
+        );
+        // So are the contours, whose squared differences the sets' errors sum.
+        let limit = ExampleSeq::MAX_SHAPE_MAGNITUDE;
+        let mut big = ex(&[1.0], 2);
+        big.shape[0].x = -limit;
+        assert!(ExampleSeq::new(vec![big.clone()]).is_ok());
+        big.shape[1].y = 1e170;
+        let err = ExampleSeq::new(vec![ex(&[0.0], 2), big]).unwrap_err();
+        assert_eq!(
+            err,
+            DataError::ShapeTooLarge {
+                index: 1,
+                component: 3,
+                value: 1e170,
+                limit
+            }
+        );
+        assert_eq!(
+            err.to_string(),
+            "example 1: shape[3] is 1e170, beyond ±1e150"
         );
     }
 

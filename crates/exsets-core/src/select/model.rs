@@ -357,8 +357,8 @@ impl SetModel {
     }
 
     /// The examples' spacing in parameter space: the median distance between the parameters of
-    /// consecutive examples, pauses (steps of zero) left out — a trajectory's typical step.
-    /// Infinite when every example has the same parameter. [`crate::Session`] bounds its lag
+    /// consecutive examples, pauses left out as [`ExampleSeq::median_step`] leaves them — a
+    /// trajectory's typical step. Infinite when every example has the same parameter. [`crate::Session`] bounds its lag
     /// behind the query in this unit.
     #[must_use]
     pub fn spacing(&self) -> f64 {
@@ -387,8 +387,8 @@ pub(crate) const ANSWER_SLACK_OF_EPSILON: f64 = 1.0;
 
 /// [`SetModel::spacing`] of `examples`.
 fn spacing(examples: &ExampleSeq) -> f64 {
-    let mut steps = crate::example::steps(examples.examples().iter().map(|e| e.param.as_slice()));
-    steps.retain(|&d| d > 0.0);
+    let mut steps =
+        crate::example::moving_steps(examples.examples().iter().map(|e| e.param.as_slice()));
     if steps.is_empty() {
         return f64::INFINITY;
     }
@@ -420,6 +420,39 @@ pub(crate) mod tests {
 
     pub(crate) fn block_of(examples: &ExampleSeq, model: &SetModel, set: usize) -> usize {
         usize::from(model.centres(set)[0] >= examples.len() / 2)
+    }
+
+    #[test]
+    fn contours_at_the_largest_coordinates_answer_with_finite_bounds() {
+        use crate::{Example, Synthesizer};
+        // A triangle sliding with a planar parameter, drawn about as far out as examples may
+        // lie (`ExampleSeq::MAX_SHAPE_MAGNITUDE`).
+        let big = 0.98 * ExampleSeq::MAX_SHAPE_MAGNITUDE;
+        let examples: Vec<Example> = (0..60)
+            .map(|i| {
+                let (x, y) = (f64::from(i % 20) * 0.3, f64::from(i / 20));
+                let c = glam::DVec2::new(big * (1.0 + 1e-3 * x), big * (1.0 + 1e-3 * y));
+                let d = big * 1e-2;
+                let shape = vec![
+                    c,
+                    c + glam::DVec2::new(d, 0.0),
+                    c + glam::DVec2::new(0.0, d),
+                ];
+                Example::new(vec![x, y], shape)
+            })
+            .collect();
+        let examples = ExampleSeq::new(examples).unwrap();
+        let learned = learn_trajectory(&examples, LearnParams::new(big * 1e-6)).unwrap();
+        let model = SetModel::new(&examples, &learned).unwrap();
+        for set in 0..model.set_count() {
+            assert!(model.bound(set).ceiling().is_finite(), "set {set}");
+        }
+        for i in 0..40 {
+            let q = [f64::from(i) * 0.25 - 2.0, f64::from(i % 7) * 0.5 - 1.0];
+            let s = model.synthesize(&q).unwrap();
+            assert!(s.shape.iter().all(|p| p.is_finite()), "{q:?}");
+            assert!(s.bound.is_some_and(f64::is_finite), "{q:?}: {:?}", s.bound);
+        }
     }
 
     #[test]
