@@ -197,21 +197,9 @@ pub struct ExampleSeq {
 /// within which learning takes two parameters for one (a figure held still, or a recording's
 /// repeated frame, rounded).
 pub(crate) fn moving_steps<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> Vec<f64> {
-    let (mut lo, mut hi) = (Vec::new(), Vec::new());
-    for p in params.clone() {
-        if lo.is_empty() {
-            (lo, hi) = (p.to_vec(), p.to_vec());
-        }
-        for ((l, h), &v) in lo.iter_mut().zip(&mut hi).zip(p) {
-            (*l, *h) = (l.min(v), h.max(v));
-        }
-    }
-    let diagonal = lo
-        .iter()
-        .zip(&hi)
-        .map(|(l, h)| (h - l) * (h - l))
-        .sum::<f64>()
-        .sqrt();
+    let dim = params.clone().next().map_or(0, <[f64]>::len);
+    let (lo, hi) = crate::region::bbox_of(dim, params.clone());
+    let (diagonal, _) = crate::region::box_scale(&lo, &hi);
     let same = if diagonal.is_finite() {
         crate::sets::SAME_PARAM_RELATIVE * diagonal
     } else {
