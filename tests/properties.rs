@@ -149,12 +149,12 @@ fn any_finite() -> impl Strategy<Value = f64> {
     ]
 }
 
-/// Any parameter component an examples file may hold: any finite `f64` within
-/// ±[`ExampleSeq::MAX_PARAM_MAGNITUDE`], its edges included.
-fn any_param() -> impl Strategy<Value = f64> {
-    let limit = ExampleSeq::MAX_PARAM_MAGNITUDE;
+/// Any finite `f64` within ±`limit`, its edges included: an examples file holds parameter
+/// components within ±[`ExampleSeq::MAX_PARAM_MAGNITUDE`] and contour coordinates within
+/// ±[`ExampleSeq::MAX_SHAPE_MAGNITUDE`].
+fn any_within(limit: f64) -> impl Strategy<Value = f64> {
     prop_oneof![
-        any_finite().prop_filter("within the parameters' limit", move |v| v.abs() <= limit),
+        any_finite().prop_filter("within the limit", move |v| v.abs() <= limit),
         Just(limit),
         Just(-limit),
     ]
@@ -165,8 +165,14 @@ fn records() -> impl Strategy<Value = Vec<format::ExampleRecord>> {
     (1usize..=4, 1usize..=6, 1usize..=8).prop_flat_map(|(dim, points, n)| {
         prop::collection::vec(
             (
-                prop::collection::vec(any_param(), dim),
-                prop::collection::vec([any_finite(), any_finite()], points),
+                prop::collection::vec(any_within(ExampleSeq::MAX_PARAM_MAGNITUDE), dim),
+                prop::collection::vec(
+                    [
+                        any_within(ExampleSeq::MAX_SHAPE_MAGNITUDE),
+                        any_within(ExampleSeq::MAX_SHAPE_MAGNITUDE),
+                    ],
+                    points,
+                ),
             )
                 .prop_map(|(param, shape)| format::ExampleRecord {
                     param,

@@ -363,6 +363,13 @@ pub(crate) const CASES: &[Case] = &[
         cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: field `examples`: example 5: param[1] is 1e308, beyond ±1e150"] }),
     },
     Case {
+        name: "examples_contour_beyond_what_learning_can_square",
+        file: "in.json",
+        input: Input::Examples(|v| v["examples"][2]["shape"][1][0] = json!(-1e170)),
+        lib: Some(Lib { call: load_examples, variant: "Data(ShapeTooLarge { index: 2, component: 2, value: -1e170, limit: 1e150 })", message: &["example 2: shape[2] is -1e170, beyond ±1e150"] }),
+        cli: Some(Cli { args: FIT, code: 1, stderr: &["in.json: field `examples`: example 2: shape[2] is -1e170, beyond ±1e150"] }),
+    },
+    Case {
         name: "examples_wrong_format",
         file: "in.json",
         input: Input::Examples(|v| v["format"] = json!("exsets-model")),
