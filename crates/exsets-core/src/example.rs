@@ -193,18 +193,14 @@ pub struct ExampleSeq {
 }
 
 /// Distances between consecutive points of `params`, in order, pauses left out: steps no
-/// longer than [`crate::sets::SAME_PARAM_RELATIVE`] of the diagonal of the parameters' box,
-/// within which learning takes two parameters for one (a figure held still, or a recording's
-/// repeated frame, rounded).
+/// longer than the distance within which learning takes two parameters for one
+/// ([`crate::sets::same_param_distance`] of the parameters' box), as a figure held still or a
+/// recording's repeated frame, rounded, gives.
 pub(crate) fn moving_steps<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> Vec<f64> {
     let dim = params.clone().next().map_or(0, <[f64]>::len);
     let (lo, hi) = crate::region::bbox_of(dim, params.clone());
     let (diagonal, _) = crate::region::box_scale(&lo, &hi);
-    let same = if diagonal.is_finite() {
-        crate::sets::SAME_PARAM_RELATIVE * diagonal
-    } else {
-        0.0
-    };
+    let same = crate::sets::same_param_distance(diagonal);
     let mut previous: Option<&[f64]> = None;
     let mut steps = Vec::new();
     for p in params {
@@ -412,7 +408,7 @@ impl ExampleSeq {
     /// 10⁻⁹ of the diagonal of the parameters' box, within which learning takes two
     /// parameters for one) left out: the trajectory's typical step, the unit of
     /// [`crate::RegionRule::SupportRelative`] and of the validated regions' reach. 1 when
-    /// there is only one example or every step is zero, so that a multiple of it is always a
+    /// there is only one example or every step is a pause, so that a multiple of it is always a
     /// usable length.
     #[must_use]
     pub fn median_step(&self) -> f64 {

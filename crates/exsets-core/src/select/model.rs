@@ -358,8 +358,8 @@ impl SetModel {
 
     /// The examples' spacing in parameter space: the median distance between the parameters of
     /// consecutive examples, pauses left out as [`ExampleSeq::median_step`] leaves them — a
-    /// trajectory's typical step. Infinite when every example has the same parameter. [`crate::Session`] bounds its lag
-    /// behind the query in this unit.
+    /// trajectory's typical step. Infinite when every example has the same parameter.
+    /// [`crate::Session`] bounds its lag behind the query in this unit.
     #[must_use]
     pub fn spacing(&self) -> f64 {
         self.spacing
