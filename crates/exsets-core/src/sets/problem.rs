@@ -266,7 +266,7 @@ impl Problem {
     }
 
     /// [`Self::evaluate`], given the hull of the members' parameters.
-    fn evaluate_hull(
+    pub(crate) fn evaluate_hull(
         &self,
         rbf: &RbfParams,
         members: Vec<usize>,

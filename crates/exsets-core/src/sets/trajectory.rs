@@ -4,6 +4,7 @@ use super::error::SetError;
 use super::params::ValidLearnParams;
 use super::problem::{Candidate, Problem};
 use crate::rbf::RbfParams;
+use crate::region::Hull;
 
 /// Grows the set of `seed`: the smallest trajectory interval that contains it, has a
 /// non-empty interior and `E_I < ε`, then grown one example at a time at either end while
@@ -58,6 +59,11 @@ pub(crate) fn grow_seed(
 }
 
 /// The smallest interval around `seed` with a non-empty interior and `E_I < ε`.
+///
+/// With a parameter of 3 or more dimensions, where a hull is built by testing each point,
+/// each start's interval keeps its hull for the next length, which only appends a point:
+/// [`Hull::extended`] then tests only its vertices and the new point, and gives the hull a
+/// build from scratch gives. At most `max_seed_len` hulls of at most as many points are kept.
 fn seed_interval(
     problem: &Problem,
     params: &ValidLearnParams,
@@ -68,17 +74,37 @@ fn seed_interval(
     let rbf = &params.params().rbf;
     let shortest = problem.dim() + 2;
     let longest = params.params().max_seed_len.min(limit);
+    let keep_hulls = problem.dim() >= 3;
+    // (start, hull of the interval of the previous length from that start)
+    let mut hulls: Vec<(usize, Hull)> = Vec::new();
     for len in shortest..=longest {
         let first = (seed + 1).saturating_sub(len);
         let last = seed.min(limit - len);
         let mut starts: Vec<usize> = (first..=last).collect();
         // Centred on the seed first: |(2a + len − 1) − 2·seed|, then the earlier start.
         starts.sort_by_key(|&a| ((2 * a + len - 1).abs_diff(2 * seed), a));
+        if !keep_hulls {
+            for a in starts {
+                if let Some(c) = problem.evaluate(rbf, (a..a + len).collect(), epsilon)? {
+                    return Ok(Some(c));
+                }
+            }
+            continue;
+        }
+        let mut kept = Vec::with_capacity(starts.len());
         for a in starts {
-            if let Some(c) = problem.evaluate(rbf, (a..a + len).collect(), epsilon)? {
+            let members: Vec<usize> = (a..a + len).collect();
+            let points: Vec<&[f64]> = members.iter().map(|&i| problem.param(i)).collect();
+            let hull = match hulls.iter().find(|(s, _)| *s == a) {
+                Some((_, shorter)) => shorter.extended(&points)?,
+                None => Hull::try_new(&points)?,
+            };
+            if let Some(c) = problem.evaluate_hull(rbf, members, hull.clone(), epsilon)? {
                 return Ok(Some(c));
             }
+            kept.push((a, hull));
         }
+        hulls = kept;
     }
     Ok(None)
 }
@@ -88,4 +114,94 @@ fn interval_of(set: &Candidate) -> (usize, usize) {
     let lo = set.members.iter().copied().min().unwrap_or(0);
     let hi = set.members.iter().copied().max().map_or(0, |m| m + 1);
     (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::example::{Example, ExampleSeq};
+    use crate::sets::LearnParams;
+    use glam::DVec2;
+
+    /// The seed search as it was before hulls were kept between lengths: every interval's hull
+    /// built from scratch.
+    fn seed_interval_from_scratch(
+        problem: &Problem,
+        params: &ValidLearnParams,
+        seed: usize,
+        limit: usize,
+    ) -> Option<Candidate> {
+        let epsilon = params.params().epsilon;
+        let rbf = &params.params().rbf;
+        for len in problem.dim() + 2..=params.params().max_seed_len.min(limit) {
+            let first = (seed + 1).saturating_sub(len);
+            let last = seed.min(limit - len);
+            let mut starts: Vec<usize> = (first..=last).collect();
+            starts.sort_by_key(|&a| ((2 * a + len - 1).abs_diff(2 * seed), a));
+            for a in starts {
+                if let Some(c) = problem
+                    .evaluate(rbf, (a..a + len).collect(), epsilon)
+                    .unwrap()
+                {
+                    return Some(c);
+                }
+            }
+        }
+        None
+    }
+
+    /// A walk along a space curve, where nearly every example is a vertex of its interval's
+    /// hull, so seeds need long intervals; a smooth contour with a kink across one plane.
+    fn space_curve(n: usize) -> ExampleSeq {
+        let examples = (0..n)
+            .map(|i| {
+                let t = i as f64 * 0.11;
+                let x = [
+                    t.cos() * (2.0 + 0.3 * (3.0 * t).sin()),
+                    t.sin() * 2.0,
+                    0.4 * t,
+                ];
+                let shape = (0..6)
+                    .map(|k| {
+                        let a = f64::from(k);
+                        let kink = if x[2] > 2.0 { 0.8 } else { 0.0 };
+                        DVec2::new(x[0] + a + kink * x[2], x[1] * a - x[2] + kink)
+                    })
+                    .collect();
+                Example::new(x.to_vec(), shape)
+            })
+            .collect();
+        ExampleSeq::new(examples).unwrap()
+    }
+
+    #[test]
+    fn kept_hulls_find_the_seed_intervals_a_search_from_scratch_finds() {
+        let examples = space_curve(80);
+        let problem = Problem::new(&examples);
+        let (mut longer, mut none) = (0, 0);
+        // A tolerant ε, which long intervals pass, and one that none does.
+        for epsilon in [0.5, 1e-9] {
+            let params = LearnParams::new(epsilon).validate().unwrap();
+            for seed in (0..examples.len()).step_by(7) {
+                let kept = seed_interval(&problem, &params, seed, examples.len()).unwrap();
+                let scratch = seed_interval_from_scratch(&problem, &params, seed, examples.len());
+                match (kept, scratch) {
+                    (Some(a), Some(b)) => {
+                        assert_eq!(a.members, b.members, "seed {seed}, ε {epsilon}");
+                        assert_eq!(a.hull_members, b.hull_members, "seed {seed}, ε {epsilon}");
+                        assert_eq!(a.interior_error, b.interior_error);
+                        longer += usize::from(a.members.len() > problem.dim() + 2);
+                    }
+                    (None, None) => none += 1,
+                    (a, b) => panic!(
+                        "seed {seed}, ε {epsilon}: {:?} / {:?}",
+                        a.is_some(),
+                        b.is_some()
+                    ),
+                }
+            }
+        }
+        // Seeds that needed more than the shortest interval, and seeds that found none.
+        assert!(longer >= 10 && none >= 5, "{longer} longer, {none} none");
+    }
 }
