@@ -260,9 +260,24 @@ impl Problem {
         members: Vec<usize>,
         epsilon: f64,
     ) -> Result<Option<Candidate>, SetError> {
-        let points: Vec<&[f64]> = members.iter().map(|&i| self.param(i)).collect();
-        let hull = Hull::try_new(&points)?;
+        let hull = self.hull_of(&members, None)?;
         self.evaluate_hull(rbf, members, hull, epsilon)
+    }
+
+    /// The hull of the parameters of `members`. Given `shorter`, the hull of all but the last
+    /// of them, it is grown by that one ([`Hull::extended`], which in 3 or more dimensions
+    /// tests only `shorter`'s vertices and the new point); otherwise built from scratch. The
+    /// hull is the same either way.
+    pub(crate) fn hull_of(
+        &self,
+        members: &[usize],
+        shorter: Option<&Hull>,
+    ) -> Result<Hull, SetError> {
+        let points: Vec<&[f64]> = members.iter().map(|&i| self.param(i)).collect();
+        Ok(match shorter {
+            Some(h) => h.extended(&points)?,
+            None => Hull::try_new(&points)?,
+        })
     }
 
     /// [`Self::evaluate`], given the hull of the members' parameters.
@@ -509,5 +524,47 @@ mod tests {
         }
         let nan = vec![f64::NAN; 40];
         assert!(!p.is_within(&a, &nan, 1.0));
+    }
+
+    #[test]
+    fn a_hull_grown_a_member_at_a_time_is_the_hull_built_from_scratch() {
+        // 3-D parameters in a deterministic scatter, some inside the others' hull and some
+        // repeated, grown one member at a time as the seed searches do.
+        let mut state = 7_u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            (state >> 11) as f64 / (1_u64 << 53) as f64
+        };
+        let params: Vec<Vec<f64>> = (0..60)
+            .map(|i| {
+                if i % 13 == 12 {
+                    vec![0.5, 0.5, 0.5]
+                } else {
+                    vec![next(), next(), 0.3 * next()]
+                }
+            })
+            .collect();
+        let examples = ExampleSeq::new(
+            params
+                .iter()
+                .map(|x| crate::Example::new(x.clone(), vec![glam::DVec2::new(x[0], x[1]); 3]))
+                .collect(),
+        )
+        .unwrap();
+        let p = Problem::new(&examples);
+        let mut grown: Option<Hull> = None;
+        let mut interior = 0;
+        for len in 1..=examples.len() {
+            let members: Vec<usize> = (0..len).collect();
+            let scratch = p.hull_of(&members, None).unwrap();
+            let hull = p.hull_of(&members, grown.as_ref()).unwrap();
+            assert_eq!(hull.vertices(), scratch.vertices(), "{len} members");
+            assert_eq!(hull.interior(), scratch.interior(), "{len} members");
+            interior = hull.interior().len();
+            grown = Some(hull);
+        }
+        assert!(interior > 20, "{interior} interior");
     }
 }

@@ -94,11 +94,8 @@ fn seed_interval(
         let mut kept = Vec::with_capacity(starts.len());
         for a in starts {
             let members: Vec<usize> = (a..a + len).collect();
-            let points: Vec<&[f64]> = members.iter().map(|&i| problem.param(i)).collect();
-            let hull = match hulls.iter().find(|(s, _)| *s == a) {
-                Some((_, shorter)) => shorter.extended(&points)?,
-                None => Hull::try_new(&points)?,
-            };
+            let shorter = hulls.iter().find(|(s, _)| *s == a).map(|(_, h)| h);
+            let hull = problem.hull_of(&members, shorter)?;
             if let Some(c) = problem.evaluate_hull(rbf, members, hull.clone(), epsilon)? {
                 return Ok(Some(c));
             }

@@ -31,11 +31,19 @@ pub(crate) fn grow_seed(
     let shortest = problem.dim() + 2;
     let longest = params.params().max_seed_len.min(n);
     let mut set = None;
+    // With a parameter of 3 or more dimensions, each group's hull is grown from the one
+    // before, which lacks only its last member ([`Problem::hull_of`]).
+    let keep_hull = problem.dim() >= 3;
+    let mut shorter = None;
     for len in shortest..=longest {
-        if let Some(c) = problem.evaluate(rbf, by_distance[..len].to_vec(), epsilon)? {
+        let members = by_distance[..len].to_vec();
+        let hull = problem.hull_of(&members, shorter.as_ref())?;
+        let kept = keep_hull.then(|| hull.clone());
+        if let Some(c) = problem.evaluate_hull(rbf, members, hull, epsilon)? {
             set = Some(c);
             break;
         }
+        shorter = kept;
     }
     let Some(mut set) = set else {
         return Ok(None);
