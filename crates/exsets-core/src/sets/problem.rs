@@ -250,10 +250,8 @@ impl Problem {
         Ok(())
     }
 
-    /// Evaluates the set `members` (global indices): its hull, the network on the hull
-    /// members, and `E_I`. Returns `None` when the set cannot be used: empty interior, or hull
-    /// members that do not determine the network (too few, or affinely dependent for the tail).
-    /// Stops early, returning `None`, as soon as an interior error reaches `epsilon`.
+    /// [`Self::evaluate_hull`] with the hull built from scratch.
+    #[cfg(test)]
     pub(crate) fn evaluate(
         &self,
         rbf: &RbfParams,
@@ -280,7 +278,11 @@ impl Problem {
         })
     }
 
-    /// [`Self::evaluate`], given the hull of the members' parameters.
+    /// Evaluates the set `members` (global indices), given `hull`, the hull of their
+    /// parameters ([`Self::hull_of`]): the network on the hull members, and `E_I`. Returns
+    /// `None` when the set cannot be used: empty interior, or hull members that do not
+    /// determine the network (too few, or affinely dependent for the tail). Stops early,
+    /// returning `None`, as soon as an interior error reaches `epsilon`.
     pub(crate) fn evaluate_hull(
         &self,
         rbf: &RbfParams,

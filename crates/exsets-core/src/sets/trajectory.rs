@@ -83,23 +83,16 @@ fn seed_interval(
         let mut starts: Vec<usize> = (first..=last).collect();
         // Centred on the seed first: |(2a + len − 1) − 2·seed|, then the earlier start.
         starts.sort_by_key(|&a| ((2 * a + len - 1).abs_diff(2 * seed), a));
-        if !keep_hulls {
-            for a in starts {
-                if let Some(c) = problem.evaluate(rbf, (a..a + len).collect(), epsilon)? {
-                    return Ok(Some(c));
-                }
-            }
-            continue;
-        }
-        let mut kept = Vec::with_capacity(starts.len());
+        let mut kept = Vec::new();
         for a in starts {
             let members: Vec<usize> = (a..a + len).collect();
             let shorter = hulls.iter().find(|(s, _)| *s == a).map(|(_, h)| h);
             let hull = problem.hull_of(&members, shorter)?;
-            if let Some(c) = problem.evaluate_hull(rbf, members, hull.clone(), epsilon)? {
+            let keep = keep_hulls.then(|| hull.clone());
+            if let Some(c) = problem.evaluate_hull(rbf, members, hull, epsilon)? {
                 return Ok(Some(c));
             }
-            kept.push((a, hull));
+            kept.extend(keep.map(|h| (a, h)));
         }
         hulls = kept;
     }
