@@ -196,7 +196,7 @@ pub struct ExampleSeq {
 /// longer than the distance within which learning takes two parameters for one
 /// ([`crate::sets::same_param_distance`] of the parameters' box), as a figure held still or a
 /// recording's repeated frame, rounded, gives.
-pub(crate) fn moving_steps<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> Vec<f64> {
+fn moving_steps<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> Vec<f64> {
     let dim = params.clone().next().map_or(0, <[f64]>::len);
     let (lo, hi) = crate::region::bbox_of(dim, params.clone());
     let (diagonal, _) = crate::region::box_scale(&lo, &hi);
@@ -221,15 +221,19 @@ pub(crate) fn moving_steps<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) 
 }
 
 /// Median distance between consecutive points of `params`, pauses left out
-/// ([`moving_steps`]; 1 for fewer than two points, or when every step is a pause); see
-/// [`ExampleSeq::median_step`].
-pub(crate) fn median_step<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> f64 {
+/// ([`moving_steps`]); `None` for fewer than two points, or when every step is a pause.
+pub(crate) fn moving_median<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> Option<f64> {
     let mut steps = moving_steps(params);
     if steps.is_empty() {
-        return 1.0;
+        return None;
     }
-    steps.sort_unstable_by(f64::total_cmp);
-    steps[steps.len() / 2]
+    let mid = steps.len() / 2;
+    Some(*steps.select_nth_unstable_by(mid, f64::total_cmp).1)
+}
+
+/// [`moving_median`], 1 where it has none; see [`ExampleSeq::median_step`].
+pub(crate) fn median_step<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> f64 {
+    moving_median(params).unwrap_or(1.0)
 }
 
 impl ExampleSeq {

@@ -387,13 +387,8 @@ pub(crate) const ANSWER_SLACK_OF_EPSILON: f64 = 1.0;
 
 /// [`SetModel::spacing`] of `examples`.
 fn spacing(examples: &ExampleSeq) -> f64 {
-    let mut steps =
-        crate::example::moving_steps(examples.examples().iter().map(|e| e.param.as_slice()));
-    if steps.is_empty() {
-        return f64::INFINITY;
-    }
-    let mid = steps.len() / 2;
-    *steps.select_nth_unstable_by(mid, f64::total_cmp).1
+    crate::example::moving_median(examples.examples().iter().map(|e| e.param.as_slice()))
+        .unwrap_or(f64::INFINITY)
 }
 
 pub(crate) fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
