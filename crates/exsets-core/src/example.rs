@@ -192,15 +192,30 @@ pub struct ExampleSeq {
     parts: Vec<usize>,
 }
 
+/// Parameters within this fraction of the diagonal of the parameters' bounding box of each
+/// other are the same parameter (the relative tolerance [`crate::region::Tolerance`] uses by
+/// default): learning merges them, and a step between them is a pause.
+pub(crate) const SAME_PARAM_RELATIVE: f64 = 1e-9;
+
+/// The distance within which two parameters are the same ([`SAME_PARAM_RELATIVE`]), for
+/// parameters whose bounding box has `diagonal`: 0 where the diagonal overflowed.
+pub(crate) fn same_param_distance(diagonal: f64) -> f64 {
+    if diagonal.is_finite() {
+        SAME_PARAM_RELATIVE * diagonal
+    } else {
+        0.0
+    }
+}
+
 /// Distances between consecutive points of `params`, in order, pauses left out: steps no
 /// longer than the distance within which learning takes two parameters for one
-/// ([`crate::sets::same_param_distance`] of the parameters' box), as a figure held still or a
-/// recording's repeated frame, rounded, gives.
+/// ([`same_param_distance`] of the parameters' box), as a figure held still or a recording's
+/// repeated frame, rounded, gives.
 fn moving_steps<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> Vec<f64> {
     let dim = params.clone().next().map_or(0, <[f64]>::len);
     let (lo, hi) = crate::region::bbox_of(dim, params.clone());
     let (diagonal, _) = crate::region::box_scale(&lo, &hi);
-    let same = crate::sets::same_param_distance(diagonal);
+    let same = same_param_distance(diagonal);
     let mut previous: Option<&[f64]> = None;
     let mut steps = Vec::new();
     for p in params {

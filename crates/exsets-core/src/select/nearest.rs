@@ -208,7 +208,7 @@ impl NearestExamples {
         // `n` fits a `u32` (checked above).
         let index = order.iter().map(|&i| i as u32).collect();
         let diagonal = extent.iter().map(|e| e * e).sum::<f64>().sqrt();
-        let same = crate::sets::same_param_distance(diagonal);
+        let same = crate::example::same_param_distance(diagonal);
         let mut near = Self {
             dim,
             values,

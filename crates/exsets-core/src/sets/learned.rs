@@ -98,29 +98,15 @@ fn learn_with(
     })
 }
 
-/// Parameters within this fraction of the diagonal of the parameters' bounding box of each
-/// other are the same parameter (the relative tolerance [`crate::region::Tolerance`] uses by default).
-pub(crate) const SAME_PARAM_RELATIVE: f64 = 1e-9;
-
-/// The distance within which two parameters are the same ([`SAME_PARAM_RELATIVE`]), for
-/// parameters whose bounding box has `diagonal`: 0 where the diagonal overflowed.
-pub(crate) fn same_param_distance(diagonal: f64) -> f64 {
-    if diagonal.is_finite() {
-        SAME_PARAM_RELATIVE * diagonal
-    } else {
-        0.0
-    }
-}
-
 /// Merges repeated parameters — a figure that pauses gives them — into the first example at
-/// that parameter: an example within [`SAME_PARAM_RELATIVE`] of an earlier kept one whose
-/// appearance lies within `epsilon` of it adds nothing and is left out of learning (it is
-/// answered as its representative is). One whose appearance differs by more is the paper's
-/// "same parameter, two appearances" and stays: the set criterion keeps the two apart, since
-/// no network reproduces both. Returns the examples learning sees, ascending; `None` when
+/// that parameter: an example within [`crate::example::SAME_PARAM_RELATIVE`] of an earlier
+/// kept one whose appearance lies within `epsilon` of it adds nothing and is left out of
+/// learning (it is answered as its representative is). One whose appearance differs by more
+/// is the paper's "same parameter, two appearances" and stays: the set criterion keeps the
+/// two apart, since no network reproduces both. Returns the examples learning sees, ascending; `None` when
 /// nothing merges.
 fn merge_duplicates(problem: &Problem, epsilon: f64) -> Option<Vec<usize>> {
-    let tol = same_param_distance(problem.param_diagonal());
+    let tol = crate::example::same_param_distance(problem.param_diagonal());
     let pairs = problem.near_pairs(tol);
     if pairs.is_empty() {
         return None;

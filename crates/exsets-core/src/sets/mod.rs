@@ -37,7 +37,6 @@ pub(crate) use bound::{Near, Neighbourhoods, appearance_diameter, nearest_distan
 pub use error::SetError;
 pub use example_set::ExampleSet;
 pub use incremental::{Learner, Pushed};
-pub(crate) use learned::same_param_distance;
 pub use learned::{LearnDiagnostics, LearnedSets, learn_trajectory, learn_unordered};
 pub use params::{Centres, LearnParams, RegionRule, Seeds};
 pub use report::{LearnReport, SetSummary};
