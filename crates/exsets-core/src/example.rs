@@ -220,12 +220,7 @@ fn moving_steps<'a>(params: impl Iterator<Item = &'a [f64]> + Clone) -> Vec<f64>
     let mut steps = Vec::new();
     for p in params {
         if let Some(q) = previous {
-            let d = p
-                .iter()
-                .zip(q)
-                .map(|(x, y)| (x - y) * (x - y))
-                .sum::<f64>()
-                .sqrt();
+            let d = crate::region::dist2(p, q).sqrt();
             if d > same {
                 steps.push(d);
             }

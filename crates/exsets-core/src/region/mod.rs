@@ -39,5 +39,5 @@ pub use support::SupportRegion;
 pub use tolerance::Tolerance;
 
 pub(crate) use delaunay3::tetrahedralize;
-pub(crate) use points::{MAX_COORD, bbox_of, box_scale, lexicographic};
+pub(crate) use points::{MAX_COORD, bbox_of, box_scale, dist2, lexicographic};
 pub(crate) use wolfe::nearest_in_hull_of_all;

@@ -5,7 +5,8 @@ use rayon::prelude::*;
 
 use super::cells::Candidate;
 use super::error::{SelectError, check_query};
-use super::model::{Cover, SetModel, squared_distance};
+use super::model::{Cover, SetModel};
+use super::squared_distance;
 use super::synthesis::{Synthesis, Synthesizer};
 
 /// Who may answer a query outside the region of the set chosen for it, where the model checks

@@ -14,9 +14,9 @@ mod nearest;
 mod session;
 mod synthesis;
 
+pub(crate) use crate::region::dist2 as squared_distance;
 pub use error::SelectError;
 pub(crate) use error::check_query;
 pub use model::SetModel;
-pub(crate) use model::squared_distance;
 pub use session::{DEFAULT_LAG, DEFAULT_PATIENCE, Session, Transition, TransitionReason};
 pub use synthesis::{Synthesis, Synthesizer};

@@ -391,10 +391,6 @@ fn spacing(examples: &ExampleSeq) -> f64 {
         .unwrap_or(f64::INFINITY)
 }
 
-pub(crate) fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
-}
-
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;

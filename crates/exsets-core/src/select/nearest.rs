@@ -18,7 +18,7 @@
 //! columns, each query solves its neighbourhood's system on the stack instead, to the same
 //! weights.
 
-use super::model::squared_distance;
+use super::squared_distance;
 use crate::example::ExampleSeq;
 use crate::rbf::simd::blend_rows_with;
 use crate::rbf::{Kernel, RbfParams, Tail};
