@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
 """Extract both arms of a BVH motion-capture recording for the bench's recorded-motion scenes.
 
-Writes assets/mocap/cmu_141_16_arms.csv: per kept frame, the shoulder, elbow and wrist of each
-arm, in centimetres, in the frame of that arm's clavicle (the parent of the upper-arm joint).
-In that frame the shoulder stays put and the elbow and wrist move only with the recorded
+Writes an extract (by default assets/mocap/cmu_141_16_arms.csv; the bench's other one,
+cmu_141_30_arms.csv, with --out): per kept frame, the shoulder, elbow and wrist of each arm,
+in centimetres, in the frame of that arm's clavicle (the parent of the upper-arm joint). In that
+frame the shoulder stays put and the elbow and wrist move only with the recorded
 rotations of the upper arm and forearm, so the arm is a two-bone chain whose bone lengths are
 the recording's own: the bench's validity check rebuilds them from the synthesized outlines.
 
-The source is CMU Graphics Lab Motion Capture Database subject 141, trial 16, as converted to
-BVH (one file of the una-dinosauria/cmu-mocap collection, data/141/141_16.bvh). Its units are
-the CMU skeletons' (1/0.45 inch); they are converted to centimetres here.
+The sources are CMU Graphics Lab Motion Capture Database subject 141, trials 16 and 30, as
+converted to BVH (files of the una-dinosauria/cmu-mocap collection, data/141/141_16.bvh and
+data/141/141_30.bvh). Their units are the CMU skeletons' (1/0.45 inch); they are converted to
+centimetres here.
 
 Usage: python3 scripts/mocap_extract.py SOURCE.bvh [--every N] [--out PATH]
 (from the repository root; numpy only).

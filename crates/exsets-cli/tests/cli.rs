@@ -417,11 +417,16 @@ fn quick_bench_writes_every_output() {
     assert!(!d.join("b/images_cluttered_walk.png").exists());
     let report = read_json(&d.join("b/report.json"));
     let scenes = report["scenes"].as_array().expect("scenes");
-    assert_eq!(scenes.len(), 12);
+    assert_eq!(scenes.len(), 14);
     let held_out = scenes.iter().filter(|s| s["role"] == "held_out").count();
-    assert_eq!(held_out, 9);
+    assert_eq!(held_out, 11);
     // The recorded arm knows no truth between its frames: a frontier, no calibration.
-    for name in ["recorded_arm", "recorded_arm_3d"] {
+    for name in [
+        "recorded_arm",
+        "recorded_arm_3d",
+        "recorded_arm_141_30",
+        "recorded_arm_141_30_3d",
+    ] {
         let scene = scenes
             .iter()
             .find(|s| s["name"] == name)

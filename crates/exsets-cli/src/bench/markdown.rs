@@ -188,9 +188,10 @@ pub(super) fn markdown(r: &Report) -> String {
          (the RBF baselines never clamp). Bound exceeded: of the answers with an error bound, those whose \
          true error (RMS distance to the true arm at the parameter used) is above it. Sets use ε = 1 px on the arm scenes, a linear kernel with an affine tail; the \
          support mode's max edge is 4 × the median step between consecutive examples.\n\n\
-         The *recorded_arm* scenes are an arm of a motion-capture recording (CMU subject 141, \
-         trial 16; `assets/mocap/`) drawn as its two bones' outlines in a front and a side \
-         view, asked by the wrist's position in centimetres: there a figure is invalid when a \
+         The *recorded_arm* scenes are the right arm of two motion-capture recordings of one \
+         person (CMU subject 141: trial 16, and trial 30 for the `recorded_arm_141_30` scenes; \
+         `assets/mocap/`) drawn as its two bones' outlines in a front and a side view, asked \
+         by the wrist's position in centimetres: there a figure is invalid when a \
          bone rebuilt from the two views is more than {}% off its recorded length, answered \
          when valid with its wrist within 1 cm, the validity error is the larger relative \
          length error, ε is {} cm (the contour's RMS change when a bone is that much longer is about 0.21 cm), and no bound calibration is reported (no truth is known \

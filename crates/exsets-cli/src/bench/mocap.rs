@@ -1,5 +1,6 @@
 //! Held-out scenes from recorded human motion: an arm of a public motion-capture recording
-//! (`assets/mocap/`), drawn as the outlines of its two bones in a front and a side view.
+//! (`assets/mocap/`, two trials), drawn as the outlines of its two bones in a front and a side
+//! view.
 //!
 //! The parameter is the wrist's position in centimetres, in the frame of the arm's clavicle:
 //! `(x, z)`, the horizontal plane (the wrist's height is free, as a person's is), or
@@ -15,9 +16,30 @@ use glam::{DVec2, DVec3};
 
 use super::score::{Judge, Queries, Verdict, percentile};
 
-/// The extract: per kept frame, each arm's shoulder, elbow and wrist (see
+/// A recorded trial's extract: per kept frame, each arm's shoulder, elbow and wrist (see
 /// `scripts/mocap_extract.py`, which wrote it, and `assets/mocap/README.md`).
-const RECORDING: &str = include_str!("../../../../assets/mocap/cmu_141_16_arms.csv");
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Recording {
+    /// The trial, as the database numbers it: `subject_trial`.
+    pub(crate) trial: &'static str,
+    text: &'static str,
+}
+
+/// CMU subject 141, trial 16: 299 frames.
+pub(crate) const TRIAL_141_16: Recording = Recording {
+    trial: "141_16",
+    text: include_str!("../../../../assets/mocap/cmu_141_16_arms.csv"),
+};
+
+/// CMU subject 141, trial 30: 721 frames of the same person, a longer motion.
+pub(crate) const TRIAL_141_30: Recording = Recording {
+    trial: "141_30",
+    text: include_str!("../../../../assets/mocap/cmu_141_30_arms.csv"),
+};
+
+/// Every recording the bench holds.
+#[cfg(test)]
+const RECORDINGS: [Recording; 2] = [TRIAL_141_16, TRIAL_141_30];
 
 /// A figure is invalid when a bone rebuilt from its outlines is off its recorded length by
 /// more than this fraction.
@@ -39,8 +61,8 @@ const WIDTHS: [f64; 2] = [10.0, 8.0];
 /// Where the side view is drawn, beside the front view, centimetres along x.
 const SIDE_VIEW_OFFSET: f64 = 100.0;
 
-/// The columns of the arm the scenes use: the right, which reaches about; the recording's
-/// left arm stays within a few centimetres.
+/// The columns of the arm the scenes use: the right, which reaches about; trial 16's left arm
+/// stays within a few centimetres.
 const ARM: &str = "right_";
 
 /// One recorded pose: shoulder, elbow, wrist.
@@ -176,12 +198,13 @@ fn rebuild(shape: &[DVec2]) -> Result<Pose> {
 }
 
 impl Recorded {
-    /// The recording's arm, asked by the wrist's position in `dims` (2 or 3) coordinates.
-    pub(crate) fn new(dims: usize) -> Result<Self> {
+    /// The arm of `recording`, asked by the wrist's position in `dims` (2 or 3) coordinates.
+    pub(crate) fn new(recording: Recording, dims: usize) -> Result<Self> {
         if !(dims == 2 || dims == 3) {
             bail!("a recorded arm has a 2-D or a 3-D parameter, not {dims}-D");
         }
-        let poses = poses(RECORDING, ARM)?;
+        let poses =
+            poses(recording.text, ARM).with_context(|| format!("recording {}", recording.trial))?;
         ensure!(poses.len() >= 8, "the recording has {} frames", poses.len());
         let bone = |k: usize| median(poses.iter().map(|p| p[k].distance(p[k + 1])).collect());
         Ok(Self {
@@ -299,8 +322,8 @@ mod tests {
     /// recording, whose elbows differ, are not.
     #[test]
     fn recorded_frames_are_valid_and_blends_of_distant_frames_are_not() {
-        {
-            let arm = Recorded::new(2).unwrap();
+        for recording in RECORDINGS {
+            let arm = Recorded::new(recording, 2).unwrap();
             let seq = arm.examples().unwrap();
             for e in seq.examples() {
                 let v = arm.judge(&e.param, &e.shape).unwrap();
@@ -326,8 +349,8 @@ mod tests {
                     invalid += usize::from(!arm.judge(&q, &blend).unwrap().valid);
                 }
             }
-            assert!(pairs > 20, "{pairs}");
-            assert_eq!(invalid, pairs);
+            assert!(pairs > 20, "{}: {pairs}", recording.trial);
+            assert_eq!(invalid, pairs, "{}", recording.trial);
         }
     }
 
@@ -335,22 +358,25 @@ mod tests {
     /// the contour's RMS change when the forearm (the shorter bone) is 3 % longer.
     #[test]
     fn epsilon_is_just_below_the_validity_threshold() {
-        let arm = Recorded::new(2).unwrap();
-        let changes = arm
-            .poses
-            .iter()
-            .map(|p| {
-                let longer = [p[0], p[1], p[1] + (p[2] - p[1]) * (1.0 + LENGTH_TOLERANCE)];
-                let (a, b) = (contour(p), contour(&longer));
-                let squares: f64 = a.iter().zip(&b).map(|(x, y)| x.distance_squared(*y)).sum();
-                (squares / a.len() as f64).sqrt()
-            })
-            .collect();
-        let threshold = median(changes);
-        assert!(
-            (0.8 * threshold..threshold).contains(&EPSILON_CM),
-            "{threshold}"
-        );
+        for recording in RECORDINGS {
+            let arm = Recorded::new(recording, 2).unwrap();
+            let changes = arm
+                .poses
+                .iter()
+                .map(|p| {
+                    let longer = [p[0], p[1], p[1] + (p[2] - p[1]) * (1.0 + LENGTH_TOLERANCE)];
+                    let (a, b) = (contour(p), contour(&longer));
+                    let squares: f64 = a.iter().zip(&b).map(|(x, y)| x.distance_squared(*y)).sum();
+                    (squares / a.len() as f64).sqrt()
+                })
+                .collect();
+            let threshold = median(changes);
+            assert!(
+                (0.8 * threshold..threshold).contains(&EPSILON_CM),
+                "{}: {threshold}",
+                recording.trial
+            );
+        }
     }
 
     /// The default answers every query of the 2-D scene with a valid arm where it clamps,
@@ -359,27 +385,30 @@ mod tests {
     #[test]
     fn clamped_answers_are_vouched_for_and_valid() {
         use exsets_core::{LearnParams, SetModel, Synthesizer, learn_trajectory};
-        let arm = Recorded::new(2).unwrap();
-        let seq = arm.examples().unwrap();
-        let learned = learn_trajectory(&seq, LearnParams::new(EPSILON_CM)).unwrap();
-        let model = SetModel::new(&seq, &learned).unwrap();
-        let queries = arm.queries(&seq, 24).unwrap();
-        let mut clamped = 0;
-        for q in &queries.params {
-            let s = model.synthesize(q).unwrap();
-            if !s.clamped {
-                continue;
+        for recording in RECORDINGS {
+            let arm = Recorded::new(recording, 2).unwrap();
+            let seq = arm.examples().unwrap();
+            let learned = learn_trajectory(&seq, LearnParams::new(EPSILON_CM)).unwrap();
+            let model = SetModel::new(&seq, &learned).unwrap();
+            let queries = arm.queries(&seq, 24).unwrap();
+            let mut clamped = 0;
+            for q in &queries.params {
+                let s = model.synthesize(q).unwrap();
+                if !s.clamped {
+                    continue;
+                }
+                clamped += 1;
+                let set = s.set.unwrap();
+                let vouched = model.leave_out_bound_at(set, &s.param_used);
+                let at_centre = vouched <= model.bound(set).floor();
+                assert!(vouched <= EPSILON_CM * (1.0 + 1e-9) || at_centre, "{s:?}");
+                assert!(vouched <= s.bound.unwrap(), "{s:?}");
+                assert!(model.region(set).contains(&s.param_used));
+                assert!(arm.judge(q, &s.shape).unwrap().valid, "{q:?}");
             }
-            clamped += 1;
-            let set = s.set.unwrap();
-            let vouched = model.leave_out_bound_at(set, &s.param_used);
-            let at_centre = vouched <= model.bound(set).floor();
-            assert!(vouched <= EPSILON_CM * (1.0 + 1e-9) || at_centre, "{s:?}");
-            assert!(vouched <= s.bound.unwrap(), "{s:?}");
-            assert!(model.region(set).contains(&s.param_used));
-            assert!(arm.judge(q, &s.shape).unwrap().valid, "{q:?}");
+            let trial = recording.trial;
+            assert!(clamped > queries.params.len() / 2, "{trial}: {clamped}");
         }
-        assert!(clamped > queries.params.len() / 2, "{clamped}");
     }
 
     #[test]
@@ -398,8 +427,8 @@ mod tests {
 
     #[test]
     fn queries_are_reachable_and_some_lie_outside_the_hull() {
-        for dims in [2, 3] {
-            let arm = Recorded::new(dims).unwrap();
+        for (recording, dims) in RECORDINGS.into_iter().flat_map(|r| [(r, 2), (r, 3)]) {
+            let arm = Recorded::new(recording, dims).unwrap();
             let seq = arm.examples().unwrap();
             let q = arm.queries(&seq, 20).unwrap();
             assert!(q.params.iter().all(|p| p.len() == dims));

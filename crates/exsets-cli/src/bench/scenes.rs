@@ -8,7 +8,7 @@ use armsim::{
 use exsets_core::ExampleSeq;
 use glam::DVec2;
 
-use super::mocap::Recorded;
+use super::mocap::{Recorded, Recording, TRIAL_141_16, TRIAL_141_30};
 use armsim::{Rail, RailWalkSpec};
 
 /// Who may look at a scene's results when defaults are chosen.
@@ -145,10 +145,10 @@ fn with_holes(t: Result<Trajectory>, holes: &[(DVec2, f64)]) -> Result<Trajector
     Ok(t)
 }
 
-/// A held-out scene of the recorded arm, asked in `dims` coordinates: every recorded frame
-/// is an example, whatever `quick` says (the recording is short).
-fn recorded(name: &'static str, dims: usize) -> Result<Case> {
-    let arm = Recorded::new(dims).with_context(|| format!("scene {name}"))?;
+/// A held-out scene of the recorded arm of `recording`, asked in `dims` coordinates: every
+/// recorded frame is an example, whatever `quick` says (the recordings are short).
+fn recorded(name: &'static str, recording: Recording, dims: usize) -> Result<Case> {
+    let arm = Recorded::new(recording, dims).with_context(|| format!("scene {name}"))?;
     Ok(Case {
         name,
         role: Role::HeldOut,
@@ -258,8 +258,10 @@ pub(crate) fn cases(quick: bool) -> Result<Vec<Case>> {
                 0.5,
             ),
         )?,
-        recorded("recorded_arm", 2)?,
-        recorded("recorded_arm_3d", 3)?,
+        recorded("recorded_arm", TRIAL_141_16, 2)?,
+        recorded("recorded_arm_3d", TRIAL_141_16, 3)?,
+        recorded("recorded_arm_141_30", TRIAL_141_30, 2)?,
+        recorded("recorded_arm_141_30_3d", TRIAL_141_30, 3)?,
         {
             let rail = Rail::new();
             let examples = rail
