@@ -119,6 +119,15 @@ impl Basis {
         })
     }
 
+    /// This basis with centre `x` after the others, in the same normalisation of the tail
+    /// (not the grown box's). `x` must have the basis's dimension.
+    pub(crate) fn with_centre(&self, x: &[f64]) -> Self {
+        debug_assert_eq!(x.len(), self.dim);
+        let mut grown = self.clone();
+        grown.centres.extend_from_slice(x);
+        grown
+    }
+
     pub(crate) fn kernel(&self) -> Kernel {
         self.kernel
     }

@@ -23,5 +23,6 @@ mod solve;
 pub use cardinal::CardinalRbf;
 pub use error::RbfError;
 pub use kernel::{Kernel, Tail};
+pub(crate) use network::Bordered;
 pub use network::Rbf;
 pub use params::{RbfParams, SolveMethod, Solver};

@@ -9,7 +9,10 @@ use super::params::{RbfParams, Solver, ValidRbfParams};
 use super::simd::{Coefficient, all_finite};
 use super::solve::{Factor, solve};
 
+mod bordered;
 mod leave_out;
+
+pub(crate) use bordered::Bordered;
 
 /// Queries per block in batch evaluation. Fixed, so a batch's result does not depend on the
 /// number of threads.

@@ -61,7 +61,7 @@ pub(crate) struct Solution {
 }
 
 /// The row-major system matrix.
-fn system_matrix(basis: &Basis, smoothing: f64) -> Vec<f64> {
+pub(crate) fn system_matrix(basis: &Basis, smoothing: f64) -> Vec<f64> {
     let (n, q, size) = (basis.n(), basis.q(), basis.size());
     let kernel = basis.kernel();
     let mut a = vec![0.0; size * size];

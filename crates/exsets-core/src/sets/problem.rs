@@ -5,7 +5,7 @@ use std::ops::ControlFlow;
 
 use super::error::SetError;
 use crate::example::ExampleSeq;
-use crate::rbf::{Rbf, RbfError, RbfParams};
+use crate::rbf::{Bordered, Rbf, RbfError, RbfParams};
 use crate::region::Hull;
 
 /// Examples flattened for learning: row-major parameters (`n × d`) and appearances (`n × m`).
@@ -301,6 +301,22 @@ impl Problem {
             }
             Err(e) => return Err(e.into()),
         };
+        self.evaluate_network(members, hull, hull_members, (net, None), epsilon)
+    }
+
+    /// The rest of [`Self::evaluate_hull`], given the network on the hull members (and what
+    /// it keeps for bordering, [`Candidate::bordered`]): `E_I`, stopping early as it does.
+    fn evaluate_network(
+        &self,
+        members: Vec<usize>,
+        hull: Hull,
+        hull_members: Vec<usize>,
+        (net, bordered): (Rbf, Option<Bordered>),
+        epsilon: f64,
+    ) -> Result<Option<Candidate>, SetError> {
+        if hull.interior().is_empty() {
+            return Ok(None);
+        }
         let interior = hull.interior();
         let mut interior_error = 0.0_f64;
         let mut rejected = false;
@@ -324,6 +340,7 @@ impl Problem {
             hull,
             hull_members,
             net,
+            bordered,
             interior_error,
         }))
     }
@@ -355,7 +372,29 @@ impl Problem {
         // The hull was built when the set last grew outwards; the members added since lie in it.
         let points: Vec<&[f64]> = members.iter().map(|&i| self.param(i)).collect();
         let hull = set.hull.extended(&points)?;
-        Ok(self.evaluate_hull(rbf, members, hull, epsilon)?.map(|c| {
+        // Where the hull only gains `p`, the network gains it as a centre by bordering its
+        // system, not by a new fit ([`Rbf::bordered`]).
+        let appended = hull.vertices().len() == set.hull_members.len() + 1
+            && hull.vertices().last().is_some_and(|&v| members[v] == p)
+            && hull
+                .vertices()
+                .iter()
+                .zip(&set.hull_members)
+                .all(|(&v, &h)| members[v] == h);
+        let grown = if appended {
+            set.net
+                .bordered(set.bordered.as_ref(), self.param(p), self.appearance(p))
+        } else {
+            None
+        };
+        let evaluated = match grown {
+            Some((net, kept)) => {
+                let hull_members = hull.vertices().iter().map(|&v| members[v]).collect();
+                self.evaluate_network(members, hull, hull_members, (net, Some(kept)), epsilon)?
+            }
+            None => self.evaluate_hull(rbf, members, hull, epsilon)?,
+        };
+        Ok(evaluated.map(|c| {
             let error = c.interior_error.max(extrapolation);
             Proposal::NewHull(Box::new(c), error)
         }))
@@ -407,8 +446,11 @@ pub(crate) struct Candidate {
     pub(crate) hull: Hull,
     /// Global indices of the hull members, `H_x(s)`.
     pub(crate) hull_members: Vec<usize>,
-    /// The network fitted on the hull members.
+    /// The network on the hull members: fitted, or grown from the set's previous network by
+    /// bordering ([`Rbf::bordered`]).
     pub(crate) net: Rbf,
+    /// What a bordered `net` keeps for the next bordering; `None` for a fitted one.
+    pub(crate) bordered: Option<Bordered>,
     /// `E_I(s)`.
     pub(crate) interior_error: f64,
 }
