@@ -53,13 +53,14 @@ impl ExampleSet {
     ) -> Result<Self, SetError> {
         let mut members = candidate.members;
         members.sort_unstable();
-        let mut hull_members = candidate.hull_members;
+        let network = candidate.network;
+        let mut hull_members = network.hull_members;
         // The candidate's network is on its hull members in hull order: it is the network of
         // the sorted hull members only when that order is ascending already. A bordered one
         // is left for a new fit, so that a set's region grows from the network its centres
         // are fitted to, however learning reached them.
         let sorted_net =
-            (hull_members.is_sorted() && candidate.bordered.is_none()).then_some(candidate.net);
+            (hull_members.is_sorted() && network.bordered.is_none()).then_some(network.net);
         hull_members.sort_unstable();
         let points: Vec<&[f64]> = members.iter().map(|&i| problem.param(i)).collect();
         let support = |step_multiple: f64| -> Result<Region, SetError> {

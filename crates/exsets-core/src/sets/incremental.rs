@@ -109,7 +109,7 @@ impl Learner {
         let mut scratch = vec![0.0; problem.width()];
         for (s, set) in self.sets.iter().enumerate() {
             if set.hull.contains(problem.param(i)) {
-                set.net.eval_into(problem.param(i), &mut scratch)?;
+                set.network.net.eval_into(problem.param(i), &mut scratch)?;
                 if problem.distance(&scratch, problem.appearance(i)) < epsilon {
                     self.redundant.push(i);
                     return Ok(Pushed::Redundant { set: s });

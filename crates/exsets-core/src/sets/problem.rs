@@ -293,38 +293,72 @@ impl Problem {
         if hull.interior().is_empty() {
             return Ok(None);
         }
-        let hull_members: Vec<usize> = hull.vertices().iter().map(|&v| members[v]).collect();
-        let net = match self.fit(rbf, &hull_members) {
-            Ok(n) => n,
-            Err(RbfError::TooFewCentres { .. } | RbfError::TailRankDeficient { .. }) => {
-                return Ok(None);
-            }
-            Err(e) => return Err(e.into()),
+        let Some(network) = self.network_on(rbf, &members, &hull, None)? else {
+            return Ok(None);
         };
-        self.evaluate_network(members, hull, hull_members, (net, None), epsilon)
+        self.evaluate_network(members, hull, network, epsilon)
     }
 
-    /// The rest of [`Self::evaluate_hull`], given the network on the hull members (and what
-    /// it keeps for bordering, [`Candidate::bordered`]): `E_I`, stopping early as it does.
-    fn evaluate_network(
+    /// The network on the vertices of `hull`, the hull of `members`' parameters: bordered
+    /// from `previous`, the network on the vertices of the hull of all members but the last,
+    /// where the hull only gained that last member ([`Rbf::bordered`]); fitted otherwise, or
+    /// where bordering declines. `None` where the vertices do not determine a network (too
+    /// few, or affinely dependent for the tail).
+    pub(crate) fn network_on(
         &self,
-        members: Vec<usize>,
-        hull: Hull,
-        hull_members: Vec<usize>,
-        (net, bordered): (Rbf, Option<Bordered>),
+        rbf: &RbfParams,
+        members: &[usize],
+        hull: &Hull,
+        previous: Option<&HullNetwork>,
+    ) -> Result<Option<HullNetwork>, SetError> {
+        let hull_members: Vec<usize> = hull.vertices().iter().map(|&v| members[v]).collect();
+        if let Some(prev) = previous
+            && let Some((&last, first)) = hull_members.split_last()
+            && members.last() == Some(&last)
+            && first == prev.hull_members.as_slice()
+            && let Some((net, kept)) = prev.net.bordered(
+                prev.bordered.as_ref(),
+                self.param(last),
+                self.appearance(last),
+            )
+        {
+            return Ok(Some(HullNetwork {
+                hull_members,
+                net,
+                bordered: Some(kept),
+            }));
+        }
+        match self.fit(rbf, &hull_members) {
+            Ok(net) => Ok(Some(HullNetwork {
+                hull_members,
+                net,
+                bordered: None,
+            })),
+            Err(RbfError::TooFewCentres { .. } | RbfError::TailRankDeficient { .. }) => Ok(None),
+            Err(e) => Err(e.into()),
+        }
+    }
+
+    /// `E_I` of `network` over the interior of `hull` (of `members`): `None` for an empty
+    /// interior, or as soon as an interior error reaches `epsilon`.
+    pub(crate) fn interior_error(
+        &self,
+        network: &HullNetwork,
+        members: &[usize],
+        hull: &Hull,
         epsilon: f64,
-    ) -> Result<Option<Candidate>, SetError> {
-        if hull.interior().is_empty() {
+    ) -> Result<Option<f64>, SetError> {
+        let interior = hull.interior();
+        if interior.is_empty() {
             return Ok(None);
         }
-        let interior = hull.interior();
         let mut interior_error = 0.0_f64;
         let mut rejected = false;
         let at = |k: usize| {
             let i = members[interior[k]];
             (self.param(i), self.appearance(i))
         };
-        self.for_each_error(&net, interior.len(), at, |_, e| {
+        self.for_each_error(&network.net, interior.len(), at, |_, e| {
             rejected = e >= epsilon;
             if rejected {
                 return ControlFlow::Break(());
@@ -332,17 +366,20 @@ impl Problem {
             interior_error = interior_error.max(e);
             ControlFlow::Continue(())
         })?;
-        if rejected {
-            return Ok(None);
-        }
-        Ok(Some(Candidate {
-            members,
-            hull,
-            hull_members,
-            net,
-            bordered,
-            interior_error,
-        }))
+        Ok((!rejected).then_some(interior_error))
+    }
+
+    /// [`Self::evaluate_hull`] with the network on the hull members given.
+    pub(crate) fn evaluate_network(
+        &self,
+        members: Vec<usize>,
+        hull: Hull,
+        network: HullNetwork,
+        epsilon: f64,
+    ) -> Result<Option<Candidate>, SetError> {
+        Ok(self
+            .interior_error(&network, &members, &hull, epsilon)?
+            .map(|interior_error| Candidate::new(members, hull, network, interior_error)))
     }
 
     /// Tries to add example `p` to `set`: accepted when
@@ -355,7 +392,7 @@ impl Problem {
         epsilon: f64,
     ) -> Result<Option<Proposal>, SetError> {
         let mut scratch = vec![0.0; self.width];
-        let extrapolation = self.error_at(&set.net, p, &mut scratch)?;
+        let extrapolation = self.error_at(&set.network.net, p, &mut scratch)?;
         if extrapolation >= epsilon {
             return Ok(None);
         }
@@ -372,28 +409,14 @@ impl Problem {
         // The hull was built when the set last grew outwards; the members added since lie in it.
         let points: Vec<&[f64]> = members.iter().map(|&i| self.param(i)).collect();
         let hull = set.hull.extended(&points)?;
-        // Where the hull only gains `p`, the network gains it as a centre by bordering its
-        // system, not by a new fit ([`Rbf::bordered`]).
-        let appended = hull.vertices().len() == set.hull_members.len() + 1
-            && hull.vertices().last().is_some_and(|&v| members[v] == p)
-            && hull
-                .vertices()
-                .iter()
-                .zip(&set.hull_members)
-                .all(|(&v, &h)| members[v] == h);
-        let grown = if appended {
-            set.net
-                .bordered(set.bordered.as_ref(), self.param(p), self.appearance(p))
-        } else {
-            None
+        if hull.interior().is_empty() {
+            return Ok(None);
+        }
+        // Where the hull only gains `p`, the network gains it as a centre by bordering.
+        let Some(network) = self.network_on(rbf, &members, &hull, Some(&set.network))? else {
+            return Ok(None);
         };
-        let evaluated = match grown {
-            Some((net, kept)) => {
-                let hull_members = hull.vertices().iter().map(|&v| members[v]).collect();
-                self.evaluate_network(members, hull, hull_members, (net, Some(kept)), epsilon)?
-            }
-            None => self.evaluate_hull(rbf, members, hull, epsilon)?,
-        };
+        let evaluated = self.evaluate_network(members, hull, network, epsilon)?;
         Ok(evaluated.map(|c| {
             let error = c.interior_error.max(extrapolation);
             Proposal::NewHull(Box::new(c), error)
@@ -444,21 +467,106 @@ pub(crate) struct Candidate {
     pub(crate) members: Vec<usize>,
     /// The hull of the members' parameters (local indices into `members`).
     pub(crate) hull: Hull,
-    /// Global indices of the hull members, `H_x(s)`.
+    /// The network on the hull members.
+    pub(crate) network: HullNetwork,
+    /// `E_I(s)`.
+    pub(crate) interior_error: f64,
+}
+
+impl Candidate {
+    pub(crate) fn new(
+        members: Vec<usize>,
+        hull: Hull,
+        network: HullNetwork,
+        interior_error: f64,
+    ) -> Self {
+        Self {
+            members,
+            hull,
+            network,
+            interior_error,
+        }
+    }
+}
+
+/// The network on a hull's vertices ([`Problem::network_on`]).
+#[derive(Debug, Clone)]
+pub(crate) struct HullNetwork {
+    /// Global indices of the hull members, `H_x(s)`, in hull order: the network's centres.
     pub(crate) hull_members: Vec<usize>,
-    /// The network on the hull members: fitted, or grown from the set's previous network by
-    /// bordering ([`Rbf::bordered`]).
+    /// The network: fitted, or grown from the previous hull's by bordering
+    /// ([`Rbf::bordered`]).
     pub(crate) net: Rbf,
     /// What a bordered `net` keeps for the next bordering; `None` for a fitted one.
     pub(crate) bordered: Option<Bordered>,
-    /// `E_I(s)`.
-    pub(crate) interior_error: f64,
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::testutil::toy_examples;
+
+    /// Where a hull only gains its last member, the network on its vertices is the previous
+    /// one bordered, and answers as a new fit does; where the previous network is not on the
+    /// hull of all but the last member, it is fitted.
+    #[test]
+    fn a_hull_that_only_gains_its_last_member_borders_its_network() {
+        use crate::{Example, ExampleSeq};
+        // A helix: every point is a vertex of the hull of those before it.
+        let examples: Vec<Example> = (0..24)
+            .map(|i| {
+                let t = f64::from(i) * 0.5;
+                let x = [t.cos(), t.sin(), 0.2 * t];
+                let shape = (0..5)
+                    .map(|k| {
+                        let k = f64::from(k);
+                        glam::DVec2::new(x[0] * k + (x[2] * k).sin(), x[1] - k * x[2] * x[0])
+                    })
+                    .collect();
+                Example::new(x.to_vec(), shape)
+            })
+            .collect();
+        let examples = ExampleSeq::new(examples).unwrap();
+        let problem = Problem::new(&examples);
+        let rbf = RbfParams::new(crate::rbf::Kernel::Linear).with_tail(crate::rbf::Tail::Affine);
+        let members: Vec<usize> = (0..12).collect();
+        let shorter = problem.hull_of(&members[..11], None).unwrap();
+        let previous = problem
+            .network_on(&rbf, &members[..11], &shorter, None)
+            .unwrap()
+            .unwrap();
+        assert!(previous.bordered.is_none());
+        let hull = problem.hull_of(&members, Some(&shorter)).unwrap();
+        assert_eq!(hull.vertices().len(), 12);
+        let grown = problem
+            .network_on(&rbf, &members, &hull, Some(&previous))
+            .unwrap()
+            .unwrap();
+        assert!(grown.bordered.is_some());
+        let fitted = problem
+            .network_on(&rbf, &members, &hull, None)
+            .unwrap()
+            .unwrap();
+        assert!(fitted.bordered.is_none());
+        assert_eq!(grown.hull_members, fitted.hull_members);
+        for e in examples.examples() {
+            let (a, b) = (
+                grown.net.eval(&e.param).unwrap(),
+                fitted.net.eval(&e.param).unwrap(),
+            );
+            for (u, v) in a.iter().zip(&b) {
+                assert!((u - v).abs() <= 1e-9 * (1.0 + v.abs()), "{u} against {v}");
+            }
+        }
+        // The network of another hull is not bordered from.
+        let other: Vec<usize> = (1..13).collect();
+        let other_hull = problem.hull_of(&other, None).unwrap();
+        let refitted = problem
+            .network_on(&rbf, &other, &other_hull, Some(&previous))
+            .unwrap()
+            .unwrap();
+        assert!(refitted.bordered.is_none());
+    }
 
     fn grid(x0: f64, x1: f64) -> Vec<[f64; 2]> {
         let mut pts = Vec::new();
@@ -488,7 +596,7 @@ mod tests {
             .evaluate(&rbf, (0..25).collect(), 0.5)
             .unwrap()
             .unwrap();
-        assert_eq!(c.hull_members, vec![0, 4, 20, 24]);
+        assert_eq!(c.network.hull_members, vec![0, 4, 20, 24]);
         assert!(c.interior_error < 0.05, "{}", c.interior_error);
     }
 
@@ -540,7 +648,7 @@ mod tests {
         assert!(matches!(proposal, Proposal::Inside { p: 12, .. }));
         proposal.apply(&mut c);
         assert_eq!(c.members, vec![0, 4, 20, 24, 6, 12]);
-        assert_eq!(c.hull_members, vec![0, 4, 20, 24]);
+        assert_eq!(c.network.hull_members, vec![0, 4, 20, 24]);
     }
 
     #[test]

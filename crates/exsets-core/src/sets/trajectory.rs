@@ -2,7 +2,7 @@
 
 use super::error::SetError;
 use super::params::ValidLearnParams;
-use super::problem::{Candidate, Problem};
+use super::problem::{Candidate, HullNetwork, Problem};
 use crate::rbf::RbfParams;
 use crate::region::Hull;
 
@@ -63,7 +63,9 @@ pub(crate) fn grow_seed(
 /// With a parameter of 3 or more dimensions, where a hull is built by testing each point,
 /// each start's interval keeps its hull for the next length, which only appends a point:
 /// [`Hull::extended`] then tests only its vertices and the new point, and gives the hull a
-/// build from scratch gives. At most `max_seed_len` hulls of at most as many points are kept.
+/// build from scratch gives. It keeps the network on the hull's vertices too, which the next
+/// length borders where the hull only gains the new point ([`Problem::network_on`]). At most
+/// `max_seed_len` hulls and networks of at most as many points are kept.
 fn seed_interval(
     problem: &Problem,
     params: &ValidLearnParams,
@@ -75,8 +77,9 @@ fn seed_interval(
     let shortest = problem.dim() + 2;
     let longest = params.params().max_seed_len.min(limit);
     let keep_hulls = problem.dim() >= 3;
-    // (start, hull of the interval of the previous length from that start)
-    let mut hulls: Vec<(usize, Hull)> = Vec::new();
+    // (start, hull of the interval of the previous length from that start, and the network
+    // on its vertices where one was made)
+    let mut hulls: Vec<(usize, Hull, Option<HullNetwork>)> = Vec::new();
     for len in shortest..=longest {
         let first = (seed + 1).saturating_sub(len);
         let last = seed.min(limit - len);
@@ -86,13 +89,24 @@ fn seed_interval(
         let mut kept = Vec::new();
         for a in starts {
             let members: Vec<usize> = (a..a + len).collect();
-            let shorter = hulls.iter().find(|(s, _)| *s == a).map(|(_, h)| h);
+            let (shorter, previous) = match hulls.iter().find(|(s, ..)| *s == a) {
+                Some((_, h, n)) => (Some(h), n.as_ref()),
+                None => (None, None),
+            };
             let hull = problem.hull_of(&members, shorter)?;
-            let keep = keep_hulls.then(|| hull.clone());
-            if let Some(c) = problem.evaluate_hull(rbf, members, hull, epsilon)? {
-                return Ok(Some(c));
+            if hull.interior().is_empty() {
+                kept.extend(keep_hulls.then(|| (a, hull, None)));
+                continue;
             }
-            kept.extend(keep.map(|h| (a, h)));
+            let network = problem.network_on(rbf, &members, &hull, previous)?;
+            if let Some(network) = network {
+                match problem.interior_error(&network, &members, &hull, epsilon)? {
+                    Some(e) => return Ok(Some(Candidate::new(members, hull, network, e))),
+                    None => kept.extend(keep_hulls.then(|| (a, hull, Some(network)))),
+                }
+            } else {
+                kept.extend(keep_hulls.then(|| (a, hull, None)));
+            }
         }
         hulls = kept;
     }
@@ -178,8 +192,11 @@ mod tests {
                 match (kept, scratch) {
                     (Some(a), Some(b)) => {
                         assert_eq!(a.members, b.members, "seed {seed}, ε {epsilon}");
-                        assert_eq!(a.hull_members, b.hull_members, "seed {seed}, ε {epsilon}");
-                        assert_eq!(a.interior_error, b.interior_error);
+                        let at = format!("seed {seed}, ε {epsilon}");
+                        assert_eq!(a.network.hull_members, b.network.hull_members, "{at}");
+                        // To rounding: the kept search borders the networks it keeps.
+                        let (e, f) = (a.interior_error, b.interior_error);
+                        assert!((e - f).abs() <= 1e-9 * (1.0 + f), "{at}: {e} / {f}");
                         longer += usize::from(a.members.len() > problem.dim() + 2);
                     }
                     (None, None) => none += 1,
