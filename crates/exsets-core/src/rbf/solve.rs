@@ -29,7 +29,7 @@ use pinv::{matmul_rows, pseudo_inverse};
 
 /// Systems up to this size use the allocation-light, single-threaded LU below; larger ones
 /// the projected Cholesky factorisation or faer's blocked LBLᵀ.
-const SMALL: usize = 160;
+pub(crate) const SMALL: usize = 160;
 
 /// A factorisation of the system matrix, kept for solves against new right-hand sides.
 #[derive(Debug, Clone)]

@@ -94,18 +94,19 @@ fn seed_interval(
                 None => (None, None),
             };
             let hull = problem.hull_of(&members, shorter)?;
-            if hull.interior().is_empty() {
-                kept.extend(keep_hulls.then(|| (a, hull, None)));
-                continue;
-            }
-            let network = problem.network_on(rbf, &members, &hull, previous)?;
-            if let Some(network) = network {
-                match problem.interior_error(&network, &members, &hull, epsilon)? {
-                    Some(e) => return Ok(Some(Candidate::new(members, hull, network, e))),
-                    None => kept.extend(keep_hulls.then(|| (a, hull, Some(network)))),
-                }
+            // No network where the hull has no interior: `E_I` is not defined there.
+            let network = if hull.interior().is_empty() {
+                None
             } else {
-                kept.extend(keep_hulls.then(|| (a, hull, None)));
+                problem.network_on(rbf, &members, &hull, previous)?
+            };
+            let accepted = match &network {
+                Some(n) => problem.interior_error(n, &members, &hull, epsilon)?,
+                None => None,
+            };
+            match (accepted, network) {
+                (Some(e), Some(n)) => return Ok(Some(Candidate::new(members, hull, n, e))),
+                (_, network) => kept.extend(keep_hulls.then_some((a, hull, network))),
             }
         }
         hulls = kept;

@@ -10,12 +10,12 @@
 
 use super::super::params::SolveMethod;
 use super::super::simd::all_finite;
-use super::super::solve::{Factor, system_matrix};
+use super::super::solve::{Factor, SMALL, system_matrix};
 use super::Rbf;
 
 /// Most unknowns a bordered system may have: where a new fit's single-threaded LU is the fast
-/// path ([`super::super::solve`]), so the kept inverse stays small.
-const MAX_SIZE: usize = 160;
+/// path ([`SMALL`]), so the kept inverse stays small.
+const MAX_SIZE: usize = SMALL;
 
 /// Most centres bordered onto one factorisation before a new fit is asked for: rounding in
 /// the kept inverse grows with every step.
